@@ -1,0 +1,519 @@
+"""The ``openai`` language backend: any OpenAI-compatible chat-completions server.
+
+OpenAI itself, or a local vLLM / llama.cpp / Ollama server reached through ``base_url``.
+Nothing is sent anywhere unless this backend is constructed and one of its methods is called;
+the project's default backend is the offline ``rules`` one.
+
+Failure handling
+----------------
+* Timeouts, connection errors, HTTP 429 and 5xx are retried ``max_retries`` times with
+  exponential backoff (``backoff * 2**attempt`` seconds, capped at ``max_backoff``).
+* Any other failure (a 4xx, a body that is not JSON, a reply without text) is not retried.
+* Every reply is validated strictly against what was asked (the owner list, the class list,
+  no coordinates in a question). A server failure or a reply that does not validate is
+  logged as a warning and the call is answered by the ``fallback`` backend (``rules`` by
+  default); :attr:`Interpretation.reason` then starts with ``"fallback: "``.
+* No method raises for a server failure: a session always gets a valid result.
+
+With ``cache_dir`` set, every reply received is stored on disk keyed by the request, so a
+second identical call sends nothing (see :mod:`actowl.language.cache`).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import re
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import openai
+
+from actowl.language import prompts
+from actowl.language.base import (
+    UNKNOWN,
+    Interpretation,
+    LanguageBackend,
+    SceneContext,
+    validate_interpretation,
+)
+from actowl.language.cache import ResponseCache
+from actowl.scene import SHARED, Scene
+
+log = logging.getLogger(__name__)
+
+DEFAULT_MODEL = "gpt-4-0613"
+#: Sent when no key is configured: a local server usually checks none, but the client needs one.
+PLACEHOLDER_API_KEY = "not-needed"
+#: P(owned) for a class the model lists as owned, and for one it does not list.
+P_LISTED = 0.9
+P_UNLISTED = 0.1
+#: Confidence given to an answer the model mapped to a name (the model reports none).
+LLM_CONFIDENCE = 0.9
+#: A generated question longer than this many words is rejected.
+MAX_QUESTION_WORDS = 40
+
+
+# ------------------------------------------------------------------------------------
+# Reply parsing: pure functions, each returns None (or a reason) when the reply is unusable
+# ------------------------------------------------------------------------------------
+def _norm(text: str) -> str:
+    """Lower case, ``_``/``-`` as spaces, quotes and outer punctuation dropped, spaces collapsed."""
+    text = text.strip().strip("\"'`“”‘’").strip()
+    text = re.sub(r"[_\-]+", " ", text.lower())
+    text = re.sub(r"\s+", " ", text)
+    return text.strip(" .,;:!?")
+
+
+_ANSWER_OUTPUT = re.compile(r"answer_output\s*[=:]\s*(.+)", re.IGNORECASE)
+
+
+def parse_owner_reply(reply: str, owners: Sequence[str]) -> str | None:
+    """The one owner (or ``"shared"``) a Prompt-3 reply names, else ``None``.
+
+    Accepted: ``answer_output = "taro"`` (the value must name exactly one candidate) or a plain
+    reply that contains exactly one of the owner names or ``Shared`` as a whole word
+    (case-insensitive). Zero or several candidates, or a name outside the list, give ``None``.
+    """
+    values = {_norm(v) for v in _ANSWER_OUTPUT.findall(reply)}
+    if len(values) > 1:
+        return None
+    match = bool(values)
+    text = values.pop() if values else reply
+    candidates = [*owners, SHARED]
+    found = []
+    for name in candidates:
+        pattern = r"(?<![\w])" + re.escape(name) + r"(?![\w])"
+        if re.search(pattern, text, flags=re.IGNORECASE):
+            found.append(name)
+    if len(found) != 1:
+        return None
+    if match and text not in (_norm(found[0]), _norm(found[0]) + "'s"):
+        return None
+    return found[0]
+
+
+_OWNED_LIST = re.compile(r"owned_objects?\s*[=:]\s*\[([^\]]*)\]", re.IGNORECASE)
+
+
+def parse_owned_list(reply: str) -> list[str] | None:
+    """The items of the last ``Owned_object = [...]`` in a Prompt-1 reply, else ``None``."""
+    matches = _OWNED_LIST.findall(reply)
+    if not matches:
+        return None
+    body = matches[-1]
+    return [item for item in (_norm(x) for x in body.split(",")) if item]
+
+
+def match_class(item: str, classes: Sequence[str]) -> str | None:
+    """The class an already-normalised list item names (exact, or a plain plural), else ``None``."""
+    table = {_norm(c): c for c in classes}
+    for form in (
+        item,
+        item[:-1] if item.endswith("s") else None,
+        item[:-2] if item.endswith("es") else None,
+    ):
+        if form and form in table:
+            return table[form]
+    return None
+
+
+_COORDINATES = re.compile(
+    r"\d+\.\d+"  # a decimal number
+    r"|-?\d+\s*,\s*-?\d+"  # a pair of numbers
+    r"|\bcoordinates?\b|\bpoint\s*\(|\b[xy]\s*[=:]\s*-?\d",
+    re.IGNORECASE,
+)
+
+
+def check_question(reply: str) -> tuple[str | None, str]:
+    """A Prompt-2 reply as a clean question, or ``(None, why)`` when it must be rejected."""
+    text = reply.strip()
+    text = re.sub(r"^(question|q)\s*[:：]\s*", "", text, flags=re.IGNORECASE).strip()
+    text = text.strip("\"'`“”").strip()
+    text = re.sub(r"\s+", " ", text)
+    if not text:
+        return None, "empty question"
+    if _COORDINATES.search(text):
+        return None, "question mentions coordinates"
+    if len(text.split()) > MAX_QUESTION_WORDS:
+        return None, f"question longer than {MAX_QUESTION_WORDS} words"
+    return text, ""
+
+
+_PREDICTION_LINE = re.compile(r"^\s*[-*]?\s*([^=:\s][^=:]*?)\s*[=:]\s*(.+?)\s*$")
+
+
+def parse_predictions(
+    reply: str, object_ids: Sequence[str], owners: Sequence[str]
+) -> dict[str, str]:
+    """The ``id = owner`` lines of an LLM-only reply that validate (known id, known owner)."""
+    ids = {i.lower(): i for i in object_ids}
+    owner_table = {_norm(o): o for o in owners}
+    owner_table[SHARED] = SHARED
+    out: dict[str, str] = {}
+    for line in reply.splitlines():
+        m = _PREDICTION_LINE.match(line)
+        if not m:
+            continue
+        oid = ids.get(m.group(1).strip().strip("`\"'").lower())
+        owner = owner_table.get(_norm(m.group(2)))
+        if oid is not None and owner is not None and oid not in out:
+            out[oid] = owner
+    return out
+
+
+# ------------------------------------------------------------------------------------
+# A last-resort fallback, used when none is wanted or the rules backend cannot be loaded
+# ------------------------------------------------------------------------------------
+class NeutralBackend:
+    """Answers without any knowledge: P(owned)=0.5, a plain question, ``unknown`` owners.
+
+    Used as ``fallback="none"`` (to measure what a model does on its own) and as the last
+    resort should the fallback backend itself fail.
+    """
+
+    name = "none"
+
+    def classify(self, classes: Sequence[str], environment: str) -> dict[str, float]:
+        return {c: 0.5 for c in classes}
+
+    def question(self, target: str, context: SceneContext) -> str:
+        return f"Whose is this {prompts.describe_object(context.scene.object(target))}?"
+
+    def understand(
+        self,
+        question: str,
+        answer_text: str,
+        responder: str | None,
+        owners: Sequence[str],
+        relations: Mapping[str, Mapping[str, str]],
+    ) -> Interpretation:
+        return Interpretation(UNKNOWN, 0.0, "no fallback")
+
+    def predict_all(self, scene: Scene, answers: Mapping[str, str]) -> dict[str, str]:
+        return {o.id: answers.get(o.id, SHARED) for o in scene.objects}
+
+
+@dataclass(frozen=True)
+class ChatResult:
+    """The outcome of one chat request: the reply text, or why there is none."""
+
+    text: str | None
+    error: str = ""
+    cached: bool = False
+    attempts: int = 0
+
+
+def _env(*names: str) -> str | None:
+    for name in names:
+        value = os.environ.get(name)
+        if value:
+            return value
+    return None
+
+
+_RETRYABLE: tuple[type[BaseException], ...] = (
+    openai.APITimeoutError,
+    openai.APIConnectionError,
+    openai.InternalServerError,
+    openai.RateLimitError,
+)
+
+
+def _is_retryable(exc: BaseException) -> bool:
+    if isinstance(exc, _RETRYABLE):
+        return True
+    return isinstance(exc, openai.APIStatusError) and exc.status_code >= 500
+
+
+def _describe_error(exc: BaseException) -> str:
+    if isinstance(exc, openai.APITimeoutError):
+        return "timeout"
+    if isinstance(exc, openai.APIConnectionError):
+        return "connection error"
+    if isinstance(exc, openai.APIStatusError):
+        return f"HTTP {exc.status_code}"
+    if isinstance(exc, ValueError):
+        return "malformed response"
+    return type(exc).__name__
+
+
+class OpenAIBackend:
+    """A :class:`LanguageBackend` that asks an OpenAI-compatible chat-completions server.
+
+    Parameters
+    ----------
+    model : str, optional
+        Default: env ``ACTOWL_LLM_MODEL``, else ``"gpt-4-0613"`` (the paper's model).
+    base_url : str, optional
+        Default: env ``ACTOWL_LLM_BASE_URL``, else ``OPENAI_BASE_URL``, else the client's own.
+    api_key : str, optional
+        Default: env ``ACTOWL_LLM_API_KEY``, else ``OPENAI_API_KEY``, else a placeholder
+        (enough for a local server that checks no key).
+    timeout : float
+        Seconds per request.
+    max_retries : int
+        Further attempts after a timeout, connection error, 429 or 5xx.
+    cache_dir : str, optional
+        Folder of the on-disk reply cache. Default: env ``ACTOWL_LLM_CACHE``, else no cache.
+    temperature : float
+        Sampling temperature (0: the most reproducible).
+    fallback : LanguageBackend or "rules" or "none", optional
+        Answers whenever the server fails or a reply does not validate. ``None`` or
+        ``"rules"``: the offline rules backend, loaded on first need. ``"none"``:
+        :class:`NeutralBackend` (to measure the model alone).
+    backoff, max_backoff : float
+        Seconds before the first retry, doubling each time, and its cap.
+    max_tokens : int
+        Upper bound on a reply's length.
+    environment : str
+        Used for the role line of Prompt 3 (which receives no scene).
+    sleep : callable
+        ``sleep(seconds)``; replaceable in tests.
+    """
+
+    name = "openai"
+
+    def __init__(
+        self,
+        model: str | None = None,
+        base_url: str | None = None,
+        api_key: str | None = None,
+        timeout: float = 60.0,
+        max_retries: int = 3,
+        cache_dir: str | os.PathLike[str] | None = None,
+        temperature: float = 0.0,
+        fallback: LanguageBackend | str | None = None,
+        backoff: float = 1.0,
+        max_backoff: float = 30.0,
+        max_tokens: int = 512,
+        environment: str = "household",
+        sleep: Callable[[float], None] = time.sleep,
+    ):
+        self.model = model or _env("ACTOWL_LLM_MODEL") or DEFAULT_MODEL
+        self.base_url = base_url or _env("ACTOWL_LLM_BASE_URL", "OPENAI_BASE_URL")
+        self._api_key = (
+            api_key or _env("ACTOWL_LLM_API_KEY", "OPENAI_API_KEY") or PLACEHOLDER_API_KEY
+        )
+        self.timeout = float(timeout)
+        self.max_retries = max(0, int(max_retries))
+        self.temperature = float(temperature)
+        self.backoff = max(0.0, float(backoff))
+        self.max_backoff = float(max_backoff)
+        self.max_tokens = int(max_tokens)
+        self.environment = environment
+        cache = cache_dir if cache_dir is not None else _env("ACTOWL_LLM_CACHE")
+        self.cache = ResponseCache(cache) if cache else None
+        self._sleep = sleep
+        self._fallback_option = fallback
+        self._fallback: LanguageBackend | None = (
+            None if fallback is None or isinstance(fallback, str) else fallback
+        )
+        self._client: openai.OpenAI | None = None
+        #: Counters for logs and experiments: requests sent, cache hits, fallbacks used.
+        self.stats = {"requests": 0, "cache_hits": 0, "fallbacks": 0}
+
+    # -- plumbing -----------------------------------------------------------------------
+    @property
+    def client(self) -> openai.OpenAI:
+        """The OpenAI client, made on first use (it never retries by itself)."""
+        if self._client is None:
+            self._client = openai.OpenAI(
+                base_url=self.base_url, api_key=self._api_key, timeout=self.timeout, max_retries=0
+            )
+        return self._client
+
+    @property
+    def fallback(self) -> LanguageBackend:
+        """The backend that answers when the server cannot (loaded on first need)."""
+        if self._fallback is None:
+            option = self._fallback_option
+            if isinstance(option, str) and option.strip().lower() == "none":
+                self._fallback = NeutralBackend()
+            elif option is None or (isinstance(option, str) and option.strip().lower() == "rules"):
+                try:
+                    from actowl.language.rules import RulesBackend
+
+                    self._fallback = RulesBackend()
+                except Exception as exc:  # the rules backend missing must not stop a session
+                    log.warning(
+                        "rules backend unavailable (%s); falling back to neutral answers", exc
+                    )
+                    self._fallback = NeutralBackend()
+            else:
+                raise ValueError(f"fallback must be 'rules', 'none' or a backend, not {option!r}")
+        return self._fallback
+
+    def request_for(self, messages: list[dict[str, str]]) -> dict[str, Any]:
+        """The request body (also the cache key's input): independent of ``base_url``."""
+        return {
+            "model": self.model,
+            "messages": messages,
+            "temperature": self.temperature,
+            "max_tokens": self.max_tokens,
+        }
+
+    def chat(self, messages: list[dict[str, str]]) -> ChatResult:
+        """Send one chat request (or read it from the cache). Never raises for a server failure."""
+        request = self.request_for(messages)
+        if self.cache is not None:
+            hit = self.cache.get(request)
+            if hit is not None:
+                self.stats["cache_hits"] += 1
+                return ChatResult(hit, cached=True)
+        error = ""
+        attempts = 0
+        for attempt in range(self.max_retries + 1):
+            attempts = attempt + 1
+            self.stats["requests"] += 1
+            try:
+                response = self.client.chat.completions.create(**request)
+                text = response.choices[0].message.content
+            except Exception as exc:  # every failure of the call is handled here
+                error = _describe_error(exc)
+                if _is_retryable(exc) and attempt < self.max_retries:
+                    delay = min(self.max_backoff, self.backoff * 2**attempt)
+                    log.warning(
+                        "LLM request failed (%s), retry %d/%d in %.2f s",
+                        error,
+                        attempt + 1,
+                        self.max_retries,
+                        delay,
+                    )
+                    self._sleep(delay)
+                    continue
+                log.warning("LLM request failed (%s) after %d attempt(s)", error, attempts)
+                return ChatResult(None, error=error, attempts=attempts)
+            if not isinstance(text, str) or not text.strip():
+                log.warning("LLM reply has no text")
+                return ChatResult(None, error="empty reply", attempts=attempts)
+            if self.cache is not None:
+                self.cache.put(request, text)
+            return ChatResult(text, attempts=attempts)
+        return ChatResult(None, error=error, attempts=attempts)  # pragma: no cover
+
+    def _note_fallback(self, job: str, why: str) -> str:
+        self.stats["fallbacks"] += 1
+        log.warning("openai backend: %s falls back to %s (%s)", job, self.fallback.name, why)
+        return f"fallback: {why}"
+
+    # -- Prompt 1 -----------------------------------------------------------------------
+    def classify(self, classes: Sequence[str], environment: str) -> dict[str, float]:
+        """P(owned) per class: 0.9 if the model lists it as owned, 0.1 if not.
+
+        A reply without an ``Owned_object = [...]`` list is answered by the fallback. When
+        the list holds names that match no class, the classes it does not list are taken
+        from the fallback too (the list is then not trusted to be complete).
+        """
+        classes = list(classes)
+        if not classes:
+            return {}
+        result = self.chat(prompts.classification_messages(classes, environment))
+        items = parse_owned_list(result.text) if result.text is not None else None
+        if items is None:
+            self._note_fallback("classify", result.error or "no Owned_object list in reply")
+            return self._fallback_classify(classes, environment)
+        matched = {c for c in (match_class(i, classes) for i in items) if c is not None}
+        unmatched = [i for i in items if match_class(i, classes) is None]
+        out = {c: (P_LISTED if c in matched else P_UNLISTED) for c in classes}
+        if unmatched:
+            self._note_fallback("classify", f"unknown classes in reply: {', '.join(unmatched)}")
+            rest = self._fallback_classify([c for c in classes if c not in matched], environment)
+            out.update(rest)
+        return out
+
+    def _fallback_classify(self, classes: Sequence[str], environment: str) -> dict[str, float]:
+        try:
+            got = self.fallback.classify(classes, environment)
+            return {c: float(got.get(c, 0.5)) for c in classes}
+        except Exception as exc:
+            log.warning("fallback classify failed (%s)", exc)
+            return NeutralBackend().classify(classes, environment)
+
+    # -- Prompt 2 -----------------------------------------------------------------------
+    def question(self, target: str, context: SceneContext) -> str:
+        """One brief question about ``target``; the fallback's when the reply is unusable."""
+        result = self.chat(
+            prompts.question_messages(context.scene, target, dict(context.known_owners))
+        )
+        if result.text is not None:
+            text, why = check_question(result.text)
+            if text is not None:
+                return text
+        else:
+            why = result.error
+        self._note_fallback("question", why)
+        try:
+            return self.fallback.question(target, context)
+        except Exception as exc:
+            log.warning("fallback question failed (%s)", exc)
+            return NeutralBackend().question(target, context)
+
+    # -- Prompt 3 -----------------------------------------------------------------------
+    def understand(
+        self,
+        question: str,
+        answer_text: str,
+        responder: str | None,
+        owners: Sequence[str],
+        relations: Mapping[str, Mapping[str, str]],
+    ) -> Interpretation:
+        """The owner an answer names; the fallback's interpretation when the reply is unusable."""
+        messages = prompts.understanding_messages(
+            question, answer_text, responder, owners, relations, self.environment
+        )
+        result = self.chat(messages)
+        if result.text is not None:
+            owner = parse_owner_reply(result.text, owners)
+            if owner is not None:
+                reason = "llm (cached)" if result.cached else "llm"
+                return validate_interpretation(
+                    Interpretation(owner, LLM_CONFIDENCE, reason), owners
+                )
+            why = f"reply names no single user: {result.text.strip()[:60]!r}"
+        else:
+            why = result.error
+        prefix = self._note_fallback("understand", why)
+        try:
+            got = self.fallback.understand(question, answer_text, responder, owners, relations)
+        except Exception as exc:
+            log.warning("fallback understand failed (%s)", exc)
+            got = Interpretation(UNKNOWN, 0.0, "fallback failed")
+        got = validate_interpretation(got, owners)
+        return Interpretation(got.owner, got.confidence, f"{prefix}; {got.reason}".rstrip("; "))
+
+    # -- LLM-only -----------------------------------------------------------------------
+    def predict_all(self, scene: Scene, answers: Mapping[str, str]) -> dict[str, str]:
+        """Every object's owner (or ``shared``); answered objects keep their answer.
+
+        Objects the reply leaves out, or gives an owner outside the list, take the fallback's
+        prediction.
+        """
+        result = self.chat(prompts.prediction_messages(scene, answers))
+        got = (
+            parse_predictions(result.text, scene.object_ids, scene.owners)
+            if result.text is not None
+            else {}
+        )
+        missing = [o for o in scene.object_ids if o not in got and o not in answers]
+        out: dict[str, str] = {}
+        if missing:
+            why = result.error or f"no valid owner for {len(missing)} object(s)"
+            self._note_fallback("predict_all", why)
+            try:
+                fb = self.fallback.predict_all(scene, answers)
+            except Exception as exc:
+                log.warning("fallback predict_all failed (%s)", exc)
+                fb = NeutralBackend().predict_all(scene, answers)
+            valid = {*scene.owners, SHARED}
+            out.update({o: fb[o] for o in missing if fb.get(o) in valid})
+            out.update({o: SHARED for o in missing if o not in out})
+        for oid in scene.object_ids:
+            if oid in answers:
+                out[oid] = answers[oid]
+            elif oid in got:
+                out[oid] = got[oid]
+        return {oid: out[oid] for oid in scene.object_ids}
