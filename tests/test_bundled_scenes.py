@@ -234,3 +234,24 @@ def test_exp3_layout_desks_meeting_space_and_lookalikes() -> None:
 def test_example_scene_still_loads() -> None:
     s = scene("example-small-house")
     assert len(s.objects) == 12
+
+
+def commonsense_p_owned() -> dict:
+    path = resources.files("actowl") / "language" / "commonsense.json"
+    if not path.is_file():
+        pytest.skip("no offline commonsense table")
+    return json.loads(path.read_text())["classes"]
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_offline_commonsense_agrees_except_for_the_box(name: str) -> None:
+    """Pre-classification is right on every class but exp2's owned Box (the paper's point)."""
+    table = commonsense_p_owned()
+    s = scene(name)
+    env = s.environment
+    for o in s.objects:
+        called_shared = table[o.class_][env] < 0.5
+        if o.class_ == "Box":
+            assert called_shared and o.owner != SHARED, o.id
+        else:
+            assert called_shared == (o.owner == SHARED), o.id

@@ -264,3 +264,16 @@ def test_write_scene_refuses_bad_data_and_paths(tmp_path) -> None:
     assert not (tmp_path / "bad.yaml").exists()
     with pytest.raises(SceneError, match="cannot write"):
         write_scene(data, tmp_path / "missing-dir" / "s.yaml")
+
+
+def test_class_lists_agree_with_the_offline_commonsense() -> None:
+    from importlib import resources
+
+    path = resources.files("actowl") / "language" / "commonsense.json"
+    if not path.is_file():
+        pytest.skip("no offline commonsense table")
+    table = json.loads(path.read_text())["classes"]
+    for kind in KINDS:
+        assert all(table[c][kind] >= 0.5 for c in OWNED_CLASSES[kind])
+        assert all(table[c][kind] < 0.5 for c in SHARED_CLASSES[kind])
+    assert set(CLASS_LOOK) >= {c for k in KINDS for c in OWNED_CLASSES[k] + SHARED_CLASSES[k]}
