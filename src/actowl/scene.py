@@ -224,7 +224,9 @@ def read_data_file(path: str | Path) -> Any:
         return yaml.safe_load(text)
     except (json.JSONDecodeError, yaml.YAMLError) as exc:
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise SceneError([f"{p}: not valid {'JSON' if p.suffix.lower() == '.json' else 'YAML'}: {first}"]) from None
+        raise SceneError(
+            [f"{p}: not valid {'JSON' if p.suffix.lower() == '.json' else 'YAML'}: {first}"]
+        ) from None
 
 
 def load_scene(source: str | Path | Mapping[str, Any]) -> Scene:
@@ -241,7 +243,9 @@ def load_scene(source: str | Path | Mapping[str, Any]) -> Scene:
 
 def scene_from_data(data: Any) -> Scene:
     if not isinstance(data, Mapping):
-        raise SceneError(["scene: the file must hold a mapping with name, environment, owners, objects"])
+        raise SceneError(
+            ["scene: the file must hold a mapping with name, environment, owners, objects"]
+        )
     problems: list[str] = []
     try:
         scene = Scene.model_validate(dict(data))
@@ -326,11 +330,17 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                     problems.append(f"areas[{name}]: declared twice")
                 area_names.add(name)
             box = area.get("box")
-            if isinstance(box, list) and len(box) == 4 and all(isinstance(v, int | float) for v in box):
+            if (
+                isinstance(box, list)
+                and len(box) == 4
+                and all(isinstance(v, int | float) for v in box)
+            ):
                 if not all(math.isfinite(v) for v in box):
                     problems.append(f"areas[{name or j}].box: must be finite")
                 elif box[0] > box[2] or box[1] > box[3]:
-                    problems.append(f"areas[{name or j}].box: must be [xmin, ymin, xmax, ymax] with min <= max")
+                    problems.append(
+                        f"areas[{name or j}].box: must be [xmin, ymin, xmax, ymax] with min <= max"
+                    )
     objects = data.get("objects")
     if isinstance(objects, list):
         if not objects:
@@ -345,7 +355,11 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                 problems.append(f"{label}.id: duplicate id {oid!r}")
             ids.add(oid)
             owner = obj.get("owner")
-            if isinstance(owner, str) and owner.strip().lower() != SHARED and owner not in owner_set:
+            if (
+                isinstance(owner, str)
+                and owner.strip().lower() != SHARED
+                and owner not in owner_set
+            ):
                 problems.append(f"{label}.owner: {owner!r} is not in owners (or 'shared')")
             area = obj.get("area")
             if isinstance(area, str) and area not in area_names:
@@ -366,4 +380,3 @@ def normalise_owner(scene: Scene, answer: str) -> str:
         if owner == answer or owner.lower() == answer.strip().lower():
             return owner
     raise SceneError([f"answer: {answer!r} is not an owner of this scene (nor 'shared')"])
-

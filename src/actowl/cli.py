@@ -1,0 +1,310 @@
+"""The ``actowl`` command line (CONTRACT.md §2-4 and the commands built on them).
+
+Every user mistake — a bad scene, an unknown option value, an answer naming an unknown
+object — is reported as one line per problem on stderr with exit status 2, never a traceback.
+JSON goes to stdout; progress and logs go to stderr.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Callable
+from functools import wraps
+from pathlib import Path
+from typing import Any, NoReturn, TypeVar
+
+import typer
+from rich.console import Console
+
+from actowl.scene import Scene, SceneError, load_scene
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    help="Learn who owns which object by asking few, well-chosen questions.",
+    pretty_exceptions_enable=False,
+)
+err = Console(stderr=True)
+out = Console()
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+class UsageProblem(Exception):
+    """A user mistake outside the scene (option values, files): exit 2 with this message."""
+
+
+def fail(problems: list[str] | str, code: int = 2) -> NoReturn:
+    for line in [problems] if isinstance(problems, str) else problems:
+        sys.stderr.write(f"actowl: error: {line}\n")
+    sys.stderr.flush()
+    raise typer.Exit(code)
+
+
+def user_errors(func: F) -> F:
+    """Turn user mistakes into one-line messages and exit status 2."""
+
+    @wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return func(*args, **kwargs)
+        except SceneError as exc:
+            fail(exc.problems)
+        except UsageProblem as exc:
+            fail(str(exc))
+        except (ValueError, FileNotFoundError) as exc:
+            fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
+        except KeyboardInterrupt:
+            fail("interrupted", code=130)
+
+    return wrapper  # type: ignore[return-value]
+
+
+def choice(value: str | None, allowed: tuple[str, ...], option: str) -> str | None:
+    if value is not None and value not in allowed:
+        raise UsageProblem(f"{option}: {value!r} is not one of {', '.join(allowed)}")
+    return value
+
+
+def print_json(data: Any) -> None:
+    sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
+    sys.stdout.flush()
+
+
+def resolve_scene(path: str) -> Scene:
+    """A scene file, or the name of a bundled scene (``actowl scenes`` lists them)."""
+    from actowl.scenes import bundled_scene_path
+
+    p = Path(path)
+    if not p.exists():
+        bundled = bundled_scene_path(path)
+        if bundled is not None:
+            p = bundled
+    return load_scene(p)
+
+
+# -- simulate -------------------------------------------------------------------------------
+@app.command()
+@user_errors
+def simulate(
+    scene: str = typer.Argument(..., help="Scene file (YAML/JSON) or a bundled scene name."),
+    method: str = typer.Option("actowl", help="actowl | ig-min | random | no-llm | llm-only"),
+    trials: int = typer.Option(20, min=1, help="Number of trials."),
+    seed: int = typer.Option(0, help="Master seed; each trial gets its own child seed."),
+    ablation: str | None = typer.Option(None, help="color-only | position-only | attribute-only"),
+    particles: int = typer.Option(100, min=1, help="Particles R."),
+    pseudo_answers: int = typer.Option(10, min=1, help="Pseudo-answers J of the paper's IG."),
+    selector: str | None = typer.Option(
+        None, help="paper-ig | exact-ig | ig-min | random (default: the method's own)"
+    ),
+    max_questions: int | None = typer.Option(None, min=0, help="Stop after this many questions."),
+    free_text: bool = typer.Option(
+        False,
+        "--free-text/--structured",
+        help="The simulated user answers in words, understood by the language backend.",
+    ),
+    typo_rate: float = typer.Option(0.0, min=0.0, max=1.0, help="Simulated user: typo rate."),
+    wrong_answer_rate: float = typer.Option(
+        0.0, min=0.0, max=1.0, help="Simulated user: wrong-owner rate."
+    ),
+    unknown_rate: float = typer.Option(
+        0.0, min=0.0, max=1.0, help='Simulated user: "I don\'t know" rate.'
+    ),
+    backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object on stdout."),
+) -> None:
+    """Simulate question sessions with a user who answers from the ground truth."""
+    from rich.progress import Progress
+
+    from actowl.features import ABLATIONS
+    from actowl.learner import LearnerConfig
+    from actowl.selection import SELECTORS
+    from actowl.simulation import METHODS, UserModel
+    from actowl.simulation import simulate as run
+
+    choice(method, METHODS, "--method")
+    choice(ablation, ABLATIONS, "--ablation")
+    choice(selector, SELECTORS, "--selector")
+    sc = resolve_scene(scene)
+    lang = _backend(backend)
+    config = LearnerConfig(
+        particles=particles,
+        pseudo_answers=pseudo_answers,
+        ablation=ablation,
+        selector=selector or "paper-ig",
+    )
+    user = UserModel(
+        free_text=free_text,
+        typo_rate=typo_rate,
+        wrong_answer_rate=wrong_answer_rate,
+        unknown_rate=unknown_rate,
+    )
+    with Progress(console=err, transient=True, disable=not err.is_terminal) as bar:
+        task = bar.add_task(f"{sc.name} / {method}", total=trials)
+        summary, _ = run(
+            sc,
+            method,
+            trials,
+            seed,
+            config,
+            max_questions=max_questions,
+            user=user,
+            backend=lang,
+            progress=lambda k: bar.advance(task, k),
+        )
+    if ablation is not None:
+        summary["ablation"] = ablation
+    if as_json:
+        print_json(summary)
+        return
+    from rich.table import Table
+
+    table = Table(
+        title=f"{sc.name} — {method}{' / ' + ablation if ablation else ''}, {trials} trials, seed {seed}"
+    )
+    for col in ("step", "ARI mean", "ARI std", "accuracy", "asked"):
+        table.add_column(col, justify="right")
+    for row in summary["steps"]:
+        table.add_row(
+            str(row["step"]),
+            f"{row['ari_mean']:.3f}",
+            f"{row['ari_std']:.3f}",
+            f"{row['accuracy_mean']:.3f}",
+            str(row["asked"]),
+        )
+    out.print(table)
+
+
+def _backend(name: str, **options: Any) -> Any:
+    from actowl.language.registry import get_backend
+
+    return get_backend(name, **options)
+
+
+# -- ownership ------------------------------------------------------------------------------
+def load_answers(path: str, scene: Scene, backend: Any) -> list[tuple[str, str]]:
+    """Read an answers file (CONTRACT.md §3): structured or free-text items, validated."""
+    from actowl.scene import normalise_owner, read_data_file
+
+    data = read_data_file(path)
+    if data is None:
+        return []
+    if not isinstance(data, list):
+        raise SceneError([f"{path}: must hold a list of answers"])
+    problems: list[str] = []
+    out_: list[tuple[str, str]] = []
+    ids = set(scene.object_ids)
+    for j, item in enumerate(data):
+        where = f"answers[#{j}]"
+        if not isinstance(item, dict):
+            problems.append(f"{where}: must be a mapping with 'object' and 'answer' or 'text'")
+            continue
+        oid = item.get("object")
+        where = f"answers[{oid}]" if isinstance(oid, str) else where
+        extra = set(item) - {"object", "answer", "text", "responder"}
+        if extra:
+            problems.append(f"{where}: unknown field(s) {', '.join(sorted(extra))}")
+        if not isinstance(oid, str) or oid not in ids:
+            problems.append(f"{where}.object: unknown object {oid!r}")
+            continue
+        if "answer" in item:
+            try:
+                out_.append((oid, normalise_owner(scene, str(item["answer"]))))
+            except SceneError:
+                problems.append(
+                    f"{where}.answer: {item['answer']!r} is not an owner of this scene (nor 'shared')"
+                )
+        elif "text" in item:
+            responder = item.get("responder")
+            if responder is not None and responder not in scene.owners:
+                problems.append(f"{where}.responder: {responder!r} is not in owners")
+                continue
+            result = backend.understand(
+                "", str(item["text"]), responder, scene.owners, scene.relations
+            )
+            if result.owner != "unknown":
+                out_.append((oid, result.owner))
+        else:
+            problems.append(f"{where}: needs 'answer' (an owner or shared) or 'text'")
+    if problems:
+        raise SceneError(problems)
+    return out_
+
+
+@app.command()
+@user_errors
+def ownership(
+    scene: str = typer.Argument(..., help="Scene file or bundled scene name."),
+    answers: str | None = typer.Option(None, help="YAML/JSON list of answers."),
+    particles: int = typer.Option(100, min=1),
+    seed: int = typer.Option(0),
+    preclassify: bool = typer.Option(
+        True,
+        "--preclassify/--no-preclassify",
+        help="Apply the shared/owned pre-classification (as the actowl method).",
+    ),
+    backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    as_json: bool = typer.Option(False, "--json"),
+) -> None:
+    """What the model believes about every object's owner, given some answers."""
+    from actowl.learner import Learner, LearnerConfig
+    from actowl.simulation import class_priors
+
+    sc = resolve_scene(scene)
+    lang = _backend(backend)
+    items = load_answers(answers, sc, lang) if answers else []
+    learner = Learner(sc, LearnerConfig(particles=particles), seed)
+    if preclassify:
+        learner.preclassify(class_priors(sc, lang))
+    for oid, word in items:
+        learner.tell(oid, word)
+    beliefs = learner.ownership()
+    data = {
+        "scene": sc.name,
+        "objects": [
+            {
+                "id": oid,
+                "owner": b.owner,
+                "confidence": round(b.confidence, 6),
+                "probabilities": {w: round(p, 6) for w, p in b.probabilities.items()},
+            }
+            for oid, b in beliefs.items()
+        ],
+    }
+    if as_json:
+        print_json(data)
+        return
+    from rich.table import Table
+
+    table = Table(title=f"{sc.name}: ownership after {len(items)} answer(s)")
+    table.add_column("object")
+    table.add_column("class")
+    table.add_column("owner")
+    table.add_column("confidence", justify="right")
+    for obj in sc.objects:
+        b = beliefs[obj.id]
+        table.add_row(obj.id, obj.class_, b.owner, f"{b.confidence:.2f}")
+    out.print(table)
+
+
+@app.command()
+@user_errors
+def scenes() -> None:
+    """List the bundled scenes."""
+    from actowl.scenes import bundled_scenes
+
+    for name, path in bundled_scenes().items():
+        sc = load_scene(path)
+        out.print(
+            f"{name}\t{len(sc.owners)} owners, {len(sc.objects)} objects, {len(sc.classes)} classes"
+        )
+
+
+def main() -> None:
+    """Entry point of the ``actowl`` console script."""
+    app()
+
+
+if __name__ == "__main__":
+    main()

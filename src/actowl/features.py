@@ -1,0 +1,131 @@
+"""From a scene to the arrays the model sees: positions, attribute vectors, fixed areas.
+
+The attribute vector o_n concatenates a class one-hot (over the classes present, in order of
+first appearance), colour (6), size (3) and shape (3) — 9 classes give 21 dimensions as in the
+paper's Experiment 1. Ablations change only which inputs the model sees (METHOD.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from actowl.scene import COLORS, SHAPES, SIZES, Scene, SceneError
+
+ABLATIONS = ("color-only", "position-only", "attribute-only")
+
+
+@dataclass(frozen=True)
+class Features:
+    """What the model observes about every object.
+
+    Attributes
+    ----------
+    positions : array of shape (N, 2)
+        x_n in metres.
+    attributes : array of shape (N, D)
+        Multi-hot o_n (D may be 0 when attributes are ablated).
+    blocks : dict of str -> slice
+        Where each block (class, color, size, shape) sits in o_n; absent blocks are missing.
+    fixed_area : array of shape (N,) of int
+        The fixed position component i_n, or −1 where i_n is latent.
+    n_components : int
+        K, the number of position components.
+    use_position : bool
+        False for the attribute-only ablation: no x_n and no i_n.
+    """
+
+    positions: np.ndarray
+    attributes: np.ndarray
+    blocks: dict[str, slice]
+    fixed_area: np.ndarray
+    n_components: int
+    use_position: bool
+
+    @property
+    def n_objects(self) -> int:
+        return int(self.positions.shape[0])
+
+    @property
+    def n_dims(self) -> int:
+        return int(self.attributes.shape[1])
+
+    @property
+    def active(self) -> tuple[np.ndarray, np.ndarray]:
+        """Padded active attribute indices (N, M) and counts (N,); padding index is D."""
+        counts = self.attributes.sum(axis=1).astype(int)
+        m = max(1, int(counts.max(initial=0)))
+        idx = np.full((self.n_objects, m), self.n_dims, dtype=int)
+        for n in range(self.n_objects):
+            nz = np.flatnonzero(self.attributes[n])
+            idx[n, : nz.size] = nz
+        return idx, counts
+
+
+def attribute_vector(scene: Scene) -> tuple[np.ndarray, dict[str, slice]]:
+    """The full multi-hot attribute matrix of shape (N, n_classes + 12) and its blocks."""
+    classes = scene.classes
+    vocab = {"class": classes, "color": list(COLORS), "size": list(SIZES), "shape": list(SHAPES)}
+    blocks: dict[str, slice] = {}
+    start = 0
+    for name, values in vocab.items():
+        blocks[name] = slice(start, start + len(values))
+        start += len(values)
+    out = np.zeros((len(scene.objects), start), dtype=float)
+    for n, obj in enumerate(scene.objects):
+        out[n, blocks["class"].start + classes.index(obj.class_)] = 1.0
+        for name, value in (("color", obj.color), ("size", obj.size), ("shape", obj.shape)):
+            if value is not None:
+                out[n, blocks[name].start + vocab[name].index(value)] = 1.0
+    return out, blocks
+
+
+def build_features(
+    scene: Scene, *, n_components: int | None = None, ablation: str | None = None
+) -> Features:
+    """Build the model's inputs from a scene.
+
+    Parameters
+    ----------
+    scene : Scene
+    n_components : int, optional
+        K; default: the scene's ``model.position_components``, else the number of areas,
+        else the number of concepts (METHOD.md / CONTRACT.md §1).
+    ablation : {"color-only", "position-only", "attribute-only"}, optional
+        color-only keeps the colour block of o_n; position-only drops o_n; attribute-only
+        drops x_n and i_n.
+    """
+    if ablation is not None and ablation not in ABLATIONS:
+        raise ValueError(f"unknown ablation {ablation!r} (expected one of {', '.join(ABLATIONS)})")
+    positions = np.array([[o.x, o.y] for o in scene.objects], dtype=float)
+    attributes, blocks = attribute_vector(scene)
+    if ablation == "color-only":
+        attributes = attributes[:, blocks["color"]]
+        blocks = {"color": slice(0, attributes.shape[1])}
+    elif ablation == "position-only":
+        attributes = np.zeros((len(scene.objects), 0))
+        blocks = {}
+    area_names = [a.name for a in scene.areas]
+    fixed = np.array(
+        [area_names.index(o.area) if o.area is not None else -1 for o in scene.objects], dtype=int
+    )
+    k = n_components or scene.model.position_components or len(area_names)
+    if not k:
+        k = scene.model.concepts or len(scene.owners) + 1
+    if area_names and k < len(area_names):
+        raise SceneError(
+            [f"model.position_components: {k} is fewer than the {len(area_names)} declared areas"]
+        )
+    use_position = ablation != "attribute-only"
+    if not use_position:
+        fixed = np.full(len(scene.objects), -1, dtype=int)
+        k = 1
+    return Features(
+        positions=positions,
+        attributes=attributes,
+        blocks=blocks,
+        fixed_area=fixed,
+        n_components=int(k),
+        use_position=use_position,
+    )

@@ -1,0 +1,425 @@
+"""Rao-Blackwellised particle filter over concepts C_n and position components i_n.
+
+Each particle holds C_{1:N}, i_{1:N} and the sufficient statistics of every collapsed
+distribution (counts, Σx, Σxxᵀ per component), updated object by object — never recomputed
+from raw history. The sequential step for object n (METHOD.md, the paper's weight equation):
+
+    T[r, l, k] = log p(C=l) + log p(i=k | l) + ω_p log p(x_n | k) + ω_o log p(o_n | l)
+                 + ω_w log p(w_n | l)
+    log w_r   += logsumexp_{l,k} T[r]          (the joint sum, not a product of sums)
+    (C_n, i_n) ~ softmax(T[r])
+
+followed by systematic resampling when ESS < R/2. All arrays are shaped (R, ...) and every
+operation is vectorised over particles.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.special import logsumexp
+
+from actowl.features import Features
+from actowl.model import (
+    Hyperparameters,
+    categorical_log_predictive,
+    log_component_given_concept,
+    log_concept_prior,
+    multihot_log_predictive,
+    niw_log_predictive,
+)
+
+NO_ANSWER = -1
+
+
+class FilterError(RuntimeError):
+    """The particle filter cannot go on (for example: every particle weight vanished)."""
+
+
+@dataclass(frozen=True)
+class ModelSpec:
+    """Everything fixed about the model for one scene: sizes, hyperparameters, weights.
+
+    Attributes
+    ----------
+    n_concepts, n_components, n_words, n_dims : int
+        L, K, W = U + 1 and D.
+    hyper : Hyperparameters
+    m0 : array of shape (2,)
+    v0 : array of shape (2, 2)
+    w_position, w_attribute, w_answer : float
+        Modality weights: exponents on the log-likelihoods.
+    use_position : bool
+        False when positions are ablated (then K = 1 and i_n carries nothing).
+    """
+
+    n_concepts: int
+    n_components: int
+    n_words: int
+    n_dims: int
+    hyper: Hyperparameters
+    m0: np.ndarray
+    v0: np.ndarray
+    w_position: float = 1.0
+    w_attribute: float = 1.0
+    w_answer: float = 5.0
+    use_position: bool = True
+
+
+@dataclass(frozen=True)
+class Observations:
+    """The observations of all N objects, as arrays.
+
+    Attributes
+    ----------
+    positions : array of shape (N, 2)
+    active : array of shape (N, M) of int
+        Active attribute dimensions of o_n, padded with D.
+    n_tokens : array of shape (N,) of int
+        Number of active dimensions of o_n.
+    fixed_area : array of shape (N,) of int
+        Fixed i_n, or −1 when latent.
+    answers : array of shape (N,) of int
+        Answer word index w_n, or −1 (NO_ANSWER) when unknown.
+    answer_weight : array of shape (N,)
+        Per-object ω_answer (the scene weight, or another for pseudo-answers).
+    """
+
+    positions: np.ndarray
+    active: np.ndarray
+    n_tokens: np.ndarray
+    fixed_area: np.ndarray
+    answers: np.ndarray
+    answer_weight: np.ndarray
+
+    @classmethod
+    def from_features(
+        cls, features: Features, n_objects_answers: np.ndarray, weight: np.ndarray
+    ) -> Observations:
+        active, n_tokens = features.active
+        return cls(
+            positions=features.positions,
+            active=active,
+            n_tokens=n_tokens,
+            fixed_area=features.fixed_area,
+            answers=np.asarray(n_objects_answers, dtype=int),
+            answer_weight=np.asarray(weight, dtype=float),
+        )
+
+    def with_answers(self, answers: np.ndarray, weight: np.ndarray) -> Observations:
+        return replace(
+            self,
+            answers=np.asarray(answers, dtype=int),
+            answer_weight=np.asarray(weight, dtype=float),
+        )
+
+
+@dataclass(frozen=True)
+class ParticleState:
+    """R weighted particles with their assignments and sufficient statistics.
+
+    Attributes
+    ----------
+    log_w : array of shape (R,)
+        Unnormalised log-weights.
+    C, I : arrays of shape (R, N) of int
+        Concept and position component of each object (−1: not yet processed).
+    n_l : (R, L)           objects per concept
+    n_lk : (R, L, K)       objects per concept and component
+    n_ld : (R, L, D + 1)   attribute tokens per concept; column D is padding, held at 1 − α
+    tok_l : (R, L)         attribute tokens per concept
+    n_lw : (R, L, W)       answers per concept and word
+    n_k : (R, K)           objects per component
+    sx : (R, K, 2)         Σ x per component
+    sxx : (R, K, 2, 2)     Σ x xᵀ per component
+    n_assigned : int       objects processed so far
+    """
+
+    log_w: np.ndarray
+    C: np.ndarray
+    I: np.ndarray
+    n_l: np.ndarray
+    n_lk: np.ndarray
+    n_ld: np.ndarray
+    tok_l: np.ndarray
+    n_lw: np.ndarray
+    n_k: np.ndarray
+    sx: np.ndarray
+    sxx: np.ndarray
+    n_assigned: int
+
+    @property
+    def n_particles(self) -> int:
+        return int(self.log_w.shape[0])
+
+    def weights(self) -> np.ndarray:
+        """Normalised weights ω_r, shape (R,)."""
+        return normalised_weights(self.log_w)
+
+    def copy(self) -> ParticleState:
+        return ParticleState(
+            **{
+                name: (
+                    getattr(self, name).copy()
+                    if isinstance(getattr(self, name), np.ndarray)
+                    else getattr(self, name)
+                )
+                for name in self.__dataclass_fields__
+            }
+        )
+
+    def take(self, index: np.ndarray) -> ParticleState:
+        """The particles at ``index`` (every statistic copied with its particle)."""
+        fields = {
+            name: getattr(self, name)[index]
+            for name in self.__dataclass_fields__
+            if name != "n_assigned"
+        }
+        return ParticleState(n_assigned=self.n_assigned, **fields)
+
+
+@dataclass(frozen=True)
+class StepInfo:
+    """Diagnostics of one sequential step.
+
+    Attributes
+    ----------
+    ess : float
+        Effective sample size after the weight update, before resampling.
+    resampled : bool
+    log_evidence : float
+        log Σ_r ω_r exp(Δ_r): the increment of the log marginal likelihood estimate.
+    """
+
+    ess: float
+    resampled: bool
+    log_evidence: float
+
+
+# -- weights ------------------------------------------------------------------------------
+def normalised_weights(log_w: np.ndarray) -> np.ndarray:
+    """Normalise log-weights; an all −∞ (or NaN) vector is an error, not NaN."""
+    total = logsumexp(log_w)
+    if not np.isfinite(total):
+        raise FilterError(
+            "every particle weight vanished (all log-weights are -inf or NaN): the observations "
+            "have zero probability under every particle; check the scene's weights and answers"
+        )
+    return np.exp(log_w - total)
+
+
+def effective_sample_size(log_w: np.ndarray) -> float:
+    w = normalised_weights(log_w)
+    return float(1.0 / np.sum(w * w))
+
+
+def systematic_resample(rng: np.random.Generator, weights: np.ndarray) -> np.ndarray:
+    """Systematic resampling: one uniform, R evenly spaced points through the CDF.
+
+    Returns
+    -------
+    array of shape (R,) of int
+        Ancestor indices.
+    """
+    R = weights.shape[0]
+    positions = (rng.random() + np.arange(R)) / R
+    cdf = np.cumsum(weights)
+    cdf[-1] = 1.0
+    return np.searchsorted(cdf, positions, side="left").astype(int)
+
+
+# -- the state ----------------------------------------------------------------------------
+def init_state(spec: ModelSpec, n_particles: int, n_objects: int) -> ParticleState:
+    """Empty particles: nothing assigned, equal weights."""
+    if n_particles < 1:
+        raise ValueError("the number of particles must be at least 1")
+    R, L, K, W, D = n_particles, spec.n_concepts, spec.n_components, spec.n_words, spec.n_dims
+    n_ld = np.zeros((R, L, D + 1))
+    n_ld[..., D] = 1.0 - spec.hyper.alpha
+    return ParticleState(
+        log_w=np.zeros(R),
+        C=np.full((R, n_objects), -1, dtype=int),
+        I=np.full((R, n_objects), -1, dtype=int),
+        n_l=np.zeros((R, L)),
+        n_lk=np.zeros((R, L, K)),
+        n_ld=n_ld,
+        tok_l=np.zeros((R, L)),
+        n_lw=np.zeros((R, L, W)),
+        n_k=np.zeros((R, K)),
+        sx=np.zeros((R, K, 2)),
+        sxx=np.zeros((R, K, 2, 2)),
+        n_assigned=0,
+    )
+
+
+def object_table(spec: ModelSpec, state: ParticleState, obs: Observations, n: int) -> np.ndarray:
+    """The joint table T[r, l, k] for object n against the statistics in ``state``.
+
+    The statistics must not contain object n. Entries for components other than a fixed
+    i_n are −∞.
+
+    Returns
+    -------
+    array of shape (R, L, K)
+    """
+    h = spec.hyper
+    table = log_concept_prior(state.n_l, float(state.n_assigned), h.gamma)[:, :, None]
+    if spec.use_position:
+        table = table + log_component_given_concept(state.n_lk, state.n_l, h.lam)
+        if spec.w_position != 0.0:
+            log_px = niw_log_predictive(
+                obs.positions[n], state.n_k, state.sx, state.sxx, spec.m0, h.kappa0, spec.v0, h.nu0
+            )
+            table = table + spec.w_position * log_px[:, None, :]
+    else:
+        table = np.broadcast_to(table, table.shape[:2] + (spec.n_components,))
+    if spec.n_dims and spec.w_attribute != 0.0 and obs.n_tokens[n] > 0:
+        active = obs.active[n]
+        log_po = multihot_log_predictive(
+            state.n_ld[:, :, active], state.tok_l, obs.n_tokens[n], spec.n_dims, h.alpha
+        )
+        table = table + spec.w_attribute * log_po[:, :, None]
+    w = obs.answers[n]
+    if w != NO_ANSWER and obs.answer_weight[n] != 0.0:
+        log_pw = categorical_log_predictive(state.n_lw, h.beta)[:, :, w]
+        table = table + obs.answer_weight[n] * log_pw[:, :, None]
+    k_fixed = obs.fixed_area[n]
+    if k_fixed >= 0:
+        mask = np.full(spec.n_components, -np.inf)
+        mask[k_fixed] = 0.0
+        table = table + mask
+    return np.asarray(table)
+
+
+def _move(
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    n: int,
+    rows: np.ndarray,
+    l: np.ndarray,
+    k: np.ndarray,
+    sign: float,
+) -> None:
+    """Add (sign=+1) or remove (sign=−1) object n at (l, k) in particles ``rows``, in place."""
+    s.n_l[rows, l] += sign
+    s.n_lk[rows, l, k] += sign
+    if spec.n_dims and obs.n_tokens[n] > 0:
+        act = obs.active[n, : obs.n_tokens[n]]
+        s.n_ld[rows[:, None], l[:, None], act[None, :]] += sign
+        s.tok_l[rows, l] += sign * obs.n_tokens[n]
+    if obs.answers[n] != NO_ANSWER:
+        s.n_lw[rows, l, obs.answers[n]] += sign
+    if spec.use_position:
+        x = obs.positions[n]
+        s.n_k[rows, k] += sign
+        s.sx[rows, k] += sign * x
+        s.sxx[rows, k] += sign * np.outer(x, x)
+
+
+def _sample_cells(
+    rng: np.random.Generator, table: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Sample one (l, k) cell per particle from softmax(table); also return logsumexp."""
+    R, L, K = table.shape
+    flat = table.reshape(R, L * K)
+    lse = logsumexp(flat, axis=1)
+    prob = np.exp(flat - lse[:, None])
+    cdf = np.cumsum(prob, axis=1)
+    u = rng.random(R)[:, None] * cdf[:, -1:]
+    cell = np.minimum((cdf < u).sum(axis=1), L * K - 1)
+    return cell // K, cell % K, lse
+
+
+def _step_inplace(
+    rng: np.random.Generator,
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    n: int,
+    resample: bool = True,
+) -> tuple[ParticleState, StepInfo]:
+    table = object_table(spec, s, obs, n)
+    l, k, lse = _sample_cells(rng, table)
+    if not np.any(np.isfinite(lse)):
+        raise FilterError(f"every particle gives object #{n} zero probability; cannot go on")
+    prev = normalised_weights(s.log_w)
+    with np.errstate(divide="ignore"):
+        log_evidence = float(logsumexp(lse, b=prev))
+    rows = np.arange(s.n_particles)
+    _move(spec, s, obs, n, rows, l, k, +1.0)
+    s.C[rows, n] = l
+    s.I[rows, n] = k
+    s.log_w[:] = s.log_w + lse
+    s = replace(s, n_assigned=s.n_assigned + 1)
+    ess = effective_sample_size(s.log_w)
+    resampled = False
+    if resample and ess < s.n_particles / 2.0:
+        idx = systematic_resample(rng, normalised_weights(s.log_w))
+        s = s.take(idx)
+        s.log_w[:] = 0.0
+        resampled = True
+    return s, StepInfo(ess=ess, resampled=resampled, log_evidence=log_evidence)
+
+
+def step(
+    rng: np.random.Generator, spec: ModelSpec, state: ParticleState, obs: Observations, n: int
+) -> tuple[ParticleState, StepInfo]:
+    """Process object n: weight update, sampling of (C_n, i_n), resampling if ESS < R/2.
+
+    Returns a new state; ``state`` is left unchanged.
+    """
+    if np.any(state.C[:, n] >= 0):
+        raise FilterError(f"object #{n} was already processed")
+    return _step_inplace(rng, spec, state.copy(), obs, n)
+
+
+def run(
+    rng: np.random.Generator,
+    spec: ModelSpec,
+    obs: Observations,
+    order: Sequence[int],
+    n_particles: int,
+) -> tuple[ParticleState, list[StepInfo]]:
+    """Build the particle approximation by processing the objects in ``order``.
+
+    UPDATE-MODEL in this package calls this with the answered objects first (in the order
+    they were answered), then the rest, from a seeded stream (docs/method.md explains why).
+    """
+    s = init_state(spec, n_particles, obs.positions.shape[0])
+    infos = []
+    for n in order:
+        s, info = _step_inplace(rng, spec, s, obs, int(n))
+        infos.append(info)
+    return s, infos
+
+
+def gibbs_sweep(
+    rng: np.random.Generator,
+    spec: ModelSpec,
+    state: ParticleState,
+    obs: Observations,
+    order: Sequence[int] | None = None,
+) -> ParticleState:
+    """One Gibbs sweep over (C_n, i_n) of every processed object, in every particle.
+
+    Each object is removed from its particle's statistics, resampled from its exact
+    conditional and added back. This leaves the posterior invariant, so it rejuvenates
+    particles without changing their weights.
+    """
+    s = state.copy()
+    rows = np.arange(s.n_particles)
+    for n in order if order is not None else range(s.C.shape[1]):
+        if s.C[0, n] < 0:
+            continue
+        _move(spec, s, obs, n, rows, s.C[:, n], s.I[:, n], -1.0)
+        s = replace(s, n_assigned=s.n_assigned - 1)
+        table = object_table(spec, s, obs, n)
+        l, k, _ = _sample_cells(rng, table)
+        _move(spec, s, obs, n, rows, l, k, +1.0)
+        s.C[:, n] = l
+        s.I[:, n] = k
+        s = replace(s, n_assigned=s.n_assigned + 1)
+    return s

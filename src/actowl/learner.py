@@ -1,0 +1,339 @@
+"""The ask/tell learner: the object a robot asks about next, and what it believes so far.
+
+UPDATE-MODEL (the paper's Algorithm 1) is implemented by rebuilding the particle
+approximation from all observations after each answer, with the answered objects processed
+first in the order they were answered, from a stream seeded by (seed, number of answers).
+That makes the learner's state a pure function of scene + answers + seed (what the
+persistent store relies on), keeps every particle consistent with every answer, and costs a
+few milliseconds at the paper's sizes (docs/method.md has the measurements and the
+alternatives).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from actowl import filter as pf
+from actowl.features import Features, build_features
+from actowl.model import Hyperparameters
+from actowl.predictive import answer_predictive, owner_marginals
+from actowl.scene import SHARED, Scene, SceneError, normalise_owner
+from actowl.selection import SELECTORS, select
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    """Configuration of a learner (every default is the paper's or METHOD.md's).
+
+    Attributes
+    ----------
+    particles : int
+        R (paper: 100).
+    selector : str
+        ``paper-ig`` (the paper's estimator), ``exact-ig``, ``ig-min`` or ``random``.
+    pseudo_answers : int
+        J for ``paper-ig`` (paper: 10).
+    concepts, components : int or None
+        L and K; None takes the scene's ``model`` block, else L = U + 1 and K = areas or L.
+    weights : mapping or None
+        Modality weights {position, attribute, answer}; None takes the scene's, else the
+        paper's (1, 1, 5).
+    pseudo_answer_weight : float or None
+        ω for the ``Shared`` pseudo-answers of the pre-classification; None = ω_answer.
+    ablation : str or None
+        ``color-only``, ``position-only`` or ``attribute-only``.
+    rejuvenation : int
+        Gibbs sweeps over (C, i) after each UPDATE-MODEL (0 = plain RBPF, as the paper).
+    hyper : Hyperparameters
+    """
+
+    particles: int = 100
+    selector: str = "paper-ig"
+    pseudo_answers: int = 10
+    concepts: int | None = None
+    components: int | None = None
+    weights: Mapping[str, float] | None = None
+    pseudo_answer_weight: float | None = None
+    ablation: str | None = None
+    rejuvenation: int = 0
+    hyper: Hyperparameters = field(default_factory=Hyperparameters)
+
+    def __post_init__(self) -> None:
+        if self.selector not in SELECTORS:
+            raise ValueError(
+                f"unknown selector {self.selector!r} (expected one of {', '.join(SELECTORS)})"
+            )
+        if self.particles < 1:
+            raise ValueError("particles must be at least 1")
+        if self.pseudo_answers < 1:
+            raise ValueError("pseudo-answers must be at least 1")
+
+
+@dataclass(frozen=True)
+class Question:
+    """What :meth:`Learner.ask` returns.
+
+    Attributes
+    ----------
+    object_id : str
+    utility : float
+        The chosen candidate's utility (IG in nats for IG selectors).
+    utilities : dict of str -> float
+        Every candidate's utility.
+    tied : int
+        Candidates sharing the best utility (> 1 means the choice was a seeded tie-break).
+    """
+
+    object_id: str
+    utility: float
+    utilities: dict[str, float]
+    tied: int
+
+
+@dataclass(frozen=True)
+class Belief:
+    """Posterior ownership of one object."""
+
+    owner: str
+    confidence: float
+    probabilities: dict[str, float]
+
+
+def make_spec(scene: Scene, features: Features, config: LearnerConfig) -> pf.ModelSpec:
+    weights = {"position": 1.0, "attribute": 1.0, "answer": 5.0}
+    if scene.model.weights is not None:
+        weights.update(scene.model.weights.model_dump())
+    if config.weights is not None:
+        unknown = set(config.weights) - set(weights)
+        if unknown:
+            raise ValueError(f"unknown modality weight(s): {', '.join(sorted(unknown))}")
+        weights.update({k: float(v) for k, v in config.weights.items()})
+    h = config.hyper
+    m0 = np.asarray(h.m0 if h.m0 is not None else features.positions.mean(axis=0), dtype=float)
+    L = config.concepts or scene.model.concepts or len(scene.owners) + 1
+    return pf.ModelSpec(
+        n_concepts=int(L),
+        n_components=features.n_components,
+        n_words=len(scene.answer_words),
+        n_dims=features.n_dims,
+        hyper=h,
+        m0=m0,
+        v0=h.v0 * np.eye(2),
+        w_position=weights["position"],
+        w_attribute=weights["attribute"],
+        w_answer=weights["answer"],
+        use_position=features.use_position,
+    )
+
+
+class Learner:
+    """Active ownership learning with ask/tell.
+
+    Parameters
+    ----------
+    scene : Scene
+    config : LearnerConfig, optional
+    seed : int
+        The single source of randomness; the same scene, config, seed and answers give the
+        same questions and beliefs.
+
+    Examples
+    --------
+    >>> learner = Learner(scene, seed=0)            # doctest: +SKIP
+    >>> q = learner.ask(); learner.tell(q.object_id, "hanako")
+    >>> learner.ownership()["cup-1"].owner
+    """
+
+    def __init__(self, scene: Scene, config: LearnerConfig | None = None, seed: int = 0):
+        self.scene = scene
+        self.config = config or LearnerConfig()
+        self.seed = int(seed)
+        if self.config.components is not None:
+            features = build_features(
+                scene, n_components=self.config.components, ablation=self.config.ablation
+            )
+        else:
+            features = build_features(scene, ablation=self.config.ablation)
+        self.features = features
+        self.spec = make_spec(scene, features, self.config)
+        self._ids = scene.object_ids
+        self._words = scene.answer_words
+        self._answers: dict[int, int] = {}  # object index -> word index, in answer order
+        self._pseudo: dict[int, float] = {}  # object index -> weight of a Shared pseudo-answer
+        self._asked: set[int] = set()
+        self._n_questions = 0
+        self._obs_base = pf.Observations.from_features(
+            features, np.full(len(self._ids), pf.NO_ANSWER), np.zeros(len(self._ids))
+        )
+        self._state: pf.ParticleState | None = None
+        self.update_model()
+
+    # -- observations ----------------------------------------------------------------
+    @property
+    def answers(self) -> dict[str, str]:
+        """Object id → answer (owner name or ``shared``) for every real answer, in order."""
+        return {self._ids[n]: self._words[w] for n, w in self._answers.items()}
+
+    @property
+    def pseudo_shared(self) -> list[str]:
+        """Objects carrying a ``Shared`` pseudo-answer from the pre-classification."""
+        return [self._ids[n] for n in self._pseudo]
+
+    def observations(self) -> pf.Observations:
+        answers = np.full(len(self._ids), pf.NO_ANSWER)
+        weight = np.zeros(len(self._ids))
+        shared = self._words.index(SHARED)
+        for n, w_pseudo in self._pseudo.items():
+            answers[n], weight[n] = shared, w_pseudo
+        for n, w in self._answers.items():
+            answers[n], weight[n] = w, self.spec.w_answer
+        return self._obs_base.with_answers(answers, weight)
+
+    def _order(self) -> list[int]:
+        first = [*self._answers, *(n for n in self._pseudo if n not in self._answers)]
+        seen = set(first)
+        return first + [n for n in range(len(self._ids)) if n not in seen]
+
+    def update_model(self) -> list[pf.StepInfo]:
+        """UPDATE-MODEL: rebuild the particles from every observation so far."""
+        rng = np.random.default_rng([self.seed, 0, len(self._answers), len(self._pseudo)])
+        obs = self.observations()
+        state, infos = pf.run(rng, self.spec, obs, self._order(), self.config.particles)
+        for _ in range(self.config.rejuvenation):
+            state = pf.gibbs_sweep(rng, self.spec, state, obs)
+        self._state = state
+        self._obs = obs
+        return infos
+
+    @property
+    def state(self) -> pf.ParticleState:
+        assert self._state is not None
+        return self._state
+
+    # -- the pre-classification hook ---------------------------------------------------
+    def add_shared_pseudo_answers(self, object_ids: list[str], weight: float | None = None) -> None:
+        """Give these objects a ``Shared`` pseudo-answer (ActOwL's step 2) and stop asking them."""
+        w = self.config.pseudo_answer_weight if weight is None else weight
+        w = self.spec.w_answer if w is None else float(w)
+        for oid in object_ids:
+            self._pseudo[self.scene.index_of(oid)] = w
+        self.update_model()
+
+    def preclassify(self, p_owned: Mapping[str, float], threshold: float = 0.5) -> list[str]:
+        """Apply the paper's hard rule: a class with P(owned) < threshold is shared.
+
+        Parameters
+        ----------
+        p_owned : mapping of class name -> P(owned)
+            From a language backend's ``classify``.
+
+        Returns
+        -------
+        list of str
+            The objects given a ``Shared`` pseudo-answer.
+        """
+        shared = [o.id for o in self.scene.objects if p_owned.get(o.class_, 1.0) < threshold]
+        if shared:
+            self.add_shared_pseudo_answers(shared)
+        return shared
+
+    # -- ask / tell ---------------------------------------------------------------------
+    def candidates(self) -> list[str]:
+        """Objects that may still be asked: not yet asked and not pre-classified as shared."""
+        return [
+            oid
+            for n, oid in enumerate(self._ids)
+            if n not in self._asked and n not in self._answers and n not in self._pseudo
+        ]
+
+    def information_gain(self, object_ids: list[str] | None = None) -> dict[str, float]:
+        """Exact IG (nats) of asking about each object (default: every candidate)."""
+        from actowl.selection import exact_ig
+
+        ids = self.candidates() if object_ids is None else object_ids
+        if not ids:
+            return {}
+        idx = np.array([self.scene.index_of(o) for o in ids])
+        pred = answer_predictive(self.spec, self.state, self._obs, idx)
+        return dict(zip(ids, exact_ig(pred, self.state.weights()).tolist(), strict=True))
+
+    def ask(self, selector: str | None = None) -> Question | None:
+        """The next question, or None when no candidate is left."""
+        ids = self.candidates()
+        if not ids:
+            return None
+        sel = selector or self.config.selector
+        idx = np.array([self.scene.index_of(o) for o in ids])
+        rng = np.random.default_rng([self.seed, 1, self._n_questions, len(self._answers)])
+        pred = answer_predictive(self.spec, self.state, self._obs, idx)
+        choice = select(rng, sel, pred, self.state.weights(), n_samples=self.config.pseudo_answers)
+        utilities = dict(zip(ids, (float(u) for u in choice.utilities), strict=True))
+        return Question(
+            ids[choice.index], float(choice.utilities[choice.index]), utilities, choice.tied
+        )
+
+    def tell(self, object_id: str, answer: str) -> None:
+        """Record an answer (an owner's name or ``shared``) and update the model.
+
+        Raises
+        ------
+        SceneError
+            For an unknown object or an answer outside the owners and ``shared``.
+        """
+        n = self.scene.index_of(object_id)
+        word = normalise_owner(self.scene, answer)
+        self._answers.pop(n, None)
+        self._answers[n] = self._words.index(word)
+        self._asked.add(n)
+        self._n_questions += 1
+        self.update_model()
+
+    def skip(self, object_id: str) -> None:
+        """Mark an object as asked without an answer (\"I don't know\"): no model change."""
+        self._asked.add(self.scene.index_of(object_id))
+        self._n_questions += 1
+
+    # -- read-out -------------------------------------------------------------------------
+    def owner_probabilities(self) -> np.ndarray:
+        """P(owner_n = w), shape (N, W); words are the owners then ``shared``."""
+        return owner_marginals(self.spec, self.state, self._obs)
+
+    def ownership(self) -> dict[str, Belief]:
+        """Per object: the probability of every owner and ``shared``, and the MAP owner."""
+        probs = self.owner_probabilities()
+        out = {}
+        for n, oid in enumerate(self._ids):
+            p = probs[n]
+            best = int(np.argmax(p))
+            out[oid] = Belief(
+                owner=self._words[best],
+                confidence=float(p[best]),
+                probabilities={w: float(v) for w, v in zip(self._words, p, strict=True)},
+            )
+        return out
+
+    def map_concepts(self) -> np.ndarray:
+        """C_{1:N} of the highest-weight particle, shape (N,) (the paper's ARI uses it)."""
+        return self.state.C[int(np.argmax(self.state.log_w))].copy()
+
+    def with_config(self, **changes: object) -> Learner:
+        """A fresh learner on the same scene and seed with a changed configuration."""
+        return Learner(self.scene, replace(self.config, **changes), self.seed)  # type: ignore[arg-type]
+
+
+def check_answers(scene: Scene, answers: Mapping[str, str]) -> None:
+    problems = []
+    for oid, ans in answers.items():
+        if oid not in scene.object_ids:
+            problems.append(f"answers[{oid}]: unknown object {oid!r}")
+        try:
+            normalise_owner(scene, ans)
+        except SceneError:
+            problems.append(
+                f"answers[{oid}].answer: {ans!r} is not an owner of this scene (nor 'shared')"
+            )
+    if problems:
+        raise SceneError(problems)

@@ -1,0 +1,231 @@
+"""Collapsed predictive distributions of the ownership model (METHOD.md, "Generative model").
+
+Every parameter of the paper's generative model (π, φ_l, μ_k, Σ_k, ϕ_l, η_l) is integrated
+out, so each modality enters through a posterior predictive that depends only on sufficient
+statistics. Each function here is pure, broadcasts over leading axes (particles, candidates,
+concepts, components) and works in log space.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import gammaln
+
+Array = np.ndarray
+
+
+@dataclass(frozen=True)
+class Hyperparameters:
+    """Hyperparameters h = {α, β, γ, λ, m0, κ0, V0, ν0} (paper §Exp. 1; METHOD.md).
+
+    Attributes
+    ----------
+    gamma : float
+        Concentration of the weak-limit Dirichlet prior over concepts C_n (paper: 5).
+    lam : float
+        Concentration of the truncated DP over position components per concept (λ; the
+        paper gives no value, METHOD.md fixes 1).
+    alpha : float
+        Dirichlet parameter per attribute dimension (paper: 1).
+    beta : float
+        Dirichlet parameter per answer word (paper: 0.01).
+    kappa0, nu0 : float
+        NIW prior strength and degrees of freedom (paper: 1 and 5).
+    v0 : float
+        NIW prior scale matrix V0 = v0 · I (paper: diag(0.1, 0.1)).
+    m0 : tuple of float or None
+        NIW prior mean; None means the mean position of the scene (METHOD.md).
+    """
+
+    gamma: float = 5.0
+    lam: float = 1.0
+    alpha: float = 1.0
+    beta: float = 0.01
+    kappa0: float = 1.0
+    nu0: float = 5.0
+    v0: float = 0.1
+    m0: tuple[float, float] | None = None
+
+
+# -- concept and component priors -------------------------------------------------------
+def log_concept_prior(n_l: Array, n_total: Array | float, gamma: float) -> Array:
+    """log p(C_n = l | C_{-n}) = log (n_l + γ/L) / (N_{-n} + γ) — weak-limit Dirichlet.
+
+    Parameters
+    ----------
+    n_l : array of shape (..., L)
+        Objects per concept, excluding n.
+    n_total : array broadcastable to (...) or float
+        N_{-n}, the number of other assigned objects.
+    """
+    L = n_l.shape[-1]
+    return np.log(n_l + gamma / L) - np.log(np.asarray(n_total, dtype=float) + gamma)[..., None]
+
+
+def log_component_given_concept(n_lk: Array, n_l: Array, lam: float) -> Array:
+    """log p(i_n = k | C_n = l) = log (n_lk + λ/K) / (n_l + λ) — truncated DP (weak limit).
+
+    Parameters
+    ----------
+    n_lk : array of shape (..., L, K)
+    n_l : array of shape (..., L)
+    """
+    K = n_lk.shape[-1]
+    return np.log(n_lk + lam / K) - np.log(n_l + lam)[..., None]
+
+
+# -- positions: Normal-inverse-Wishart ----------------------------------------------------
+def niw_posterior(
+    n: Array, sx: Array, sxx: Array, m0: Array, kappa0: float, v0: Array, nu0: float
+) -> tuple[Array, Array, Array, Array]:
+    """NIW posterior parameters from sufficient statistics.
+
+    Parameters
+    ----------
+    n : array of shape (...)
+        Number of points.
+    sx : array of shape (..., d)
+        Σ x.
+    sxx : array of shape (..., d, d)
+        Σ x xᵀ.
+    m0 : array of shape (d,)
+    v0 : array of shape (d, d)
+
+    Returns
+    -------
+    m_n, kappa_n, v_n, nu_n
+        With shapes (..., d), (...), (..., d, d), (...):
+        κ_N = κ0 + n, m_N = (κ0 m0 + Σx)/κ_N, ν_N = ν0 + n,
+        V_N = V0 + Σxxᵀ + κ0 m0 m0ᵀ − κ_N m_N m_Nᵀ.
+    """
+    n = np.asarray(n, dtype=float)
+    kappa_n = kappa0 + n
+    m_n = (kappa0 * m0 + sx) / kappa_n[..., None]
+    nu_n = nu0 + n
+    v_n = (
+        v0
+        + sxx
+        + kappa0 * np.outer(m0, m0)
+        - kappa_n[..., None, None] * (m_n[..., :, None] * m_n[..., None, :])
+    )
+    return m_n, kappa_n, v_n, nu_n
+
+
+def student_t_logpdf(x: Array, loc: Array, scale: Array, dof: Array) -> Array:
+    """Log density of a multivariate Student-t.
+
+    Parameters
+    ----------
+    x : array of shape (..., d)
+    loc : array of shape (..., d)
+    scale : array of shape (..., d, d)
+        The shape matrix Σ (not the covariance).
+    dof : array of shape (...)
+    """
+    d = x.shape[-1]
+    diff = x - loc
+    if d == 2:
+        a, b, c = scale[..., 0, 0], scale[..., 0, 1], scale[..., 1, 1]
+        det = a * c - b * b
+        maha = (
+            c * diff[..., 0] ** 2 - 2 * b * diff[..., 0] * diff[..., 1] + a * diff[..., 1] ** 2
+        ) / det
+        logdet = np.log(det)
+    else:
+        sol = np.linalg.solve(scale, diff[..., None])[..., 0]
+        maha = np.sum(diff * sol, axis=-1)
+        logdet = np.linalg.slogdet(scale)[1]
+    dof = np.asarray(dof, dtype=float)
+    return (
+        gammaln((dof + d) / 2.0)
+        - gammaln(dof / 2.0)
+        - 0.5 * d * np.log(dof * np.pi)
+        - 0.5 * logdet
+        - 0.5 * (dof + d) * np.log1p(maha / dof)
+    )
+
+
+def niw_log_predictive(
+    x: Array, n: Array, sx: Array, sxx: Array, m0: Array, kappa0: float, v0: Array, nu0: float
+) -> Array:
+    """log p(x | points already in the component): the NIW Student-t posterior predictive.
+
+    dof = ν_N − d + 1, scale = V_N (κ_N + 1) / (κ_N · dof) (METHOD.md). Shapes as in
+    :func:`niw_posterior`; ``x`` broadcasts against (..., d).
+    """
+    d = sx.shape[-1]
+    m_n, kappa_n, v_n, nu_n = niw_posterior(n, sx, sxx, m0, kappa0, v0, nu0)
+    dof = nu_n - d + 1.0
+    scale = v_n * ((kappa_n + 1.0) / (kappa_n * dof))[..., None, None]
+    return student_t_logpdf(x, m_n, scale, dof)
+
+
+# -- attributes: Dirichlet-multinomial ----------------------------------------------------
+def dirmult_log_predictive(o: Array, counts: Array, alpha: float) -> Array:
+    """Exact Pólya predictive log p(o | counts) of a count vector o (here multi-hot).
+
+    p(o | n) = m!/Π o_d! · Γ(A)/Γ(A + m) · Π_d Γ(α + n_d + o_d)/Γ(α + n_d),
+    with m = Σ o_d and A = Σ_d (α + n_d).
+
+    Parameters
+    ----------
+    o : array of shape (..., D)
+    counts : array of shape (..., D)
+    """
+    o = np.asarray(o, dtype=float)
+    m = o.sum(axis=-1)
+    big_a = counts.sum(axis=-1) + alpha * counts.shape[-1]
+    return (
+        gammaln(m + 1.0)
+        - gammaln(o + 1.0).sum(axis=-1)
+        + gammaln(big_a)
+        - gammaln(big_a + m)
+        + (gammaln(alpha + counts + o) - gammaln(alpha + counts)).sum(axis=-1)
+    )
+
+
+def multihot_log_predictive(
+    active_counts: Array, token_total: Array, n_tokens: Array, n_dims: int, alpha: float
+) -> Array:
+    """:func:`dirmult_log_predictive` for a 0/1 vector, from its active dimensions only.
+
+    For o_d ∈ {0, 1} the Gamma ratios reduce to logs:
+    log p = log m! + Σ_{d active} log(α + n_d) − Σ_{j<m} log(A + j).
+
+    Parameters
+    ----------
+    active_counts : array of shape (..., M)
+        n_d at the M active dimensions of o (padding entries must be masked by the caller
+        via ``n_tokens``: pass count −α+1 there so that log(α + n) = 0).
+    token_total : array of shape (...)
+        Σ_d n_d.
+    n_tokens : array of shape (...)
+        m, the number of active dimensions.
+    n_dims : int
+        D.
+    """
+    big_a = token_total + alpha * n_dims
+    m = np.asarray(n_tokens, dtype=float)
+    return (
+        gammaln(m + 1.0)
+        + np.log(alpha + active_counts).sum(axis=-1)
+        - (gammaln(big_a + m) - gammaln(big_a))
+    )
+
+
+# -- answers: Dirichlet-categorical -------------------------------------------------------
+def categorical_log_predictive(counts: Array, beta: float) -> Array:
+    """log p(w | counts) for every word: log (n_w + β) / (n + Wβ).
+
+    Parameters
+    ----------
+    counts : array of shape (..., W)
+
+    Returns
+    -------
+    array of shape (..., W)
+    """
+    W = counts.shape[-1]
+    return np.log(counts + beta) - np.log(counts.sum(axis=-1, keepdims=True) + W * beta)

@@ -1,0 +1,188 @@
+"""Leave-one-out predictive distributions, vectorised over particles and objects.
+
+For particle r and object a, the exact conditional of a's concept given everything else in
+the particle is
+
+    p(C_a = l | Z^r without a, x_a, o_a[, w_a])
+        ∝ p(C_a = l | C_-a) · Σ_k p(i_a = k | l) p(x_a | k)^ω_p · p(o_a | l)^ω_o [· p(w_a | l)^ω_w]
+
+and the predictive of an answer about a is p_r(w) = Σ_l p(C_a = l | ...) p(w | l). These feed
+question selection (the paper's IG, with the answer unknown) and the ownership read-out (with
+the answer, when there is one). Shapes: R particles, A objects, L concepts, K components,
+W answer words.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import logsumexp
+
+from actowl.filter import NO_ANSWER, ModelSpec, Observations, ParticleState
+from actowl.model import multihot_log_predictive, niw_log_predictive
+
+_CHUNK_ELEMENTS = 4_000_000
+
+
+def _chunks(idx: np.ndarray, per_object: int) -> list[np.ndarray]:
+    size = max(1, _CHUNK_ELEMENTS // max(1, per_object))
+    return [idx[i : i + size] for i in range(0, idx.size, size)] or [idx]
+
+
+def concept_logits(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray, *, with_answer: bool
+) -> np.ndarray:
+    """Unnormalised log p(C_a = l | Z^r without a, x_a, o_a[, w_a]).
+
+    Parameters
+    ----------
+    idx : array of shape (A,) of int
+        Objects; every one must have been processed by the filter.
+    with_answer : bool
+        Include a's own answer term (for the read-out); the IG leaves it out.
+
+    Returns
+    -------
+    array of shape (R, A, L)
+    """
+    idx = np.asarray(idx, dtype=int)
+    R, L, K = state.n_particles, spec.n_concepts, spec.n_components
+    out = np.empty((R, idx.size, L))
+    per_object = R * L * max(K, obs.active.shape[1], 1)
+    start = 0
+    for part in _chunks(idx, per_object):
+        out[:, start : start + part.size] = _concept_logits_chunk(
+            spec, state, obs, part, with_answer
+        )
+        start += part.size
+    return out
+
+
+def _concept_logits_chunk(
+    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, with_answer: bool
+) -> np.ndarray:
+    h = spec.hyper
+    L = spec.n_concepts
+    c_a = s.C[:, idx]  # (R, A)
+    if np.any(c_a < 0):
+        raise ValueError("concept_logits needs objects the filter has processed")
+    one_l = (c_a[:, :, None] == np.arange(L)).astype(float)  # (R, A, L)
+    n_l = s.n_l[:, None, :] - one_l
+    logits = np.log(n_l + h.gamma / L) - np.log(s.n_assigned - 1.0 + h.gamma)
+
+    if spec.use_position:
+        logits = logits + _position_term(spec, s, obs, idx, one_l, n_l)
+
+    if spec.n_dims and spec.w_attribute != 0.0:
+        active = obs.active[idx]  # (A, M)
+        n_tok = obs.n_tokens[idx]  # (A,)
+        valid = (active < spec.n_dims).astype(float)  # (A, M)
+        counts = np.moveaxis(s.n_ld[:, :, active], 1, 2)  # (R, A, L, M)
+        counts = counts - one_l[..., None] * valid[None, :, None, :]
+        tok = s.tok_l[:, None, :] - one_l * n_tok[None, :, None]
+        log_po = multihot_log_predictive(counts, tok, n_tok[None, :, None], spec.n_dims, h.alpha)
+        logits = logits + spec.w_attribute * np.where(n_tok[None, :, None] > 0, log_po, 0.0)
+
+    if with_answer:
+        w_a = obs.answers[idx]
+        answered = w_a != NO_ANSWER
+        if np.any(answered):
+            cols = np.where(answered, w_a, 0)
+            own = one_l * answered[None, :, None]
+            n_w = np.moveaxis(s.n_lw[:, :, cols], 1, 2) - own  # (R, A, L)
+            tot = s.n_lw.sum(axis=2)[:, None, :] - own
+            log_pw = np.log(n_w + h.beta) - np.log(tot + spec.n_words * h.beta)
+            weight = np.where(answered, obs.answer_weight[idx], 0.0)
+            logits = logits + weight[None, :, None] * log_pw
+    return logits
+
+
+def _position_term(
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    one_l: np.ndarray,
+    n_l: np.ndarray,
+) -> np.ndarray:
+    """log Σ_k p(i_a = k | l) p(x_a | k)^ω_p without a, shape (R, A, L).
+
+    With a fixed i_a the position likelihood is the same for every concept and drops out of
+    the conditional; only φ (which areas a concept uses) remains.
+    """
+    h = spec.hyper
+    K = spec.n_components
+    R, A, L = one_l.shape
+    out = np.empty((R, A, L))
+    fixed = obs.fixed_area[idx]
+    f = np.flatnonzero(fixed >= 0)
+    if f.size:
+        k0 = fixed[f]
+        n_lk = np.moveaxis(s.n_lk[:, :, k0], 1, 2) - one_l[:, f]  # i_a = k0 in every particle
+        out[:, f] = np.log(n_lk + h.lam / K) - np.log(n_l[:, f] + h.lam)
+    z = np.flatnonzero(fixed < 0)
+    if z.size:
+        sub = idx[z]
+        i_a = s.I[:, sub]
+        one_k = (i_a[:, :, None] == np.arange(K)).astype(float)  # (R, Z, K)
+        n_lk = s.n_lk[:, None] - one_l[:, z, :, None] * one_k[:, :, None, :]  # (R, Z, L, K)
+        log_phi = np.log(n_lk + h.lam / K) - np.log(n_l[:, z] + h.lam)[..., None]
+        x = obs.positions[sub]  # (Z, 2)
+        n_k = s.n_k[:, None] - one_k
+        sx = s.sx[:, None] - one_k[..., None] * x[None, :, None, :]
+        sxx = (
+            s.sxx[:, None] - one_k[..., None, None] * (x[:, :, None] * x[:, None, :])[None, :, None]
+        )
+        log_px = niw_log_predictive(
+            x[None, :, None, :], n_k, sx, sxx, spec.m0, h.kappa0, spec.v0, h.nu0
+        )
+        out[:, z] = logsumexp(log_phi + spec.w_position * log_px[:, :, None, :], axis=3)
+    return out
+
+
+def concept_posterior(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray, *, with_answer: bool
+) -> np.ndarray:
+    """Normalised p(C_a = l | ...) per particle, shape (R, A, L)."""
+    logits = concept_logits(spec, state, obs, idx, with_answer=with_answer)
+    return np.exp(logits - logsumexp(logits, axis=2, keepdims=True))
+
+
+def word_given_concept(spec: ModelSpec, state: ParticleState) -> np.ndarray:
+    """p(w | l) in every particle from its answer counts, shape (R, L, W)."""
+    n = state.n_lw
+    return (n + spec.hyper.beta) / (n.sum(axis=2, keepdims=True) + spec.n_words * spec.hyper.beta)
+
+
+def answer_predictive(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
+) -> np.ndarray:
+    """p_r(w_a = w) for unanswered objects a (the IG's predictive), shape (R, A, W).
+
+    Uses the untempered p(w | l): the modality weight shapes the posterior over concepts,
+    but the predictive of a single answer is a distribution over words.
+    """
+    q = concept_posterior(spec, state, obs, idx, with_answer=False)
+    return np.einsum("ral,rlw->raw", q, word_given_concept(spec, state))
+
+
+def owner_marginals(spec: ModelSpec, state: ParticleState, obs: Observations) -> np.ndarray:
+    """P(owner_n = w) = Σ_r ω_r Σ_l p(C_n = l | r) p(w | l, r) for every object, shape (N, W).
+
+    For an answered object, p(w | l) counts its own answer at l whichever l it takes.
+    """
+    N = obs.positions.shape[0]
+    idx = np.arange(N)
+    weights = state.weights()
+    q = concept_posterior(spec, state, obs, idx, with_answer=True)  # (R, N, L)
+    pw = word_given_concept(spec, state)  # (R, L, W)
+    out = np.einsum("r,ral,rlw->aw", weights, q, pw)
+    answered = np.flatnonzero(obs.answers != NO_ANSWER)
+    if answered.size:
+        h = spec.hyper
+        w_a = obs.answers[answered]
+        one_l = (state.C[:, answered][:, :, None] == np.arange(spec.n_concepts)).astype(float)
+        onehot_w = np.eye(spec.n_words)[w_a]  # (A, W)
+        counts = state.n_lw[:, None] + (1.0 - one_l)[..., None] * onehot_w[None, :, None, :]
+        pw_a = (counts + h.beta) / (counts.sum(axis=3, keepdims=True) + spec.n_words * h.beta)
+        out[answered] = np.einsum("r,ral,ralw->aw", weights, q[:, answered], pw_a)
+    return out / out.sum(axis=1, keepdims=True)

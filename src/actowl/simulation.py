@@ -1,0 +1,325 @@
+"""Simulated question sessions: one scene, one method, a simulated user, several trials.
+
+This is what ``actowl simulate`` runs and what the experiment harness parallelises. Steps
+follow CONTRACT.md §2: −1 after exploration only, 0 after the shared/owned
+pre-classification, t ≥ 1 after t questions.
+
+Methods (METHOD.md, the paper's comparison methods):
+
+- ``actowl``: pre-classification (Shared pseudo-answers, never asked) + the configured IG
+  selector (default: the paper's estimator).
+- ``ig-min``, ``random``: as ``actowl`` but choosing the lowest-IG / a uniformly random
+  candidate.
+- ``no-llm``: no pre-classification; every object is a candidate.
+- ``llm-only``: no generative model; the language backend predicts every owner from the
+  object list and the answers so far, asking about the pre-classified owned objects in a
+  seeded random order.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+
+from actowl.learner import Learner, LearnerConfig
+from actowl.metrics import owner_accuracy, ownership_ari
+from actowl.scene import Scene, SceneError
+
+METHODS = ("actowl", "ig-min", "random", "no-llm", "llm-only")
+_SELECTOR_OF = {"ig-min": "ig-min", "random": "random"}
+
+
+@dataclass(frozen=True)
+class UserModel:
+    """How the simulated user answers.
+
+    Attributes
+    ----------
+    free_text : bool
+        Answer in words (through the language backend's parser) instead of structured names.
+    typo_rate, wrong_answer_rate, unknown_rate : float
+        Noise of the simulated user (all 0 by default).
+    """
+
+    free_text: bool = False
+    typo_rate: float = 0.0
+    wrong_answer_rate: float = 0.0
+    unknown_rate: float = 0.0
+
+
+@dataclass(frozen=True)
+class StepRecord:
+    """The state of a trial after one step."""
+
+    step: int
+    ari: float
+    accuracy: float
+    asked: int
+    object_id: str | None = None
+    answer: str | None = None
+    ig: float | None = None
+    utility: float | None = None
+    tied: int | None = None
+    select_seconds: float = 0.0
+    update_seconds: float = 0.0
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """One trial: its seed and every step."""
+
+    method: str
+    seed: int
+    steps: list[StepRecord] = field(default_factory=list)
+
+
+def trial_seeds(seed: int, trials: int) -> list[int]:
+    """Per-trial seeds from one master seed (``SeedSequence(seed).spawn(trials)``)."""
+    return [
+        int(s.generate_state(1, dtype=np.uint32)[0])
+        for s in np.random.SeedSequence(seed).spawn(trials)
+    ]
+
+
+def _language(backend: Any | None) -> Any:
+    if backend is not None:
+        return backend
+    from actowl.language.registry import get_backend
+
+    return get_backend("rules")
+
+
+def class_priors(scene: Scene, backend: Any | None = None) -> dict[str, float]:
+    """P(owned) per class of the scene from the language backend (Prompt 1)."""
+    return dict(_language(backend).classify(scene.classes, scene.environment))
+
+
+def _make_answerer(
+    scene: Scene, seed: int, user: UserModel, backend: Any | None
+) -> Callable[[str], str | None]:
+    """A function object id -> answer word (None for "I don't know")."""
+    truth = scene.ground_truth()
+    noisy = user.free_text or user.typo_rate or user.wrong_answer_rate or user.unknown_rate
+    if not noisy:
+
+        def oracle(object_id: str) -> str | None:
+            if object_id not in truth:
+                raise SceneError(
+                    [f"objects[{object_id}].owner: the simulated user needs a ground truth"]
+                )
+            return truth[object_id]
+
+        return oracle
+    from actowl.user import SimulatedUser
+
+    lang = _language(backend)
+    sim = SimulatedUser(
+        scene,
+        np.random.default_rng([seed, 7]),
+        typo_rate=user.typo_rate,
+        wrong_answer_rate=user.wrong_answer_rate,
+        unknown_rate=user.unknown_rate,
+    )
+
+    def speak(object_id: str) -> str | None:
+        said = sim.answer(object_id)
+        result = lang.understand("", said.text, said.responder, scene.owners, scene.relations)
+        return None if result.owner == "unknown" else result.owner
+
+    return speak
+
+
+def run_trial(
+    scene: Scene,
+    method: str,
+    seed: int,
+    config: LearnerConfig | None = None,
+    *,
+    max_questions: int | None = None,
+    priors: Mapping[str, float] | None = None,
+    user: UserModel | None = None,
+    backend: Any | None = None,
+) -> TrialResult:
+    """Run one simulated session and record every step.
+
+    Parameters
+    ----------
+    scene : Scene
+        Must give a ground-truth ``owner`` for the objects the user is asked about.
+    method : one of METHODS
+    seed : int
+        The trial's seed (see :func:`trial_seeds`).
+    priors : mapping of class -> P(owned), optional
+        The pre-classification; default from the language backend.
+    """
+    if method not in METHODS:
+        raise ValueError(f"unknown method {method!r} (expected one of {', '.join(METHODS)})")
+    config = config or LearnerConfig()
+    if method in _SELECTOR_OF:
+        config = replace(config, selector=_SELECTOR_OF[method])
+    user = user or UserModel()
+    if method == "llm-only":
+        return _run_llm_only(scene, seed, max_questions, priors, user, backend)
+    truth = scene.ground_truth()
+    ids = scene.object_ids
+    answer_of = _make_answerer(scene, seed, user, backend)
+    learner = Learner(scene, config, seed)
+    result = TrialResult(method, seed)
+
+    def record(step: int, **extra: Any) -> None:
+        own = learner.ownership()
+        result.steps.append(
+            StepRecord(
+                step=step,
+                ari=ownership_ari(truth, ids, learner.map_concepts()),
+                accuracy=owner_accuracy(truth, {o: b.owner for o, b in own.items()}),
+                asked=max(step, 0),
+                **extra,
+            )
+        )
+
+    record(-1)
+    if method != "no-llm":
+        learner.preclassify(priors if priors is not None else class_priors(scene, backend))
+    record(0)
+    step = 0
+    while max_questions is None or step < max_questions:
+        t0 = time.perf_counter()
+        question = learner.ask()
+        t_select = time.perf_counter() - t0
+        if question is None:
+            break
+        ig = learner.information_gain([question.object_id])[question.object_id]
+        step += 1
+        word = answer_of(question.object_id)
+        t0 = time.perf_counter()
+        if word is None:
+            learner.skip(question.object_id)
+        else:
+            learner.tell(question.object_id, word)
+        t_update = time.perf_counter() - t0
+        record(
+            step,
+            object_id=question.object_id,
+            answer=word,
+            ig=ig,
+            utility=question.utility,
+            tied=question.tied,
+            select_seconds=t_select,
+            update_seconds=t_update,
+        )
+    return result
+
+
+def _run_llm_only(
+    scene: Scene,
+    seed: int,
+    max_questions: int | None,
+    priors: Mapping[str, float] | None,
+    user: UserModel,
+    backend: Any | None,
+) -> TrialResult:
+    lang = _language(backend)
+    truth = scene.ground_truth()
+    ids = scene.object_ids
+    words = scene.answer_words
+    answer_of = _make_answerer(scene, seed, user, backend)
+    result = TrialResult("llm-only", seed)
+    answers: dict[str, str] = {}
+
+    def record(step: int, answered: int, **extra: Any) -> None:
+        predicted = lang.predict_all(scene, answers)
+        labels = [words.index(predicted[o]) if predicted.get(o) in words else -1 for o in ids]
+        result.steps.append(
+            StepRecord(
+                step=step,
+                ari=ownership_ari(truth, ids, labels),
+                accuracy=owner_accuracy(truth, predicted),
+                asked=answered,
+                **extra,
+            )
+        )
+
+    record(-1, 0)
+    p_owned = priors if priors is not None else class_priors(scene, lang)
+    owned = [o.id for o in scene.objects if p_owned.get(o.class_, 1.0) >= 0.5]
+    record(0, 0)
+    order = np.random.default_rng([seed, 3]).permutation(len(owned))
+    for step, j in enumerate(order, start=1):
+        if max_questions is not None and step > max_questions:
+            break
+        oid = owned[int(j)]
+        word = answer_of(oid)
+        if word is not None:
+            answers[oid] = word
+        record(step, step, object_id=oid, answer=word)
+    return result
+
+
+def summarise(results: list[TrialResult]) -> list[dict[str, Any]]:
+    """Per-step mean/std of ARI and mean accuracy over trials (CONTRACT.md §2 ``steps``).
+
+    Trials that stop early (no candidate left) carry their last value forward, so every
+    step averages over every trial.
+    """
+    longest = max(len(r.steps) for r in results)
+    rows = []
+    for j in range(longest):
+        recs = [r.steps[min(j, len(r.steps) - 1)] for r in results]
+        ari = np.array([s.ari for s in recs])
+        rows.append(
+            {
+                "step": j - 1,
+                "ari_mean": round(float(np.mean(ari)), 6),
+                "ari_std": round(float(np.std(ari)), 6),
+                "accuracy_mean": round(float(np.mean([s.accuracy for s in recs])), 6),
+                "asked": round(float(np.mean([s.asked for s in recs]))),
+            }
+        )
+    return rows
+
+
+def simulate(
+    scene: Scene,
+    method: str,
+    trials: int,
+    seed: int,
+    config: LearnerConfig | None = None,
+    *,
+    max_questions: int | None = None,
+    user: UserModel | None = None,
+    backend: Any | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[dict[str, Any], list[TrialResult]]:
+    """Run ``trials`` seeded trials and summarise them as CONTRACT.md §2's JSON object."""
+    if trials < 1:
+        raise ValueError("trials must be at least 1")
+    priors = None if method == "no-llm" else class_priors(scene, backend)
+    results = []
+    for s in trial_seeds(seed, trials):
+        results.append(
+            run_trial(
+                scene,
+                method,
+                s,
+                config,
+                max_questions=max_questions,
+                priors=priors,
+                user=user,
+                backend=backend,
+            )
+        )
+        if progress is not None:
+            progress(1)
+    summary = {
+        "scene": scene.name,
+        "method": method,
+        "trials": trials,
+        "seed": seed,
+        "steps": summarise(results),
+    }
+    return summary, results

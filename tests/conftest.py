@@ -1,0 +1,14 @@
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+from actowl.scene import load_scene
+from actowl.scenes import bundled_scene_path
+
+
+@pytest.fixture(scope="session")
+def example_scene():
+    return load_scene(bundled_scene_path("example-small-house"))

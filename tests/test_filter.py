@@ -1,0 +1,242 @@
+"""The particle filter against exact enumeration and against a plain per-particle loop."""
+
+import numpy as np
+import pytest
+from scipy.special import logsumexp
+
+from actowl import filter as pf
+from actowl.model import (
+    Hyperparameters,
+    categorical_log_predictive,
+    dirmult_log_predictive,
+    niw_log_predictive,
+)
+from actowl.predictive import owner_marginals
+from reference import enumerate_posterior
+
+H = Hyperparameters()
+
+
+def tiny_problem(seed=0, N=4, L=3, K=2, W=3, D=5, fixed=None, answers=None):
+    rng = np.random.default_rng(seed)
+    x = rng.normal(size=(N, 2)) * 0.5 + rng.integers(0, 2, size=(N, 1)) * 1.0
+    o = np.zeros((N, D))
+    for n in range(N):
+        o[n, rng.choice(D, size=2, replace=False)] = 1
+    w = np.full(N, -1) if answers is None else np.asarray(answers)
+    fixed = np.full(N, -1) if fixed is None else np.asarray(fixed)
+    spec = pf.ModelSpec(
+        n_concepts=L,
+        n_components=K,
+        n_words=W,
+        n_dims=D,
+        hyper=H,
+        m0=x.mean(0),
+        v0=0.1 * np.eye(2),
+        w_position=1.0,
+        w_attribute=1.0,
+        w_answer=1.0,
+    )
+    active = np.full((N, 2), D)
+    for n in range(N):
+        nz = np.flatnonzero(o[n])
+        active[n, : nz.size] = nz
+    obs = pf.Observations(
+        positions=x,
+        active=active,
+        n_tokens=o.sum(1).astype(int),
+        fixed_area=fixed,
+        answers=w,
+        answer_weight=np.where(w >= 0, 1.0, 0.0),
+    )
+    return spec, obs, x, o, w, fixed
+
+
+def filter_estimates(spec, obs, R, seeds):
+    """Co-clustering P(C_a = C_b) and owner marginals from several independent filters."""
+    N = obs.positions.shape[0]
+    co, own = [], []
+    for s in seeds:
+        state, _ = pf.run(np.random.default_rng(s), spec, obs, range(N), R)
+        wts = state.weights()
+        same = (state.C[:, :, None] == state.C[:, None, :]).astype(float)
+        co.append(np.einsum("r,rab->ab", wts, same))
+        own.append(owner_marginals(spec, state, obs))
+    return np.array(co), np.array(own)
+
+
+def exact_estimates(spec, x, o, w, fixed):
+    rows = enumerate_posterior(
+        x,
+        list(o),
+        list(w),
+        L=spec.n_concepts,
+        K=spec.n_components,
+        W=spec.n_words,
+        h=H,
+        m0=spec.m0,
+        v0=spec.v0,
+        fixed=fixed,
+    )
+    N = len(x)
+    co = np.zeros((N, N))
+    own = np.zeros((N, spec.n_words))
+    for C, _I, p in rows:
+        C = np.array(C)
+        co += p * (C[:, None] == C[None, :])
+        for n in range(N):
+            counts = np.zeros(spec.n_words)
+            for m in range(N):
+                if C[m] == C[n] and w[m] >= 0:
+                    counts[w[m]] += 1
+            own[n] += p * (counts + H.beta) / (counts.sum() + spec.n_words * H.beta)
+    return co, own
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        dict(seed=0),
+        dict(seed=1, answers=[0, -1, 1, -1]),
+        dict(seed=2, answers=[2, -1, -1, 2], fixed=[0, 1, 0, -1]),
+        dict(seed=3, N=5, L=2, K=2, W=2, answers=[0, 1, -1, -1, -1], fixed=[0, 0, 1, 1, 0]),
+    ],
+)
+def test_filter_matches_exact_enumeration(case):
+    spec, obs, x, o, w, fixed = tiny_problem(**case)
+    co_exact, own_exact = exact_estimates(spec, x, o, w, fixed)
+    seeds = range(8)
+    co, own = filter_estimates(spec, obs, 3000, seeds)
+    for est, exact in ((co, co_exact), (own, own_exact)):
+        mean = est.mean(0)
+        se = est.std(0, ddof=1) / np.sqrt(len(seeds))
+        # 5 standard errors of the mean over independent filters, plus a floor for the
+        # O(1/R) bias of a particle filter with resampling.
+        assert np.all(np.abs(mean - exact) <= 5 * se + 0.01), np.max(np.abs(mean - exact))
+
+
+def loop_table(spec, state, obs, n):
+    """T[r, l, k] recomputed for each particle from its raw assignments, with plain loops."""
+    R, L, K = state.n_particles, spec.n_concepts, spec.n_components
+    N = obs.positions.shape[0]
+    D = spec.n_dims
+    out = np.full((R, L, K), -np.inf)
+    for r in range(R):
+        members = [m for m in range(N) if m != n and state.C[r, m] >= 0]
+        n_tot = len(members)
+        for l in range(L):
+            in_l = [m for m in members if state.C[r, m] == l]
+            for k in range(K):
+                if obs.fixed_area[n] >= 0 and k != obs.fixed_area[n]:
+                    continue
+                val = np.log(len(in_l) + H.gamma / L) - np.log(n_tot + H.gamma)
+                n_lk = sum(1 for m in in_l if state.I[r, m] == k)
+                val += np.log(n_lk + H.lam / K) - np.log(len(in_l) + H.lam)
+                pts = np.array([obs.positions[m] for m in members if state.I[r, m] == k]).reshape(
+                    -1, 2
+                )
+                val += spec.w_position * niw_log_predictive(
+                    obs.positions[n],
+                    np.float64(len(pts)),
+                    pts.sum(0),
+                    pts.T @ pts,
+                    spec.m0,
+                    H.kappa0,
+                    spec.v0,
+                    H.nu0,
+                )
+                counts = np.zeros(D)
+                for m in in_l:
+                    counts[obs.active[m][obs.active[m] < D]] += 1
+                o = np.zeros(D)
+                o[obs.active[n][obs.active[n] < D]] = 1
+                val += spec.w_attribute * dirmult_log_predictive(o, counts, H.alpha)
+                if obs.answers[n] >= 0:
+                    wc = np.zeros(spec.n_words)
+                    for m in in_l:
+                        if obs.answers[m] >= 0:
+                            wc[obs.answers[m]] += 1
+                    val += (
+                        obs.answer_weight[n]
+                        * categorical_log_predictive(wc, H.beta)[obs.answers[n]]
+                    )
+                out[r, l, k] = val
+    return out
+
+
+def test_vectorised_table_equals_plain_loop():
+    spec, obs, *_ = tiny_problem(
+        seed=5,
+        N=7,
+        L=3,
+        K=3,
+        W=3,
+        D=5,
+        answers=[0, 1, -1, 2, -1, 0, 1],
+        fixed=[-1, 0, -1, 2, -1, -1, 1],
+    )
+    spec = pf.ModelSpec(**{**spec.__dict__, "w_position": 0.7, "w_attribute": 1.3})
+    obs = obs.with_answers(obs.answers, np.where(obs.answers >= 0, 5.0, 0.0))
+    rng = np.random.default_rng(0)
+    state = pf.init_state(spec, 16, 7)
+    for n in range(6):
+        state, _ = pf.step(rng, spec, state, obs, n)
+        table = pf.object_table(spec, state, obs, n + 1)
+        np.testing.assert_allclose(
+            table, loop_table(spec, state, obs, n + 1), rtol=1e-10, atol=1e-10
+        )
+
+
+def test_weight_update_is_joint_logsumexp():
+    spec, obs, *_ = tiny_problem(seed=6, answers=[0, -1, 1, -1])
+    rng = np.random.default_rng(1)
+    state = pf.init_state(spec, 10, 4)
+    state, _ = pf.step(rng, spec, state, obs, 0)
+    table = pf.object_table(spec, state, obs, 1)
+    before = state.log_w.copy()
+    new, info = pf.step(np.random.default_rng(2), spec, state, obs, 1)
+    if not info.resampled:
+        np.testing.assert_allclose(new.log_w - before, logsumexp(table.reshape(10, -1), axis=1))
+    assert np.all(state.C[:, 1] == -1), "step must not modify its input state"
+
+
+def test_statistics_match_raw_assignments_after_run():
+    spec, obs, x, o, *_ = tiny_problem(seed=7, N=6, answers=[0, 1, -1, 2, -1, 0])
+    state, _ = pf.run(np.random.default_rng(3), spec, obs, range(6), 50)
+    for r in range(50):
+        for l in range(spec.n_concepts):
+            members = np.flatnonzero(state.C[r] == l)
+            assert state.n_l[r, l] == members.size
+            np.testing.assert_allclose(state.n_ld[r, l, :-1], o[members].sum(0))
+        for k in range(spec.n_components):
+            members = np.flatnonzero(state.I[r] == k)
+            np.testing.assert_allclose(state.sx[r, k], x[members].sum(0), atol=1e-12)
+
+
+def test_all_weights_vanishing_is_a_clear_error():
+    with pytest.raises(pf.FilterError, match="vanished"):
+        pf.normalised_weights(np.full(5, -np.inf))
+    with pytest.raises(pf.FilterError):
+        pf.normalised_weights(np.array([np.nan, np.nan]))
+
+
+def test_one_particle_runs():
+    spec, obs, *_ = tiny_problem(seed=8)
+    state, infos = pf.run(np.random.default_rng(0), spec, obs, range(4), 1)
+    assert state.weights().tolist() == [1.0]
+    assert all(i.ess == pytest.approx(1.0) for i in infos)
+
+
+def test_systematic_resampling_counts():
+    w = np.array([0.5, 0.25, 0.125, 0.125])
+    idx = pf.systematic_resample(np.random.default_rng(0), w)
+    counts = np.bincount(idx, minlength=4)
+    # systematic resampling gives each particle floor(R w) or ceil(R w) copies
+    assert np.all(np.abs(counts - 4 * w) < 1.0)
+
+
+def test_same_seed_same_particles():
+    spec, obs, *_ = tiny_problem(seed=9)
+    a, _ = pf.run(np.random.default_rng(42), spec, obs, range(4), 20)
+    b, _ = pf.run(np.random.default_rng(42), spec, obs, range(4), 20)
+    assert np.array_equal(a.C, b.C) and np.array_equal(a.log_w, b.log_w)

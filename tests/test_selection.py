@@ -1,0 +1,123 @@
+"""Question selection: exact IG against brute force, the paper's estimator against exact."""
+
+import numpy as np
+import pytest
+from scipy.special import logsumexp
+
+from actowl import filter as pf
+from actowl.predictive import answer_predictive, concept_posterior
+from actowl.selection import exact_ig, paper_ig, rand_argmax, select
+from test_filter import H, loop_table, tiny_problem
+
+
+def brute_force_predictive(spec, state, obs, a):
+    R = state.n_particles
+    out = np.zeros((R, spec.n_words))
+    table = loop_table(spec, state, obs, a)
+    for r in range(R):
+        q = logsumexp(table[r], axis=1)
+        q = np.exp(q - logsumexp(q))
+        for l in range(spec.n_concepts):
+            counts = np.zeros(spec.n_words)
+            for m in range(obs.positions.shape[0]):
+                if state.C[r, m] == l and obs.answers[m] >= 0:
+                    counts[obs.answers[m]] += 1
+            out[r] += q[l] * (counts + H.beta) / (counts.sum() + spec.n_words * H.beta)
+    return out
+
+
+def brute_force_ig(pred, weights):
+    R, A, W = pred.shape
+    ig = np.zeros(A)
+    for a in range(A):
+        mix = [sum(weights[r] * pred[r, a, w] for r in range(R)) for w in range(W)]
+        for r in range(R):
+            for w in range(W):
+                if pred[r, a, w] > 0:
+                    ig[a] += weights[r] * pred[r, a, w] * np.log(pred[r, a, w] / mix[w])
+    return ig
+
+
+@pytest.fixture(scope="module")
+def problem():
+    spec, obs, *_ = tiny_problem(
+        seed=11,
+        N=7,
+        L=3,
+        K=2,
+        W=3,
+        D=5,
+        answers=[0, 1, -1, 2, -1, -1, -1],
+        fixed=[-1, 0, -1, 1, -1, 0, -1],
+    )
+    state, _ = pf.run(np.random.default_rng(0), spec, obs, range(7), 40)
+    # make the weights unequal so that the weighting is exercised
+    state = pf.ParticleState(
+        **{**state.__dict__, "log_w": np.random.default_rng(1).normal(size=40)}
+    )
+    return spec, obs, state
+
+
+def test_predictive_matches_brute_force(problem):
+    spec, obs, state = problem
+    cand = np.array([2, 4, 5, 6])
+    pred = answer_predictive(spec, state, obs, cand)
+    for j, a in enumerate(cand):
+        np.testing.assert_allclose(
+            pred[:, j], brute_force_predictive(spec, state, obs, a), rtol=1e-9, atol=1e-12
+        )
+
+
+def test_concept_posterior_with_answer_matches_loop(problem):
+    spec, obs, state = problem
+    idx = np.array([0, 1, 3])  # answered objects: the read-out includes their own answer
+    q = concept_posterior(spec, state, obs, idx, with_answer=True)
+    for j, a in enumerate(idx):
+        t = logsumexp(loop_table(spec, state, obs, a), axis=2)
+        np.testing.assert_allclose(
+            q[:, j], np.exp(t - logsumexp(t, axis=1, keepdims=True)), rtol=1e-9
+        )
+
+
+def test_exact_ig_equals_brute_force(problem):
+    spec, obs, state = problem
+    pred = answer_predictive(spec, state, obs, np.array([2, 4, 5, 6]))
+    w = state.weights()
+    np.testing.assert_allclose(exact_ig(pred, w), brute_force_ig(pred, w), rtol=1e-9, atol=1e-12)
+
+
+def test_paper_ig_converges_to_exact_as_one_over_sqrt_j(problem):
+    spec, obs, state = problem
+    pred = answer_predictive(spec, state, obs, np.array([2, 4, 5, 6]))
+    w = state.weights()
+    exact = exact_ig(pred, w)
+    rmse = {}
+    for J in (4, 64, 1024):
+        est = np.array([paper_ig(np.random.default_rng(s), pred, w, J) for s in range(40)])
+        assert np.abs(est.mean(0) - exact).max() < 4 * est.std(0).max() / np.sqrt(40) + 1e-9
+        rmse[J] = np.sqrt(np.mean((est - exact) ** 2))
+    # 16x more samples: the error shrinks about 4x (allow 2.5x-6.5x)
+    for a, b in ((4, 64), (64, 1024)):
+        assert 2.5 < rmse[a] / rmse[b] < 6.5, rmse
+
+
+def test_rand_argmax_breaks_ties_with_the_generator():
+    values = np.array([0.0, 1.0, 1.0, 0.5, 1.0])
+    picks = {rand_argmax(np.random.default_rng(s), values)[0] for s in range(50)}
+    assert picks == {1, 2, 4}
+    assert rand_argmax(np.random.default_rng(0), values)[1] == 3
+    assert rand_argmax(np.random.default_rng(0), np.array([0.1, 0.3])) == (1, 1)
+
+
+def test_selectors_return_every_utility(problem):
+    spec, obs, state = problem
+    pred = answer_predictive(spec, state, obs, np.array([2, 4, 5, 6]))
+    w = state.weights()
+    for name in ("paper-ig", "exact-ig", "ig-min", "random"):
+        s = select(np.random.default_rng(0), name, pred, w)
+        assert s.utilities.shape == (4,) and 0 <= s.index < 4
+    ig = exact_ig(pred, w)
+    assert select(np.random.default_rng(0), "exact-ig", pred, w).index == int(np.argmax(ig))
+    assert select(np.random.default_rng(0), "ig-min", pred, w).index == int(np.argmin(ig))
+    with pytest.raises(ValueError, match="unknown selector"):
+        select(np.random.default_rng(0), "best", pred, w)
