@@ -435,15 +435,15 @@ def _furniture(kind: str, areas: Sequence[Mapping[str, Any]]) -> list[dict[str, 
         for item in small_house()["furniture"]:
             if item["category"] not in HOUSE_LANDMARKS:
                 continue
-            area = _area_containing(areas, item["x"], item["y"])
-            if area is None:
+            where = _area_containing(areas, item["x"], item["y"])
+            if where is None:
                 continue
             base = item["category"].lower()
             used[base] = used.get(base, 0) + 1
             label = base if used[base] == 1 else f"{base} {used[base]}"
             out.append(
                 {"name": label, "category": item["category"], "x": item["x"], "y": item["y"],
-                 "area": area}
+                 "area": where}
             )  # fmt: skip
         return out
     for area in areas[:-1]:
