@@ -52,6 +52,9 @@ P_LISTED = 0.9
 P_UNLISTED = 0.1
 #: Confidence given to an answer the model mapped to a name (the model reports none).
 LLM_CONFIDENCE = 0.9
+#: Tokens each job may use at most (capped by ``max_tokens``); LLM-only adds per object.
+TOKEN_BUDGETS = {"classify": 256, "question": 96, "understand": 48, "predict_all": 64}
+TOKENS_PER_PREDICTION = 16
 #: A generated question longer than this many words is rejected.
 MAX_QUESTION_WORDS = 40
 
@@ -268,7 +271,8 @@ class OpenAIBackend:
     backoff, max_backoff : float
         Seconds before the first retry, doubling each time, and its cap.
     max_tokens : int
-        Upper bound on a reply's length.
+        Upper bound on a reply's length, in tokens. Each job asks for less when it needs less
+        (:data:`TOKEN_BUDGETS`), which keeps a slow local server fast.
     environment : str
         Used for the role line of Prompt 3 (which receives no scene).
     sleep : callable
@@ -347,18 +351,21 @@ class OpenAIBackend:
                 raise ValueError(f"fallback must be 'rules', 'none' or a backend, not {option!r}")
         return self._fallback
 
-    def request_for(self, messages: list[dict[str, str]]) -> dict[str, Any]:
+    def request_for(
+        self, messages: list[dict[str, str]], max_tokens: int | None = None
+    ) -> dict[str, Any]:
         """The request body (also the cache key's input): independent of ``base_url``."""
+        limit = self.max_tokens if max_tokens is None else min(self.max_tokens, max_tokens)
         return {
             "model": self.model,
             "messages": messages,
             "temperature": self.temperature,
-            "max_tokens": self.max_tokens,
+            "max_tokens": limit,
         }
 
-    def chat(self, messages: list[dict[str, str]]) -> ChatResult:
+    def chat(self, messages: list[dict[str, str]], max_tokens: int | None = None) -> ChatResult:
         """Send one chat request (or read it from the cache). Never raises for a server failure."""
-        request = self.request_for(messages)
+        request = self.request_for(messages, max_tokens)
         if self.cache is not None:
             hit = self.cache.get(request)
             if hit is not None:
@@ -411,7 +418,9 @@ class OpenAIBackend:
         classes = list(classes)
         if not classes:
             return {}
-        result = self.chat(prompts.classification_messages(classes, environment))
+        result = self.chat(
+            prompts.classification_messages(classes, environment), TOKEN_BUDGETS["classify"]
+        )
         items = parse_owned_list(result.text) if result.text is not None else None
         if items is None:
             self._note_fallback("classify", result.error or "no Owned_object list in reply")
@@ -437,7 +446,8 @@ class OpenAIBackend:
     def question(self, target: str, context: SceneContext) -> str:
         """One brief question about ``target``; the fallback's when the reply is unusable."""
         result = self.chat(
-            prompts.question_messages(context.scene, target, dict(context.known_owners))
+            prompts.question_messages(context.scene, target, dict(context.known_owners)),
+            TOKEN_BUDGETS["question"],
         )
         if result.text is not None:
             text, why = check_question(result.text)
@@ -465,7 +475,7 @@ class OpenAIBackend:
         messages = prompts.understanding_messages(
             question, answer_text, responder, owners, relations, self.environment
         )
-        result = self.chat(messages)
+        result = self.chat(messages, TOKEN_BUDGETS["understand"])
         if result.text is not None:
             owner = parse_owner_reply(result.text, owners)
             if owner is not None:
@@ -492,7 +502,8 @@ class OpenAIBackend:
         Objects the reply leaves out, or gives an owner outside the list, take the fallback's
         prediction.
         """
-        result = self.chat(prompts.prediction_messages(scene, answers))
+        budget = TOKEN_BUDGETS["predict_all"] + TOKENS_PER_PREDICTION * len(scene.objects)
+        result = self.chat(prompts.prediction_messages(scene, answers), budget)
         got = (
             parse_predictions(result.text, scene.object_ids, scene.owners)
             if result.text is not None
