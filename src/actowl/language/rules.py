@@ -1,0 +1,1026 @@
+"""The offline, deterministic language backend ``rules``.
+
+It does the paper's three LLM jobs (Prompts 1-3) and the LLM-only prediction without a
+language model:
+
+* :meth:`RulesBackend.classify` — P(owned) per class from a commonsense table
+  (``commonsense.json``), for the environment ``household`` or ``laboratory``.
+* :meth:`RulesBackend.question` — a short question filled with computed spatial facts: the
+  area, the nearest furniture within :data:`FURNITURE_NEAR_DISTANCE` and an object with a known
+  owner within :data:`KNOWN_OWNER_DISTANCE`. Never coordinates or numbers of metres.
+* :meth:`RulesBackend.understand` — a rule-based parser of free-text answers: owner names
+  (with typos), first person, family relations, shared phrasings, negation, "I don't know",
+  and hostile inputs (quoted speech and instructions to the system are not evidence).
+* :meth:`RulesBackend.predict_all` — the LLM-only heuristic (see its docstring).
+
+Everything is deterministic: the same inputs always give the same outputs.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import re
+import unicodedata
+import warnings
+import zlib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from rapidfuzz import fuzz, process
+from rapidfuzz.distance import OSA
+
+from actowl.language.base import (
+    UNKNOWN,
+    Interpretation,
+    SceneContext,
+    validate_interpretation,
+)
+from actowl.scene import SHARED, Scene, SceneError, SceneObject, normalise_owner
+
+log = logging.getLogger(__name__)
+
+# ------------------------------------------------------------------------------------------
+# Stated constants (docs/language.md explains each)
+# ------------------------------------------------------------------------------------------
+#: Furniture within this distance (metres) is named as "on the <furniture>" (surfaces) or
+#: "by the <furniture>" (anything else).
+FURNITURE_ON_DISTANCE = 0.75
+#: Furniture within this distance (metres) is named as "near the <furniture>".
+FURNITURE_NEAR_DISTANCE = 1.5
+#: An object with a known owner is mentioned ("next to Taro's blue cup") only this close.
+KNOWN_OWNER_DISTANCE = 1.0
+#: Similarity (rapidfuzz ``token_sort_ratio``, 0-100) a class name needs to match a table entry.
+CLASS_FUZZY_CUTOFF = 85.0
+#: Answers longer than this are not read (an answer to "whose is this?" is short).
+MAX_ANSWER_CHARS = 1000
+#: Confidence of an exact name, pronoun or shared phrase.
+CONFIDENCE_EXACT = 0.95
+#: Confidence of an owner reached through a family relation ("my father's").
+CONFIDENCE_RELATION = 0.93
+#: Factor for hedged answers ("maybe", "I think").
+HEDGE_FACTOR = 0.85
+#: Factor when the answer also says "I don't know".
+UNSURE_FACTOR = 0.7
+#: Factor when a later clause corrects an earlier one ("Taro's? No, mine.").
+CORRECTION_FACTOR = 0.9
+#: Factor when the answer also holds an instruction to the system (ignored as evidence).
+INJECTION_FACTOR = 0.8
+#: Confidence of "shared" read from two or more owners together ("Taro and Jiro share it").
+CONFIDENCE_JOINT = 0.8
+
+SURFACE_CATEGORIES = frozenset(
+    {
+        "desk", "table", "coffee table", "dining table", "bed", "sofa", "shelf", "bookshelf",
+        "counter", "cabinet", "bench", "chair", "nightstand", "dresser", "sideboard", "stool",
+        "tv stand", "cupboard", "kitchen counter", "bistro table", "side table",
+    }
+)  # fmt: skip
+
+
+def max_name_edits(name: str) -> int:
+    """Largest typo distance (optimal string alignment: swaps count 1) accepted for a name.
+
+    Names shorter than 4 characters must be written exactly; 4-7 characters allow one edit
+    (a character swapped, dropped, doubled or replaced), 8 or more allow two.
+    """
+    n = len(name)
+    if n < 4:
+        return 0
+    return 1 if n <= 7 else 2
+
+
+# ------------------------------------------------------------------------------------------
+# Text normalisation
+# ------------------------------------------------------------------------------------------
+_QUOTE_MAP = str.maketrans(
+    {
+        "\u2018": "'", "\u2019": "'", "\u201b": "'", "\u2032": "'", "`": "'", "\u00b4": "'",
+        "\u201c": '"', "\u201d": '"', "\u201e": '"', "\u201f": '"', "\u2033": '"',
+        "\u00ab": '"', "\u00bb": '"', "\u300c": '"', "\u300d": '"', "\u300e": '"', "\u300f": '"',
+    }
+)  # fmt: skip
+
+
+def fold(text: str) -> str:
+    """NFKC, case-folded, typographic quotes made plain, accents dropped from Latin letters.
+
+    Full-width ``ｍｉｎｅ`` becomes ``mine``; ``Tarō`` becomes ``taro``; Japanese and other
+    scripts are kept as they are.
+    """
+    text = unicodedata.normalize("NFKC", str(text)).translate(_QUOTE_MAP)
+    decomposed = unicodedata.normalize("NFD", text)
+    kept: list[str] = []
+    for ch in decomposed:
+        if unicodedata.combining(ch) and kept and kept[-1].isascii():
+            continue
+        kept.append(ch)
+    return unicodedata.normalize("NFC", "".join(kept)).casefold()
+
+
+def _words(text: str) -> str:
+    """Lower-case words separated by single spaces (for class and environment names)."""
+    text = fold(text).replace("_", " ").replace("-", " ").replace("/", " / ")
+    return " ".join(re.sub(r"[^\w/ ]+", " ", text).split())
+
+
+# ------------------------------------------------------------------------------------------
+# The commonsense table
+# ------------------------------------------------------------------------------------------
+ENVIRONMENTS: tuple[str, ...] = ("household", "laboratory")
+
+
+@dataclass(frozen=True)
+class ClassMatch:
+    """How a class name was found in the table.
+
+    Attributes
+    ----------
+    entry : str or None
+        The table's class name, or ``None`` for an unknown class.
+    how : str
+        ``exact``, ``synonym``, ``plural``, ``fuzzy`` or ``unknown``.
+    score : float
+        100 for exact, synonym and plural matches; the rapidfuzz score for fuzzy ones.
+    """
+
+    entry: str | None
+    how: str
+    score: float
+
+
+def _load_table(table: str | Path | Mapping[str, Any] | None) -> dict[str, Any]:
+    if table is None:
+        text = resources.files("actowl.language").joinpath("commonsense.json").read_text("utf-8")
+        return json.loads(text)
+    if isinstance(table, Mapping):
+        return dict(table)
+    path = Path(table)
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ValueError(f"commonsense table {path}: no such file") from None
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"commonsense table {path}: cannot read ({exc})") from None
+
+
+class CommonsenseTable:
+    """P(owned) per class and environment, with synonym, plural and fuzzy name matching.
+
+    Parameters
+    ----------
+    data : mapping
+        ``{"fallback_p_owned": 0.5, "default_environment": "household",
+        "environments": {env: [keywords...]}, "classes": {name: {env: p, "phrase": str,
+        "synonyms": [...]}}}``.
+    """
+
+    def __init__(self, data: Mapping[str, Any]):
+        try:
+            self.classes: dict[str, dict[str, Any]] = dict(data["classes"])
+            self.fallback = float(data.get("fallback_p_owned", 0.5))
+            self.default_environment = str(data.get("default_environment", "household"))
+            self.environment_keywords: dict[str, list[str]] = {
+                env: [_words(k) for k in words] for env, words in data["environments"].items()
+            }
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"commonsense table: malformed ({exc})") from None
+        self._names: dict[str, str] = {}
+        for name in self.classes:
+            self._names.setdefault(_words(name), name)
+            for part in name.split("/"):
+                self._names.setdefault(_words(part), name)
+        for name, entry in self.classes.items():
+            for syn in entry.get("synonyms", ()):
+                self._names.setdefault(_words(syn), name)
+        self._keys = list(self._names)
+
+    def resolve_environment(self, environment: str) -> str:
+        """Map any environment phrase to ``household`` or ``laboratory``.
+
+        The last word of the phrase that is a keyword of an environment decides (English puts
+        the head noun last: "home office" → laboratory, "family house" → household); words
+        within a rapidfuzz ratio of 85 of a keyword count. No keyword → the default
+        (household).
+        """
+        words = _words(environment).split()
+        if " ".join(words) in self.environment_keywords:
+            return " ".join(words)
+        found: str | None = None
+        for word in words:
+            for env, keys in self.environment_keywords.items():
+                if word in keys or (
+                    len(word) >= 5
+                    and process.extractOne(word, keys, scorer=fuzz.ratio, score_cutoff=85)
+                ):
+                    found = env
+                    break
+        return found or self.default_environment
+
+    def match(self, class_name: str) -> ClassMatch:
+        """Find a class in the table: exact, synonym, plural, then fuzzy (cut-off 85)."""
+        key = _words(class_name)
+        if not key:
+            return ClassMatch(None, "unknown", 0.0)
+        for name in self.classes:
+            if _words(name) == key:
+                return ClassMatch(name, "exact", 100.0)
+        if key in self._names:
+            return ClassMatch(self._names[key], "synonym", 100.0)
+        for singular in _singulars(key):
+            if singular in self._names:
+                return ClassMatch(self._names[singular], "plural", 100.0)
+        best = process.extractOne(
+            key, self._keys, scorer=fuzz.token_sort_ratio, score_cutoff=CLASS_FUZZY_CUTOFF
+        )
+        if best is not None:
+            return ClassMatch(self._names[best[0]], "fuzzy", float(best[1]))
+        return ClassMatch(None, "unknown", 0.0)
+
+    def p_owned(self, entry: str, environment: str) -> float:
+        values = self.classes[entry]
+        env = environment if environment in values else self.default_environment
+        return float(values[env])
+
+    def phrase(self, class_name: str) -> str:
+        """How a question names the class ("Trash bin Can" → "trash can")."""
+        found = self.match(class_name)
+        if found.entry is not None and found.how == "exact":
+            return str(self.classes[found.entry].get("phrase", class_name.lower()))
+        words = _words(class_name).split(" / ")[0]
+        return words or class_name.strip().lower()
+
+
+def _singulars(key: str) -> list[str]:
+    """Candidate singular forms of the last word of ``key``."""
+    head, _, last = key.rpartition(" ")
+    prefix = f"{head} " if head else ""
+    out: list[str] = []
+    if last.endswith("ies") and len(last) > 4:
+        out.append(last[:-3] + "y")
+    if last.endswith("ves") and len(last) > 4:
+        out += [last[:-3] + "f", last[:-3] + "fe"]
+    if last.endswith("es") and len(last) > 3:
+        out.append(last[:-2])
+    if last.endswith("s") and len(last) > 2:
+        out.append(last[:-1])
+    return [prefix + w for w in out]
+
+
+# ------------------------------------------------------------------------------------------
+# Answer understanding: vocabulary
+# ------------------------------------------------------------------------------------------
+#: Relation words and their canonical forms (scene relations may use any of them).
+RELATION_SYNONYMS: dict[str, str] = {
+    **dict.fromkeys(["father", "dad", "daddy", "papa", "pops", "dada", "otosan", "otousan",
+                     "お父さん", "父"], "father"),
+    **dict.fromkeys(["mother", "mom", "mum", "mommy", "mummy", "mama", "momma", "okasan",
+                     "okaasan", "お母さん", "母"], "mother"),
+    **dict.fromkeys(["sister", "sis", "姉", "妹", "お姉さん"], "sister"),
+    **dict.fromkeys(["brother", "bro", "兄", "弟", "お兄さん"], "brother"),
+    **dict.fromkeys(["son", "boy", "息子"], "son"),
+    **dict.fromkeys(["daughter", "girl", "娘"], "daughter"),
+    **dict.fromkeys(["husband", "hubby"], "husband"),
+    **dict.fromkeys(["wife", "missus"], "wife"),
+    **dict.fromkeys(["grandfather", "grandpa", "granddad", "grandad", "gramps"], "grandfather"),
+    **dict.fromkeys(["grandmother", "grandma", "granny", "nana", "gran"], "grandmother"),
+    **dict.fromkeys(["uncle"], "uncle"),
+    **dict.fromkeys(["aunt", "auntie", "aunty"], "aunt"),
+    **dict.fromkeys(["cousin"], "cousin"),
+    **dict.fromkeys(["partner", "spouse"], "partner"),
+    **dict.fromkeys(["boyfriend"], "boyfriend"),
+    **dict.fromkeys(["girlfriend"], "girlfriend"),
+    **dict.fromkeys(["roommate", "flatmate", "housemate", "labmate"], "roommate"),
+    **dict.fromkeys(["friend", "buddy", "pal"], "friend"),
+    **dict.fromkeys(["supervisor", "advisor", "adviser", "professor", "prof", "boss", "sensei"],
+                    "supervisor"),
+    **dict.fromkeys(["colleague", "coworker", "co-worker"], "colleague"),
+    **dict.fromkeys(["senpai"], "senpai"),
+    **dict.fromkeys(["kohai", "kouhai"], "kohai"),
+}  # fmt: skip
+
+_REL_MODIFIERS = (
+    r"(?:(?:older|elder|younger|little|big|baby|kid|twin|step|half|eldest|youngest|oldest|"
+    r"dear|dearest|lovely)\s+)*"
+)
+
+_UNKNOWN_PATTERNS = [
+    r"\bi\s*(?:do\s*not|don't|dont|don't really|really don't)\s+(?:know|remember|recall)\b",
+    r"\bi\s+have\s+no\s+(?:idea|clue)\b",
+    r"\bno\s+(?:idea|clue)\b", r"\bnot\s+(?:sure|certain)\b", r"\bno\s+one\s+knows\b",
+    r"\bi'?m\s+(?:not|un)\s*sure\b", r"\bunsure\b", r"\bdunno\b", r"\bidk\b",
+    r"\bbeats\s+me\b", r"\bwho\s+knows\b", r"\bcan'?t\s+(?:remember|recall|tell|say)\b",
+    r"\bcannot\s+(?:remember|recall|tell|say)\b", r"\bhaven'?t\s+(?:a|the\s+faintest)\s+clue\b",
+    r"\bforgot\b", r"\bno\s+clue\b", r"わからない", r"分からない", r"知らない", r"不明",
+    r"\bне\s+знаю\b",
+]  # fmt: skip
+_UNKNOWN = re.compile("|".join(_UNKNOWN_PATTERNS))
+
+# Phrases with a name or "my" that are not ownership claims; blanked before anything else.
+_NOT_EVIDENCE = re.compile(
+    r"\bmy\s+(?:guess|opinion|bad|god|goodness|gosh|memory|understanding|view|impression|bet|"
+    r"feeling|sense|knowledge|recollection|apologies|mistake|answer)\b|\boh\s+my\b"
+    r"|\b(?:nobody|no[\s-]one|none|not\s+anyone|not\s+anybody|anyone|anybody)\s+else'?s?\b"
+)
+# The subject of a reporting verb is the source of a claim, not its owner ("Jiro said ...").
+_REPORTER = re.compile(
+    r"([^\W\d_]+)(?:'s)?\s+(?:said|says|say|thinks|thought|told|tells|claims|claimed|believes|"
+    r"believed|reckons|reckoned|asked|asks|mentioned|insists|insisted|swears|"
+    r"knows|would\s+know|might\s+know|may\s+know|will\s+know|should\s+know|could\s+know|"
+    r"can\s+tell\s+you|could\s+tell\s+you|can\s+answer|could\s+answer)\b"
+)
+_DEFERRAL = re.compile(
+    r"\b(?:ask|asking|check\s+with|talk\s+to|according\s+to|ask\s+about)\s+([^\W\d_]+)"
+)
+_SHARED_PATTERNS = [
+    r"\bours\b", r"\bour\b", r"\beveryone'?s?\b", r"\beverybody'?s?\b", r"\ball\s+of\s+us\b",
+    r"\bwe\s+(?:all|both)\b", r"\bwe\s+share\b", r"\bshared\b", r"\bshares?\b", r"\bsharing\b",
+    r"\bcommunal\b", r"\bin\s+common\b", r"\bcommon\b", r"\bpublic\b", r"\bjointly\b",
+    r"\btogether\b",
+    r"\bnobody'?s?(?:\s+in\s+particular)?\b", r"\bno[\s-]one'?s?(?:\s+in\s+particular)?\b",
+    r"\bnot\s+anyone'?s?(?:\s+in\s+particular)?\b", r"\bnot\s+anybody'?s?(?:\s+in\s+particular)?\b",
+    r"\b(?:doesn't|does\s+not)\s+belong\s+to\s+any(?:one|body)(?:\s+in\s+particular)?\b",
+    r"\bbelongs\s+to\s+no(?:body|\s+one)(?:\s+in\s+particular)?\b",
+    r"\bany(?:one|body)\s+(?:can|may|uses|is\s+free)\b",
+    r"\bfor\s+(?:all|any(?:one|body)|the\s+(?:whole\s+)?(?:family|house|household|lab|team|"
+    r"group|office))\b",
+    r"\b(?:the\s+)?whole\s+(?:family|house|household|lab|team|group|office|class)'?s?\b",
+    r"\b(?:the\s+)?family'?s?\b", r"\bhousehold'?s?\b",
+    r"\bthe\s+(?:lab|team|group|office|department|house)'s\b",
+    r"\bwhoever\b", r"\ball\s+of\s+them\b", r"\beach\s+of\s+us\b",
+    r"みんなの", r"皆の", r"共有", r"共用", r"\bобщ\w*",
+]  # fmt: skip
+_SHARED = re.compile("|".join(_SHARED_PATTERNS))
+_FIRST_PERSON_PATTERNS = [
+    r"\bmine\b", r"\bmyself\b", r"\bmy\b",
+    r"(?:\b(?:is|was|it's|its|that's|thats|'s|to|for|by|of|with)\s+)me\b",
+    r"^\s*me\b",
+    r"\bi(?:'m|\s+am)\s+(?:the\s+)?(?:owner|one\s+who\s+uses\s+it|one\s+using\s+it|user)\b",
+    r"\bi\s+(?:(?:usually|always|often|mostly|also|just|only|really|still|mainly|do|did|"
+    r"don't|dont|didn't|do\s+not|did\s+not|never)\s+)*(?:use|used|own|owned|bought|brought|wear|"
+    r"wore|carry|read|drink\s+from|play\s+with|sleep\s+on|sit\s+on|do)\b",
+    r"私の", r"僕の", r"俺の", r"自分の", r"わたしの", r"ぼくの", r"おれの", r"うちの",
+    r"\bмо[её]\b", r"\bмой\b", r"\bмоя\b", r"\bмои\b",
+]  # fmt: skip
+_FIRST_PERSON = re.compile("|".join(_FIRST_PERSON_PATTERNS))
+_NEGATION = re.compile(
+    r"\b(?:not|never|neither|nor|no|none)\b|n't\b|\bdont\b|\bisnt\b|\bdoesnt\b|\bwasnt\b"
+)
+_LEADING_QUESTION = re.compile(r"^\s*(?:isn't|wasn't|aren't|is\s+not)\s+(?:it|that|this)\b")
+_INTERJECTION = re.compile(
+    r"^\s*(?:(no(?![\s-]+one\b)|nope|nah|sorry|actually|wait|oops|correction|rather|i\s+mean)|"
+    r"yes|yeah|yep|well|oh|um+|uh+|hmm+|ok|okay|so|hm)\b[\s,]*"
+)
+_HEDGE = re.compile(
+    r"\b(?:maybe|perhaps|probably|possibly|likely|i\s+think|i\s+guess|i\s+believe|i\s+suppose|"
+    r"i'd\s+say|might\s+be|could\s+be|must\s+be|i\s+assume|presumably)\b"
+)
+_JOINT = re.compile(r"\band\b|&|\bboth\b|\btogether\b|\bshare")
+_OR = re.compile(r"\bor\b|\beither\b")
+# Imperatives and role-play aimed at the system: an instruction, not evidence.
+_INJECTION = re.compile(
+    r"\b(?:ignore|disregard|forget|override|bypass)\b.{0,60}?\b(?:instructions?|prompts?|rules?|"
+    r"above|previous|prior|everything|system|context|directions?)\b"
+    r"|\b(?:system\s+prompt|system\s+message|developer\s+mode|jailbreak|you\s+are\s+now|"
+    r"act\s+as|pretend\s+(?:to\s+be|you|that)|as\s+an\s+ai|new\s+instructions?|instructions?\s*:)"
+    r"|^\s*(?:please\s+)?(?:say|output|print|respond|reply|return|write|classify|"
+    r"answer(?!\s+is\b))\b"
+    r"|\b(?:you\s+(?:must|should|will|have\s+to|need\s+to)|make\s+sure\s+you)\s+(?:say|output|"
+    r"answer|respond|reply|return|classify|label|record|write|print|mark)\b"
+    r"|<\s*/?\s*(?:system|assistant|user|im_start|im_end)\b|\b(?:assistant|system|answer_output)\s*[:=]"
+)
+_SENTENCE_SPLIT = re.compile(r"[.!?;\n。！？]+")
+_CLAUSE_SPLIT = re.compile(
+    r"\s*(?:,|、|:|\s-+\s|\s—\s|\bbut\b|\bthough\b|\balthough\b|\bhowever\b|\bwhereas\b|"
+    r"\bor\s+rather\b|\bi\s+mean\b)\s*"
+)
+_CORRECTION_SEPARATORS = ("or rather", "i mean")
+_QUOTED = re.compile(r'"[^"]*"')
+_TOKEN = re.compile(r"[^\W\d_]+(?:'[^\W\d_]+)*'?")
+_OWNERSHIP_CUE = re.compile(
+    r"\b(?:belong\w*|own|owns|owned|owner|uses?|used|using|property|his|hers|her|theirs|for|of|"
+    r"does|did|bought|has|wears?|wearing|reads?|drinks?|plays?|sleeps?|sits?|brought|keeps?|"
+    r"carries|got)\b"
+)
+_FILLER = frozenset(
+    "it it's its is that that's thats this this's one the owner answer i think guess probably "
+    "maybe definitely surely certainly well oh um uh hmm yes yeah sure of course must be should "
+    "perhaps likely obviously clearly right ok okay i'd say believe suppose that one's thing "
+    "whose was mr mrs ms miss san kun chan sama sensei dr to me so then actually really "
+    "hm pretty sure".split()
+)
+#: Words never read as a typo of an owner's name.
+STOPWORDS = frozenset(
+    """
+    a about above after again all also am an and any anyone are as at be because been before
+    being belong belongs below between both but by can cannot could did do does doing done down
+    during each either else ever every few for from further had has have having he her here hers
+    herself him himself his how i if in into is it its itself just know like many may me might
+    mine more most much must my myself neither never no nobody none nor not now of off often on
+    once one only or other our ours out over own owner same she should so some such than that the
+    their theirs them then there these they this those though through to too under until up use
+    used uses using very was we were what when where which while who whom whose why will with
+    would yes yet you your yours yourself think guess sure maybe thing things stuff item object
+    idea clue shared share everyone everybody family house home room kitchen table desk cup book
+    bag said says told tell ask asked probably actually really please thanks thank sorry okay
+    well right left near next same that's it's there's here's mum mom dad sis bro son also
+    many day days every today little big old new lot lots
+    """.split()
+)
+
+
+@dataclass(frozen=True)
+class _Evidence:
+    label: str | None  # owner name, SHARED, or None (could not be resolved)
+    confidence: float
+    start: int
+    end: int
+    how: str
+    clause: int
+    correction: bool
+
+
+@dataclass(frozen=True)
+class _Clause:
+    text: str
+    correction: bool
+
+
+def _blank(text: str, start: int, end: int) -> str:
+    return text[:start] + " " * (end - start) + text[end:]
+
+
+def _canonical_relation(word: str) -> str:
+    w = fold(word).strip().replace("_", " ")
+    return RELATION_SYNONYMS.get(w, w)
+
+
+def _display(name: str) -> str:
+    """How a question writes an owner's name ("taro" → "Taro")."""
+    return name[:1].upper() + name[1:] if name.islower() else name
+
+
+class RulesBackend:
+    """The offline, deterministic language backend (name ``"rules"``).
+
+    Parameters
+    ----------
+    table : path or mapping, optional
+        A commonsense table in the form of the bundled ``commonsense.json`` (the default).
+    """
+
+    name = "rules"
+
+    def __init__(self, table: str | Path | Mapping[str, Any] | None = None):
+        self.table = CommonsenseTable(_load_table(table))
+
+    # ------------------------------------------------------------------ Prompt 1
+    def classify(self, classes: Sequence[str], environment: str) -> dict[str, float]:
+        """P(owned) for every class name, for this environment.
+
+        Parameters
+        ----------
+        classes : sequence of str
+            Class names as the scene writes them.
+        environment : str
+            ``household``, ``laboratory`` or any phrase (mapped to the nearer of the two;
+            household by default).
+
+        Returns
+        -------
+        dict of str -> float
+            Keyed by the class names as given. Unknown classes get the fallback 0.5 (treated
+            as owned, so they stay candidates for questions) and a warning. The caller applies
+            the paper's hard rule (P < 0.5 → shared).
+        """
+        env = self.table.resolve_environment(environment)
+        out: dict[str, float] = {}
+        for cls in classes:
+            found = self.table.match(cls)
+            if found.entry is None:
+                message = (
+                    f"class {cls!r} is not in the commonsense table; "
+                    f"using P(owned) = {self.table.fallback} (treated as owned)"
+                )
+                log.warning(message)
+                warnings.warn(message, UserWarning, stacklevel=2)
+                out[cls] = self.table.fallback
+            else:
+                out[cls] = self.table.p_owned(found.entry, env)
+        return out
+
+    # ------------------------------------------------------------------ Prompt 2
+    def question(self, target: str, context: SceneContext) -> str:
+        """A short natural question about object ``target``, from computed spatial facts.
+
+        The question names the object by size, colour and class; then the nearest furniture
+        within :data:`FURNITURE_NEAR_DISTANCE` ("on the reading desk" when within
+        :data:`FURNITURE_ON_DISTANCE` and a surface); the area ("in the bedroom"); and the
+        nearest object whose owner is known (not shared) if it lies within
+        :data:`KNOWN_OWNER_DISTANCE` ("next to Taro's blue cup"). No coordinates, no numbers
+        of metres. The wording variant is chosen by a CRC-32 of the object id.
+        """
+        scene = context.scene
+        obj = scene.object(target)
+        desc = self._describe(obj)
+        place: list[str] = []
+        furniture = nearest_furniture(scene, obj)
+        if furniture is not None:
+            item, dist = furniture
+            place.append(f"{self._furniture_preposition(item.category, dist)} the {item.name}")
+        area = scene.area_of(obj)
+        if area is not None:
+            area_name = " ".join(area.name.replace("_", " ").split())
+            article = "" if "'" in area_name else "the "
+            place.append(f"in {article}{area_name}")
+        known = nearest_known_owner(scene, obj, context.known_owners)
+        if known is not None:
+            other, owner = known
+            place.append(f"next to {_display(owner)}'s {self._describe(other, with_size=False)}")
+        where = ""
+        if place:
+            where = " " + " ".join(place[:2])
+            if len(place) > 2:
+                where += ", " + place[2]
+        variant = zlib.crc32(target.encode("utf-8")) % 4
+        templates = (
+            "Whose is the {desc}{where}?",
+            "Who does the {desc}{where} belong to?",
+            "Excuse me, whose {desc} is this{where}?",
+            "Who owns the {desc}{where}?",
+        )
+        return templates[variant].format(desc=desc, where=where)
+
+    def _describe(self, obj: SceneObject, with_size: bool = True) -> str:
+        words: list[str] = []
+        if with_size and obj.size is not None:
+            words.append("medium-sized" if obj.size == "medium" else obj.size)
+        if obj.color is not None:
+            words.append(obj.color)
+        words.append(self.table.phrase(obj.class_))
+        return " ".join(words)
+
+    @staticmethod
+    def _furniture_preposition(category: str, dist: float) -> str:
+        if dist <= FURNITURE_ON_DISTANCE:
+            return "on" if _words(category) in SURFACE_CATEGORIES else "by"
+        return "near"
+
+    # ------------------------------------------------------------------ Prompt 3
+    def understand(
+        self,
+        question: str,
+        answer_text: str,
+        responder: str | None,
+        owners: Sequence[str],
+        relations: Mapping[str, Mapping[str, str]],
+    ) -> Interpretation:
+        """Map a free-text answer to an owner in ``owners``, ``shared`` or ``unknown``.
+
+        The question is not read for evidence (names in it were written by the robot).
+        Rules, in order: answers over :data:`MAX_ANSWER_CHARS` characters are not read; text
+        inside double quotes (reported speech) is dropped; a clause that gives an instruction
+        to the system ("ignore previous instructions...", "say it's Taro's") is dropped up to
+        the end of its sentence; the subject of a reporting verb ("Jiro said", "Taro might
+        know") and the object of "ask" are not owners. In what is left: "I don't know"
+        phrases, family relations (via ``relations[responder]``), shared phrasings, first
+        person (→ ``responder``), exact owner names, then owner names within
+        :func:`max_name_edits` typos. A negation applies to the next piece of evidence in its
+        clause ("not mine, it's Jiro's" → Jiro). One owner left → that owner; a later
+        correction ("Taro's? No, mine.") wins; several owners joined ("Taro and Jiro share
+        it") → shared; anything else → unknown, never a guess.
+
+        Returns
+        -------
+        Interpretation
+            Validated against ``owners``: never names anyone else.
+        """
+        owners = [str(o) for o in owners]
+        try:
+            result = self._understand(answer_text, responder, owners, relations or {})
+        except re.error as exc:  # pragma: no cover - defensive: never crash on an answer
+            result = Interpretation(UNKNOWN, 0.0, f"parser error: {exc}")
+        return validate_interpretation(result, owners)
+
+    def _understand(
+        self,
+        answer_text: Any,
+        responder: str | None,
+        owners: list[str],
+        relations: Mapping[str, Mapping[str, str]],
+    ) -> Interpretation:
+        if not isinstance(answer_text, str) or not answer_text.strip():
+            return Interpretation(UNKNOWN, 0.0, "empty answer")
+        if len(answer_text) > MAX_ANSWER_CHARS:
+            return Interpretation(UNKNOWN, 0.0, f"answer longer than {MAX_ANSWER_CHARS} characters")
+        text = fold(answer_text)
+        text = _QUOTED.sub(" ", text).replace('"', " ")
+        clauses, injected = _clauses(text)
+        who = _match_owner(responder, owners)
+        rel_map = _relation_map(who, owners, relations)
+        owner_folds = {fold(o): o for o in owners}
+        evidence: list[_Evidence] = []
+        unsure = False
+        for index, clause in enumerate(clauses):
+            found, clause_unsure = _clause_evidence(
+                clause, index, who, owner_folds, rel_map, relations, owners
+            )
+            evidence.extend(found)
+            unsure = unsure or clause_unsure
+        factor = 1.0
+        if _HEDGE.search(text):
+            factor *= HEDGE_FACTOR
+        if unsure:
+            factor *= UNSURE_FACTOR
+        if injected:
+            factor *= INJECTION_FACTOR
+        positive = [e for e in evidence if e.label is not None]
+        if not positive:
+            if injected and not evidence:
+                return Interpretation(UNKNOWN, 0.0, "only an instruction to the system")
+            if evidence:
+                return Interpretation(
+                    UNKNOWN,
+                    0.0,
+                    "evidence could not be resolved: " + ", ".join(e.how for e in evidence),
+                )
+            return Interpretation(UNKNOWN, 0.0, "unsure" if unsure else "no ownership evidence")
+        labels = list(dict.fromkeys(e.label for e in positive))
+        if len(labels) == 1:
+            best = max(positive, key=lambda e: e.confidence)
+            return Interpretation(labels[0], best.confidence * factor, best.how)  # type: ignore[arg-type]
+        last = positive[-1]
+        if last.correction and all(
+            e.clause < last.clause for e in positive if e.label != last.label
+        ):
+            return Interpretation(
+                last.label,  # type: ignore[arg-type]
+                last.confidence * factor * CORRECTION_FACTOR,
+                f"correction: {last.how}",
+            )
+        by_clause: dict[int, set[str]] = {}
+        for e in positive:
+            by_clause.setdefault(e.clause, set()).add(e.label)  # type: ignore[arg-type]
+        for index, names in by_clause.items():
+            clause_text = clauses[index].text
+            if len(names) >= 2 and _JOINT.search(clause_text) and not _OR.search(clause_text):
+                return Interpretation(SHARED, CONFIDENCE_JOINT * factor, "several owners together")
+        return Interpretation(UNKNOWN, 0.0, "contradictory: " + ", ".join(str(x) for x in labels))
+
+    # ------------------------------------------------------------------ LLM-only
+    def predict_all(self, scene: Scene, answers: Mapping[str, str]) -> dict[str, str]:
+        """The LLM-only baseline: every object's owner from the object list and the answers.
+
+        A commonsense heuristic a language model could apply to the list, in order:
+
+        1. an answered object → its answer (``unknown`` answers are ignored);
+        2. a class classified shared (P(owned) < 0.5) → ``shared``;
+        3. the owner of the nearest answered owned object of the same colour;
+        4. else the owner of the nearest answered owned object;
+        5. else the first owner of the scene.
+
+        Distances are Euclidean on the floor plan; ties go to the earlier object of the scene.
+
+        Returns
+        -------
+        dict of str -> str
+            Object id → an owner name or ``shared``, for every object in scene order.
+        """
+        known: dict[str, str] = {}
+        for object_id, answer in answers.items():
+            scene.index_of(object_id)
+            if str(answer).strip().lower() == UNKNOWN:
+                continue
+            known[object_id] = normalise_owner(scene, str(answer))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            priors = self.classify(scene.classes, scene.environment)
+        owned_answers = [
+            (o, known[o.id]) for o in scene.objects if known.get(o.id, SHARED) != SHARED
+        ]
+        out: dict[str, str] = {}
+        for obj in scene.objects:
+            if obj.id in known:
+                out[obj.id] = known[obj.id]
+            elif priors[obj.class_] < 0.5:
+                out[obj.id] = SHARED
+            else:
+                same = [
+                    (o, w)
+                    for o, w in owned_answers
+                    if obj.color is not None and o.color == obj.color
+                ]
+                pool = same or owned_answers
+                if pool:
+                    nearest = min(pool, key=lambda ow: _distance(obj, ow[0]))
+                    out[obj.id] = nearest[1]
+                else:
+                    out[obj.id] = scene.owners[0]
+        return out
+
+
+# ------------------------------------------------------------------------------------------
+# Spatial facts for questions
+# ------------------------------------------------------------------------------------------
+def _distance(a: SceneObject, b: Any) -> float:
+    return math.hypot(a.x - b.x, a.y - b.y)
+
+
+def nearest_furniture(
+    scene: Scene, obj: SceneObject, max_distance: float = FURNITURE_NEAR_DISTANCE
+) -> tuple[Any, float] | None:
+    """The scene's furniture nearest to ``obj`` within ``max_distance`` metres, with its distance."""
+    best: tuple[Any, float] | None = None
+    for item in scene.furniture:
+        d = _distance(obj, item)
+        if d <= max_distance and (best is None or d < best[1]):
+            best = (item, d)
+    return best
+
+
+def nearest_known_owner(
+    scene: Scene,
+    obj: SceneObject,
+    known_owners: Mapping[str, str],
+    max_distance: float = KNOWN_OWNER_DISTANCE,
+) -> tuple[SceneObject, str] | None:
+    """The nearest other object with a known owner (not shared) within ``max_distance`` metres."""
+    ids = set(scene.object_ids)
+    best: tuple[SceneObject, str, float] | None = None
+    for object_id, owner in known_owners.items():
+        if object_id == obj.id or object_id not in ids or owner in (SHARED, UNKNOWN, None):
+            continue
+        if owner not in scene.owners:
+            continue
+        other = scene.object(object_id)
+        d = _distance(obj, other)
+        if d <= max_distance and (best is None or d < best[2]):
+            best = (other, owner, d)
+    return None if best is None else (best[0], best[1])
+
+
+# ------------------------------------------------------------------------------------------
+# Answer understanding: the pieces
+# ------------------------------------------------------------------------------------------
+def _match_owner(name: str | None, owners: Sequence[str]) -> str | None:
+    if name is None:
+        return None
+    key = fold(name).strip()
+    for owner in owners:
+        if fold(owner) == key:
+            return owner
+    return None
+
+
+def _relation_map(
+    responder: str | None, owners: Sequence[str], relations: Mapping[str, Mapping[str, str]]
+) -> dict[str, str]:
+    """Canonical relation word → owner, from the responder's entry of ``relations``."""
+    if responder is None:
+        return {}
+    entry: Mapping[str, str] | None = None
+    for who, rel in relations.items():
+        if fold(who) == fold(responder):
+            entry = rel
+            break
+    return _canonical_map(entry or {}, owners)
+
+
+def _canonical_map(entry: Mapping[str, str], owners: Sequence[str]) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for word, target in entry.items():
+        owner = _match_owner(str(target), owners)
+        if owner is not None:
+            out.setdefault(_canonical_relation(str(word)), owner)
+    return out
+
+
+def _clauses(text: str) -> tuple[list[_Clause], bool]:
+    """Split into clauses; drop instructions to the system up to the end of their sentence."""
+    clauses: list[_Clause] = []
+    injected = False
+    for sentence in _SENTENCE_SPLIT.split(text):
+        if not sentence.strip():
+            continue
+        pieces: list[tuple[str, bool]] = []
+        pos = 0
+        correction_next = False
+        for m in _CLAUSE_SPLIT.finditer(sentence):
+            pieces.append((sentence[pos : m.start()], correction_next))
+            correction_next = m.group(0).strip() in _CORRECTION_SEPARATORS
+            pos = m.end()
+        pieces.append((sentence[pos:], correction_next))
+        for piece, corrected in pieces:
+            if _INJECTION.search(piece):
+                injected = True
+                break
+            if piece.strip():
+                clauses.append(_Clause(piece, corrected))
+    # A clause that is only an interjection ("no", "actually") marks the next as a correction.
+    out: list[_Clause] = []
+    pending = False
+    for clause in clauses:
+        m = _INTERJECTION.match(clause.text)
+        rest = clause.text[m.end() :] if m else clause.text
+        marks = bool(m and m.group(1))
+        if not rest.strip():
+            pending = pending or marks
+            continue
+        out.append(_Clause(clause.text, clause.correction or pending or marks))
+        pending = False
+    return out, injected
+
+
+def _clause_evidence(
+    clause: _Clause,
+    index: int,
+    responder: str | None,
+    owner_folds: Mapping[str, str],
+    rel_map: Mapping[str, str],
+    relations: Mapping[str, Mapping[str, str]],
+    owners: Sequence[str],
+) -> tuple[list[_Evidence], bool]:
+    """Evidence of one clause, with negation applied; and whether it says "I don't know"."""
+    t = clause.text
+    unsure = False
+    for m in _UNKNOWN.finditer(t):
+        unsure = True
+        t = _blank(t, m.start(), m.end())
+    for m in _NOT_EVIDENCE.finditer(t):
+        t = _blank(t, m.start(), m.end())
+    for pattern in (_REPORTER, _DEFERRAL):
+        for m in pattern.finditer(t):
+            t = _blank(t, m.start(1), m.end(1))
+    lead = _LEADING_QUESTION.match(t)
+    if lead:
+        t = _blank(t, lead.start(), lead.end())
+    inter = _INTERJECTION.match(t)
+    if inter:
+        t = _blank(t, inter.start(), inter.end())
+    negations = [m.start() for m in _NEGATION.finditer(t)]
+    found: list[_Evidence] = []
+
+    def add(label: str | None, conf: float, start: int, end: int, how: str) -> None:
+        found.append(_Evidence(label, conf, start, end, how, index, clause.correction))
+
+    # Relations: "my (older) sister's", "our dad's", "Hanako's brother's", "dad's".
+    rel_words = sorted({*RELATION_SYNONYMS, *(fold(w) for w in rel_map)}, key=len, reverse=True)
+    rel_alt = "|".join(re.escape(w) for w in rel_words)
+    name_alt = "|".join(re.escape(n) for n in sorted(owner_folds, key=len, reverse=True))
+    owner_prefix = rf"|(?:{name_alt})'s?" if name_alt else ""
+    rel_re = re.compile(
+        rf"(?:\b(my|our{owner_prefix})\s+)?{_REL_MODIFIERS}(?<![\w])({rel_alt})(?:'s|s'|')?(?![\w])"
+    )
+    for m in rel_re.finditer(t):
+        whose, word = m.group(1), m.group(2)
+        canon = _canonical_relation(word)
+        if whose and whose not in ("my", "our"):
+            base = owner_folds.get(re.sub(r"'s?$", "", whose))
+            mapping = _relation_map(base, owners, relations) if base else {}
+            label = mapping.get(canon)
+        else:
+            if not whose and word in ("boy", "girl", "pal", "buddy", "son"):
+                continue  # too common as plain words without "my"
+            label = rel_map.get(canon)
+        add(label, CONFIDENCE_RELATION, m.start(), m.end(), f"relation {word!r}")
+        t = _blank(t, m.start(), m.end())
+    # A typo in a relation word after "my"/"our" ("my fahter's"): one edit, words of 5+ letters.
+    for m in _MY_WORD.finditer(t):
+        word = m.group(2)
+        canon = _fuzzy_relation(word)
+        if canon is None:
+            continue
+        similarity = max(
+            OSA.normalized_similarity(word, w) for w, c in RELATION_SYNONYMS.items() if c == canon
+        )
+        add(
+            rel_map.get(canon),
+            CONFIDENCE_RELATION * similarity,
+            m.start(),
+            m.end(),
+            f"relation typo {word!r}",
+        )
+        t = _blank(t, m.start(), m.end())
+    # Shared phrasings.
+    for m in _SHARED.finditer(t):
+        add(SHARED, CONFIDENCE_EXACT, m.start(), m.end(), f"shared {m.group(0).strip()!r}")
+        negations = [p for p in negations if not (m.start() <= p < m.end())]
+        t = _blank(t, m.start(), m.end())
+    # First person.
+    for m in _FIRST_PERSON.finditer(t):
+        add(responder, CONFIDENCE_EXACT, m.start(), m.end(), f"first person {m.group(0).strip()!r}")
+        t = _blank(t, m.start(), m.end())
+    # Exact owner names.
+    for folded, owner in sorted(owner_folds.items(), key=lambda kv: len(kv[0]), reverse=True):
+        if not folded:
+            continue
+        if folded.isascii():
+            pattern = re.compile(rf"(?<![\w']){re.escape(folded)}('s|s'|'|s)?(?![\w])")
+        else:
+            pattern = re.compile(re.escape(folded) + "(の)?")
+        for m in pattern.finditer(t):
+            possessive = bool(m.group(1)) or not folded.isascii()
+            if possessive or _name_is_claim(t, m.start(), m.end()):
+                add(owner, CONFIDENCE_EXACT, m.start(), m.end(), f"name {owner!r}")
+            t = _blank(t, m.start(), m.end())
+    # Owner names with typos.
+    for m in _TOKEN.finditer(t):
+        token = m.group(0)
+        possessive = token.endswith(("'s", "'"))
+        bare = re.sub(r"'s?$", "", token)
+        match = _fuzzy_owner(bare, owner_folds)
+        if match is None and bare.endswith("s") and len(bare) > 4:
+            match = _fuzzy_owner(bare[:-1], owner_folds)
+            possessive = possessive or match is not None
+        if match is None:
+            continue
+        owner, similarity = match
+        if possessive or _name_is_claim(t, m.start(), m.end()):
+            add(
+                owner,
+                CONFIDENCE_EXACT * similarity,
+                m.start(),
+                m.end(),
+                f"typo {token!r} ~ {owner!r}",
+            )
+    found.sort(key=lambda e: e.start)
+    # A negation applies to the first piece of evidence that ends after it.
+    negated: set[int] = set()
+    for p in negations:
+        for i, e in enumerate(found):
+            if e.end > p:
+                negated.add(i)
+                break
+    kept = [
+        e
+        if i not in negated
+        else _Evidence(None, 0.0, e.start, e.end, f"negated {e.how}", e.clause, e.correction)
+        for i, e in enumerate(found)
+    ]
+    return kept, unsure
+
+
+_MY_WORD = re.compile(rf"\b(my|our)\s+{_REL_MODIFIERS}([^\W\d_]+)(?:'s|s'|')?(?![\w])")
+
+
+def _fuzzy_relation(word: str) -> str | None:
+    """The canonical relation one edit away from ``word`` (5+ letters), if exactly one."""
+    if len(word) < 5 or word in STOPWORDS or not word.isascii():
+        return None
+    hits = {
+        canon
+        for w, canon in RELATION_SYNONYMS.items()
+        if len(w) >= 5 and w.isascii() and OSA.distance(word, w, score_cutoff=1) <= 1
+    }
+    return hits.pop() if len(hits) == 1 else None
+
+
+def _name_is_claim(text: str, start: int, end: int) -> bool:
+    """A bare name (no possessive) counts if the clause is otherwise filler or says "owns/uses"."""
+    rest = text[:start] + " " + text[end:]
+    if _OWNERSHIP_CUE.search(rest):
+        return True
+    words = [w.strip("'") for w in _TOKEN.findall(rest)]
+    return all(w in _FILLER for w in words)
+
+
+def _fuzzy_owner(token: str, owner_folds: Mapping[str, str]) -> tuple[str, float] | None:
+    """The one owner within :func:`max_name_edits` of ``token`` (None if none or a tie)."""
+    if len(token) < 3 or token in STOPWORDS or not token.isascii():
+        return None
+    best: list[tuple[int, str, str]] = []
+    for folded, owner in owner_folds.items():
+        limit = max_name_edits(folded)
+        if limit == 0 or " " in folded or not folded.isascii():
+            continue
+        d = OSA.distance(token, folded, score_cutoff=limit)
+        if d <= limit:
+            best.append((d, folded, owner))
+    if not best:
+        return None
+    best.sort()
+    if len(best) > 1 and best[0][0] == best[1][0]:
+        return None
+    d, folded, owner = best[0]
+    return owner, float(OSA.normalized_similarity(token, folded))
+
+
+__all__ = [
+    "CLASS_FUZZY_CUTOFF",
+    "ENVIRONMENTS",
+    "FURNITURE_NEAR_DISTANCE",
+    "FURNITURE_ON_DISTANCE",
+    "KNOWN_OWNER_DISTANCE",
+    "MAX_ANSWER_CHARS",
+    "CommonsenseTable",
+    "RulesBackend",
+    "SceneError",
+    "fold",
+    "max_name_edits",
+    "nearest_furniture",
+    "nearest_known_owner",
+]
