@@ -19,7 +19,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.special import logsumexp
 
 from actowl.features import Features
 from actowl.model import (
@@ -32,6 +31,26 @@ from actowl.model import (
 )
 
 NO_ANSWER = -1
+
+
+def logsumexp(
+    a: np.ndarray, axis: int | None = None, b: np.ndarray | None = None, keepdims: bool = False
+) -> np.ndarray:
+    """log Σ exp(a) (optionally weighted by b) — a lean version of scipy's for the hot path.
+
+    All −∞ slices give −∞, never NaN.
+    """
+    a = np.asarray(a, dtype=float)
+    m = np.max(a, axis=axis, keepdims=True)
+    m = np.where(np.isfinite(m), m, 0.0)
+    e = np.exp(a - m)
+    if b is not None:
+        e = e * b
+    with np.errstate(divide="ignore"):
+        out = np.log(np.sum(e, axis=axis, keepdims=True)) + m
+    if keepdims:
+        return out
+    return out.squeeze(axis=axis) if axis is not None else out.reshape(())
 
 
 class FilterError(RuntimeError):
@@ -264,9 +283,42 @@ def object_table(spec: ModelSpec, state: ParticleState, obs: Observations, n: in
     -------
     array of shape (R, L, K)
     """
+    table, ks = _table(spec, state, obs, n)
+    if ks is None:
+        return table
+    full = np.full((state.n_particles, spec.n_concepts, spec.n_components), -np.inf)
+    full[:, :, ks] = table[:, :, 0]
+    return full
+
+
+def _table(
+    spec: ModelSpec, state: ParticleState, obs: Observations, n: int
+) -> tuple[np.ndarray, int | None]:
+    """T for object n, compact: shape (R, L, 1) with the fixed component, or (R, L, K)."""
     h = spec.hyper
+    k_fixed = int(obs.fixed_area[n]) if spec.use_position else -1
     table = log_concept_prior(state.n_l, float(state.n_assigned), h.gamma)[:, :, None]
-    if spec.use_position:
+    if spec.use_position and k_fixed >= 0:
+        k = k_fixed
+        table = (
+            table
+            + (np.log(state.n_lk[:, :, k] + h.lam / spec.n_components) - np.log(state.n_l + h.lam))[
+                :, :, None
+            ]
+        )
+        if spec.w_position != 0.0:
+            log_px = niw_log_predictive(
+                obs.positions[n],
+                state.n_k[:, k],
+                state.sx[:, k],
+                state.sxx[:, k],
+                spec.m0,
+                h.kappa0,
+                spec.v0,
+                h.nu0,
+            )
+            table = table + spec.w_position * log_px[:, None, None]
+    elif spec.use_position:
         table = table + log_component_given_concept(state.n_lk, state.n_l, h.lam)
         if spec.w_position != 0.0:
             log_px = niw_log_predictive(
@@ -285,12 +337,7 @@ def object_table(spec: ModelSpec, state: ParticleState, obs: Observations, n: in
     if w != NO_ANSWER and obs.answer_weight[n] != 0.0:
         log_pw = categorical_log_predictive(state.n_lw, h.beta)[:, :, w]
         table = table + obs.answer_weight[n] * log_pw[:, :, None]
-    k_fixed = obs.fixed_area[n]
-    if k_fixed >= 0:
-        mask = np.full(spec.n_components, -np.inf)
-        mask[k_fixed] = 0.0
-        table = table + mask
-    return np.asarray(table)
+    return np.asarray(table), (k_fixed if k_fixed >= 0 else None)
 
 
 def _move(
@@ -320,7 +367,7 @@ def _move(
 
 
 def _sample_cells(
-    rng: np.random.Generator, table: np.ndarray
+    rng: np.random.Generator, table: np.ndarray, k_fixed: int | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Sample one (l, k) cell per particle from softmax(table); also return logsumexp."""
     R, L, K = table.shape
@@ -330,6 +377,8 @@ def _sample_cells(
     cdf = np.cumsum(prob, axis=1)
     u = rng.random(R)[:, None] * cdf[:, -1:]
     cell = np.minimum((cdf < u).sum(axis=1), L * K - 1)
+    if k_fixed is not None:
+        return cell, np.full(R, k_fixed), lse
     return cell // K, cell % K, lse
 
 
@@ -341,8 +390,8 @@ def _step_inplace(
     n: int,
     resample: bool = True,
 ) -> tuple[ParticleState, StepInfo]:
-    table = object_table(spec, s, obs, n)
-    l, k, lse = _sample_cells(rng, table)
+    table, k_fixed = _table(spec, s, obs, n)
+    l, k, lse = _sample_cells(rng, table, k_fixed)
     if not np.any(np.isfinite(lse)):
         raise FilterError(f"every particle gives object #{n} zero probability; cannot go on")
     prev = normalised_weights(s.log_w)
@@ -416,8 +465,8 @@ def gibbs_sweep(
             continue
         _move(spec, s, obs, n, rows, s.C[:, n], s.I[:, n], -1.0)
         s = replace(s, n_assigned=s.n_assigned - 1)
-        table = object_table(spec, s, obs, n)
-        l, k, _ = _sample_cells(rng, table)
+        table, k_fixed = _table(spec, s, obs, n)
+        l, k, _ = _sample_cells(rng, table, k_fixed)
         _move(spec, s, obs, n, rows, l, k, +1.0)
         s.C[:, n] = l
         s.I[:, n] = k

@@ -15,10 +15,10 @@ W answer words.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import logsumexp
+from scipy.special import gammaln
 
-from actowl.filter import NO_ANSWER, ModelSpec, Observations, ParticleState
-from actowl.model import multihot_log_predictive, niw_log_predictive
+from actowl.filter import NO_ANSWER, ModelSpec, Observations, ParticleState, logsumexp
+from actowl.model import niw_log_predictive
 
 _CHUNK_ELEMENTS = 4_000_000
 
@@ -73,14 +73,7 @@ def _concept_logits_chunk(
         logits = logits + _position_term(spec, s, obs, idx, one_l, n_l)
 
     if spec.n_dims and spec.w_attribute != 0.0:
-        active = obs.active[idx]  # (A, M)
-        n_tok = obs.n_tokens[idx]  # (A,)
-        valid = (active < spec.n_dims).astype(float)  # (A, M)
-        counts = np.moveaxis(s.n_ld[:, :, active], 1, 2)  # (R, A, L, M)
-        counts = counts - one_l[..., None] * valid[None, :, None, :]
-        tok = s.tok_l[:, None, :] - one_l * n_tok[None, :, None]
-        log_po = multihot_log_predictive(counts, tok, n_tok[None, :, None], spec.n_dims, h.alpha)
-        logits = logits + spec.w_attribute * np.where(n_tok[None, :, None] > 0, log_po, 0.0)
+        logits = logits + spec.w_attribute * _attribute_term(spec, s, obs, idx, c_a, one_l)
 
     if with_answer:
         w_a = obs.answers[idx]
@@ -94,6 +87,44 @@ def _concept_logits_chunk(
             weight = np.where(answered, obs.answer_weight[idx], 0.0)
             logits = logits + weight[None, :, None] * log_pw
     return logits
+
+
+def _attribute_term(
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    c_a: np.ndarray,
+    one_l: np.ndarray,
+) -> np.ndarray:
+    """log p(o_a | concept l without a), shape (R, A, L) (:func:`multihot_log_predictive`).
+
+    Computed for every concept from the full counts, then corrected at l = C_a, the one
+    concept whose counts contain a itself: the big (R, A, L, M) gather needs no logs.
+    """
+    h = spec.hyper
+    D = spec.n_dims
+    active = obs.active[idx]  # (A, M)
+    n_tok = obs.n_tokens[idx].astype(float)  # (A,)
+    valid = (active < D).astype(float)
+    log_c = np.log(h.alpha + s.n_ld)  # (R, L, D + 1); the padding column gives log 1 = 0
+    act_sum = np.moveaxis(log_c[:, :, active].sum(axis=3), 1, 2)  # (R, A, L)
+    big_a = s.tok_l + h.alpha * D  # (R, L)
+    out = gammaln(n_tok + 1.0)[None, :, None] + act_sum
+    out = out - (gammaln(big_a[:, None, :] + n_tok[None, :, None]) - gammaln(big_a)[:, None, :])
+    # correction at the object's own concept
+    rows = np.arange(s.n_particles)[:, None]
+    own_counts = (
+        s.n_ld[rows[:, :, None], c_a[:, :, None], active[None, :, :]] - valid[None]
+    )  # (R, A, M)
+    own_a = big_a[rows, c_a] - n_tok[None, :]  # (R, A)
+    own = (
+        gammaln(n_tok + 1.0)[None, :]
+        + np.log(h.alpha + own_counts).sum(axis=2)
+        - (gammaln(own_a + n_tok[None, :]) - gammaln(own_a))
+    )
+    out = out * (1.0 - one_l) + own[:, :, None] * one_l
+    return np.where(n_tok[None, :, None] > 0, out, 0.0)
 
 
 def _position_term(
