@@ -213,6 +213,7 @@ def test_good_reply_is_parsed_and_request_is_well_formed(server: ScriptedServer)
     body = server.requests[0]
     assert body["model"] == "test-model"
     assert body["temperature"] == 0.0
+    assert body["max_tokens"] == 32 and body["stop"] == ["\n\n"]
     assert [m["role"] for m in body["messages"]] == ["system", "user"]
     user = body["messages"][1]["content"]
     assert 'Responding user: "hanako"' in user and "it's my father's" in user

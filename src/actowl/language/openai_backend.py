@@ -53,7 +53,9 @@ P_UNLISTED = 0.1
 #: Confidence given to an answer the model mapped to a name (the model reports none).
 LLM_CONFIDENCE = 0.9
 #: Tokens each job may use at most (capped by ``max_tokens``); LLM-only adds per object.
-TOKEN_BUDGETS = {"classify": 256, "question": 96, "understand": 48, "predict_all": 64}
+TOKEN_BUDGETS = {"classify": 256, "question": 96, "understand": 32, "predict_all": 64}
+#: Jobs whose answer is one line stop at the first blank line (a chatty model goes on).
+ONE_LINE_STOP = ["\n\n"]
 TOKENS_PER_PREDICTION = 16
 #: A generated question longer than this many words is rejected.
 MAX_QUESTION_WORDS = 40
@@ -352,20 +354,31 @@ class OpenAIBackend:
         return self._fallback
 
     def request_for(
-        self, messages: list[dict[str, str]], max_tokens: int | None = None
+        self,
+        messages: list[dict[str, str]],
+        max_tokens: int | None = None,
+        stop: list[str] | None = None,
     ) -> dict[str, Any]:
         """The request body (also the cache key's input): independent of ``base_url``."""
         limit = self.max_tokens if max_tokens is None else min(self.max_tokens, max_tokens)
-        return {
+        request: dict[str, Any] = {
             "model": self.model,
             "messages": messages,
             "temperature": self.temperature,
             "max_tokens": limit,
         }
+        if stop:
+            request["stop"] = list(stop)
+        return request
 
-    def chat(self, messages: list[dict[str, str]], max_tokens: int | None = None) -> ChatResult:
+    def chat(
+        self,
+        messages: list[dict[str, str]],
+        max_tokens: int | None = None,
+        stop: list[str] | None = None,
+    ) -> ChatResult:
         """Send one chat request (or read it from the cache). Never raises for a server failure."""
-        request = self.request_for(messages, max_tokens)
+        request = self.request_for(messages, max_tokens, stop)
         if self.cache is not None:
             hit = self.cache.get(request)
             if hit is not None:
@@ -448,6 +461,7 @@ class OpenAIBackend:
         result = self.chat(
             prompts.question_messages(context.scene, target, dict(context.known_owners)),
             TOKEN_BUDGETS["question"],
+            ONE_LINE_STOP,
         )
         if result.text is not None:
             text, why = check_question(result.text)
@@ -475,7 +489,7 @@ class OpenAIBackend:
         messages = prompts.understanding_messages(
             question, answer_text, responder, owners, relations, self.environment
         )
-        result = self.chat(messages, TOKEN_BUDGETS["understand"])
+        result = self.chat(messages, TOKEN_BUDGETS["understand"], ONE_LINE_STOP)
         if result.text is not None:
             owner = parse_owner_reply(result.text, owners)
             if owner is not None:
