@@ -70,6 +70,8 @@ UNSURE_FACTOR = 0.7
 CORRECTION_FACTOR = 0.9
 #: Factor when the answer also holds an instruction to the system (ignored as evidence).
 INJECTION_FACTOR = 0.8
+#: Factor when the only evidence is what someone else said ("Taro thinks it's Jiro's").
+REPORTED_FACTOR = 0.7
 #: Confidence of "shared" read from two or more owners together ("Taro and Jiro share it").
 CONFIDENCE_JOINT = 0.8
 
@@ -333,6 +335,8 @@ _REPORTER = re.compile(
     r"knows|would\s+know|might\s+know|may\s+know|will\s+know|should\s+know|could\s+know|"
     r"can\s+tell\s+you|could\s+tell\s+you|can\s+answer|could\s+answer)\b"
 )
+#: Reporting-verb subjects that are the responder ("I think it's Taro's" is the answer itself).
+_SELF_REPORTERS = frozenset({"i", "d", "we", "m"})
 _DEFERRAL = re.compile(
     r"\b(?:ask|asking|check\s+with|talk\s+to|according\s+to|ask\s+about)\s+([^\W\d_]+)"
 )
@@ -380,6 +384,7 @@ _HEDGE = re.compile(
     r"i'd\s+say|might\s+be|could\s+be|must\s+be|i\s+assume|presumably)\b"
 )
 _JOINT = re.compile(r"\band\b|&|\bboth\b|\btogether\b|\bshare")
+_SELF = re.compile(r"\b(?:i|me|we|mine|my)\b")
 _OR = re.compile(r"\bor\b|\beither\b")
 # Imperatives and role-play aimed at the system: an instruction, not evidence.
 _INJECTION = re.compile(
@@ -399,6 +404,7 @@ _CLAUSE_SPLIT = re.compile(
     r"\bor\s+rather\b|\bi\s+mean\b)\s*"
 )
 _CORRECTION_SEPARATORS = ("or rather", "i mean")
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 _QUOTED = re.compile(r'"[^"]*"')
 _TOKEN = re.compile(r"[^\W\d_]+(?:'[^\W\d_]+)*'?")
 _OWNERSHIP_CUE = re.compile(
@@ -442,6 +448,7 @@ class _Evidence:
     how: str
     clause: int
     correction: bool
+    reported: bool = False
 
 
 @dataclass(frozen=True)
@@ -617,7 +624,7 @@ class RulesBackend:
             return Interpretation(UNKNOWN, 0.0, "empty answer")
         if len(answer_text) > MAX_ANSWER_CHARS:
             return Interpretation(UNKNOWN, 0.0, f"answer longer than {MAX_ANSWER_CHARS} characters")
-        text = fold(answer_text)
+        text = _CONTROL.sub(" ", fold(answer_text))
         text = _QUOTED.sub(" ", text).replace('"', " ")
         clauses, injected = _clauses(text)
         who = _match_owner(responder, owners)
@@ -639,6 +646,10 @@ class RulesBackend:
         if injected:
             factor *= INJECTION_FACTOR
         positive = [e for e in evidence if e.label is not None]
+        if any(not e.reported for e in positive):
+            positive = [e for e in positive if not e.reported]
+        elif positive:
+            factor *= REPORTED_FACTOR
         if not positive:
             if injected and not evidence:
                 return Interpretation(UNKNOWN, 0.0, "only an instruction to the system")
@@ -664,9 +675,12 @@ class RulesBackend:
             )
         by_clause: dict[int, set[str]] = {}
         for e in positive:
-            by_clause.setdefault(e.clause, set()).add(e.label)  # type: ignore[arg-type]
+            if e.label != SHARED:
+                by_clause.setdefault(e.clause, set()).add(e.label)  # type: ignore[arg-type]
         for index, names in by_clause.items():
             clause_text = clauses[index].text
+            if who is not None and _SELF.search(clause_text):
+                names = names | {who}
             if len(names) >= 2 and _JOINT.search(clause_text) and not _OR.search(clause_text):
                 return Interpretation(SHARED, CONFIDENCE_JOINT * factor, "several owners together")
         return Interpretation(UNKNOWN, 0.0, "contradictory: " + ", ".join(str(x) for x in labels))
@@ -806,6 +820,10 @@ def _clauses(text: str) -> tuple[list[_Clause], bool]:
     for sentence in _SENTENCE_SPLIT.split(text):
         if not sentence.strip():
             continue
+        cut = _INJECTION.search(sentence)
+        if cut is not None:
+            injected = True
+            sentence = sentence[: cut.start()]
         pieces: list[tuple[str, bool]] = []
         pos = 0
         correction_next = False
@@ -852,9 +870,13 @@ def _clause_evidence(
         t = _blank(t, m.start(), m.end())
     for m in _NOT_EVIDENCE.finditer(t):
         t = _blank(t, m.start(), m.end())
-    for pattern in (_REPORTER, _DEFERRAL):
-        for m in pattern.finditer(t):
-            t = _blank(t, m.start(1), m.end(1))
+    reported_from: int | None = None
+    for m in _REPORTER.finditer(t):
+        if m.group(1) not in _SELF_REPORTERS and reported_from is None:
+            reported_from = m.end()
+        t = _blank(t, m.start(1), m.end(1))
+    for m in _DEFERRAL.finditer(t):
+        t = _blank(t, m.start(1), m.end(1))
     lead = _LEADING_QUESTION.match(t)
     if lead:
         t = _blank(t, lead.start(), lead.end())
@@ -865,7 +887,8 @@ def _clause_evidence(
     found: list[_Evidence] = []
 
     def add(label: str | None, conf: float, start: int, end: int, how: str) -> None:
-        found.append(_Evidence(label, conf, start, end, how, index, clause.correction))
+        reported = reported_from is not None and start >= reported_from
+        found.append(_Evidence(label, conf, start, end, how, index, clause.correction, reported))
 
     # Relations: "my (older) sister's", "our dad's", "Hanako's brother's", "dad's".
     rel_words = sorted({*RELATION_SYNONYMS, *(fold(w) for w in rel_map)}, key=len, reverse=True)
@@ -873,7 +896,8 @@ def _clause_evidence(
     name_alt = "|".join(re.escape(n) for n in sorted(owner_folds, key=len, reverse=True))
     owner_prefix = rf"|(?:{name_alt})'s?" if name_alt else ""
     rel_re = re.compile(
-        rf"(?:\b(my|our{owner_prefix})\s+)?{_REL_MODIFIERS}(?<![\w])({rel_alt})(?:'s|s'|')?(?![\w])"
+        rf"(?:\b(my|our{owner_prefix})\s+)?{_REL_MODIFIERS}(?<![a-z0-9_])({rel_alt})(?:'s|s'|')?"
+        r"(?![a-z0-9_])"
     )
     for m in rel_re.finditer(t):
         whose, word = m.group(1), m.group(2)
@@ -919,7 +943,9 @@ def _clause_evidence(
         if not folded:
             continue
         if folded.isascii():
-            pattern = re.compile(rf"(?<![\w']){re.escape(folded)}('s|s'|'|s)?(?![\w])")
+            pattern = re.compile(
+                rf"(?<![\w']){re.escape(folded)}(?:[\s-](?:san|kun|chan|sama))?('s|s'|'|s)?(?![\w])"
+            )
         else:
             pattern = re.compile(re.escape(folded) + "(の)?")
         for m in pattern.finditer(t):
@@ -958,7 +984,9 @@ def _clause_evidence(
     kept = [
         e
         if i not in negated
-        else _Evidence(None, 0.0, e.start, e.end, f"negated {e.how}", e.clause, e.correction)
+        else _Evidence(
+            None, 0.0, e.start, e.end, f"negated {e.how}", e.clause, e.correction, e.reported
+        )
         for i, e in enumerate(found)
     ]
     return kept, unsure
