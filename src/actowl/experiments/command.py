@@ -1,0 +1,186 @@
+"""The ``actowl experiment`` command (registered on the main typer app)."""
+
+from __future__ import annotations
+
+import shlex
+import sys
+from pathlib import Path
+from typing import Any
+
+import typer
+
+
+def _command_line(
+    names: list[str],
+    *,
+    trials: int | None,
+    out: Path,
+    seed: int,
+    workers: int,
+    backend: str,
+    scheduler: str | None,
+    particles: int,
+    methods: str | None,
+    max_questions: int | None,
+    timing: bool,
+) -> str:
+    parts = ["actowl", "experiment", *names]
+    if trials is not None:
+        parts += ["--trials", str(trials)]
+    parts += ["--out", str(out)]
+    if seed != 0:
+        parts += ["--seed", str(seed)]
+    parts += ["--workers", str(workers)]
+    if backend != "loky":
+        parts += ["--backend", backend]
+    if scheduler:
+        parts += ["--scheduler", scheduler]
+    if particles != 100:
+        parts += ["--particles", str(particles)]
+    if methods:
+        parts += ["--methods", methods]
+    if max_questions is not None:
+        parts += ["--max-questions", str(max_questions)]
+    if not timing:
+        parts.append("--no-timing")
+    return shlex.join(parts)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``experiment`` command to ``app``."""
+    from actowl.cli import err, fail, user_errors
+
+    @app.command()
+    @user_errors
+    def experiment(
+        names: list[str] = typer.Argument(..., help="exp1 | exp2 | exp3 | all (several allowed)."),  # noqa: B008
+        trials: int | None = typer.Option(
+            None, help="Trials per experiment (default: the paper's 20, 20, 10)."
+        ),
+        out: Path = typer.Option(Path("results"), help="Directory for the report and data."),  # noqa: B008
+        seed: int = typer.Option(0, help="Master seed; trial seeds are spawned from it."),
+        workers: int = typer.Option(1, help="Parallel worker processes."),
+        backend: str = typer.Option("loky", help="loky (local processes) | dask"),
+        scheduler: str | None = typer.Option(
+            None, help="Dask scheduler address (tcp://host:8786); default: a LocalCluster."
+        ),
+        particles: int = typer.Option(100, help="Particles R."),
+        methods: str | None = typer.Option(
+            None,
+            help="Comma-separated: actowl, ig-min, random, no-llm, llm-only, color-only, "
+            "position-only, attribute-only (default: all).",
+        ),
+        max_questions: int | None = typer.Option(
+            None, help="Stop every trial after this many questions."
+        ),
+        timing: bool = typer.Option(
+            True, "--timing/--no-timing", help="Record wall-clock times (off: deterministic files)."
+        ),
+    ) -> None:
+        """Reproduce the paper's experiments: figures, tables and report.md in --out."""
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
+
+        from actowl.experiments.report import write_outputs
+        from actowl.experiments.runner import (
+            connect_dask,
+            parse_experiments,
+            parse_variants,
+            run_experiments,
+        )
+
+        keys = parse_experiments(names)
+        variants = parse_variants(methods)
+        if workers < 1:
+            fail("--workers must be at least 1")
+        if trials is not None and trials < 1:
+            fail("--trials must be at least 1")
+        if particles < 1:
+            fail("--particles must be at least 1")
+        if max_questions is not None and max_questions < 0:
+            fail("--max-questions must be at least 0")
+        if backend not in ("loky", "dask"):
+            fail(f"--backend: {backend!r} is not one of loky, dask")
+        if scheduler and backend != "dask":
+            fail("--scheduler needs --backend dask")
+        if out.exists() and not out.is_dir():
+            fail(f"--out: {out} exists and is not a directory")
+        client: Any = None
+        cluster: Any = None
+        if backend == "dask":
+            client, cluster = connect_dask(scheduler, workers)
+        command = _command_line(
+            names,
+            trials=trials,
+            out=out,
+            seed=seed,
+            workers=workers,
+            backend=backend,
+            scheduler=scheduler,
+            particles=particles,
+            methods=methods,
+            max_questions=max_questions,
+            timing=timing,
+        )
+        progress = Progress(
+            TextColumn("{task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+            TimeRemainingColumn(),
+            console=err,
+            transient=True,
+            disable=not err.is_terminal,
+        )
+        state: dict[str, Any] = {}
+
+        def on_start(n: int) -> None:
+            state["task"] = progress.add_task("trials", total=n)
+
+        def on_done(rec: dict[str, Any]) -> None:
+            progress.update(
+                state["task"], advance=1, description=f"{rec['experiment']} {rec['variant']}"
+            )
+
+        try:
+            with progress:
+                doc = run_experiments(
+                    keys,
+                    seed=seed,
+                    trials=trials,
+                    variants=variants,
+                    particles=particles,
+                    max_questions=max_questions,
+                    workers=workers,
+                    backend=backend,
+                    scheduler=scheduler,
+                    client=client,
+                    on_start=on_start,
+                    on_done=on_done,
+                )
+        finally:
+            if client is not None:
+                client.close()
+            if cluster is not None:
+                cluster.close()
+        if backend == "dask" and "execution" in doc:
+            doc["execution"]["backend"] = "dask"
+        written = write_outputs(doc, out, command=command, timing=timing)
+        report = written["report"]
+        if not doc["complete"]:
+            fin = sum(e["finished"] for e in doc["experiments"].values())
+            total = sum(e["expected"] for e in doc["experiments"].values())
+            sys.stderr.write(
+                f"actowl: interrupted: kept {fin} of {total} finished trials; "
+                f"partial report: {report}\n"
+            )
+            raise typer.Exit(130)
+        secs = doc.get("execution", {}).get("total_seconds")
+        took = f" ({secs:.1f} s)" if secs is not None else ""
+        sys.stdout.write(f"report: {report}{took}\n")
