@@ -38,7 +38,14 @@ def example():
 
 
 # ------------------------------------------------------------------ classify (Prompt 1)
-TABLE3_SHARED = ["Clock", "Dining Table", "Printer", "Potted Plant", "Refrigerator", "Trash bin Can"]
+TABLE3_SHARED = [
+    "Clock",
+    "Dining Table",
+    "Printer",
+    "Potted Plant",
+    "Refrigerator",
+    "Trash bin Can",
+]
 TABLE3_OWNED = [
     "Backpack", "Bed", "Book", "Bottle", "Chair", "Cup", "Desk", "Handbag/Satchel", "Laptop",
     "Monitor/TV", "Mouse", "Pillow",

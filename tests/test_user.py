@@ -1,0 +1,170 @@
+"""Simulated users: phrasings the rules backend understands, and seeded noise."""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from actowl.language.base import UNKNOWN
+from actowl.language.rules import RulesBackend
+from actowl.scene import SHARED, SceneError, load_scene
+from actowl.user import OWN_PHRASES, SimulatedUser, Utterance, typo
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "src/actowl/data/scenes/example-small-house.yaml"
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return load_scene(EXAMPLE)
+
+
+@pytest.fixture(scope="module")
+def rules():
+    return RulesBackend()
+
+
+def _understood(rules, scene, utterance: Utterance) -> str:
+    return rules.understand(
+        "Whose is this?", utterance.text, utterance.responder, scene.owners, scene.relations
+    ).owner
+
+
+def test_noise_free_answers_are_understood_exactly(scene, rules):
+    """Every object, 100 seeded utterances each (1200 in all): understood as the truth."""
+    wrong = []
+    for seed in range(100):
+        user = SimulatedUser(scene, np.random.default_rng(seed))
+        for obj in scene.objects:
+            u = user.answer(obj.id)
+            assert u.truth == u.said == obj.owner
+            if _understood(rules, scene, u) != u.truth:
+                wrong.append((u.text, u.responder, u.truth))
+    assert wrong == []
+
+
+def test_all_phrasings_occur(scene):
+    user = SimulatedUser(scene, np.random.default_rng(0))
+    texts = {user.answer(o).text for _ in range(300) for o in scene.object_ids}
+    assert any("my father" in t for t in texts)
+    assert any("my brother" in t or "my sister" in t for t in texts)
+    assert any("Taro" in t for t in texts) and any("Hanako" in t for t in texts)
+    assert {"We all use it.", "It's shared.", "Mine.", "I use it."} <= texts
+
+
+def test_owner_answers_in_first_person(scene):
+    user = SimulatedUser(scene, np.random.default_rng(3))
+    own = {p.format(cls=c) for p in OWN_PHRASES for c in ("cup", "book", "backpack", "ball",
+                                                          "laptop", "glasses")}  # fmt: skip
+    seen = 0
+    for _ in range(200):
+        u = user.answer("cup-1")
+        if u.responder == "hanako":
+            assert u.text in own
+            seen += 1
+        else:
+            assert u.text not in own
+    assert seen > 30
+
+
+def test_typos_in_names_are_still_understood(scene, rules):
+    user = SimulatedUser(scene, np.random.default_rng(7), typo_rate=1.0)
+    changed = 0
+    for _ in range(100):
+        for obj in scene.objects:
+            u = user.answer(obj.id)
+            assert _understood(rules, scene, u) == u.truth, u
+            changed += any(n in u.text.lower() for n in ("tar", "jir", "hana")) and not any(
+                n in u.text for n in ("Taro", "Jiro", "Hanako")
+            )
+    assert changed > 50
+
+
+def test_typo_operations():
+    assert typo("Taro", 0, 1) == "Trao"  # swap with the next character
+    assert typo("Taro", 1, 3) == "Tar"  # drop
+    assert typo("Taro", 2, 0) == "TTaro"  # double
+    assert typo("Taro", 0, 3) == "aTro"  # positions wrap
+    assert typo("X", 0, 0) == "X"
+
+
+def test_wrong_answers_name_another_word(scene, rules):
+    user = SimulatedUser(scene, np.random.default_rng(1), wrong_answer_rate=1.0)
+    said = Counter()
+    for _ in range(200):
+        u = user.answer("cup-1")
+        assert u.truth == "hanako" and u.said != "hanako"
+        assert u.said in scene.answer_words
+        assert _understood(rules, scene, u) == u.said
+        said[u.said] += 1
+    assert set(said) == {"taro", "jiro", SHARED}
+
+
+def test_unknown_answers(scene, rules):
+    user = SimulatedUser(scene, np.random.default_rng(2), unknown_rate=1.0)
+    for obj in scene.objects:
+        u = user.answer(obj.id)
+        assert u.said == UNKNOWN and _understood(rules, scene, u) == UNKNOWN
+        assert user.structured(obj.id) == UNKNOWN
+
+
+def test_noise_rates_are_rates(scene):
+    user = SimulatedUser(scene, np.random.default_rng(5), wrong_answer_rate=0.3)
+    wrong = sum(user.structured("book-2") != "jiro" for _ in range(4000))
+    assert abs(wrong / 4000 - 0.3) < 0.03
+
+
+def test_responder_is_uniform(scene):
+    user = SimulatedUser(scene, np.random.default_rng(11))
+    counts = Counter(user.answer("clock-1").responder for _ in range(3000))
+    assert set(counts) == set(scene.owners)
+    assert all(abs(c / 3000 - 1 / 3) < 0.04 for c in counts.values())
+
+
+def test_structured_takes_the_same_draws_as_answer(scene):
+    kwargs = {"typo_rate": 0.3, "wrong_answer_rate": 0.3, "unknown_rate": 0.2}
+    a = SimulatedUser(scene, np.random.default_rng(42), **kwargs)
+    b = SimulatedUser(scene, np.random.default_rng(42), **kwargs)
+    for _ in range(20):
+        for obj in scene.object_ids:
+            assert a.structured(obj) == b.answer(obj).said
+
+
+def test_same_seed_same_utterances(scene):
+    def run(seed):
+        user = SimulatedUser(scene, np.random.default_rng(seed), typo_rate=0.5)
+        return [user.answer(o) for o in scene.object_ids * 5]
+
+    assert run(9) == run(9)
+    assert run(9) != run(10)
+
+
+def test_no_ground_truth_is_a_scene_error():
+    scene = load_scene(
+        {"name": "t", "environment": "home", "owners": ["a"],
+         "objects": [{"id": "x", "class": "Cup", "x": 0, "y": 0}]}
+    )  # fmt: skip
+    user = SimulatedUser(scene, np.random.default_rng(0))
+    with pytest.raises(SceneError, match="no ground truth"):
+        user.answer("x")
+    with pytest.raises(SceneError, match="no ground truth"):
+        user.structured("x")
+    with pytest.raises(SceneError, match="unknown object"):
+        user.answer("nope")
+
+
+@pytest.mark.parametrize(
+    "bad", [{"typo_rate": -0.1}, {"wrong_answer_rate": 1.5}, {"unknown_rate": 2}]
+)
+def test_rates_are_checked(scene, bad):
+    with pytest.raises(ValueError, match="between 0 and 1"):
+        SimulatedUser(scene, np.random.default_rng(0), **bad)
+
+
+def test_utterance_is_frozen():
+    u = Utterance("Mine.", "taro", "taro")
+    assert u.said == ""
+    with pytest.raises(AttributeError):
+        u.text = "x"  # type: ignore[misc]
