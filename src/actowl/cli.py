@@ -99,6 +99,9 @@ def simulate(
         None, help="paper-ig | exact-ig | ig-min | random (default: the method's own)"
     ),
     max_questions: int | None = typer.Option(None, min=0, help="Stop after this many questions."),
+    map_rule: str = typer.Option(
+        "joint", help="Point estimate for ARI: joint (posterior mode among particles) | weight."
+    ),
     free_text: bool = typer.Option(
         False,
         "--free-text/--structured",
@@ -126,6 +129,7 @@ def simulate(
     choice(method, METHODS, "--method")
     choice(ablation, ABLATIONS, "--ablation")
     choice(selector, SELECTORS, "--selector")
+    choice(map_rule, ("joint", "weight"), "--map-rule")
     sc = resolve_scene(scene)
     lang = _backend(backend)
     config = LearnerConfig(
@@ -133,6 +137,7 @@ def simulate(
         pseudo_answers=pseudo_answers,
         ablation=ablation,
         selector=selector or "paper-ig",
+        map_rule=map_rule,
     )
     user = UserModel(
         free_text=free_text,
@@ -290,6 +295,103 @@ def ownership(
 
 @app.command()
 @user_errors
+def interpret(
+    scene: str = typer.Argument(..., help="Scene file or bundled scene name (owners, relations)."),
+    text: str | None = typer.Argument(None, help="The answer to interpret."),
+    responder: str | None = typer.Option(None, help="Who is answering (an owner)."),
+    question: str = typer.Option(
+        "", help="The question that was asked (context for LLM backends)."
+    ),
+    batch: bool = typer.Option(
+        False, "--batch", help='Read JSON lines {"text": ..., "responder": ...} from stdin.'
+    ),
+    backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    as_json: bool = typer.Option(False, "--json"),
+) -> None:
+    """How an answer is understood: an owner, shared, or unknown (CONTRACT.md §4)."""
+    sc = resolve_scene(scene)
+    lang = _backend(backend)
+
+    def check_responder(who: Any, where: str) -> str | None:
+        if who is None:
+            return None
+        if not isinstance(who, str) or who not in sc.owners:
+            raise UsageProblem(
+                f"{where}responder: {who!r} is not in owners ({', '.join(sc.owners)})"
+            )
+        return who
+
+    def one(answer: str, who: str | None, q: str) -> dict[str, Any]:
+        result = lang.understand(q, answer, who, sc.owners, sc.relations)
+        return result.to_json()
+
+    if not batch:
+        if text is None:
+            raise UsageProblem("give the answer text, or --batch to read JSON lines from stdin")
+        result = one(text, check_responder(responder, "--"), question)
+        if as_json:
+            sys.stdout.write(json.dumps(result, ensure_ascii=False) + "\n")
+        else:
+            out.print(f"{result['owner']} (confidence {result['confidence']:.2f})")
+        return
+    if text is not None:
+        raise UsageProblem("--batch reads answers from stdin; do not also give TEXT")
+    for number, line in enumerate(sys.stdin, start=1):
+        if not line.strip():
+            continue
+        try:
+            item = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise UsageProblem(f"stdin line {number}: not valid JSON ({exc.msg})") from None
+        if not isinstance(item, dict) or not isinstance(item.get("text"), str):
+            raise UsageProblem(f'stdin line {number}: expected {{"text": ..., "responder": ...}}')
+        who = check_responder(item.get("responder", responder), f"stdin line {number}: ")
+        result = one(item["text"], who, str(item.get("question", question)))
+        sys.stdout.write(json.dumps(result, ensure_ascii=False) + "\n")
+        sys.stdout.flush()
+
+
+@app.command()
+@user_errors
+def generate(
+    out_path: Path = typer.Argument(
+        ..., metavar="OUT", help="Scene file to write (.yaml or .json)."
+    ),
+    kind: str = typer.Option("household", help="household | laboratory"),
+    owners: int = typer.Option(3, min=1, help="Number of owners."),
+    objects: int = typer.Option(12, min=1, help="Number of objects."),
+    seed: int = typer.Option(0, help="Seed of the generator."),
+    color_strength: float = typer.Option(
+        0.8, min=0.0, max=1.0, help="Probability that an owned object has its owner's colour."
+    ),
+    inconsistency: float = typer.Option(
+        0.1, min=0.0, max=1.0, help="Fraction of owned objects placed outside their owner's area."
+    ),
+    shared_fraction: float = typer.Option(
+        0.25, min=0.0, max=1.0, help="Fraction of shared objects."
+    ),
+    name: str | None = typer.Option(None, help="Scene name (default from the parameters)."),
+) -> None:
+    """Write a procedurally generated household or laboratory scene."""
+    from actowl.generate import generate_scene, write_scene
+
+    choice(kind, ("household", "laboratory"), "--kind")
+    data = generate_scene(
+        kind,
+        owners=owners,
+        objects=objects,
+        seed=seed,
+        color_strength=color_strength,
+        inconsistency=inconsistency,
+        shared_fraction=shared_fraction,
+        name=name,
+    )
+    path = write_scene(data, out_path)
+    err.print(f"wrote {path} ({owners} owners, {objects} objects)", highlight=False)
+
+
+@app.command()
+@user_errors
 def scenes() -> None:
     """List the bundled scenes."""
     from actowl.scenes import bundled_scenes
@@ -299,6 +401,12 @@ def scenes() -> None:
         out.print(
             f"{name}\t{len(sc.owners)} owners, {len(sc.objects)} objects, {len(sc.classes)} classes"
         )
+
+
+from actowl.experiments.command import register as _register_experiment; _register_experiment(app)  # noqa: E402, E702, I001
+
+
+from actowl.commands_store import register as _register_store; _register_store(app)  # noqa: E402, E702, I001
 
 
 def main() -> None:

@@ -1,0 +1,404 @@
+"""The commands built on the persistent store: ask, resolve, serve, export, import, plot.
+
+They are registered on the ``actowl`` application by :func:`register`.
+"""
+
+from __future__ import annotations
+
+import ipaddress
+import json
+import os
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from actowl.cli import UsageProblem, fail, print_json, resolve_scene, user_errors
+from actowl.scene import SHARED, Scene
+from actowl.store import Store, StoreConfig, StoreError
+
+out = Console()
+STOP_WORDS = ("stop", "quit", "exit")
+
+
+def _errors(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Store problems are user mistakes too: one line, exit status 2."""
+    from functools import wraps
+
+    @wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return func(*args, **kwargs)
+        except StoreError as exc:
+            fail(str(exc))
+
+    return user_errors(wrapper)
+
+
+def open_store(
+    db: str,
+    scene_path: str | None,
+    *,
+    seed: int | None = None,
+    particles: int | None = None,
+    backend: Any = None,
+    create: bool = True,
+) -> Store:
+    """Open ``db``; create it from ``scene_path`` when it does not exist (and ``create``).
+
+    When the store exists, a given scene must be the stored one and a given seed the stored
+    seed.
+    """
+    path = Path(db)
+    if path.exists():
+        store = Store.open(path)
+        if scene_path is not None:
+            given = resolve_scene(scene_path)
+            if given.to_dict() != store.base_scene.to_dict():
+                store.close()
+                raise UsageProblem(
+                    f"{db} holds the scene {store.base_scene.name!r}, which differs from "
+                    f"{scene_path}; omit the scene to continue, or use another --db"
+                )
+        if seed is not None and seed != store.seed:
+            store.close()
+            raise UsageProblem(f"{db} was created with --seed {store.seed}, not {seed}")
+        return store
+    if not create:
+        raise UsageProblem(f"{db}: no such store")
+    if scene_path is None:
+        raise UsageProblem(f"{db} does not exist yet: give the scene file to start it")
+    from actowl.simulation import class_priors
+
+    scene = resolve_scene(scene_path)
+    config = StoreConfig(
+        particles=particles or 100,
+        priors=class_priors(scene, backend),
+        backend=getattr(backend, "name", "rules"),
+    )
+    return Store.create(path, scene, config, seed or 0)
+
+
+def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
+    """The current scene and ownership beliefs (from the cache when the log has not moved)."""
+    events = store.events()
+    seq = events[-1].seq if events else 0
+    scene = store.scene(events)
+    cached = store.cached_ownership(seq)
+    if cached is not None:
+        return scene, {o["id"]: o["probabilities"] for o in cached["objects"]}
+    from actowl.store import ownership_json
+
+    data = ownership_json(store.learner(events))
+    store.cache_ownership(seq, data)
+    return scene, {o["id"]: o["probabilities"] for o in data["objects"]}
+
+
+def ownership_table(scene: Scene, beliefs: dict[str, Any], title: str) -> Table:
+    table = Table(title=title)
+    for col in ("object", "class", "colour", "owner", "confidence"):
+        table.add_column(col, justify="right" if col == "confidence" else "left")
+    for obj in scene.objects:
+        b = beliefs[obj.id]
+        table.add_row(obj.id, obj.class_, obj.color or "", b.owner, f"{b.confidence:.2f}")
+    return table
+
+
+# ------------------------------------------------------------------------------------------
+# Reading answers: a terminal, or one line per answer from a pipe
+# ------------------------------------------------------------------------------------------
+class LineReader:
+    """Reads one answer per line; None at end of input."""
+
+    def __init__(self, interactive: bool):
+        self.interactive = interactive
+
+    def read(self, prompt: str) -> str | None:
+        if self.interactive:
+            try:
+                return input(prompt)
+            except EOFError:
+                return None
+        out.print(prompt, end="")
+        line = sys.stdin.readline()
+        if not line:
+            out.print()
+            return None
+        text = line.rstrip("\r\n")
+        out.print(text, markup=False, highlight=False)
+        return text
+
+
+def _ask_responder(scene: Scene, reader: LineReader) -> str | None:
+    owners = ", ".join(scene.owners)
+    while True:
+        line = reader.read(f"Who is answering? ({owners}): ")
+        if line is None:
+            return None
+        name = line.strip()
+        for owner in scene.owners:
+            if owner.lower() == name.lower():
+                return owner
+        if not reader.interactive:
+            raise UsageProblem(f"responder {name!r} is not one of {owners}")
+        out.print(f"Please give one of: {owners}")
+
+
+def _understood(outcome: Any, responder: str | None) -> str:
+    if outcome.effect == "skip":
+        return "Understood: you don't know. Skipping this object."
+    if outcome.effect == "none":
+        return (
+            "Sorry, I did not understand that "
+            f"({outcome.reason}). Name the owner, or say skip, undo or stop."
+        )
+    who = "shared" if outcome.owner == SHARED else f"{outcome.owner}'s"
+    if outcome.owner == responder:
+        who += " (yours)"
+    return f"Understood: {who}, confidence {outcome.confidence:.2f}."
+
+
+def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
+    """The interactive loop; returns why it stopped (``done``, ``stop`` or ``eof``)."""
+    from actowl.session import Pending
+
+    scene = session.scene
+    if responder is None:
+        responder = _ask_responder(scene, reader)
+        if responder is None:
+            out.print("No answers given; stopping.")
+            return "eof"
+    while True:
+        q: Pending | None = session.question()
+        if q is None:
+            out.print(session.status().message + " Done.")
+            return "done"
+        out.print(f"[bold]{q.object_id}[/bold]: {q.text}", highlight=False)
+        line = reader.read("> ")
+        if line is None:
+            out.print("End of input; stopping. Every answer so far is saved.")
+            return "eof"
+        cmd = line.strip().lower()
+        if not cmd:
+            continue
+        if cmd in STOP_WORDS:
+            out.print("Stopped. Every answer so far is saved; run the same command to resume.")
+            return "stop"
+        if cmd == "skip":
+            session.skip(q.object_id)
+            out.print(f"Skipped {q.object_id}.")
+            continue
+        if cmd == "undo":
+            event = session.undo()
+            if event is None:
+                out.print("Nothing to undo.")
+            else:
+                out.print(f"Undid the last answer (about {event.object_id}).")
+                out.print(ownership_table(session.scene, session.ownership(), "Ownership"))
+            continue
+        outcome = session.answer(q.object_id, line, responder)
+        out.print(_understood(outcome, responder), highlight=False)
+        if outcome.effect == "tell":
+            out.print(ownership_table(session.scene, session.ownership(), "Ownership"))
+
+
+# ------------------------------------------------------------------------------------------
+# Commands
+# ------------------------------------------------------------------------------------------
+def register(app: typer.Typer) -> None:
+    """Add the store commands to the ``actowl`` application."""
+
+    @app.command()
+    @_errors
+    def ask(
+        scene: str | None = typer.Argument(
+            None, help="Scene file or bundled scene name (needed only to start a new store)."
+        ),
+        db: str = typer.Option(..., "--db", help="The store (SQLite file); created if absent."),
+        as_: str | None = typer.Option(None, "--as", help="Who is answering (an owner)."),
+        confidence: float = typer.Option(
+            0.9, min=0.0, max=1.0, help="Stop when every owned object's owner is this sure."
+        ),
+        seed: int | None = typer.Option(None, help="Seed of a new store (default 0)."),
+        particles: int | None = typer.Option(None, min=1, help="Particles R of a new store."),
+        backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    ) -> None:
+        """Ask the best next question, read free-text answers, and learn who owns what.
+
+        Type skip, undo or stop at any question. Without a terminal it reads one answer per
+        line from stdin (end of input stops cleanly).
+        """
+        from actowl.cli import _backend
+        from actowl.session import Session
+
+        if confidence <= 0.0:
+            raise UsageProblem("--confidence must be greater than 0")
+        lang = _backend(backend)
+        store = open_store(db, scene, seed=seed, particles=particles, backend=lang)
+        try:
+            session = Session(store, lang, confidence)
+            responder = None
+            if as_ is not None:
+                responder = session._responder(as_)
+            answered = len([e for e in store.events() if e.kind == "answer"])
+            if answered:
+                out.print(f"Resuming {db}: {answered} answer(s) so far.")
+            run_ask(session, responder, LineReader(sys.stdin.isatty()))
+        finally:
+            store.close()
+
+    @app.command()
+    @_errors
+    def resolve(
+        instruction: str = typer.Argument(..., help='The instruction, e.g. "bring me my cup".'),
+        db: str = typer.Option(..., "--db", help="The store."),
+        speaker: str | None = typer.Option(None, help="Who gives the instruction."),
+        confidence: float = typer.Option(
+            0.9, min=0.0, max=1.0, help="Below this best probability, ask which one is meant."
+        ),
+        answer: list[str] = typer.Option(
+            [], "--answer", help="Answer(s) to the clarification question, in order."
+        ),
+        as_json: bool = typer.Option(False, "--json"),
+    ) -> None:
+        """Which object an instruction means, its probability and the runner-up."""
+        from actowl.resolve import clarify, resolve_instruction
+
+        store = open_store(db, None, create=False)
+        try:
+            scene, beliefs = current_beliefs(store)
+        finally:
+            store.close()
+        if speaker is not None and speaker not in scene.owners:
+            raise UsageProblem(f"--speaker: {speaker!r} is not one of {', '.join(scene.owners)}")
+        result = resolve_instruction(scene, beliefs, speaker, instruction, threshold=confidence)
+        for reply in answer:
+            if result.clarification is None:
+                break
+            result = clarify(scene, beliefs, speaker, result, reply, threshold=confidence)
+        if as_json:
+            print_json(result.to_json())
+            return
+        if result.object is not None:
+            obj = scene.object(result.object)
+            out.print(f"{result.object} ({obj.class_}), probability {result.probability:.3f}")
+        if result.alternatives:
+            label = "runner-up" if result.object is not None else "candidates"
+            items = ", ".join(f"{c.object_id} {c.probability:.3f}" for c in result.alternatives)
+            out.print(f"{label}: {items}")
+        if result.clarification is not None:
+            out.print(f"clarification: {result.clarification}")
+
+    @app.command()
+    @_errors
+    def serve(
+        db: str = typer.Option(..., "--db", help="The store."),
+        scene: str | None = typer.Option(None, help="Start a new store from this scene file."),
+        host: str = typer.Option("127.0.0.1", help="Address to listen on."),
+        port: int = typer.Option(8000, min=0, max=65535),
+        token: str | None = typer.Option(
+            None, help="Require this bearer token (default: $ACTOWL_TOKEN)."
+        ),
+        confidence: float = typer.Option(0.9, min=0.0, max=1.0),
+        seed: int | None = typer.Option(None, help="Seed of a new store (default 0)."),
+        backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    ) -> None:
+        """Serve the HTTP API and the map page for a store."""
+        from actowl.cli import _backend
+
+        token = token or os.environ.get("ACTOWL_TOKEN") or None
+        if not is_loopback(host) and not token:
+            raise UsageProblem(
+                f"refusing to listen on {host} without a token: anyone on the network could "
+                "change the store. Give --token T (or set ACTOWL_TOKEN), or use --host 127.0.0.1"
+            )
+        lang = _backend(backend)
+        open_store(db, scene, seed=seed, backend=lang).close()
+        try:
+            import uvicorn
+
+            from actowl.server import create_app
+        except ImportError as exc:
+            raise UsageProblem(
+                f"the server needs the 'server' extra (pip install 'actowl[server]'): {exc}"
+            ) from None
+        app_ = create_app(db, token=token, backend=lang, confidence=confidence)
+        sys.stderr.write(f"actowl: serving {db} on http://{host}:{port}/\n")
+        uvicorn.run(app_, host=host, port=port, log_level="warning")
+
+    @app.command("export")
+    @_errors
+    def export_(
+        db: str = typer.Option(..., "--db", help="The store."),
+        out_: str = typer.Option(..., "--out", help="JSON file to write ('-' for stdout)."),
+    ) -> None:
+        """Write the store (scene, configuration, seed, the whole log) as JSON."""
+        store = open_store(db, None, create=False)
+        try:
+            data = store.export()
+        finally:
+            store.close()
+        if out_ == "-":
+            print_json(data)
+            return
+        try:
+            Path(out_).write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n", "utf-8")
+        except OSError as exc:
+            raise UsageProblem(f"{out_}: cannot write ({exc.strerror})") from None
+        sys.stderr.write(f"actowl: wrote {len(data['events'])} event(s) to {out_}\n")
+
+    @app.command("import")
+    @_errors
+    def import_(
+        file: str = typer.Argument(..., help="A JSON file written by actowl export."),
+        db: str = typer.Option(..., "--db", help="The store to create."),
+        force: bool = typer.Option(False, "--force", help="Replace an existing store."),
+    ) -> None:
+        """Make a store from an export (refuses to overwrite one unless --force)."""
+        try:
+            data = json.loads(Path(file).read_text("utf-8"))
+        except FileNotFoundError:
+            raise UsageProblem(f"{file}: no such file") from None
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+            raise UsageProblem(f"{file}: not a JSON store export ({exc})") from None
+        store = Store.import_data(db, data, force=force)
+        n = store.last_seq()
+        store.close()
+        sys.stderr.write(f"actowl: imported {len(data['events'])} event(s) into {db} ({n})\n")
+
+    @app.command()
+    @_errors
+    def plot(
+        db: str = typer.Option(..., "--db", help="The store."),
+        out_: str = typer.Option("map.png", "--out", help="Image file (PNG, PDF or SVG)."),
+        highlight: str | None = typer.Option(None, help="Ring this object."),
+    ) -> None:
+        """Draw the map (areas, furniture, objects coloured by their most probable owner)."""
+        from actowl.mapplot import plot_map
+
+        store = open_store(db, None, create=False)
+        try:
+            scene, beliefs = current_beliefs(store)
+        finally:
+            store.close()
+        if highlight is not None:
+            scene.index_of(highlight)
+        try:
+            plot_map(scene, beliefs, out_, highlight=highlight)
+        except OSError as exc:
+            raise UsageProblem(f"{out_}: cannot write ({exc.strerror or exc})") from None
+        sys.stderr.write(f"actowl: wrote {out_}\n")
+
+
+def is_loopback(host: str) -> bool:
+    """True for localhost and loopback addresses."""
+    if host.strip().lower() == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False

@@ -1,0 +1,524 @@
+"""Resolving an instruction ("bring me my red cup") to an object, with what the robot believes.
+
+:func:`resolve_instruction` reads three things from the instruction:
+
+* **whose** — "my X" is the speaker's, "Taro's X" Taro's (typos within the name tolerance of
+  the rules backend), "my father's X" whoever ``relations[speaker]["father"]`` names, "the
+  shared X" / "our X" / "the family's X" shared; nothing said → any owner;
+* **what** — a class of the scene by its name, plural ("cups"), the commonsense table's
+  synonyms ("rucksack" → Backpack) or a few general words (:data:`CLASS_WORDS`: "mug" → Cup
+  when the scene has no Mug class, "bag" → Backpack or Handbag);
+* **which** — colour words ("my red cup"), and an area or furniture name ("the cup in the
+  bedroom", "the book by the sofa").
+
+Each object n gets a score P(owner matches) × class match × colour match × place match, where
+P(owner matches) is the learner's ownership probability of the named owner (1 when nobody is
+named), class and place match are 1 or 0 (or 1 for every object when the instruction names
+no class / no place), and colour match is 1 for the named colour, :data:`COLOR_MISMATCH` for
+another colour and :data:`COLOR_UNKNOWN` for an object of unknown colour. The scores are
+normalised over the objects. When the best probability is below the threshold (default
+:data:`DEFAULT_THRESHOLD`) no object is chosen and a clarification question naming the
+leading candidates is returned instead; :func:`clarify` reads the answer to it.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+from typing import Any
+
+from actowl.scene import COLORS, SHARED, Scene, SceneObject
+
+#: Best probability below which the robot asks which object is meant.
+DEFAULT_THRESHOLD = 0.9
+#: Colour factor for an object of another colour than the one named.
+COLOR_MISMATCH = 0.02
+#: Colour factor for an object whose colour is not known.
+COLOR_UNKNOWN = 0.3
+#: Candidates below this probability are not listed as alternatives.
+MIN_ALTERNATIVE = 1e-4
+#: At most this many alternatives are listed, and this many objects named in a clarification.
+MAX_ALTERNATIVES = 4
+MAX_CLARIFY_OPTIONS = 3
+#: Furniture within this distance (metres) can name an object's place ("by the sofa").
+FURNITURE_DISTANCE = 1.5
+
+#: General words for classes, used when the scene has no class of that name. Each word maps
+#: to class names; a scene class matches when its name (or its commonsense entry) is one.
+CLASS_WORDS: dict[str, tuple[str, ...]] = {
+    "mug": ("cup",),
+    "teacup": ("cup",),
+    "glass": ("cup", "bottle"),
+    "bag": ("backpack", "handbag", "bag", "suitcase", "tote bag", "shoulder bag"),
+    "purse": ("handbag",),
+    "rucksack": ("backpack",),
+    "computer": ("laptop",),
+    "notebook": ("laptop", "book"),
+    "specs": ("glasses",),
+    "spectacles": ("glasses",),
+    "phone": ("cell phone", "mobile phone", "smartphone", "phone"),
+    "mobile": ("cell phone", "mobile phone", "smartphone"),
+    "toy": ("ball", "teddy bear", "toy"),
+    "flask": ("bottle",),
+    "tablet": ("tablet", "ipad"),
+}
+_SHARED_WORDS = re.compile(
+    r"\b(?:shared|common|communal|our|ours|everyone's|everybody's|family's|household's|"
+    r"the\s+family|public)\b"
+)
+_ORDINALS = {
+    "first": 0, "former": 0, "1st": 0,
+    "second": 1, "latter": 1, "2nd": 1,
+    "third": 2, "3rd": 2,
+}  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """An object and the probability that it is the one meant."""
+
+    object_id: str
+    probability: float
+
+    def to_json(self) -> dict[str, Any]:
+        return {"object": self.object_id, "probability": round(self.probability, 6)}
+
+
+@dataclass(frozen=True)
+class Reference:
+    """What an instruction says about the object it means.
+
+    Attributes
+    ----------
+    owner : str or None
+        An owner's name, ``shared``, or None when the instruction names nobody.
+    owner_unresolved : str or None
+        A possessive that could not be resolved ("my uncle's" without such a relation).
+    classes : tuple of str
+        Scene classes the instruction's nouns match (empty: it names none).
+    class_words : tuple of str
+        The words that matched.
+    colors : tuple of str
+    places : tuple of str
+        Area names and furniture names the instruction mentions.
+    """
+
+    owner: str | None = None
+    owner_unresolved: str | None = None
+    classes: tuple[str, ...] = ()
+    class_words: tuple[str, ...] = ()
+    colors: tuple[str, ...] = ()
+    places: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """The answer of :func:`resolve_instruction`.
+
+    Attributes
+    ----------
+    object : str or None
+        The object meant, or None when a clarification is needed (or nothing matches).
+    probability : float
+        The best candidate's probability (of ``object`` when it is set).
+    alternatives : tuple of Candidate
+        The other candidates, most probable first (all candidates when ``object`` is None).
+    clarification : str or None
+        The question to ask instead of acting, or None.
+    reference : Reference
+        How the instruction was read.
+    options : tuple of str
+        The objects named in the clarification, in the order named (for "the first one").
+    text : str
+        The instruction (with any clarification answers appended).
+    """
+
+    object: str | None
+    probability: float
+    alternatives: tuple[Candidate, ...]
+    clarification: str | None
+    reference: Reference = field(default_factory=Reference)
+    options: tuple[str, ...] = ()
+    text: str = ""
+
+    def to_json(self) -> dict[str, Any]:
+        """Exactly {object, probability, alternatives, clarification}."""
+        return {
+            "object": self.object,
+            "probability": round(self.probability, 6),
+            "alternatives": [c.to_json() for c in self.alternatives],
+            "clarification": self.clarification,
+        }
+
+
+# ------------------------------------------------------------------------------------------
+# Reading the instruction
+# ------------------------------------------------------------------------------------------
+def _fold(text: str) -> str:
+    from actowl.language.rules import fold
+
+    return fold(text)
+
+
+def _words(text: str) -> str:
+    folded = _fold(text).replace("_", " ").replace("-", " ")
+    return " ".join(re.sub(r"[^\w' ]+", " ", folded).split())
+
+
+@lru_cache(maxsize=1)
+def _table() -> Any:
+    """The rules backend's bundled commonsense table (synonyms and class phrases)."""
+    from actowl.language.rules import CommonsenseTable, _load_table
+
+    return CommonsenseTable(_load_table(None))
+
+
+def _plurals(word: str) -> list[str]:
+    head, _, last = word.rpartition(" ")
+    prefix = f"{head} " if head else ""
+    forms = [last + "s", last + "es"]
+    if last.endswith("y") and len(last) > 2:
+        forms.append(last[:-1] + "ies")
+    if last.endswith("f"):
+        forms.append(last[:-1] + "ves")
+    if last.endswith("fe"):
+        forms.append(last[:-2] + "ves")
+    return [prefix + f for f in forms]
+
+
+def class_terms(scene: Scene) -> dict[str, tuple[str, ...]]:
+    """Phrase → scene classes it names: names and plurals first, then synonyms.
+
+    A phrase that is a scene class's own name (or its plural) names only that class; the
+    commonsense table's synonyms and :data:`CLASS_WORDS` count only for phrases no class is
+    called.
+    """
+    table = _table()
+    direct: dict[str, set[str]] = {}
+    indirect: dict[str, set[str]] = {}
+
+    def add(into: dict[str, set[str]], phrase: str, cls: str) -> None:
+        key = _words(phrase)
+        if key:
+            into.setdefault(key, set()).add(cls)
+            for plural in _plurals(key):
+                into.setdefault(plural, set()).add(cls)
+
+    for cls in scene.classes:
+        add(direct, cls, cls)
+        for part in cls.split("/"):
+            add(direct, part, cls)
+        match = table.match(cls)
+        names = {_words(cls)}
+        if match.entry is not None and match.how != "fuzzy":
+            entry = table.classes[match.entry]
+            names.add(_words(match.entry))
+            add(indirect, match.entry, cls)
+            add(indirect, str(entry.get("phrase", "")), cls)
+            for syn in entry.get("synonyms", ()):
+                add(indirect, syn, cls)
+        for word, targets in CLASS_WORDS.items():
+            if names & {_words(t) for t in targets}:
+                add(indirect, word, cls)
+    terms = {k: tuple(sorted(v)) for k, v in indirect.items()}
+    terms.update({k: tuple(sorted(v)) for k, v in direct.items()})
+    return terms
+
+
+def _find_phrases(text: str, phrases: Sequence[str]) -> tuple[list[str], str]:
+    """Phrases found in ``text`` (longest first, no overlaps) and the text with them blanked."""
+    found: list[str] = []
+    for phrase in sorted(phrases, key=len, reverse=True):
+        pattern = re.compile(rf"(?<![\w']){re.escape(phrase)}(?![\w])")
+        if pattern.search(text):
+            found.append(phrase)
+            text = pattern.sub(lambda m: " " * len(m.group(0)), text)
+    return found, text
+
+
+def _match_owner_token(token: str, owners: Sequence[str]) -> str | None:
+    from rapidfuzz.distance import OSA
+
+    from actowl.language.rules import STOPWORDS, max_name_edits
+
+    key = _fold(token)
+    for owner in owners:
+        if _fold(owner) == key:
+            return owner
+    if key in STOPWORDS:
+        return None
+    best: tuple[int, str] | None = None
+    for owner in owners:
+        name = _fold(owner)
+        d = OSA.distance(key, name)
+        if d <= max_name_edits(name) and (best is None or d < best[0]):
+            best = (d, owner)
+    return None if best is None else best[1]
+
+
+def _relation_owner(scene: Scene, speaker: str | None, word: str) -> str | None:
+    from actowl.language.rules import RELATION_SYNONYMS
+
+    if speaker is None:
+        return None
+    canon = RELATION_SYNONYMS.get(_fold(word), _fold(word))
+    for who, rel in scene.relations.items():
+        if _fold(who) != _fold(speaker):
+            continue
+        for name, target in rel.items():
+            if RELATION_SYNONYMS.get(_fold(name), _fold(name)) == canon:
+                return target
+    return None
+
+
+def _is_relation_word(word: str) -> bool:
+    from actowl.language.rules import RELATION_SYNONYMS
+
+    return _fold(word) in RELATION_SYNONYMS
+
+
+def _place_names(scene: Scene) -> dict[str, str]:
+    """Phrase → place key (``area:<name>`` or ``furniture:<name>``)."""
+    out: dict[str, str] = {}
+    for item in scene.furniture:
+        out[_words(item.name)] = f"furniture:{item.name}"
+    for area in scene.areas:
+        out[_words(area.name)] = f"area:{area.name}"
+    return out
+
+
+def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference:
+    """Read whose, what and which object an instruction means (see the module docstring)."""
+    words = _words(text)
+    places_by_phrase = _place_names(scene)
+    places, words = _find_phrases(words, list(places_by_phrase))
+    terms = class_terms(scene)
+    owner: str | None = None
+    unresolved: str | None = None
+    # "my father's", "my dad's"
+    m = re.search(r"\b(?:my|mine)\s+([^\W\d_]+)'s?(?![\w])", words)
+    if m and _is_relation_word(m.group(1)):
+        owner = _relation_owner(scene, speaker, m.group(1))
+        if owner is None:
+            unresolved = f"my {m.group(1)}'s"
+        words = words[: m.start()] + " " * (m.end() - m.start()) + words[m.end() :]
+    if owner is None and unresolved is None:
+        for m in re.finditer(r"([^\W\d_]+)'s?(?![\w])", words):
+            if m.group(0).endswith("'") or m.group(0).endswith("'s"):
+                who = _match_owner_token(m.group(1), scene.owners)
+                if who is not None:
+                    owner = who
+                    break
+    if owner is None and unresolved is None and _SHARED_WORDS.search(words):
+        owner = SHARED
+    if owner is None and unresolved is None and re.search(r"\b(?:my|mine)\b", words):
+        owner = speaker if speaker in scene.owners else None
+        if owner is None:
+            unresolved = "my (who is speaking?)"
+    class_words, words = _find_phrases(words, list(terms))
+    classes = tuple(dict.fromkeys(c for w in class_words for c in terms[w]))
+    colors = tuple(c for c in COLORS if re.search(rf"\b{c}\b", words))
+    return Reference(
+        owner=owner,
+        owner_unresolved=unresolved,
+        classes=classes,
+        class_words=tuple(class_words),
+        colors=colors,
+        places=tuple(places_by_phrase[p] for p in places),
+    )
+
+
+# ------------------------------------------------------------------------------------------
+# Scoring
+# ------------------------------------------------------------------------------------------
+def _distance(obj: SceneObject, x: float, y: float) -> float:
+    return math.hypot(obj.x - x, obj.y - y)
+
+
+def _in_place(scene: Scene, obj: SceneObject, place: str) -> bool:
+    kind, _, name = place.partition(":")
+    if kind == "area":
+        area = scene.area_of(obj)
+        return area is not None and area.name == name
+    for item in scene.furniture:
+        if item.name == name:
+            return _distance(obj, item.x, item.y) <= FURNITURE_DISTANCE
+    return False
+
+
+def score_objects(
+    scene: Scene, beliefs: Mapping[str, Any], ref: Reference, among: Sequence[str] | None = None
+) -> dict[str, float]:
+    """Unnormalised score of every object (or of ``among``) for a reference."""
+    ids = list(among) if among is not None else scene.object_ids
+    scores: dict[str, float] = {}
+    for oid in ids:
+        obj = scene.object(oid)
+        s = 1.0
+        if ref.owner is not None:
+            belief = beliefs.get(oid)
+            probs = getattr(belief, "probabilities", belief) or {}
+            s *= float(probs.get(ref.owner, 0.0))
+        if ref.classes and obj.class_ not in ref.classes:
+            s = 0.0
+        if ref.colors:
+            if obj.color is None:
+                s *= COLOR_UNKNOWN
+            elif obj.color not in ref.colors:
+                s *= COLOR_MISMATCH
+        if ref.places and not any(_in_place(scene, obj, p) for p in ref.places):
+            s = 0.0
+        scores[oid] = s
+    return scores
+
+
+def _phrase(cls: str) -> str:
+    return str(_table().phrase(cls))
+
+
+def describe(scene: Scene, obj: SceneObject, *, place: str = "area") -> str:
+    """ "the red cup in the bedroom" / "the blue cup by the sofa" (no coordinates)."""
+    words = ["the"]
+    if obj.color:
+        words.append(obj.color)
+    words.append(_phrase(obj.class_))
+    text = " ".join(words)
+    area = scene.area_of(obj)
+    near = None
+    for item in scene.furniture:
+        d = _distance(obj, item.x, item.y)
+        if d <= FURNITURE_DISTANCE and (near is None or d < near[1]):
+            near = (item, d)
+    if place == "furniture" and near is not None:
+        return f"{text} by the {near[0].name}"
+    if area is not None:
+        return f"{text} in the {area.name.replace('_', ' ')}"
+    if near is not None:
+        return f"{text} by the {near[0].name}"
+    return text
+
+
+def clarification_question(scene: Scene, object_ids: Sequence[str]) -> str:
+    """ "Do you mean the red cup in the bedroom or the blue cup by the sofa?"."""
+    objs = [scene.object(o) for o in object_ids]
+    texts = [describe(scene, o) for o in objs]
+    if len(set(texts)) < len(texts):
+        texts = [describe(scene, o, place="furniture") for o in objs]
+    if len(set(texts)) < len(texts):
+        texts = [f"{t} ({o.id})" for t, o in zip(texts, objs)]
+    if len(texts) == 1:
+        return f"Do you mean {texts[0]}?"
+    return "Do you mean " + ", ".join(texts[:-1]) + f" or {texts[-1]}?"
+
+
+def resolve_instruction(
+    scene: Scene,
+    beliefs: Mapping[str, Any],
+    speaker: str | None,
+    text: str,
+    *,
+    threshold: float = DEFAULT_THRESHOLD,
+    among: Sequence[str] | None = None,
+) -> Resolution:
+    """The object an instruction means, its probability and the runner-up.
+
+    Parameters
+    ----------
+    scene : Scene
+    beliefs : mapping of object id -> Belief (or -> {label: probability})
+        The learner's ownership (``Learner.ownership()``).
+    speaker : str or None
+        Who gives the instruction ("my" refers to them).
+    text : str
+        The instruction, e.g. "bring me my red cup".
+    threshold : float
+        Best probability below which a clarification is returned instead of an object.
+    among : sequence of str, optional
+        Restrict the candidates (used by :func:`clarify`).
+
+    Returns
+    -------
+    Resolution
+    """
+    ref = parse_instruction(scene, speaker, text)
+    if ref.owner_unresolved is not None:
+        return Resolution(
+            None,
+            0.0,
+            (),
+            f"Whose do you mean by {ref.owner_unresolved!r}?",
+            ref,
+            text=text,
+        )
+    scores = score_objects(scene, beliefs, ref, among)
+    total = sum(scores.values())
+    if total <= 0.0:
+        what = " ".join(ref.colors + ref.class_words) or "object"
+        whose = (
+            "" if ref.owner is None else ("shared " if ref.owner == SHARED else f"{ref.owner}'s ")
+        )
+        return Resolution(
+            None,
+            0.0,
+            (),
+            f"I cannot find {whose}{what} here. Which object do you mean?",
+            ref,
+            text=text,
+        )
+    ranked = sorted(
+        (Candidate(o, s / total) for o, s in scores.items() if s > 0.0),
+        key=lambda c: (-c.probability, scene.index_of(c.object_id)),
+    )
+    best = ranked[0]
+    others = tuple(c for c in ranked[1:] if c.probability >= MIN_ALTERNATIVE)[:MAX_ALTERNATIVES]
+    if best.probability >= threshold:
+        return Resolution(best.object_id, best.probability, others, None, ref, text=text)
+    options = [c.object_id for c in ranked if c.probability >= MIN_ALTERNATIVE][
+        :MAX_CLARIFY_OPTIONS
+    ]
+    if len(options) < 2:
+        options = [c.object_id for c in ranked[:2]]
+    listed = tuple(c for c in ranked if c.probability >= MIN_ALTERNATIVE)[: MAX_ALTERNATIVES + 1]
+    return Resolution(
+        None,
+        best.probability,
+        listed,
+        clarification_question(scene, options),
+        ref,
+        tuple(options),
+        text,
+    )
+
+
+def clarify(
+    scene: Scene,
+    beliefs: Mapping[str, Any],
+    speaker: str | None,
+    previous: Resolution,
+    answer: str,
+    *,
+    threshold: float = DEFAULT_THRESHOLD,
+) -> Resolution:
+    """Read the answer to a clarification ("the red one", "the one in the bedroom", "the first").
+
+    The instruction and the answer are read together, over the candidates of ``previous``;
+    an ordinal ("the first", "the second one", "the latter") picks from the objects named in
+    the clarification question, in order.
+    """
+    among = [c.object_id for c in previous.alternatives] or None
+    if previous.options:
+        words = _words(answer).split()
+        for word in words:
+            if word in _ORDINALS and _ORDINALS[word] < len(previous.options):
+                chosen = previous.options[_ORDINALS[word]]
+                if word == "latter":
+                    chosen = previous.options[-1]
+                return Resolution(chosen, 1.0, (), None, previous.reference, text=answer)
+        if "last" in words:
+            return Resolution(previous.options[-1], 1.0, (), None, previous.reference, text=answer)
+    return resolve_instruction(
+        scene, beliefs, speaker, f"{previous.text} {answer}", threshold=threshold, among=among
+    )
