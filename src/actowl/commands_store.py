@@ -260,8 +260,8 @@ def register(app: typer.Typer) -> None:
         confidence: float = typer.Option(
             0.9, min=0.0, max=1.0, help="Below this best probability, ask which one is meant."
         ),
-        answer: list[str] = typer.Option(
-            [], "--answer", help="Answer(s) to the clarification question, in order."
+        answer: list[str] | None = typer.Option(  # noqa: B008
+            None, "--answer", help="Answer(s) to the clarification question, in order."
         ),
         as_json: bool = typer.Option(False, "--json"),
     ) -> None:
@@ -276,7 +276,7 @@ def register(app: typer.Typer) -> None:
         if speaker is not None and speaker not in scene.owners:
             raise UsageProblem(f"--speaker: {speaker!r} is not one of {', '.join(scene.owners)}")
         result = resolve_instruction(scene, beliefs, speaker, instruction, threshold=confidence)
-        for reply in answer:
+        for reply in answer or []:
             if result.clarification is None:
                 break
             result = clarify(scene, beliefs, speaker, result, reply, threshold=confidence)

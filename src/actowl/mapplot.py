@@ -84,7 +84,7 @@ def plot_map(
         ax.annotate(item.name, (item.x, item.y), xytext=(0, -10), textcoords="offset points",
                     ha="center", va="top", fontsize=6, color="#8a7a60")  # fmt: skip
     for obj in scene.objects:
-        owner, color, alpha = marker_style(beliefs[obj.id], colors)
+        _, color, alpha = marker_style(beliefs[obj.id], colors)
         ax.scatter(obj.x, obj.y, s=90, color=color, alpha=alpha, edgecolors="black",
                    linewidths=0.6, zorder=3)  # fmt: skip
         ax.annotate(obj.id, (obj.x, obj.y), xytext=(6, 4), textcoords="offset points",

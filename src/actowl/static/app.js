@@ -1,0 +1,222 @@
+// The actowl map page: no build step, no external assets. Talks to the API of `actowl serve`.
+"use strict";
+
+const token = new URLSearchParams(location.search).get("token");
+const SVG = "http://www.w3.org/2000/svg";
+const state = { scene: null, colors: {}, ownership: {}, question: null, highlight: null, bounds: null };
+
+async function api(path, body) {
+  const headers = { "Accept": "application/json" };
+  if (token) headers["Authorization"] = "Bearer " + token;
+  const init = { headers };
+  if (body !== undefined) {
+    init.method = "POST";
+    headers["Content-Type"] = "application/json";
+    init.body = JSON.stringify(body);
+  }
+  const reply = await fetch(path, init);
+  const data = await reply.json().catch(() => ({ error: reply.statusText }));
+  if (!reply.ok) throw new Error(data.error || reply.statusText);
+  return data;
+}
+
+function el(name, attrs, parent) {
+  const node = document.createElementNS(SVG, name);
+  for (const [k, v] of Object.entries(attrs || {})) node.setAttribute(k, v);
+  if (parent) parent.appendChild(node);
+  return node;
+}
+
+function setStatus(text, isError) {
+  const s = document.getElementById("status");
+  s.textContent = text;
+  s.className = isError ? "error" : "";
+}
+
+function computeBounds(scene) {
+  const xs = [], ys = [];
+  for (const a of scene.areas || []) { xs.push(a.box[0], a.box[2]); ys.push(a.box[1], a.box[3]); }
+  for (const f of scene.furniture || []) { xs.push(f.x); ys.push(f.y); }
+  for (const o of scene.objects) { xs.push(o.x); ys.push(o.y); }
+  const pad = 0.6;
+  return { xmin: Math.min(...xs) - pad, xmax: Math.max(...xs) + pad, ymin: Math.min(...ys) - pad, ymax: Math.max(...ys) + pad };
+}
+
+// Map coordinates: x to the right, y up (the SVG's y axis points down).
+const X = (x) => x - state.bounds.xmin;
+const Y = (y) => state.bounds.ymax - y;
+
+function best(probabilities) {
+  let owner = null, p = -1;
+  for (const [k, v] of Object.entries(probabilities)) if (v > p) { owner = k; p = v; }
+  return [owner, p];
+}
+
+function drawMap() {
+  const scene = state.scene, svg = document.getElementById("map");
+  const b = state.bounds;
+  svg.setAttribute("viewBox", `0 0 ${b.xmax - b.xmin} ${b.ymax - b.ymin}`);
+  svg.replaceChildren();
+  for (const a of scene.areas || []) {
+    el("rect", { class: "area", x: X(a.box[0]), y: Y(a.box[3]), width: a.box[2] - a.box[0], height: a.box[3] - a.box[1] }, svg);
+    const t = el("text", { class: "area-label", x: X(a.box[0]) + 0.12, y: Y(a.box[3]) + 0.4 }, svg);
+    t.textContent = a.name.replace(/_/g, " ");
+  }
+  for (const f of scene.furniture || []) {
+    el("rect", { class: "furniture", x: X(f.x) - 0.15, y: Y(f.y) - 0.15, width: 0.3, height: 0.3 }, svg);
+    const t = el("text", { class: "furniture-label", x: X(f.x), y: Y(f.y) + 0.4, "text-anchor": "middle" }, svg);
+    t.textContent = f.name;
+  }
+  const q = state.question && state.question.object;
+  for (const o of scene.objects) {
+    const belief = state.ownership[o.id];
+    const [owner, p] = belief ? best(belief.probabilities) : ["shared", 0];
+    const c = el("circle", {
+      id: "marker-" + o.id, class: "marker", cx: X(o.x), cy: Y(o.y), r: 0.2,
+      fill: state.colors[owner] || "#555555", "fill-opacity": (0.15 + 0.85 * p).toFixed(3),
+      "data-object": o.id, "data-owner": owner, "data-confidence": p.toFixed(3),
+    }, svg);
+    const title = el("title", {}, c);
+    const probs = belief ? Object.entries(belief.probabilities).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(", ") : "";
+    title.textContent = `${o.id} (${o.class}${o.color ? ", " + o.color : ""}): ${probs}`;
+    const t = el("text", { class: "marker-label", x: X(o.x) + 0.25, y: Y(o.y) - 0.15 }, svg);
+    t.textContent = o.id;
+    if (o.id === q) el("circle", { class: "ring question", cx: X(o.x), cy: Y(o.y), r: 0.35 }, svg);
+    if (o.id === state.highlight) el("circle", { id: "highlight", class: "ring", cx: X(o.x), cy: Y(o.y), r: 0.45 }, svg);
+  }
+}
+
+function drawLegend() {
+  const legend = document.getElementById("legend");
+  legend.replaceChildren();
+  for (const [owner, color] of Object.entries(state.colors)) {
+    const span = document.createElement("span");
+    const dot = document.createElement("i");
+    dot.style.background = color;
+    span.append(dot, owner);
+    legend.appendChild(span);
+  }
+  const note = document.createElement("span");
+  note.textContent = "(opacity = confidence)";
+  legend.appendChild(note);
+}
+
+function fillSelect(id, names) {
+  const select = document.getElementById(id);
+  select.replaceChildren();
+  for (const n of names) {
+    const opt = document.createElement("option");
+    opt.value = n; opt.textContent = n;
+    select.appendChild(opt);
+  }
+}
+
+function showQuestion() {
+  const q = state.question, text = document.getElementById("question-text");
+  const disabled = !q || q.done;
+  text.textContent = disabled ? (q ? q.message + " Done." : "…") : q.text;
+  text.dataset.object = disabled ? "" : q.object;
+  for (const id of ["answer-button", "skip-button", "answer-text"]) document.getElementById(id).disabled = disabled;
+}
+
+function describeEvent(e) {
+  const when = (e.time || "").replace("T", " ").replace(/\.\d+Z$/, "");
+  if (e.kind === "answer") return `${when} ${e.object}: "${e.text}" (${e.responder || "?"}) → ${e.owner} [${e.effect}]`;
+  if (e.kind === "undo") return `${when} undo #${e.undoes} (${e.object})`;
+  if (e.kind === "skip") return `${when} ${e.object}: skipped`;
+  return `${when} ${e.kind} ${e.object || ""}`;
+}
+
+async function refreshLog() {
+  const data = await api("api/log");
+  const log = document.getElementById("log");
+  log.replaceChildren();
+  for (const e of data.events.slice().reverse()) {
+    const li = document.createElement("li");
+    li.textContent = describeEvent(e);
+    log.appendChild(li);
+  }
+}
+
+async function refresh() {
+  const [own, q] = await Promise.all([api("api/ownership"), api("api/question")]);
+  state.ownership = Object.fromEntries(own.objects.map((o) => [o.id, o]));
+  state.question = q;
+  showQuestion();
+  drawMap();
+  await refreshLog();
+}
+
+async function init() {
+  try {
+    const scene = await api("api/scene");
+    state.scene = scene;
+    state.colors = scene.colors;
+    state.bounds = computeBounds(scene);
+    document.getElementById("scene-name").textContent = scene.name;
+    fillSelect("responder", scene.owners);
+    fillSelect("speaker", scene.owners);
+    drawLegend();
+    await refresh();
+    setStatus("ready");
+  } catch (err) {
+    setStatus(err.message, true);
+  }
+}
+
+document.getElementById("answer-form").addEventListener("submit", async (ev) => {
+  ev.preventDefault();
+  const input = document.getElementById("answer-text");
+  const q = state.question;
+  if (!q || q.done || !input.value.trim()) return;
+  try {
+    const r = await api("api/answer", { object: q.object, text: input.value, responder: document.getElementById("responder").value });
+    const said = { tell: `understood: ${r.owner} (confidence ${r.confidence.toFixed(2)})`, skip: "understood: you don't know — skipped", none: `not understood (${r.reason}); please try again` };
+    document.getElementById("understood").textContent = `${q.object}: ${said[r.effect]}`;
+    input.value = "";
+    await refresh();
+    setStatus("answer saved");
+  } catch (err) { setStatus(err.message, true); }
+});
+
+document.getElementById("skip-button").addEventListener("click", async () => {
+  const q = state.question;
+  if (!q || q.done) return;
+  try { await api("api/skip", { object: q.object }); await refresh(); setStatus(`skipped ${q.object}`); }
+  catch (err) { setStatus(err.message, true); }
+});
+
+document.getElementById("undo-button").addEventListener("click", async () => {
+  try { const r = await api("api/undo", {}); await refresh(); setStatus(`undid the answer about ${r.object}`); }
+  catch (err) { setStatus(err.message, true); }
+});
+
+let pending = null;  // the last resolution awaiting a clarification answer
+document.getElementById("instruction-form").addEventListener("submit", async (ev) => {
+  ev.preventDefault();
+  const input = document.getElementById("instruction-text");
+  if (!input.value.trim()) return;
+  const speaker = document.getElementById("speaker").value;
+  const body = pending ? { text: pending.text, speaker: pending.speaker, answers: [...pending.answers, input.value] }
+                       : { text: input.value, speaker };
+  try {
+    const r = await api("api/resolve", body);
+    const out = document.getElementById("resolution");
+    if (r.object) {
+      state.highlight = r.object;
+      const alt = r.alternatives.length ? `; runner-up ${r.alternatives[0].object} (${r.alternatives[0].probability.toFixed(2)})` : "";
+      out.textContent = `→ ${r.object} (probability ${r.probability.toFixed(2)})${alt}`;
+      out.dataset.object = r.object;
+      pending = null;
+    } else {
+      state.highlight = null;
+      out.textContent = r.clarification + " (type the answer and press Resolve)";
+      out.dataset.object = "";
+      pending = r.alternatives.length ? { text: body.text, speaker: body.speaker, answers: body.answers || [] } : null;
+    }
+    input.value = "";
+    drawMap();
+  } catch (err) { setStatus(err.message, true); }
+});
+
+init();
