@@ -273,7 +273,7 @@ def connect_dask(scheduler: str | None, workers: int) -> tuple[Any, Any]:
         ) from exc
     if scheduler:
         try:
-            return Client(scheduler, timeout="5s", set_as_default=False), None
+            return Client(scheduler, timeout="3s", set_as_default=False), None
         except (OSError, TimeoutError, ValueError) as exc:
             first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
             raise ExperimentError(f"--scheduler: cannot reach {scheduler}: {first}") from exc
