@@ -19,6 +19,7 @@ from actowl.language.rules import (
     RulesBackend,
     fold,
     max_name_edits,
+    spoken_name,
 )
 from actowl.scene import SHARED, SceneError, load_scene
 
@@ -159,6 +160,27 @@ def test_questions_have_no_digits_and_name_the_place(rules, example):
             assert area is not None and area.name.replace("_", " ") in q
 
 
+def test_lab_questions_speak_numbers_as_words(rules):
+    lab = load_scene(ROOT / "src/actowl/data/scenes/exp3-laboratory.yaml")
+    known = dict(list(lab.ground_truth().items())[::2])
+    questions = [rules.question(o, SceneContext(lab, known)) for o in lab.object_ids]
+    assert [q for q in questions if re.search(r"\d", q)] == []
+    assert (
+        rules.question("desk-1", SceneContext(lab)) == "Whose is the large white desk at desk one?"
+    )
+    assert "chair" in rules.question("chair-2", SceneContext(lab))
+    assert "by desk two" in rules.question("chair-2", SceneContext(lab))  # large: not "on"
+
+
+@pytest.mark.parametrize(
+    ("name", "said"),
+    [("desk_1", "desk one"), ("living_room", "living room"), ("room3b", "room three b"),
+     ("lab 42", "lab forty-two"), ("Taro's room", "Taro's room")],
+)  # fmt: skip
+def test_spoken_names(name, said):
+    assert spoken_name(name) == said
+
+
 def test_question_uses_the_nearest_furniture_and_the_class(rules, example):
     q = rules.question("cup-1", SceneContext(example))
     assert "small red cup" in q and "on the reading desk" in q and "in the bedroom" in q
@@ -280,7 +302,7 @@ def test_interpretation_json(rules):
 
 
 def test_name_typo_rule():
-    assert [max_name_edits("x" * n) for n in (2, 3, 4, 7, 8, 12)] == [0, 0, 1, 1, 2, 2]
+    assert [max_name_edits("x" * n) for n in (2, 3, 4, 7, 8, 12)] == [0, 1, 1, 1, 2, 2]
 
 
 def test_fold_normalises():

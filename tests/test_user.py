@@ -82,6 +82,20 @@ def test_typos_in_names_are_still_understood(scene, rules):
     assert changed > 50
 
 
+def test_lab_typos_are_understood_or_unknown_never_wrong(rules):
+    """Seven owners; a typo in a 3-letter name ("Ito") may drop to 2 letters: unknown."""
+    lab = load_scene(EXAMPLE.parent / "exp3-laboratory.yaml")
+    user = SimulatedUser(lab, np.random.default_rng(0), typo_rate=1.0)
+    outcomes = Counter()
+    for _ in range(30):
+        for obj in lab.objects:
+            u = user.answer(obj.id)
+            got = _understood(rules, lab, u)
+            outcomes["right" if got == u.said else got] += 1
+    assert set(outcomes) <= {"right", UNKNOWN}
+    assert outcomes["right"] / sum(outcomes.values()) > 0.9
+
+
 def test_typo_operations():
     assert typo("Taro", 0, 1) == "Trao"  # swap with the next character
     assert typo("Taro", 1, 3) == "Tar"  # drop

@@ -102,8 +102,17 @@ cases:
   - {scene: house, responder: hanako, answer: "It's Yuki's", expected: unknown}
   - {scene: house, responder: hanako, answer: "Ziro's", expected: jiro}
   - {scene: house, responder: hanako, answer: "Zero", expected: unknown}
-  - {scene: short, responder: ken, answer: "It's Anne's", expected: unknown}
-  - {scene: short, responder: ken, answer: "Bobb's", expected: unknown}
+  - {scene: short, responder: ken, answer: "It's Anne's", expected: ann}
+  - {scene: short, responder: ken, answer: "Bobb's", expected: bob}
+  - {scene: short, responder: ann, answer: "Kne's", expected: ken}
+  - {scene: short, responder: ann, answer: "It's Kn's", expected: unknown}
+  - {scene: short, responder: ann, answer: "It's Ben's", expected: unknown}
+  - {scene: short, responder: ann, answer: "Rob uses it", expected: unknown}
+  - {scene: short, responder: ann, answer: "I'm keen on it", expected: unknown}
+  - {scene: lab, responder: sato, answer: "Itto's", expected: ito}
+  - {scene: lab, responder: sato, answer: "It's tIo's.", expected: ito}
+  - {scene: lab, responder: sato, answer: "Iot uses it.", expected: ito}
+  - {scene: lab, responder: sato, answer: "It's Io's.", expected: unknown}
   - {scene: short, responder: ken, answer: "Many people use it", expected: unknown}
   - {scene: short, responder: ken, answer: "Mray's", expected: mary}
   - {scene: short, responder: ken, answer: "Marc's", expected: mary}

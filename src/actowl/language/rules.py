@@ -87,13 +87,24 @@ SURFACE_CATEGORIES = frozenset(
 def max_name_edits(name: str) -> int:
     """Largest typo distance (optimal string alignment: swaps count 1) accepted for a name.
 
-    Names shorter than 4 characters must be written exactly; 4-7 characters allow one edit
-    (a character swapped, dropped, doubled or replaced), 8 or more allow two.
+    Names of 1-2 characters must be written exactly; 3 characters allow one swap or one added
+    letter (not a drop or a replacement: too many words are one of those away); 4-7 characters
+    allow one edit (a character swapped, dropped, doubled or replaced), 8 or more allow two.
     """
     n = len(name)
-    if n < 4:
+    if n < 3:
         return 0
     return 1 if n <= 7 else 2
+
+
+def _short_name_typo(token: str, name: str) -> bool:
+    """For a 3-letter name: ``token`` is it with two neighbours swapped or one letter added."""
+    if len(token) == len(name):
+        return sorted(token) == sorted(name) and OSA.distance(token, name) == 1
+    if len(token) == len(name) + 1:
+        it = iter(token)
+        return all(ch in it for ch in name)
+    return False
 
 
 # ------------------------------------------------------------------------------------------
@@ -466,6 +477,44 @@ def _canonical_relation(word: str) -> str:
     return RELATION_SYNONYMS.get(w, w)
 
 
+_ONES = (
+    "zero one two three four five six seven eight nine ten eleven twelve thirteen fourteen "
+    "fifteen sixteen seventeen eighteen nineteen"
+).split()
+_TENS = "_ _ twenty thirty forty fifty sixty seventy eighty ninety".split()
+_NUMBERED = re.compile(
+    r"\b(?:" + "|".join(_ONES + _TENS[2:]) + r")(?:[\s-](?:" + "|".join(_ONES[1:10]) + r"))?$"
+)
+
+
+def number_words(n: int) -> str:
+    """An integer as English words ("7" → "seven", "42" → "forty-two"); digits above 999."""
+    if n < 20:
+        return _ONES[n]
+    if n < 100:
+        tens, ones = divmod(n, 10)
+        return _TENS[tens] + ("" if ones == 0 else "-" + _ONES[ones])
+    if n < 1000:
+        hundreds, rest = divmod(n, 100)
+        return _ONES[hundreds] + " hundred" + ("" if rest == 0 else " " + number_words(rest))
+    return " ".join(_ONES[int(d)] for d in str(n))
+
+
+def spoken_name(name: str) -> str:
+    """A scene name as a question says it: ``desk_3`` → ``desk three``, ``living_room`` →
+    ``living room`` (numbers in names are spoken as words, so questions hold no digits)."""
+    text = re.sub(r"(?<=[^\W\d_])(?=\d)|(?<=\d)(?=[^\W\d_])", " ", name.replace("_", " "))
+    text = re.sub(r"\d+", lambda m: number_words(int(m.group(0))), text)
+    return " ".join(text.split())
+
+
+def _with_article(name: str) -> str:
+    """``the reading desk``, but ``desk three`` and ``Taro's desk`` without one."""
+    if "'" in name or _NUMBERED.search(name):
+        return name
+    return f"the {name}"
+
+
 def _display(name: str) -> str:
     """How a question writes an owner's name ("taro" → "Taro")."""
     return name[:1].upper() + name[1:] if name.islower() else name
@@ -535,24 +584,28 @@ class RulesBackend:
         obj = scene.object(target)
         desc = self._describe(obj)
         place: list[str] = []
-        furniture = nearest_furniture(scene, obj)
+        furniture = nearest_furniture(scene, obj, exclude=self._is_itself)
+        furniture_name = None
         if furniture is not None:
             item, dist = furniture
-            place.append(f"{self._furniture_preposition(item.category, dist)} the {item.name}")
+            furniture_name = spoken_name(item.name)
+            prep = self._furniture_preposition(item.category, dist, obj.size)
+            place.append(f"{prep} {_with_article(furniture_name)}")
         area = scene.area_of(obj)
-        if area is not None:
-            area_name = " ".join(area.name.replace("_", " ").split())
-            article = "" if "'" in area_name else "the "
-            place.append(f"in {article}{area_name}")
+        if area is not None and spoken_name(area.name) != furniture_name:
+            area_name = spoken_name(area.name)
+            if "'" in area_name:
+                place.append(f"in {area_name}")
+            elif _NUMBERED.search(area_name):
+                place.append(f"at {area_name}")
+            else:
+                place.append(f"in the {area_name}")
         known = nearest_known_owner(scene, obj, context.known_owners)
         if known is not None:
             other, owner = known
-            place.append(f"next to {_display(owner)}'s {self._describe(other, with_size=False)}")
-        where = ""
-        if place:
-            where = " " + " ".join(place[:2])
-            if len(place) > 2:
-                where += ", " + place[2]
+            beside = f"next to {_display(owner)}'s {self._describe(other, with_size=False)}"
+            place.append(f", {beside}" if place else beside)
+        where = " ".join(place)
         variant = zlib.crc32(target.encode("utf-8")) % 4
         templates = (
             "Whose is the {desc}{where}?",
@@ -560,6 +613,7 @@ class RulesBackend:
             "Excuse me, whose {desc} is this{where}?",
             "Who owns the {desc}{where}?",
         )
+        where = (" " + where).replace(" ,", ",") if where else ""
         return templates[variant].format(desc=desc, where=where)
 
     def _describe(self, obj: SceneObject, with_size: bool = True) -> str:
@@ -571,10 +625,18 @@ class RulesBackend:
         words.append(self.table.phrase(obj.class_))
         return " ".join(words)
 
+    def _is_itself(self, obj: SceneObject, item: Any, dist: float) -> bool:
+        """A landmark of the object's own class at its place is the object itself."""
+        if dist > FURNITURE_ON_DISTANCE:
+            return False
+        mine, theirs = self.table.match(obj.class_).entry, self.table.match(item.category).entry
+        return (mine is not None and mine == theirs) or _words(obj.class_) == _words(item.category)
+
     @staticmethod
-    def _furniture_preposition(category: str, dist: float) -> str:
+    def _furniture_preposition(category: str, dist: float, size: str | None = None) -> str:
+        """``on`` (a small or medium object close to a surface), ``by`` (close), ``near``."""
         if dist <= FURNITURE_ON_DISTANCE:
-            return "on" if _words(category) in SURFACE_CATEGORIES else "by"
+            return "on" if _words(category) in SURFACE_CATEGORIES and size != "large" else "by"
         return "near"
 
     # ------------------------------------------------------------------ Prompt 3
@@ -745,12 +807,20 @@ def _distance(a: SceneObject, b: Any) -> float:
 
 
 def nearest_furniture(
-    scene: Scene, obj: SceneObject, max_distance: float = FURNITURE_NEAR_DISTANCE
+    scene: Scene,
+    obj: SceneObject,
+    max_distance: float = FURNITURE_NEAR_DISTANCE,
+    exclude: Any = None,
 ) -> tuple[Any, float] | None:
-    """The scene's furniture nearest to ``obj`` within ``max_distance`` metres, with its distance."""
+    """The scene's furniture nearest to ``obj`` within ``max_distance`` metres, with its distance.
+
+    ``exclude(obj, item, distance) -> bool`` skips landmarks (e.g. the object itself).
+    """
     best: tuple[Any, float] | None = None
     for item in scene.furniture:
         d = _distance(obj, item)
+        if exclude is not None and exclude(obj, item, d):
+            continue
         if d <= max_distance and (best is None or d < best[1]):
             best = (item, d)
     return best
@@ -1026,6 +1096,8 @@ def _fuzzy_owner(token: str, owner_folds: Mapping[str, str]) -> tuple[str, float
         if limit == 0 or " " in folded or not folded.isascii():
             continue
         d = OSA.distance(token, folded, score_cutoff=limit)
+        if len(folded) == 3 and d <= limit and not _short_name_typo(token, folded):
+            continue
         if d <= limit:
             best.append((d, folded, owner))
     if not best:
