@@ -240,3 +240,38 @@ def test_same_seed_same_particles():
     a, _ = pf.run(np.random.default_rng(42), spec, obs, range(4), 20)
     b, _ = pf.run(np.random.default_rng(42), spec, obs, range(4), 20)
     assert np.array_equal(a.C, b.C) and np.array_equal(a.log_w, b.log_w)
+
+
+@pytest.mark.parametrize("fixed", [None, [0, 1, 0, -1]])
+def test_absorbing_an_answer_matches_exact_enumeration(fixed):
+    """Filter without the answers, then absorb them one by one: the exact posterior with them."""
+    answers = [1, -1, 0, 2]
+    spec, obs, x, o, w, fx = tiny_problem(seed=4, answers=answers, fixed=fixed)
+    co_exact, own_exact = exact_estimates(spec, x, o, w, fx)
+    none = np.full(4, -1)
+    co, own = [], []
+    for seed in range(8):
+        rng = np.random.default_rng(seed)
+        state, _ = pf.run(rng, spec, obs.with_answers(none, np.zeros(4)), range(4), 3000)
+        current = none.copy()
+        for n in (0, 2, 3):
+            current[n] = answers[n]
+            step_obs = obs.with_answers(current, np.where(current >= 0, 1.0, 0.0))
+            state, _ = pf.absorb_answer(rng, spec, state, step_obs, n)
+        wts = state.weights()
+        co.append(
+            np.einsum("r,rab->ab", wts, (state.C[:, :, None] == state.C[:, None, :]).astype(float))
+        )
+        own.append(owner_marginals(spec, state, step_obs))
+    for est, exact in ((np.array(co), co_exact), (np.array(own), own_exact)):
+        se = est.std(0, ddof=1) / np.sqrt(len(est))
+        assert np.all(np.abs(est.mean(0) - exact) <= 5 * se + 0.01), np.max(
+            np.abs(est.mean(0) - exact)
+        )
+
+
+def test_absorb_answer_refuses_misuse():
+    spec, obs, *_ = tiny_problem(seed=1)
+    state, _ = pf.run(np.random.default_rng(0), spec, obs, range(4), 5)
+    with pytest.raises(ValueError, match="no answer"):
+        pf.absorb_answer(np.random.default_rng(0), spec, state, obs, 0)

@@ -103,9 +103,10 @@ def simulate(
         "joint", help="Point estimate for ARI: joint (posterior mode among particles) | weight."
     ),
     free_text: bool = typer.Option(
-        False,
+        True,
         "--free-text/--structured",
-        help="The simulated user answers in words, understood by the language backend.",
+        help="The simulated user answers in words, understood by the language backend (default), "
+        "or with structured owner names.",
     ),
     typo_rate: float = typer.Option(0.0, min=0.0, max=1.0, help="Simulated user: typo rate."),
     wrong_answer_rate: float = typer.Option(
@@ -308,7 +309,7 @@ def interpret(
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
-    """How an answer is understood: an owner, shared, or unknown (CONTRACT.md §4)."""
+    """How an answer is understood: an owner, shared, or unknown."""
     sc = resolve_scene(scene)
     lang = _backend(backend)
 
@@ -403,10 +404,16 @@ def scenes() -> None:
         )
 
 
-from actowl.experiments.command import register as _register_experiment; _register_experiment(app)  # noqa: E402, E702, I001
+def _register_commands() -> None:
+    """Commands that live beside their concept: the experiments, the store and its interfaces."""
+    from actowl.commands_store import register as register_store
+    from actowl.experiments.command import register as register_experiment
+
+    register_experiment(app)
+    register_store(app)
 
 
-from actowl.commands_store import register as _register_store; _register_store(app)  # noqa: E402, E702, I001
+_register_commands()
 
 
 def main() -> None:

@@ -153,6 +153,7 @@ class ParticleState:
     n_k : (R, K)           objects per component
     sx : (R, K, 2)         Σ x per component
     sxx : (R, K, 2, 2)     Σ x xᵀ per component
+    log_joint : (R,)       log p(C, i, x, o, w) of the particle's own assignments (tempered)
     n_assigned : int       objects processed so far
     """
 
@@ -167,6 +168,7 @@ class ParticleState:
     n_k: np.ndarray
     sx: np.ndarray
     sxx: np.ndarray
+    log_joint: np.ndarray
     n_assigned: int
 
     @property
@@ -229,6 +231,26 @@ def normalised_weights(log_w: np.ndarray) -> np.ndarray:
     return np.exp(log_w - total)
 
 
+def map_particle(state: ParticleState, rule: str = "joint") -> int:
+    """Index of the particle whose C_{1:N} is reported as the point estimate (for ARI).
+
+    Parameters
+    ----------
+    rule : {"joint", "weight"}
+        ``joint`` (default): the particle whose own assignment has the highest joint
+        probability p(C, i, x, o, w) — the posterior mode among the particles. ``weight``:
+        the highest importance weight (METHOD.md's reading of the paper); ties after
+        resampling are broken by the joint. docs/method.md compares the two.
+    """
+    if rule == "joint":
+        return int(np.argmax(state.log_joint))
+    if rule != "weight":
+        raise ValueError(f"unknown MAP rule {rule!r} (expected joint or weight)")
+    w = state.log_w
+    best = np.flatnonzero(w >= w.max() - 1e-9 * max(1.0, abs(float(w.max()))))
+    return int(best[np.argmax(state.log_joint[best])])
+
+
 def effective_sample_size(log_w: np.ndarray) -> float:
     w = normalised_weights(log_w)
     return float(1.0 / np.sum(w * w))
@@ -269,6 +291,7 @@ def init_state(spec: ModelSpec, n_particles: int, n_objects: int) -> ParticleSta
         n_k=np.zeros((R, K)),
         sx=np.zeros((R, K, 2)),
         sxx=np.zeros((R, K, 2, 2)),
+        log_joint=np.zeros(R),
         n_assigned=0,
     )
 
@@ -402,7 +425,16 @@ def _step_inplace(
     s.C[rows, n] = l
     s.I[rows, n] = k
     s.log_w[:] = s.log_w + lse
+    cell = l if k_fixed is not None else l * table.shape[2] + k
+    s.log_joint[:] = s.log_joint + table.reshape(s.n_particles, -1)[rows, cell]
     s = replace(s, n_assigned=s.n_assigned + 1)
+    return _maybe_resample(rng, s, log_evidence, resample)
+
+
+def _maybe_resample(
+    rng: np.random.Generator, s: ParticleState, log_evidence: float, resample: bool = True
+) -> tuple[ParticleState, StepInfo]:
+    """Systematic resampling when ESS < R/2; weights then reset to 1/R."""
     ess = effective_sample_size(s.log_w)
     resampled = False
     if resample and ess < s.n_particles / 2.0:
@@ -411,6 +443,55 @@ def _step_inplace(
         s.log_w[:] = 0.0
         resampled = True
     return s, StepInfo(ess=ess, resampled=resampled, log_evidence=log_evidence)
+
+
+def absorb_answer(
+    rng: np.random.Generator, spec: ModelSpec, state: ParticleState, obs: Observations, n: int
+) -> tuple[ParticleState, StepInfo]:
+    """Bring a new answer about an already-processed object n into every particle.
+
+    Exact for the marginal over the other objects: object n is taken out of its particle,
+    the particle is reweighted by the predictive of the answer given everything else,
+
+        log w_r += logsumexp T_r(with w_n) − logsumexp T_r(without w_n)
+
+    and (C_n, i_n) is drawn again from its conditional with the answer (a Gibbs step), then
+    resampling if ESS < R/2. Costs O(R·L·K) instead of a rebuild's O(N·R·L·K).
+
+    Parameters
+    ----------
+    obs : Observations
+        With the answer of n set; n's statistics in ``state`` must not contain an answer.
+    """
+    if obs.answers[n] == NO_ANSWER:
+        raise ValueError(f"object #{n} has no answer to absorb")
+    if np.any(state.C[:, n] < 0):
+        raise FilterError(f"object #{n} has not been processed yet")
+    without = obs.answers.copy()
+    without[n] = NO_ANSWER
+    obs0 = replace(obs, answers=without)
+    s = state.copy()
+    rows = np.arange(s.n_particles)
+    _move(spec, s, obs0, n, rows, s.C[:, n], s.I[:, n], -1.0)
+    s = replace(s, n_assigned=s.n_assigned - 1)
+    t0, k_fixed = _table(spec, s, obs0, n)
+    t1, _ = _table(spec, s, obs, n)
+    K = t0.shape[2]
+    flat0, flat1 = t0.reshape(s.n_particles, -1), t1.reshape(s.n_particles, -1)
+    old = s.C[:, n] if k_fixed is not None else s.C[:, n] * K + s.I[:, n]
+    l, k, lse1 = _sample_cells(rng, t1, k_fixed)
+    increment = lse1 - logsumexp(flat0, axis=1)
+    new = l if k_fixed is not None else l * K + k
+    prev = normalised_weights(s.log_w)
+    with np.errstate(divide="ignore"):
+        log_evidence = float(logsumexp(increment, b=prev))
+    s.log_joint[:] = s.log_joint - flat0[rows, old] + flat1[rows, new]
+    _move(spec, s, obs, n, rows, l, k, +1.0)
+    s.C[:, n] = l
+    s.I[:, n] = k
+    s.log_w[:] = s.log_w + increment
+    s = replace(s, n_assigned=s.n_assigned + 1)
+    return _maybe_resample(rng, s, log_evidence)
 
 
 def step(
@@ -466,7 +547,12 @@ def gibbs_sweep(
         _move(spec, s, obs, n, rows, s.C[:, n], s.I[:, n], -1.0)
         s = replace(s, n_assigned=s.n_assigned - 1)
         table, k_fixed = _table(spec, s, obs, n)
+        flat = table.reshape(s.n_particles, -1)
+        K = table.shape[2]
+        old = s.C[:, n] if k_fixed is not None else s.C[:, n] * K + s.I[:, n]
         l, k, _ = _sample_cells(rng, table, k_fixed)
+        new = l if k_fixed is not None else l * K + k
+        s.log_joint[:] = s.log_joint - flat[rows, old] + flat[rows, new]
         _move(spec, s, obs, n, rows, l, k, +1.0)
         s.C[:, n] = l
         s.I[:, n] = k

@@ -23,6 +23,8 @@ from actowl.predictive import answer_predictive, owner_marginals
 from actowl.scene import SHARED, Scene, SceneError, normalise_owner
 from actowl.selection import SELECTORS, select
 
+REBUILD_MAX_OBJECTS = 200
+
 
 @dataclass(frozen=True)
 class LearnerConfig:
@@ -47,6 +49,13 @@ class LearnerConfig:
         ``color-only``, ``position-only`` or ``attribute-only``.
     rejuvenation : int
         Gibbs sweeps over (C, i) after each UPDATE-MODEL (0 = plain RBPF, as the paper).
+    map_rule : {"joint", "weight"}
+        Which particle's C_{1:N} is the point estimate (see :func:`actowl.filter.map_particle`).
+    update : {"auto", "rebuild", "incremental"}
+        UPDATE-MODEL after an answer: ``rebuild`` reprocesses every object, answered first;
+        ``incremental`` reweights the particles by the answer's predictive and redraws that
+        object (:func:`actowl.filter.absorb_answer`); ``auto`` rebuilds up to
+        ``REBUILD_MAX_OBJECTS`` objects and is incremental beyond (docs/method.md).
     hyper : Hyperparameters
     """
 
@@ -59,6 +68,8 @@ class LearnerConfig:
     pseudo_answer_weight: float | None = None
     ablation: str | None = None
     rejuvenation: int = 0
+    map_rule: str = "joint"
+    update: str = "auto"
     hyper: Hyperparameters = field(default_factory=Hyperparameters)
 
     def __post_init__(self) -> None:
@@ -70,6 +81,12 @@ class LearnerConfig:
             raise ValueError("particles must be at least 1")
         if self.pseudo_answers < 1:
             raise ValueError("pseudo-answers must be at least 1")
+        if self.update not in ("auto", "rebuild", "incremental"):
+            raise ValueError(
+                f"unknown update {self.update!r} (expected auto, rebuild or incremental)"
+            )
+        if self.map_rule not in ("joint", "weight"):
+            raise ValueError(f"unknown map rule {self.map_rule!r} (expected joint or weight)")
 
 
 @dataclass(frozen=True)
@@ -160,6 +177,7 @@ class Learner:
         self.features = features
         self.spec = make_spec(scene, features, self.config)
         self._ids = scene.object_ids
+        self._index = {oid: n for n, oid in enumerate(self._ids)}
         self._words = scene.answer_words
         self._answers: dict[int, int] = {}  # object index -> word index, in answer order
         self._pseudo: dict[int, float] = {}  # object index -> weight of a Shared pseudo-answer
@@ -256,7 +274,7 @@ class Learner:
         ids = self.candidates() if object_ids is None else object_ids
         if not ids:
             return {}
-        idx = np.array([self.scene.index_of(o) for o in ids])
+        idx = np.array([self._index_of(o) for o in ids], dtype=int)
         pred = answer_predictive(self.spec, self.state, self._obs, idx)
         return dict(zip(ids, exact_ig(pred, self.state.weights()).tolist(), strict=True))
 
@@ -266,7 +284,7 @@ class Learner:
         if not ids:
             return None
         sel = selector or self.config.selector
-        idx = np.array([self.scene.index_of(o) for o in ids])
+        idx = np.array([self._index_of(o) for o in ids], dtype=int)
         rng = np.random.default_rng([self.seed, 1, self._n_questions, len(self._answers)])
         pred = answer_predictive(self.spec, self.state, self._obs, idx)
         choice = select(rng, sel, pred, self.state.weights(), n_samples=self.config.pseudo_answers)
@@ -274,6 +292,10 @@ class Learner:
         return Question(
             ids[choice.index], float(choice.utilities[choice.index]), utilities, choice.tied
         )
+
+    def _index_of(self, object_id: str) -> int:
+        n = self._index.get(object_id)
+        return self.scene.index_of(object_id) if n is None else n
 
     def tell(self, object_id: str, answer: str) -> None:
         """Record an answer (an owner's name or ``shared``) and update the model.
@@ -283,13 +305,23 @@ class Learner:
         SceneError
             For an unknown object or an answer outside the owners and ``shared``.
         """
-        n = self.scene.index_of(object_id)
+        n = self._index_of(object_id)
         word = normalise_owner(self.scene, answer)
+        fresh = n not in self._answers and n not in self._pseudo
         self._answers.pop(n, None)
         self._answers[n] = self._words.index(word)
         self._asked.add(n)
         self._n_questions += 1
-        self.update_model()
+        if fresh and self._incremental():
+            rng = np.random.default_rng([self.seed, 2, len(self._answers)])
+            self._obs = self.observations()
+            self._state, _ = pf.absorb_answer(rng, self.spec, self.state, self._obs, n)
+        else:
+            self.update_model()
+
+    def _incremental(self) -> bool:
+        mode = self.config.update
+        return mode == "incremental" or (mode == "auto" and len(self._ids) > REBUILD_MAX_OBJECTS)
 
     def skip(self, object_id: str) -> None:
         """Mark an object as asked without an answer (\"I don't know\"): no model change."""
@@ -317,7 +349,7 @@ class Learner:
 
     def map_concepts(self) -> np.ndarray:
         """C_{1:N} of the highest-weight particle, shape (N,) (the paper's ARI uses it)."""
-        return self.state.C[int(np.argmax(self.state.log_w))].copy()
+        return self.state.C[pf.map_particle(self.state, self.config.map_rule)].copy()
 
     def with_config(self, **changes: object) -> Learner:
         """A fresh learner on the same scene and seed with a changed configuration."""

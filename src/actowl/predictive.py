@@ -108,10 +108,14 @@ def _attribute_term(
     n_tok = obs.n_tokens[idx].astype(float)  # (A,)
     valid = (active < D).astype(float)
     log_c = np.log(h.alpha + s.n_ld)  # (R, L, D + 1); the padding column gives log 1 = 0
-    act_sum = np.moveaxis(log_c[:, :, active].sum(axis=3), 1, 2)  # (R, A, L)
+    # objects often share an attribute vector: gather once per distinct vector
+    uniq, inv = np.unique(active, axis=0, return_inverse=True)
+    act_sum = np.moveaxis(log_c[:, :, uniq].sum(axis=3)[:, :, inv.reshape(-1)], 1, 2)  # (R, A, L)
     big_a = s.tok_l + h.alpha * D  # (R, L)
-    out = gammaln(n_tok + 1.0)[None, :, None] + act_sum
-    out = out - (gammaln(big_a[:, None, :] + n_tok[None, :, None]) - gammaln(big_a)[:, None, :])
+    # Γ(A + m) − Γ(A) for the few distinct token counts m
+    m_values, m_inv = np.unique(n_tok, return_inverse=True)
+    gam = np.stack([gammaln(big_a + m) - gammaln(big_a) for m in m_values], axis=1)  # (R, V, L)
+    out = gammaln(n_tok + 1.0)[None, :, None] + act_sum - gam[:, m_inv.reshape(-1), :]
     # correction at the object's own concept
     rows = np.arange(s.n_particles)[:, None]
     own_counts = (

@@ -1,0 +1,141 @@
+"""The ask/tell learner: determinism, answers, read-out, pre-classification."""
+
+import numpy as np
+import pytest
+
+from actowl.learner import Learner, LearnerConfig
+from actowl.scene import SHARED, SceneError, load_scene
+
+
+def test_cold_start_asks_and_reads_out(example_scene):
+    learner = Learner(example_scene, seed=0)
+    q = learner.ask()
+    assert q is not None and q.object_id in learner.candidates()
+    assert set(q.utilities) == set(learner.candidates())
+    own = learner.ownership()
+    for belief in own.values():
+        assert sum(belief.probabilities.values()) == pytest.approx(1.0)
+        assert set(belief.probabilities) == {*example_scene.owners, SHARED}
+
+
+def test_before_any_answer_ig_is_tied_and_the_tie_is_broken_by_the_seed(example_scene):
+    # With no answer at all every concept predicts answers uniformly: IG = 0 everywhere.
+    picks = set()
+    for seed in range(12):
+        q = Learner(example_scene, LearnerConfig(selector="exact-ig"), seed=seed).ask()
+        assert q.tied == len(example_scene.objects)
+        assert q.utility == pytest.approx(0.0, abs=1e-9)
+        picks.add(q.object_id)
+    assert len(picks) > 3, "ties must be broken at random, not by position"
+
+
+def test_same_seed_same_questions(example_scene):
+    def run(seed):
+        learner = Learner(example_scene, seed=seed)
+        learner.preclassify({"Clock": 0.1, "Potted Plant": 0.1})
+        truth = example_scene.ground_truth()
+        seq = []
+        while (q := learner.ask()) is not None:
+            seq.append((q.object_id, round(q.utility, 12)))
+            learner.tell(q.object_id, truth[q.object_id])
+        return seq
+
+    a, b = run(3), run(3)
+    assert a == b and len(a) == len(example_scene.objects) - 2
+    assert run(4) != a
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_told_owner_has_high_probability(example_scene, seed):
+    learner = Learner(example_scene, seed=seed)
+    rng = np.random.default_rng(seed)
+    for oid in rng.permutation(example_scene.object_ids)[:5]:
+        owner = example_scene.owners[rng.integers(len(example_scene.owners))]
+        learner.tell(str(oid), owner)
+        assert learner.ownership()[str(oid)].probabilities[owner] >= 0.9
+
+
+def test_tell_validates(example_scene):
+    learner = Learner(example_scene, seed=0)
+    with pytest.raises(SceneError, match="unknown object"):
+        learner.tell("nope", "taro")
+    with pytest.raises(SceneError, match="not an owner"):
+        learner.tell("cup-1", "saburo")
+    learner.tell("cup-1", "Hanako")  # case-insensitive owner names
+    assert learner.answers == {"cup-1": "hanako"}
+
+
+def test_preclassification_adds_pseudo_answers_and_removes_candidates(example_scene):
+    learner = Learner(example_scene, seed=0)
+    shared = learner.preclassify({"Clock": 0.1, "Potted Plant": 0.2, "Cup": 0.9})
+    assert shared == ["clock-1", "plant-1"]
+    assert "clock-1" not in learner.candidates() and "cup-1" in learner.candidates()
+    own = learner.ownership()
+    assert own["clock-1"].owner == SHARED and own["clock-1"].confidence > 0.9
+    assert learner.answers == {}
+
+
+def test_all_answers_give_perfect_accuracy_and_ari(example_scene):
+    from actowl.metrics import owner_accuracy, ownership_ari
+
+    learner = Learner(example_scene, seed=1)
+    truth = example_scene.ground_truth()
+    for oid, owner in truth.items():
+        learner.tell(oid, owner)
+    own = learner.ownership()
+    assert owner_accuracy(truth, {o: b.owner for o, b in own.items()}) == 1.0
+    assert ownership_ari(truth, example_scene.object_ids, learner.map_concepts()) == 1.0
+
+
+def test_one_owner_one_particle():
+    scene = load_scene(
+        {
+            "name": "solo",
+            "environment": "household",
+            "owners": ["ann"],
+            "objects": [{"id": f"o{i}", "class": "Cup", "x": float(i), "y": 0.0} for i in range(4)],
+        }
+    )
+    learner = Learner(scene, LearnerConfig(particles=1), seed=0)
+    learner.tell("o0", "ann")
+    assert learner.ownership()["o0"].owner == "ann"
+    assert learner.ask() is not None
+
+
+def test_latent_areas_and_ablations_run(example_scene):
+    data = example_scene.to_dict()
+    for obj in data["objects"]:
+        obj.pop("area")
+    data.pop("areas")
+    data["model"] = {"concepts": 4}
+    scene = load_scene(data)
+    for ablation in (None, "color-only", "position-only", "attribute-only"):
+        learner = Learner(scene, LearnerConfig(ablation=ablation, particles=20), seed=0)
+        learner.tell("cup-1", "hanako")
+        q = learner.ask()
+        assert q is not None
+        assert learner.ownership()["cup-1"].owner == "hanako"
+
+
+def test_rejuvenation_keeps_statistics_consistent(example_scene):
+    learner = Learner(example_scene, LearnerConfig(rejuvenation=2, particles=30), seed=0)
+    learner.tell("cup-1", "hanako")
+    s = learner.state
+    for r in range(s.n_particles):
+        assert np.array_equal(np.bincount(s.C[r], minlength=s.n_l.shape[1]), s.n_l[r])
+    assert learner.ownership()["cup-1"].owner == "hanako"
+
+
+@pytest.mark.parametrize("update", ["rebuild", "incremental"])
+def test_both_update_modes_learn_the_example(example_scene, update):
+    from actowl.metrics import owner_accuracy
+
+    learner = Learner(example_scene, LearnerConfig(update=update), seed=2)
+    learner.preclassify({"Clock": 0.1, "Potted Plant": 0.1, "Bottle": 0.2})
+    truth = example_scene.ground_truth()
+    for _ in range(4):
+        q = learner.ask()
+        learner.tell(q.object_id, truth[q.object_id])
+        assert learner.ownership()[q.object_id].probabilities[truth[q.object_id]] >= 0.9
+    own = learner.ownership()
+    assert owner_accuracy(truth, {o: b.owner for o, b in own.items()}) >= 0.75
