@@ -912,9 +912,9 @@ def _clauses(text: str) -> tuple[list[_Clause], bool]:
     out: list[_Clause] = []
     pending = False
     for clause in clauses:
-        m = _INTERJECTION.match(clause.text)
-        rest = clause.text[m.end() :] if m else clause.text
-        marks = bool(m and m.group(1))
+        lead = _INTERJECTION.match(clause.text)
+        rest = clause.text[lead.end() :] if lead else clause.text
+        marks = bool(lead and lead.group(1))
         if not rest.strip():
             pending = pending or marks
             continue
@@ -985,9 +985,10 @@ def _clause_evidence(
     # A typo in a relation word after "my"/"our" ("my fahter's"): one edit, words of 5+ letters.
     for m in _MY_WORD.finditer(t):
         word = m.group(2)
-        canon = _fuzzy_relation(word)
-        if canon is None:
+        fuzzy = _fuzzy_relation(word)
+        if fuzzy is None:
             continue
+        canon = fuzzy
         similarity = max(
             OSA.normalized_similarity(word, w) for w, c in RELATION_SYNONYMS.items() if c == canon
         )
