@@ -17,7 +17,6 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from actowl.cli import UsageProblem, fail, print_json, resolve_scene, user_errors
 from actowl.scene import SHARED, Scene
 from actowl.store import Store, StoreConfig, StoreError
 
@@ -25,9 +24,29 @@ out = Console()
 STOP_WORDS = ("stop", "quit", "exit")
 
 
+def _usage(message: str) -> Exception:
+    from actowl.cli import UsageProblem
+
+    return UsageProblem(message)
+
+
+def resolve_scene(path: str) -> Scene:
+    from actowl.cli import resolve_scene as resolve
+
+    return resolve(path)
+
+
+def print_json(data: Any) -> None:
+    from actowl.cli import print_json as write
+
+    write(data)
+
+
 def _errors(func: Callable[..., Any]) -> Callable[..., Any]:
     """Store problems are user mistakes too: one line, exit status 2."""
     from functools import wraps
+
+    from actowl.cli import fail, user_errors
 
     @wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
@@ -60,18 +79,18 @@ def open_store(
             given = resolve_scene(scene_path)
             if given.to_dict() != store.base_scene.to_dict():
                 store.close()
-                raise UsageProblem(
+                raise _usage(
                     f"{db} holds the scene {store.base_scene.name!r}, which differs from "
                     f"{scene_path}; omit the scene to continue, or use another --db"
                 )
         if seed is not None and seed != store.seed:
             store.close()
-            raise UsageProblem(f"{db} was created with --seed {store.seed}, not {seed}")
+            raise _usage(f"{db} was created with --seed {store.seed}, not {seed}")
         return store
     if not create:
-        raise UsageProblem(f"{db}: no such store")
+        raise _usage(f"{db}: no such store")
     if scene_path is None:
-        raise UsageProblem(f"{db} does not exist yet: give the scene file to start it")
+        raise _usage(f"{db} does not exist yet: give the scene file to start it")
     from actowl.simulation import class_priors
 
     scene = resolve_scene(scene_path)
@@ -144,7 +163,7 @@ def _ask_responder(scene: Scene, reader: LineReader) -> str | None:
             if owner.lower() == name.lower():
                 return owner
         if not reader.interactive:
-            raise UsageProblem(f"responder {name!r} is not one of {owners}")
+            raise _usage(f"responder {name!r} is not one of {owners}")
         out.print(f"Please give one of: {owners}")
 
 
@@ -236,7 +255,7 @@ def register(app: typer.Typer) -> None:
         from actowl.session import Session
 
         if confidence <= 0.0:
-            raise UsageProblem("--confidence must be greater than 0")
+            raise _usage("--confidence must be greater than 0")
         lang = _backend(backend)
         store = open_store(db, scene, seed=seed, particles=particles, backend=lang)
         try:
@@ -260,7 +279,7 @@ def register(app: typer.Typer) -> None:
         confidence: float = typer.Option(
             0.9, min=0.0, max=1.0, help="Below this best probability, ask which one is meant."
         ),
-        answer: list[str] | None = typer.Option(  # noqa: B008
+        answer: list[str] | None = typer.Option(
             None, "--answer", help="Answer(s) to the clarification question, in order."
         ),
         as_json: bool = typer.Option(False, "--json"),
@@ -274,7 +293,7 @@ def register(app: typer.Typer) -> None:
         finally:
             store.close()
         if speaker is not None and speaker not in scene.owners:
-            raise UsageProblem(f"--speaker: {speaker!r} is not one of {', '.join(scene.owners)}")
+            raise _usage(f"--speaker: {speaker!r} is not one of {', '.join(scene.owners)}")
         result = resolve_instruction(scene, beliefs, speaker, instruction, threshold=confidence)
         for reply in answer or []:
             if result.clarification is None:
@@ -312,7 +331,7 @@ def register(app: typer.Typer) -> None:
 
         token = token or os.environ.get("ACTOWL_TOKEN") or None
         if not is_loopback(host) and not token:
-            raise UsageProblem(
+            raise _usage(
                 f"refusing to listen on {host} without a token: anyone on the network could "
                 "change the store. Give --token T (or set ACTOWL_TOKEN), or use --host 127.0.0.1"
             )
@@ -323,7 +342,7 @@ def register(app: typer.Typer) -> None:
 
             from actowl.server import create_app
         except ImportError as exc:
-            raise UsageProblem(
+            raise _usage(
                 f"the server needs the 'server' extra (pip install 'actowl[server]'): {exc}"
             ) from None
         app_ = create_app(db, token=token, backend=lang, confidence=confidence)
@@ -348,7 +367,7 @@ def register(app: typer.Typer) -> None:
         try:
             Path(out_).write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n", "utf-8")
         except OSError as exc:
-            raise UsageProblem(f"{out_}: cannot write ({exc.strerror})") from None
+            raise _usage(f"{out_}: cannot write ({exc.strerror})") from None
         sys.stderr.write(f"actowl: wrote {len(data['events'])} event(s) to {out_}\n")
 
     @app.command("import")
@@ -362,9 +381,9 @@ def register(app: typer.Typer) -> None:
         try:
             data = json.loads(Path(file).read_text("utf-8"))
         except FileNotFoundError:
-            raise UsageProblem(f"{file}: no such file") from None
+            raise _usage(f"{file}: no such file") from None
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise UsageProblem(f"{file}: not a JSON store export ({exc})") from None
+            raise _usage(f"{file}: not a JSON store export ({exc})") from None
         store = Store.import_data(db, data, force=force)
         n = store.last_seq()
         store.close()
@@ -390,7 +409,7 @@ def register(app: typer.Typer) -> None:
         try:
             plot_map(scene, beliefs, out_, highlight=highlight)
         except OSError as exc:
-            raise UsageProblem(f"{out_}: cannot write ({exc.strerror or exc})") from None
+            raise _usage(f"{out_}: cannot write ({exc.strerror or exc})") from None
         sys.stderr.write(f"actowl: wrote {out_}\n")
 
 

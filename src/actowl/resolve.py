@@ -69,6 +69,15 @@ _SHARED_WORDS = re.compile(
     r"\b(?:shared|common|communal|our|ours|everyone's|everybody's|family's|household's|"
     r"the\s+family|public)\b"
 )
+#: Words of instructions that name no object.
+_COMMAND_WORDS = frozenset(
+    "bring fetch get give take put find show hand pass carry move grab pick need want where "
+    "wheres water clean tidy locate look search return keep leave place let bringing please "
+    "could would can will you the one ones stuff".split()
+)
+#: An owner named in an instruction must own the best candidate with at least this
+#: probability; otherwise the robot says it knows no such object ("Jiro's laptop").
+MIN_OWNER_MATCH = 0.5
 _ORDINALS = {
     "first": 0, "former": 0, "1st": 0,
     "second": 1, "latter": 1, "2nd": 1,
@@ -104,6 +113,8 @@ class Reference:
     colors : tuple of str
     places : tuple of str
         Area names and furniture names the instruction mentions.
+    unknown_words : tuple of str
+        When no class matched: the words that might name an object the scene does not have.
     """
 
     owner: str | None = None
@@ -112,6 +123,7 @@ class Reference:
     class_words: tuple[str, ...] = ()
     colors: tuple[str, ...] = ()
     places: tuple[str, ...] = ()
+    unknown_words: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -312,6 +324,13 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
                 if who is not None:
                     owner = who
                     break
+    if owner is None and unresolved is None:
+        for token in words.split():  # "Taros glasses": a name with a bare possessive s
+            if len(token) > 3 and token.endswith("s") and token not in terms:
+                who = _match_owner_token(token[:-1], scene.owners)
+                if who is not None and _fold(who) == token[:-1]:
+                    owner = who
+                    break
     if owner is None and unresolved is None and _SHARED_WORDS.search(words):
         owner = SHARED
     if owner is None and unresolved is None and re.search(r"\b(?:my|mine)\b", words):
@@ -321,7 +340,17 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
     class_words, words = _find_phrases(words, list(terms))
     classes = tuple(dict.fromkeys(c for w in class_words for c in terms[w]))
     colors = tuple(c for c in COLORS if re.search(rf"\b{c}\b", words))
+    unknown: list[str] = []
+    if not classes:
+        from actowl.language.rules import STOPWORDS
+
+        skip = STOPWORDS | _COMMAND_WORDS | set(COLORS) | {_fold(o) for o in scene.owners}
+        for token in re.findall(r"[^\W\d_]+(?:'s)?", words):
+            bare = token.removesuffix("'s")
+            if bare not in skip and not _is_relation_word(bare) and len(bare) > 2:
+                unknown.append(bare)
     return Reference(
+        unknown_words=tuple(unknown),
         owner=owner,
         owner_unresolved=unresolved,
         classes=classes,
@@ -349,6 +378,11 @@ def _in_place(scene: Scene, obj: SceneObject, place: str) -> bool:
     return False
 
 
+def probabilities_of(belief: Any) -> dict[str, float]:
+    """Label probabilities of a Belief, or of a mapping that already is them."""
+    return dict(getattr(belief, "probabilities", belief) or {})
+
+
 def score_objects(
     scene: Scene, beliefs: Mapping[str, Any], ref: Reference, among: Sequence[str] | None = None
 ) -> dict[str, float]:
@@ -359,9 +393,7 @@ def score_objects(
         obj = scene.object(oid)
         s = 1.0
         if ref.owner is not None:
-            belief = beliefs.get(oid)
-            probs = getattr(belief, "probabilities", belief) or {}
-            s *= float(probs.get(ref.owner, 0.0))
+            s *= float(probabilities_of(beliefs.get(oid)).get(ref.owner, 0.0))
         if ref.classes and obj.class_ not in ref.classes:
             s = 0.0
         if ref.colors:
@@ -453,8 +485,32 @@ def resolve_instruction(
             ref,
             text=text,
         )
+    if ref.unknown_words and among is None:
+        what = " ".join(ref.colors + ref.unknown_words[-1:])
+        return Resolution(
+            None, 0.0, (), f"I cannot find a {what} here. Which object do you mean?", ref, text=text
+        )
     scores = score_objects(scene, beliefs, ref, among)
     total = sum(scores.values())
+    if total > 0.0 and ref.owner is not None:
+        owner_match = max(
+            probabilities_of(beliefs.get(o)).get(ref.owner, 0.0) for o, s in scores.items() if s > 0
+        )
+        if owner_match < MIN_OWNER_MATCH:
+            whose = "shared" if ref.owner == SHARED else f"{ref.owner}'s"
+            what = " ".join(ref.class_words) or "object"
+            ranked = sorted(scores, key=lambda o: -scores[o])[:MAX_CLARIFY_OPTIONS]
+            ranked = [o for o in ranked if scores[o] > 0]
+            return Resolution(
+                None,
+                0.0,
+                tuple(Candidate(o, scores[o] / total) for o in ranked),
+                f"I don't know of a {what} that is {whose}. "
+                + clarification_question(scene, ranked),
+                ref,
+                tuple(ranked),
+                text,
+            )
     if total <= 0.0:
         what = " ".join(ref.colors + ref.class_words) or "object"
         whose = (
