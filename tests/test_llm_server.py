@@ -68,6 +68,8 @@ def server_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
         str(model_path),
         "--model_alias",
         MODEL_ALIAS,
+        "--chat_format",
+        "gemma",  # the GGUF carries no chat template; llama.cpp would guess llama-2
         "--host",
         "127.0.0.1",
         "--port",
