@@ -53,11 +53,11 @@ def register(app: typer.Typer) -> None:
     @app.command()
     @user_errors
     def experiment(
-        names: list[str] = typer.Argument(..., help="exp1 | exp2 | exp3 | all (several allowed)."),  # noqa: B008
+        names: list[str] = typer.Argument(..., help="exp1 | exp2 | exp3 | all (several allowed)."),
         trials: int | None = typer.Option(
             None, help="Trials per experiment (default: the paper's 20, 20, 10)."
         ),
-        out: Path = typer.Option(Path("results"), help="Directory for the report and data."),  # noqa: B008
+        out: Path = typer.Option(Path("results"), help="Directory for the report and data."),
         seed: int = typer.Option(0, help="Master seed; trial seeds are spawned from it."),
         workers: int = typer.Option(1, help="Parallel worker processes."),
         backend: str = typer.Option("loky", help="loky (local processes) | dask"),
@@ -87,7 +87,7 @@ def register(app: typer.Typer) -> None:
             TimeRemainingColumn,
         )
 
-        from actowl.experiments.report import write_outputs
+        from actowl.experiments.report import JSON_LIMIT, write_outputs
         from actowl.experiments.runner import (
             connect_dask,
             parse_experiments,
@@ -171,7 +171,11 @@ def register(app: typer.Typer) -> None:
                 cluster.close()
         if backend == "dask" and "execution" in doc:
             doc["execution"]["backend"] = "dask"
-        written = write_outputs(doc, out, command=command, timing=timing)
+        written = write_outputs(doc, out, command=command, timing=timing, json_limit=JSON_LIMIT)
+        if "json" not in written:
+            sys.stderr.write(
+                f"actowl: results.json would exceed {JSON_LIMIT} bytes; wrote results.csv only\n"
+            )
         report = written["report"]
         if not doc["complete"]:
             fin = sum(e["finished"] for e in doc["experiments"].values())

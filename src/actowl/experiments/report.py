@@ -52,9 +52,18 @@ CONVERGENCE_TOLERANCE = 0.01
 
 
 # -- files ----------------------------------------------------------------------------------
+#: results.json larger than this is not written by the command (results.csv holds every step).
+JSON_LIMIT = 2_000_000
+
+
+def _dumps(data: Any) -> str:
+    """Compact JSON (the full paper run is about 1.4 MB this way, 2.3 MB indented)."""
+    return json.dumps(data, separators=(",", ":"), ensure_ascii=False) + "\n"
+
+
 def write_json(doc: Mapping[str, Any], path: Path, *, timing: bool = True) -> Path:
     data = doc if timing else strip_timing(doc)
-    path.write_text(json.dumps(data, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+    path.write_text(_dumps(data), encoding="utf-8")
     return path
 
 
@@ -470,7 +479,7 @@ def write_outputs(
     out_dir.mkdir(parents=True, exist_ok=True)
     data = doc if timing else strip_timing(doc)
     written: dict[str, Path] = {}
-    text = json.dumps(data, indent=1, ensure_ascii=False) + "\n"
+    text = _dumps(data)
     if json_limit is None or len(text.encode()) <= json_limit:
         (out_dir / "results.json").write_text(text, encoding="utf-8")
         written["json"] = out_dir / "results.json"

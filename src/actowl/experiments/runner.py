@@ -295,7 +295,7 @@ def _dask(
     futures: list[Any] = []
     try:
         futures = client.map(run_task, list(tasks), pure=False)
-        for fut in as_completed(futures):
+        for fut in as_completed(futures, loop=client.loop):
             yield fut.result()
     finally:
         for fut in futures:
