@@ -377,6 +377,8 @@ def test_connection_refused_falls_back() -> None:
         ('answer_output = "taro"\nanswer_output = "jiro"', "two answers"),
         ('answer_output = "taro, probably"', "value is not a name"),
         ("   ", "blank"),
+        ("\n<a name from user_list, or Shared>", "template echoed"),
+        ('answer_output = "<a name from user_list, or Shared>"', "template echoed"),
     ],
 )
 def test_unusable_understanding_reply_falls_back(
@@ -523,9 +525,8 @@ def test_nothing_is_sent_by_default(
 
     OpenAIBackend()  # constructing sends nothing either
     try:
-        from actowl.language.rules import RulesBackend  # noqa: F401
-
         from actowl.language.registry import get_backend
+        from actowl.language.rules import RulesBackend  # noqa: F401
     except ImportError:
         get_backend = None
     if get_backend is not None:

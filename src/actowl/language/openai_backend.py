@@ -72,6 +72,7 @@ def _norm(text: str) -> str:
     return text.strip(" .,;:!?")
 
 
+_PLACEHOLDER = re.compile(r"<[^<>\n]*>|\buser_list\b")
 _ANSWER_OUTPUT = re.compile(r"answer_output\s*[=:]\s*(.+)", re.IGNORECASE)
 
 
@@ -80,8 +81,11 @@ def parse_owner_reply(reply: str, owners: Sequence[str]) -> str | None:
 
     Accepted: ``answer_output = "taro"`` (the value must name exactly one candidate) or a plain
     reply that contains exactly one of the owner names or ``Shared`` as a whole word
-    (case-insensitive). Zero or several candidates, or a name outside the list, give ``None``.
+    (case-insensitive). Zero or several candidates, a name outside the list, or an echo of the
+    prompt's template (``<a name from user_list, or Shared>``) give ``None``.
     """
+    if _PLACEHOLDER.search(reply):  # the prompt's template echoed back, not an answer
+        return None
     values = {_norm(v) for v in _ANSWER_OUTPUT.findall(reply)}
     if len(values) > 1:
         return None
