@@ -196,7 +196,7 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
         if q is None:
             out.print(session.status().message + " Done.")
             return "done"
-        out.print(f"[bold]{q.object_id}[/bold]: {q.text}", highlight=False)
+        out.print(f"[bold]{q.object_id}[/bold]: {q.text}", highlight=False, soft_wrap=True)
         line = reader.read("> ")
         if line is None:
             out.print("End of input; stopping. Every answer so far is saved.")
@@ -220,7 +220,7 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
                 out.print(ownership_table(session.scene, session.ownership(), "Ownership"))
             continue
         outcome = session.answer(q.object_id, line, responder)
-        out.print(_understood(outcome, responder), highlight=False)
+        out.print(_understood(outcome, responder), highlight=False, soft_wrap=True)
         if outcome.effect == "tell":
             out.print(ownership_table(session.scene, session.ownership(), "Ownership"))
 
@@ -265,7 +265,7 @@ def register(app: typer.Typer) -> None:
                 responder = session._responder(as_)
             answered = len([e for e in store.events() if e.kind == "answer"])
             if answered:
-                out.print(f"Resuming {db}: {answered} answer(s) so far.")
+                out.print(f"Resuming {db}: {answered} answer(s) so far.", soft_wrap=True)
             run_ask(session, responder, LineReader(sys.stdin.isatty()))
         finally:
             store.close()

@@ -1,0 +1,133 @@
+"""The HTTP API over a real uvicorn server on 127.0.0.1 (a thread, a free port, bounded)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import httpx
+import pytest
+
+from actowl.scene import load_scene
+from actowl.scenes import bundled_scene_path
+from actowl.server import create_app, running
+from actowl.store import Store, StoreConfig
+
+TOKEN = "s3cret"
+
+
+@pytest.fixture
+def server(tmp_path):
+    scene = load_scene(bundled_scene_path("example-small-house"))
+    db = tmp_path / "home.sqlite"
+    Store.create(db, scene, StoreConfig(particles=40, priors={"Clock": 0.1, "Potted Plant": 0.1}),
+                 seed=0).close()  # fmt: skip
+    app = create_app(db, token=TOKEN)
+    with running(app, timeout=10) as url:
+        with httpx.Client(base_url=url, headers={"Authorization": f"Bearer {TOKEN}"},
+                          timeout=10) as client:  # fmt: skip
+            yield client, url, db
+    app.state.store.close()
+
+
+def test_token_is_required(server):
+    _, url, _ = server
+    r = httpx.get(url + "/api/scene", timeout=10)
+    assert r.status_code == 401 and "token" in r.json()["error"]
+    assert (
+        httpx.get(url + "/api/scene", headers={"Authorization": "Bearer nope"}).status_code == 401
+    )
+    assert httpx.get(url + f"/api/scene?token={TOKEN}").status_code == 200
+    page = httpx.get(url + f"/?token={TOKEN}")
+    assert page.status_code == 200 and f"static/app.js?token={TOKEN}" in page.text
+
+
+def test_scene_question_answer_ownership_and_log(server):
+    client, _, _ = server
+    scene = client.get("/api/scene").json()
+    assert scene["name"] == "example-small-house" and set(scene["colors"]) == {
+        "taro", "hanako", "jiro", "shared"}  # fmt: skip
+    q = client.get("/api/question").json()
+    assert q["done"] is False and q["object"] in [o["id"] for o in scene["objects"]]
+    assert q["text"].endswith("?")
+    r = client.post("/api/answer", json={"object": q["object"], "text": "it's my father's",
+                                         "responder": "hanako"})  # fmt: skip
+    assert r.status_code == 200
+    body = r.json()
+    assert (body["effect"], body["owner"], body["seq"]) == ("tell", "taro", 1)
+    own = {o["id"]: o for o in client.get("/api/ownership").json()["objects"]}
+    assert own[q["object"]]["owner"] == "taro" and own[q["object"]]["confidence"] > 0.9
+    assert abs(sum(own[q["object"]]["probabilities"].values()) - 1) < 1e-5
+    r = client.post("/api/answer", json={"object": "cup-2", "answer": "jiro"})
+    assert r.json()["owner"] == "jiro"
+    r = client.post("/api/answer", json={"object": "book-1", "text": "no idea",
+                                         "responder": "jiro"})  # fmt: skip
+    assert r.json()["effect"] == "skip"
+    assert client.post("/api/undo").json()["undid"] == 3
+    assert client.post("/api/skip", json={"object": "bag-1"}).status_code == 200
+    log = client.get("/api/log").json()["events"]
+    assert [e["kind"] for e in log] == ["answer", "answer", "answer", "undo", "skip"]
+    assert log[0]["text"] == "it's my father's" and log[0]["responder"] == "hanako"
+
+
+def test_errors_are_json_with_the_right_status(server):
+    client, _, _ = server
+    r = client.post("/api/answer", json={"object": "nope", "answer": "taro"})
+    assert r.status_code == 404 and r.json() == {"error": "unknown object 'nope'"}
+    r = client.post("/api/answer", json={"object": "cup-1", "answer": "bob"})
+    assert r.status_code == 422 and "bob" in r.json()["error"]
+    r = client.post("/api/answer", json={"object": "cup-1", "text": "mine", "responder": "bob"})
+    assert r.status_code == 422 and "responder" in r.json()["error"]
+    r = client.post("/api/answer", json={"object": "cup-1"})
+    assert r.status_code == 422
+    r = client.post("/api/answer", json={"text": "mine"})
+    assert r.status_code == 422 and "object" in r.json()["error"]
+    r = client.post(
+        "/api/answer", content=b"not json", headers={"content-type": "application/json"}
+    )
+    assert r.status_code == 422 and "error" in r.json()
+    assert client.post("/api/skip", json={"object": "zzz"}).status_code == 404
+    assert client.post("/api/undo").status_code == 409
+    r = client.post("/api/resolve", json={"text": "my cup", "speaker": "bob"})
+    assert r.status_code == 422
+    assert client.get("/nothing-here").status_code == 404
+    assert client.get("/api/log").json() == {"events": []}
+
+
+def test_resolve_endpoint_and_clarification(server):
+    client, _, _ = server
+    for oid, owner in (("cup-1", "hanako"), ("cup-2", "jiro"), ("cup-3", "taro")):
+        client.post("/api/answer", json={"object": oid, "answer": owner})
+    r = client.post("/api/resolve", json={"text": "bring me my cup", "speaker": "hanako"}).json()
+    assert r["object"] == "cup-1" and r["probability"] > 0.9 and r["clarification"] is None
+    r = client.post("/api/resolve", json={"text": "bring me the cup", "speaker": "taro"}).json()
+    assert r["object"] is None and r["clarification"].startswith("Do you mean")
+    r = client.post("/api/resolve", json={"text": "bring me the cup", "speaker": "taro",
+                                          "answers": ["the green one"]}).json()  # fmt: skip
+    assert r["object"] == "cup-2"
+
+
+def test_openapi_and_offline_docs(server):
+    client, _, _ = server
+    schema = client.get("/openapi.json").json()
+    for path in ("/api/scene", "/api/question", "/api/answer", "/api/ownership", "/api/resolve",
+                 "/api/log"):  # fmt: skip
+        assert path in schema["paths"]
+    docs = client.get("/docs")
+    assert docs.status_code == 200 and "/api/answer" in docs.text
+    assert "http://" not in docs.text and "https://" not in docs.text
+    page = client.get("/").text + client.get("/static/app.js").text
+    assert "https://" not in page and "cdn" not in page.lower()
+
+
+def test_serve_refuses_a_public_address_without_a_token(tmp_path):
+    actowl = str(Path(sys.executable).parent / "actowl")
+    res = subprocess.run(
+        [actowl, "serve", "--db", str(tmp_path / "h.sqlite"), "--scene", "example-small-house",
+         "--host", "0.0.0.0"],
+        capture_output=True, text=True, timeout=60, env={"PATH": "/usr/bin:/bin"},
+    )  # fmt: skip
+    assert res.returncode == 2
+    assert "without a token" in res.stderr and "Traceback" not in res.stderr
+    assert not (tmp_path / "h.sqlite").exists()
