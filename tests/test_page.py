@@ -1,0 +1,94 @@
+"""The map page in headless Chromium (Debian's /usr/bin/chromium, driven by Playwright)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from actowl.scene import load_scene
+from actowl.scenes import bundled_scene_path
+from actowl.server import create_app, running
+from actowl.store import Store, StoreConfig
+
+CHROMIUM = Path("/usr/bin/chromium")
+ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
+        "--disable-component-update", "--disable-sync", "--no-first-run"]  # fmt: skip
+OUT = Path(__file__).resolve().parent.parent / "test-output"
+TOKEN = "page-token"
+
+pytestmark = [
+    pytest.mark.browser,
+    pytest.mark.skipif(not CHROMIUM.exists(), reason="Debian's chromium is not installed"),
+]
+
+
+@pytest.fixture
+def page_url(tmp_path):
+    scene = load_scene(bundled_scene_path("example-small-house"))
+    db = tmp_path / "home.sqlite"
+    Store.create(db, scene, StoreConfig(particles=40, priors={"Clock": 0.1, "Potted Plant": 0.1}),
+                 seed=0).close()  # fmt: skip
+    app = create_app(db, token=TOKEN)
+    with running(app) as url:
+        yield f"{url}/?token={TOKEN}"
+    app.state.store.close()
+
+
+def test_answer_through_the_form_changes_the_marker(page_url):
+    from playwright.sync_api import sync_playwright
+
+    OUT.mkdir(exist_ok=True)
+    external: list[str] = []
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        try:
+            page = browser.new_page(viewport={"width": 1300, "height": 850})
+            page.set_default_timeout(10_000)
+            page.on("request", lambda r: None if r.url.startswith(page_url.split("/?")[0])
+                    else external.append(r.url))  # fmt: skip
+            errors: list[str] = []
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.goto(page_url)
+            page.wait_for_selector("#status:text('ready')")
+            assert page.locator("circle.marker").count() == 12
+            assert page.locator("rect.area").count() == 4
+            target = page.get_attribute("#question-text", "data-object")
+            assert target
+            marker = page.locator(f"#marker-{target}")
+            before_owner = marker.get_attribute("data-owner")
+            before_fill = marker.get_attribute("fill")
+            colors = page.evaluate("state.colors")
+            # answer as someone whose colour differs from the marker's now
+            responder = next(o for o in ("taro", "hanako", "jiro") if colors[o] != before_fill)
+            page.screenshot(path=str(OUT / "page-before.png"))
+            page.select_option("#responder", responder)
+            page.fill("#answer-text", "it's mine")
+            page.click("#answer-button")
+            page.wait_for_function(
+                "([id, who]) => document.getElementById('marker-' + id)"
+                ".getAttribute('data-owner') === who",
+                arg=[target, responder],
+            )
+            assert marker.get_attribute("fill") == colors[responder] != before_fill
+            assert before_owner != responder or before_fill != colors[responder]
+            assert float(marker.get_attribute("data-confidence") or 0) > 0.9
+            page.wait_for_selector("#log li")
+            assert f"({responder}) → {responder} [tell]" in page.inner_text("#log")
+            assert page.get_attribute("#question-text", "data-object") != target
+            # an instruction highlights the resolved object
+            page.select_option("#speaker", responder)
+            page.fill("#instruction-text", f"bring me {responder}'s {_class_word(target)}")
+            page.click("#resolve-button")
+            page.wait_for_selector("#highlight")
+            assert page.get_attribute("#resolution", "data-object") == target
+            page.screenshot(path=str(OUT / "page-after.png"))
+            assert not errors, errors
+        finally:
+            browser.close()
+    assert not external, external
+
+
+def _class_word(object_id: str) -> str:
+    scene = load_scene(bundled_scene_path("example-small-house"))
+    return scene.object(object_id).class_.lower()
