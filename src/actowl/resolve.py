@@ -499,16 +499,16 @@ def resolve_instruction(
         if owner_match < MIN_OWNER_MATCH:
             whose = "shared" if ref.owner == SHARED else f"{ref.owner}'s"
             what = " ".join(ref.class_words) or "object"
-            ranked = sorted(scores, key=lambda o: -scores[o])[:MAX_CLARIFY_OPTIONS]
-            ranked = [o for o in ranked if scores[o] > 0]
+            named = [o for o in sorted(scores, key=lambda o: -scores[o]) if scores[o] > 0]
+            named = named[:MAX_CLARIFY_OPTIONS]
             return Resolution(
                 None,
                 0.0,
-                tuple(Candidate(o, scores[o] / total) for o in ranked),
+                tuple(Candidate(o, scores[o] / total) for o in named),
                 f"I don't know of a {what} that is {whose}. "
-                + clarification_question(scene, ranked),
+                + clarification_question(scene, named),
                 ref,
-                tuple(ranked),
+                tuple(named),
                 text,
             )
     if total <= 0.0:
