@@ -284,3 +284,15 @@ def test_two_writers_interleave_without_corruption(tmp_path, scene):
     assert sorted(e.data["text"] for e in events) == sorted(
         f"answer {i}" for i in range(1, 41) for _ in range(2)
     )
+
+
+def test_plot_map_writes_a_png(tmp_path, scene):
+    from actowl.mapplot import owner_colors, plot_map
+
+    with make(tmp_path / "h.sqlite", scene) as st:
+        beliefs = st.learner().ownership()
+    out = plot_map(scene, beliefs, tmp_path / "map.png", highlight="cup-1")
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (
+        owner_colors(scene)["shared"] == "#555555" and len(set(owner_colors(scene).values())) == 4
+    )
