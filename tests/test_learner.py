@@ -139,3 +139,88 @@ def test_both_update_modes_learn_the_example(example_scene, update):
         assert learner.ownership()[q.object_id].probabilities[truth[q.object_id]] >= 0.9
     own = learner.ownership()
     assert owner_accuracy(truth, {o: b.owner for o, b in own.items()}) >= 0.75
+
+
+def test_soft_fraction_is_the_log_odds_ratio():
+    from actowl.learner import soft_fraction
+
+    assert soft_fraction(0.5) == 0.0 and soft_fraction(0.3) == 0.0
+    assert soft_fraction(0.99) == pytest.approx(1.0) and soft_fraction(0.999) == 1.0
+    assert soft_fraction(0.9) == pytest.approx(np.log(9) / np.log(99))
+    assert 0 < soft_fraction(0.65) < soft_fraction(0.9) < 1
+
+
+def test_soft_sharedness_keeps_shared_leaning_objects_askable(example_scene):
+    learner = Learner(example_scene, LearnerConfig(sharedness="soft"), seed=0)
+    marked = learner.preclassify({"Clock": 0.05, "Potted Plant": 0.35, "Cup": 0.9})
+    assert marked == ["clock-1", "plant-1"]
+    assert {"clock-1", "plant-1"} <= set(learner.candidates())
+    own = learner.ownership()
+    assert own["clock-1"].probabilities["shared"] > own["plant-1"].probabilities["shared"]
+    learner.tell("plant-1", "hanako")  # the language was wrong: the answer wins
+    assert learner.ownership()["plant-1"].owner == "hanako"
+    assert "plant-1" not in learner.candidates()
+
+
+def test_elimination_prior_gives_an_unanswered_concept_the_unclaimed_owner():
+    from actowl import filter as pf
+    from actowl.model import Hyperparameters
+    from actowl.predictive import word_probabilities
+
+    spec = pf.ModelSpec(
+        n_concepts=4,
+        n_components=1,
+        n_words=4,
+        n_dims=0,
+        hyper=Hyperparameters(),
+        m0=np.zeros(2),
+        v0=np.eye(2),
+        elimination=5.0,
+    )
+    # words: taro, hanako, jiro, shared; concepts 1-3 claim hanako, jiro, shared; 0 has no answer
+    counts = np.array([[0, 0, 0, 0], [0, 3, 0, 0], [0, 0, 2, 0], [0, 0, 1, 4]], dtype=float)
+    p = word_probabilities(spec, counts)
+    assert p[0, 0] > 0.95  # the last owner
+    plain = word_probabilities(pf.ModelSpec(**{**spec.__dict__, "elimination": 0.0}), counts)
+    np.testing.assert_allclose(plain[0], 0.25)
+    np.testing.assert_allclose(p[1:], plain[1:], atol=0.01)  # answered concepts: the counts win
+    np.testing.assert_allclose(p.sum(axis=1), 1.0)
+    # an owner who owns nothing: with no claims at all nothing changes
+    np.testing.assert_allclose(word_probabilities(spec, np.zeros((4, 4))), 0.25)
+
+
+def test_elimination_moves_the_last_owner_up_in_the_read_out(example_scene):
+    truth = example_scene.ground_truth()
+    told = ["cup-1", "book-1", "cup-2", "book-2", "bottle-1", "clock-1"]  # hanako, jiro, shared
+    results = {}
+    for strength in (None, 5.0):
+        learner = Learner(example_scene, LearnerConfig(elimination=strength), seed=0)
+        for oid in told:
+            learner.tell(oid, truth[oid])
+        results[strength] = learner.ownership()
+    for oid in ("cup-3", "laptop-1", "glasses-1"):  # taro's, never asked
+        assert (
+            results[5.0][oid].probabilities["taro"] > results[None][oid].probabilities["taro"] + 0.1
+        )
+
+
+def test_confident_stops_only_when_every_candidate_is_sure(example_scene):
+    learner = Learner(example_scene, seed=0)
+    assert not learner.confident(0.9)
+    for oid, owner in example_scene.ground_truth().items():
+        learner.tell(oid, owner)
+    assert learner.confident(0.9)  # no candidate left
+
+
+def test_lookahead_selector_runs_and_learns(example_scene):
+    from actowl.metrics import owner_accuracy
+
+    learner = Learner(example_scene, LearnerConfig(selector="lookahead"), seed=0)
+    learner.preclassify({"Clock": 0.1, "Potted Plant": 0.1, "Bottle": 0.2})
+    truth = example_scene.ground_truth()
+    for _ in range(4):
+        q = learner.ask()
+        assert set(q.utilities) == set(learner.candidates())
+        learner.tell(q.object_id, truth[q.object_id])
+    own = learner.ownership()
+    assert owner_accuracy(truth, {o: b.owner for o, b in own.items()}) >= 0.9

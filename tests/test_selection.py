@@ -121,3 +121,72 @@ def test_selectors_return_every_utility(problem):
     assert select(np.random.default_rng(0), "ig-min", pred, w).index == int(np.argmin(ig))
     with pytest.raises(ValueError, match="unknown selector"):
         select(np.random.default_rng(0), "best", pred, w)
+
+
+def brute_force_lookahead(weights, pred, q_all, pw, counts, c_cand, cand_index, beta):
+    R, A, W = pred.shape
+    N = q_all.shape[1]
+
+    def entropy_sum(P):
+        return -sum(p * np.log(p) for row in P for p in row if p > 0)
+
+    now = [
+        [
+            sum(
+                weights[r] * sum(q_all[r, m, l] * pw[r, l, u] for l in range(q_all.shape[2]))
+                for r in range(R)
+            )
+            for u in range(W)
+        ]
+        for m in range(N)
+    ]
+    h_now = entropy_sum(now)
+    out = np.zeros(A)
+    for a in range(A):
+        mix = [sum(weights[r] * pred[r, a, w] for r in range(R)) for w in range(W)]
+        expected = 0.0
+        for w in range(W):
+            wn = [weights[r] * pred[r, a, w] / mix[w] for r in range(R)]
+            P = np.zeros((N, W))
+            for r in range(R):
+                la = c_cand[r, a]
+                for m in range(N):
+                    for u in range(W):
+                        val = sum(q_all[r, m, l] * pw[r, l, u] for l in range(q_all.shape[2]))
+                        n_old = counts[r, la]
+                        p_old = (n_old[u] + beta) / (n_old.sum() + W * beta)
+                        p_new = (n_old[u] + (u == w) + beta) / (n_old.sum() + 1 + W * beta)
+                        val += q_all[r, m, la] * (p_new - p_old)
+                        P[m, u] += wn[r] * val
+            P[cand_index[a]] = 0.0
+            P[cand_index[a], 0] = 1.0  # the asked object becomes certain (entropy 0)
+            expected += mix[w] * entropy_sum(P)
+        out[a] = h_now - expected
+    return out
+
+
+def test_lookahead_equals_its_definition_with_plain_loops(problem):
+    from actowl.predictive import word_given_concept
+    from actowl.selection import lookahead_gain
+
+    spec, obs, state = problem
+    cand = np.array([2, 4, 5, 6])
+    pred = answer_predictive(spec, state, obs, cand)
+    q_all = concept_posterior(spec, state, obs, np.arange(7), with_answer=True)
+    pw = word_given_concept(spec, state)
+    w = state.weights()
+    args = (w, pred, q_all, pw, state.n_lw, state.C[:, cand], cand, H.beta)
+    np.testing.assert_allclose(
+        lookahead_gain(*args, chunk=3), brute_force_lookahead(*args), rtol=1e-8, atol=1e-10
+    )
+
+
+def test_lookahead_selector_needs_utilities(problem):
+    spec, obs, state = problem
+    pred = answer_predictive(spec, state, obs, np.array([2, 4]))
+    with pytest.raises(ValueError, match="lookahead"):
+        select(np.random.default_rng(0), "lookahead", pred, state.weights())
+    s = select(
+        np.random.default_rng(0), "lookahead", pred, state.weights(), utilities=np.array([0.1, 0.3])
+    )
+    assert s.index == 1

@@ -72,6 +72,9 @@ class ModelSpec:
         Modality weights: exponents on the log-likelihoods.
     use_position : bool
         False when positions are ablated (then K = 1 and i_n carries nothing).
+    elimination : float
+        Strength of the concept → owner matching prior of the read-out (0 = off; see
+        :func:`actowl.predictive.word_probabilities`).
     """
 
     n_concepts: int
@@ -85,6 +88,7 @@ class ModelSpec:
     w_attribute: float = 1.0
     w_answer: float = 5.0
     use_position: bool = True
+    elimination: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -104,6 +108,9 @@ class Observations:
         Answer word index w_n, or −1 (NO_ANSWER) when unknown.
     answer_weight : array of shape (N,)
         Per-object ω_answer (the scene weight, or another for pseudo-answers).
+    answer_count : array of shape (N,) or None
+        How much an answer adds to its concept's word counts: 1 for a real answer, a fraction
+        for a soft pseudo-answer; None means 1 everywhere.
     """
 
     positions: np.ndarray
@@ -112,6 +119,18 @@ class Observations:
     fixed_area: np.ndarray
     answers: np.ndarray
     answer_weight: np.ndarray
+    answer_count: np.ndarray | None = None
+
+    def count(self, n: int) -> float:
+        """The count object n's answer adds (0 when it has none)."""
+        if self.answers[n] == NO_ANSWER:
+            return 0.0
+        return 1.0 if self.answer_count is None else float(self.answer_count[n])
+
+    def counts(self, idx: np.ndarray) -> np.ndarray:
+        """:meth:`count` for several objects, shape (A,)."""
+        base = np.ones(len(idx)) if self.answer_count is None else self.answer_count[idx]
+        return np.where(self.answers[idx] != NO_ANSWER, base, 0.0)
 
     @classmethod
     def from_features(
@@ -127,11 +146,14 @@ class Observations:
             answer_weight=np.asarray(weight, dtype=float),
         )
 
-    def with_answers(self, answers: np.ndarray, weight: np.ndarray) -> Observations:
+    def with_answers(
+        self, answers: np.ndarray, weight: np.ndarray, count: np.ndarray | None = None
+    ) -> Observations:
         return replace(
             self,
             answers=np.asarray(answers, dtype=int),
             answer_weight=np.asarray(weight, dtype=float),
+            answer_count=None if count is None else np.asarray(count, dtype=float),
         )
 
 
@@ -381,7 +403,7 @@ def _move(
         s.n_ld[rows[:, None], l[:, None], act[None, :]] += sign
         s.tok_l[rows, l] += sign * obs.n_tokens[n]
     if obs.answers[n] != NO_ANSWER:
-        s.n_lw[rows, l, obs.answers[n]] += sign
+        s.n_lw[rows, l, obs.answers[n]] += sign * obs.count(n)
     if spec.use_position:
         x = obs.positions[n]
         s.n_k[rows, k] += sign

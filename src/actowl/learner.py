@@ -24,6 +24,22 @@ from actowl.scene import SHARED, Scene, SceneError, normalise_owner
 from actowl.selection import SELECTORS, select
 
 REBUILD_MAX_OBJECTS = 200
+#: How reliable a person's answer is taken to be when weighing the language's guess against it.
+ANSWER_RELIABILITY = 0.99
+
+
+def soft_fraction(p_shared: float) -> float:
+    """How much of an answer a soft ``Shared`` pseudo-answer is worth.
+
+    Evidence of different reliabilities is weighed by its log-odds (as naive Bayes does):
+    the language's P(shared) carries logit(P(shared)) nats against a person's
+    logit(ANSWER_RELIABILITY), so the fraction is their ratio, clipped to [0, 1]. P(shared)
+    = 0.5 is no evidence; 0.65 (a leaning, like "Box") is 0.13 of an answer; 0.9 is 0.48;
+    0.99 and above is a full answer.
+    """
+    p = min(max(float(p_shared), 1e-12), 1.0 - 1e-12)
+    ratio = np.log(p / (1.0 - p)) / np.log(ANSWER_RELIABILITY / (1.0 - ANSWER_RELIABILITY))
+    return float(min(1.0, max(0.0, ratio)))
 
 
 @dataclass(frozen=True)
@@ -51,6 +67,11 @@ class LearnerConfig:
         Gibbs sweeps over (C, i) after each UPDATE-MODEL (0 = plain RBPF, as the paper).
     map_rule : {"joint", "weight"}
         Which particle's C_{1:N} is the point estimate (see :func:`actowl.filter.map_particle`).
+    sharedness : {"hard", "soft"}
+        How the pre-classification is used (:meth:`Learner.preclassify`).
+    elimination : float or None
+        Strength of the concept → owner matching prior in the read-out and the answer
+        predictive (:func:`actowl.predictive.word_probabilities`); None = off (the paper).
     update : {"auto", "rebuild", "incremental"}
         UPDATE-MODEL after an answer: ``rebuild`` reprocesses every object, answered first;
         ``incremental`` reweights the particles by the answer's predictive and redraws that
@@ -70,6 +91,8 @@ class LearnerConfig:
     rejuvenation: int = 0
     map_rule: str = "joint"
     update: str = "auto"
+    sharedness: str = "hard"
+    elimination: float | None = None
     hyper: Hyperparameters = field(default_factory=Hyperparameters)
 
     def __post_init__(self) -> None:
@@ -85,6 +108,10 @@ class LearnerConfig:
             raise ValueError(
                 f"unknown update {self.update!r} (expected auto, rebuild or incremental)"
             )
+        if self.sharedness not in ("hard", "soft"):
+            raise ValueError(f"unknown sharedness {self.sharedness!r} (expected hard or soft)")
+        if self.elimination is not None and self.elimination < 0:
+            raise ValueError("elimination strength must be >= 0")
         if self.map_rule not in ("joint", "weight"):
             raise ValueError(f"unknown map rule {self.map_rule!r} (expected joint or weight)")
 
@@ -143,6 +170,7 @@ def make_spec(scene: Scene, features: Features, config: LearnerConfig) -> pf.Mod
         w_attribute=weights["attribute"],
         w_answer=weights["answer"],
         use_position=features.use_position,
+        elimination=float(config.elimination or 0.0),
     )
 
 
@@ -180,7 +208,9 @@ class Learner:
         self._index = {oid: n for n, oid in enumerate(self._ids)}
         self._words = scene.answer_words
         self._answers: dict[int, int] = {}  # object index -> word index, in answer order
-        self._pseudo: dict[int, float] = {}  # object index -> weight of a Shared pseudo-answer
+        # object index -> (weight, count) of a Shared pseudo-answer; soft ones stay candidates
+        self._pseudo: dict[int, tuple[float, float]] = {}
+        self._soft: set[int] = set()
         self._asked: set[int] = set()
         self._n_questions = 0
         self._obs_base = pf.Observations.from_features(
@@ -203,12 +233,13 @@ class Learner:
     def observations(self) -> pf.Observations:
         answers = np.full(len(self._ids), pf.NO_ANSWER)
         weight = np.zeros(len(self._ids))
+        count = np.ones(len(self._ids))
         shared = self._words.index(SHARED)
-        for n, w_pseudo in self._pseudo.items():
-            answers[n], weight[n] = shared, w_pseudo
+        for n, (w_pseudo, c_pseudo) in self._pseudo.items():
+            answers[n], weight[n], count[n] = shared, w_pseudo, c_pseudo
         for n, w in self._answers.items():
-            answers[n], weight[n] = w, self.spec.w_answer
-        return self._obs_base.with_answers(answers, weight)
+            answers[n], weight[n], count[n] = w, self.spec.w_answer, 1.0
+        return self._obs_base.with_answers(answers, weight, count)
 
     def _order(self) -> list[int]:
         first = [*self._answers, *(n for n in self._pseudo if n not in self._answers)]
@@ -232,16 +263,43 @@ class Learner:
         return self._state
 
     # -- the pre-classification hook ---------------------------------------------------
-    def add_shared_pseudo_answers(self, object_ids: list[str], weight: float | None = None) -> None:
-        """Give these objects a ``Shared`` pseudo-answer (ActOwL's step 2) and stop asking them."""
+    def add_shared_pseudo_answers(
+        self,
+        object_ids: list[str],
+        weight: float | None = None,
+        *,
+        fraction: float = 1.0,
+        ask: bool = False,
+    ) -> None:
+        """Give these objects a ``Shared`` pseudo-answer (ActOwL's step 2).
+
+        Parameters
+        ----------
+        weight : float, optional
+            Its modality weight; default ``config.pseudo_answer_weight``, else ω_answer.
+        fraction : float
+            How much of an answer it is: scales its weight and its count (1 = the paper's).
+        ask : bool
+            Keep the objects as candidates (soft sharedness); the paper never asks them.
+        """
         w = self.config.pseudo_answer_weight if weight is None else weight
         w = self.spec.w_answer if w is None else float(w)
         for oid in object_ids:
-            self._pseudo[self.scene.index_of(oid)] = w
+            n = self._index_of(oid)
+            self._pseudo[n] = (w * fraction, fraction)
+            if ask:
+                self._soft.add(n)
         self.update_model()
 
     def preclassify(self, p_owned: Mapping[str, float], threshold: float = 0.5) -> list[str]:
-        """Apply the paper's hard rule: a class with P(owned) < threshold is shared.
+        """The shared/owned pre-classification from a language backend's P(owned).
+
+        With ``config.sharedness == "hard"`` (the paper) a class with P(owned) < threshold is
+        shared: its objects get a full ``Shared`` pseudo-answer and are never asked. With
+        ``"soft"`` the pseudo-answer is a fraction of an answer (in its weight and in its
+        count) that grows with P(shared) (:func:`soft_fraction`), so that the language's
+        confidence becomes a prior, and the objects stay candidates, asked when their
+        expected gain beats the others'.
 
         Parameters
         ----------
@@ -253,10 +311,33 @@ class Learner:
         list of str
             The objects given a ``Shared`` pseudo-answer.
         """
-        shared = [o.id for o in self.scene.objects if p_owned.get(o.class_, 1.0) < threshold]
-        if shared:
-            self.add_shared_pseudo_answers(shared)
-        return shared
+        if self.config.sharedness == "hard":
+            shared = [o.id for o in self.scene.objects if p_owned.get(o.class_, 1.0) < threshold]
+            if shared:
+                self.add_shared_pseudo_answers(shared)
+            return shared
+        marked = []
+        w = self.config.pseudo_answer_weight
+        w = self.spec.w_answer if w is None else float(w)
+        for obj in self.scene.objects:
+            fraction = soft_fraction(1.0 - p_owned.get(obj.class_, 1.0))
+            if fraction > 0.0:
+                n = self._index_of(obj.id)
+                self._pseudo[n] = (w * fraction, fraction)
+                self._soft.add(n)
+                marked.append(obj.id)
+        if marked:
+            self.update_model()
+        return marked
+
+    def confident(self, threshold: float) -> bool:
+        """True when every remaining candidate's most probable owner has probability ≥ threshold."""
+        ids = self.candidates()
+        if not ids:
+            return True
+        probs = self.owner_probabilities()
+        idx = [self._index_of(o) for o in ids]
+        return bool(np.all(probs[idx].max(axis=1) >= threshold))
 
     # -- ask / tell ---------------------------------------------------------------------
     def candidates(self) -> list[str]:
@@ -264,7 +345,9 @@ class Learner:
         return [
             oid
             for n, oid in enumerate(self._ids)
-            if n not in self._asked and n not in self._answers and n not in self._pseudo
+            if n not in self._asked
+            and n not in self._answers
+            and (n not in self._pseudo or n in self._soft)
         ]
 
     def information_gain(self, object_ids: list[str] | None = None) -> dict[str, float]:
@@ -287,7 +370,15 @@ class Learner:
         idx = np.array([self._index_of(o) for o in ids], dtype=int)
         rng = np.random.default_rng([self.seed, 1, self._n_questions, len(self._answers)])
         pred = answer_predictive(self.spec, self.state, self._obs, idx)
-        choice = select(rng, sel, pred, self.state.weights(), n_samples=self.config.pseudo_answers)
+        utilities = self._lookahead(idx, pred) if sel == "lookahead" else None
+        choice = select(
+            rng,
+            sel,
+            pred,
+            self.state.weights(),
+            n_samples=self.config.pseudo_answers,
+            utilities=utilities,
+        )
         utilities = dict(zip(ids, (float(u) for u in choice.utilities), strict=True))
         return Question(
             ids[choice.index], float(choice.utilities[choice.index]), utilities, choice.tied
@@ -296,6 +387,25 @@ class Learner:
     def _index_of(self, object_id: str) -> int:
         n = self._index.get(object_id)
         return self.scene.index_of(object_id) if n is None else n
+
+    def _lookahead(self, idx: np.ndarray, pred: np.ndarray) -> np.ndarray:
+        from actowl.predictive import concept_posterior, word_given_concept
+        from actowl.selection import lookahead_gain
+
+        s = self.state
+        q_all = concept_posterior(
+            self.spec, s, self._obs, np.arange(len(self._ids)), with_answer=True
+        )
+        return lookahead_gain(
+            s.weights(),
+            pred,
+            q_all,
+            word_given_concept(self.spec, s),
+            s.n_lw,
+            s.C[:, idx],
+            idx,
+            self.spec.hyper.beta,
+        )
 
     def tell(self, object_id: str, answer: str) -> None:
         """Record an answer (an owner's name or ``shared``) and update the model.

@@ -80,7 +80,7 @@ def _concept_logits_chunk(
         answered = w_a != NO_ANSWER
         if np.any(answered):
             cols = np.where(answered, w_a, 0)
-            own = one_l * answered[None, :, None]
+            own = one_l * obs.counts(idx)[None, :, None]
             n_w = np.moveaxis(s.n_lw[:, :, cols], 1, 2) - own  # (R, A, L)
             tot = s.n_lw.sum(axis=2)[:, None, :] - own
             log_pw = np.log(n_w + h.beta) - np.log(tot + spec.n_words * h.beta)
@@ -182,22 +182,65 @@ def concept_posterior(
     return np.exp(logits - logsumexp(logits, axis=2, keepdims=True))
 
 
+def word_probabilities(spec: ModelSpec, counts: np.ndarray) -> np.ndarray:
+    """p(w | l) = (n_lw + β_lw) / (n_l + Σ_w β_lw) from answer counts of shape (..., L, W).
+
+    Without elimination β_lw = β. With elimination strength s > 0 the concept → owner map is
+    treated as a matching: a word that another concept already claims (its most frequent
+    answer) gets β_lw = β·e^(−s), so a concept with no answer of its own leans towards the
+    words nobody has claimed yet. A soft prior, not a rule: with evidence the counts win, and
+    an owner who owns nothing only costs a little mass.
+    """
+    beta = spec.hyper.beta
+    if spec.elimination <= 0.0:
+        return (counts + beta) / (counts.sum(axis=-1, keepdims=True) + counts.shape[-1] * beta)
+    top = np.argmax(counts, axis=-1)  # (..., L)
+    has = counts.max(axis=-1) > 0
+    claim = (top[..., None] == np.arange(counts.shape[-1])) & has[..., None]  # (..., L, W)
+    others = claim.sum(axis=-2, keepdims=True) - claim
+    b = beta * np.exp(-spec.elimination * (others > 0))
+    return (counts + b) / (counts.sum(axis=-1, keepdims=True) + b.sum(axis=-1, keepdims=True))
+
+
 def word_given_concept(spec: ModelSpec, state: ParticleState) -> np.ndarray:
     """p(w | l) in every particle from its answer counts, shape (R, L, W)."""
-    n = state.n_lw
-    return (n + spec.hyper.beta) / (n.sum(axis=2, keepdims=True) + spec.n_words * spec.hyper.beta)
+    return word_probabilities(spec, state.n_lw)
+
+
+def _own_answer_counts(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
+) -> np.ndarray:
+    """Answer counts without object a's own answer, shape (R, A, L, W), for answered a."""
+    one_l = (state.C[:, idx][:, :, None] == np.arange(spec.n_concepts)).astype(float)
+    own = np.eye(spec.n_words)[obs.answers[idx]] * obs.counts(idx)[:, None]  # (A, W)
+    return state.n_lw[:, None] - one_l[..., None] * own[None, :, None, :]
 
 
 def answer_predictive(
     spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
 ) -> np.ndarray:
-    """p_r(w_a = w) for unanswered objects a (the IG's predictive), shape (R, A, W).
+    """p_r(w_a = w): what a person would answer about each object a, shape (R, A, W).
 
+    For an object without an answer this is the paper's predictive. For an object that
+    carries a (pseudo-)answer — a soft pre-classification — the answer is part of what is
+    known: the conditional includes it, and p(w | l) is computed without its own count.
     Uses the untempered p(w | l): the modality weight shapes the posterior over concepts,
     but the predictive of a single answer is a distribution over words.
     """
-    q = concept_posterior(spec, state, obs, idx, with_answer=False)
-    return np.einsum("ral,rlw->raw", q, word_given_concept(spec, state))
+    idx = np.asarray(idx, dtype=int)
+    has = obs.answers[idx] != NO_ANSWER
+    out = np.empty((state.n_particles, idx.size, spec.n_words))
+    plain = np.flatnonzero(~has)
+    if plain.size:
+        q = concept_posterior(spec, state, obs, idx[plain], with_answer=False)
+        out[:, plain] = np.einsum("ral,rlw->raw", q, word_given_concept(spec, state))
+    hinted = np.flatnonzero(has)
+    if hinted.size:
+        sub = idx[hinted]
+        q = concept_posterior(spec, state, obs, sub, with_answer=True)
+        pw = word_probabilities(spec, _own_answer_counts(spec, state, obs, sub))
+        out[:, hinted] = np.einsum("ral,ralw->raw", q, pw)
+    return out
 
 
 def owner_marginals(spec: ModelSpec, state: ParticleState, obs: Observations) -> np.ndarray:
@@ -213,11 +256,8 @@ def owner_marginals(spec: ModelSpec, state: ParticleState, obs: Observations) ->
     out = np.einsum("r,ral,rlw->aw", weights, q, pw)
     answered = np.flatnonzero(obs.answers != NO_ANSWER)
     if answered.size:
-        h = spec.hyper
-        w_a = obs.answers[answered]
-        one_l = (state.C[:, answered][:, :, None] == np.arange(spec.n_concepts)).astype(float)
-        onehot_w = np.eye(spec.n_words)[w_a]  # (A, W)
-        counts = state.n_lw[:, None] + (1.0 - one_l)[..., None] * onehot_w[None, :, None, :]
-        pw_a = (counts + h.beta) / (counts.sum(axis=3, keepdims=True) + spec.n_words * h.beta)
+        counts = _own_answer_counts(spec, state, obs, answered)
+        own = np.eye(spec.n_words)[obs.answers[answered]] * obs.counts(answered)[:, None]
+        pw_a = word_probabilities(spec, counts + own[None, :, None, :])
         out[answered] = np.einsum("r,ral,ralw->aw", weights, q[:, answered], pw_a)
     return out / out.sum(axis=1, keepdims=True)
