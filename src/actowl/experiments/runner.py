@@ -245,18 +245,20 @@ def _cost(task: Task) -> int:
 
 
 # -- executors ------------------------------------------------------------------------------
-def _serial(tasks: Sequence[Task]) -> Iterator[dict[str, Any]]:
+def _serial(tasks: Sequence[Any], run: Callable[[Any], dict[str, Any]]) -> Iterator[dict[str, Any]]:
     for t in tasks:
-        yield run_task(t)
+        yield run(t)
 
 
-def _loky(tasks: Sequence[Task], workers: int) -> Iterator[dict[str, Any]]:
+def _loky(
+    tasks: Sequence[Any], workers: int, run: Callable[[Any], dict[str, Any]]
+) -> Iterator[dict[str, Any]]:
     from joblib import Parallel, delayed
 
     parallel = Parallel(
         n_jobs=workers, backend="loky", return_as="generator_unordered", batch_size=1
     )
-    yield from parallel(delayed(run_task)(t) for t in tasks)
+    yield from parallel(delayed(run)(t) for t in tasks)
 
 
 def connect_dask(scheduler: str | None, workers: int) -> tuple[Any, Any]:
@@ -284,7 +286,11 @@ def connect_dask(scheduler: str | None, workers: int) -> tuple[Any, Any]:
 
 
 def _dask(
-    tasks: Sequence[Task], workers: int, scheduler: str | None, client: Any | None = None
+    tasks: Sequence[Any],
+    workers: int,
+    scheduler: str | None,
+    client: Any | None = None,
+    run: Callable[[Any], dict[str, Any]] | None = None,
 ) -> Iterator[dict[str, Any]]:
     from dask.distributed import as_completed
 
@@ -294,7 +300,7 @@ def _dask(
         client, cluster = connect_dask(scheduler, workers)
     futures: list[Any] = []
     try:
-        futures = client.map(run_task, list(tasks), pure=False)
+        futures = client.map(run or run_task, list(tasks), pure=False)
         for fut in as_completed(futures, loop=client.loop):
             yield fut.result()
     finally:
@@ -314,8 +320,14 @@ def execute(
     scheduler: str | None = None,
     client: Any | None = None,
     on_done: Callable[[dict[str, Any]], None] | None = None,
+    run: Callable[[Any], dict[str, Any]] = run_task,
+    cost: Callable[[Any], float] | None = None,
 ) -> tuple[list[dict[str, Any]], bool]:
     """Run the tasks; return (finished records, interrupted).
+
+    ``run`` (a picklable module-level function: task -> record, default :func:`run_task`)
+    and ``cost`` (task -> relative cost, largest first; default the experiment tasks' own)
+    let other task kinds (the benchmark's) use the same executors.
 
     Ctrl-C (KeyboardInterrupt) stops the run; the records finished so far are returned with
     ``interrupted = True``. Order of the returned records is completion order.
@@ -326,13 +338,13 @@ def execute(
         raise ExperimentError(f"--backend: {backend!r} is not one of loky, dask")
     if scheduler and backend != "dask":
         raise ExperimentError("--scheduler needs --backend dask")
-    order = sorted(tasks, key=_cost, reverse=True)
+    order = sorted(tasks, key=cost or _cost, reverse=True)
     if backend == "dask":
-        iterator = _dask(order, workers, scheduler, client)
+        iterator = _dask(order, workers, scheduler, client, run)
     elif workers == 1:
-        iterator = _serial(order)
+        iterator = _serial(order, run)
     else:
-        iterator = _loky(order, workers)
+        iterator = _loky(order, workers, run)
     done: list[dict[str, Any]] = []
     interrupted = False
     try:

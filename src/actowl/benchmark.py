@@ -1,0 +1,1117 @@
+"""The benchmark of generated homes and laboratories (``actowl benchmark``).
+
+It measures whether the project's departures from the paper — other question selectors, a
+soft use of the shared/owned pre-classification, the concept → owner elimination prior,
+learned modality weights, and stopping when confident — really need fewer questions.
+
+The suite
+---------
+A fixed list of generated scenes (:func:`suite`): households and laboratories of 2–10
+owners and 10–200 objects, owner colour consistency from strong to none (``color_strength``
+1.0, 0.8, 0.5, 0.2; with six colours 0.2 is about chance) and 0–30 % of the owned objects
+outside their owner's area (``inconsistency`` 0, 0.1, 0.3). Scenes are grouped into
+*families*, kind × colour strength for the scenes of up to 80 objects and one family of
+large scenes (120–200 objects), so that results can be reported per family.
+
+Tasks
+-----
+A task is one trial of one variant on one scene; it is a pure function of its fields. Trial
+seeds come from the master seed and the scene's index (:func:`scene_trial_seeds`) and are the
+same for every variant (a paired comparison). Tasks run on the experiment harness's executors
+(serial, joblib/loky, Dask: :func:`actowl.experiments.runner.execute`), so the numbers do not
+depend on the backend or the number of workers; Ctrl-C keeps the finished tasks.
+
+Every trial runs until no candidate is left. From its steps come the questions needed to
+reach owner accuracy 0.9 and 1.0, the ARI after U questions (U = owners), and — from the
+per-step beliefs about the remaining candidates — where the confidence stop at τ would have
+ended the session (the first step t ≥ 0 at which every remaining candidate's most probable
+owner has probability ≥ τ) with its accuracy, and the calibration counts of those beliefs.
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+import platform
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+FORMAT = "actowl-benchmark/1"
+#: Owner-accuracy thresholds of the questions-to-threshold columns.
+THRESHOLDS = (0.9, 1.0)
+#: The confidence stop's default τ.
+TAU = 0.9
+#: Equal-width bins of the most probable owner's probability (reliability diagram, ECE).
+CALIBRATION_BINS = 10
+_EPS = 1e-9
+
+#: Colour-consistency levels: label -> ``color_strength`` of :func:`generate_scene`.
+COLOR_LEVELS: dict[str, float] = {"strong": 1.0, "medium": 0.8, "weak": 0.5, "none": 0.2}
+INCONSISTENCY_LEVELS = (0.0, 0.1, 0.3)
+KINDS = ("household", "laboratory")
+SHARED_FRACTION = 0.25
+
+
+class BenchmarkError(ValueError):
+    """A user mistake in the benchmark's options (one-line message)."""
+
+
+# -- the suite ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SceneSpec:
+    """One generated scene of the suite (the arguments of :func:`generate_scene`).
+
+    Attributes
+    ----------
+    index : int
+        Position in the suite (it also derives the scene's trial seeds).
+    key : str
+        Unique name, e.g. ``household-strong-b``.
+    family : str
+        The reporting group, e.g. ``household · strong`` or ``large``.
+    band : {"small", "medium", "large"}
+        Size band: ≤ 30, 31–80, > 80 objects.
+    trials : int
+        Trials run on this scene.
+    """
+
+    index: int
+    key: str
+    family: str
+    kind: str
+    color: str
+    owners: int
+    objects: int
+    inconsistency: float
+    seed: int
+    trials: int
+    shared_fraction: float = SHARED_FRACTION
+
+    @property
+    def color_strength(self) -> float:
+        return COLOR_LEVELS[self.color]
+
+    @property
+    def band(self) -> str:
+        return size_band(self.objects)
+
+    def data(self) -> dict[str, Any]:
+        """The scene as plain data (:func:`actowl.generate.generate_scene`)."""
+        from actowl.generate import generate_scene
+
+        return generate_scene(
+            self.kind,
+            owners=self.owners,
+            objects=self.objects,
+            seed=self.seed,
+            color_strength=self.color_strength,
+            inconsistency=self.inconsistency,
+            shared_fraction=self.shared_fraction,
+            name=f"bench-{self.key}",
+        )
+
+    def describe(self) -> dict[str, Any]:
+        return {**asdict(self), "color_strength": self.color_strength, "band": self.band}
+
+
+def size_band(objects: int) -> str:
+    """``small`` (≤ 30 objects), ``medium`` (31–80) or ``large`` (> 80)."""
+    return "small" if objects <= 30 else "medium" if objects <= 80 else "large"
+
+
+#: The four scenes of each kind × colour family: (owners, objects, inconsistency) as functions
+#: of the family's index f (0..7), so that the suite spreads over the ranges.
+_SHAPES: tuple[Callable[[int], tuple[int, int, float]], ...] = (
+    lambda f: (2 + f % 2, 10 + 2 * (f % 4), INCONSISTENCY_LEVELS[f % 3]),
+    lambda f: (3 + f % 3, 24 + 2 * f, INCONSISTENCY_LEVELS[(f + 1) % 3]),
+    lambda f: (5 + f % 3, 44 + 2 * f, INCONSISTENCY_LEVELS[(f + 2) % 3]),
+    lambda f: (8 + f % 3, 64 + 2 * f, INCONSISTENCY_LEVELS[(f + 1) % 3]),
+)
+#: The large scenes: (kind, colour, owners, objects, inconsistency).
+_LARGE: tuple[tuple[str, str, int, int, float], ...] = (
+    ("household", "medium", 5, 120, 0.1),
+    ("laboratory", "weak", 8, 160, 0.1),
+    ("laboratory", "strong", 10, 200, 0.3),
+)
+SMALL_TRIALS = 3
+LARGE_TRIALS = 2
+
+
+def suite(quick: bool = False) -> list[SceneSpec]:
+    """The benchmark's scenes, in a fixed order.
+
+    Parameters
+    ----------
+    quick : bool
+        A tiny subset for tests and CI: two small scenes (one per kind), one trial each.
+
+    Returns
+    -------
+    list of SceneSpec
+        The full suite: 8 families (kind × colour strength) of 4 scenes of 10–80 objects
+        (3 trials each) and a ``large`` family of 3 scenes of 120–200 objects (2 trials).
+    """
+    if quick:
+        return [
+            SceneSpec(0, "quick-household", "household · strong", "household", "strong",
+                      2, 10, 0.0, 901, 1),
+            SceneSpec(1, "quick-laboratory", "laboratory · none", "laboratory", "none",
+                      3, 12, 0.1, 902, 1),
+        ]  # fmt: skip
+    out: list[SceneSpec] = []
+    f = 0
+    for kind in KINDS:
+        for color in COLOR_LEVELS:
+            for j, shape in enumerate(_SHAPES):
+                owners, objects, inc = shape(f)
+                key = f"{kind}-{color}-{'abcd'[j]}"
+                out.append(
+                    SceneSpec(len(out), key, f"{kind} · {color}", kind, color, owners, objects,
+                              inc, 100 + len(out), SMALL_TRIALS)
+                )  # fmt: skip
+            f += 1
+    for kind, color, owners, objects, inc in _LARGE:
+        key = f"large-{kind}-{color}-u{owners}-n{objects}"
+        out.append(
+            SceneSpec(len(out), key, "large", kind, color, owners, objects, inc,
+                      100 + len(out), LARGE_TRIALS)
+        )  # fmt: skip
+    return out
+
+
+def families(specs: Iterable[SceneSpec]) -> list[str]:
+    """The families of these scenes, in suite order."""
+    return list(dict.fromkeys(s.family for s in specs))
+
+
+# -- variants -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Variant:
+    """A learner configuration compared on the suite.
+
+    Attributes
+    ----------
+    name : str
+    description : str
+    config : tuple of (field, value)
+        :class:`actowl.learner.LearnerConfig` fields that differ from the paper's defaults.
+    method : str
+        The ``run_trial`` method (always ``actowl``: the pre-classification, then IG).
+    """
+
+    name: str
+    description: str
+    config: tuple[tuple[str, Any], ...] = ()
+    method: str = "actowl"
+
+    def learner_config(self, particles: int = 100) -> Any:
+        from actowl.learner import LearnerConfig
+
+        return LearnerConfig(particles=particles, **dict(self.config))
+
+    @property
+    def sharedness(self) -> str:
+        return str(dict(self.config).get("sharedness", "hard"))
+
+
+PAPER = "paper"
+VARIANTS: dict[str, Variant] = {
+    v.name: v
+    for v in (
+        Variant(PAPER, "the paper's ActOwL: hard pre-classification, the paper's IG estimator"),
+        Variant("exact-ig", "IG enumerated over the answers", (("selector", "exact-ig"),)),
+        Variant(
+            "lookahead",
+            "expected reduction of the entropy of every owner marginal",
+            (("selector", "lookahead"),),
+        ),
+        Variant(
+            "soft",
+            "P(owned) as a soft prior; pre-classified objects stay candidates",
+            (("sharedness", "soft"),),
+        ),
+        Variant(
+            "elimination",
+            "concept → owner matching prior in the read-out (strength 3)",
+            (("elimination", 3.0),),
+        ),
+        Variant(
+            "auto-weights",
+            "per-block modality weights learned from the answers",
+            (("weights", "auto"),),
+        ),
+        Variant(
+            "combined",
+            "lookahead + soft + elimination + auto weights",
+            (
+                ("selector", "lookahead"),
+                ("sharedness", "soft"),
+                ("elimination", 3.0),
+                ("weights", "auto"),
+            ),
+        ),
+    )
+}
+
+
+@functools.cache
+def variant_problem(name: str) -> str | None:
+    """Why a variant cannot run with this engine (None: it can).
+
+    The variant's learner is built on a tiny generated scene and asked one question.
+    """
+    from actowl.learner import Learner
+    from actowl.scene import load_scene
+
+    variant = VARIANTS[name]
+    try:
+        config = variant.learner_config(particles=4)
+        scene = load_scene(
+            SceneSpec(0, "probe", "probe", "household", "strong", 2, 6, 0.0, 0, 1).data()
+        )
+        learner = Learner(scene, config, 0)
+        learner.ask()
+    except (TypeError, ValueError, KeyError) as exc:
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        return f"not supported by this engine ({text})"
+    return None
+
+
+def available_variants() -> list[str]:
+    """The variants this engine can run, in order."""
+    return [v for v in VARIANTS if variant_problem(v) is None]
+
+
+def parse_variants(value: str | Sequence[str] | None) -> list[str]:
+    """A comma-separated list of variant names; None → every available variant.
+
+    Raises
+    ------
+    BenchmarkError
+        For an unknown or unavailable name, or when the paper's variant is left out (every
+        comparison is against it).
+    """
+    if value is None:
+        return available_variants()
+    items = value.split(",") if isinstance(value, str) else [p for v in value for p in v.split(",")]
+    out = []
+    for item in (i.strip() for i in items):
+        if not item:
+            continue
+        if item not in VARIANTS:
+            raise BenchmarkError(
+                f"--variants: unknown variant {item!r} (expected some of {', '.join(VARIANTS)})"
+            )
+        problem = variant_problem(item)
+        if problem is not None:
+            raise BenchmarkError(f"--variants: {item} is {problem}")
+        out.append(item)
+    if not out:
+        raise BenchmarkError("--variants: name at least one variant")
+    if PAPER not in out:
+        raise BenchmarkError(f"--variants: include {PAPER!r} (every comparison is against it)")
+    return list(dict.fromkeys(out))
+
+
+# -- tasks ----------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class BenchTask:
+    """One trial of one variant on one scene (a pure function of these fields)."""
+
+    scene: SceneSpec
+    variant: str
+    trial: int
+    seed: int
+    particles: int = 100
+    tau: float = TAU
+
+
+def scene_trial_seeds(seed: int, index: int, trials: int) -> list[int]:
+    """Trial seeds of the suite's scene ``index``: ``SeedSequence([seed, index]).spawn(trials)``."""
+    return [
+        int(s.generate_state(1, dtype=np.uint32)[0])
+        for s in np.random.SeedSequence([seed, index]).spawn(trials)
+    ]
+
+
+def make_tasks(
+    specs: Sequence[SceneSpec],
+    variants: Sequence[str],
+    *,
+    seed: int = 0,
+    trials: int | None = None,
+    particles: int = 100,
+    tau: float = TAU,
+) -> list[BenchTask]:
+    """Every scene × variant × trial, in document order (``trials`` overrides the suite's)."""
+    tasks = []
+    for spec in specs:
+        n = spec.trials if trials is None else trials
+        seeds = scene_trial_seeds(seed, spec.index, n)
+        for v in variants:
+            for j, s in enumerate(seeds):
+                tasks.append(BenchTask(spec, v, j, s, particles, tau))
+    return tasks
+
+
+def task_cost(task: BenchTask) -> float:
+    """Relative cost (largest first): a trial costs about N² question × update steps."""
+    return float(task.scene.objects) ** 2 * (task.scene.owners + 1) ** 0.5
+
+
+@functools.lru_cache(maxsize=16)
+def _scene(spec: SceneSpec) -> Any:
+    from actowl.scene import load_scene
+
+    return load_scene(spec.data())
+
+
+@functools.lru_cache(maxsize=16)
+def _priors(spec: SceneSpec) -> tuple[tuple[str, float], ...]:
+    from actowl.simulation import class_priors
+
+    return tuple(sorted(class_priors(_scene(spec)).items()))
+
+
+def _supports_beliefs() -> bool:
+    from actowl.simulation import run_trial
+
+    return "record_beliefs" in inspect.signature(run_trial).parameters
+
+
+def belief_rows(beliefs: Any) -> list[tuple[str, float, bool]]:
+    """(object id, top probability, correct) from a step's recorded beliefs.
+
+    Accepts tuples ``(object, owner, probability, correct)``, mappings with those keys, or
+    objects with those attributes (``probability`` may be named ``confidence``).
+    """
+    out = []
+    for b in beliefs or ():
+        if isinstance(b, tuple | list):
+            oid, p, ok = b[0], b[2], b[3]
+        elif isinstance(b, Mapping):
+            oid = b.get("object_id", b.get("object"))
+            p = b.get("probability", b.get("confidence"))
+            ok = b["correct"]
+        else:
+            oid = getattr(b, "object_id", getattr(b, "object", None))
+            p = getattr(b, "probability", getattr(b, "confidence", None))
+            ok = b.correct
+        out.append((str(oid), float(p), bool(ok)))
+    return out
+
+
+def candidate_beliefs(
+    steps: Sequence[Any], excluded: Iterable[str]
+) -> list[list[tuple[float, bool]] | None]:
+    """Per step, (top probability, correct) of every remaining candidate (None: not recorded).
+
+    A candidate is an object not asked so far and not in ``excluded`` (the objects the
+    paper's hard pre-classification never asks). Step −1 (before the pre-classification)
+    gets None.
+    """
+    skip = set(excluded)
+    asked: set[str] = set()
+    out: list[list[tuple[float, bool]] | None] = []
+    for s in steps:
+        oid = getattr(s, "object_id", None)
+        if oid is not None:
+            asked.add(oid)
+        beliefs = getattr(s, "beliefs", None)
+        if s.step < 0 or beliefs is None:
+            out.append(None)
+            continue
+        out.append(
+            [(p, ok) for o, p, ok in belief_rows(beliefs) if o not in asked and o not in skip]
+        )
+    return out
+
+
+def hard_shared(scene: Any, priors: Mapping[str, float], threshold: float = 0.5) -> list[str]:
+    """The objects the hard pre-classification gives a Shared pseudo-answer and never asks."""
+    return [o.id for o in scene.objects if priors.get(o.class_, 1.0) < threshold]
+
+
+def run_benchmark_task(task: BenchTask) -> dict[str, Any]:
+    """Run one task and return its JSON-able record.
+
+    The record holds the scene key, variant, trial, seed, the steps (``step, asked,
+    accuracy, ari, min_confidence``; ``min_confidence`` is the lowest top probability over
+    the remaining candidates, 1.0 when none is left, None when beliefs were not recorded),
+    the trial's metrics (:func:`trial_metrics`), the calibration counts of the remaining
+    candidates' beliefs over every step ≥ 0 (:func:`calibration_counts`), and under
+    ``timing`` the wall time.
+    """
+    from actowl.simulation import run_trial
+
+    variant = VARIANTS[task.variant]
+    scene = _scene(task.scene)
+    priors = dict(_priors(task.scene))
+    config = variant.learner_config(task.particles)
+    extra = {"record_beliefs": True} if _supports_beliefs() else {}
+    t0 = time.perf_counter()
+    result = run_trial(scene, variant.method, task.seed, config, priors=priors, **extra)
+    seconds = time.perf_counter() - t0
+    excluded = hard_shared(scene, priors) if variant.sharedness == "hard" else []
+    per_step = candidate_beliefs(result.steps, excluded)
+    steps = [
+        {
+            "step": s.step,
+            "asked": s.asked,
+            "accuracy": round(float(s.accuracy), 9),
+            "ari": round(float(s.ari), 9),
+            "min_confidence": None
+            if rows is None
+            else round(min((p for p, _ in rows), default=1.0), 9),
+        }
+        for s, rows in zip(result.steps, per_step, strict=True)
+    ]
+    pooled = [r for rows in per_step if rows for r in rows]
+    return {
+        "scene": task.scene.key,
+        "index": task.scene.index,
+        "family": task.scene.family,
+        "variant": task.variant,
+        "trial": task.trial,
+        "seed": task.seed,
+        "beliefs": bool(extra) and any(rows is not None for rows in per_step),
+        "steps": steps,
+        "metrics": trial_metrics(steps, task.scene.owners, task.tau),
+        "calibration": calibration_counts(pooled),
+        "timing": {"seconds": round(seconds, 6)},
+    }
+
+
+# -- per-trial metrics ----------------------------------------------------------------------
+def questions_to_accuracy(steps: Sequence[Any], threshold: float) -> int | None:
+    """Questions asked when owner accuracy first reaches ``threshold`` (None: never)."""
+    from actowl.experiments.runner import questions_to_reach
+
+    return questions_to_reach(steps, threshold, "accuracy")
+
+
+def _get(step: Any, key: str) -> Any:
+    return step[key] if isinstance(step, Mapping) else getattr(step, key, None)
+
+
+def ari_after(steps: Sequence[Any], questions: int) -> float:
+    """ARI after ``questions`` questions: the last step with at most that many asked.
+
+    A trial that ended earlier (no candidate left) gives its final ARI.
+    """
+    value = None
+    for s in steps:
+        if _get(s, "step") >= 0 and _get(s, "asked") <= questions:
+            value = float(_get(s, "ari"))
+    if value is None:
+        raise ValueError("ari_after: no step at or after the pre-classification")
+    return value
+
+
+def stop_index(steps: Sequence[Any], tau: float) -> int | None:
+    """Index of the step where the confidence stop ends the session (None: not recorded).
+
+    The first step t ≥ 0 whose ``min_confidence`` (the lowest top probability among the
+    remaining candidates; 1.0 when none is left) is ≥ τ. A trial that runs out of
+    candidates without it stops at its last step.
+    """
+    last = None
+    for j, s in enumerate(steps):
+        if _get(s, "step") < 0:
+            continue
+        m = _get(s, "min_confidence")
+        if m is None:
+            return None
+        last = j
+        if m >= tau - _EPS:
+            return j
+    return last
+
+
+def trial_metrics(steps: Sequence[Any], owners: int, tau: float = TAU) -> dict[str, Any]:
+    """The benchmark's numbers for one trial.
+
+    Parameters
+    ----------
+    steps : sequence of step dicts or StepRecords (``step, asked, accuracy, ari`` and, for the
+        stop, ``min_confidence``), in step order
+    owners : int
+        U; the ARI is read after U questions.
+    tau : float
+        τ of the confidence stop.
+
+    Returns
+    -------
+    dict
+        ``q_0.9``, ``q_1.0`` (questions to owner accuracy 0.9 / 1.0, None if never),
+        ``questions`` (asked in the whole trial), ``ari_after_u``, ``stop_questions``,
+        ``stop_accuracy`` (None without recorded beliefs).
+    """
+    out: dict[str, Any] = {}
+    for th in THRESHOLDS:
+        out[f"q_{th:.1f}"] = questions_to_accuracy(steps, th)
+    out["questions"] = int(max(_get(s, "asked") for s in steps))
+    out["ari_after_u"] = round(ari_after(steps, owners), 9)
+    j = stop_index(steps, tau)
+    out["stop_questions"] = None if j is None else int(_get(steps[j], "asked"))
+    out["stop_accuracy"] = None if j is None else round(float(_get(steps[j], "accuracy")), 9)
+    return out
+
+
+# -- calibration ----------------------------------------------------------------------------
+def calibration_counts(
+    rows: Iterable[tuple[float, bool]], bins: int = CALIBRATION_BINS
+) -> dict[str, list[float]]:
+    """Per equal-width bin of the top probability: count, Σ probability, Σ correct.
+
+    Bin b holds probabilities in [b/bins, (b+1)/bins) (the last bin includes 1). Counts from
+    different trials add up exactly (:func:`merge_calibration`).
+    """
+    count = np.zeros(bins)
+    conf = np.zeros(bins)
+    hits = np.zeros(bins)
+    for p, ok in rows:
+        b = min(int(p * bins), bins - 1)
+        count[b] += 1
+        conf[b] += p
+        hits[b] += bool(ok)
+    return {
+        "count": [int(c) for c in count],
+        "confidence": [round(float(c), 9) for c in conf],
+        "correct": [int(h) for h in hits],
+    }
+
+
+def merge_calibration(parts: Iterable[Mapping[str, Sequence[float]]]) -> dict[str, list[float]]:
+    """The bin-wise sum of calibration counts."""
+    total: dict[str, np.ndarray] = {}
+    for part in parts:
+        for k in ("count", "confidence", "correct"):
+            v = np.asarray(part[k], dtype=float)
+            total[k] = total[k] + v if k in total else v.copy()
+    if not total:
+        return {k: [0.0] * CALIBRATION_BINS for k in ("count", "confidence", "correct")}
+    return {k: [round(float(x), 9) for x in v] for k, v in total.items()}
+
+
+def reliability(counts: Mapping[str, Sequence[float]]) -> list[dict[str, Any]]:
+    """Per non-empty bin: its range, count, mean probability and observed accuracy."""
+    n = len(counts["count"])
+    out = []
+    for b, (c, s, h) in enumerate(
+        zip(counts["count"], counts["confidence"], counts["correct"], strict=True)
+    ):
+        if c > 0:
+            out.append(
+                {"low": b / n, "high": (b + 1) / n, "count": int(c),
+                 "confidence": float(s) / c, "accuracy": float(h) / c}
+            )  # fmt: skip
+    return out
+
+
+def expected_calibration_error(counts: Mapping[str, Sequence[float]]) -> float | None:
+    """ECE = Σ_b (n_b / n) |accuracy_b − confidence_b| (None when there is no belief)."""
+    total = float(sum(counts["count"]))
+    if total == 0:
+        return None
+    return float(
+        sum(r["count"] / total * abs(r["accuracy"] - r["confidence"]) for r in reliability(counts))
+    )
+
+
+# -- summaries ------------------------------------------------------------------------------
+def _mean(values: Iterable[float | None]) -> float | None:
+    v = [float(x) for x in values if x is not None]
+    return float(np.mean(v)) if v else None
+
+
+def censored(metrics: Mapping[str, Any], threshold: float) -> int:
+    """Questions to the threshold, a trial that never gets there counting all its questions."""
+    q = metrics[f"q_{threshold:.1f}"]
+    return int(metrics["questions"] if q is None else q)
+
+
+def scene_summary(runs: Sequence[Mapping[str, Any]], tau: float = TAU) -> dict[str, Any]:
+    """One scene × variant over its trials.
+
+    ``q_0.9``/``q_1.0``: mean questions over the trials that reach the threshold;
+    ``never_0.9``/``never_1.0``: trials that never do; ``qc_0.9``/``qc_1.0``: the mean with a
+    trial that never gets there counting all its questions (what the comparisons use);
+    ``ari_after_u``, ``stop_questions``, ``stop_accuracy``: means; ``stop_ok``: fraction of
+    trials whose accuracy at the stop is ≥ 0.9.
+    """
+    ms = [r["metrics"] for r in runs]
+    out: dict[str, Any] = {"trials": len(ms)}
+    for th in THRESHOLDS:
+        k = f"{th:.1f}"
+        out[f"q_{k}"] = _mean(m[f"q_{k}"] for m in ms)
+        out[f"never_{k}"] = sum(1 for m in ms if m[f"q_{k}"] is None)
+        out[f"qc_{k}"] = _mean(censored(m, th) for m in ms)
+    out["questions"] = _mean(m["questions"] for m in ms)
+    out["ari_after_u"] = _mean(m["ari_after_u"] for m in ms)
+    out["stop_questions"] = _mean(m["stop_questions"] for m in ms)
+    out["stop_accuracy"] = _mean(m["stop_accuracy"] for m in ms)
+    stops = [m["stop_accuracy"] for m in ms if m["stop_accuracy"] is not None]
+    out["stop_ok"] = (
+        sum(1 for a in stops if a >= THRESHOLDS[0] - _EPS) / len(stops) if stops else None
+    )
+    return out
+
+
+def relative_saving(ours: float | None, paper: float | None) -> float | None:
+    """1 − ours / paper (None when either is missing or the paper needed no question)."""
+    if ours is None or paper is None or paper <= 0:
+        return None
+    return 1.0 - ours / paper
+
+
+def _group(
+    per_scene: Mapping[str, Mapping[str, Mapping[str, Any]]],
+    keys: Sequence[str],
+    variants: Sequence[str],
+) -> dict[str, dict[str, Any]]:
+    """Means over the given scenes of the per-scene summaries, per variant.
+
+    Only scenes where both the variant and the paper's finished count (a paired comparison).
+    ``saving_0.9`` is the mean over scenes of 1 − q / q_paper (censored questions to accuracy
+    0.9), ``saving_0.9_of_means`` the same for the means over scenes.
+    """
+    out: dict[str, dict[str, Any]] = {}
+    for v in variants:
+        both = [k for k in keys if v in per_scene.get(k, {}) and PAPER in per_scene[k]]
+        if not both:
+            continue
+        rows = [per_scene[k][v] for k in both]
+        paper = [per_scene[k][PAPER] for k in both]
+        g: dict[str, Any] = {"scenes": len(rows)}
+        for name in ("qc_0.9", "qc_1.0", "ari_after_u", "stop_questions", "stop_accuracy"):
+            g[name] = _mean(r[name] for r in rows)
+        g["never_0.9"] = sum(r["never_0.9"] for r in rows)
+        g["never_1.0"] = sum(r["never_1.0"] for r in rows)
+        ok = [
+            r["stop_accuracy"] >= THRESHOLDS[0] - _EPS
+            for r in rows
+            if r["stop_accuracy"] is not None
+        ]
+        g["stop_ok_scenes"] = sum(ok) / len(ok) if ok else None
+        g["saving_0.9"] = _mean(
+            relative_saving(r["qc_0.9"], p["qc_0.9"]) for r, p in zip(rows, paper, strict=True)
+        )
+        g["saving_0.9_of_means"] = relative_saving(g["qc_0.9"], _mean(p["qc_0.9"] for p in paper))
+        out[v] = g
+    return out
+
+
+def summarise(
+    runs: Sequence[Mapping[str, Any]],
+    specs: Sequence[SceneSpec],
+    variants: Sequence[str],
+    tau: float = TAU,
+) -> dict[str, Any]:
+    """Every table of the report from the finished runs.
+
+    Returns
+    -------
+    dict
+        ``scenes``: {scene: {variant: scene_summary}}; ``families``, ``bands``:
+        {group: {variant: means over its scenes}}; ``overall``: {variant: means over every
+        scene}; ``calibration``: {variant: {counts, bins, ece}}; ``best``: the variant with the
+        largest mean per-scene saving in questions to accuracy 0.9 over the paper's;
+        ``targets``: the three targets with their verdicts.
+    """
+    by: dict[tuple[str, str], list[Mapping[str, Any]]] = {}
+    for r in runs:
+        by.setdefault((r["scene"], r["variant"]), []).append(r)
+    per_scene: dict[str, dict[str, Any]] = {}
+    for spec in specs:
+        row = {}
+        for v in variants:
+            mine = sorted(by.get((spec.key, v), []), key=lambda r: r["trial"])
+            if mine:
+                row[v] = scene_summary(mine, tau)
+        if row:
+            per_scene[spec.key] = row
+    # comparisons are paired: only scenes where the paper's variant finished
+    keys = [s.key for s in specs if PAPER in per_scene.get(s.key, {})]
+    fams = {f: [s.key for s in specs if s.family == f and s.key in keys] for f in families(specs)}
+    bands = {
+        b: [s.key for s in specs if s.band == b and s.key in keys]
+        for b in ("small", "medium", "large")
+    }
+    overall = _group(per_scene, keys, variants)
+    calib = {}
+    for v in variants:
+        counts = merge_calibration(r["calibration"] for r in runs if r["variant"] == v)
+        calib[v] = {
+            "counts": counts,
+            "bins": reliability(counts),
+            "ece": expected_calibration_error(counts),
+        }
+    family_tables = {f: _group(per_scene, k, variants) for f, k in fams.items() if k}
+    best = best_variant(overall)
+    return {
+        "scenes": per_scene,
+        "families": family_tables,
+        "bands": {b: _group(per_scene, k, variants) for b, k in bands.items() if k},
+        "overall": overall,
+        "calibration": calib,
+        "best": best,
+        "targets": targets(overall, family_tables, calib, best),
+    }
+
+
+def best_variant(overall: Mapping[str, Mapping[str, Any]]) -> str | None:
+    """The non-paper variant with the largest mean saving to accuracy 0.9 (None: none ran)."""
+    scored = [
+        (g["saving_0.9"], v)
+        for v, g in overall.items()
+        if v != PAPER and g.get("saving_0.9") is not None
+    ]
+    return max(scored, key=lambda t: (t[0], -list(overall).index(t[1])))[1] if scored else None
+
+
+#: The targets the report is checked against.
+TARGET_SAVING = 0.25
+TARGET_STOP_SCENES = 0.9
+TARGET_ECE = 0.05
+
+
+def targets(
+    overall: Mapping[str, Mapping[str, Any]],
+    family_tables: Mapping[str, Mapping[str, Mapping[str, Any]]],
+    calib: Mapping[str, Mapping[str, Any]],
+    best: str | None,
+) -> list[dict[str, Any]]:
+    """The three targets, each with ``target``, ``value``, ``met`` (True/False/None) and text.
+
+    1. The best variant needs ≥ 25 % fewer questions than the paper's to reach accuracy 0.9
+       (mean over scenes of the per-scene saving) and never more on any family.
+    2. With τ the best variant stops with accuracy ≥ 0.9 on ≥ 90 % of the scenes.
+    3. Its ECE (remaining candidates, every step) is ≤ 0.05.
+    """
+    out: list[dict[str, Any]] = []
+    if best is None:
+        return [
+            {
+                "target": t,
+                "value": None,
+                "met": None,
+                "detail": "no variant besides the paper's ran",
+            }
+            for t in ("saving", "stop", "ece")
+        ]
+    g = overall[best]
+    saving = g["saving_0.9"]
+    worse = [
+        f for f, t in family_tables.items()
+        if best in t and PAPER in t and t[best]["qc_0.9"] > t[PAPER]["qc_0.9"] + _EPS
+    ]  # fmt: skip
+    out.append(
+        {
+            "target": "saving",
+            "value": saving,
+            "met": bool(saving is not None and saving >= TARGET_SAVING and not worse),
+            "detail": f"{best}: mean per-scene saving {_pct(saving)} to accuracy 0.9 "
+            f"(ratio of the means: {_pct(g['saving_0.9_of_means'])}); more questions than "
+            f"the paper's in {len(worse)} famil{'y' if len(worse) == 1 else 'ies'}"
+            + (f" ({', '.join(worse)})" if worse else ""),
+            "worse_families": worse,
+        }
+    )
+    ok = g["stop_ok_scenes"]
+    out.append(
+        {
+            "target": "stop",
+            "value": ok,
+            "met": None if ok is None else bool(ok >= TARGET_STOP_SCENES - _EPS),
+            "detail": f"{best}: accuracy at the stop ≥ 0.9 on {_pct(ok)} of the scenes, after "
+            f"{_fmt(g['stop_questions'], 1)} questions on average"
+            if ok is not None
+            else "beliefs were not recorded",
+        }
+    )
+    ece = calib[best]["ece"] if best in calib else None
+    out.append(
+        {
+            "target": "ece",
+            "value": ece,
+            "met": None if ece is None else bool(ece <= TARGET_ECE + _EPS),
+            "detail": f"{best}: ECE {_fmt(ece, 3)} (paper's method: "
+            f"{_fmt(calib.get(PAPER, {}).get('ece'), 3)})"
+            if ece is not None
+            else "beliefs were not recorded",
+        }
+    )
+    return out
+
+
+def _pct(x: float | None) -> str:
+    return "–" if x is None else f"{100 * x:.1f} %"
+
+
+def _fmt(x: float | None, digits: int = 2) -> str:
+    return "–" if x is None else f"{x:.{digits}f}"
+
+
+# -- the document ---------------------------------------------------------------------------
+def run_benchmark(
+    *,
+    quick: bool = False,
+    seed: int = 0,
+    variants: Sequence[str] | None = None,
+    trials: int | None = None,
+    particles: int = 100,
+    tau: float = TAU,
+    workers: int = 1,
+    backend: str = "loky",
+    scheduler: str | None = None,
+    client: Any | None = None,
+    on_start: Callable[[int], None] | None = None,
+    on_done: Callable[[dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """Run the suite and return the results document (what ``results.json`` holds).
+
+    The document: ``format``, ``versions``, ``config``, ``complete``, ``suite`` (every scene's
+    parameters), ``runs`` (one record per scene × variant × trial, in that order),
+    ``summary`` (:func:`summarise`) and ``execution`` (wall time, workers). Everything but
+    the ``timing`` and ``execution`` keys is identical for the same seed whatever the backend
+    or the number of workers.
+    """
+    from actowl.experiments.runner import execute
+
+    if trials is not None and trials < 1:
+        raise BenchmarkError("--trials must be at least 1")
+    if particles < 1:
+        raise BenchmarkError("--particles must be at least 1")
+    if not 0.0 < tau <= 1.0:
+        raise BenchmarkError("--tau must be in (0, 1]")
+    names = parse_variants(variants)
+    specs = suite(quick)
+    tasks = make_tasks(specs, names, seed=seed, trials=trials, particles=particles, tau=tau)
+    if on_start is not None:
+        on_start(len(tasks))
+    t0 = time.perf_counter()
+    records, interrupted = execute(
+        tasks,
+        workers=workers,
+        backend=backend,
+        scheduler=scheduler,
+        client=client,
+        on_done=on_done,
+        run=run_benchmark_task,
+        cost=task_cost,
+    )
+    total = time.perf_counter() - t0
+    return build_document(
+        specs,
+        names,
+        tasks,
+        records,
+        config={
+            "quick": quick,
+            "seed": seed,
+            "variants": names,
+            "unavailable": {v: variant_problem(v) for v in VARIANTS if variant_problem(v)},
+            "trials": trials,
+            "particles": particles,
+            "tau": tau,
+        },
+        interrupted=interrupted,
+        execution={
+            "backend": backend,
+            "workers": workers,
+            "scheduler": scheduler,
+            "total_seconds": round(total, 3),
+            "tasks": len(tasks),
+            "finished": len(records),
+            "interrupted": interrupted,
+            "machine": platform.machine(),
+            "processor_count": _cpu_count(),
+        },
+    )
+
+
+def build_document(
+    specs: Sequence[SceneSpec],
+    variants: Sequence[str],
+    tasks: Sequence[BenchTask],
+    records: Sequence[dict[str, Any]],
+    *,
+    config: Mapping[str, Any],
+    interrupted: bool = False,
+    execution: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Assemble the document from finished records (any completion order)."""
+    from actowl.experiments.runner import versions
+
+    rank = {v: i for i, v in enumerate(variants)}
+    runs = sorted(records, key=lambda r: (r["index"], rank[r["variant"]], r["trial"]))
+    scenes = []
+    for s in specs:
+        sc = _scene(s)
+        scenes.append(
+            {**s.describe(), "name": sc.name, "classes": len(sc.classes),
+             "shared_objects": sum(1 for o in sc.objects if o.owner == "shared")}
+        )  # fmt: skip
+    doc: dict[str, Any] = {
+        "format": FORMAT,
+        "versions": versions(),
+        "config": dict(config),
+        "complete": not interrupted and len(records) == len(tasks),
+        "expected": len(tasks),
+        "finished": len(records),
+        "beliefs": any(r["beliefs"] for r in runs),
+        "suite": scenes,
+        "runs": runs,
+        "summary": summarise(runs, specs, variants, float(config.get("tau", TAU))),
+    }
+    if execution is not None:
+        doc["execution"] = dict(execution)
+    return doc
+
+
+def _cpu_count() -> int:
+    import os
+
+    return os.cpu_count() or 1
+
+
+# -- the command ----------------------------------------------------------------------------
+def register(app: Any) -> None:
+    """Add the ``benchmark`` command to the typer ``app``."""
+    import typer
+
+    from actowl.cli import err, fail, user_errors
+
+    @app.command()
+    @user_errors
+    def benchmark(
+        out: Path = typer.Option(Path("benchmark"), help="Directory for the report and data."),
+        quick: bool = typer.Option(False, "--quick", help="A tiny subset (2 scenes, 1 trial)."),
+        seed: int = typer.Option(0, help="Master seed; trial seeds are spawned from it."),
+        variants: str | None = typer.Option(
+            None, help=f"Comma-separated, among {', '.join(VARIANTS)} (default: all available)."
+        ),
+        trials: int | None = typer.Option(
+            None, help="Trials per scene (default: 3, 2 for the large scenes)."
+        ),
+        particles: int = typer.Option(100, help="Particles R."),
+        tau: float = typer.Option(TAU, help="τ of the confidence stop."),
+        workers: int | None = typer.Option(None, help="Worker processes (default: every CPU)."),
+        backend: str = typer.Option("loky", help="loky (local processes) | dask"),
+        scheduler: str | None = typer.Option(
+            None, help="Dask scheduler address (tcp://host:8786); default: a LocalCluster."
+        ),
+        timing: bool = typer.Option(
+            True, "--timing/--no-timing", help="Record wall-clock times (off: deterministic files)."
+        ),
+    ) -> None:
+        """Benchmark the paper's method against the project's variants on generated scenes."""
+        import shlex
+        import sys
+
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
+
+        from actowl.benchmark_report import write_outputs
+        from actowl.experiments.runner import connect_dask
+
+        n_workers = _cpu_count() if workers is None else workers
+        if n_workers < 1:
+            fail("--workers must be at least 1")
+        if trials is not None and trials < 1:
+            fail("--trials must be at least 1")
+        if particles < 1:
+            fail("--particles must be at least 1")
+        if not 0.0 < tau <= 1.0:
+            fail("--tau must be in (0, 1]")
+        if backend not in ("loky", "dask"):
+            fail(f"--backend: {backend!r} is not one of loky, dask")
+        if scheduler and backend != "dask":
+            fail("--scheduler needs --backend dask")
+        if out.exists() and not out.is_dir():
+            fail(f"--out: {out} exists and is not a directory")
+        names = parse_variants(variants)
+        parts = ["actowl", "benchmark", "--out", str(out)]
+        if quick:
+            parts.append("--quick")
+        for flag, value, default in (
+            ("--seed", seed, 0),
+            ("--variants", variants, None),
+            ("--trials", trials, None),
+            ("--particles", particles, 100),
+            ("--tau", tau, TAU),
+            ("--backend", backend, "loky"),
+            ("--scheduler", scheduler, None),
+        ):
+            if value != default:
+                parts += [flag, str(value)]
+        if not timing:
+            parts.append("--no-timing")
+        client: Any = None
+        cluster: Any = None
+        if backend == "dask":
+            client, cluster = connect_dask(scheduler, n_workers)
+        progress = Progress(
+            TextColumn("{task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+            TimeRemainingColumn(),
+            console=err,
+            transient=True,
+            disable=not err.is_terminal,
+        )
+        state: dict[str, Any] = {}
+
+        def on_start(n: int) -> None:
+            state["task"] = progress.add_task("benchmark", total=n)
+
+        def on_done(rec: dict[str, Any]) -> None:
+            progress.update(
+                state["task"], advance=1, description=f"{rec['scene']} {rec['variant']}"
+            )
+
+        try:
+            with progress:
+                doc = run_benchmark(
+                    quick=quick,
+                    seed=seed,
+                    variants=names,
+                    trials=trials,
+                    particles=particles,
+                    tau=tau,
+                    workers=n_workers,
+                    backend=backend,
+                    scheduler=scheduler,
+                    client=client,
+                    on_start=on_start,
+                    on_done=on_done,
+                )
+        finally:
+            if client is not None:
+                client.close()
+            if cluster is not None:
+                cluster.close()
+        written = write_outputs(doc, out, command=shlex.join(parts), timing=timing)
+        report = written["report"]
+        if not doc["complete"]:
+            sys.stderr.write(
+                f"actowl: interrupted: kept {doc['finished']} of {doc['expected']} finished "
+                f"trials; partial report: {report}\n"
+            )
+            raise typer.Exit(130)
+        secs = doc.get("execution", {}).get("total_seconds")
+        took = f" ({secs:.1f} s)" if secs is not None else ""
+        sys.stdout.write(f"report: {report}{took}\n")
