@@ -411,6 +411,7 @@ def _register_commands() -> None:
 
     register_experiment(app)
     register_store(app)
+    __import__("actowl.benchmark", fromlist=["register"]).register(app)
 
 
 _register_commands()
