@@ -99,6 +99,19 @@ def simulate(
         None, help="paper-ig | exact-ig | ig-min | random (default: the method's own)"
     ),
     max_questions: int | None = typer.Option(None, min=0, help="Stop after this many questions."),
+    confidence: float | None = typer.Option(
+        None,
+        min=0.0,
+        max=1.0,
+        help="Stop when every remaining candidate's most probable owner has this probability.",
+    ),
+    sharedness: str = typer.Option("hard", help="hard (the paper) | soft: P(owned) as a prior."),
+    elimination: float | None = typer.Option(
+        None, min=0.0, help="Strength of the owner-elimination prior in the read-out (off)."
+    ),
+    weights: str | None = typer.Option(
+        None, help="Modality weights: 'auto' learns position and per-block attribute weights."
+    ),
     map_rule: str = typer.Option(
         "joint", help="Point estimate for ARI: joint (posterior mode among particles) | weight."
     ),
@@ -131,6 +144,8 @@ def simulate(
     choice(ablation, ABLATIONS, "--ablation")
     choice(selector, SELECTORS, "--selector")
     choice(map_rule, ("joint", "weight"), "--map-rule")
+    choice(sharedness, ("hard", "soft"), "--sharedness")
+    choice(weights, ("auto",), "--weights")
     sc = resolve_scene(scene)
     lang = _backend(backend)
     config = LearnerConfig(
@@ -139,6 +154,9 @@ def simulate(
         ablation=ablation,
         selector=selector or "paper-ig",
         map_rule=map_rule,
+        sharedness=sharedness,
+        elimination=elimination,
+        weights=weights,
     )
     user = UserModel(
         free_text=free_text,
@@ -158,6 +176,7 @@ def simulate(
             user=user,
             backend=lang,
             progress=lambda k: bar.advance(task, k),
+            confidence=confidence,
         )
     if ablation is not None:
         summary["ablation"] = ablation

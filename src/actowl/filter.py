@@ -75,6 +75,15 @@ class ModelSpec:
     elimination : float
         Strength of the concept → owner matching prior of the read-out (0 = off; see
         :func:`actowl.predictive.word_probabilities`).
+    block_of_dim : array of shape (D,) of int, optional
+        The attribute block (class, colour, size, shape) of every dimension.
+    block_weights : array of shape (B,), optional
+        Per-block weights. None (the paper): o_n is one Dirichlet-multinomial over all D
+        dimensions with weight ``w_attribute``. Given: each block is its own
+        Dirichlet-multinomial (one active dimension at most) with its own weight.
+    w_phi : float
+        Exponent on log p(i_n | C_n) (1 in the paper; learned weights scale the whole
+        position modality, which with fixed areas acts only through this term).
     """
 
     n_concepts: int
@@ -89,6 +98,14 @@ class ModelSpec:
     w_answer: float = 5.0
     use_position: bool = True
     elimination: float = 0.0
+    block_of_dim: np.ndarray | None = None
+    block_weights: np.ndarray | None = None
+    w_phi: float = 1.0
+
+    @property
+    def blockwise(self) -> bool:
+        """Attributes as one Dirichlet-multinomial per block, each with its own weight."""
+        return self.block_weights is not None
 
 
 @dataclass(frozen=True)
@@ -347,7 +364,8 @@ def _table(
         k = k_fixed
         table = (
             table
-            + (np.log(state.n_lk[:, :, k] + h.lam / spec.n_components) - np.log(state.n_l + h.lam))[
+            + spec.w_phi
+            * (np.log(state.n_lk[:, :, k] + h.lam / spec.n_components) - np.log(state.n_l + h.lam))[
                 :, :, None
             ]
         )
@@ -364,7 +382,7 @@ def _table(
             )
             table = table + spec.w_position * log_px[:, None, None]
     elif spec.use_position:
-        table = table + log_component_given_concept(state.n_lk, state.n_l, h.lam)
+        table = table + spec.w_phi * log_component_given_concept(state.n_lk, state.n_l, h.lam)
         if spec.w_position != 0.0:
             log_px = niw_log_predictive(
                 obs.positions[n], state.n_k, state.sx, state.sxx, spec.m0, h.kappa0, spec.v0, h.nu0
@@ -372,7 +390,9 @@ def _table(
             table = table + spec.w_position * log_px[:, None, :]
     else:
         table = np.broadcast_to(table, table.shape[:2] + (spec.n_components,))
-    if spec.n_dims and spec.w_attribute != 0.0 and obs.n_tokens[n] > 0:
+    if spec.blockwise and obs.n_tokens[n] > 0:
+        table = table + _block_attribute_term(spec, state, obs, n)[:, :, None]
+    elif spec.n_dims and spec.w_attribute != 0.0 and obs.n_tokens[n] > 0:
         active = obs.active[n]
         log_po = multihot_log_predictive(
             state.n_ld[:, :, active], state.tok_l, obs.n_tokens[n], spec.n_dims, h.alpha
@@ -383,6 +403,28 @@ def _table(
         log_pw = categorical_log_predictive(state.n_lw, h.beta)[:, :, w]
         table = table + obs.answer_weight[n] * log_pw[:, :, None]
     return np.asarray(table), (k_fixed if k_fixed >= 0 else None)
+
+
+def block_totals(spec: ModelSpec, n_ld: np.ndarray) -> np.ndarray:
+    """Attribute tokens per concept and block, shape (..., L, B), from n_ld (..., L, D + 1)."""
+    assert spec.block_of_dim is not None
+    n_blocks = int(spec.block_of_dim.max()) + 1 if spec.block_of_dim.size else 0
+    onehot = (spec.block_of_dim[:, None] == np.arange(n_blocks)).astype(float)  # (D, B)
+    return n_ld[..., : spec.n_dims] @ onehot
+
+
+def _block_attribute_term(
+    spec: ModelSpec, state: ParticleState, obs: Observations, n: int
+) -> np.ndarray:
+    """Σ_b w_b log p(o_nb | l) with one Dirichlet-multinomial per block, shape (R, L)."""
+    assert spec.block_of_dim is not None and spec.block_weights is not None
+    h = spec.hyper
+    act = obs.active[n, : obs.n_tokens[n]]
+    blocks = spec.block_of_dim[act]
+    sizes = np.bincount(spec.block_of_dim, minlength=spec.block_weights.size)
+    tot = block_totals(spec, state.n_ld)[:, :, blocks]  # (R, L, m)
+    terms = np.log(h.alpha + state.n_ld[:, :, act]) - np.log(tot + h.alpha * sizes[blocks])
+    return terms @ spec.block_weights[blocks]
 
 
 def _move(

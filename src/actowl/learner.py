@@ -56,9 +56,11 @@ class LearnerConfig:
         J for ``paper-ig`` (paper: 10).
     concepts, components : int or None
         L and K; None takes the scene's ``model`` block, else L = U + 1 and K = areas or L.
-    weights : mapping or None
-        Modality weights {position, attribute, answer}; None takes the scene's, else the
-        paper's (1, 1, 5).
+    weights : mapping, "auto" or None
+        Modality weights {position, attribute, answer} and optionally per-block attribute
+        weights {class, color, size, shape}; None takes the scene's, else the paper's
+        (1, 1, 5). ``"auto"`` learns position and block weights from the answers
+        (:mod:`actowl.relevance`).
     pseudo_answer_weight : float or None
         ω for the ``Shared`` pseudo-answers of the pre-classification; None = ω_answer.
     ablation : str or None
@@ -85,7 +87,7 @@ class LearnerConfig:
     pseudo_answers: int = 10
     concepts: int | None = None
     components: int | None = None
-    weights: Mapping[str, float] | None = None
+    weights: Mapping[str, float] | str | None = None
     pseudo_answer_weight: float | None = None
     ablation: str | None = None
     rejuvenation: int = 0
@@ -108,6 +110,8 @@ class LearnerConfig:
             raise ValueError(
                 f"unknown update {self.update!r} (expected auto, rebuild or incremental)"
             )
+        if isinstance(self.weights, str) and self.weights != "auto":
+            raise ValueError(f"unknown weights {self.weights!r} (expected a mapping or 'auto')")
         if self.sharedness not in ("hard", "soft"):
             raise ValueError(f"unknown sharedness {self.sharedness!r} (expected hard or soft)")
         if self.elimination is not None and self.elimination < 0:
@@ -146,15 +150,37 @@ class Belief:
     probabilities: dict[str, float]
 
 
+BLOCKS = ("class", "color", "size", "shape")
+
+
 def make_spec(scene: Scene, features: Features, config: LearnerConfig) -> pf.ModelSpec:
+    """The model for a scene: sizes, hyperparameters and weights.
+
+    ``config.weights`` may hold the paper's modality weights (position, attribute, answer)
+    and per-block attribute weights (class, color, size, shape); any block weight, or
+    ``weights="auto"``, switches the attributes to one Dirichlet-multinomial per block.
+    """
     weights = {"position": 1.0, "attribute": 1.0, "answer": 5.0}
     if scene.model.weights is not None:
         weights.update(scene.model.weights.model_dump())
-    if config.weights is not None:
-        unknown = set(config.weights) - set(weights)
+    block_given: dict[str, float] = {}
+    if isinstance(config.weights, Mapping):
+        unknown = set(config.weights) - set(weights) - set(BLOCKS)
         if unknown:
             raise ValueError(f"unknown modality weight(s): {', '.join(sorted(unknown))}")
-        weights.update({k: float(v) for k, v in config.weights.items()})
+        for k, v in config.weights.items():
+            (block_given if k in BLOCKS else weights)[k] = float(v)
+    blockwise = bool(block_given) or config.weights == "auto"
+    block_of_dim = None
+    block_weights = None
+    if blockwise and features.n_dims:
+        names = [b for b in BLOCKS if b in features.blocks]
+        block_of_dim = np.zeros(features.n_dims, dtype=int)
+        for j, name in enumerate(names):
+            block_of_dim[features.blocks[name]] = j
+        block_weights = np.array(
+            [block_given.get(b, weights["attribute"] if not block_given else 1.0) for b in names]
+        )
     h = config.hyper
     m0 = np.asarray(h.m0 if h.m0 is not None else features.positions.mean(axis=0), dtype=float)
     L = config.concepts or scene.model.concepts or len(scene.owners) + 1
@@ -171,6 +197,9 @@ def make_spec(scene: Scene, features: Features, config: LearnerConfig) -> pf.Mod
         w_answer=weights["answer"],
         use_position=features.use_position,
         elimination=float(config.elimination or 0.0),
+        block_of_dim=block_of_dim,
+        block_weights=block_weights,
+        w_phi=weights["position"] if blockwise else 1.0,
     )
 
 
@@ -248,14 +277,46 @@ class Learner:
 
     def update_model(self) -> list[pf.StepInfo]:
         """UPDATE-MODEL: rebuild the particles from every observation so far."""
-        rng = np.random.default_rng([self.seed, 0, len(self._answers), len(self._pseudo)])
         obs = self.observations()
-        state, infos = pf.run(rng, self.spec, obs, self._order(), self.config.particles)
-        for _ in range(self.config.rejuvenation):
-            state = pf.gibbs_sweep(rng, self.spec, state, obs)
+        state, infos = self._rebuild(obs)
+        if self.config.weights == "auto" and self._relearn(state, obs):
+            state, infos = self._rebuild(obs)
         self._state = state
         self._obs = obs
         return infos
+
+    def _rebuild(self, obs: pf.Observations) -> tuple[pf.ParticleState, list[pf.StepInfo]]:
+        rng = np.random.default_rng([self.seed, 0, len(self._answers), len(self._pseudo)])
+        state, infos = pf.run(rng, self.spec, obs, self._order(), self.config.particles)
+        for _ in range(self.config.rejuvenation):
+            state = pf.gibbs_sweep(rng, self.spec, state, obs)
+        return state, infos
+
+    def _relearn(self, state: pf.ParticleState, obs: pf.Observations) -> bool:
+        """``weights="auto"``: re-fit the weights to the answers; True when they changed."""
+        from actowl.relevance import learn_weights
+
+        if self.spec.block_weights is None or len(set(self._answers.values())) < 2:
+            return False
+        start = np.concatenate([[self.spec.w_position], self.spec.block_weights])
+        new, _ = learn_weights(self.spec, state, obs, np.array(list(self._answers)), start=start)
+        if np.array_equal(new, start):
+            return False
+        self.spec = replace(
+            self.spec, w_position=float(new[0]), w_phi=float(new[0]), block_weights=new[1:]
+        )
+        return True
+
+    @property
+    def learned_weights(self) -> dict[str, float]:
+        """The position and per-block attribute weights in use (learned with ``weights="auto"``)."""
+        out = {"position": float(self.spec.w_position)}
+        if self.spec.block_weights is not None:
+            names = [b for b in BLOCKS if b in self.features.blocks]
+            out.update({b: float(w) for b, w in zip(names, self.spec.block_weights, strict=True)})
+        else:
+            out["attribute"] = float(self.spec.w_attribute)
+        return out
 
     @property
     def state(self) -> pf.ParticleState:

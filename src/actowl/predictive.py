@@ -72,7 +72,11 @@ def _concept_logits_chunk(
     if spec.use_position:
         logits = logits + _position_term(spec, s, obs, idx, one_l, n_l)
 
-    if spec.n_dims and spec.w_attribute != 0.0:
+    if spec.blockwise:
+        logits = logits + np.einsum(
+            "ralb,b->ral", block_attribute_terms(spec, s, obs, idx, one_l), spec.block_weights
+        )
+    elif spec.n_dims and spec.w_attribute != 0.0:
         logits = logits + spec.w_attribute * _attribute_term(spec, s, obs, idx, c_a, one_l)
 
     if with_answer:
@@ -87,6 +91,38 @@ def _concept_logits_chunk(
             weight = np.where(answered, obs.answer_weight[idx], 0.0)
             logits = logits + weight[None, :, None] * log_pw
     return logits
+
+
+def block_attribute_terms(
+    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, one_l: np.ndarray
+) -> np.ndarray:
+    """log p(o_ab | concept l without a) per block, unweighted, shape (R, A, L, B).
+
+    One Dirichlet-multinomial per block (one active dimension at most per block); a block
+    the object has no value in contributes 0.
+    """
+    from actowl.filter import block_totals
+
+    assert spec.block_of_dim is not None and spec.block_weights is not None
+    h = spec.hyper
+    B = spec.block_weights.size
+    D = spec.n_dims
+    active = obs.active[idx]  # (A, M)
+    valid = active < D
+    safe = np.where(valid, active, 0)
+    blocks = spec.block_of_dim[safe]  # (A, M)
+    sizes = np.bincount(spec.block_of_dim, minlength=B).astype(float)
+    counts = np.moveaxis(s.n_ld[:, :, safe], 1, 2) - one_l[..., None] * valid[None, :, None, :]
+    tot = (
+        np.moveaxis(block_totals(spec, s.n_ld)[:, :, blocks], 1, 2)
+        - one_l[..., None] * valid[None, :, None, :]
+    )
+    terms = (
+        np.log(h.alpha + counts) - np.log(tot + h.alpha * sizes[blocks][None, :, None, :])
+    ) * valid[None, :, None, :]
+    out = np.zeros(terms.shape[:3] + (B,))
+    onehot = (blocks[..., None] == np.arange(B)) & valid[..., None]  # (A, M, B)
+    return out + np.einsum("ralm,amb->ralb", terms, onehot.astype(float))
 
 
 def _attribute_term(
@@ -153,14 +189,14 @@ def _position_term(
     if f.size:
         k0 = fixed[f]
         n_lk = np.moveaxis(s.n_lk[:, :, k0], 1, 2) - one_l[:, f]  # i_a = k0 in every particle
-        out[:, f] = np.log(n_lk + h.lam / K) - np.log(n_l[:, f] + h.lam)
+        out[:, f] = spec.w_phi * (np.log(n_lk + h.lam / K) - np.log(n_l[:, f] + h.lam))
     z = np.flatnonzero(fixed < 0)
     if z.size:
         sub = idx[z]
         i_a = s.I[:, sub]
         one_k = (i_a[:, :, None] == np.arange(K)).astype(float)  # (R, Z, K)
         n_lk = s.n_lk[:, None] - one_l[:, z, :, None] * one_k[:, :, None, :]  # (R, Z, L, K)
-        log_phi = np.log(n_lk + h.lam / K) - np.log(n_l[:, z] + h.lam)[..., None]
+        log_phi = spec.w_phi * (np.log(n_lk + h.lam / K) - np.log(n_l[:, z] + h.lam)[..., None])
         x = obs.positions[sub]  # (Z, 2)
         n_k = s.n_k[:, None] - one_k
         sx = s.sx[:, None] - one_k[..., None] * x[None, :, None, :]

@@ -66,6 +66,7 @@ class StepRecord:
     tied: int | None = None
     select_seconds: float = 0.0
     update_seconds: float = 0.0
+    beliefs: tuple[tuple[str, str, float, bool], ...] | None = None
 
 
 @dataclass(frozen=True)
@@ -143,6 +144,8 @@ def run_trial(
     priors: Mapping[str, float] | None = None,
     user: UserModel | None = None,
     backend: Any | None = None,
+    confidence: float | None = None,
+    record_beliefs: bool = False,
 ) -> TrialResult:
     """Run one simulated session and record every step.
 
@@ -155,6 +158,12 @@ def run_trial(
         The trial's seed (see :func:`trial_seeds`).
     priors : mapping of class -> P(owned), optional
         The pre-classification; default from the language backend.
+    confidence : float, optional
+        Stop as soon as every remaining candidate's most probable owner has at least this
+        probability (:meth:`Learner.confident`); None asks until no candidate is left.
+    record_beliefs : bool
+        Keep, per step, (object, most probable owner, its probability, right?) for every
+        object with a ground truth — for calibration.
     """
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r} (expected one of {', '.join(METHODS)})")
@@ -172,12 +181,20 @@ def run_trial(
 
     def record(step: int, **extra: Any) -> None:
         own = learner.ownership()
+        beliefs = None
+        if record_beliefs:
+            beliefs = tuple(
+                (o, own[o].owner, round(own[o].confidence, 6), own[o].owner == truth[o])
+                for o in ids
+                if o in truth
+            )
         result.steps.append(
             StepRecord(
                 step=step,
                 ari=ownership_ari(truth, ids, learner.map_concepts()),
                 accuracy=owner_accuracy(truth, {o: b.owner for o, b in own.items()}),
                 asked=max(step, 0),
+                beliefs=beliefs,
                 **extra,
             )
         )
@@ -188,6 +205,8 @@ def run_trial(
     record(0)
     step = 0
     while max_questions is None or step < max_questions:
+        if confidence is not None and learner.confident(confidence):
+            break
         t0 = time.perf_counter()
         question = learner.ask()
         t_select = time.perf_counter() - t0
@@ -294,8 +313,14 @@ def simulate(
     user: UserModel | None = None,
     backend: Any | None = None,
     progress: Callable[[int], None] | None = None,
+    confidence: float | None = None,
 ) -> tuple[dict[str, Any], list[TrialResult]]:
-    """Run ``trials`` seeded trials and summarise them as CONTRACT.md §2's JSON object."""
+    """Run ``trials`` seeded trials and summarise them as the ``simulate`` JSON object.
+
+    With ``confidence`` each trial stops when the learner is that sure of every remaining
+    candidate; a stopped trial carries its last values forward, so ``asked`` is then the mean
+    number of questions actually asked by that step.
+    """
     if trials < 1:
         raise ValueError("trials must be at least 1")
     priors = None if method == "no-llm" else class_priors(scene, backend)
@@ -311,6 +336,7 @@ def simulate(
                 priors=priors,
                 user=user,
                 backend=backend,
+                confidence=confidence,
             )
         )
         if progress is not None:
@@ -322,4 +348,11 @@ def simulate(
         "seed": seed,
         "steps": summarise(results),
     }
+    if confidence is not None:
+        last = [r.steps[-1] for r in results]
+        summary["confidence"] = confidence
+        summary["stop"] = {
+            "questions_mean": round(float(np.mean([s.asked for s in last])), 6),
+            "accuracy_mean": round(float(np.mean([s.accuracy for s in last])), 6),
+        }
     return summary, results
