@@ -453,7 +453,7 @@ def run_benchmark_task(task: BenchTask) -> dict[str, Any]:
     scene = _scene(task.scene)
     priors = dict(_priors(task.scene))
     config = variant.learner_config(task.particles)
-    extra = {"record_beliefs": True} if _supports_beliefs() else {}
+    extra: dict[str, Any] = {"record_beliefs": True} if _supports_beliefs() else {}
     t0 = time.perf_counter()
     result = run_trial(scene, variant.method, task.seed, config, priors=priors, **extra)
     seconds = time.perf_counter() - t0

@@ -313,7 +313,7 @@ def _dask(
 
 
 def execute(
-    tasks: Sequence[Task],
+    tasks: Sequence[Any],
     *,
     workers: int = 1,
     backend: str = "loky",
