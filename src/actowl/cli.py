@@ -1,4 +1,4 @@
-"""The ``actowl`` command line (CONTRACT.md §2-4 and the commands built on them).
+"""The ``actowl`` command line (docs/interface.md §2-4 and the commands built on them).
 
 Every user mistake — a bad scene, an unknown option value, an answer naming an unknown
 object — is reported as one line per problem on stderr with exit status 2, never a traceback.
@@ -209,7 +209,7 @@ def _backend(name: str, **options: Any) -> Any:
 
 # -- ownership ------------------------------------------------------------------------------
 def load_answers(path: str, scene: Scene, backend: Any) -> list[tuple[str, str]]:
-    """Read an answers file (CONTRACT.md §3): structured or free-text items, validated."""
+    """Read an answers file (docs/interface.md §3): structured or free-text items, validated."""
     from actowl.scene import normalise_owner, read_data_file
 
     data = read_data_file(path)

@@ -2,7 +2,7 @@
 
 The attribute vector o_n concatenates a class one-hot (over the classes present, in order of
 first appearance), colour (6), size (3) and shape (3) — 9 classes give 21 dimensions as in the
-paper's Experiment 1. Ablations change only which inputs the model sees (METHOD.md).
+paper's Experiment 1. Ablations change only which inputs the model sees (docs/method.md).
 """
 
 from __future__ import annotations
@@ -91,7 +91,7 @@ def build_features(
     scene : Scene
     n_components : int, optional
         K; default: the scene's ``model.position_components``, else the number of areas,
-        else the number of concepts (METHOD.md / CONTRACT.md §1).
+        else the number of concepts (docs/method.md / docs/interface.md §1).
     ablation : {"color-only", "position-only", "attribute-only"}, optional
         color-only keeps the colour block of o_n; position-only drops o_n; attribute-only
         drops x_n and i_n.

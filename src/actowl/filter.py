@@ -2,7 +2,7 @@
 
 Each particle holds C_{1:N}, i_{1:N} and the sufficient statistics of every collapsed
 distribution (counts, Σx, Σxxᵀ per component), updated object by object — never recomputed
-from raw history. The sequential step for object n (METHOD.md, the paper's weight equation):
+from raw history. The sequential step for object n (docs/method.md, the paper's weight equation):
 
     T[r, l, k] = log p(C=l) + log p(i=k | l) + ω_p log p(x_n | k) + ω_o log p(o_n | l)
                  + ω_w log p(w_n | l)
@@ -278,7 +278,7 @@ def map_particle(state: ParticleState, rule: str = "joint") -> int:
     rule : {"joint", "weight"}
         ``joint`` (default): the particle whose own assignment has the highest joint
         probability p(C, i, x, o, w) — the posterior mode among the particles. ``weight``:
-        the highest importance weight (METHOD.md's reading of the paper); ties after
+        the highest importance weight (docs/method.md's reading of the paper); ties after
         resampling are broken by the joint. docs/method.md compares the two.
     """
     if rule == "joint":

@@ -1,6 +1,6 @@
 """Procedural scenes: households in the Gazebo small house and laboratories with desks.
 
-:func:`generate_scene` builds plain scene data (CONTRACT.md §1) from a handful of knobs, with
+:func:`generate_scene` builds plain scene data (docs/interface.md §1) from a handful of knobs, with
 all randomness drawn from one ``np.random.default_rng(seed)``, so the same arguments always
 give the same scene. :func:`write_scene` validates the data and writes it as YAML or JSON.
 

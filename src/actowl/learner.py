@@ -44,7 +44,7 @@ def soft_fraction(p_shared: float) -> float:
 
 @dataclass(frozen=True)
 class LearnerConfig:
-    """Configuration of a learner (every default is the paper's or METHOD.md's).
+    """Configuration of a learner (every default is the paper's or docs/method.md's).
 
     Attributes
     ----------
@@ -519,7 +519,7 @@ class Learner:
         return out
 
     def map_concepts(self) -> np.ndarray:
-        """C_{1:N} of the highest-weight particle, shape (N,) (the paper's ARI uses it)."""
+        """C_{1:N} of the point-estimate particle (``config.map_rule``), shape (N,), for ARI."""
         return self.state.C[pf.map_particle(self.state, self.config.map_rule)].copy()
 
     def with_config(self, **changes: object) -> Learner:

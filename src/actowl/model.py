@@ -1,4 +1,4 @@
-"""Collapsed predictive distributions of the ownership model (METHOD.md, "Generative model").
+"""Collapsed predictive distributions of the ownership model (docs/method.md, "Generative model").
 
 Every parameter of the paper's generative model (π, φ_l, μ_k, Σ_k, ϕ_l, η_l) is integrated
 out, so each modality enters through a posterior predictive that depends only on sufficient
@@ -18,7 +18,7 @@ Array = np.ndarray
 
 @dataclass(frozen=True)
 class Hyperparameters:
-    """Hyperparameters h = {α, β, γ, λ, m0, κ0, V0, ν0} (paper §Exp. 1; METHOD.md).
+    """Hyperparameters h = {α, β, γ, λ, m0, κ0, V0, ν0} (paper §Exp. 1; docs/method.md).
 
     Attributes
     ----------
@@ -26,7 +26,7 @@ class Hyperparameters:
         Concentration of the weak-limit Dirichlet prior over concepts C_n (paper: 5).
     lam : float
         Concentration of the truncated DP over position components per concept (λ; the
-        paper gives no value, METHOD.md fixes 1).
+        paper gives no value, docs/method.md fixes 1).
     alpha : float
         Dirichlet parameter per attribute dimension (paper: 1).
     beta : float
@@ -36,7 +36,7 @@ class Hyperparameters:
     v0 : float
         NIW prior scale matrix V0 = v0 · I (paper: diag(0.1, 0.1)).
     m0 : tuple of float or None
-        NIW prior mean; None means the mean position of the scene (METHOD.md).
+        NIW prior mean; None means the mean position of the scene (docs/method.md).
     """
 
     gamma: float = 5.0
@@ -152,7 +152,7 @@ def niw_log_predictive(
 ) -> Array:
     """log p(x | points already in the component): the NIW Student-t posterior predictive.
 
-    dof = ν_N − d + 1, scale = V_N (κ_N + 1) / (κ_N · dof) (METHOD.md). Shapes as in
+    dof = ν_N − d + 1, scale = V_N (κ_N + 1) / (κ_N · dof) (docs/method.md). Shapes as in
     :func:`niw_posterior`; ``x`` broadcasts against (..., d).
     """
     d = sx.shape[-1]

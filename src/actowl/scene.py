@@ -1,6 +1,6 @@
 """Scene files: the objects a robot has seen, the people who may own them, and the areas.
 
-A scene is written in YAML or JSON (CONTRACT.md §1). :func:`load_scene` validates it
+A scene is written in YAML or JSON (docs/interface.md §1). :func:`load_scene` validates it
 completely before any work starts and raises :class:`SceneError` carrying one line per
 problem, each naming the object and the field, so that the command line can print them and
 exit with status 2.
@@ -68,7 +68,7 @@ class Furniture(_Strict):
 
 
 class Weights(_Strict):
-    """Modality weights: exponents on the log-likelihoods (METHOD.md)."""
+    """Modality weights: exponents on the log-likelihoods (docs/method.md)."""
 
     position: float = 1.0
     attribute: float = 1.0
@@ -145,7 +145,7 @@ def _choice(value: str | None, allowed: Sequence[str], what: str) -> str | None:
 
 
 class Scene(_Strict):
-    """A validated scene (CONTRACT.md §1)."""
+    """A validated scene (docs/interface.md §1)."""
 
     name: str
     environment: str

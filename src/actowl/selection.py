@@ -1,7 +1,7 @@
 """Choosing the next question: the paper's IG, exact IG, IG-min and random.
 
 A selector maps the particles' answer predictives to one utility per candidate and picks
-one; ties are broken with the seeded generator, never by position (METHOD.md).
+one; ties are broken with the seeded generator, never by position (docs/method.md).
 
 Information gain is a mutual information between the particle identity Z and the answer W_a,
 in nats:

@@ -1,10 +1,10 @@
 """Simulated question sessions: one scene, one method, a simulated user, several trials.
 
 This is what ``actowl simulate`` runs and what the experiment harness parallelises. Steps
-follow CONTRACT.md §2: −1 after exploration only, 0 after the shared/owned
+follow docs/interface.md §2: −1 after exploration only, 0 after the shared/owned
 pre-classification, t ≥ 1 after t questions.
 
-Methods (METHOD.md, the paper's comparison methods):
+Methods (docs/method.md, the paper's comparison methods):
 
 - ``actowl``: pre-classification (Shared pseudo-answers, never asked) + the configured IG
   selector (default: the paper's estimator).
@@ -280,7 +280,7 @@ def _run_llm_only(
 
 
 def summarise(results: list[TrialResult]) -> list[dict[str, Any]]:
-    """Per-step mean/std of ARI and mean accuracy over trials (CONTRACT.md §2 ``steps``).
+    """Per-step mean/std of ARI and mean accuracy over trials (docs/interface.md §2 ``steps``).
 
     Trials that stop early (no candidate left) carry their last value forward, so every
     step averages over every trial.

@@ -630,7 +630,7 @@ def rebuild_learner(scene: Scene, config: StoreConfig, seed: int, events: list[E
 
 
 def ownership_json(learner: Any) -> dict[str, Any]:
-    """Posterior ownership as CONTRACT.md §3's ``objects`` list (rounded to 6 places)."""
+    """Posterior ownership as docs/interface.md §3's ``objects`` list (rounded to 6 places)."""
     return {
         "objects": [
             {

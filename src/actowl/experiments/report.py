@@ -246,7 +246,7 @@ def _final_claim(key: str, exp: Mapping[str, Any], better: str, worse: str, clai
 
 
 def evaluate_claims(doc: Mapping[str, Any]) -> list[Claim]:
-    """The paper's qualitative claims (METHOD.md) checked against this run's numbers."""
+    """The paper's qualitative claims (docs/method.md) checked against this run's numbers."""
     exps = doc["experiments"]
     claims: list[Claim] = []
     if "exp1" in exps:
@@ -376,7 +376,7 @@ def render_report(
     lines += [
         "",
         "Steps: −1 after exploration only, 0 after the shared/owned pre-classification, t after "
-        "t questions. ARI is the adjusted Rand index of the highest-weight particle's concepts "
+        "t questions. ARI is the adjusted Rand index of the concepts of the particle whose assignment has the highest joint probability "
         "against the true owners (each owner one label, shared one label); accuracy is the "
         "fraction of objects whose most probable owner is right. IG is the exact information "
         "gain (nats) of the object that was asked.",
