@@ -444,7 +444,8 @@ def run_benchmark_task(task: BenchTask) -> dict[str, Any]:
     accuracy, ari, min_confidence``; ``min_confidence`` is the lowest top probability over
     the remaining candidates, 1.0 when none is left, None when beliefs were not recorded),
     the trial's metrics (:func:`trial_metrics`), the calibration counts of the remaining
-    candidates' beliefs over every step ≥ 0 (:func:`calibration_counts`), and under
+    candidates' beliefs over every step ≥ 0 (:func:`calibration_counts`; ``calibration_all``:
+    the same over every object with a ground truth, answered ones included), and under
     ``timing`` the wall time.
     """
     from actowl.simulation import run_trial
@@ -472,6 +473,12 @@ def run_benchmark_task(task: BenchTask) -> dict[str, Any]:
         for s, rows in zip(result.steps, per_step, strict=True)
     ]
     pooled = [r for rows in per_step if rows for r in rows]
+    everything = [
+        (p, ok)
+        for s in result.steps
+        if s.step >= 0
+        for _, p, ok in belief_rows(getattr(s, "beliefs", None))
+    ]
     return {
         "scene": task.scene.key,
         "index": task.scene.index,
@@ -483,6 +490,7 @@ def run_benchmark_task(task: BenchTask) -> dict[str, Any]:
         "steps": steps,
         "metrics": trial_metrics(steps, task.scene.owners, task.tau),
         "calibration": calibration_counts(pooled),
+        "calibration_all": calibration_counts(everything),
         "timing": {"seconds": round(seconds, 6)},
     }
 
@@ -751,6 +759,13 @@ def summarise(
             "counts": counts,
             "bins": reliability(counts),
             "ece": expected_calibration_error(counts),
+            "ece_all": expected_calibration_error(
+                merge_calibration(
+                    r["calibration_all"]
+                    for r in runs
+                    if r["variant"] == v and "calibration_all" in r
+                )
+            ),
         }
     family_tables = {f: _group(per_scene, k, variants) for f, k in fams.items() if k}
     best = best_variant(overall)

@@ -445,9 +445,14 @@ def render_report(
         lines += [f"![reliability diagram]({rel})", ""]
     calib = summary["calibration"]
     lines += _table(
-        ["variant", "beliefs", "ECE"],
+        ["variant", "candidate beliefs", "ECE", "ECE over every object (answered included)"],
         [
-            [v, str(int(sum(calib[v]["counts"]["count"]))), _fmt(calib[v]["ece"], 4)]
+            [
+                v,
+                str(int(sum(calib[v]["counts"]["count"]))),
+                _fmt(calib[v]["ece"], 4),
+                _fmt(calib[v].get("ece_all"), 4),
+            ]
             for v in variants
             if v in calib
         ],
