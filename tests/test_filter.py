@@ -155,11 +155,11 @@ def loop_table(spec, state, obs, n):
                     wc = np.zeros(spec.n_words)
                     for m in in_l:
                         if obs.answers[m] >= 0:
-                            wc[obs.answers[m]] += 1
-                    val += (
-                        obs.answer_weight[n]
-                        * categorical_log_predictive(wc, H.beta)[obs.answers[n]]
-                    )
+                            like = obs.likelihood(np.array([m]), spec.n_words)[0]
+                            wc += obs.counts(np.array([m]))[0] * like / like.sum()
+                    p_z = np.exp(categorical_log_predictive(wc, H.beta))
+                    like_n = obs.likelihood(np.array([n]), spec.n_words)[0]
+                    val += obs.answer_weight[n] * np.log(np.sum(p_z * like_n))
                 out[r, l, k] = val
     return out
 
@@ -275,3 +275,37 @@ def test_absorb_answer_refuses_misuse():
     state, _ = pf.run(np.random.default_rng(0), spec, obs, range(4), 5)
     with pytest.raises(ValueError, match="no answer"):
         pf.absorb_answer(np.random.default_rng(0), spec, state, obs, 0)
+
+
+def test_vectorised_table_with_answer_evidence_equals_plain_loop():
+    """Several, possibly wrong, answers per object: L_n(z) = Π_j (ρ [z = w_j] + (1 − ρ)/W)."""
+    spec, obs, *_ = tiny_problem(seed=12, N=6, L=3, K=2, W=3, D=5, answers=[0, 1, -1, 2, 0, -1])
+    rho = 0.8
+    ev = np.ones((6, 3))
+    for n, answers in {0: [0], 1: [1, 2], 3: [2, 2], 4: [0, 1]}.items():
+        for w in answers:
+            ev[n] *= rho * (np.arange(3) == w) + (1 - rho) / 3
+    obs = obs.with_answers(obs.answers, np.where(obs.answers >= 0, 5.0, 0.0), None, ev)
+    rng = np.random.default_rng(3)
+    state = pf.init_state(spec, 12, 6)
+    for n in range(5):
+        state, _ = pf.step(rng, spec, state, obs, n)
+        table = pf.object_table(spec, state, obs, n + 1)
+        np.testing.assert_allclose(table, loop_table(spec, state, obs, n + 1), rtol=1e-10, atol=1e-10)
+    # the statistics hold the normalised evidence as fractional counts
+    for r in range(12):
+        expected = np.zeros((spec.n_concepts, 3))
+        for n in range(5):
+            if obs.answers[n] >= 0:
+                expected[state.C[r, n]] += ev[n] / ev[n].sum()
+        np.testing.assert_allclose(state.n_lw[r], expected, atol=1e-12)
+
+
+def test_one_hot_evidence_is_the_trusted_answer():
+    spec, obs, *_ = tiny_problem(seed=13, answers=[0, -1, 2, 1])
+    onehot = np.eye(3)[np.where(obs.answers >= 0, obs.answers, 0)]
+    explicit = obs.with_answers(obs.answers, obs.answer_weight, None, onehot)
+    a, _ = pf.run(np.random.default_rng(5), spec, obs, range(4), 30)
+    b, _ = pf.run(np.random.default_rng(5), spec, explicit, range(4), 30)
+    np.testing.assert_allclose(a.log_w, b.log_w, rtol=1e-12)
+    np.testing.assert_allclose(owner_marginals(spec, a, obs), owner_marginals(spec, b, explicit), rtol=1e-10)

@@ -224,3 +224,72 @@ def test_lookahead_selector_runs_and_learns(example_scene):
         learner.tell(q.object_id, truth[q.object_id])
     own = learner.ownership()
     assert owner_accuracy(truth, {o: b.owner for o, b in own.items()}) >= 0.9
+
+
+def test_reliability_fixed_combines_answers_and_flags_contradictions(example_scene):
+    learner = Learner(example_scene, LearnerConfig(reliability="fixed", reliability_value=0.9), seed=0)
+    learner.tell("cup-1", "hanako", "hanako")
+    learner.tell("cup-1", "jiro", "taro")  # a second, contradicting answer is kept, not replaced
+    assert learner.answer_history["cup-1"] == [("hanako", "hanako"), ("jiro", "taro")]
+    assert "cup-1" in learner.contradictions()
+    assert "cup-1" in learner.candidates()  # may be asked once more, to someone else
+    q = learner.ask()
+    if q.object_id == "cup-1":
+        assert set(q.avoid) == {"hanako", "taro"}
+    learner.tell("cup-1", "hanako", "jiro")
+    own = learner.ownership()["cup-1"]
+    assert own.owner == "hanako"
+    assert "cup-1" not in learner.candidates()  # three answers: the re-ask limit (2) is used up
+
+
+def test_trust_replaces_and_never_reasks(example_scene):
+    learner = Learner(example_scene, seed=0)
+    learner.tell("cup-1", "hanako", "hanako")
+    learner.tell("cup-1", "jiro", "taro")
+    assert learner.answer_history["cup-1"] == [("jiro", "taro")]
+    assert learner.ownership()["cup-1"].owner == "jiro"
+    assert "cup-1" not in learner.candidates()
+
+
+def test_an_answer_fighting_strong_evidence_is_flagged(example_scene):
+    learner = Learner(example_scene, LearnerConfig(reliability="fixed"), seed=0)
+    truth = example_scene.ground_truth()
+    for oid in ("cup-1", "book-1", "cup-2", "book-2", "ball-1", "cup-3", "laptop-1", "glasses-1"):
+        learner.tell(oid, truth[oid])
+    learner.tell("bag-1", "jiro")  # hanako's red backpack among her things, said to be jiro's
+    assert "bag-1" in learner.contradictions()
+    assert "cup-1" not in learner.contradictions()
+
+
+def test_learned_reliability_singles_out_the_unreliable_responder(example_scene):
+    learner = Learner(example_scene, LearnerConfig(reliability="learn"), seed=0)
+    truth = example_scene.ground_truth()
+    wrong = {"hanako": "jiro", "jiro": "taro", "taro": "hanako", "shared": "taro"}
+    for j, oid in enumerate(example_scene.object_ids):
+        if j % 3 == 0:
+            learner.tell(oid, wrong[truth[oid]], "liar")
+        else:
+            learner.tell(oid, truth[oid], "honest")
+    rel = learner.reliabilities
+    assert rel["liar"] < rel["honest"]
+
+
+def test_dont_know_waits_then_may_be_asked_once_more(example_scene):
+    learner = Learner(example_scene, LearnerConfig(skip_cooldown=2), seed=0)
+    learner.skip("cup-1")
+    assert "cup-1" not in learner.candidates()
+    learner.tell("book-1", "hanako")
+    assert "cup-1" not in learner.candidates()
+    learner.tell("cup-2", "jiro")
+    assert "cup-1" in learner.candidates()  # two questions later
+    learner.skip("cup-1")
+    learner.tell("book-2", "jiro")
+    learner.tell("ball-1", "jiro")
+    assert "cup-1" not in learner.candidates()  # only once more
+
+
+def test_forget_makes_an_object_askable_again(example_scene):
+    learner = Learner(example_scene, seed=0)
+    learner.tell("cup-1", "hanako")
+    learner.forget("cup-1")
+    assert "cup-1" in learner.candidates() and learner.answers == {}

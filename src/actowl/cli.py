@@ -112,6 +112,12 @@ def simulate(
     weights: str | None = typer.Option(
         None, help="Modality weights: 'auto' learns position and per-block attribute weights."
     ),
+    reliability: str = typer.Option(
+        "trust", help="trust (the paper) | fixed | learn: how far answers are believed."
+    ),
+    reask_budget: float | None = typer.Option(
+        None, min=0.0, help="Extra questions allowed for re-asks, as a fraction of the candidates."
+    ),
     map_rule: str = typer.Option(
         "joint", help="Point estimate for ARI: joint (posterior mode among particles) | weight."
     ),
@@ -146,6 +152,7 @@ def simulate(
     choice(map_rule, ("joint", "weight"), "--map-rule")
     choice(sharedness, ("hard", "soft"), "--sharedness")
     choice(weights, ("auto",), "--weights")
+    choice(reliability, ("trust", "fixed", "learn"), "--reliability")
     sc = resolve_scene(scene)
     lang = _backend(backend)
     config = LearnerConfig(
@@ -157,6 +164,7 @@ def simulate(
         sharedness=sharedness,
         elimination=elimination,
         weights=weights,
+        reliability=reliability,
     )
     user = UserModel(
         free_text=free_text,
@@ -177,6 +185,7 @@ def simulate(
             backend=lang,
             progress=lambda k: bar.advance(task, k),
             confidence=confidence,
+            reask_budget=reask_budget,
         )
     if ablation is not None:
         summary["ablation"] = ablation

@@ -128,6 +128,12 @@ class Observations:
     answer_count : array of shape (N,) or None
         How much an answer adds to its concept's word counts: 1 for a real answer, a fraction
         for a soft pseudo-answer; None means 1 everywhere.
+    evidence : array of shape (N, W) or None
+        The likelihood L_n(z) of object n's answers given that its true owner word is z —
+        for answers that may be wrong, or several answers about one object:
+        L_n(z) = Π_j (ρ_j [z = w_j] + (1 − ρ_j) / W). None: one trusted answer per object,
+        L_n = onehot(w_n) (the paper). The answer term is then ω_n log Σ_z p(z | l) L_n(z),
+        and the object adds count × L_n / Σ L_n to its concept's word counts.
     """
 
     positions: np.ndarray
@@ -137,6 +143,22 @@ class Observations:
     answers: np.ndarray
     answer_weight: np.ndarray
     answer_count: np.ndarray | None = None
+    evidence: np.ndarray | None = None
+
+    def likelihood(self, idx: np.ndarray, n_words: int) -> np.ndarray:
+        """L_a(z) for objects ``idx`` (rows of objects without an answer are meaningless), (A, W)."""
+        idx = np.asarray(idx, dtype=int)
+        if self.evidence is not None:
+            return self.evidence[idx]
+        return np.eye(n_words)[np.where(self.answers[idx] >= 0, self.answers[idx], 0)]
+
+    def count_vectors(self, idx: np.ndarray, n_words: int) -> np.ndarray:
+        """What each object's answers add to its concept's word counts, shape (A, W)."""
+        idx = np.asarray(idx, dtype=int)
+        like = self.likelihood(idx, n_words)
+        total = like.sum(axis=1, keepdims=True)
+        vec = like / np.where(total > 0, total, 1.0)
+        return vec * self.counts(idx)[:, None]
 
     def count(self, n: int) -> float:
         """The count object n's answer adds (0 when it has none)."""
@@ -164,14 +186,25 @@ class Observations:
         )
 
     def with_answers(
-        self, answers: np.ndarray, weight: np.ndarray, count: np.ndarray | None = None
+        self,
+        answers: np.ndarray,
+        weight: np.ndarray,
+        count: np.ndarray | None = None,
+        evidence: np.ndarray | None = None,
     ) -> Observations:
         return replace(
             self,
             answers=np.asarray(answers, dtype=int),
             answer_weight=np.asarray(weight, dtype=float),
             answer_count=None if count is None else np.asarray(count, dtype=float),
+            evidence=None if evidence is None else np.asarray(evidence, dtype=float),
         )
+
+    def without_answer(self, n: int) -> Observations:
+        """The same observations with object n's answers removed."""
+        answers = self.answers.copy()
+        answers[n] = NO_ANSWER
+        return replace(self, answers=answers)
 
 
 @dataclass(frozen=True)
@@ -400,7 +433,12 @@ def _table(
         table = table + spec.w_attribute * log_po[:, :, None]
     w = obs.answers[n]
     if w != NO_ANSWER and obs.answer_weight[n] != 0.0:
-        log_pw = categorical_log_predictive(state.n_lw, h.beta)[:, :, w]
+        if obs.evidence is None:
+            log_pw = categorical_log_predictive(state.n_lw, h.beta)[:, :, w]
+        else:
+            p_z = np.exp(categorical_log_predictive(state.n_lw, h.beta))  # (R, L, W)
+            with np.errstate(divide="ignore"):
+                log_pw = np.log(p_z @ obs.evidence[n])
         table = table + obs.answer_weight[n] * log_pw[:, :, None]
     return np.asarray(table), (k_fixed if k_fixed >= 0 else None)
 
@@ -445,7 +483,10 @@ def _move(
         s.n_ld[rows[:, None], l[:, None], act[None, :]] += sign
         s.tok_l[rows, l] += sign * obs.n_tokens[n]
     if obs.answers[n] != NO_ANSWER:
-        s.n_lw[rows, l, obs.answers[n]] += sign * obs.count(n)
+        if obs.evidence is None:
+            s.n_lw[rows, l, obs.answers[n]] += sign * obs.count(n)
+        else:
+            s.n_lw[rows, l, :] += sign * obs.count_vectors(np.array([n]), s.n_lw.shape[2])[0]
     if spec.use_position:
         x = obs.positions[n]
         s.n_k[rows, k] += sign
@@ -531,9 +572,7 @@ def absorb_answer(
         raise ValueError(f"object #{n} has no answer to absorb")
     if np.any(state.C[:, n] < 0):
         raise FilterError(f"object #{n} has not been processed yet")
-    without = obs.answers.copy()
-    without[n] = NO_ANSWER
-    obs0 = replace(obs, answers=without)
+    obs0 = obs.without_answer(n)
     s = state.copy()
     rows = np.arange(s.n_particles)
     _move(spec, s, obs0, n, rows, s.C[:, n], s.I[:, n], -1.0)

@@ -74,6 +74,19 @@ class LearnerConfig:
     elimination : float or None
         Strength of the concept → owner matching prior in the read-out and the answer
         predictive (:func:`actowl.predictive.word_probabilities`); None = off (the paper).
+    reliability : {"trust", "fixed", "learn"}
+        How far an answer is believed. ``trust`` (the paper): every answer is right and a new
+        answer about an object replaces the old one. ``fixed``: an answer is right with
+        probability ``reliability_value``, several answers about one object combine, and a
+        contradicted object may be asked again. ``learn``: as ``fixed`` with one reliability
+        per responder, learned from how their answers agree with the rest (Beta prior with
+        mean ``reliability_value`` and the weight of 5 answers).
+    reask_limit : int or None
+        How many more times a contradicted object may be asked (None: 0 with ``trust``, 2
+        otherwise — a second opinion, and a third to break a tie).
+    skip_cooldown : int
+        After "I don't know" an object is left out for this many questions, then may be
+        asked once more.
     update : {"auto", "rebuild", "incremental"}
         UPDATE-MODEL after an answer: ``rebuild`` reprocesses every object, answered first;
         ``incremental`` reweights the particles by the answer's predictive and redraws that
@@ -95,6 +108,10 @@ class LearnerConfig:
     update: str = "auto"
     sharedness: str = "hard"
     elimination: float | None = None
+    reliability: str = "trust"
+    reliability_value: float = 0.9
+    reask_limit: int | None = None
+    skip_cooldown: int = 3
     hyper: Hyperparameters = field(default_factory=Hyperparameters)
 
     def __post_init__(self) -> None:
@@ -112,6 +129,12 @@ class LearnerConfig:
             )
         if isinstance(self.weights, str) and self.weights != "auto":
             raise ValueError(f"unknown weights {self.weights!r} (expected a mapping or 'auto')")
+        if self.reliability not in ("trust", "fixed", "learn"):
+            raise ValueError(
+                f"unknown reliability {self.reliability!r} (expected trust, fixed or learn)"
+            )
+        if not 0.0 < self.reliability_value <= 1.0:
+            raise ValueError("reliability_value must be in (0, 1]")
         if self.sharedness not in ("hard", "soft"):
             raise ValueError(f"unknown sharedness {self.sharedness!r} (expected hard or soft)")
         if self.elimination is not None and self.elimination < 0:
@@ -133,12 +156,16 @@ class Question:
         Every candidate's utility.
     tied : int
         Candidates sharing the best utility (> 1 means the choice was a seeded tie-break).
+    avoid : tuple of str
+        People who already answered about this object (a question asked again should go to
+        someone else).
     """
 
     object_id: str
     utility: float
     utilities: dict[str, float]
     tied: int
+    avoid: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -236,7 +263,13 @@ class Learner:
         self._ids = scene.object_ids
         self._index = {oid: n for n, oid in enumerate(self._ids)}
         self._words = scene.answer_words
-        self._answers: dict[int, int] = {}  # object index -> word index, in answer order
+        self._answers: dict[int, int] = {}  # object index -> latest word index, in answer order
+        # object index -> every (word index, responder) given about it, oldest first
+        self._history: dict[int, list[tuple[int, str | None]]] = {}
+        self._skipped: dict[int, int] = {}  # object index -> question count at the last skip
+        self._skips: dict[int, int] = {}
+        self._reliability: dict[str | None, float] = {}
+        self._loo_cache: np.ndarray | None = None
         # object index -> (weight, count) of a Shared pseudo-answer; soft ones stay candidates
         self._pseudo: dict[int, tuple[float, float]] = {}
         self._soft: set[int] = set()
@@ -268,7 +301,44 @@ class Learner:
             answers[n], weight[n], count[n] = shared, w_pseudo, c_pseudo
         for n, w in self._answers.items():
             answers[n], weight[n], count[n] = w, self.spec.w_answer, 1.0
-        return self._obs_base.with_answers(answers, weight, count)
+        if self.config.reliability == "trust":
+            return self._obs_base.with_answers(answers, weight, count)
+        W = len(self._words)
+        evidence = np.ones((len(self._ids), W))
+        for n in self._pseudo:
+            evidence[n] = np.eye(W)[shared]
+        for n, hist in self._history.items():
+            evidence[n] = 1.0
+            for w, who in hist:
+                rho = self.reliability_of(who)
+                evidence[n] *= rho * (np.arange(W) == w) + (1.0 - rho) / W
+            evidence[n] /= evidence[n].max()
+            answers[n] = int(np.argmax(evidence[n]))
+        return self._obs_base.with_answers(answers, weight, count, evidence)
+
+    def reliability_of(self, responder: str | None) -> float:
+        """How likely an answer from ``responder`` is to be right (1 with ``trust``)."""
+        if self.config.reliability == "trust":
+            return 1.0
+        if self.config.reliability == "fixed":
+            return self.config.reliability_value
+        return self._reliability.get(responder, self.config.reliability_value)
+
+    @property
+    def reliabilities(self) -> dict[str | None, float]:
+        """The learned reliability of every responder seen so far (``reliability="learn"``)."""
+        return dict(self._reliability)
+
+    @property
+    def answer_history(self) -> dict[str, list[tuple[str, str | None]]]:
+        """Object id → every (answer, responder) given about it, oldest first."""
+        return {
+            self._ids[n]: [(self._words[w], who) for w, who in hist]
+            for n, hist in self._history.items()
+        }
+
+    def _n_answers(self) -> int:
+        return sum(len(h) for h in self._history.values())
 
     def _order(self) -> list[int]:
         first = [*self._answers, *(n for n in self._pseudo if n not in self._answers)]
@@ -281,12 +351,78 @@ class Learner:
         state, infos = self._rebuild(obs)
         if self.config.weights == "auto" and self._relearn(state, obs):
             state, infos = self._rebuild(obs)
+        if self.config.reliability == "learn" and self._learn_reliability(state, obs):
+            obs = self.observations()
+            state, infos = self._rebuild(obs)
         self._state = state
         self._obs = obs
+        self._loo_cache = None
         return infos
 
+    def _loo_predictive(self) -> np.ndarray:
+        """P(owner_n = w | everything but n's own answers) for every object, shape (N, W)."""
+        if self._loo_cache is None:
+            from actowl.predictive import loo_answer_predictive
+
+            idx = np.arange(len(self._ids))
+            pred = loo_answer_predictive(self.spec, self.state, self._obs, idx)
+            self._loo_cache = np.einsum("r,raw->aw", self.state.weights(), pred)
+        return self._loo_cache
+
+    def _learn_reliability(self, state: pf.ParticleState, obs: pf.Observations) -> bool:
+        """EM for one reliability per responder; True when any changed by more than 0.02."""
+        from actowl.predictive import loo_answer_predictive
+
+        answered = np.array(sorted(self._history), dtype=int)
+        if answered.size < 2:
+            return False
+        pred = np.einsum(
+            "r,raw->aw", state.weights(), loo_answer_predictive(self.spec, state, obs, answered)
+        )
+        W = len(self._words)
+        prior_a = 5.0 * self.config.reliability_value
+        prior_b = 5.0 * (1.0 - self.config.reliability_value)
+        rows = [
+            (who, float(pred[j, w]))
+            for j, n in enumerate(answered)
+            for w, who in self._history[int(n)]
+        ]
+        rho = {who: self.reliability_of(who) for who, _ in rows}
+        for _ in range(20):
+            sums: dict[str | None, list[float]] = {who: [] for who in rho}
+            for who, p in rows:
+                r = rho[who]
+                sums[who].append(r * p / (r * p + (1.0 - r) / W))
+            rho = {
+                who: (prior_a + sum(g)) / (prior_a + prior_b + len(g)) for who, g in sums.items()
+            }
+        changed = any(abs(rho[w] - self.reliability_of(w)) > 0.02 for w in rho)
+        self._reliability.update(rho)
+        return changed
+
+    def contradictions(self, evidence_threshold: float = 0.1, strong: float = 0.7) -> list[str]:
+        """Objects whose answers disagree, or whose only answer fights strong evidence.
+
+        An answer fights strong evidence when everything else the model knows gives it less
+        than ``evidence_threshold`` while another owner has at least ``strong``.
+        """
+        out = []
+        loo = None
+        for n, hist in self._history.items():
+            words = {w for w, _ in hist}
+            if len(words) > 1:
+                out.append(self._ids[n])
+                continue
+            if loo is None:
+                loo = self._loo_predictive()
+            (w,) = words
+            others = np.delete(loo[n], w)
+            if loo[n, w] < evidence_threshold and others.max() >= strong:
+                out.append(self._ids[n])
+        return out
+
     def _rebuild(self, obs: pf.Observations) -> tuple[pf.ParticleState, list[pf.StepInfo]]:
-        rng = np.random.default_rng([self.seed, 0, len(self._answers), len(self._pseudo)])
+        rng = np.random.default_rng([self.seed, 0, self._n_answers(), len(self._pseudo)])
         state, infos = pf.run(rng, self.spec, obs, self._order(), self.config.particles)
         for _ in range(self.config.rejuvenation):
             state = pf.gibbs_sweep(rng, self.spec, state, obs)
@@ -402,14 +538,36 @@ class Learner:
 
     # -- ask / tell ---------------------------------------------------------------------
     def candidates(self) -> list[str]:
-        """Objects that may still be asked: not yet asked and not pre-classified as shared."""
-        return [
-            oid
-            for n, oid in enumerate(self._ids)
-            if n not in self._asked
-            and n not in self._answers
-            and (n not in self._pseudo or n in self._soft)
-        ]
+        """Objects that may be asked now.
+
+        Not yet asked and not pre-classified as shared (soft pre-classification keeps them);
+        after "I don't know", again once ``skip_cooldown`` questions later; and, unless
+        answers are trusted, a contradicted object up to ``reask_limit`` more times.
+        """
+        reask = self.config.reask_limit
+        if reask is None:
+            reask = 0 if self.config.reliability == "trust" else 2
+        contradicted = set()
+        if reask > 0 and self._history:
+            contradicted = {self._index[o] for o in self.contradictions()}
+        out = []
+        for n, oid in enumerate(self._ids):
+            if n in self._history:
+                if n in contradicted and len(self._history[n]) <= reask:
+                    out.append(oid)
+                continue
+            if n in self._pseudo and n not in self._soft:
+                continue
+            if n in self._skipped:
+                if (
+                    self._skips[n] <= 1
+                    and self._n_questions - self._skipped[n] >= self.config.skip_cooldown
+                ):
+                    out.append(oid)
+                continue
+            if n not in self._asked:
+                out.append(oid)
+        return out
 
     def information_gain(self, object_ids: list[str] | None = None) -> dict[str, float]:
         """Exact IG (nats) of asking about each object (default: every candidate)."""
@@ -441,8 +599,10 @@ class Learner:
             utilities=utilities,
         )
         utilities = dict(zip(ids, (float(u) for u in choice.utilities), strict=True))
+        chosen = ids[choice.index]
+        avoid = tuple(dict.fromkeys(w for _, w in self._history.get(self._index[chosen], []) if w))
         return Question(
-            ids[choice.index], float(choice.utilities[choice.index]), utilities, choice.tied
+            chosen, float(choice.utilities[choice.index]), utilities, choice.tied, avoid
         )
 
     def _index_of(self, object_id: str) -> int:
@@ -468,8 +628,23 @@ class Learner:
             self.spec.hyper.beta,
         )
 
-    def tell(self, object_id: str, answer: str) -> None:
+    def tell(
+        self,
+        object_id: str,
+        answer: str,
+        responder: str | None = None,
+        *,
+        replace_old: bool = False,
+    ) -> None:
         """Record an answer (an owner's name or ``shared``) and update the model.
+
+        Parameters
+        ----------
+        responder : str, optional
+            Who answered (used by ``reliability="learn"`` and to ask someone else next time).
+        replace_old : bool
+            Drop earlier answers about this object ("this is now Jiro's"). With
+            ``reliability="trust"`` a new answer always replaces the old one.
 
         Raises
         ------
@@ -479,25 +654,45 @@ class Learner:
         n = self._index_of(object_id)
         word = normalise_owner(self.scene, answer)
         fresh = n not in self._answers and n not in self._pseudo
+        w = self._words.index(word)
         self._answers.pop(n, None)
-        self._answers[n] = self._words.index(word)
+        self._answers[n] = w
+        if replace_old or self.config.reliability == "trust":
+            self._history.pop(n, None)
+        self._history.setdefault(n, []).append((w, responder))
         self._asked.add(n)
+        self._skipped.pop(n, None)
         self._n_questions += 1
-        if fresh and self._incremental():
+        if fresh and self._incremental() and self.config.reliability == "trust":
             rng = np.random.default_rng([self.seed, 2, len(self._answers)])
             self._obs = self.observations()
             self._state, _ = pf.absorb_answer(rng, self.spec, self.state, self._obs, n)
+            self._loo_cache = None
         else:
             self.update_model()
+
+    def forget(self, object_id: str) -> None:
+        """Drop every answer about an object (its situation changed): it may be asked again."""
+        n = self._index_of(object_id)
+        self._answers.pop(n, None)
+        self._history.pop(n, None)
+        self._asked.discard(n)
+        self._skipped.pop(n, None)
+        self._skips.pop(n, None)
+        self.update_model()
 
     def _incremental(self) -> bool:
         mode = self.config.update
         return mode == "incremental" or (mode == "auto" and len(self._ids) > REBUILD_MAX_OBJECTS)
 
     def skip(self, object_id: str) -> None:
-        """Mark an object as asked without an answer (\"I don't know\"): no model change."""
-        self._asked.add(self.scene.index_of(object_id))
+        """\"I don't know\": no model change; the object waits ``skip_cooldown`` questions."""
+        n = self._index_of(object_id)
+        self._asked.add(n)
         self._n_questions += 1
+        if n not in self._history:
+            self._skipped[n] = self._n_questions
+            self._skips[n] = self._skips.get(n, 0) + 1
 
     # -- read-out -------------------------------------------------------------------------
     def owner_probabilities(self) -> np.ndarray:

@@ -80,16 +80,12 @@ def _concept_logits_chunk(
         logits = logits + spec.w_attribute * _attribute_term(spec, s, obs, idx, c_a, one_l)
 
     if with_answer:
-        w_a = obs.answers[idx]
-        answered = w_a != NO_ANSWER
-        if np.any(answered):
-            cols = np.where(answered, w_a, 0)
-            own = one_l * obs.counts(idx)[None, :, None]
-            n_w = np.moveaxis(s.n_lw[:, :, cols], 1, 2) - own  # (R, A, L)
-            tot = s.n_lw.sum(axis=2)[:, None, :] - own
-            log_pw = np.log(n_w + h.beta) - np.log(tot + spec.n_words * h.beta)
-            weight = np.where(answered, obs.answer_weight[idx], 0.0)
-            logits = logits + weight[None, :, None] * log_pw
+        answered = np.flatnonzero(obs.answers[idx] != NO_ANSWER)
+        if answered.size:
+            sub = idx[answered]
+            weight = obs.answer_weight[sub]
+            log_pw = answer_log_likelihood(spec, s, obs, sub, one_l[:, answered])
+            logits[:, answered] = logits[:, answered] + weight[None, :, None] * log_pw
     return logits
 
 
@@ -123,6 +119,27 @@ def block_attribute_terms(
     out = np.zeros(terms.shape[:3] + (B,))
     onehot = (blocks[..., None] == np.arange(B)) & valid[..., None]  # (A, M, B)
     return out + np.einsum("ralm,amb->ralb", terms, onehot.astype(float))
+
+
+def answer_log_likelihood(
+    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, one_l: np.ndarray
+) -> np.ndarray:
+    """log Σ_z p(z | l, counts without a) L_a(z) for answered objects, shape (R, A, L).
+
+    With one trusted answer (L_a = onehot) this is log p(w_a | l) without a's own count.
+    """
+    h = spec.hyper
+    W = spec.n_words
+    if obs.evidence is None:
+        w_a = obs.answers[idx]
+        own = one_l * obs.counts(idx)[None, :, None]
+        n_w = np.moveaxis(s.n_lw[:, :, w_a], 1, 2) - own  # (R, A, L)
+        tot = s.n_lw.sum(axis=2)[:, None, :] - own
+        return np.log(n_w + h.beta) - np.log(tot + W * h.beta)
+    counts = _own_answer_counts(spec, s, obs, idx)  # (R, A, L, W)
+    p_z = (counts + h.beta) / (counts.sum(axis=3, keepdims=True) + W * h.beta)
+    with np.errstate(divide="ignore"):
+        return np.log(np.einsum("ralw,aw->ral", p_z, obs.likelihood(idx, W)))
 
 
 def _attribute_term(
@@ -248,7 +265,7 @@ def _own_answer_counts(
 ) -> np.ndarray:
     """Answer counts without object a's own answer, shape (R, A, L, W), for answered a."""
     one_l = (state.C[:, idx][:, :, None] == np.arange(spec.n_concepts)).astype(float)
-    own = np.eye(spec.n_words)[obs.answers[idx]] * obs.counts(idx)[:, None]  # (A, W)
+    own = obs.count_vectors(idx, spec.n_words)  # (A, W)
     return state.n_lw[:, None] - one_l[..., None] * own[None, :, None, :]
 
 
@@ -279,6 +296,25 @@ def answer_predictive(
     return out
 
 
+def loo_answer_predictive(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
+) -> np.ndarray:
+    """P(owner_a = z | everything but a's own answers), per particle, shape (R, A, W).
+
+    What the rest of the evidence says about each object: used to check answers against
+    it (reliability learning, contradictions).
+    """
+    idx = np.asarray(idx, dtype=int)
+    q = concept_posterior(spec, state, obs, idx, with_answer=False)
+    has = obs.answers[idx] != NO_ANSWER
+    out = np.einsum("ral,rlw->raw", q, word_given_concept(spec, state))
+    if np.any(has):
+        sub = np.flatnonzero(has)
+        pw = word_probabilities(spec, _own_answer_counts(spec, state, obs, idx[sub]))
+        out[:, sub] = np.einsum("ral,ralw->raw", q[:, sub], pw)
+    return out
+
+
 def owner_marginals(spec: ModelSpec, state: ParticleState, obs: Observations) -> np.ndarray:
     """P(owner_n = w) = Σ_r ω_r Σ_l p(C_n = l | r) p(w | l, r) for every object, shape (N, W).
 
@@ -293,7 +329,7 @@ def owner_marginals(spec: ModelSpec, state: ParticleState, obs: Observations) ->
     answered = np.flatnonzero(obs.answers != NO_ANSWER)
     if answered.size:
         counts = _own_answer_counts(spec, state, obs, answered)
-        own = np.eye(spec.n_words)[obs.answers[answered]] * obs.counts(answered)[:, None]
+        own = obs.count_vectors(answered, spec.n_words)
         pw_a = word_probabilities(spec, counts + own[None, :, None, :])
         out[answered] = np.einsum("r,ral,ralw->aw", weights, q[:, answered], pw_a)
     return out / out.sum(axis=1, keepdims=True)

@@ -20,7 +20,7 @@ from dataclasses import replace
 import numpy as np
 
 from actowl.filter import NO_ANSWER, ModelSpec, Observations, ParticleState, logsumexp
-from actowl.predictive import _position_term, block_attribute_terms
+from actowl.predictive import _position_term, answer_log_likelihood, block_attribute_terms
 
 GRID = (0.0, 0.1, 0.3, 1.0, 3.0)
 
@@ -49,11 +49,7 @@ def loo_score_terms(
     else:
         t_pos = np.zeros_like(base)
     t_blocks = block_attribute_terms(spec, state, obs, idx, one_l)
-    w_a = obs.answers[idx]
-    own = one_l * obs.counts(idx)[None, :, None]
-    n_w = np.moveaxis(state.n_lw[:, :, w_a], 1, 2) - own
-    tot = state.n_lw.sum(axis=2)[:, None, :] - own
-    log_answer = np.log(n_w + h.beta) - np.log(tot + spec.n_words * h.beta)
+    log_answer = answer_log_likelihood(spec, state, obs, idx, one_l)
     return base, t_pos, t_blocks, log_answer
 
 

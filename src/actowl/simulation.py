@@ -99,20 +99,22 @@ def class_priors(scene: Scene, backend: Any | None = None) -> dict[str, float]:
     return dict(_language(backend).classify(scene.classes, scene.environment))
 
 
-def _make_answerer(
-    scene: Scene, seed: int, user: UserModel, backend: Any | None
-) -> Callable[[str], str | None]:
-    """A function object id -> answer word (None for "I don't know")."""
+Answerer = Callable[[str, tuple[str, ...]], tuple[str | None, str | None]]
+
+
+def _make_answerer(scene: Scene, seed: int, user: UserModel, backend: Any | None) -> Answerer:
+    """A function (object id, people to avoid) -> (answer word or None for "I don't know",
+    responder or None)."""
     truth = scene.ground_truth()
     noisy = user.free_text or user.typo_rate or user.wrong_answer_rate or user.unknown_rate
     if not noisy:
 
-        def oracle(object_id: str) -> str | None:
+        def oracle(object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str | None, str | None]:
             if object_id not in truth:
                 raise SceneError(
                     [f"objects[{object_id}].owner: the simulated user needs a ground truth"]
                 )
-            return truth[object_id]
+            return truth[object_id], None
 
         return oracle
     from actowl.user import SimulatedUser
@@ -126,10 +128,10 @@ def _make_answerer(
         unknown_rate=user.unknown_rate,
     )
 
-    def speak(object_id: str) -> str | None:
-        said = sim.answer(object_id)
+    def speak(object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str | None, str | None]:
+        said = sim.answer(object_id, avoid)
         result = lang.understand("", said.text, said.responder, scene.owners, scene.relations)
-        return None if result.owner == "unknown" else result.owner
+        return (None if result.owner == "unknown" else result.owner), said.responder
 
     return speak
 
@@ -146,6 +148,7 @@ def run_trial(
     backend: Any | None = None,
     confidence: float | None = None,
     record_beliefs: bool = False,
+    reask_budget: float | None = None,
 ) -> TrialResult:
     """Run one simulated session and record every step.
 
@@ -164,6 +167,9 @@ def run_trial(
     record_beliefs : bool
         Keep, per step, (object, most probable owner, its probability, right?) for every
         object with a ground truth — for calibration.
+    reask_budget : float, optional
+        Cap the questions at (1 + reask_budget) × the candidates after step 0 (re-asks of
+        contradicted objects, and of "I don't know", come out of that budget).
     """
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r} (expected one of {', '.join(METHODS)})")
@@ -204,7 +210,11 @@ def run_trial(
         learner.preclassify(priors if priors is not None else class_priors(scene, backend))
     record(0)
     step = 0
-    while max_questions is None or step < max_questions:
+    cap = max_questions
+    if reask_budget is not None:
+        budget = int(np.ceil((1.0 + reask_budget) * len(learner.candidates())))
+        cap = budget if cap is None else min(cap, budget)
+    while cap is None or step < cap:
         if confidence is not None and learner.confident(confidence):
             break
         t0 = time.perf_counter()
@@ -214,12 +224,12 @@ def run_trial(
             break
         ig = learner.information_gain([question.object_id])[question.object_id]
         step += 1
-        word = answer_of(question.object_id)
+        word, responder = answer_of(question.object_id, question.avoid)
         t0 = time.perf_counter()
         if word is None:
             learner.skip(question.object_id)
         else:
-            learner.tell(question.object_id, word)
+            learner.tell(question.object_id, word, responder)
         t_update = time.perf_counter() - t0
         record(
             step,
@@ -272,7 +282,7 @@ def _run_llm_only(
         if max_questions is not None and step > max_questions:
             break
         oid = owned[int(j)]
-        word = answer_of(oid)
+        word, _ = answer_of(oid, ())
         if word is not None:
             answers[oid] = word
         record(step, step, object_id=oid, answer=word)
@@ -314,6 +324,7 @@ def simulate(
     backend: Any | None = None,
     progress: Callable[[int], None] | None = None,
     confidence: float | None = None,
+    reask_budget: float | None = None,
 ) -> tuple[dict[str, Any], list[TrialResult]]:
     """Run ``trials`` seeded trials and summarise them as the ``simulate`` JSON object.
 
@@ -337,6 +348,7 @@ def simulate(
                 user=user,
                 backend=backend,
                 confidence=confidence,
+                reask_budget=reask_budget,
             )
         )
         if progress is not None:

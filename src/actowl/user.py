@@ -157,15 +157,20 @@ class SimulatedUser:
         self.unknown_rate = _check_rate(unknown_rate, "unknown_rate")
         self._truth = scene.ground_truth()
 
-    def _draw(self, object_id: str) -> tuple[str, _Draw]:
-        """All random draws of one answer, always the same number and in the same order."""
+    def _draw(self, object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str, _Draw]:
+        """All random draws of one answer, always the same number and in the same order.
+
+        ``avoid``: responders not to pick (a question asked again goes to another person),
+        unless nobody else is left.
+        """
         self.scene.index_of(object_id)
         truth = self._truth.get(object_id)
         if truth is None:
             raise SceneError([f"objects[{object_id}].owner: no ground truth to answer from"])
         owners = self.scene.owners
         words = self.scene.answer_words
-        responder = owners[int(self.rng.integers(len(owners)))]
+        pool = [o for o in owners if o not in avoid] or list(owners)
+        responder = pool[int(self.rng.integers(len(pool)))]
         u_unknown, u_wrong, u_typo, u_relation = self.rng.random(4)
         wrong_pick = int(self.rng.integers(max(len(words) - 1, 1)))
         typo_kind = int(self.rng.integers(3))
@@ -188,7 +193,7 @@ class SimulatedUser:
         )
         return truth, draw
 
-    def structured(self, object_id: str) -> str:
+    def structured(self, object_id: str, avoid: tuple[str, ...] = ()) -> str:
         """The structured answer: the truth, a wrong owner, or ``unknown``, as noise says.
 
         Takes the same random draws as :meth:`answer`.
@@ -198,10 +203,10 @@ class SimulatedUser:
         SceneError
             If the object has no ground truth (or does not exist).
         """
-        _, draw = self._draw(object_id)
+        _, draw = self._draw(object_id, avoid)
         return draw.said
 
-    def answer(self, object_id: str) -> Utterance:
+    def answer(self, object_id: str, avoid: tuple[str, ...] = ()) -> Utterance:
         """A free-text answer about ``object_id`` from a randomly chosen responder.
 
         Raises
@@ -209,7 +214,7 @@ class SimulatedUser:
         SceneError
             If the object has no ground truth (or does not exist).
         """
-        truth, draw = self._draw(object_id)
+        truth, draw = self._draw(object_id, avoid)
         cls = self.scene.object(object_id).class_.split("/")[0].strip().lower()
         return Utterance(self._text(draw, cls), draw.responder, truth, draw.said)
 
