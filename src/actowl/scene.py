@@ -90,7 +90,7 @@ class SceneObject(_Strict):
     size: str | None = None
     shape: str | None = None
     area: str | None = None
-    owner: str | None = None
+    owner: str | tuple[str, ...] | None = None
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
@@ -118,9 +118,11 @@ class SceneObject(_Strict):
 
     @field_validator("owner")
     @classmethod
-    def _owner(cls, value: str | None) -> str | None:
-        if value is not None and value.strip().lower() == SHARED:
+    def _owner(cls, value: str | tuple[str, ...] | None) -> str | tuple[str, ...] | None:
+        if isinstance(value, str) and value.strip().lower() == SHARED:
             return SHARED
+        if isinstance(value, tuple) and len(value) == 1:
+            return value[0]
         return value
 
     @field_validator("x", "y")
@@ -151,6 +153,7 @@ class Scene(_Strict):
     environment: str
     owners: tuple[str, ...]
     relations: dict[str, dict[str, str]] = Field(default_factory=dict)
+    groups: tuple[tuple[str, ...], ...] = ()
     areas: tuple[Area, ...] = ()
     furniture: tuple[Furniture, ...] = ()
     model: ModelOverrides = Field(default_factory=ModelOverrides)
@@ -168,8 +171,29 @@ class Scene(_Strict):
 
     @property
     def answer_words(self) -> list[str]:
-        """The answer vocabulary: every owner, then ``shared`` (W = U + 1)."""
-        return [*self.owners, SHARED]
+        """The answer vocabulary: every owner, ``shared``, then every group (W = U + 1 + G).
+
+        Groups are those declared in ``groups`` and those a ground-truth ``owner`` list
+        names, each as its label (:meth:`group_label`).
+        """
+        return [*self.owners, SHARED, *self.group_labels]
+
+    def group_label(self, members: Sequence[str]) -> str:
+        """The word for a set of owners: their names in ``owners`` order joined by ``+``."""
+        ordered = [o for o in self.owners if o in set(members)]
+        return "+".join(ordered)
+
+    @property
+    def group_labels(self) -> list[str]:
+        labels = [self.group_label(g) for g in self.groups]
+        labels += [self.group_label(o.owner) for o in self.objects if isinstance(o.owner, tuple)]
+        return list(dict.fromkeys(labels))
+
+    def members(self, word: str) -> tuple[str, ...]:
+        """The owners a word stands for: one owner, a group's members, or () for shared."""
+        if word == SHARED:
+            return ()
+        return tuple(word.split("+"))
 
     def index_of(self, object_id: str) -> int:
         try:
@@ -191,8 +215,12 @@ class Scene(_Strict):
         return None
 
     def ground_truth(self) -> dict[str, str]:
-        """Object id → true owner name or ``shared``, for objects that have one."""
-        return {o.id: o.owner for o in self.objects if o.owner is not None}
+        """Object id → true owner name, group label or ``shared``, for objects that have one."""
+        return {
+            o.id: (self.group_label(o.owner) if isinstance(o.owner, tuple) else o.owner)
+            for o in self.objects
+            if o.owner is not None
+        }
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data, in the scene-file form (``class`` key, no empty optionals)."""
@@ -318,6 +346,11 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                 for word, target in rel.items():
                     if isinstance(target, str) and target not in owner_set:
                         problems.append(f"relations[{who}].{word}: {target!r} is not in owners")
+    groups = data.get("groups")
+    if isinstance(groups, list):
+        for j, group in enumerate(groups):
+            if isinstance(group, list):
+                problems.extend(_group_problems(group, owner_set, f"groups[#{j}]"))
     area_names: set[str] = set()
     areas = data.get("areas")
     if isinstance(areas, list):
@@ -361,6 +394,8 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                 and owner not in owner_set
             ):
                 problems.append(f"{label}.owner: {owner!r} is not in owners (or 'shared')")
+            if isinstance(owner, list):
+                problems.extend(_group_problems(owner, owner_set, f"{label}.owner"))
             area = obj.get("area")
             if isinstance(area, str) and area not in area_names:
                 problems.append(f"{label}.area: {area!r} is not a declared area")
@@ -372,8 +407,41 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
     return problems
 
 
-def normalise_owner(scene: Scene, answer: str) -> str:
-    """Map a structured answer (owner name, any case, or ``shared``) onto the vocabulary."""
+def _group_problems(group: list[Any], owner_set: set[str], where: str) -> list[str]:
+    out = []
+    names = [g for g in group if isinstance(g, str)]
+    for name in names:
+        if name not in owner_set:
+            out.append(f"{where}: {name!r} is not in owners")
+    if len(set(names)) < 2 and len(group) != 1:
+        out.append(f"{where}: a group needs at least two different owners")
+    if owner_set and set(names) == owner_set and len(owner_set) > 1:
+        out.append(f"{where}: a group of every owner is 'shared'")
+    return out
+
+
+def normalise_owner(scene: Scene, answer: str | Sequence[str]) -> str:
+    """Map a structured answer onto the vocabulary.
+
+    Accepts an owner's name (any case), ``shared``, a group's label (``hanako+taro``, in any
+    order) or a list of owners; a group must be one the scene knows (:attr:`Scene.groups` or
+    a ground-truth owner list).
+    """
+    if not isinstance(answer, str):
+        names = [normalise_owner(scene, a) for a in answer]
+        if len(set(names)) == 1:
+            return names[0]
+        answer = "+".join(names)
+    if "+" in answer:
+        parts = [normalise_owner(scene, p) for p in answer.split("+") if p.strip()]
+        label = scene.group_label(parts)
+        if SHARED not in parts and label in scene.group_labels:
+            return label
+        if len(set(parts)) == 1:
+            return parts[0]
+        raise SceneError(
+            [f"answer: {answer!r} is not a group this scene knows (declare it in groups)"]
+        )
     if answer.strip().lower() == SHARED:
         return SHARED
     for owner in scene.owners:
