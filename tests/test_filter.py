@@ -12,7 +12,7 @@ from actowl.model import (
     niw_log_predictive,
 )
 from actowl.predictive import owner_marginals
-from reference import enumerate_posterior
+from reference import enumerate_posterior, log_polya_sequence
 
 H = Hyperparameters()
 
@@ -160,6 +160,14 @@ def loop_table(spec, state, obs, n):
                     p_z = np.exp(categorical_log_predictive(wc, H.beta))
                     like_n = obs.likelihood(np.array([n]), spec.n_words)[0]
                     val += obs.answer_weight[n] * np.log(np.sum(p_z * like_n))
+                if obs.sightings is not None and obs.sightings[n].any():
+                    seen = np.zeros(obs.sightings.shape[1])
+                    for m in in_l:
+                        seen += obs.sightings[m]
+                    val += spec.w_use * (
+                        log_polya_sequence(seen + obs.sightings[n], 1.0)
+                        - log_polya_sequence(seen, 1.0)
+                    )
                 out[r, l, k] = val
     return out
 
@@ -291,7 +299,9 @@ def test_vectorised_table_with_answer_evidence_equals_plain_loop():
     for n in range(5):
         state, _ = pf.step(rng, spec, state, obs, n)
         table = pf.object_table(spec, state, obs, n + 1)
-        np.testing.assert_allclose(table, loop_table(spec, state, obs, n + 1), rtol=1e-10, atol=1e-10)
+        np.testing.assert_allclose(
+            table, loop_table(spec, state, obs, n + 1), rtol=1e-10, atol=1e-10
+        )
     # the statistics hold the normalised evidence as fractional counts
     for r in range(12):
         expected = np.zeros((spec.n_concepts, 3))
@@ -308,4 +318,29 @@ def test_one_hot_evidence_is_the_trusted_answer():
     a, _ = pf.run(np.random.default_rng(5), spec, obs, range(4), 30)
     b, _ = pf.run(np.random.default_rng(5), spec, explicit, range(4), 30)
     np.testing.assert_allclose(a.log_w, b.log_w, rtol=1e-12)
-    np.testing.assert_allclose(owner_marginals(spec, a, obs), owner_marginals(spec, b, explicit), rtol=1e-10)
+    np.testing.assert_allclose(
+        owner_marginals(spec, a, obs), owner_marginals(spec, b, explicit), rtol=1e-10
+    )
+
+
+def test_vectorised_table_with_observed_use_equals_plain_loop():
+    spec, obs, *_ = tiny_problem(seed=14, N=6, L=3, K=2, W=3, D=5, answers=[0, -1, 1, -1, -1, 2])
+    spec = pf.ModelSpec(**{**spec.__dict__, "w_use": 0.7, "n_users": 2})
+    seen = np.array([[2, 0], [1, 0], [0, 3], [0, 0], [1, 1], [0, 1]], dtype=float)
+    from dataclasses import replace
+
+    obs = replace(obs, sightings=seen)
+    rng = np.random.default_rng(4)
+    state = pf.init_state(spec, 10, 6)
+    for n in range(5):
+        state, _ = pf.step(rng, spec, state, obs, n)
+        np.testing.assert_allclose(
+            pf.object_table(spec, state, obs, n + 1),
+            loop_table(spec, state, obs, n + 1),
+            rtol=1e-10,
+            atol=1e-10,
+        )
+    state, _ = pf.step(rng, spec, state, obs, 5)
+    for r in range(10):
+        for l in range(3):
+            np.testing.assert_allclose(state.n_lu[r, l], seen[state.C[r] == l].sum(0))

@@ -227,7 +227,9 @@ def test_lookahead_selector_runs_and_learns(example_scene):
 
 
 def test_reliability_fixed_combines_answers_and_flags_contradictions(example_scene):
-    learner = Learner(example_scene, LearnerConfig(reliability="fixed", reliability_value=0.9), seed=0)
+    learner = Learner(
+        example_scene, LearnerConfig(reliability="fixed", reliability_value=0.9), seed=0
+    )
     learner.tell("cup-1", "hanako", "hanako")
     learner.tell("cup-1", "jiro", "taro")  # a second, contradicting answer is kept, not replaced
     assert learner.answer_history["cup-1"] == [("hanako", "hanako"), ("jiro", "taro")]
@@ -293,3 +295,52 @@ def test_forget_makes_an_object_askable_again(example_scene):
     learner.tell("cup-1", "hanako")
     learner.forget("cup-1")
     assert "cup-1" in learner.candidates() and learner.answers == {}
+
+
+def test_observed_use_pulls_an_object_to_its_users_concept(example_scene):
+    """An object between two owners' areas, seen used by hanako, leans to hanako."""
+    data = example_scene.to_dict()
+    for obj in data["objects"]:
+        obj.pop("area", None)
+    data.pop("areas")
+    data["model"] = {"concepts": 4}
+    data["objects"].append(
+        {
+            "id": "mug-x",
+            "class": "Cup",
+            "x": -3.0,
+            "y": 0.0,
+            "color": "white",
+            "size": "small",
+            "shape": "round",
+            "seen": ["hanako", "hanako", "hanako"],
+        }
+    )
+    for obj in data["objects"]:
+        if obj["owner"] == "hanako" if "owner" in obj else False:
+            obj["seen"] = ["hanako"]
+        elif obj.get("owner") == "jiro":
+            obj["seen"] = ["jiro"]
+    truth = {o["id"]: o["owner"] for o in data["objects"] if "owner" in o}
+    probs = {}
+    for use in (True, False):
+        learner = Learner(load_scene(data), LearnerConfig(use_observations=use), seed=0)
+        for oid in ("cup-1", "book-1", "cup-2", "book-2"):
+            learner.tell(oid, truth[oid])
+        probs[use] = learner.ownership()["mug-x"].probabilities["hanako"]
+    assert probs[True] > probs[False] + 0.1
+
+
+def test_observe_use_validates_and_updates(example_scene):
+    learner = Learner(example_scene, seed=0)
+    learner.observe_use("cup-1", "hanako")
+    assert learner.observations().sightings is not None
+    with pytest.raises(SceneError, match="not an owner"):
+        learner.observe_use("cup-1", "saburo")
+
+
+def test_seen_by_an_unknown_person_is_refused(example_scene):
+    data = example_scene.to_dict()
+    data["objects"][0]["seen"] = ["saburo"]
+    with pytest.raises(SceneError, match=r"objects\[cup-1\]\.seen"):
+        load_scene(data)

@@ -190,3 +190,21 @@ def test_lookahead_selector_needs_utilities(problem):
         np.random.default_rng(0), "lookahead", pred, state.weights(), utilities=np.array([0.1, 0.3])
     )
     assert s.index == 1
+
+
+def test_concept_posterior_with_observed_use_matches_loop(problem):
+    from dataclasses import replace
+
+    spec, obs, state = problem
+    spec = pf.ModelSpec(**{**spec.__dict__, "w_use": 1.3, "n_users": 2})
+    seen = np.random.default_rng(7).integers(0, 3, size=(7, 2)).astype(float)
+    obs = replace(obs, sightings=seen)
+    # rebuild so that the statistics hold the sightings
+    state, _ = pf.run(np.random.default_rng(1), spec, obs, range(7), 25)
+    idx = np.arange(7)
+    q = concept_posterior(spec, state, obs, idx, with_answer=True)
+    for a in idx:
+        t = logsumexp(loop_table(spec, state, obs, a), axis=2)
+        np.testing.assert_allclose(
+            q[:, a], np.exp(t - logsumexp(t, axis=1, keepdims=True)), rtol=1e-9
+        )

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
+from scipy.special import gammaln
 
 from actowl.features import Features
 from actowl.model import (
@@ -81,6 +82,8 @@ class ModelSpec:
         Per-block weights. None (the paper): o_n is one Dirichlet-multinomial over all D
         dimensions with weight ``w_attribute``. Given: each block is its own
         Dirichlet-multinomial (one active dimension at most) with its own weight.
+    w_use : float
+        Weight of observed use (who was seen using an object), a weak modality.
     w_phi : float
         Exponent on log p(i_n | C_n) (1 in the paper; learned weights scale the whole
         position modality, which with fixed areas acts only through this term).
@@ -96,8 +99,10 @@ class ModelSpec:
     w_position: float = 1.0
     w_attribute: float = 1.0
     w_answer: float = 5.0
+    w_use: float = 1.0
     use_position: bool = True
     elimination: float = 0.0
+    n_users: int = 0
     block_of_dim: np.ndarray | None = None
     block_weights: np.ndarray | None = None
     w_phi: float = 1.0
@@ -134,6 +139,8 @@ class Observations:
         L_n(z) = Π_j (ρ_j [z = w_j] + (1 − ρ_j) / W). None: one trusted answer per object,
         L_n = onehot(w_n) (the paper). The answer term is then ω_n log Σ_z p(z | l) L_n(z),
         and the object adds count × L_n / Σ L_n to its concept's word counts.
+    sightings : array of shape (N, U) or None
+        How often each owner was seen using each object (observed use); None: never.
     """
 
     positions: np.ndarray
@@ -144,6 +151,7 @@ class Observations:
     answer_weight: np.ndarray
     answer_count: np.ndarray | None = None
     evidence: np.ndarray | None = None
+    sightings: np.ndarray | None = None
 
     def likelihood(self, idx: np.ndarray, n_words: int) -> np.ndarray:
         """L_a(z) for objects ``idx`` (rows of objects without an answer are meaningless), (A, W)."""
@@ -222,6 +230,7 @@ class ParticleState:
     n_ld : (R, L, D + 1)   attribute tokens per concept; column D is padding, held at 1 − α
     tok_l : (R, L)         attribute tokens per concept
     n_lw : (R, L, W)       answers per concept and word
+    n_lu : (R, L, U)       sightings per concept and user (observed use)
     n_k : (R, K)           objects per component
     sx : (R, K, 2)         Σ x per component
     sxx : (R, K, 2, 2)     Σ x xᵀ per component
@@ -237,6 +246,7 @@ class ParticleState:
     n_ld: np.ndarray
     tok_l: np.ndarray
     n_lw: np.ndarray
+    n_lu: np.ndarray
     n_k: np.ndarray
     sx: np.ndarray
     sxx: np.ndarray
@@ -360,6 +370,7 @@ def init_state(spec: ModelSpec, n_particles: int, n_objects: int) -> ParticleSta
         n_ld=n_ld,
         tok_l=np.zeros((R, L)),
         n_lw=np.zeros((R, L, W)),
+        n_lu=np.zeros((R, L, max(1, spec.n_users))),
         n_k=np.zeros((R, K)),
         sx=np.zeros((R, K, 2)),
         sxx=np.zeros((R, K, 2, 2)),
@@ -440,7 +451,32 @@ def _table(
             with np.errstate(divide="ignore"):
                 log_pw = np.log(p_z @ obs.evidence[n])
         table = table + obs.answer_weight[n] * log_pw[:, :, None]
+    if obs.sightings is not None and spec.w_use != 0.0 and obs.sightings[n].any():
+        table = (
+            table + spec.w_use * sighting_log_predictive(obs.sightings[n], state.n_lu)[:, :, None]
+        )
     return np.asarray(table), (k_fixed if k_fixed >= 0 else None)
+
+
+#: Dirichlet parameter per user of the observed-use modality.
+USE_CONCENTRATION = 1.0
+
+
+def sighting_log_predictive(c: np.ndarray, n_lu: np.ndarray) -> np.ndarray:
+    """log p(the sightings c of one object | sightings n_lu already in each concept).
+
+    The Pólya probability of the sequence of sightings (a Dirichlet-categorical over users
+    with parameter USE_CONCENTRATION, integrated out), shape (..., L) for c (U,) and
+    n_lu (..., L, U).
+    """
+    a = USE_CONCENTRATION
+    total = n_lu.sum(axis=-1)
+    k = c.sum()
+    return (
+        (gammaln(a + n_lu + c) - gammaln(a + n_lu)).sum(axis=-1)
+        - gammaln(a * n_lu.shape[-1] + total + k)
+        + gammaln(a * n_lu.shape[-1] + total)
+    )
 
 
 def block_totals(spec: ModelSpec, n_ld: np.ndarray) -> np.ndarray:
@@ -487,6 +523,8 @@ def _move(
             s.n_lw[rows, l, obs.answers[n]] += sign * obs.count(n)
         else:
             s.n_lw[rows, l, :] += sign * obs.count_vectors(np.array([n]), s.n_lw.shape[2])[0]
+    if obs.sightings is not None and obs.sightings[n].any():
+        s.n_lu[rows, l, :] += sign * obs.sightings[n]
     if spec.use_position:
         x = obs.positions[n]
         s.n_k[rows, k] += sign

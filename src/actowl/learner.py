@@ -81,6 +81,9 @@ class LearnerConfig:
         contradicted object may be asked again. ``learn``: as ``fixed`` with one reliability
         per responder, learned from how their answers agree with the rest (Beta prior with
         mean ``reliability_value`` and the weight of 5 answers).
+    use_observations : bool
+        Use who was seen using an object (the scene's ``seen`` lists and
+        :meth:`Learner.observe_use`) as a weak modality (weight ``use``, default 1).
     reask_limit : int or None
         How many more times a contradicted object may be asked (None: 0 with ``trust``, 2
         otherwise — a second opinion, and a third to break a tie).
@@ -109,6 +112,7 @@ class LearnerConfig:
     sharedness: str = "hard"
     elimination: float | None = None
     reliability: str = "trust"
+    use_observations: bool = True
     reliability_value: float = 0.9
     reask_limit: int | None = None
     skip_cooldown: int = 3
@@ -187,7 +191,7 @@ def make_spec(scene: Scene, features: Features, config: LearnerConfig) -> pf.Mod
     and per-block attribute weights (class, color, size, shape); any block weight, or
     ``weights="auto"``, switches the attributes to one Dirichlet-multinomial per block.
     """
-    weights = {"position": 1.0, "attribute": 1.0, "answer": 5.0}
+    weights = {"position": 1.0, "attribute": 1.0, "answer": 5.0, "use": 1.0}
     if scene.model.weights is not None:
         weights.update(scene.model.weights.model_dump())
     block_given: dict[str, float] = {}
@@ -222,6 +226,8 @@ def make_spec(scene: Scene, features: Features, config: LearnerConfig) -> pf.Mod
         w_position=weights["position"],
         w_attribute=weights["attribute"],
         w_answer=weights["answer"],
+        w_use=weights["use"] if config.use_observations else 0.0,
+        n_users=len(scene.owners),
         use_position=features.use_position,
         elimination=float(config.elimination or 0.0),
         block_of_dim=block_of_dim,
@@ -278,6 +284,11 @@ class Learner:
         self._obs_base = pf.Observations.from_features(
             features, np.full(len(self._ids), pf.NO_ANSWER), np.zeros(len(self._ids))
         )
+        users = {u: j for j, u in enumerate(scene.owners)}
+        self._sightings = np.zeros((len(self._ids), len(scene.owners)))
+        for n, obj in enumerate(scene.objects):
+            for who in obj.seen:
+                self._sightings[n, users[who]] += 1
         self._state: pf.ParticleState | None = None
         self.update_model()
 
@@ -301,8 +312,11 @@ class Learner:
             answers[n], weight[n], count[n] = shared, w_pseudo, c_pseudo
         for n, w in self._answers.items():
             answers[n], weight[n], count[n] = w, self.spec.w_answer, 1.0
+        base = self._obs_base
+        if self._sightings.any():
+            base = replace(base, sightings=self._sightings.copy())
         if self.config.reliability == "trust":
-            return self._obs_base.with_answers(answers, weight, count)
+            return base.with_answers(answers, weight, count)
         W = len(self._words)
         evidence = np.ones((len(self._ids), W))
         for n in self._pseudo:
@@ -314,7 +328,7 @@ class Learner:
                 evidence[n] *= rho * (np.arange(W) == w) + (1.0 - rho) / W
             evidence[n] /= evidence[n].max()
             answers[n] = int(np.argmax(evidence[n]))
-        return self._obs_base.with_answers(answers, weight, count, evidence)
+        return base.with_answers(answers, weight, count, evidence)
 
     def reliability_of(self, responder: str | None) -> float:
         """How likely an answer from ``responder`` is to be right (1 with ``trust``)."""
@@ -670,6 +684,14 @@ class Learner:
             self._loo_cache = None
         else:
             self.update_model()
+
+    def observe_use(self, object_id: str, user: str, count: int = 1) -> None:
+        """Record that ``user`` was seen using an object (observed use) and update the model."""
+        n = self._index_of(object_id)
+        if user not in self.scene.owners:
+            raise SceneError([f"seen: {user!r} is not an owner of this scene"])
+        self._sightings[n, self.scene.owners.index(user)] += count
+        self.update_model()
 
     def forget(self, object_id: str) -> None:
         """Drop every answer about an object (its situation changed): it may be asked again."""

@@ -79,6 +79,9 @@ def _concept_logits_chunk(
     elif spec.n_dims and spec.w_attribute != 0.0:
         logits = logits + spec.w_attribute * _attribute_term(spec, s, obs, idx, c_a, one_l)
 
+    if obs.sightings is not None and spec.w_use != 0.0:
+        logits = logits + spec.w_use * _sighting_term(s, obs, idx, one_l)
+
     if with_answer:
         answered = np.flatnonzero(obs.answers[idx] != NO_ANSWER)
         if answered.size:
@@ -119,6 +122,26 @@ def block_attribute_terms(
     out = np.zeros(terms.shape[:3] + (B,))
     onehot = (blocks[..., None] == np.arange(B)) & valid[..., None]  # (A, M, B)
     return out + np.einsum("ralm,amb->ralb", terms, onehot.astype(float))
+
+
+def _sighting_term(
+    s: ParticleState, obs: Observations, idx: np.ndarray, one_l: np.ndarray
+) -> np.ndarray:
+    """log p(sightings of a | concept l without a), shape (R, A, L)."""
+    from actowl.filter import USE_CONCENTRATION
+
+    assert obs.sightings is not None
+    a = USE_CONCENTRATION
+    c = obs.sightings[idx]  # (A, U)
+    counts = s.n_lu[:, None] - one_l[..., None] * c[None, :, None, :]  # (R, A, L, U)
+    total = counts.sum(axis=3)
+    k = c.sum(axis=1)[None, :, None]
+    U = counts.shape[3]
+    return (
+        (gammaln(a + counts + c[None, :, None, :]) - gammaln(a + counts)).sum(axis=3)
+        - gammaln(a * U + total + k)
+        + gammaln(a * U + total)
+    )
 
 
 def answer_log_likelihood(

@@ -73,6 +73,7 @@ class Weights(_Strict):
     position: float = 1.0
     attribute: float = 1.0
     answer: float = 5.0
+    use: float = 1.0
 
 
 class ModelOverrides(_Strict):
@@ -91,6 +92,7 @@ class SceneObject(_Strict):
     shape: str | None = None
     area: str | None = None
     owner: str | tuple[str, ...] | None = None
+    seen: tuple[str, ...] = ()
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
@@ -396,6 +398,11 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                 problems.append(f"{label}.owner: {owner!r} is not in owners (or 'shared')")
             if isinstance(owner, list):
                 problems.extend(_group_problems(owner, owner_set, f"{label}.owner"))
+            seen = obj.get("seen")
+            if isinstance(seen, list):
+                for who in seen:
+                    if isinstance(who, str) and who not in owner_set:
+                        problems.append(f"{label}.seen: {who!r} is not in owners")
             area = obj.get("area")
             if isinstance(area, str) and area not in area_names:
                 problems.append(f"{label}.area: {area!r} is not a declared area")
