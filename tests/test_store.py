@@ -192,7 +192,7 @@ def test_opens_a_version_1_file_written_by_hand(tmp_path, scene):
     db.commit()
     db.close()
     with Store.open(p) as st:
-        assert st.schema_version == 1 and st.seed == 5
+        assert st.schema_version == SCHEMA_VERSION and st.seed == 5
         assert st.learner().answers == {"cup-1": "hanako"}
 
 

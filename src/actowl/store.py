@@ -5,8 +5,19 @@ A store holds
 * the scene as first written, and its later edits (objects added, moved, removed) as events;
 * the append-only log of every answer given (text, responder, what it was understood as, the
   confidence, the question it answered, the time), every skip and every undo;
-* the configuration (particles, selector, the class priors of the pre-classification) and the
-  seed.
+* the configuration (particles, selector, the class priors of the pre-classification, the
+  staleness rule) and the seed.
+
+Every event has two times: ``time``, when it was committed, and ``seen_at``, when it happened
+(a robot's observation, a person's statement; given by the caller, default the commit time).
+
+Ownership changes over time (docs/robot.md, "Ownership that changes"): an answer stays in
+effect until the object moves to another area or further than ``move_distance`` from where it
+was when answered, until an ``owner_changed`` event ("this is now Jiro's") supersedes it,
+until the object is removed, or (optionally) until it is older than ``max_age_days``. An
+answer out of effect is kept in the log but not replayed, so the object becomes a candidate
+again. :func:`answer_states` computes this as a pure function of scene + log + configuration
+(+ the clock when an age limit is set).
 
 The learner's state is never stored as the truth: :meth:`Store.learner` rebuilds it
 deterministically from scene + log + seed (a :class:`~actowl.learner.Learner` with the same
@@ -29,15 +40,15 @@ import json
 import sqlite3
 import time
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, field
-from datetime import UTC, datetime
+from dataclasses import dataclass, field, replace
+from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from typing import Any
 
 from actowl.scene import SHARED, Scene, SceneError, scene_from_data
 
-#: The schema version this code writes.
-SCHEMA_VERSION = 1
+#: The schema version this code writes (2: events have ``seen_at``; ``owner_changed``).
+SCHEMA_VERSION = 2
 #: Export format name and version (``actowl export``).
 EXPORT_FORMAT = "actowl-store"
 #: How long a writer waits for another process's transaction (milliseconds).
@@ -46,7 +57,14 @@ BUSY_TIMEOUT_MS = 5000
 #: Event kinds of the log.
 ANSWER, SKIP, UNDO = "answer", "skip", "undo"
 OBJECT_ADDED, OBJECT_MOVED, OBJECT_REMOVED = "object_added", "object_moved", "object_removed"
-EVENT_KINDS = (ANSWER, SKIP, UNDO, OBJECT_ADDED, OBJECT_MOVED, OBJECT_REMOVED)
+OWNER_CHANGED = "owner_changed"
+EVENT_KINDS = (ANSWER, SKIP, UNDO, OBJECT_ADDED, OBJECT_MOVED, OBJECT_REMOVED, OWNER_CHANGED)
+#: Default distance (metres) an object may move within its area before its answers are stale.
+MOVE_DISTANCE = 1.5
+#: What happened to an answer (:func:`answer_states`).
+IN_EFFECT, UNDONE, SUPERSEDED, MOVED, AGED, REMOVED = (
+    "in-effect", "undone", "superseded", "moved", "aged", "removed"
+)  # fmt: skip
 #: What an answer event does to the learner: ``tell`` (an owner or shared), ``skip`` ("I don't
 #: know") or ``none`` (not understood; the question is asked again).
 EFFECTS = ("tell", "skip", "none")
@@ -77,6 +95,13 @@ class StoreConfig:
         never depends on a backend that may have changed since.
     backend : str
         Name of the language backend used for questions and answers.
+    forget_moved : bool
+        A move to another area, or further than ``move_distance``, since an object's last
+        answer makes its answers stale (False: answers are trusted wherever the object goes).
+    move_distance : float
+        Metres, see ``forget_moved``.
+    max_age_days : float or None
+        Answers seen longer ago than this are stale (None: answers do not age).
     """
 
     particles: int = 100
@@ -84,6 +109,15 @@ class StoreConfig:
     preclassify: bool = True
     priors: Mapping[str, float] = field(default_factory=dict)
     backend: str = "rules"
+    forget_moved: bool = True
+    move_distance: float = MOVE_DISTANCE
+    max_age_days: float | None = None
+
+    def __post_init__(self) -> None:
+        if not self.move_distance >= 0.0:
+            raise StoreError("move distance must be >= 0 metres")
+        if self.max_age_days is not None and not self.max_age_days > 0.0:
+            raise StoreError("max age must be > 0 days")
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -92,6 +126,9 @@ class StoreConfig:
             "preclassify": self.preclassify,
             "priors": dict(self.priors),
             "backend": self.backend,
+            "forget_moved": self.forget_moved,
+            "move_distance": self.move_distance,
+            "max_age_days": self.max_age_days,
         }
 
     @classmethod
@@ -103,6 +140,11 @@ class StoreConfig:
                 preclassify=bool(data.get("preclassify", True)),
                 priors={str(k): float(v) for k, v in dict(data.get("priors", {})).items()},
                 backend=str(data.get("backend", "rules")),
+                forget_moved=bool(data.get("forget_moved", True)),
+                move_distance=float(data.get("move_distance", MOVE_DISTANCE)),
+                max_age_days=(
+                    None if data.get("max_age_days") is None else float(data["max_age_days"])
+                ),
             )
         except (TypeError, ValueError, AttributeError) as exc:
             raise StoreError(f"store configuration is malformed ({exc})") from None
@@ -123,9 +165,13 @@ class Event:
         Kind-specific fields. ``answer``: text, responder, owner (owner name, ``shared`` or
         ``unknown``), confidence, effect (:data:`EFFECTS`), question, reason. ``skip``:
         question. ``undo``: undoes (the seq undone). ``object_added``: object (scene-file
-        form). ``object_moved``: x, y and optionally area.
+        form) and optionally p_owned (its class's P(owned) when the stored priors lack it).
+        ``object_moved``: x, y and optionally area. ``owner_changed``: owner, responder, text
+        (a new answer that supersedes every earlier one about the object).
     time : str
         ISO 8601 UTC time of the commit.
+    seen_at : str
+        ISO 8601 UTC time the event happened (default: ``time``); the age rule uses it.
     """
 
     seq: int
@@ -133,6 +179,11 @@ class Event:
     object_id: str | None
     data: dict[str, Any]
     time: str
+    seen_at: str = ""
+
+    @property
+    def seen(self) -> str:
+        return self.seen_at or self.time
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -140,6 +191,7 @@ class Event:
             "kind": self.kind,
             "object": self.object_id,
             "time": self.time,
+            "seen_at": self.seen,
             **self.data,
         }
 
@@ -157,8 +209,18 @@ def _migrate_0_to_1(db: sqlite3.Connection) -> None:
         db.execute(statement)
 
 
+def _migrate_1_to_2(db: sqlite3.Connection) -> None:
+    """Version 2: every event has the time it happened (``seen_at``; old events: their commit
+    time)."""
+    db.execute("ALTER TABLE events ADD COLUMN seen_at TEXT NOT NULL DEFAULT ''")
+    db.execute("UPDATE events SET seen_at = time")
+
+
 #: version -> function bringing a file from that version to version + 1 (inside a transaction).
-MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {0: _migrate_0_to_1}
+MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {
+    0: _migrate_0_to_1,
+    1: _migrate_1_to_2,
+}
 
 
 def migrate(db: sqlite3.Connection) -> int:
@@ -190,7 +252,36 @@ def migrate(db: sqlite3.Connection) -> int:
 
 
 def _now() -> str:
-    return datetime.now(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
+    return format_time(datetime.now(UTC))
+
+
+def format_time(when: datetime) -> str:
+    """ISO 8601 UTC with milliseconds and ``Z`` (a naive time is taken as UTC)."""
+    if when.tzinfo is None:
+        when = when.replace(tzinfo=UTC)
+    return when.astimezone(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
+
+
+def parse_time(value: str | datetime) -> datetime:
+    """An ISO 8601 time (``2025-03-01``, ``2025-03-01T09:30:00Z``, ...) as an aware UTC time.
+
+    Raises
+    ------
+    StoreError
+        For text that is not such a time.
+    """
+    if isinstance(value, datetime):
+        when = value
+    else:
+        try:
+            when = datetime.fromisoformat(str(value).strip())
+        except ValueError:
+            raise StoreError(
+                f"seen_at: {value!r} is not an ISO 8601 time (e.g. 2025-03-01T09:30:00Z)"
+            ) from None
+    if when.tzinfo is None:
+        when = when.replace(tzinfo=UTC)
+    return when.astimezone(UTC)
 
 
 def _connect(path: Path) -> sqlite3.Connection:
@@ -330,30 +421,41 @@ class Store:
         """Every event with seq > ``after``, in log order."""
         try:
             rows = self._db.execute(
-                "SELECT seq, kind, object_id, data, time FROM events WHERE seq > ? ORDER BY seq",
+                "SELECT seq, kind, object_id, data, time, seen_at FROM events WHERE seq > ?"
+                " ORDER BY seq",
                 (after,),
             ).fetchall()
         except sqlite3.DatabaseError as exc:
             raise _db_error(self.path, exc) from None
-        return [Event(int(s), k, o, json.loads(d), t) for s, k, o, d, t in rows]
+        return [Event(int(s), k, o, json.loads(d), t, a or t) for s, k, o, d, t, a in rows]
 
     def last_seq(self) -> int:
         row = self._db.execute("SELECT MAX(seq) FROM events").fetchone()
         return int(row[0] or 0)
 
-    def append(self, kind: str, object_id: str | None, data: Mapping[str, Any]) -> Event:
-        """Append one event in its own transaction (committed when this returns)."""
+    def append(
+        self,
+        kind: str,
+        object_id: str | None,
+        data: Mapping[str, Any],
+        seen_at: str | datetime | None = None,
+    ) -> Event:
+        """Append one event in its own transaction (committed when this returns).
+
+        ``seen_at`` is when it happened (default: now, the commit time).
+        """
         if kind not in EVENT_KINDS:
             raise ValueError(f"unknown event kind {kind!r}")
         when = _now()
+        seen = when if seen_at is None else format_time(parse_time(seen_at))
         payload = json.dumps(dict(data), ensure_ascii=False)
         with _transaction(self._db, self.path):
             cur = self._db.execute(
-                "INSERT INTO events (kind, object_id, data, time) VALUES (?, ?, ?, ?)",
-                (kind, object_id, payload, when),
+                "INSERT INTO events (kind, object_id, data, time, seen_at) VALUES (?, ?, ?, ?, ?)",
+                (kind, object_id, payload, when, seen),
             )
             seq = int(cur.lastrowid or 0)
-        return Event(seq, kind, object_id, json.loads(payload), when)
+        return Event(seq, kind, object_id, json.loads(payload), when, seen)
 
     def record_answer(
         self,
@@ -366,6 +468,7 @@ class Store:
         effect: str,
         question: str = "",
         reason: str = "",
+        seen_at: str | datetime | None = None,
     ) -> Event:
         """Log an answer. ``effect`` says what it does to the learner (:data:`EFFECTS`)."""
         scene = self.scene()
@@ -386,42 +489,133 @@ class Store:
                 "question": question,
                 "reason": reason,
             },
+            seen_at,
         )
 
-    def record_skip(self, object_id: str, question: str = "") -> Event:
+    def record_skip(
+        self, object_id: str, question: str = "", seen_at: str | datetime | None = None
+    ) -> Event:
         self.scene().index_of(object_id)
-        return self.append(SKIP, object_id, {"question": question})
+        return self.append(SKIP, object_id, {"question": question}, seen_at)
 
     def record_undo(self) -> Event | None:
-        """Undo the last answer or skip still in effect; None when there is none."""
+        """Undo the last answer, skip or owner change not undone yet; None when there is none."""
         target = undoable(self.events())
         if target is None:
             return None
         return self.append(UNDO, target.object_id, {"undoes": target.seq})
 
     # -- scene edits -------------------------------------------------------------------
-    def add_object(self, obj: Mapping[str, Any]) -> Event:
-        """Log a new object (scene-file form); the scene is re-validated with it."""
+    def add_object(
+        self,
+        obj: Mapping[str, Any],
+        *,
+        p_owned: float | None = None,
+        seen_at: str | datetime | None = None,
+    ) -> Event:
+        """Log a new object (scene-file form); the scene is re-validated with it.
+
+        It has no answers, so it is a candidate (unless its class is pre-classified shared).
+
+        Parameters
+        ----------
+        p_owned : float, optional
+            P(owned) of its class for the pre-classification, recorded with the event when
+            the stored priors have no entry for the class (a class new to the scene).
+        """
         data = dict(obj)
         scene = self.scene()
         if data.get("id") in scene.object_ids:
             raise SceneError([f"objects[{data.get('id')}].id: duplicate id {data.get('id')!r}"])
         scene_from_data({**scene.to_dict(), "objects": [*scene.to_dict()["objects"], data]})
-        return self.append(OBJECT_ADDED, str(data["id"]), {"object": data})
+        payload: dict[str, Any] = {"object": data}
+        if p_owned is not None and str(data.get("class")) not in self.config.priors:
+            if not 0.0 <= float(p_owned) <= 1.0:
+                raise StoreError("p_owned must be in [0, 1]")
+            payload["p_owned"] = round(float(p_owned), 6)
+        return self.append(OBJECT_ADDED, str(data["id"]), payload, seen_at)
 
-    def move_object(self, object_id: str, x: float, y: float, area: str | None = None) -> Event:
-        """Log a move; ``area`` replaces the object's area (None keeps no fixed area)."""
+    def move_object(
+        self,
+        object_id: str,
+        x: float,
+        y: float,
+        area: str | None = None,
+        *,
+        seen_at: str | datetime | None = None,
+    ) -> Event:
+        """Log a move; ``area`` replaces the object's area (None keeps no fixed area).
+
+        A move to another area, or further than ``config.move_distance`` from where the
+        object was when last answered, makes its answers stale (:func:`answer_states`).
+        """
         scene = self.scene()
         scene.index_of(object_id)
         apply_edits(scene, [Event(0, OBJECT_MOVED, object_id, {"x": x, "y": y, "area": area}, "")])
-        return self.append(OBJECT_MOVED, object_id, {"x": float(x), "y": float(y), "area": area})
+        data = {"x": float(x), "y": float(y), "area": area}
+        return self.append(OBJECT_MOVED, object_id, data, seen_at)
 
-    def remove_object(self, object_id: str) -> Event:
+    def remove_object(self, object_id: str, *, seen_at: str | datetime | None = None) -> Event:
+        """Log that an object is gone: it leaves the scene, the questions and resolve."""
         scene = self.scene()
         scene.index_of(object_id)
         if len(scene.objects) == 1:
             raise SceneError(["objects: must list at least one object"])
-        return self.append(OBJECT_REMOVED, object_id, {})
+        return self.append(OBJECT_REMOVED, object_id, {}, seen_at)
+
+    def change_owner(
+        self,
+        object_id: str,
+        owner: str,
+        responder: str | None = None,
+        *,
+        text: str = "",
+        seen_at: str | datetime | None = None,
+    ) -> Event:
+        """Log "this is now Jiro's": a new answer that supersedes every earlier one.
+
+        Raises
+        ------
+        SceneError
+            For an unknown object, owner (not an owner, ``shared`` or a known group) or
+            responder.
+        """
+        from actowl.scene import normalise_owner
+
+        scene = self.scene()
+        scene.index_of(object_id)
+        word = normalise_owner(scene, owner)
+        if responder is not None and responder not in scene.owners:
+            raise SceneError([f"responder: {responder!r} is not in owners"])
+        data = {"owner": word, "responder": responder, "text": text or owner}
+        return self.append(OWNER_CHANGED, object_id, data, seen_at)
+
+    def set_policy(
+        self,
+        *,
+        forget_moved: bool | None = None,
+        move_distance: float | None = None,
+        max_age_days: float | str | None = "keep",
+    ) -> StoreConfig:
+        """Change the staleness rule (configuration, not evidence: the log is untouched).
+
+        ``max_age_days=None`` turns the age rule off; ``"keep"`` leaves it as it is.
+        """
+        changes: dict[str, Any] = {}
+        if forget_moved is not None:
+            changes["forget_moved"] = bool(forget_moved)
+        if move_distance is not None:
+            changes["move_distance"] = float(move_distance)
+        if max_age_days != "keep":
+            changes["max_age_days"] = None if max_age_days is None else float(max_age_days)
+        config = replace(self.config, **changes)
+        with _transaction(self._db, self.path):
+            self._db.execute(
+                "UPDATE meta SET value = ? WHERE key = 'config'",
+                (json.dumps(config.to_json(), ensure_ascii=False),),
+            )
+        self.config = config
+        return config
 
     def scene(self, events: Iterable[Event] | None = None) -> Scene:
         """The current scene: the stored scene with every logged edit applied."""
@@ -429,10 +623,25 @@ class Store:
         return apply_edits(self.base_scene, evs)
 
     # -- the learner -------------------------------------------------------------------
-    def learner(self, events: list[Event] | None = None) -> Any:
-        """Rebuild the learner from scene + log + seed (deterministic)."""
+    def learner(self, events: list[Event] | None = None, now: str | datetime | None = None) -> Any:
+        """Rebuild the learner from scene + log + seed (deterministic).
+
+        ``now`` (default: the clock) matters only with an age limit (``max_age_days``).
+        """
         evs = self.events() if events is None else events
-        return rebuild_learner(self.base_scene, self.config, self.seed, evs)
+        return rebuild_learner(self.base_scene, self.config, self.seed, evs, now=self._now(now))
+
+    def answer_states(
+        self, events: list[Event] | None = None, now: str | datetime | None = None
+    ) -> list[AnswerState]:
+        """What happened to every answer of the log (:func:`answer_states`)."""
+        evs = self.events() if events is None else events
+        return answer_states(self.base_scene, evs, self.config, self._now(now))
+
+    def _now(self, now: str | datetime | None) -> datetime | None:
+        if self.config.max_age_days is None:
+            return None
+        return datetime.now(UTC) if now is None else parse_time(now)
 
     def cached_ownership(self, seq: int) -> dict[str, Any] | None:
         row = self._db.execute("SELECT data FROM posterior_cache WHERE seq = ?", (seq,)).fetchone()
@@ -483,7 +692,7 @@ class Store:
             scene = scene_from_data(data["scene"])
         except SceneError as exc:
             raise StoreError(f"store export: scene: {exc.problems[0]}") from None
-        events: list[tuple[int, str, str | None, str, str]] = []
+        events: list[tuple[int, str, str | None, str, str, str]] = []
         last = 0
         for j, item in enumerate(data["events"]):
             if not isinstance(item, Mapping) or item.get("kind") not in EVENT_KINDS:
@@ -492,21 +701,28 @@ class Store:
             if seq <= last:
                 raise StoreError(f"store export: events[{j}]: seq must increase")
             last = seq
-            rest = {k: v for k, v in item.items() if k not in ("seq", "kind", "object", "time")}
+            skip = ("seq", "kind", "object", "time", "seen_at")
+            rest = {k: v for k, v in item.items() if k not in skip}
+            when = str(item.get("time", ""))
+            seen = item.get("seen_at") or when
+            if seen:
+                parse_time(str(seen))
             events.append(
                 (
                     seq,
                     str(item["kind"]),
                     item.get("object"),
                     json.dumps(rest, ensure_ascii=False),
-                    str(item.get("time", "")),
+                    when,
+                    seen,
                 )
             )
         config = StoreConfig.from_json(data["config"])
         store = cls.create(path, scene, config, int(data["seed"]), force=force)
         with _transaction(store._db, store.path):
             store._db.executemany(
-                "INSERT INTO events (seq, kind, object_id, data, time) VALUES (?, ?, ?, ?, ?)",
+                "INSERT INTO events (seq, kind, object_id, data, time, seen_at)"
+                " VALUES (?, ?, ?, ?, ?, ?)",
                 events,
             )
             if data.get("created"):
@@ -552,33 +768,196 @@ def undone_seqs(events: Iterable[Event]) -> set[int]:
 
 
 def undoable(events: list[Event]) -> Event | None:
-    """The last answer or skip that changed the learner and is not undone yet."""
+    """The last answer, skip or owner change that changed the learner and is not undone yet."""
     undone = undone_seqs(events)
     for e in reversed(events):
         if e.seq in undone:
             continue
-        if e.kind == SKIP or (e.kind == ANSWER and e.data.get("effect") in ("tell", "skip")):
+        if e.kind in (SKIP, OWNER_CHANGED) or (
+            e.kind == ANSWER and e.data.get("effect") in ("tell", "skip")
+        ):
             return e
     return None
 
 
-def effective_answers(events: Iterable[Event], scene: Scene) -> list[tuple[str, str | None]]:
-    """(object id, answer word or None for a skip), in log order, undos and removed objects out.
+@dataclass(frozen=True)
+class AnswerState:
+    """One answer (or skip, or owner change) of the log and whether it is still in effect.
 
-    An object answered twice keeps its latest answer (as :meth:`Learner.tell` does).
+    Attributes
+    ----------
+    seq : int
+    object_id : str
+    word : str or None
+        The owner, ``shared`` or a group label; None for a skip ("I don't know").
+    responder : str or None
+    status : str
+        ``in-effect``; ``undone``; ``superseded`` (a later owner change); ``moved`` (the
+        object moved to another area or further than the move distance since it was
+        answered); ``aged`` (older than the age limit); ``removed`` (the object is gone).
+    replace_old : bool
+        An owner change ("this is now Jiro's").
+    seen_at : str
+    why : str
+        For ``moved``: where to ("the kitchen", or "2.3 m"); for ``aged``: the age in days.
     """
+
+    seq: int
+    object_id: str
+    word: str | None
+    responder: str | None
+    status: str
+    replace_old: bool = False
+    seen_at: str = ""
+    why: str = ""
+
+
+def area_at(scene: Scene, x: float, y: float, area: str | None = None) -> str | None:
+    """The declared area, else the first of the scene's area boxes containing (x, y)."""
+    if area is not None:
+        return area
+    for a in scene.areas:
+        if a.contains(x, y):
+            return a.name
+    return None
+
+
+def _answer_like(e: Event) -> bool:
+    if e.kind in (SKIP, OWNER_CHANGED):
+        return True
+    return e.kind == ANSWER and e.data.get("effect") in ("tell", "skip")
+
+
+def answer_states(
+    scene: Scene,
+    events: Iterable[Event],
+    config: StoreConfig | None = None,
+    now: datetime | None = None,
+) -> list[AnswerState]:
+    """What happened to every answer, skip and owner change of the log, in log order.
+
+    The rule (docs/robot.md, "Ownership that changes"): an answer is in effect until
+
+    * it is undone;
+    * an owner change about the same object comes later (``superseded``);
+    * the object moves, after it, to another area, or further than ``config.move_distance``
+      from where it was when last answered (``moved``; only with ``config.forget_moved``);
+    * the object is removed (``removed``; an object added again under the same id starts
+      afresh);
+    * with ``config.max_age_days`` and ``now``: it was seen longer ago than that (``aged``).
+
+    Parameters
+    ----------
+    scene : Scene
+        The stored scene (before any edit).
+    events : iterable of Event
+        The log, in order.
+    config : StoreConfig, optional
+        The staleness rule (default :class:`StoreConfig`'s).
+    now : datetime, optional
+        The clock for the age rule (ignored without ``max_age_days``).
+    """
+    cfg = config or StoreConfig()
     evs = list(events)
     undone = undone_seqs(evs)
-    ids = set(scene.object_ids)
-    out: list[tuple[str, str | None]] = []
+    where: dict[str, tuple[float, float, str | None]] = {
+        o.id: (o.x, o.y, area_at(scene, o.x, o.y, o.area)) for o in scene.objects
+    }
+    states: list[AnswerState] = []
+    live: dict[str, list[int]] = {}  # object -> indexes into states still in effect
+    anchor: dict[str, tuple[float, float, str | None]] = {}  # where it was when last answered
+
+    def close(oid: str, status: str, why: str = "") -> None:
+        for j in live.pop(oid, []):
+            states[j] = replace(states[j], status=status, why=why)
+        anchor.pop(oid, None)
+
     for e in evs:
-        if e.seq in undone or e.object_id not in ids:
-            continue
-        if e.kind == SKIP or (e.kind == ANSWER and e.data.get("effect") == "skip"):
-            out.append((e.object_id, None))
-        elif e.kind == ANSWER and e.data.get("effect") == "tell":
-            out.append((e.object_id, str(e.data["owner"])))
-    return out
+        oid = e.object_id
+        if _answer_like(e) and oid is not None:
+            if e.kind == OWNER_CHANGED:
+                word: str | None = str(e.data["owner"])
+            elif e.kind == SKIP or e.data.get("effect") == "skip":
+                word = None
+            else:
+                word = str(e.data["owner"])
+            state = AnswerState(
+                e.seq,
+                oid,
+                word,
+                e.data.get("responder"),
+                IN_EFFECT,
+                replace_old=e.kind == OWNER_CHANGED,
+                seen_at=e.seen,
+            )
+            if e.seq in undone:
+                states.append(replace(state, status=UNDONE))
+                continue
+            if oid not in where:
+                states.append(replace(state, status=REMOVED))
+                continue
+            if e.kind == OWNER_CHANGED:
+                close(oid, SUPERSEDED)
+            states.append(state)
+            live.setdefault(oid, []).append(len(states) - 1)
+            anchor[oid] = where[oid]
+        elif e.kind == OBJECT_ADDED and oid is not None:
+            o = e.data["object"]
+            x, y = float(o["x"]), float(o["y"])
+            where[oid] = (x, y, area_at(scene, x, y, o.get("area")))
+        elif e.kind == OBJECT_MOVED and oid in where:
+            x, y = float(e.data["x"]), float(e.data["y"])
+            where[oid] = (x, y, area_at(scene, x, y, e.data.get("area")))
+            if cfg.forget_moved and oid in anchor:
+                why = moved_since(anchor[oid], where[oid], cfg.move_distance)
+                if why:
+                    close(oid, MOVED, why)
+        elif e.kind == OBJECT_REMOVED and oid in where:
+            close(oid, REMOVED)
+            del where[oid]
+    if cfg.max_age_days is not None and now is not None:
+        limit = timedelta(days=cfg.max_age_days)
+        for js in live.values():
+            for j in js:
+                age = now - parse_time(states[j].seen_at)
+                if age > limit:
+                    states[j] = replace(states[j], status=AGED, why=f"{age.days} days")
+    return states
+
+
+def moved_since(
+    before: tuple[float, float, str | None], after: tuple[float, float, str | None], distance: float
+) -> str:
+    """Why a move makes answers stale ("the kitchen", "2.3 m"), or "" when it does not.
+
+    ``before``/``after`` are (x, y, area or None); a change of known area counts, else a
+    straight-line distance above ``distance`` metres.
+    """
+    if before[2] is not None and after[2] is not None and before[2] != after[2]:
+        return "the " + after[2].replace("_", " ")
+    d = float(((after[0] - before[0]) ** 2 + (after[1] - before[1]) ** 2) ** 0.5)
+    if d > distance:
+        return f"{d:.1f} m"
+    return ""
+
+
+def effective_answers(
+    events: Iterable[Event],
+    scene: Scene,
+    config: StoreConfig | None = None,
+    now: datetime | None = None,
+) -> list[tuple[str, str | None]]:
+    """(object id, answer word or None for a skip) still in effect, in log order.
+
+    ``scene`` is the stored scene (before edits); see :func:`answer_states` for the rule.
+    An object answered twice keeps both here (the learner decides: with trusted answers the
+    latest replaces the earlier).
+    """
+    return [
+        (s.object_id, s.word)
+        for s in answer_states(scene, events, config, now)
+        if s.status == IN_EFFECT
+    ]
 
 
 def apply_edits(scene: Scene, events: Iterable[Event]) -> Scene:
@@ -607,11 +986,20 @@ def apply_edits(scene: Scene, events: Iterable[Event]) -> Scene:
     return scene_from_data({**data, "objects": objects})
 
 
-def rebuild_learner(scene: Scene, config: StoreConfig, seed: int, events: list[Event]) -> Any:
+def rebuild_learner(
+    scene: Scene,
+    config: StoreConfig,
+    seed: int,
+    events: list[Event],
+    *,
+    now: datetime | None = None,
+) -> Any:
     """A :class:`~actowl.learner.Learner` in the state the log describes.
 
-    Same seed and configuration, the pre-classification with the stored priors, then
-    ``tell``/``skip`` for every answer still in effect, in log order.
+    Same seed and configuration, the pre-classification with the stored priors (and those
+    recorded with added objects), then ``tell``/``skip`` for every answer still in effect
+    (:func:`answer_states`), in log order; an owner change is told with ``replace_old``.
+    Stale answers are simply not replayed, which is what ``Learner.forget`` would leave.
     """
     from actowl.learner import Learner, LearnerConfig
 
@@ -620,12 +1008,18 @@ def rebuild_learner(scene: Scene, config: StoreConfig, seed: int, events: list[E
         current, LearnerConfig(particles=config.particles, selector=config.selector), seed
     )
     if config.preclassify:
-        learner.preclassify(dict(config.priors))
-    for object_id, word in effective_answers(events, current):
-        if word is None:
-            learner.skip(object_id)
+        priors = dict(config.priors)
+        for e in events:
+            if e.kind == OBJECT_ADDED and "p_owned" in e.data:
+                priors.setdefault(str(e.data["object"].get("class")), float(e.data["p_owned"]))
+        learner.preclassify(priors)
+    for s in answer_states(scene, events, config, now):
+        if s.status != IN_EFFECT:
+            continue
+        if s.word is None:
+            learner.skip(s.object_id)
         else:
-            learner.tell(object_id, word)
+            learner.tell(s.object_id, s.word, s.responder, replace_old=s.replace_old)
     return learner
 
 
