@@ -8,17 +8,23 @@ transaction and says when to stop.
 Stopping rule: the session is finished when no candidate is left, or when every object that is
 not pre-classified as shared has a most probable label (an owner or ``shared``) with probability
 ≥ ``confidence``.
+
+Scene edits (an object added, moved or removed, "this is now Jiro's") go through the session
+too. An object whose answers went stale (it moved to another area, or too far; or they aged)
+is a candidate again, and its question says why: "The red cup moved to the kitchen since
+Taro said it was Taro's. Whose is it now?"
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from typing import Any
 
 from actowl.language.base import UNKNOWN, SceneContext
 from actowl.scene import SHARED, Scene, SceneError, normalise_owner
-from actowl.store import Event, Store
+from actowl.store import AGED, IN_EFFECT, MOVED, AnswerState, Event, Store
 
 #: Default probability the owner of every owned object must reach before the session stops.
 DEFAULT_CONFIDENCE = 0.9
@@ -89,31 +95,67 @@ class Session:
         Used for ``question`` and ``understand`` (see :mod:`actowl.language.base`).
     confidence : float
         The stopping threshold (see the module docstring).
+    clock : callable returning a datetime, optional
+        "Now" for the store's age limit (default: the system clock, UTC).
     """
 
-    def __init__(self, store: Store, backend: Any, confidence: float = DEFAULT_CONFIDENCE):
+    def __init__(
+        self,
+        store: Store,
+        backend: Any,
+        confidence: float = DEFAULT_CONFIDENCE,
+        clock: Callable[[], datetime] | None = None,
+    ):
         if not 0.0 < confidence <= 1.0:
             raise ValueError("confidence must be in (0, 1]")
         self.store = store
         self.backend = backend
         self.confidence = float(confidence)
+        self.clock = clock or (lambda: datetime.now(UTC))
         self._seq = -1
         self._events: list[Event] = []
+        self._states: list[AnswerState] = []
         self._learner: Any = None
         self._pending: Pending | None = None
         self.sync()
 
     # -- state -------------------------------------------------------------------------
     def sync(self) -> bool:
-        """Rebuild the learner if the log has grown since; True when it was rebuilt."""
+        """Rebuild the learner if the log has grown, or answers have aged, since; True when
+        it was rebuilt."""
         last = self.store.last_seq()
+        now = self.clock()
         if last == self._seq:
-            return False
+            if self.store.config.max_age_days is None:
+                return False
+            states = self.store.answer_states(self._events, now)
+            if states == self._states:
+                return False
         self._events = self.store.events()
-        self._learner = self.store.learner(self._events)
+        self._states = self.store.answer_states(self._events, now)
+        self._learner = self.store.learner(self._events, now)
         self._seq = last
         self._pending = None
         return True
+
+    @property
+    def answer_states(self) -> list[AnswerState]:
+        """Every answer of the log and whether it is still in effect (see :mod:`actowl.store`)."""
+        return list(self._states)
+
+    def stale(self) -> dict[str, AnswerState]:
+        """Objects with no answer in effect whose latest answer went stale (moved or aged)."""
+        ids = set(self.scene.object_ids)
+        latest: dict[str, AnswerState] = {}
+        live: set[str] = set()
+        for st in self._states:
+            if st.object_id not in ids:
+                continue
+            if st.status == IN_EFFECT:
+                live.add(st.object_id)
+            elif st.status in (MOVED, AGED):
+                latest[st.object_id] = st
+        return {o: st for o, st in latest.items() if o not in live}
 
     @property
     def learner(self) -> Any:
@@ -165,7 +207,12 @@ class Session:
         q = self._learner.ask()
         if q is None:
             return None
-        text = self.backend.question(q.object_id, SceneContext(self.scene, self.known_owners()))
+        stale = self.stale().get(q.object_id)
+        if stale is not None:
+            text = reask_text(self.scene, q.object_id, stale)
+        else:
+            context = SceneContext(self.scene, self.known_owners())
+            text = self.backend.question(q.object_id, context)
         self._pending = Pending(q.object_id, text, q.utility, q.tied)
         return self._pending
 
@@ -240,6 +287,58 @@ class Session:
         self.sync()
         return event
 
+    # -- scene edits -----------------------------------------------------------------------
+    def add_object(self, obj: Mapping[str, Any], seen_at: str | datetime | None = None) -> Event:
+        """Log a new object (scene-file form); it becomes a candidate.
+
+        A class the stored priors do not know is classified by the language backend now
+        (Prompt 1) and its P(owned) is logged with the event.
+        """
+        self.sync()
+        cls = str(obj.get("class", ""))
+        p_owned = None
+        if cls and cls not in self.store.config.priors:
+            p_owned = float(self.backend.classify([cls], self.scene.environment).get(cls, 1.0))
+        event = self.store.add_object(obj, p_owned=p_owned, seen_at=seen_at)
+        self.sync()
+        return event
+
+    def move_object(
+        self,
+        object_id: str,
+        x: float,
+        y: float,
+        area: str | None = None,
+        seen_at: str | datetime | None = None,
+    ) -> Event:
+        """Log a move (its answers go stale when it changed area or moved far)."""
+        self.sync()
+        event = self.store.move_object(object_id, x, y, area, seen_at=seen_at)
+        self.sync()
+        return event
+
+    def remove_object(self, object_id: str, seen_at: str | datetime | None = None) -> Event:
+        """Log that an object is gone (out of the questions, the table and resolve)."""
+        self.sync()
+        event = self.store.remove_object(object_id, seen_at=seen_at)
+        self.sync()
+        return event
+
+    def change_owner(
+        self,
+        object_id: str,
+        owner: str,
+        responder: str | None = None,
+        text: str = "",
+        seen_at: str | datetime | None = None,
+    ) -> Event:
+        """Log "this is now Jiro's": it supersedes every earlier answer about the object."""
+        self.sync()
+        who = self._responder(responder)
+        event = self.store.change_owner(object_id, owner, who, text=text, seen_at=seen_at)
+        self.sync()
+        return event
+
     def _responder(self, responder: str | None) -> str | None:
         if responder is None:
             return None
@@ -261,3 +360,45 @@ def belief_rows(scene: Scene, beliefs: Mapping[str, Any]) -> list[dict[str, Any]
         }
         for o in scene.objects
     ]
+
+
+def describe(scene: Scene, object_id: str) -> str:
+    """\"the red cup\": the colour and the class, lower case."""
+    obj = scene.object(object_id)
+    words = [obj.color] if obj.color else []
+    return "the " + " ".join([*words, obj.class_.lower()])
+
+
+def owner_phrase(word: str | None) -> str:
+    """How to say an answer word: "Taro's", "shared", "Taro and Hanako's"."""
+    if word is None:
+        return "unknown"
+    if word == SHARED:
+        return "shared"
+    names = [w.capitalize() for w in word.split("+")]
+    if len(names) == 1:
+        return f"{names[0]}'s"
+    return ", ".join(names[:-1]) + f" and {names[-1]}'s"
+
+
+def reask_text(scene: Scene, object_id: str, state: AnswerState) -> str:
+    """The question for an object whose answer went stale, saying why.
+
+    Examples
+    --------
+    "The red cup moved to the kitchen since Taro said it was Taro's. Whose is it now?"
+    """
+    what = describe(scene, object_id)
+    said = (
+        f"{state.responder.capitalize()} said it was {owner_phrase(state.word)}"
+        if state.responder
+        else f"it was said to be {owner_phrase(state.word)}"
+    )
+    if state.word is None:
+        said = "it was last asked about"
+    if state.status == MOVED:
+        where = f"to {state.why}" if state.why.startswith("the ") else state.why
+        head = f"{what[0].upper()}{what[1:]} moved {where} since {said}."
+    else:
+        head = f"It is {state.why} since {said} (about {what})."
+    return f"{head} Whose is it now?"
