@@ -1,4 +1,5 @@
-"""The commands built on the persistent store: ask, resolve, serve, export, import, plot.
+"""The commands built on the persistent store: ask, resolve, serve, export, import, plot, and
+``edit`` (add, move, remove an object; "this is now Jiro's"; the staleness policy).
 
 They are registered on the ``actowl`` application by :func:`register`.
 """
@@ -103,17 +104,22 @@ def open_store(
 
 
 def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
-    """The current scene and ownership beliefs (from the cache when the log has not moved)."""
+    """The current scene and ownership beliefs (from the cache when neither the log nor the
+    set of answers in effect has changed)."""
+    from datetime import UTC, datetime
+
+    from actowl.store import IN_EFFECT, ownership_json
+
     events = store.events()
     seq = events[-1].seq if events else 0
     scene = store.scene(events)
+    now = datetime.now(UTC)
+    in_effect = [s.seq for s in store.answer_states(events, now) if s.status == IN_EFFECT]
     cached = store.cached_ownership(seq)
-    if cached is not None:
+    if cached is not None and cached.get("in_effect", in_effect) == in_effect:
         return scene, {o["id"]: o["probabilities"] for o in cached["objects"]}
-    from actowl.store import ownership_json
-
-    data = ownership_json(store.learner(events))
-    store.cache_ownership(seq, data)
+    data = ownership_json(store.learner(events, now))
+    store.cache_ownership(seq, {**data, "in_effect": in_effect})
     return scene, {o["id"]: o["probabilities"] for o in data["objects"]}
 
 
@@ -230,6 +236,7 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
 # ------------------------------------------------------------------------------------------
 def register(app: typer.Typer) -> None:
     """Add the store commands to the ``actowl`` application."""
+    register_edit(app)
 
     @app.command()
     @_errors
@@ -245,20 +252,30 @@ def register(app: typer.Typer) -> None:
         seed: int | None = typer.Option(None, help="Seed of a new store (default 0)."),
         particles: int | None = typer.Option(None, min=1, help="Particles R of a new store."),
         backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+        max_age_days: float | None = typer.Option(
+            None,
+            "--max-age-days",
+            help="Treat answers older than this as stale and ask again (stored; 0 turns it off).",
+        ),
     ) -> None:
         """Ask the best next question, read free-text answers, and learn who owns what.
 
         Type skip, undo or stop at any question. Without a terminal it reads one answer per
-        line from stdin (end of input stops cleanly).
+        line from stdin (end of input stops cleanly). An object that moved to another area
+        since it was answered is asked about again.
         """
         from actowl.cli import _backend
         from actowl.session import Session
 
         if confidence <= 0.0:
             raise _usage("--confidence must be greater than 0")
+        if max_age_days is not None and max_age_days < 0:
+            raise _usage("--max-age-days must be >= 0 (0 turns the age limit off)")
         lang = _backend(backend)
         store = open_store(db, scene, seed=seed, particles=particles, backend=lang)
         try:
+            if max_age_days is not None:
+                store.set_policy(max_age_days=max_age_days or None)
             session = Session(store, lang, confidence)
             responder = None
             if as_ is not None:
@@ -411,6 +428,163 @@ def register(app: typer.Typer) -> None:
         except OSError as exc:
             raise _usage(f"{out_}: cannot write ({exc.strerror or exc})") from None
         sys.stderr.write(f"actowl: wrote {out_}\n")
+
+
+def _at(value: str | None) -> Any:
+    from actowl.store import parse_time
+
+    return None if value is None else parse_time(value)
+
+
+def _stale_note(session: Any, object_id: str) -> str:
+    st = session.stale().get(object_id)
+    if st is None:
+        return ""
+    return f" Its earlier answers are stale ({st.status}: {st.why}); it will be asked again."
+
+
+def register_edit(app: typer.Typer) -> None:
+    """``actowl edit add|move|remove|owner|policy``: scene edits and ownership changes."""
+    edit = typer.Typer(
+        help="Change the stored scene: objects added, moved or removed, and new owners.",
+        no_args_is_help=True,
+    )
+    app.add_typer(edit, name="edit")
+    at_help = "When it happened (ISO 8601, e.g. 2025-03-01T09:30Z; default now)."
+
+    def session_for(db: str, backend: str = "rules") -> Any:
+        from actowl.cli import _backend
+        from actowl.session import Session
+
+        store = open_store(db, None, create=False)
+        return Session(store, _backend(backend))
+
+    def report(session: Any, event: Any, as_json: bool, message: str) -> None:
+        if as_json:
+            print_json(event.to_json())
+        else:
+            out.print(f"Event {event.seq}: {message}", highlight=False, soft_wrap=True)
+
+    @edit.command("add")
+    @_errors
+    def edit_add(
+        object_id: str = typer.Argument(..., help="The new object's id (unique)."),
+        db: str = typer.Option(..., "--db", help="The store."),
+        class_: str = typer.Option(..., "--class", help="Its class, e.g. Cup."),
+        x: float = typer.Option(..., help="Position x (metres)."),
+        y: float = typer.Option(..., help="Position y (metres)."),
+        color: str | None = typer.Option(None, help="red blue yellow green black white"),
+        size: str | None = typer.Option(None, help="large medium small"),
+        shape: str | None = typer.Option(None, help="round square triangle"),
+        area: str | None = typer.Option(None, help="The area it is in (fixes i_n)."),
+        at: str | None = typer.Option(None, "--at", help=at_help),
+        backend: str = typer.Option("rules", help="Language backend for a new class."),
+        as_json: bool = typer.Option(False, "--json", help="Print the logged event."),
+    ) -> None:
+        """A new object appeared: it becomes a candidate for questions."""
+        obj = {"id": object_id, "class": class_, "x": x, "y": y}
+        for key, value in (("color", color), ("size", size), ("shape", shape), ("area", area)):
+            if value is not None:
+                obj[key] = value
+        session = session_for(db, backend)
+        try:
+            event = session.add_object(obj, _at(at))
+            report(session, event, as_json, f"added {object_id} ({class_}).")
+        finally:
+            session.store.close()
+
+    @edit.command("move")
+    @_errors
+    def edit_move(
+        object_id: str = typer.Argument(..., help="The object."),
+        db: str = typer.Option(..., "--db", help="The store."),
+        x: float = typer.Option(..., help="New position x (metres)."),
+        y: float = typer.Option(..., help="New position y (metres)."),
+        area: str | None = typer.Option(None, help="The area it is in now."),
+        at: str | None = typer.Option(None, "--at", help=at_help),
+        as_json: bool = typer.Option(False, "--json", help="Print the logged event."),
+    ) -> None:
+        """An object moved. A move to another area (or far) makes its answers stale."""
+        session = session_for(db)
+        try:
+            event = session.move_object(object_id, x, y, area, _at(at))
+            where = f" to {area}" if area else ""
+            note = _stale_note(session, object_id)
+            report(session, event, as_json, f"moved {object_id}{where} ({x:g}, {y:g}).{note}")
+        finally:
+            session.store.close()
+
+    @edit.command("remove")
+    @_errors
+    def edit_remove(
+        object_id: str = typer.Argument(..., help="The object that is gone."),
+        db: str = typer.Option(..., "--db", help="The store."),
+        at: str | None = typer.Option(None, "--at", help=at_help),
+        as_json: bool = typer.Option(False, "--json", help="Print the logged event."),
+    ) -> None:
+        """An object is gone: out of the questions, the ownership table and resolve."""
+        session = session_for(db)
+        try:
+            event = session.remove_object(object_id, _at(at))
+            report(session, event, as_json, f"removed {object_id}.")
+        finally:
+            session.store.close()
+
+    @edit.command("owner")
+    @_errors
+    def edit_owner(
+        object_id: str = typer.Argument(..., help="The object."),
+        owner: str = typer.Argument(..., help="Its owner now: a name, 'shared' or a group."),
+        db: str = typer.Option(..., "--db", help="The store."),
+        by: str | None = typer.Option(None, "--by", help="Who says so (an owner)."),
+        at: str | None = typer.Option(None, "--at", help=at_help),
+        as_json: bool = typer.Option(False, "--json", help="Print the logged event."),
+    ) -> None:
+        """\"This is now Jiro's\": supersedes every earlier answer about the object."""
+        word = owner.strip()
+        if word.lower().endswith("'s"):
+            word = word[:-2]
+        session = session_for(db)
+        try:
+            event = session.change_owner(object_id, word, by, owner, _at(at))
+            report(session, event, as_json, f"{object_id} is now {event.data['owner']}'s.")
+        finally:
+            session.store.close()
+
+    @edit.command("policy")
+    @_errors
+    def edit_policy(
+        db: str = typer.Option(..., "--db", help="The store."),
+        max_age_days: float | None = typer.Option(
+            None, "--max-age-days", help="Answers older than this are stale (0: no limit)."
+        ),
+        move_distance: float | None = typer.Option(
+            None, "--move-distance", help="Metres a move within an area may be (default 1.5)."
+        ),
+        forget_moved: bool | None = typer.Option(
+            None, "--forget-moved/--keep-moved", help="Whether moves make answers stale."
+        ),
+    ) -> None:
+        """Show or change when answers go stale (the log itself is never changed)."""
+        if max_age_days is not None and max_age_days < 0:
+            raise _usage("--max-age-days must be >= 0 (0 turns the age limit off)")
+        if move_distance is not None and move_distance < 0:
+            raise _usage("--move-distance must be >= 0")
+        store = open_store(db, None, create=False)
+        try:
+            cfg = store.set_policy(
+                forget_moved=forget_moved,
+                move_distance=move_distance,
+                max_age_days="keep" if max_age_days is None else (max_age_days or None),
+            )
+        finally:
+            store.close()
+        age = "none" if cfg.max_age_days is None else f"{cfg.max_age_days:g} days"
+        moves = f"forget after a move to another area or > {cfg.move_distance:g} m"
+        out.print(
+            f"moves: {moves if cfg.forget_moved else 'keep answers'}; max age: {age}",
+            highlight=False,
+        )
 
 
 def is_loopback(host: str) -> bool:

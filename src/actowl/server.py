@@ -11,6 +11,11 @@ POST     /api/undo           undo the last answer or skip
 GET      /api/ownership      every object's owner probabilities
 POST     /api/resolve        ``{speaker, text, answers?}`` → the object an instruction means
 GET      /api/log            the answer log (every event)
+GET      /api/answers        every answer and whether it is still in effect (or stale, why)
+POST     /api/objects        a new object (scene-file form, optional ``seen_at``)
+PATCH    /api/objects/{id}   it moved: ``{x, y, area?, seen_at?}``
+DELETE   /api/objects/{id}   it is gone
+POST     /api/objects/{id}/owner  "this is now Jiro's": ``{owner, responder?, seen_at?}``
 GET      /                   the map page (``static/``; no build step, nothing fetched)
 GET      /openapi.json       the OpenAPI schema
 GET      /docs               an offline endpoint list made from the schema
@@ -19,8 +24,9 @@ GET      /docs               an offline endpoint list made from the schema
 FastAPI's own ``/docs`` and ``/redoc`` pages load their scripts from a CDN, so they are
 turned off; ``/docs`` here is a self-contained page generated from ``/openapi.json``.
 
-Status codes: 404 unknown object, 422 a bad answer (an owner not in the scene, an unknown
-responder, a malformed body), 401 a missing or wrong token, 503 the store is busy.
+Status codes: 404 unknown object, 409 an object id already in use (or nothing to undo), 422
+a bad answer or edit (an owner not in the scene, an unknown responder or area, a malformed
+body), 401 a missing or wrong token, 503 the store is busy.
 
 With a token every request must carry it, as ``Authorization: Bearer T`` or ``?token=T``.
 """
@@ -32,8 +38,9 @@ import html
 import socket
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from datetime import datetime
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -42,7 +49,7 @@ from urllib.parse import quote
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from actowl.mapplot import owner_colors
@@ -50,6 +57,8 @@ from actowl.resolve import DEFAULT_THRESHOLD, clarify, resolve_instruction
 from actowl.scene import SceneError
 from actowl.session import DEFAULT_CONFIDENCE, Session
 from actowl.store import Store, StoreBusy, StoreError, ownership_json
+
+SEEN_AT = "When it happened (ISO 8601; default: now). The age limit counts from it."
 
 
 class ApiError(Exception):
@@ -72,6 +81,40 @@ class AnswerIn(BaseModel):
 
 class ObjectIn(BaseModel):
     object: str
+
+
+class ObjectNew(BaseModel):
+    """A new object, in the scene-file form."""
+
+    model_config = ConfigDict(populate_by_name=True)
+
+    id: str
+    class_: str = Field(..., alias="class", description="Its class, e.g. Cup.")
+    x: float
+    y: float
+    color: str | None = None
+    size: str | None = None
+    shape: str | None = None
+    area: str | None = None
+    seen_at: datetime | None = Field(None, description=SEEN_AT)
+
+
+class ObjectMove(BaseModel):
+    """Where an object is now."""
+
+    x: float
+    y: float
+    area: str | None = Field(None, description="Its area now (None: found from the boxes).")
+    seen_at: datetime | None = Field(None, description=SEEN_AT)
+
+
+class OwnerChange(BaseModel):
+    """\"This is now Jiro's\"."""
+
+    owner: str = Field(..., description="An owner's name, 'shared' or a group label.")
+    responder: str | None = Field(None, description="Who says so (an owner).")
+    text: str = Field("", description="What was said, for the log.")
+    seen_at: datetime | None = Field(None, description=SEEN_AT)
 
 
 class ResolveIn(BaseModel):
@@ -336,6 +379,91 @@ def create_app(
     def get_log() -> dict[str, Any]:
         """Every event of the log, oldest first."""
         return locked(lambda: {"events": [e.to_json() for e in session.events]})
+
+    @app.get("/api/answers", summary="Which answers are in effect")
+    def get_answers() -> dict[str, Any]:
+        """Every answer, skip and owner change with its status: in-effect, undone,
+        superseded, moved, aged or removed (and why, for moved and aged)."""
+
+        def run() -> dict[str, Any]:
+            rows = [
+                {"seq": a.seq, "object": a.object_id, "owner": a.word, "responder": a.responder,
+                 "status": a.status, "why": a.why, "seen_at": a.seen_at}
+                for a in session.answer_states
+            ]  # fmt: skip
+            return {"answers": rows, "stale": sorted(session.stale())}
+
+        return locked(run)
+
+    # -- scene edits -------------------------------------------------------------------
+    def edit_reply(event: Any) -> dict[str, Any]:
+        stale = session.stale().get(event.object_id)
+        return {
+            "seq": event.seq,
+            "event": event.to_json(),
+            "stale": None if stale is None else {"status": stale.status, "why": stale.why},
+            "ownership": ownership_data()["objects"],
+            "question": question_data(),
+        }
+
+    def edit(func: Callable[[], Any]) -> dict[str, Any]:
+        def run() -> dict[str, Any]:
+            try:
+                return edit_reply(func())
+            except SceneError as exc:
+                raise ApiError(422, "; ".join(exc.problems)) from None
+            except StoreBusy:
+                raise
+            except StoreError as exc:
+                raise ApiError(422, str(exc)) from None
+
+        return locked(run)
+
+    @app.post("/api/objects", summary="Add an object", status_code=201)
+    def post_object(body: ObjectNew) -> dict[str, Any]:
+        """A new object appeared (scene-file form); it becomes a candidate for questions."""
+        obj = body.model_dump(by_alias=True, exclude_none=True, exclude={"seen_at"})
+
+        def run() -> Any:
+            if body.id in session.scene.object_ids:
+                raise ApiError(409, f"an object {body.id!r} exists already")
+            return session.add_object(obj, body.seen_at)
+
+        return edit(run)
+
+    @app.patch("/api/objects/{object_id}", summary="Move an object")
+    def patch_object(object_id: str, body: ObjectMove) -> dict[str, Any]:
+        """It moved. A move to another area, or further than the store's move distance,
+        makes its answers stale and it is asked about again."""
+
+        def run() -> Any:
+            check_object(object_id)
+            return session.move_object(object_id, body.x, body.y, body.area, body.seen_at)
+
+        return edit(run)
+
+    @app.delete("/api/objects/{object_id}", summary="Remove an object")
+    def delete_object(object_id: str, seen_at: datetime | None = None) -> dict[str, Any]:
+        """It is gone: out of the questions, the ownership table and resolve."""
+
+        def run() -> Any:
+            check_object(object_id)
+            return session.remove_object(object_id, seen_at)
+
+        return edit(run)
+
+    @app.post("/api/objects/{object_id}/owner", summary="Change an object's owner")
+    def post_owner(object_id: str, body: OwnerChange) -> dict[str, Any]:
+        """\"This is now Jiro's\": a new answer that supersedes every earlier one."""
+
+        def run() -> Any:
+            check_object(object_id)
+            check_person(body.responder, "responder")
+            return session.change_owner(
+                object_id, body.owner, body.responder, body.text, body.seen_at
+            )
+
+        return edit(run)
 
     return app
 
