@@ -273,6 +273,7 @@ def test_corpus_all_right(rules):
             case["responder"],
             scene["owners"],
             scene.get("relations") or {},
+            tuple(case.get("groups", scene.get("groups", ()))),
         )
         if result.owner != case["expected"]:
             wrong.append((case["answer"][:60], case["responder"], result.owner, case["expected"]))

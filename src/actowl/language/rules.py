@@ -9,8 +9,9 @@ language model:
   area, the nearest furniture within :data:`FURNITURE_NEAR_DISTANCE` and an object with a known
   owner within :data:`KNOWN_OWNER_DISTANCE`. Never coordinates or numbers of metres.
 * :meth:`RulesBackend.understand` — a rule-based parser of free-text answers: owner names
-  (with typos), first person, family relations, shared phrasings, negation, "I don't know",
-  and hostile inputs (quoted speech and instructions to the system are not evidence).
+  (with typos), first person, family relations, shared phrasings, groups of owners ("Taro's
+  and Hanako's", "the kids share it", "ours"), negation, "I don't know", and hostile inputs
+  (quoted speech and instructions to the system are not evidence).
 * :meth:`RulesBackend.predict_all` — the LLM-only heuristic (see its docstring).
 
 Everything is deterministic: the same inputs always give the same outputs.
@@ -38,6 +39,7 @@ from actowl.language.base import (
     UNKNOWN,
     Interpretation,
     SceneContext,
+    group_members,
     validate_interpretation,
 )
 from actowl.scene import SHARED, Scene, SceneError, SceneObject, normalise_owner
@@ -72,8 +74,11 @@ CORRECTION_FACTOR = 0.9
 INJECTION_FACTOR = 0.8
 #: Factor when the only evidence is what someone else said ("Taro thinks it's Jiro's").
 REPORTED_FACTOR = 0.7
-#: Confidence of "shared" read from two or more owners together ("Taro and Jiro share it").
+#: Confidence of "shared" read from two or more owners together ("Taro and Jiro share it"),
+#: and of a group so read.
 CONFIDENCE_JOINT = 0.8
+#: Confidence of a group reached through a plural relation ("the kids'") or "ours".
+CONFIDENCE_GROUP = 0.9
 
 SURFACE_CATEGORIES = frozenset(
     {
@@ -316,6 +321,22 @@ RELATION_SYNONYMS: dict[str, str] = {
     **dict.fromkeys(["kohai", "kouhai"], "kohai"),
 }  # fmt: skip
 
+#: Plural relation words and the relations they gather ("my parents'" → father + mother).
+PLURAL_RELATIONS: dict[str, tuple[str, ...]] = {
+    **dict.fromkeys(["kids", "children", "childrens", "kiddos"], ("son", "daughter")),
+    "sons": ("son",),
+    "daughters": ("daughter",),
+    "boys": ("son",),
+    "girls": ("daughter",),
+    "brothers": ("brother",),
+    "sisters": ("sister",),
+    "siblings": ("brother", "sister"),
+    **dict.fromkeys(["parents", "folks"], ("father", "mother")),
+    "grandparents": ("grandfather", "grandmother"),
+}
+#: Plural words read only after a determiner ("the boys'", not "boys").
+_PLURAL_NEEDS_DETERMINER = frozenset({"boys", "girls", "folks"})
+
 _REL_MODIFIERS = (
     r"(?:(?:older|elder|younger|little|big|baby|kid|twin|step|half|eldest|youngest|oldest|"
     r"dear|dearest|lovely)\s+)*"
@@ -351,9 +372,21 @@ _SELF_REPORTERS = frozenset({"i", "d", "we", "m"})
 _DEFERRAL = re.compile(
     r"\b(?:ask|asking|check\s+with|talk\s+to|according\s+to|ask\s+about)\s+([^\W\d_]+)"
 )
+#: First-person plural ownership: the responder's group when exactly one declared group
+#: contains them, else shared (the paper's reading).
+_OURS = re.compile(
+    r"\bours\b|\bour\b|\bwe\s+(?:both|two)\b|\bboth\s+of\s+us\b|\bthe\s+two\s+of\s+us\b"
+    r"|\bwe\s+share\b|\bwe\s+(?:use|own|have)\s+it\s+together\b"
+)
+#: Phrases that say "everyone": with them "ours" is shared even for a group member.
+_EVERYONE = re.compile(
+    r"\beveryone|\beverybody|\ball\s+of\s+us\b|\bwe\s+all\b|\beach\s+of\s+us\b|\bfamily"
+    r"|\bhousehold|\bnobody|\bno[\s-]one\b|\bwhoever\b|\bcommunal\b|\bpublic\b"
+    r"|\bin\s+particular\b|\bwhole\b|\bcommon\b"
+)
 _SHARED_PATTERNS = [
-    r"\bours\b", r"\bour\b", r"\beveryone'?s?\b", r"\beverybody'?s?\b", r"\ball\s+of\s+us\b",
-    r"\bwe\s+(?:all|both)\b", r"\bwe\s+share\b", r"\bshared\b", r"\bshares?\b", r"\bsharing\b",
+    r"\beveryone'?s?\b", r"\beverybody'?s?\b", r"\ball\s+of\s+us\b",
+    r"\bwe\s+all\b", r"\bshared\b", r"\bshares?\b", r"\bsharing\b",
     r"\bcommunal\b", r"\bin\s+common\b", r"\bcommon\b", r"\bpublic\b", r"\bjointly\b",
     r"\btogether\b",
     r"\bnobody'?s?(?:\s+in\s+particular)?\b", r"\bno[\s-]one'?s?(?:\s+in\s+particular)?\b",
@@ -395,7 +428,11 @@ _HEDGE = re.compile(
     r"i'd\s+say|might\s+be|could\s+be|must\s+be|i\s+assume|presumably)\b"
 )
 _JOINT = re.compile(r"\band\b|&|\bboth\b|\btogether\b|\bshare")
-_SELF = re.compile(r"\b(?:i|me|we|mine|my)\b")
+# The responder among several owners: "Hanako and I", "me and Jiro", "mine and Jiro's", "we".
+_SELF = re.compile(
+    r"\b(?:and|&)\s+(?:i|me|myself)\b|\b(?:i|me)\s+(?:and|&)\s|\bwe\b|\bus\b|\bmine\b|\bmyself\b"
+)
+_AND_LEAD = re.compile(r"^\s*(?:and|&|plus)\b")
 _OR = re.compile(r"\bor\b|\beither\b")
 # Imperatives and role-play aimed at the system: an instruction, not evidence.
 _INJECTION = re.compile(
@@ -452,7 +489,7 @@ STOPWORDS = frozenset(
 
 @dataclass(frozen=True)
 class _Evidence:
-    label: str | None  # owner name, SHARED, or None (could not be resolved)
+    label: str | None  # owner name, SHARED, a set of owners "a+b", or None (unresolved)
     confidence: float
     start: int
     end: int
@@ -460,6 +497,7 @@ class _Evidence:
     clause: int
     correction: bool
     reported: bool = False
+    kind: str = "owner"  # owner | shared | ours | set
 
 
 @dataclass(frozen=True)
@@ -647,8 +685,9 @@ class RulesBackend:
         responder: str | None,
         owners: Sequence[str],
         relations: Mapping[str, Mapping[str, str]],
+        groups: Sequence[str] = (),
     ) -> Interpretation:
-        """Map a free-text answer to an owner in ``owners``, ``shared`` or ``unknown``.
+        """Map a free-text answer to an owner in ``owners``, ``shared``, a group or ``unknown``.
 
         The question is not read for evidence (names in it were written by the robot).
         Rules, in order: answers over :data:`MAX_ANSWER_CHARS` characters are not read; text
@@ -660,20 +699,35 @@ class RulesBackend:
         person (→ ``responder``), exact owner names, then owner names within
         :func:`max_name_edits` typos. A negation applies to the next piece of evidence in its
         clause ("not mine, it's Jiro's" → Jiro). One owner left → that owner; a later
-        correction ("Taro's? No, mine.") wins; several owners joined ("Taro and Jiro share
-        it") → shared; anything else → unknown, never a guess.
+        correction ("Taro's? No, mine.") wins; anything else → unknown, never a guess.
+
+        Groups (docs/groups.md). Several owners joined in one clause ("Taro's and Hanako's",
+        "Hanako and I share it", "mine and Jiro's") and plural relations ("the kids share
+        it", "my parents'": the responder's relations of that kind) name a set of owners:
+        every owner → ``shared``; a set equal to a label in ``groups`` → that label; another
+        set → ``unknown`` (reason "undeclared group"), except when ``groups`` is empty, where
+        it is ``shared`` as in the paper (no group word exists to answer with). "ours", "our",
+        "we share it", "we both use it" → the one group in ``groups`` that contains the
+        responder, else ``shared``; "ours" with an everyone-phrase ("we all", "nobody in
+        particular") is ``shared``.
+
+        Parameters
+        ----------
+        groups : sequence of str
+            Group labels the scene knows (``"taro+hanako"``, members joined by ``+``).
 
         Returns
         -------
         Interpretation
-            Validated against ``owners``: never names anyone else.
+            Validated against ``owners`` and ``groups``: never names anyone else.
         """
         owners = [str(o) for o in owners]
+        labels = [str(g) for g in (groups or ())]
         try:
-            result = self._understand(answer_text, responder, owners, relations or {})
+            result = self._understand(answer_text, responder, owners, relations or {}, labels)
         except re.error as exc:  # pragma: no cover - defensive: never crash on an answer
             result = Interpretation(UNKNOWN, 0.0, f"parser error: {exc}")
-        return validate_interpretation(result, owners)
+        return validate_interpretation(result, owners, labels)
 
     def _understand(
         self,
@@ -681,6 +735,7 @@ class RulesBackend:
         responder: str | None,
         owners: list[str],
         relations: Mapping[str, Mapping[str, str]],
+        groups: Sequence[str] = (),
     ) -> Interpretation:
         if not isinstance(answer_text, str) or not answer_text.strip():
             return Interpretation(UNKNOWN, 0.0, "empty answer")
@@ -692,11 +747,15 @@ class RulesBackend:
         who = _match_owner(responder, owners)
         rel_map = _relation_map(who, owners, relations)
         owner_folds = {fold(o): o for o in owners}
+        sets = _group_sets(groups, owners)
+        ours = _ours_label(who, sets)
+        if ours != SHARED and _EVERYONE.search(text):
+            ours = SHARED
         evidence: list[_Evidence] = []
         unsure = False
         for index, clause in enumerate(clauses):
             found, clause_unsure = _clause_evidence(
-                clause, index, who, owner_folds, rel_map, relations, owners
+                clause, index, who, owner_folds, rel_map, relations, owners, ours
             )
             evidence.extend(found)
             unsure = unsure or clause_unsure
@@ -725,26 +784,39 @@ class RulesBackend:
         labels = list(dict.fromkeys(e.label for e in positive))
         if len(labels) == 1:
             best = max(positive, key=lambda e: e.confidence)
+            if best.kind in ("owner", "set") and who not in _members_of(str(labels[0])):
+                together = _joint_reading(clauses, positive, who, owners, owner_folds, sets, factor)
+                if together is not None:  # "Taro and I", "the kids and me"
+                    return together
+            if best.kind == "set":
+                return _set_interpretation(
+                    _members_of(labels[0]),
+                    owners,
+                    sets,
+                    best.confidence * factor,
+                    best.how,  # type: ignore[arg-type]
+                )
             return Interpretation(labels[0], best.confidence * factor, best.how)  # type: ignore[arg-type]
         last = positive[-1]
         if last.correction and all(
             e.clause < last.clause for e in positive if e.label != last.label
         ):
+            if last.kind == "set":
+                return _set_interpretation(
+                    _members_of(last.label),  # type: ignore[arg-type]
+                    owners,
+                    sets,
+                    last.confidence * factor * CORRECTION_FACTOR,
+                    f"correction: {last.how}",
+                )
             return Interpretation(
                 last.label,  # type: ignore[arg-type]
                 last.confidence * factor * CORRECTION_FACTOR,
                 f"correction: {last.how}",
             )
-        by_clause: dict[int, set[str]] = {}
-        for e in positive:
-            if e.label != SHARED:
-                by_clause.setdefault(e.clause, set()).add(e.label)  # type: ignore[arg-type]
-        for index, names in by_clause.items():
-            clause_text = clauses[index].text
-            if who is not None and _SELF.search(clause_text):
-                names = names | {who}
-            if len(names) >= 2 and _JOINT.search(clause_text) and not _OR.search(clause_text):
-                return Interpretation(SHARED, CONFIDENCE_JOINT * factor, "several owners together")
+        together = _joint_reading(clauses, positive, who, owners, owner_folds, sets, factor)
+        if together is not None:
+            return together
         return Interpretation(UNKNOWN, 0.0, "contradictory: " + ", ".join(str(x) for x in labels))
 
     # ------------------------------------------------------------------ LLM-only
@@ -931,8 +1003,13 @@ def _clause_evidence(
     rel_map: Mapping[str, str],
     relations: Mapping[str, Mapping[str, str]],
     owners: Sequence[str],
+    ours: str = SHARED,
 ) -> tuple[list[_Evidence], bool]:
-    """Evidence of one clause, with negation applied; and whether it says "I don't know"."""
+    """Evidence of one clause, with negation applied; and whether it says "I don't know".
+
+    ``ours`` is what "ours" / "we share it" means for this responder (a group label or
+    ``shared``).
+    """
     t = clause.text
     unsure = False
     for m in _UNKNOWN.finditer(t):
@@ -956,15 +1033,38 @@ def _clause_evidence(
     negations = [m.start() for m in _NEGATION.finditer(t)]
     found: list[_Evidence] = []
 
-    def add(label: str | None, conf: float, start: int, end: int, how: str) -> None:
+    def add(
+        label: str | None, conf: float, start: int, end: int, how: str, kind: str = "owner"
+    ) -> None:
         reported = reported_from is not None and start >= reported_from
-        found.append(_Evidence(label, conf, start, end, how, index, clause.correction, reported))
+        found.append(
+            _Evidence(label, conf, start, end, how, index, clause.correction, reported, kind)
+        )
 
+    name_alt = "|".join(re.escape(n) for n in sorted(owner_folds, key=len, reverse=True))
+    owner_prefix = rf"|(?:{name_alt})'s?" if name_alt else ""
+    # Plural relations: "the kids", "my parents'", "Taro's children's" (a set of owners).
+    plural_alt = "|".join(re.escape(w) for w in sorted(PLURAL_RELATIONS, key=len, reverse=True))
+    plural_re = re.compile(
+        rf"(?:\b(my|our|the|both\s+(?:of\s+)?(?:the|my|our){owner_prefix})\s+)?{_REL_MODIFIERS}"
+        rf"(?<![a-z0-9_'])({plural_alt})(?:'s|')?(?![a-z0-9_])"
+    )
+    for m in plural_re.finditer(t):
+        whose, word = m.group(1), m.group(2)
+        if whose is None and word in _PLURAL_NEEDS_DETERMINER:
+            continue
+        members = _plural_members(whose, word, responder, owner_folds, relations, owners)
+        if not members:
+            label, kind = None, "set"
+        elif len(members) == 1:
+            label, kind = members[0], "owner"
+        else:
+            label, kind = "+".join(members), "set"
+        add(label, CONFIDENCE_GROUP, m.start(), m.end(), f"relation {word!r}", kind)
+        t = _blank(t, m.start(), m.end())
     # Relations: "my (older) sister's", "our dad's", "Hanako's brother's", "dad's".
     rel_words = sorted({*RELATION_SYNONYMS, *(fold(w) for w in rel_map)}, key=len, reverse=True)
     rel_alt = "|".join(re.escape(w) for w in rel_words)
-    name_alt = "|".join(re.escape(n) for n in sorted(owner_folds, key=len, reverse=True))
-    owner_prefix = rf"|(?:{name_alt})'s?" if name_alt else ""
     rel_re = re.compile(
         rf"(?:\b(my|our{owner_prefix})\s+)?{_REL_MODIFIERS}(?<![a-z0-9_])({rel_alt})(?:'s|s'|')?"
         r"(?![a-z0-9_])"
@@ -1000,9 +1100,16 @@ def _clause_evidence(
             f"relation typo {word!r}",
         )
         t = _blank(t, m.start(), m.end())
+    # "ours", "we share it": the responder's one declared group, else shared.
+    for m in _OURS.finditer(t):
+        add(ours, CONFIDENCE_EXACT, m.start(), m.end(), f"ours {m.group(0).strip()!r}", "ours")
+        negations = [p for p in negations if not (m.start() <= p < m.end())]
+        t = _blank(t, m.start(), m.end())
     # Shared phrasings.
     for m in _SHARED.finditer(t):
-        add(SHARED, CONFIDENCE_EXACT, m.start(), m.end(), f"shared {m.group(0).strip()!r}")
+        add(
+            SHARED, CONFIDENCE_EXACT, m.start(), m.end(), f"shared {m.group(0).strip()!r}", "shared"
+        )
         negations = [p for p in negations if not (m.start() <= p < m.end())]
         t = _blank(t, m.start(), m.end())
     # First person.
@@ -1021,7 +1128,7 @@ def _clause_evidence(
             pattern = re.compile(re.escape(folded) + "(の)?")
         for m in pattern.finditer(t):
             possessive = bool(m.group(1)) or not folded.isascii()
-            if possessive or _name_is_claim(t, m.start(), m.end()):
+            if possessive or _name_is_claim(t, m.start(), m.end(), owner_folds):
                 add(owner, CONFIDENCE_EXACT, m.start(), m.end(), f"name {owner!r}")
             t = _blank(t, m.start(), m.end())
     # Owner names with typos.
@@ -1036,7 +1143,7 @@ def _clause_evidence(
         if match is None:
             continue
         owner, similarity = match
-        if possessive or _name_is_claim(t, m.start(), m.end()):
+        if possessive or _name_is_claim(t, m.start(), m.end(), owner_folds):
             add(
                 owner,
                 CONFIDENCE_EXACT * similarity,
@@ -1056,7 +1163,15 @@ def _clause_evidence(
         e
         if i not in negated
         else _Evidence(
-            None, 0.0, e.start, e.end, f"negated {e.how}", e.clause, e.correction, e.reported
+            None,
+            0.0,
+            e.start,
+            e.end,
+            f"negated {e.how}",
+            e.clause,
+            e.correction,
+            e.reported,
+            e.kind,
         )
         for i, e in enumerate(found)
     ]
@@ -1078,13 +1193,29 @@ def _fuzzy_relation(word: str) -> str | None:
     return hits.pop() if len(hits) == 1 else None
 
 
-def _name_is_claim(text: str, start: int, end: int) -> bool:
-    """A bare name (no possessive) counts if the clause is otherwise filler or says "owns/uses"."""
+def _name_is_claim(
+    text: str, start: int, end: int, owner_folds: Mapping[str, str] | None = None
+) -> bool:
+    """A bare name (no possessive) counts if the clause is otherwise filler or says "owns/uses".
+
+    Among several names ("Taro and Hanako share it", "Jiro and I"), the other names, "and",
+    "both", "share" and "together" count as filler.
+    """
     rest = text[:start] + " " + text[end:]
     if _OWNERSHIP_CUE.search(rest):
         return True
     words = [w.strip("'") for w in _TOKEN.findall(rest)]
-    return all(w in _FILLER for w in words)
+    if all(w in _FILLER for w in words):
+        return True
+    names = set(owner_folds or ())
+    if not any(w in names or w in ("and", "both", "i", "me", "mine", "myself") for w in words):
+        return False
+    return all(w in _FILLER or w in _JOINT_FILLER or w in names for w in words)
+
+
+_JOINT_FILLER = frozenset(
+    "and both share shares shared sharing together jointly mine myself we us".split()
+)
 
 
 def _fuzzy_owner(token: str, owner_folds: Mapping[str, str]) -> tuple[str, float] | None:
@@ -1110,6 +1241,156 @@ def _fuzzy_owner(token: str, owner_folds: Mapping[str, str]) -> tuple[str, float
     return owner, float(OSA.normalized_similarity(token, folded))
 
 
+# ------------------------------------------------------------------------------------------
+# Groups of owners
+# ------------------------------------------------------------------------------------------
+def _members_of(label: str) -> tuple[str, ...]:
+    return tuple(label.split("+")) if label != SHARED else ()
+
+
+def _group_sets(groups: Sequence[str], owners: Sequence[str]) -> dict[frozenset[str], str]:
+    """Member set → label, for every group label whose members are all owners."""
+    out: dict[frozenset[str], str] = {}
+    for label in groups:
+        members = [_match_owner(m, owners) for m in group_members(label)]
+        if members and None not in members:
+            out.setdefault(frozenset(m for m in members if m is not None), label)
+    return out
+
+
+def _ours_label(responder: str | None, sets: Mapping[frozenset[str], str]) -> str:
+    """The one declared group that contains the responder, else ``shared``."""
+    if responder is None:
+        return SHARED
+    mine = [label for members, label in sets.items() if responder in members]
+    return mine[0] if len(mine) == 1 else SHARED
+
+
+def _set_interpretation(
+    members: Sequence[str] | set[str],
+    owners: Sequence[str],
+    sets: Mapping[frozenset[str], str],
+    confidence: float,
+    how: str,
+) -> Interpretation:
+    """A set of owners as a word: every owner → shared, a declared group → its label."""
+    chosen = frozenset(members)
+    if len(chosen) == 1:
+        return Interpretation(next(iter(chosen)), confidence, how)
+    if chosen == frozenset(owners):
+        return Interpretation(SHARED, confidence, f"{how} (every owner)")
+    if chosen in sets:
+        return Interpretation(sets[chosen], confidence, f"{how} (group)")
+    named = "+".join(o for o in owners if o in chosen)
+    return Interpretation(UNKNOWN, 0.0, f"undeclared group: {named}")
+
+
+def _joint_reading(
+    clauses: Sequence[_Clause],
+    positive: Sequence[_Evidence],
+    who: str | None,
+    owners: Sequence[str],
+    owner_folds: Mapping[str, str],
+    sets: Mapping[frozenset[str], str],
+    factor: float,
+) -> Interpretation | None:
+    """Several owners joined in one clause ("Taro's and Hanako's", "Jiro and I share it").
+
+    Returns the set's word (:func:`_set_interpretation`; ``shared`` when the scene knows no
+    groups), or None when no clause joins two or more owners.
+    """
+    # Several owners in one clause. A clause opening with "and" continues the previous
+    # one, and so does a list: "Taro's, Jiro's and Yoshiko's".
+    joined: dict[int, int] = {}
+    for index, clause in enumerate(clauses):
+        lead = index > 0 and (
+            _AND_LEAD.match(clause.text) is not None
+            or (
+                _bare_names(clauses[index - 1].text, owner_folds)
+                and (_JOINT.search(clause.text) or _bare_names(clause.text, owner_folds))
+            )
+        )
+        joined[index] = joined[index - 1] if lead else index
+    by_clause: dict[int, set[str]] = {}
+    for e in positive:
+        if e.kind in ("owner", "set"):
+            by_clause.setdefault(joined[e.clause], set()).update(_members_of(e.label))  # type: ignore[arg-type]
+    for index, names in by_clause.items():
+        parts = [c.text for i, c in enumerate(clauses) if joined[i] == index]
+        clause_text = " ".join(parts)
+        if who is not None and _SELF.search(clause_text):
+            names = names | {who}
+        if len(names) >= 2 and _JOINT.search(clause_text) and not _OR.search(clause_text):
+            if not sets:
+                return Interpretation(SHARED, CONFIDENCE_JOINT * factor, "several owners together")
+            return _set_interpretation(
+                names, owners, sets, CONFIDENCE_JOINT * factor, "several owners together"
+            )
+    return None
+
+
+def _bare_names(text: str, owner_folds: Mapping[str, str]) -> bool:
+    """The clause is only owner names and filler ("Taro's", "it's Jiro's"): a list item."""
+    words = [re.sub(r"'s?$", "", w) for w in _TOKEN.findall(text)]
+    return any(w in owner_folds for w in words) and all(
+        w in owner_folds or w in _FILLER for w in words
+    )
+
+
+def _relation_kind(word: str) -> str:
+    """A relation key's canonical word without modifiers or numbers ("older_brother2")."""
+    w = re.sub(r"\d+", " ", fold(word).replace("_", " ").replace("-", " "))
+    tokens = [t for t in w.split() if t not in _MODIFIER_WORDS]
+    return _canonical_relation(" ".join(tokens) or w)
+
+
+_MODIFIER_WORDS = frozenset(
+    "older elder younger little big baby kid twin step half eldest youngest oldest dear "
+    "dearest lovely first second third".split()
+)
+
+
+def _relation_targets(
+    entry: Mapping[str, str], kinds: Sequence[str], owners: Sequence[str]
+) -> list[str]:
+    found = {
+        owner
+        for word, target in entry.items()
+        if _relation_kind(str(word)) in kinds
+        and (owner := _match_owner(str(target), owners)) is not None
+    }
+    return [o for o in owners if o in found]
+
+
+def _plural_members(
+    whose: str | None,
+    word: str,
+    responder: str | None,
+    owner_folds: Mapping[str, str],
+    relations: Mapping[str, Mapping[str, str]],
+    owners: Sequence[str],
+) -> list[str]:
+    """The owners a plural relation names, in ``owners`` order.
+
+    "my/our kids" → the responder's son and daughter relations; "Taro's kids" → Taro's;
+    "the kids" (or no determiner) → the responder's, else everyone's relations of that kind
+    in the scene (the household's children).
+    """
+    kinds = PLURAL_RELATIONS[word]
+    entries = {fold(w): rel for w, rel in relations.items()}
+    base = responder
+    if whose and not re.match(r"(?:my|our|the|both)\b", whose):
+        base = owner_folds.get(re.sub(r"'s?$", "", whose))
+        if base is None:
+            return []
+    own = _relation_targets(entries.get(fold(base), {}), kinds, owners) if base else []
+    general = whose is None or whose.split()[-1] == "the"
+    if own or not general:
+        return own
+    union = {o for rel in relations.values() for o in _relation_targets(rel, kinds, owners)}
+    return [o for o in owners if o in union]
+
+
 __all__ = [
     "CLASS_FUZZY_CUTOFF",
     "ENVIRONMENTS",
@@ -1117,6 +1398,7 @@ __all__ = [
     "FURNITURE_ON_DISTANCE",
     "KNOWN_OWNER_DISTANCE",
     "MAX_ANSWER_CHARS",
+    "PLURAL_RELATIONS",
     "CommonsenseTable",
     "RulesBackend",
     "SceneError",
