@@ -76,8 +76,10 @@ _PLACEHOLDER = re.compile(r"<[^<>\n]*>|\buser_list\b")
 _ANSWER_OUTPUT = re.compile(r"answer_output\s*[=:]\s*(.+)", re.IGNORECASE)
 
 
-def parse_owner_reply(reply: str, owners: Sequence[str]) -> str | None:
-    """The one owner (or ``"shared"``) a Prompt-3 reply names, else ``None``.
+def parse_owner_reply(reply: str, owners: Sequence[str], groups: Sequence[str] = ()) -> str | None:
+    """The one owner (or ``"shared"``, or a group label of ``groups``) a Prompt-3 reply names.
+
+    ``None`` when it names no single candidate.
 
     Accepted: ``answer_output = "taro"`` (the value must name exactly one candidate) or a plain
     reply that contains exactly one of the owner names or ``Shared`` as a whole word
@@ -93,9 +95,15 @@ def parse_owner_reply(reply: str, owners: Sequence[str]) -> str | None:
     text = values.pop() if values else reply
     candidates = [*owners, SHARED]
     found = []
+    rest = text
+    for label in sorted(groups, key=len, reverse=True):
+        pattern = r"(?<![\w+])" + re.escape(label) + r"(?![\w+])"
+        if re.search(pattern, rest, flags=re.IGNORECASE):
+            found.append(label)
+            rest = re.sub(pattern, " ", rest, flags=re.IGNORECASE)
     for name in candidates:
         pattern = r"(?<![\w])" + re.escape(name) + r"(?![\w])"
-        if re.search(pattern, text, flags=re.IGNORECASE):
+        if re.search(pattern, rest, flags=re.IGNORECASE):
             found.append(name)
     if len(found) != 1:
         return None
@@ -199,6 +207,7 @@ class NeutralBackend:
         responder: str | None,
         owners: Sequence[str],
         relations: Mapping[str, Mapping[str, str]],
+        groups: Sequence[str] = (),
     ) -> Interpretation:
         return Interpretation(UNKNOWN, 0.0, "no fallback")
 
@@ -488,29 +497,38 @@ class OpenAIBackend:
         responder: str | None,
         owners: Sequence[str],
         relations: Mapping[str, Mapping[str, str]],
+        groups: Sequence[str] = (),
     ) -> Interpretation:
-        """The owner an answer names; the fallback's interpretation when the reply is unusable."""
+        """The owner an answer names; the fallback's interpretation when the reply is unusable.
+
+        ``groups`` (the scene's group labels) are offered to the model only when given; the
+        prompt is then the same as before plus one line listing them.
+        """
+        groups = tuple(str(g) for g in groups or ())
         messages = prompts.understanding_messages(
-            question, answer_text, responder, owners, relations, self.environment
+            question, answer_text, responder, owners, relations, self.environment, groups
         )
         result = self.chat(messages, TOKEN_BUDGETS["understand"], ONE_LINE_STOP)
         if result.text is not None:
-            owner = parse_owner_reply(result.text, owners)
+            owner = parse_owner_reply(result.text, owners, groups)
             if owner is not None:
                 reason = "llm (cached)" if result.cached else "llm"
                 return validate_interpretation(
-                    Interpretation(owner, LLM_CONFIDENCE, reason), owners
+                    Interpretation(owner, LLM_CONFIDENCE, reason), owners, groups
                 )
             why = f"reply names no single user: {result.text.strip()[:60]!r}"
         else:
             why = result.error
         prefix = self._note_fallback("understand", why)
         try:
-            got = self.fallback.understand(question, answer_text, responder, owners, relations)
+            extra = {"groups": groups} if groups else {}
+            got = self.fallback.understand(
+                question, answer_text, responder, owners, relations, **extra
+            )
         except Exception as exc:
             log.warning("fallback understand failed (%s)", exc)
             got = Interpretation(UNKNOWN, 0.0, "fallback failed")
-        got = validate_interpretation(got, owners)
+        got = validate_interpretation(got, owners, groups)
         return Interpretation(got.owner, got.confidence, f"{prefix}; {got.reason}".rstrip("; "))
 
     # -- LLM-only -----------------------------------------------------------------------

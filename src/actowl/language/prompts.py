@@ -209,8 +209,12 @@ def understanding_messages(
     owners: Sequence[str],
     relations: Mapping[str, Mapping[str, str]],
     environment: str = "household",
+    groups: Sequence[str] = (),
 ) -> list[Message]:
     """Prompt 3: ask whose object the answer names (a user from the list, or ``Shared``).
+
+    With ``groups`` (labels such as ``taro+hanako``) the prompt also lists them as possible
+    answers; without, it is the paper's prompt unchanged.
 
     Parameters
     ----------
@@ -248,6 +252,14 @@ def understanding_messages(
             f'Responding user: "{responder if responder else "unknown"}" '
             '(so "mine" or "my ..." means this user).',
             *(["Relations between the users:", *rel_lines] if rel_lines else []),
+            *(
+                [
+                    "Groups of users who own things together (answer with the group when the "
+                    "answer names exactly its members): " + ", ".join(f'"{g}"' for g in groups)
+                ]
+                if groups
+                else []
+            ),
             "",
             "Answers may contain typos: then choose the closest name in the user list.",
             "Reply with exactly one line in this form and nothing else:",
