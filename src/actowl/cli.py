@@ -351,7 +351,8 @@ def interpret(
         return who
 
     def one(answer: str, who: str | None, q: str) -> dict[str, Any]:
-        result = lang.understand(q, answer, who, sc.owners, sc.relations)
+        groups = {"groups": tuple(sc.group_labels)} if sc.group_labels else {}
+        result = lang.understand(q, answer, who, sc.owners, sc.relations, **groups)
         return result.to_json()
 
     if not batch:

@@ -27,6 +27,16 @@ of the other five colours uniformly; shared objects take a colour typical of the
 and shape follow the class (:data:`CLASS_LOOK`). Coordinates are uniform inside the area box,
 kept a margin away from its edges, rounded to millimetres. The object order is shuffled, and
 ids are ``<class>-<k>`` numbered per class in that order.
+
+Groups
+------
+With ``group_fraction > 0`` (at least three owners) the scene declares the groups of two
+owners (owner 1 with owner 2, owner 3 with owner 4, ...: :func:`pair_groups`), and
+``round(group_fraction * objects_owned)`` owned objects whose owner is in a group become owned
+by that group (their ``owner`` is the pair); they keep the place and colour drawn for their
+first owner. ``model.concepts`` then counts one concept per group too. The choice comes from
+its own generator ``np.random.default_rng([seed, 1])`` after everything else, so a scene with
+``group_fraction = 0`` is exactly the scene without groups.
 """
 
 from __future__ import annotations
@@ -149,6 +159,7 @@ def generate_scene(
     inconsistency: float = 0.1,
     shared_fraction: float = 0.25,
     name: str | None = None,
+    group_fraction: float = 0.0,
 ) -> dict[str, Any]:
     """Generate a scene as plain data, valid for :func:`actowl.scene.load_scene`.
 
@@ -170,6 +181,9 @@ def generate_scene(
         Fraction of objects that are of shared classes (placed in the shared area).
     name : str, optional
         Scene name; default ``generated-<kind>-u<U>-n<N>-s<seed>``.
+    group_fraction : float in [0, 1]
+        Fraction of owned objects owned by a group of two owners (see the module docstring);
+        needs at least three owners. 0 (default) gives no groups.
 
     Returns
     -------
@@ -183,6 +197,7 @@ def generate_scene(
         If an argument is out of range (one line per problem).
     """
     _check_arguments(kind, owners, objects, seed, color_strength, inconsistency, shared_fraction)
+    _check_groups(owners, group_fraction)
     rng = np.random.default_rng(seed)
     owner_names = owner_names_for(kind, owners)
     if kind == "household":
@@ -224,7 +239,7 @@ def generate_scene(
     order = rng.permutation(len(records))
     objects_out = _number([records[i] for i in order])
 
-    return {
+    data: dict[str, Any] = {
         "name": name if name is not None else f"generated-{kind}-u{owners}-n{objects}-s{seed}",
         "environment": kind,
         "owners": owner_names,
@@ -237,6 +252,50 @@ def generate_scene(
         },
         "objects": objects_out,
     }
+    if group_fraction > 0:
+        _make_groups(data, n_owned, float(group_fraction), np.random.default_rng([seed, 1]))
+    return data
+
+
+def pair_groups(owner_names: Sequence[str]) -> list[list[str]]:
+    """Groups of two: owners 1+2, 3+4, ... (an odd last owner stays alone)."""
+    names = list(owner_names)
+    return [names[i : i + 2] for i in range(0, len(names) - 1, 2)]
+
+
+def _make_groups(
+    data: dict[str, Any], n_owned: int, fraction: float, rng: np.random.Generator
+) -> None:
+    """Declare :func:`pair_groups` and give ``round(fraction * n_owned)`` objects to them."""
+    groups = pair_groups(data["owners"])
+    group_of = {name: g for g in groups for name in g}
+    eligible = [j for j, o in enumerate(data["objects"]) if o["owner"] in group_of]
+    count = min(round(fraction * n_owned), len(eligible))
+    chosen = sorted(int(j) for j in rng.choice(len(eligible), size=count, replace=False))
+    for j in chosen:
+        obj = data["objects"][eligible[j]]
+        obj["owner"] = list(group_of[obj["owner"]])
+    keys = list(data)
+    data["groups"] = [list(g) for g in groups]
+    data["model"]["concepts"] = len(data["owners"]) + 1 + len(groups)
+    order = [*keys[: keys.index("owners") + 1], "groups", *keys[keys.index("owners") + 1 :]]
+    reordered = {k: data[k] for k in order}
+    data.clear()
+    data.update(reordered)
+
+
+def _check_groups(owners: Any, group_fraction: Any) -> None:
+    ok = isinstance(group_fraction, int | float | np.floating) and not isinstance(
+        group_fraction, bool
+    )
+    if not ok or not (0.0 <= float(group_fraction) <= 1.0):
+        raise SceneError(
+            [f"generate: group_fraction must be a number in [0, 1], not {group_fraction!r}"]
+        )
+    if group_fraction > 0 and isinstance(owners, int | np.integer) and owners < 3:
+        raise SceneError(
+            ["generate: group_fraction needs at least 3 owners (a group of every owner is shared)"]
+        )
 
 
 def write_scene(data: Mapping[str, Any], path: str | Path) -> Path:

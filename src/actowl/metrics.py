@@ -1,4 +1,5 @@
-"""Evaluation metrics: the paper's ARI over concepts, and owner accuracy."""
+"""Evaluation metrics: the paper's ARI over concepts, owner accuracy, and for groups of
+owners the exact set accuracy and the mean Jaccard index of owner sets (docs/groups.md)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 from sklearn.metrics import adjusted_rand_score
+
+from actowl.scene import SHARED, Scene
 
 
 def ownership_ari(
@@ -35,3 +38,55 @@ def owner_accuracy(truth: Mapping[str, str], predicted: Mapping[str, str]) -> fl
     if not keys:
         return float("nan")
     return float(np.mean([predicted[o] == truth[o] for o in keys]))
+
+
+def member_set(word: str, scene: Scene) -> frozenset[str] | None:
+    """The owners an answer word stands for: one owner → {owner}, a group → its members.
+
+    ``shared`` is its own set (returned as None: equal only to itself); ``unknown`` or any
+    word outside the scene's vocabulary is the empty set.
+    """
+    if word == SHARED:
+        return None
+    if word in scene.owners or word in scene.group_labels:
+        return frozenset(scene.members(word))
+    return frozenset()
+
+
+def _keys(truth: Mapping[str, str], predicted: Mapping[str, str]) -> list[str]:
+    return [o for o in truth if o in predicted]
+
+
+def set_accuracy(truth: Mapping[str, str], predicted: Mapping[str, str], scene: Scene) -> float:
+    """Fraction of objects whose predicted owner set equals the true one exactly.
+
+    A group counts as the set of its members, an owner as a singleton, ``shared`` as its own
+    set (:func:`member_set`). Only objects with a ground truth and a prediction count; NaN
+    when there are none.
+    """
+    keys = _keys(truth, predicted)
+    if not keys:
+        return float("nan")
+    hits = [member_set(predicted[o], scene) == member_set(truth[o], scene) for o in keys]
+    return float(np.mean(hits))
+
+
+def jaccard(a: frozenset[str] | None, b: frozenset[str] | None) -> float:
+    """|a ∩ b| / |a ∪ b| of two member sets; ``shared`` (None) vs ``shared`` is 1, vs any set 0."""
+    if a is None or b is None:
+        return 1.0 if a is None and b is None else 0.0
+    union = a | b
+    return len(a & b) / len(union) if union else 0.0
+
+
+def mean_jaccard(truth: Mapping[str, str], predicted: Mapping[str, str], scene: Scene) -> float:
+    """Mean Jaccard index of the predicted and true member sets over the objects.
+
+    Partial credit for a group: predicting ``taro`` for ``taro+hanako`` scores 1/2. NaN when
+    no object has both a ground truth and a prediction.
+    """
+    keys = _keys(truth, predicted)
+    if not keys:
+        return float("nan")
+    values = [jaccard(member_set(predicted[o], scene), member_set(truth[o], scene)) for o in keys]
+    return float(np.mean(values))

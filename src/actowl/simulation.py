@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from actowl.learner import Learner, LearnerConfig
-from actowl.metrics import owner_accuracy, ownership_ari
+from actowl.metrics import mean_jaccard, owner_accuracy, ownership_ari, set_accuracy
 from actowl.scene import Scene, SceneError
 
 METHODS = ("actowl", "ig-min", "random", "no-llm", "llm-only")
@@ -67,6 +67,8 @@ class StepRecord:
     select_seconds: float = 0.0
     update_seconds: float = 0.0
     beliefs: tuple[tuple[str, str, float, bool], ...] | None = None
+    set_accuracy: float = float("nan")  # exact owner-set match (docs/groups.md)
+    jaccard: float = float("nan")  # mean Jaccard of owner sets (docs/groups.md)
 
 
 @dataclass(frozen=True)
@@ -128,9 +130,13 @@ def _make_answerer(scene: Scene, seed: int, user: UserModel, backend: Any | None
         unknown_rate=user.unknown_rate,
     )
 
+    groups = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
+
     def speak(object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str | None, str | None]:
         said = sim.answer(object_id, avoid)
-        result = lang.understand("", said.text, said.responder, scene.owners, scene.relations)
+        result = lang.understand(
+            "", said.text, said.responder, scene.owners, scene.relations, **groups
+        )
         return (None if result.owner == "unknown" else result.owner), said.responder
 
     return speak
@@ -187,6 +193,7 @@ def run_trial(
 
     def record(step: int, **extra: Any) -> None:
         own = learner.ownership()
+        predicted = {o: b.owner for o, b in own.items()}
         beliefs = None
         if record_beliefs:
             beliefs = tuple(
@@ -198,9 +205,11 @@ def run_trial(
             StepRecord(
                 step=step,
                 ari=ownership_ari(truth, ids, learner.map_concepts()),
-                accuracy=owner_accuracy(truth, {o: b.owner for o, b in own.items()}),
+                accuracy=owner_accuracy(truth, predicted),
                 asked=max(step, 0),
                 beliefs=beliefs,
+                set_accuracy=set_accuracy(truth, predicted, scene),
+                jaccard=mean_jaccard(truth, predicted, scene),
                 **extra,
             )
         )

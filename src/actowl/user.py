@@ -4,7 +4,10 @@ A :class:`SimulatedUser` picks a responder at random for every question (uniform
 owners) and answers the way people do: the owner says "mine" or "I use it", anyone else names
 the owner ("It's Taro's", "That belongs to Hanako") or, when the scene's ``relations`` give a
 word for the owner from the responder, uses it ("it's my father's"); shared objects get
-"we all use it". Noise is optional: typos in the owner's name, a wrong owner, "I don't know".
+"we all use it". An object owned by a group (docs/groups.md) gets a group phrasing: a member
+says "Hanako and I share it", "it's mine and Hanako's" or, when exactly one declared group
+contains them, "it's ours"; anyone else says "it's Taro's and Hanako's". Noise is optional:
+typos in the owner's name, a wrong owner, "I don't know".
 
 Every answer takes the same random draws in the same order, so :meth:`SimulatedUser.answer`
 (free text) and :meth:`SimulatedUser.structured` (a label) give the same noise for the same
@@ -56,6 +59,21 @@ SHARED_PHRASES: tuple[str, ...] = (
     "It's for everyone.",
     "Nobody's in particular, we share it.",
 )
+#: Group phrasings of a member ({others}: the other members, "Taro" or "Taro, Jiro").
+MEMBER_PHRASES: tuple[str, ...] = (
+    "{others} and I share it.",
+    "It's mine and {others_poss}.",
+    "It's ours.",
+    "{others} and I use it.",
+)
+#: Group phrasings of anyone else ({all}: "Taro and Hanako", {all_poss}: "Taro's and Hanako's").
+GROUP_PHRASES: tuple[str, ...] = (
+    "It's {all_poss}.",
+    "That belongs to {all}.",
+    "{all} share it.",
+    "{all_poss}.",
+    "{all} use it together.",
+)
 #: Phrasings of "I don't know".
 UNKNOWN_PHRASES: tuple[str, ...] = ("I don't know.", "No idea.", "Not sure, sorry.")
 
@@ -103,6 +121,13 @@ def typo(name: str, kind: int, position: int) -> str:
 
 def _display(name: str) -> str:
     return name[:1].upper() + name[1:] if name.islower() else name
+
+
+def _join(items: list[str]) -> str:
+    """ "A", "A and B", "A, B and C"."""
+    if len(items) <= 1:
+        return "".join(items)
+    return ", ".join(items[:-1]) + " and " + items[-1]
 
 
 def _check_rate(value: float, what: str) -> float:
@@ -223,7 +248,12 @@ class SimulatedUser:
         if said == UNKNOWN:
             return UNKNOWN_PHRASES[draw.phrase % len(UNKNOWN_PHRASES)]
         if said == SHARED:
-            return SHARED_PHRASES[draw.phrase % len(SHARED_PHRASES)]
+            phrases = SHARED_PHRASES
+            if self._ours_is_a_group(responder):  # "That's ours." would name their group
+                phrases = tuple(p for p in SHARED_PHRASES if "ours" not in p)
+            return phrases[draw.phrase % len(phrases)]
+        if said in self.scene.group_labels:
+            return self._group_text(draw, said)
         if said == responder:
             return OWN_PHRASES[draw.phrase % len(OWN_PHRASES)].format(cls=cls)
         relation = self._relation_word(responder, said)
@@ -234,6 +264,32 @@ class SimulatedUser:
         if draw.typo:
             name = typo(name, draw.typo_kind, draw.typo_position)
         return NAME_PHRASES[draw.phrase % len(NAME_PHRASES)].format(name=name, cls=cls)
+
+    def _ours_is_a_group(self, responder: str) -> bool:
+        """Exactly one declared group contains the responder ("ours" is then that group)."""
+        labels = self.scene.group_labels
+        return sum(responder in self.scene.members(g) for g in labels) == 1
+
+    def _group_text(self, draw: _Draw, label: str) -> str:
+        members = list(self.scene.members(label))
+        responder = draw.responder
+        names = [_display(m) for m in members if m != responder]
+        if draw.typo and names:
+            names[0] = typo(names[0], draw.typo_kind, draw.typo_position)
+        if responder in members:
+            phrases = [
+                p
+                for p in MEMBER_PHRASES
+                if "ours" not in p or (len(members) >= 2 and self._ours_is_a_group(responder))
+            ]
+            template = phrases[draw.phrase % len(phrases)]
+            return template.format(
+                others=_join(names), others_poss=_join([f"{n}'s" for n in names])
+            )
+        template = GROUP_PHRASES[draw.phrase % len(GROUP_PHRASES)]
+        if len(names) > 2:  # lists of three or more are read as a list of possessives
+            template = GROUP_PHRASES[0]
+        return template.format(all=_join(names), all_poss=_join([f"{n}'s" for n in names]))
 
     def _relation_word(self, responder: str, owner: str) -> str | None:
         for word, target in self.scene.relations.get(responder, {}).items():
