@@ -221,7 +221,13 @@ class Session:
             return self._pending.text
         return ""
 
-    def answer(self, object_id: str, text: str, responder: str | None) -> Outcome:
+    def answer(
+        self,
+        object_id: str,
+        text: str,
+        responder: str | None,
+        seen_at: str | datetime | None = None,
+    ) -> Outcome:
         """Understand a free-text answer about ``object_id``, log it and update the learner.
 
         Raises
@@ -248,12 +254,17 @@ class Session:
             effect=effect,
             question=question,
             reason=result.reason,
+            seen_at=seen_at,
         )
         self.sync()
         return Outcome(effect, result.owner, float(result.confidence), result.reason, event)
 
     def answer_structured(
-        self, object_id: str, owner: str, responder: str | None = None
+        self,
+        object_id: str,
+        owner: str,
+        responder: str | None = None,
+        seen_at: str | datetime | None = None,
     ) -> Outcome:
         """Log a structured answer (an owner's name or ``shared``)."""
         self.sync()
@@ -269,6 +280,7 @@ class Session:
             effect="tell",
             question=self._question_text(object_id),
             reason="structured",
+            seen_at=seen_at,
         )
         self.sync()
         return Outcome("tell", word, 1.0, "structured", event)

@@ -186,13 +186,18 @@ class Event:
         return self.seen_at or self.time
 
     def to_json(self) -> dict[str, Any]:
+        """Flat JSON; an added object's scene-file form is under ``fields`` (``object`` is
+        its id, as in every event)."""
+        data = dict(self.data)
+        if self.kind == OBJECT_ADDED and "object" in data:
+            data["fields"] = data.pop("object")
         return {
             "seq": self.seq,
             "kind": self.kind,
             "object": self.object_id,
             "time": self.time,
             "seen_at": self.seen,
-            **self.data,
+            **data,
         }
 
 
@@ -703,6 +708,12 @@ class Store:
             last = seq
             skip = ("seq", "kind", "object", "time", "seen_at")
             rest = {k: v for k, v in item.items() if k not in skip}
+            object_id = item.get("object")
+            if item["kind"] == OBJECT_ADDED:
+                fields = rest.pop("fields", object_id)  # older exports: the dict as "object"
+                if not isinstance(fields, Mapping) or "id" not in fields:
+                    raise StoreError(f"store export: events[{j}]: the added object is missing")
+                rest["object"], object_id = dict(fields), str(fields["id"])
             when = str(item.get("time", ""))
             seen = item.get("seen_at") or when
             if seen:
@@ -711,7 +722,7 @@ class Store:
                 (
                     seq,
                     str(item["kind"]),
-                    item.get("object"),
+                    object_id,
                     json.dumps(rest, ensure_ascii=False),
                     when,
                     seen,
