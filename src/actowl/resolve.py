@@ -13,7 +13,11 @@
 
 Each object n gets a score P(owner matches) × class match × colour match × place match, where
 P(owner matches) is the learner's ownership probability of the named owner (1 when nobody is
-named), class and place match are 1 or 0 (or 1 for every object when the instruction names
+named) — with groups of owners (docs/groups.md), the sum of the probabilities of every answer
+word that includes the owner: "my book" may be a book the speaker owns with someone else,
+"Taro's X" likewise counts the groups Taro is in, "our X" counts the groups that contain the
+speaker (shared when there are none), "Taro and Hanako's X" counts that group only —, class
+and place match are 1 or 0 (or 1 for every object when the instruction names
 no class / no place), and colour match is 1 for the named colour, :data:`COLOR_MISMATCH` for
 another colour and :data:`COLOR_UNKNOWN` for an object of unknown colour. The scores are
 normalised over the objects. When the best probability is below the threshold (default
@@ -115,6 +119,9 @@ class Reference:
         Area names and furniture names the instruction mentions.
     unknown_words : tuple of str
         When no class matched: the words that might name an object the scene does not have.
+    owner_words : tuple of str
+        The answer words whose probabilities make P(owner matches): the owner and every group
+        that includes them; for "our X" the speaker's groups; empty means ``(owner,)``.
     """
 
     owner: str | None = None
@@ -124,6 +131,20 @@ class Reference:
     colors: tuple[str, ...] = ()
     places: tuple[str, ...] = ()
     unknown_words: tuple[str, ...] = ()
+    owner_words: tuple[str, ...] = ()
+
+    def matches(self, probabilities: Mapping[str, float]) -> float:
+        """P(owner matches): the summed probability of :attr:`owner_words` (1 if no owner)."""
+        if self.owner is None:
+            return 1.0
+        words = self.owner_words or (self.owner,)
+        return float(sum(probabilities.get(w, 0.0) for w in dict.fromkeys(words)))
+
+
+def words_including(scene: Scene, owner: str) -> tuple[str, ...]:
+    """``owner`` and every group label of the scene whose members include them."""
+    groups = [g for g in scene.group_labels if owner in scene.members(g)]
+    return (owner, *groups)
 
 
 @dataclass(frozen=True)
@@ -310,6 +331,22 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
     terms = class_terms(scene)
     owner: str | None = None
     unresolved: str | None = None
+    owner_words: tuple[str, ...] = ()
+    # "Taro and Hanako's X", "Taro's and Hanako's X", "mine and Taro's": a group, if declared
+    if scene.group_labels:
+        m = re.search(r"(?<![\w'])([^\W\d_]+)(?:'s?)?\s+(?:and|&)\s+([^\W\d_]+)'s?(?![\w])", words)
+        if m:
+            pair = [
+                speaker if w in ("my", "mine", "me") else _match_owner_token(w, scene.owners)
+                for w in (m.group(1), m.group(2))
+            ]
+            if None not in pair and len(set(pair)) == 2:
+                label = scene.group_label([p for p in pair if p is not None])
+                if label in scene.group_labels:
+                    owner, owner_words = label, (label,)
+                else:  # two owners who are no group of this scene: ask, never guess
+                    unresolved = f"{m.group(1)} and {m.group(2)}'s (not a group here)"
+                words = words[: m.start()] + " " * (m.end() - m.start()) + words[m.end() :]
     # "my father's", "my dad's"
     m = re.search(r"\b(?:my|mine)\s+([^\W\d_]+)'s?(?![\w])", words)
     if m and _is_relation_word(m.group(1)):
@@ -331,6 +368,10 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
                 if who is not None and _fold(who) == token[:-1]:
                     owner = who
                     break
+    if owner is None and unresolved is None and re.search(r"\b(?:our|ours)\b", words):
+        theirs = [g for g in scene.group_labels if speaker in scene.members(g)]
+        if theirs:  # "our X": the speaker's groups
+            owner, owner_words = theirs[0], tuple(theirs)
     if owner is None and unresolved is None and _SHARED_WORDS.search(words):
         owner = SHARED
     if owner is None and unresolved is None and re.search(r"\b(?:my|mine)\b", words):
@@ -349,8 +390,11 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
             bare = token.removesuffix("'s")
             if bare not in skip and not _is_relation_word(bare) and len(bare) > 2:
                 unknown.append(bare)
+    if owner is not None and not owner_words and owner != SHARED:
+        owner_words = words_including(scene, owner)
     return Reference(
         unknown_words=tuple(unknown),
+        owner_words=owner_words,
         owner=owner,
         owner_unresolved=unresolved,
         classes=classes,
@@ -393,7 +437,7 @@ def score_objects(
         obj = scene.object(oid)
         s = 1.0
         if ref.owner is not None:
-            s *= float(probabilities_of(beliefs.get(oid)).get(ref.owner, 0.0))
+            s *= ref.matches(probabilities_of(beliefs.get(oid)))
         if ref.classes and obj.class_ not in ref.classes:
             s = 0.0
         if ref.colors:
@@ -494,10 +538,10 @@ def resolve_instruction(
     total = sum(scores.values())
     if total > 0.0 and ref.owner is not None:
         owner_match = max(
-            probabilities_of(beliefs.get(o)).get(ref.owner, 0.0) for o, s in scores.items() if s > 0
+            ref.matches(probabilities_of(beliefs.get(o))) for o, s in scores.items() if s > 0
         )
         if owner_match < MIN_OWNER_MATCH:
-            whose = "shared" if ref.owner == SHARED else f"{ref.owner}'s"
+            whose = "shared" if ref.owner == SHARED else f"{_whose(ref.owner)}'s"
             what = " ".join(ref.class_words) or "object"
             named = [o for o in sorted(scores, key=lambda o: -scores[o]) if scores[o] > 0]
             named = named[:MAX_CLARIFY_OPTIONS]
@@ -514,7 +558,9 @@ def resolve_instruction(
     if total <= 0.0:
         what = " ".join(ref.colors + ref.class_words) or "object"
         whose = (
-            "" if ref.owner is None else ("shared " if ref.owner == SHARED else f"{ref.owner}'s ")
+            ""
+            if ref.owner is None
+            else ("shared " if ref.owner == SHARED else f"{_whose(ref.owner)}'s ")
         )
         return Resolution(
             None,
@@ -547,6 +593,11 @@ def resolve_instruction(
         tuple(options),
         text,
     )
+
+
+def _whose(owner: str) -> str:
+    """How a message names an owner or a group ("taro+hanako" → "taro and hanako")."""
+    return " and ".join(owner.split("+"))
 
 
 def clarify(
