@@ -356,9 +356,14 @@ def test_opens_a_version_1_file_and_gives_old_events_their_commit_time(tmp_path)
 ACTOWL = str(Path(sys.executable).parent / "actowl")
 
 
-def run(*args: str, stdin: str = "") -> subprocess.CompletedProcess:
-    return subprocess.run([ACTOWL, *args], input=stdin, capture_output=True, text=True,
-                          timeout=60)  # fmt: skip
+def run(*args: str) -> subprocess.CompletedProcess:
+    """The command in this process (fast)."""
+    from typer.testing import CliRunner
+
+    from actowl.cli import app
+
+    result = CliRunner().invoke(app, list(args), env={"COLUMNS": "200"})
+    return subprocess.CompletedProcess(args, result.exit_code, result.stdout, result.stderr)
 
 
 def test_edit_commands_and_ask_asks_again_about_a_moved_object(tmp_path):
@@ -388,7 +393,8 @@ def test_edit_commands_and_ask_asks_again_about_a_moved_object(tmp_path):
         r = run(*args)
         assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr
         assert len(r.stderr.strip().splitlines()) == 1
-    r = run("ask", "--db", db, "--as", "taro", stdin="it's Taro's\n" * 14)
+    r = subprocess.run([ACTOWL, "ask", "--db", db, "--as", "taro"], input="it's Taro's\n" * 14,
+                       capture_output=True, text=True, timeout=60)  # fmt: skip
     assert r.returncode == 0, r.stderr
     assert "The red cup moved to the kitchen since Hanako said it was Hanako's." in r.stdout
     with Store.open(db) as st:
