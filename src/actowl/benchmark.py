@@ -1097,6 +1097,12 @@ def register(app: Any) -> None:
             progress.update(
                 state["task"], advance=1, description=f"{rec['scene']} {rec['variant']}"
             )
+            if not err.is_terminal:  # a log: one line per 5 % of the tasks
+                done = int(progress.tasks[0].completed)
+                total = int(progress.tasks[0].total or 1)
+                if done == total or done % max(total // 20, 1) == 0:
+                    sys.stderr.write(f"actowl: benchmark: {done}/{total} tasks\n")
+                    sys.stderr.flush()
 
         try:
             with progress:
