@@ -790,11 +790,7 @@ class RulesBackend:
                     return together
             if best.kind == "set":
                 return _set_interpretation(
-                    _members_of(labels[0]),
-                    owners,
-                    sets,
-                    best.confidence * factor,
-                    best.how,  # type: ignore[arg-type]
+                    _members_of(str(labels[0])), owners, sets, best.confidence * factor, best.how
                 )
             return Interpretation(labels[0], best.confidence * factor, best.how)  # type: ignore[arg-type]
         last = positive[-1]
