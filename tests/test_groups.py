@@ -12,6 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from actowl.generate import generate_scene, pair_groups, write_scene
 from actowl.language.base import UNKNOWN, Interpretation, validate_interpretation
@@ -356,3 +358,20 @@ def test_interpret_command_passes_the_groups(tmp_path):
     )
     assert res.returncode == 0, res.stderr
     assert json.loads(res.stdout)["owner"] == "taro+hanako"
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    st.lists(
+        st.sampled_from(
+            "taro hanako jiro taro's hanako's jiro's and I mine ours we share it's the kids "
+            "parents' my dad's not or both , . everyone".split()
+        ),
+        max_size=12,
+    ),
+    st.sampled_from(OWNERS),
+)
+def test_group_readings_stay_in_the_vocabulary(words, responder):
+    groups = ["taro+hanako"]
+    got = RulesBackend().understand("", " ".join(words), responder, OWNERS, RELATIONS, groups)
+    assert got.owner in {*OWNERS, SHARED, UNKNOWN, *groups}
