@@ -116,7 +116,7 @@ def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
     now = datetime.now(UTC)
     in_effect = [s.seq for s in store.answer_states(events, now) if s.status == IN_EFFECT]
     cached = store.cached_ownership(seq)
-    if cached is not None and cached.get("in_effect", in_effect) == in_effect:
+    if cached is not None and cached.get("in_effect") == in_effect:
         return scene, {o["id"]: o["probabilities"] for o in cached["objects"]}
     data = ownership_json(store.learner(events, now))
     store.cache_ownership(seq, {**data, "in_effect": in_effect})
