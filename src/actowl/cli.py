@@ -254,8 +254,9 @@ def load_answers(path: str, scene: Scene, backend: Any) -> list[tuple[str, str]]
             if responder is not None and responder not in scene.owners:
                 problems.append(f"{where}.responder: {responder!r} is not in owners")
                 continue
+            groups = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
             result = backend.understand(
-                "", str(item["text"]), responder, scene.owners, scene.relations
+                "", str(item["text"]), responder, scene.owners, scene.relations, **groups
             )
             if result.owner != "unknown":
                 out_.append((oid, result.owner))
@@ -401,6 +402,9 @@ def generate(
         0.25, min=0.0, max=1.0, help="Fraction of shared objects."
     ),
     name: str | None = typer.Option(None, help="Scene name (default from the parameters)."),
+    group_fraction: float = typer.Option(
+        0.0, min=0.0, max=1.0, help="Fraction of owned objects owned by a pair of owners."
+    ),
 ) -> None:
     """Write a procedurally generated household or laboratory scene."""
     from actowl.generate import generate_scene, write_scene
@@ -415,6 +419,7 @@ def generate(
         inconsistency=inconsistency,
         shared_fraction=shared_fraction,
         name=name,
+        group_fraction=group_fraction,
     )
     path = write_scene(data, out_path)
     err.print(f"wrote {path} ({owners} owners, {objects} objects)", highlight=False)

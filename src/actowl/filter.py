@@ -541,7 +541,7 @@ def _sample_cells(
     lse = logsumexp(flat, axis=1)
     prob = np.exp(flat - lse[:, None])
     cdf = np.cumsum(prob, axis=1)
-    u = rng.random(R)[:, None] * cdf[:, -1:]
+    u = np.asarray(rng.random(R))[:, None] * cdf[:, -1:]
     cell = np.minimum((cdf < u).sum(axis=1), L * K - 1)
     if k_fixed is not None:
         return cell, np.full(R, k_fixed), lse

@@ -612,12 +612,10 @@ class Learner:
             n_samples=self.config.pseudo_answers,
             utilities=utilities,
         )
-        utilities = dict(zip(ids, (float(u) for u in choice.utilities), strict=True))
+        by_id = dict(zip(ids, (float(u) for u in choice.utilities), strict=True))
         chosen = ids[choice.index]
         avoid = tuple(dict.fromkeys(w for _, w in self._history.get(self._index[chosen], []) if w))
-        return Question(
-            chosen, float(choice.utilities[choice.index]), utilities, choice.tied, avoid
-        )
+        return Question(chosen, float(choice.utilities[choice.index]), by_id, choice.tied, avoid)
 
     def _index_of(self, object_id: str) -> int:
         n = self._index.get(object_id)

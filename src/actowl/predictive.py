@@ -72,7 +72,7 @@ def _concept_logits_chunk(
     if spec.use_position:
         logits = logits + _position_term(spec, s, obs, idx, one_l, n_l)
 
-    if spec.blockwise:
+    if spec.block_weights is not None:
         logits = logits + np.einsum(
             "ralb,b->ral", block_attribute_terms(spec, s, obs, idx, one_l), spec.block_weights
         )

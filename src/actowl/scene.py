@@ -359,11 +359,11 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
         for j, area in enumerate(areas):
             if not isinstance(area, Mapping):
                 continue
-            name = area.get("name")
-            if isinstance(name, str):
-                if name in area_names:
-                    problems.append(f"areas[{name}]: declared twice")
-                area_names.add(name)
+            area_name = area.get("name")
+            if isinstance(area_name, str):
+                if area_name in area_names:
+                    problems.append(f"areas[{area_name}]: declared twice")
+                area_names.add(area_name)
             box = area.get("box")
             if (
                 isinstance(box, list)
@@ -371,10 +371,10 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                 and all(isinstance(v, int | float) for v in box)
             ):
                 if not all(math.isfinite(v) for v in box):
-                    problems.append(f"areas[{name or j}].box: must be finite")
+                    problems.append(f"areas[{area_name or j}].box: must be finite")
                 elif box[0] > box[2] or box[1] > box[3]:
                     problems.append(
-                        f"areas[{name or j}].box: must be [xmin, ymin, xmax, ymax] with min <= max"
+                        f"areas[{area_name or j}].box: must be [xmin, ymin, xmax, ymax] with min <= max"
                     )
     objects = data.get("objects")
     if isinstance(objects, list):
@@ -398,9 +398,9 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                 problems.append(f"{label}.owner: {owner!r} is not in owners (or 'shared')")
             if isinstance(owner, list):
                 problems.extend(_group_problems(owner, owner_set, f"{label}.owner"))
-            seen = obj.get("seen")
-            if isinstance(seen, list):
-                for who in seen:
+            sightings = obj.get("seen")
+            if isinstance(sightings, list):
+                for who in sightings:
                     if isinstance(who, str) and who not in owner_set:
                         problems.append(f"{label}.seen: {who!r} is not in owners")
             area = obj.get("area")

@@ -240,7 +240,10 @@ class Session:
         scene.index_of(object_id)
         who = self._responder(responder)
         question = self._question_text(object_id)
-        result = self.backend.understand(question, text, who, scene.owners, scene.relations)
+        groups = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
+        result = self.backend.understand(
+            question, text, who, scene.owners, scene.relations, **groups
+        )
         if result.owner == UNKNOWN:
             effect = "skip" if result.reason in DONT_KNOW_REASONS else "none"
         else:
