@@ -54,6 +54,11 @@ def paper_size(repeats):
     )
     report("ask(), exact IG over every candidate", timed(learner.ask, repeats), 5)
     report("ask(), the paper's IG (J=10)", timed(lambda: learner.ask("paper-ig"), repeats))
+    report(
+        "ask(), look-ahead (entropy of every owner marginal)",
+        timed(lambda: learner.ask("lookahead"), repeats),
+        20,
+    )
     report("UPDATE-MODEL after one answer", timed(learner.update_model, repeats), 20)
     report("ownership() read-out of every object", timed(learner.ownership, repeats))
 
