@@ -515,19 +515,27 @@ def _timing(doc: Mapping[str, Any]) -> dict[str, float]:
 
 
 def write_outputs(
-    doc: Mapping[str, Any], out_dir: Path, *, command: str, timing: bool = True
+    doc: Mapping[str, Any],
+    out_dir: Path,
+    *,
+    command: str,
+    timing: bool = True,
+    json: bool = True,
 ) -> dict[str, Path]:
     """Write results.json, results.csv, figures/ and report.md into ``out_dir``.
 
     ``timing=False`` leaves out every wall-clock field (the files are then identical for the
-    same seed on any machine, backend and number of workers).
+    same seed on any machine, backend and number of workers). ``json=False`` skips
+    results.json (a few MB for the full suite), e.g. to re-render a committed report from a
+    results document kept elsewhere.
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     data = doc if timing else strip_timing(doc)
     written: dict[str, Path] = {}
-    (out_dir / "results.json").write_text(_dumps(data), encoding="utf-8")
-    written["json"] = out_dir / "results.json"
+    if json:
+        (out_dir / "results.json").write_text(_dumps(data), encoding="utf-8")
+        written["json"] = out_dir / "results.json"
     written["csv"] = write_csv(data, out_dir / "results.csv", timing=timing)
     figures = make_figures(data, out_dir / "figures")
     notes = _read_notes(out_dir / "report.md")
