@@ -36,7 +36,9 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=10)
     parser.add_argument("--seed", type=int, default=0)
     args = parser.parse_args()
-    print(f"{'scene':<18} {'variant':<38} {'ARI 1..T':>9} {'acc 1..T':>9} {'ARI@U':>7} {'s/trial':>8}")
+    print(
+        f"{'scene':<18} {'variant':<38} {'ARI 1..T':>9} {'acc 1..T':>9} {'ARI@U':>7} {'s/trial':>8}"
+    )
     for name in ("exp1-small-house", "exp2-small-house", "exp3-laboratory"):
         scene = load_scene(bundled_scene_path(name))
         priors = class_priors(scene)
@@ -52,8 +54,10 @@ def main() -> None:
                 aris.append(np.mean([s.ari for s in steps]))
                 accs.append(np.mean([s.accuracy for s in steps]))
                 at_u.append(steps[min(u, len(steps)) - 1].ari)
-            print(f"{name:<18} {label:<38} {np.mean(aris):9.3f} {np.mean(accs):9.3f} "
-                  f"{np.mean(at_u):7.3f} {np.mean(times):8.2f}")
+            print(
+                f"{name:<18} {label:<38} {np.mean(aris):9.3f} {np.mean(accs):9.3f} "
+                f"{np.mean(at_u):7.3f} {np.mean(times):8.2f}"
+            )
 
 
 if __name__ == "__main__":

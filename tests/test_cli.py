@@ -345,14 +345,30 @@ def test_the_documented_examples_run(tmp_path):
     block = text.split("```yaml", 1)[1].split("```", 1)[0]
     scene = tmp_path / "scene.yaml"
     scene.write_text(block)
-    r = run_inprocess("simulate", str(scene), "--method", "actowl", "--trials", "20", "--seed", "0", "--json")
+    r = run_inprocess(
+        "simulate", str(scene), "--method", "actowl", "--trials", "20", "--seed", "0", "--json"
+    )
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["scene"] == "small-house-3-users"
     answers = tmp_path / "answers.yaml"
-    answers.write_text("- {object: cup-1, answer: hanako}\n- {object: cup-1, text: \"it's mine\", responder: hanako}\n")
-    r = run_inprocess("ownership", str(scene), "--answers", str(answers), "--particles", "100", "--seed", "0", "--json")
+    answers.write_text(
+        '- {object: cup-1, answer: hanako}\n- {object: cup-1, text: "it\'s mine", responder: hanako}\n'
+    )
+    r = run_inprocess(
+        "ownership",
+        str(scene),
+        "--answers",
+        str(answers),
+        "--particles",
+        "100",
+        "--seed",
+        "0",
+        "--json",
+    )
     assert r.returncode == 0, r.stderr
     obj = json.loads(r.stdout)["objects"][0]
     assert obj["id"] == "cup-1" and obj["owner"] == "hanako"
-    r = run_inprocess("interpret", str(scene), "--responder", "hanako", "it's my father's", "--json")
+    r = run_inprocess(
+        "interpret", str(scene), "--responder", "hanako", "it's my father's", "--json"
+    )
     assert json.loads(r.stdout)["owner"] == "taro"
