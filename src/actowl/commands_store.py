@@ -551,6 +551,25 @@ def register_edit(app: typer.Typer) -> None:
         finally:
             session.store.close()
 
+    @edit.command("seen")
+    @_errors
+    def edit_seen(
+        object_id: str = typer.Argument(..., help="The object."),
+        user: str = typer.Argument(..., help="Who was seen using it (an owner)."),
+        db: str = typer.Option(..., "--db", help="The store."),
+        at: str | None = typer.Option(None, "--at", help=at_help),
+        as_json: bool = typer.Option(False, "--json", help="Print the logged event."),
+    ) -> None:
+        """Someone was seen using an object: weak evidence, never stronger than an answer."""
+        session = session_for(db)
+        try:
+            session.sync()
+            event = session.store.record_use(object_id, user, seen_at=_at(at))
+            session.sync()
+            report(session, event, as_json, f"{user} was seen using {object_id}.")
+        finally:
+            session.store.close()
+
     @edit.command("policy")
     @_errors
     def edit_policy(

@@ -58,7 +58,17 @@ BUSY_TIMEOUT_MS = 5000
 ANSWER, SKIP, UNDO = "answer", "skip", "undo"
 OBJECT_ADDED, OBJECT_MOVED, OBJECT_REMOVED = "object_added", "object_moved", "object_removed"
 OWNER_CHANGED = "owner_changed"
-EVENT_KINDS = (ANSWER, SKIP, UNDO, OBJECT_ADDED, OBJECT_MOVED, OBJECT_REMOVED, OWNER_CHANGED)
+SEEN_USING = "seen_using"
+EVENT_KINDS = (
+    ANSWER,
+    SKIP,
+    UNDO,
+    OBJECT_ADDED,
+    OBJECT_MOVED,
+    OBJECT_REMOVED,
+    OWNER_CHANGED,
+    SEEN_USING,
+)
 #: Default distance (metres) an object may move within its area before its answers are stale.
 MOVE_DISTANCE = 1.5
 #: What happened to an answer (:func:`answer_states`).
@@ -568,6 +578,22 @@ class Store:
             raise SceneError(["objects: must list at least one object"])
         return self.append(OBJECT_REMOVED, object_id, {}, seen_at)
 
+    def record_use(
+        self, object_id: str, user: str, *, seen_at: str | datetime | None = None
+    ) -> Event:
+        """Log that ``user`` was seen using an object (observed use, a weak modality).
+
+        Raises
+        ------
+        SceneError
+            For an unknown object or a user who is not an owner.
+        """
+        scene = self.scene()
+        scene.index_of(object_id)
+        if user not in scene.owners:
+            raise SceneError([f"seen: {user!r} is not in owners"])
+        return self.append(SEEN_USING, object_id, {"user": user}, seen_at)
+
     def change_owner(
         self,
         object_id: str,
@@ -972,7 +998,7 @@ def effective_answers(
 
 
 def apply_edits(scene: Scene, events: Iterable[Event]) -> Scene:
-    """The scene after the logged object edits (added, moved, removed), validated."""
+    """The scene after the logged object edits (added, moved, removed, seen used), validated."""
     data = scene.to_dict()
     objects: list[dict[str, Any]] = [dict(o) for o in data["objects"]]
     changed = False
@@ -989,6 +1015,10 @@ def apply_edits(scene: Scene, events: Iterable[Event]) -> Scene:
                         o["area"] = e.data["area"]
         elif e.kind == OBJECT_REMOVED:
             objects = [o for o in objects if o["id"] != e.object_id]
+        elif e.kind == SEEN_USING:
+            for o in objects:
+                if o["id"] == e.object_id:
+                    o["seen"] = [*o.get("seen", []), e.data["user"]]
         else:
             continue
         changed = True

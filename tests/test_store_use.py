@@ -1,0 +1,63 @@
+"""Observed use through the store: 'hanako was seen using cup-1' is logged and replayed."""
+
+import subprocess
+import sys
+
+import pytest
+
+from actowl.scene import SceneError
+from actowl.scenes import bundled_scene_path
+from actowl.store import SEEN_USING, Store, StoreConfig
+
+
+@pytest.fixture()
+def store(tmp_path, example_scene):
+    s = Store.create(tmp_path / "home.sqlite", example_scene, StoreConfig(particles=30), 0)
+    yield s
+    s.close()
+
+
+def test_a_sighting_is_logged_and_replayed(store):
+    event = store.record_use("cup-1", "hanako")
+    assert event.kind == SEEN_USING
+    scene = store.scene()
+    assert scene.object("cup-1").seen == ("hanako",)
+    learner = store.learner()
+    assert learner.observations().sightings is not None
+    assert learner.observations().sightings.sum() == 1
+
+
+def test_bad_sightings_are_refused(store):
+    with pytest.raises(SceneError, match="not in owners"):
+        store.record_use("cup-1", "saburo")
+    with pytest.raises(SceneError):
+        store.record_use("nope", "hanako")
+
+
+def test_edit_seen_command(tmp_path):
+    db = tmp_path / "h.sqlite"
+    run = [sys.executable, "-m", "actowl.cli"]
+    scene = str(bundled_scene_path("example-small-house"))
+    r = subprocess.run(
+        [*run, "ask", scene, "--db", str(db), "--as", "hanako"],
+        input="stop\n",
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    r = subprocess.run(
+        [*run, "edit", "seen", "cup-1", "hanako", "--db", str(db), "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    assert '"seen_using"' in r.stdout
+    r = subprocess.run(
+        [*run, "edit", "seen", "cup-1", "saburo", "--db", str(db)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 2 and "not in owners" in r.stderr
