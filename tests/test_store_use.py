@@ -61,3 +61,61 @@ def test_edit_seen_command(tmp_path):
         timeout=120,
     )
     assert r.returncode == 2 and "not in owners" in r.stderr
+
+
+def test_learner_settings_are_stored_and_used(tmp_path, example_scene):
+    config = StoreConfig(particles=30, reliability="learn", sharedness="soft", weights="auto")
+    with Store.create(tmp_path / "s.sqlite", example_scene, config, 0) as s:
+        pass
+    with Store.open(tmp_path / "s.sqlite") as s:
+        learner = s.learner()
+        assert learner.config.reliability == "learn"
+        assert learner.config.sharedness == "soft"
+        assert learner.config.weights == "auto"
+
+
+def test_ask_takes_the_learner_settings_for_a_new_store(tmp_path):
+    db = tmp_path / "h.sqlite"
+    scene = str(bundled_scene_path("example-small-house"))
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "actowl.cli",
+            "ask",
+            scene,
+            "--db",
+            str(db),
+            "--as",
+            "hanako",
+            "--reliability",
+            "fixed",
+            "--sharedness",
+            "soft",
+        ],
+        input="stop\n",
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stderr
+    with Store.open(db) as s:
+        assert s.learner().config.reliability == "fixed"
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "actowl.cli",
+            "ask",
+            scene,
+            "--db",
+            str(tmp_path / "x.sqlite"),
+            "--reliability",
+            "sometimes",
+        ],
+        input="stop\n",
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert r.returncode == 2 and "--reliability" in r.stderr

@@ -10,7 +10,7 @@ import ipaddress
 import json
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -67,6 +67,7 @@ def open_store(
     particles: int | None = None,
     backend: Any = None,
     create: bool = True,
+    learner: Mapping[str, Any] | None = None,
 ) -> Store:
     """Open ``db``; create it from ``scene_path`` when it does not exist (and ``create``).
 
@@ -96,6 +97,7 @@ def open_store(
 
     scene = resolve_scene(scene_path)
     config = StoreConfig(
+        **dict(learner or {}),
         particles=particles or 100,
         priors=class_priors(scene, backend),
         backend=getattr(backend, "name", "rules"),
@@ -257,6 +259,11 @@ def register(app: typer.Typer) -> None:
             "--max-age-days",
             help="Treat answers older than this as stale and ask again (stored; 0 turns it off).",
         ),
+        reliability: str = typer.Option(
+            "trust", help="New store: trust | fixed | learn (answers may be wrong)."
+        ),
+        sharedness: str = typer.Option("hard", help="New store: hard | soft pre-classification."),
+        weights: str | None = typer.Option(None, help="New store: 'auto' learns the weights."),
     ) -> None:
         """Ask the best next question, read free-text answers, and learn who owns what.
 
@@ -271,8 +278,16 @@ def register(app: typer.Typer) -> None:
             raise _usage("--confidence must be greater than 0")
         if max_age_days is not None and max_age_days < 0:
             raise _usage("--max-age-days must be >= 0 (0 turns the age limit off)")
+        from actowl.cli import choice
+
+        choice(reliability, ("trust", "fixed", "learn"), "--reliability")
+        choice(sharedness, ("hard", "soft"), "--sharedness")
+        choice(weights, ("auto",), "--weights")
         lang = _backend(backend)
-        store = open_store(db, scene, seed=seed, particles=particles, backend=lang)
+        settings = {"reliability": reliability, "sharedness": sharedness, "weights": weights}
+        store = open_store(
+            db, scene, seed=seed, particles=particles, backend=lang, learner=settings
+        )
         try:
             if max_age_days is not None:
                 store.set_policy(max_age_days=max_age_days or None)

@@ -112,6 +112,10 @@ class StoreConfig:
         Metres, see ``forget_moved``.
     max_age_days : float or None
         Answers seen longer ago than this are stale (None: answers do not age).
+    reliability, sharedness, weights
+        The learner's settings of the same names (:class:`~actowl.learner.LearnerConfig`):
+        how far answers are believed, how the pre-classification is used, and whether the
+        modality weights are learned (``"auto"``) or the paper's (None).
     """
 
     particles: int = 100
@@ -122,6 +126,9 @@ class StoreConfig:
     forget_moved: bool = True
     move_distance: float = MOVE_DISTANCE
     max_age_days: float | None = None
+    reliability: str = "trust"
+    sharedness: str = "hard"
+    weights: str | None = None
 
     def __post_init__(self) -> None:
         if not self.move_distance >= 0.0:
@@ -139,6 +146,9 @@ class StoreConfig:
             "forget_moved": self.forget_moved,
             "move_distance": self.move_distance,
             "max_age_days": self.max_age_days,
+            "reliability": self.reliability,
+            "sharedness": self.sharedness,
+            "weights": self.weights,
         }
 
     @classmethod
@@ -155,6 +165,9 @@ class StoreConfig:
                 max_age_days=(
                     None if data.get("max_age_days") is None else float(data["max_age_days"])
                 ),
+                reliability=str(data.get("reliability", "trust")),
+                sharedness=str(data.get("sharedness", "hard")),
+                weights=None if data.get("weights") is None else str(data["weights"]),
             )
         except (TypeError, ValueError, AttributeError) as exc:
             raise StoreError(f"store configuration is malformed ({exc})") from None
@@ -1046,7 +1059,15 @@ def rebuild_learner(
 
     current = apply_edits(scene, events)
     learner = Learner(
-        current, LearnerConfig(particles=config.particles, selector=config.selector), seed
+        current,
+        LearnerConfig(
+            particles=config.particles,
+            selector=config.selector,
+            reliability=config.reliability,
+            sharedness=config.sharedness,
+            weights=config.weights,
+        ),
+        seed,
     )
     if config.preclassify:
         priors = dict(config.priors)
