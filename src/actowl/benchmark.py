@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import functools
 import inspect
-import platform
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass
@@ -40,6 +39,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from actowl.experiments.runner import cpu_count, execution_record
 
 FORMAT = "actowl-benchmark/1"
 #: Owner-accuracy thresholds of the questions-to-threshold columns.
@@ -937,17 +938,15 @@ def run_benchmark(
             "tau": tau,
         },
         interrupted=interrupted,
-        execution={
-            "backend": backend,
-            "workers": workers,
-            "scheduler": scheduler,
-            "total_seconds": round(total, 3),
-            "tasks": len(tasks),
-            "finished": len(records),
-            "interrupted": interrupted,
-            "machine": platform.machine(),
-            "processor_count": _cpu_count(),
-        },
+        execution=execution_record(
+            backend=backend,
+            workers=workers,
+            scheduler=scheduler,
+            seconds=total,
+            tasks=len(tasks),
+            finished=len(records),
+            interrupted=interrupted,
+        ),
     )
 
 
@@ -990,12 +989,6 @@ def build_document(
     return doc
 
 
-def _cpu_count() -> int:
-    import os
-
-    return os.cpu_count() or 1
-
-
 # -- the command ----------------------------------------------------------------------------
 def register(app: Any) -> None:
     """Add the ``benchmark`` command to the typer ``app``."""
@@ -1030,33 +1023,21 @@ def register(app: Any) -> None:
         import shlex
         import sys
 
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-            TimeRemainingColumn,
-        )
-
         from actowl.benchmark_report import write_outputs
+        from actowl.experiments.command import check_run_options, task_progress
         from actowl.experiments.runner import connect_dask
 
-        n_workers = _cpu_count() if workers is None else workers
-        if n_workers < 1:
-            fail("--workers must be at least 1")
-        if trials is not None and trials < 1:
-            fail("--trials must be at least 1")
-        if particles < 1:
-            fail("--particles must be at least 1")
+        n_workers = cpu_count() if workers is None else workers
+        check_run_options(
+            workers=n_workers,
+            trials=trials,
+            particles=particles,
+            backend=backend,
+            scheduler=scheduler,
+            out=out,
+        )
         if not 0.0 < tau <= 1.0:
             fail("--tau must be in (0, 1]")
-        if backend not in ("loky", "dask"):
-            fail(f"--backend: {backend!r} is not one of loky, dask")
-        if scheduler and backend != "dask":
-            fail("--scheduler needs --backend dask")
-        if out.exists() and not out.is_dir():
-            fail(f"--out: {out} exists and is not a directory")
         names = parse_variants(variants)
         parts = ["actowl", "benchmark", "--out", str(out)]
         if quick:
@@ -1078,16 +1059,7 @@ def register(app: Any) -> None:
         cluster: Any = None
         if backend == "dask":
             client, cluster = connect_dask(scheduler, n_workers)
-        progress = Progress(
-            TextColumn("{task.description}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeElapsedColumn(),
-            TimeRemainingColumn(),
-            console=err,
-            transient=True,
-            disable=not err.is_terminal,
-        )
+        progress = task_progress(err)
         state: dict[str, Any] = {}
 
         def on_start(n: int) -> None:

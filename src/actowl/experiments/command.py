@@ -46,6 +46,55 @@ def _command_line(
     return shlex.join(parts)
 
 
+def task_progress(console: Any) -> Any:
+    """The progress bar of a long run (on ``console``, only when it is a terminal)."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    return Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TimeRemainingColumn(),
+        console=console,
+        transient=True,
+        disable=not console.is_terminal,
+    )
+
+
+def check_run_options(
+    *,
+    workers: int,
+    trials: int | None,
+    particles: int,
+    backend: str,
+    scheduler: str | None,
+    out: Path,
+) -> None:
+    """The checks every parallel run command makes: a one-line error and exit 2 for each."""
+    from actowl.cli import fail
+
+    if workers < 1:
+        fail("--workers must be at least 1")
+    if trials is not None and trials < 1:
+        fail("--trials must be at least 1")
+    if particles < 1:
+        fail("--particles must be at least 1")
+    if backend not in ("loky", "dask"):
+        fail(f"--backend: {backend!r} is not one of loky, dask")
+    if scheduler and backend != "dask":
+        fail("--scheduler needs --backend dask")
+    if out.exists() and not out.is_dir():
+        fail(f"--out: {out} exists and is not a directory")
+
+
 def register(app: typer.Typer) -> None:
     """Add the ``experiment`` command to ``app``."""
     from actowl.cli import err, fail, user_errors
@@ -78,15 +127,6 @@ def register(app: typer.Typer) -> None:
         ),
     ) -> None:
         """Reproduce the paper's experiments: figures, tables and report.md in --out."""
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-            TimeRemainingColumn,
-        )
-
         from actowl.experiments.report import JSON_LIMIT, write_outputs
         from actowl.experiments.runner import (
             connect_dask,
@@ -97,20 +137,16 @@ def register(app: typer.Typer) -> None:
 
         keys = parse_experiments(names)
         variants = parse_variants(methods)
-        if workers < 1:
-            fail("--workers must be at least 1")
-        if trials is not None and trials < 1:
-            fail("--trials must be at least 1")
-        if particles < 1:
-            fail("--particles must be at least 1")
+        check_run_options(
+            workers=workers,
+            trials=trials,
+            particles=particles,
+            backend=backend,
+            scheduler=scheduler,
+            out=out,
+        )
         if max_questions is not None and max_questions < 0:
             fail("--max-questions must be at least 0")
-        if backend not in ("loky", "dask"):
-            fail(f"--backend: {backend!r} is not one of loky, dask")
-        if scheduler and backend != "dask":
-            fail("--scheduler needs --backend dask")
-        if out.exists() and not out.is_dir():
-            fail(f"--out: {out} exists and is not a directory")
         client: Any = None
         cluster: Any = None
         if backend == "dask":
@@ -128,16 +164,7 @@ def register(app: typer.Typer) -> None:
             max_questions=max_questions,
             timing=timing,
         )
-        progress = Progress(
-            TextColumn("{task.description}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeElapsedColumn(),
-            TimeRemainingColumn(),
-            console=err,
-            transient=True,
-            disable=not err.is_terminal,
-        )
+        progress = task_progress(err)
         state: dict[str, Any] = {}
 
         def on_start(n: int) -> None:

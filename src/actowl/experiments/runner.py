@@ -652,17 +652,15 @@ def run_experiments(
         tasks, workers=workers, backend=backend, scheduler=scheduler, client=client, on_done=on_done
     )
     total = time.perf_counter() - t0
-    execution = {
-        "backend": backend,
-        "workers": workers,
-        "scheduler": scheduler,
-        "total_seconds": round(total, 3),
-        "tasks": len(tasks),
-        "finished": len(records),
-        "interrupted": interrupted,
-        "machine": platform.machine(),
-        "processor_count": _cpu_count(),
-    }
+    execution = execution_record(
+        backend=backend,
+        workers=workers,
+        scheduler=scheduler,
+        seconds=total,
+        tasks=len(tasks),
+        finished=len(records),
+        interrupted=interrupted,
+    )
     return build_document(
         experiments,
         tasks,
@@ -676,10 +674,34 @@ def run_experiments(
     )
 
 
-def _cpu_count() -> int:
+def cpu_count() -> int:
     import os
 
     return os.cpu_count() or 1
+
+
+def execution_record(
+    *,
+    backend: str,
+    workers: int,
+    scheduler: str | None,
+    seconds: float,
+    tasks: int,
+    finished: int,
+    interrupted: bool,
+) -> dict[str, Any]:
+    """How a run was executed (the ``execution`` block of results.json)."""
+    return {
+        "backend": backend,
+        "workers": workers,
+        "scheduler": scheduler,
+        "total_seconds": round(seconds, 3),
+        "tasks": tasks,
+        "finished": finished,
+        "interrupted": interrupted,
+        "machine": platform.machine(),
+        "processor_count": cpu_count(),
+    }
 
 
 def task_fields(task: Task) -> dict[str, Any]:
