@@ -105,6 +105,15 @@ def open_store(
     return Store.create(path, scene, config, seed or 0)
 
 
+def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
+    """:func:`current_beliefs` of an existing store, which is closed again."""
+    store = open_store(db, None, create=False)
+    try:
+        return current_beliefs(store)
+    finally:
+        store.close()
+
+
 def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
     """The current scene and ownership beliefs (from the cache when neither the log nor the
     set of answers in effect has changed)."""
@@ -319,11 +328,7 @@ def register(app: typer.Typer) -> None:
         """Which object an instruction means, its probability and the runner-up."""
         from actowl.resolve import clarify, resolve_instruction
 
-        store = open_store(db, None, create=False)
-        try:
-            scene, beliefs = current_beliefs(store)
-        finally:
-            store.close()
+        scene, beliefs = stored_beliefs(db)
         if speaker is not None and speaker not in scene.owners:
             raise _usage(f"--speaker: {speaker!r} is not one of {', '.join(scene.owners)}")
         result = resolve_instruction(scene, beliefs, speaker, instruction, threshold=confidence)
@@ -431,11 +436,7 @@ def register(app: typer.Typer) -> None:
         """Draw the map (areas, furniture, objects coloured by their most probable owner)."""
         from actowl.mapplot import plot_map
 
-        store = open_store(db, None, create=False)
-        try:
-            scene, beliefs = current_beliefs(store)
-        finally:
-            store.close()
+        scene, beliefs = stored_beliefs(db)
         if highlight is not None:
             scene.index_of(highlight)
         try:
