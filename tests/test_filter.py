@@ -202,9 +202,14 @@ def test_weight_update_is_joint_logsumexp():
     state, _ = pf.step(rng, spec, state, obs, 0)
     table = pf.object_table(spec, state, obs, 1)
     before = state.log_w.copy()
-    new, info = pf.step(np.random.default_rng(2), spec, state, obs, 1)
-    if not info.resampled:
-        np.testing.assert_allclose(new.log_w - before, logsumexp(table.reshape(10, -1), axis=1))
+    # without resampling, so that the weight increment is always checked
+    new, info = pf._step_inplace(
+        np.random.default_rng(2), spec, state.copy(), obs, 1, resample=False
+    )
+    assert not info.resampled
+    np.testing.assert_allclose(new.log_w - before, logsumexp(table.reshape(10, -1), axis=1))
+    stepped, _ = pf.step(np.random.default_rng(2), spec, state, obs, 1)
+    assert np.all(stepped.C[:, 1] >= 0)
     assert np.all(state.C[:, 1] == -1), "step must not modify its input state"
 
 

@@ -736,22 +736,3 @@ class Learner:
     def map_concepts(self) -> np.ndarray:
         """C_{1:N} of the point-estimate particle (``config.map_rule``), shape (N,), for ARI."""
         return self.state.C[pf.map_particle(self.state, self.config.map_rule)].copy()
-
-    def with_config(self, **changes: object) -> Learner:
-        """A fresh learner on the same scene and seed with a changed configuration."""
-        return Learner(self.scene, replace(self.config, **changes), self.seed)  # type: ignore[arg-type]
-
-
-def check_answers(scene: Scene, answers: Mapping[str, str]) -> None:
-    problems = []
-    for oid, ans in answers.items():
-        if oid not in scene.object_ids:
-            problems.append(f"answers[{oid}]: unknown object {oid!r}")
-        try:
-            normalise_owner(scene, ans)
-        except SceneError:
-            problems.append(
-                f"answers[{oid}].answer: {ans!r} is not an owner of this scene (nor 'shared')"
-            )
-    if problems:
-        raise SceneError(problems)
