@@ -372,3 +372,16 @@ def test_the_documented_examples_run(tmp_path):
         "interpret", str(scene), "--responder", "hanako", "it's my father's", "--json"
     )
     assert json.loads(r.stdout)["owner"] == "taro"
+
+
+def test_simulate_with_the_deviation_calibration_and_a_bad_calibration_name():
+    r = run_inprocess(
+        "simulate", "example-small-house", "--trials", "1", "--particles", "20",
+        "--calibration", "deviation", "--confidence", "0.9", "--json",
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    data = json.loads(r.stdout)
+    assert data["steps"], data
+    r = run_inprocess("simulate", "example-small-house", "--calibration", "platt")
+    assert r.returncode == 2
+    assert "--calibration" in r.stderr and "deviation" in r.stderr

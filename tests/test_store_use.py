@@ -64,7 +64,14 @@ def test_edit_seen_command(tmp_path):
 
 
 def test_learner_settings_are_stored_and_used(tmp_path, example_scene):
-    config = StoreConfig(particles=30, reliability="learn", sharedness="soft", weights="auto")
+    config = StoreConfig(
+        particles=30,
+        reliability="learn",
+        sharedness="soft",
+        weights="auto",
+        elimination=3.0,
+        calibration="deviation",
+    )
     with Store.create(tmp_path / "s.sqlite", example_scene, config, 0) as s:
         pass
     with Store.open(tmp_path / "s.sqlite") as s:
@@ -72,6 +79,15 @@ def test_learner_settings_are_stored_and_used(tmp_path, example_scene):
         assert learner.config.reliability == "learn"
         assert learner.config.sharedness == "soft"
         assert learner.config.weights == "auto"
+        assert learner.config.elimination == 3.0
+        assert learner.config.calibration == "deviation"
+
+
+def test_a_store_written_before_the_calibration_setting_opens_with_the_defaults():
+    old = StoreConfig().to_json()
+    del old["elimination"], old["calibration"]
+    config = StoreConfig.from_json(old)
+    assert config.elimination is None and config.calibration == "none"
 
 
 def test_ask_takes_the_learner_settings_for_a_new_store(tmp_path):
@@ -92,6 +108,8 @@ def test_ask_takes_the_learner_settings_for_a_new_store(tmp_path):
             "fixed",
             "--sharedness",
             "soft",
+            "--calibration",
+            "deviation",
         ],
         input="stop\n",
         capture_output=True,
@@ -101,6 +119,7 @@ def test_ask_takes_the_learner_settings_for_a_new_store(tmp_path):
     assert r.returncode == 0, r.stderr
     with Store.open(db) as s:
         assert s.learner().config.reliability == "fixed"
+        assert s.learner().config.calibration == "deviation"
     r = subprocess.run(
         [
             sys.executable,

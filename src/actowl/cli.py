@@ -115,6 +115,11 @@ def simulate(
     reliability: str = typer.Option(
         "trust", help="trust (the paper) | fixed | learn: how far answers are believed."
     ),
+    calibration: str = typer.Option(
+        "none",
+        help="none (the paper) | deviation: learn how often objects break the pattern, "
+        "and say so in the probabilities.",
+    ),
     reask_budget: float | None = typer.Option(
         None, min=0.0, help="Extra questions allowed for re-asks, as a fraction of the candidates."
     ),
@@ -140,6 +145,7 @@ def simulate(
     """Simulate question sessions with a user who answers from the ground truth."""
     from rich.progress import Progress
 
+    from actowl.calibration import CALIBRATIONS
     from actowl.features import ABLATIONS
     from actowl.learner import LearnerConfig
     from actowl.selection import SELECTORS
@@ -153,6 +159,7 @@ def simulate(
     choice(sharedness, ("hard", "soft"), "--sharedness")
     choice(weights, ("auto",), "--weights")
     choice(reliability, ("trust", "fixed", "learn"), "--reliability")
+    choice(calibration, CALIBRATIONS, "--calibration")
     sc = resolve_scene(scene)
     lang = _backend(backend)
     config = LearnerConfig(
@@ -165,6 +172,7 @@ def simulate(
         elimination=elimination,
         weights=weights,
         reliability=reliability,
+        calibration=calibration,
     )
     user = UserModel(
         free_text=free_text,

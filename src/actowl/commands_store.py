@@ -273,6 +273,12 @@ def register(app: typer.Typer) -> None:
         ),
         sharedness: str = typer.Option("hard", help="New store: hard | soft pre-classification."),
         weights: str | None = typer.Option(None, help="New store: 'auto' learns the weights."),
+        elimination: float | None = typer.Option(
+            None, min=0.0, help="New store: strength of the owner-elimination prior (off)."
+        ),
+        calibration: str = typer.Option(
+            "none", help="New store: none | deviation (learn how often objects break the pattern)."
+        ),
     ) -> None:
         """Ask the best next question, read free-text answers, and learn who owns what.
 
@@ -287,13 +293,21 @@ def register(app: typer.Typer) -> None:
             raise _usage("--confidence must be greater than 0")
         if max_age_days is not None and max_age_days < 0:
             raise _usage("--max-age-days must be >= 0 (0 turns the age limit off)")
+        from actowl.calibration import CALIBRATIONS
         from actowl.cli import choice
 
         choice(reliability, ("trust", "fixed", "learn"), "--reliability")
         choice(sharedness, ("hard", "soft"), "--sharedness")
         choice(weights, ("auto",), "--weights")
+        choice(calibration, CALIBRATIONS, "--calibration")
         lang = _backend(backend)
-        settings = {"reliability": reliability, "sharedness": sharedness, "weights": weights}
+        settings = {
+            "reliability": reliability,
+            "sharedness": sharedness,
+            "weights": weights,
+            "elimination": elimination,
+            "calibration": calibration,
+        }
         store = open_store(
             db, scene, seed=seed, particles=particles, backend=lang, learner=settings
         )

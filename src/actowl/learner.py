@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from actowl import filter as pf
+from actowl.calibration import CALIBRATIONS, DEVIATION_PRIOR, calibrate, deviation_rate
 from actowl.features import Features, build_features
 from actowl.model import Hyperparameters
 from actowl.predictive import answer_predictive, owner_marginals
@@ -95,6 +96,13 @@ class LearnerConfig:
         ``incremental`` reweights the particles by the answer's predictive and redraws that
         object (:func:`actowl.filter.absorb_answer`); ``auto`` rebuilds up to
         ``REBUILD_MAX_OBJECTS`` objects and is incremental beyond (docs/method.md).
+    calibration : {"none", "deviation"}
+        ``deviation`` lets every object nobody has answered about depart from the model's
+        prediction at a rate learned from the session's own out-of-sample predictions of
+        its answers (:mod:`actowl.calibration`); ``none`` reads the model as it is (the
+        paper).
+    deviation_prior : (mean, strength)
+        The prior of that rate: ``strength`` answers' worth at rate ``mean``.
     hyper : Hyperparameters
     """
 
@@ -116,6 +124,8 @@ class LearnerConfig:
     reliability_value: float = 0.9
     reask_limit: int | None = None
     skip_cooldown: int = 3
+    calibration: str = "none"
+    deviation_prior: tuple[float, float] = DEVIATION_PRIOR
     hyper: Hyperparameters = field(default_factory=Hyperparameters)
 
     def __post_init__(self) -> None:
@@ -143,6 +153,13 @@ class LearnerConfig:
             raise ValueError(f"unknown sharedness {self.sharedness!r} (expected hard or soft)")
         if self.elimination is not None and self.elimination < 0:
             raise ValueError("elimination strength must be >= 0")
+        if self.calibration not in CALIBRATIONS:
+            raise ValueError(
+                f"unknown calibration {self.calibration!r} (expected {' or '.join(CALIBRATIONS)})"
+            )
+        mean, strength = self.deviation_prior
+        if not 0.0 < mean < 1.0 or strength <= 0.0:
+            raise ValueError("deviation_prior needs a mean in (0, 1) and a positive strength")
         if self.map_rule not in ("joint", "weight"):
             raise ValueError(f"unknown map rule {self.map_rule!r} (expected joint or weight)")
 
@@ -276,6 +293,9 @@ class Learner:
         self._skips: dict[int, int] = {}
         self._reliability: dict[str | None, float] = {}
         self._loo_cache: np.ndarray | None = None
+        self._probs_cache: np.ndarray | None = None
+        # (object index, answer word, P(that word) just before the first answer about it)
+        self._prequential: list[tuple[int, int, float]] = []
         # object index -> (weight, count) of a Shared pseudo-answer; soft ones stay candidates
         self._pseudo: dict[int, tuple[float, float]] = {}
         self._soft: set[int] = set()
@@ -371,6 +391,7 @@ class Learner:
         self._state = state
         self._obs = obs
         self._loo_cache = None
+        self._probs_cache = None
         return infos
 
     def _loo_predictive(self) -> np.ndarray:
@@ -667,6 +688,8 @@ class Learner:
         word = normalise_owner(self.scene, answer)
         fresh = n not in self._answers and n not in self._pseudo
         w = self._words.index(word)
+        if n not in self._history:
+            self._prequential.append((n, w, float(self._model_probabilities()[n, w])))
         self._answers.pop(n, None)
         self._answers[n] = w
         if replace_old or self.config.reliability == "trust":
@@ -680,6 +703,7 @@ class Learner:
             self._obs = self.observations()
             self._state, _ = pf.absorb_answer(rng, self.spec, self.state, self._obs, n)
             self._loo_cache = None
+            self._probs_cache = None
         else:
             self.update_model()
 
@@ -715,9 +739,38 @@ class Learner:
             self._skips[n] = self._skips.get(n, 0) + 1
 
     # -- read-out -------------------------------------------------------------------------
+    def _model_probabilities(self) -> np.ndarray:
+        """P(owner_n = w) as the model gives it, before calibration, shape (N, W)."""
+        if self._probs_cache is None:
+            self._probs_cache = owner_marginals(self.spec, self.state, self._obs)
+        return self._probs_cache
+
+    @property
+    def deviation(self) -> float | None:
+        """The learned deviation rate ε (``calibration="deviation"``; None otherwise)."""
+        if self.config.calibration != "deviation":
+            return None
+        p = np.array([p for _, _, p in self._prequential])
+        return deviation_rate(p, len(self._words), self.config.deviation_prior)
+
+    @property
+    def prequential(self) -> list[tuple[str, str, float]]:
+        """(object, answer, the probability the model gave that answer just before it)."""
+        return [(self._ids[n], self._words[w], p) for n, w, p in self._prequential]
+
     def owner_probabilities(self) -> np.ndarray:
-        """P(owner_n = w), shape (N, W); words are the owners then ``shared``."""
-        return owner_marginals(self.spec, self.state, self._obs)
+        """P(owner_n = w), shape (N, W); words are the owners then ``shared``.
+
+        With ``calibration="deviation"`` the objects nobody has answered about are mixed with
+        the learned deviation rate (:func:`actowl.calibration.calibrate`).
+        """
+        probs = self._model_probabilities()
+        eps = self.deviation
+        if eps is None:
+            return probs.copy()
+        unanswered = np.ones(len(self._ids), dtype=bool)
+        unanswered[list(self._history)] = False
+        return calibrate(probs, eps, unanswered)
 
     def ownership(self) -> dict[str, Belief]:
         """Per object: the probability of every owner and ``shared``, and the MAP owner."""

@@ -112,10 +112,11 @@ class StoreConfig:
         Metres, see ``forget_moved``.
     max_age_days : float or None
         Answers seen longer ago than this are stale (None: answers do not age).
-    reliability, sharedness, weights
+    reliability, sharedness, weights, elimination, calibration
         The learner's settings of the same names (:class:`~actowl.learner.LearnerConfig`):
-        how far answers are believed, how the pre-classification is used, and whether the
-        modality weights are learned (``"auto"``) or the paper's (None).
+        how far answers are believed, how the pre-classification is used, whether the
+        modality weights are learned (``"auto"``) or the paper's (None), the strength of the
+        owner-elimination prior (None: off) and the read-out's calibration.
     """
 
     particles: int = 100
@@ -129,6 +130,8 @@ class StoreConfig:
     reliability: str = "trust"
     sharedness: str = "hard"
     weights: str | None = None
+    elimination: float | None = None
+    calibration: str = "none"
 
     def __post_init__(self) -> None:
         if not self.move_distance >= 0.0:
@@ -149,6 +152,8 @@ class StoreConfig:
             "reliability": self.reliability,
             "sharedness": self.sharedness,
             "weights": self.weights,
+            "elimination": self.elimination,
+            "calibration": self.calibration,
         }
 
     @classmethod
@@ -168,6 +173,10 @@ class StoreConfig:
                 reliability=str(data.get("reliability", "trust")),
                 sharedness=str(data.get("sharedness", "hard")),
                 weights=None if data.get("weights") is None else str(data["weights"]),
+                elimination=(
+                    None if data.get("elimination") is None else float(data["elimination"])
+                ),
+                calibration=str(data.get("calibration", "none")),
             )
         except (TypeError, ValueError, AttributeError) as exc:
             raise StoreError(f"store configuration is malformed ({exc})") from None
@@ -1066,6 +1075,8 @@ def rebuild_learner(
             reliability=config.reliability,
             sharedness=config.sharedness,
             weights=config.weights,
+            elimination=config.elimination,
+            calibration=config.calibration,
         ),
         seed,
     )

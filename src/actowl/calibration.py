@@ -1,0 +1,92 @@
+"""Calibration of the read-out: how often an object departs from what the model expects.
+
+The generative model says an object's owner follows its concept. In a real room some objects
+do not (a cup left on another person's desk, a colour nobody else uses): the model is then
+sure and wrong. ``calibration="deviation"`` adds that possibility to the read-out. An object
+nobody has answered about deviates with probability ε, and then its owner is any word
+uniformly:
+
+    P_cal(u | n) = (1 − ε) P(u | n) + ε / W
+
+ε is learned from the session's own record. Before each first answer about an object the
+learner writes down what it predicted for that object (a prediction made before the answer
+was known, so the record is out of sample). With those predictions p_k of the answers later
+given,
+
+    ε̂ = argmax_ε  Σ_k log[(1 − ε) p_k + ε / W] + log Beta(ε; m·s + 1, (1 − m)·s + 1)
+
+computed by EM: with responsibilities r_k = (ε/W) / ((1 − ε) p_k + ε/W), ε ← (Σ_k r_k + m·s)
+/ (K + s) — the prior is s answers' worth of deviations at rate m. A prediction the model
+was sure of and that turned out wrong is strong evidence for a larger ε; a sure prediction
+that was right is evidence against; an unsure one says little either way, so the prior speaks
+until the answers do. The mixture never changes an object's most probable owner, only how
+sure the learner says it is — which is what the confidence stop and the calibration error
+read.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+CALIBRATIONS = ("none", "deviation")
+#: Prior mean and strength (in answers) of ε: one object in ten departs from the pattern,
+#: worth ten answers — weak enough that a session of a dozen answers can move it.
+DEVIATION_PRIOR = (0.1, 10.0)
+
+
+def deviation_rate(
+    p_answer: np.ndarray,
+    n_words: int,
+    prior: tuple[float, float] = DEVIATION_PRIOR,
+    *,
+    iterations: int = 500,
+    tol: float = 1e-10,
+) -> float:
+    """The MAP deviation rate ε from out-of-sample predictions of the answers.
+
+    Parameters
+    ----------
+    p_answer : array of shape (K,)
+        The probability the model gave each answer before it was known.
+    n_words : int
+        W, the number of answer words (owners, groups and ``shared``).
+    prior : (mean, strength)
+        ``strength`` answers' worth of deviations at rate ``mean`` (with no answers ε̂ is
+        ``mean``).
+
+    Returns
+    -------
+    float in (0, 1)
+    """
+    mean, strength = prior
+    if not 0.0 < mean < 1.0 or strength <= 0.0:
+        raise ValueError("the deviation prior needs a mean in (0, 1) and a positive strength")
+    p = np.clip(np.asarray(p_answer, dtype=float), 0.0, 1.0)
+    eps = mean
+    for _ in range(iterations):
+        dev = eps / n_words
+        r = dev / ((1.0 - eps) * p + dev)
+        new = float((r.sum() + mean * strength) / (p.size + strength))
+        if abs(new - eps) < tol:
+            return new
+        eps = new
+    return eps
+
+
+def calibrate(probs: np.ndarray, eps: float, unanswered: np.ndarray) -> np.ndarray:
+    """P_cal = (1 − ε) P + ε / W on the unanswered rows; answered rows are left as they are.
+
+    Parameters
+    ----------
+    probs : array of shape (N, W)
+    eps : float
+    unanswered : bool array of shape (N,)
+
+    Returns
+    -------
+    array of shape (N, W), rows summing to 1
+    """
+    out = probs.copy()
+    W = probs.shape[1]
+    out[unanswered] = (1.0 - eps) * probs[unanswered] + eps / W
+    return out

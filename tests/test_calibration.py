@@ -1,0 +1,103 @@
+"""The deviation calibration of the read-out: the EM estimate, the mixture, the learner's record."""
+
+import numpy as np
+import pytest
+
+from actowl.calibration import calibrate, deviation_rate
+from actowl.learner import Learner, LearnerConfig
+from actowl.predictive import owner_marginals
+
+
+def _objective(eps, p, W, mean, strength):
+    """The penalised log-likelihood deviation_rate maximises (Beta(m·s + 1, (1 − m)·s + 1))."""
+    eps = eps[:, None]
+    return np.sum(np.log((1 - eps) * p[None] + eps / W), axis=1) + strength * (
+        mean * np.log(eps[:, 0]) + (1 - mean) * np.log(1 - eps[:, 0])
+    )
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_em_finds_the_maximum_of_the_penalised_likelihood(seed):
+    rng = np.random.default_rng(seed)
+    K, W = int(rng.integers(1, 40)), int(rng.integers(2, 9))
+    # a mixture of sure-and-right, sure-and-wrong and unsure predictions
+    p = np.concatenate([rng.uniform(0.9, 1.0, K), rng.uniform(0.0, 0.05, K // 3 + 1)])
+    p = np.concatenate([p, rng.uniform(0.1, 0.6, K // 2)])
+    mean, strength = float(rng.uniform(0.02, 0.3)), float(rng.uniform(1, 20))
+    eps = deviation_rate(p, W, (mean, strength))
+    grid = np.linspace(1e-5, 1 - 1e-5, 200_001)
+    best = grid[np.argmax(_objective(grid, p, W, mean, strength))]
+    assert eps == pytest.approx(best, abs=2e-5)
+
+
+def test_without_answers_the_rate_is_the_prior_mean():
+    assert deviation_rate(np.array([]), 5, (0.12, 7.0)) == pytest.approx(0.12)
+
+
+def test_sure_mistakes_raise_the_rate_and_sure_hits_lower_it():
+    prior = (0.1, 10.0)
+    hits = deviation_rate(np.full(20, 0.98), 4, prior)
+    misses = deviation_rate(np.full(20, 0.01), 4, prior)
+    unsure = deviation_rate(np.full(20, 0.25), 4, prior)  # = 1/W: says nothing about ε
+    assert hits < 0.1 < misses
+    assert unsure == pytest.approx(0.1, abs=1e-6)
+
+
+def test_bad_prior_is_refused():
+    with pytest.raises(ValueError, match="deviation prior"):
+        deviation_rate(np.array([0.5]), 3, (0.0, 5.0))
+    with pytest.raises(ValueError, match="deviation_prior"):
+        LearnerConfig(deviation_prior=(0.1, -1.0))
+    with pytest.raises(ValueError, match="unknown calibration"):
+        LearnerConfig(calibration="platt")
+
+
+def test_calibrate_mixes_only_unanswered_rows_and_keeps_the_most_probable_owner():
+    rng = np.random.default_rng(3)
+    probs = rng.dirichlet(np.ones(4), size=6)
+    unanswered = np.array([True, False, True, True, False, True])
+    out = calibrate(probs, 0.2, unanswered)
+    np.testing.assert_allclose(out.sum(axis=1), 1.0)
+    np.testing.assert_array_equal(out[~unanswered], probs[~unanswered])
+    np.testing.assert_allclose(out[unanswered], 0.8 * probs[unanswered] + 0.05)
+    np.testing.assert_array_equal(out.argmax(axis=1), probs.argmax(axis=1))
+
+
+def test_the_learner_records_its_prediction_before_each_first_answer(example_scene):
+    config = LearnerConfig(particles=30, calibration="deviation")
+    learner = Learner(example_scene, config, seed=4)
+    truth = example_scene.ground_truth()
+    expected = []
+    for _ in range(4):
+        q = learner.ask()
+        before = owner_marginals(learner.spec, learner.state, learner.observations())
+        w = learner.scene.answer_words.index(truth[q.object_id])
+        expected.append(
+            (q.object_id, truth[q.object_id], float(before[learner._index_of(q.object_id), w]))
+        )
+        learner.tell(q.object_id, truth[q.object_id])
+    # a second answer about an already answered object adds no record
+    learner.tell(expected[0][0], expected[0][1])
+    assert learner.prequential == expected
+
+    raw = owner_marginals(learner.spec, learner.state, learner.observations())
+    eps = deviation_rate(np.array([p for *_, p in expected]), raw.shape[1], config.deviation_prior)
+    assert learner.deviation == pytest.approx(eps)
+    probs = learner.owner_probabilities()
+    answered = [learner._index_of(o) for o, *_ in expected]
+    mask = np.ones(len(probs), dtype=bool)
+    mask[answered] = False
+    np.testing.assert_allclose(probs[mask], (1 - eps) * raw[mask] + eps / raw.shape[1])
+    np.testing.assert_allclose(probs[answered], raw[answered])
+    assert learner.ownership()[expected[1][0]].owner == expected[1][1]
+
+
+def test_without_calibration_the_read_out_is_the_model(example_scene):
+    learner = Learner(example_scene, LearnerConfig(particles=30), seed=1)
+    q = learner.ask()
+    learner.tell(q.object_id, example_scene.ground_truth()[q.object_id])
+    assert learner.deviation is None
+    np.testing.assert_array_equal(
+        learner.owner_probabilities(),
+        owner_marginals(learner.spec, learner.state, learner.observations()),
+    )
