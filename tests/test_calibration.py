@@ -11,7 +11,8 @@ from actowl.predictive import owner_marginals
 def _objective(eps, p, W, mean, strength):
     """The penalised log-likelihood deviation_rate maximises (Beta(m·s + 1, (1 − m)·s + 1))."""
     eps = eps[:, None]
-    return np.sum(np.log((1 - eps) * p[None] + eps / W), axis=1) + strength * (
+    d = (1 - p[None]) / (W - 1)
+    return np.sum(np.log((1 - eps) * p[None] + eps * d), axis=1) + strength * (
         mean * np.log(eps[:, 0]) + (1 - mean) * np.log(1 - eps[:, 0])
     )
 
@@ -38,7 +39,7 @@ def test_sure_mistakes_raise_the_rate_and_sure_hits_lower_it():
     prior = (0.1, 10.0)
     hits = deviation_rate(np.full(20, 0.98), 4, prior)
     misses = deviation_rate(np.full(20, 0.01), 4, prior)
-    unsure = deviation_rate(np.full(20, 0.25), 4, prior)  # = 1/W: says nothing about ε
+    unsure = deviation_rate(np.full(20, 0.25), 4, prior)  # p = d = 1/W: says nothing about ε
     assert hits < 0.1 < misses
     assert unsure == pytest.approx(0.1, abs=1e-6)
 
@@ -59,7 +60,9 @@ def test_calibrate_mixes_only_unanswered_rows_and_keeps_the_most_probable_owner(
     out = calibrate(probs, 0.2, unanswered)
     np.testing.assert_allclose(out.sum(axis=1), 1.0)
     np.testing.assert_array_equal(out[~unanswered], probs[~unanswered])
-    np.testing.assert_allclose(out[unanswered], 0.8 * probs[unanswered] + 0.05)
+    np.testing.assert_allclose(
+        out[unanswered], 0.8 * probs[unanswered] + 0.2 * (1 - probs[unanswered]) / 3
+    )
     np.testing.assert_array_equal(out.argmax(axis=1), probs.argmax(axis=1))
 
 
@@ -87,7 +90,8 @@ def test_the_learner_records_its_prediction_before_each_first_answer(example_sce
     answered = [learner._index_of(o) for o, *_ in expected]
     mask = np.ones(len(probs), dtype=bool)
     mask[answered] = False
-    np.testing.assert_allclose(probs[mask], (1 - eps) * raw[mask] + eps / raw.shape[1])
+    W = raw.shape[1]
+    np.testing.assert_allclose(probs[mask], (1 - eps) * raw[mask] + eps * (1 - raw[mask]) / (W - 1))
     np.testing.assert_allclose(probs[answered], raw[answered])
     assert learner.ownership()[expected[1][0]].owner == expected[1][1]
 

@@ -101,6 +101,28 @@ def test_paper_ig_converges_to_exact_as_one_over_sqrt_j(problem):
         assert 2.5 < rmse[a] / rmse[b] < 6.5, rmse
 
 
+def test_hybrid_is_exact_ig_plus_the_chance_the_guess_is_wrong_with_plain_loops(problem):
+    from actowl.selection import hybrid_utility
+
+    spec, obs, state = problem
+    pred = answer_predictive(spec, state, obs, np.array([2, 4, 5, 6]))
+    w = state.weights()
+    R, A, W = pred.shape
+    expected = []
+    for a in range(A):
+        mix = [sum(w[r] * pred[r, a, u] for r in range(R)) for u in range(W)]
+        ig = sum(
+            w[r] * pred[r, a, u] * np.log(pred[r, a, u] / mix[u])
+            for r in range(R)
+            for u in range(W)
+            if pred[r, a, u] > 0
+        )
+        expected.append(ig + 1.0 - max(mix))
+    np.testing.assert_allclose(hybrid_utility(pred, w), expected, rtol=1e-9)
+    s = select(np.random.default_rng(0), "hybrid", pred, w)
+    assert s.index == int(np.argmax(expected))
+
+
 def test_rand_argmax_breaks_ties_with_the_generator():
     values = np.array([0.0, 1.0, 1.0, 0.5, 1.0])
     picks = {rand_argmax(np.random.default_rng(s), values)[0] for s in range(50)}
@@ -123,62 +145,99 @@ def test_selectors_return_every_utility(problem):
         select(np.random.default_rng(0), "best", pred, w)
 
 
-def brute_force_lookahead(weights, pred, q_all, pw, counts, c_cand, cand_index, beta):
+def brute_force_lookahead(weights, pred, q_all, counts, c_cand, cand_index, word_probs, criterion):
     R, A, W = pred.shape
-    N = q_all.shape[1]
+    N, L = q_all.shape[1], q_all.shape[2]
 
-    def entropy_sum(P):
-        return -sum(p * np.log(p) for row in P for p in row if p > 0)
+    def score(P):
+        if criterion == "entropy":
+            return sum(p * np.log(p) for row in P for p in row if p > 0)
+        return sum(max(row) for row in P)
 
-    now = [
-        [
-            sum(
-                weights[r] * sum(q_all[r, m, l] * pw[r, l, u] for l in range(q_all.shape[2]))
-                for r in range(R)
-            )
-            for u in range(W)
-        ]
-        for m in range(N)
-    ]
-    h_now = entropy_sum(now)
+    def marginals(table, wts):
+        P = np.zeros((N, W))
+        for r in range(R):
+            for m in range(N):
+                for u in range(W):
+                    P[m, u] += wts[r] * sum(q_all[r, m, l] * table[r][l][u] for l in range(L))
+        return P
+
+    now = score(marginals(word_probs(counts), weights))
     out = np.zeros(A)
     for a in range(A):
         mix = [sum(weights[r] * pred[r, a, w] for r in range(R)) for w in range(W)]
         expected = 0.0
         for w in range(W):
             wn = [weights[r] * pred[r, a, w] / mix[w] for r in range(R)]
-            P = np.zeros((N, W))
+            table = []
             for r in range(R):
-                la = c_cand[r, a]
-                for m in range(N):
-                    for u in range(W):
-                        val = sum(q_all[r, m, l] * pw[r, l, u] for l in range(q_all.shape[2]))
-                        n_old = counts[r, la]
-                        p_old = (n_old[u] + beta) / (n_old.sum() + W * beta)
-                        p_new = (n_old[u] + (u == w) + beta) / (n_old.sum() + 1 + W * beta)
-                        val += q_all[r, m, la] * (p_new - p_old)
-                        P[m, u] += wn[r] * val
+                new = counts[r].copy()
+                new[c_cand[r, a], w] += 1.0
+                table.append(word_probs(new))
+            P = marginals(table, wn)
             P[cand_index[a]] = 0.0
-            P[cand_index[a], 0] = 1.0  # the asked object becomes certain (entropy 0)
-            expected += mix[w] * entropy_sum(P)
-        out[a] = h_now - expected
+            P[cand_index[a], 0] = 1.0  # the asked object becomes certain
+            expected += mix[w] * score(P)
+        out[a] = expected - now
     return out
 
 
-def test_lookahead_equals_its_definition_with_plain_loops(problem):
-    from actowl.predictive import word_given_concept
+@pytest.mark.parametrize("criterion", ["entropy", "accuracy"])
+@pytest.mark.parametrize("elimination", [0.0, 3.0])
+def test_lookahead_equals_its_definition_with_plain_loops(problem, criterion, elimination):
+    from dataclasses import replace
+
+    from actowl.predictive import word_probabilities
     from actowl.selection import lookahead_gain
 
     spec, obs, state = problem
+    spec = replace(spec, elimination=elimination)
     cand = np.array([2, 4, 5, 6])
     pred = answer_predictive(spec, state, obs, cand)
     q_all = concept_posterior(spec, state, obs, np.arange(7), with_answer=True)
-    pw = word_given_concept(spec, state)
     w = state.weights()
-    args = (w, pred, q_all, pw, state.n_lw, state.C[:, cand], cand, H.beta)
+
+    def word_probs(counts):
+        return word_probabilities(spec, counts)
+
+    args = (w, pred, q_all, state.n_lw, state.C[:, cand], cand, word_probs)
+    expected = brute_force_lookahead(*args, criterion)
     np.testing.assert_allclose(
-        lookahead_gain(*args, chunk=3), brute_force_lookahead(*args), rtol=1e-8, atol=1e-10
+        lookahead_gain(*args, criterion=criterion, chunk=3), expected, rtol=1e-8, atol=1e-10
     )
+    if elimination == 0.0:  # each row of p(u | l) from its own counts: the cheap path
+        np.testing.assert_allclose(
+            lookahead_gain(*args, criterion=criterion, local=True, chunk=3),
+            expected,
+            rtol=1e-8,
+            atol=1e-10,
+        )
+
+
+def test_lookahead_gain_is_at_most_the_entropy_there_is(problem):
+    """A valid P' for every answer: the entropy gain never exceeds the entropy now."""
+    from dataclasses import replace
+
+    from actowl.predictive import word_probabilities
+    from actowl.selection import lookahead_gain
+
+    spec, obs, state = problem
+    spec = replace(spec, elimination=3.0)
+    cand = np.array([2, 4, 5, 6])
+    q_all = concept_posterior(spec, state, obs, np.arange(7), with_answer=True)
+    pw = word_probabilities(spec, state.n_lw)
+    now = np.einsum("r,rml,rlu->mu", state.weights(), q_all, pw)
+    h_now = -np.sum(now * np.log(now))
+    gain = lookahead_gain(
+        state.weights(),
+        answer_predictive(spec, state, obs, cand),
+        q_all,
+        state.n_lw,
+        state.C[:, cand],
+        cand,
+        lambda c: word_probabilities(spec, c),
+    )
+    assert np.all(gain <= h_now + 1e-9)
 
 
 def test_lookahead_selector_needs_utilities(problem):

@@ -3,23 +3,24 @@
 The generative model says an object's owner follows its concept. In a real room some objects
 do not (a cup left on another person's desk, a colour nobody else uses): the model is then
 sure and wrong. ``calibration="deviation"`` adds that possibility to the read-out. An object
-nobody has answered about deviates with probability ε, and then its owner is any word
-uniformly:
+nobody has answered about deviates with probability ε, and then its owner is anyone but the
+one the model expects — any word u with probability (1 − P(u | n)) / (W − 1):
 
-    P_cal(u | n) = (1 − ε) P(u | n) + ε / W
+    P_cal(u | n) = (1 − ε) P(u | n) + ε (1 − P(u | n)) / (W − 1)
 
 ε is learned from the session's own record. Before each first answer about an object the
 learner writes down what it predicted for that object (a prediction made before the answer
 was known, so the record is out of sample). With those predictions p_k of the answers later
 given,
 
-    ε̂ = argmax_ε  Σ_k log[(1 − ε) p_k + ε / W] + log Beta(ε; m·s + 1, (1 − m)·s + 1)
+    ε̂ = argmax_ε  Σ_k log[(1 − ε) p_k + ε d_k] + log Beta(ε; m·s + 1, (1 − m)·s + 1),
+    d_k = (1 − p_k) / (W − 1),
 
-computed by EM: with responsibilities r_k = (ε/W) / ((1 − ε) p_k + ε/W), ε ← (Σ_k r_k + m·s)
+computed by EM: with responsibilities r_k = ε d_k / ((1 − ε) p_k + ε d_k), ε ← (Σ_k r_k + m·s)
 / (K + s) — the prior is s answers' worth of deviations at rate m. A prediction the model
 was sure of and that turned out wrong is strong evidence for a larger ε; a sure prediction
 that was right is evidence against; an unsure one says little either way, so the prior speaks
-until the answers do. The mixture never changes an object's most probable owner, only how
+until the answers do. The mixture never changes the order of an object's owners (for ε < (W − 1)/W), only how
 sure the learner says it is — which is what the confidence stop and the calibration error
 read.
 """
@@ -32,6 +33,7 @@ CALIBRATIONS = ("none", "deviation")
 #: Prior mean and strength (in answers) of ε: one object in ten departs from the pattern,
 #: worth ten answers — weak enough that a session of a dozen answers can move it.
 DEVIATION_PRIOR = (0.1, 10.0)
+_TINY = 1e-300
 
 
 def deviation_rate(
@@ -61,11 +63,14 @@ def deviation_rate(
     mean, strength = prior
     if not 0.0 < mean < 1.0 or strength <= 0.0:
         raise ValueError("the deviation prior needs a mean in (0, 1) and a positive strength")
+    if n_words < 2:
+        raise ValueError("the deviation rate needs at least two answer words")
     p = np.clip(np.asarray(p_answer, dtype=float), 0.0, 1.0)
+    d = (1.0 - p) / (n_words - 1)
     eps = mean
     for _ in range(iterations):
-        dev = eps / n_words
-        r = dev / ((1.0 - eps) * p + dev)
+        dev = eps * d
+        r = dev / np.maximum((1.0 - eps) * p + dev, _TINY)
         new = float((r.sum() + mean * strength) / (p.size + strength))
         if abs(new - eps) < tol:
             return new
@@ -74,7 +79,7 @@ def deviation_rate(
 
 
 def calibrate(probs: np.ndarray, eps: float, unanswered: np.ndarray) -> np.ndarray:
-    """P_cal = (1 − ε) P + ε / W on the unanswered rows; answered rows are left as they are.
+    """P_cal = (1 − ε) P + ε (1 − P) / (W − 1) on the unanswered rows; answered rows are kept.
 
     Parameters
     ----------
@@ -88,5 +93,6 @@ def calibrate(probs: np.ndarray, eps: float, unanswered: np.ndarray) -> np.ndarr
     """
     out = probs.copy()
     W = probs.shape[1]
-    out[unanswered] = (1.0 - eps) * probs[unanswered] + eps / W
+    p = probs[unanswered]
+    out[unanswered] = (1.0 - eps) * p + eps * (1.0 - p) / (W - 1)
     return out

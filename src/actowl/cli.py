@@ -96,7 +96,9 @@ def simulate(
     particles: int = typer.Option(100, min=1, help="Particles R."),
     pseudo_answers: int = typer.Option(10, min=1, help="Pseudo-answers J of the paper's IG."),
     selector: str | None = typer.Option(
-        None, help="paper-ig | exact-ig | ig-min | random (default: the method's own)"
+        None,
+        help="paper-ig | exact-ig | ig-min | random | lookahead | expected-accuracy | hybrid "
+        "(default: the method's own)",
     ),
     max_questions: int | None = typer.Option(None, min=0, help="Stop after this many questions."),
     confidence: float | None = typer.Option(

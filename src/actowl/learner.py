@@ -22,7 +22,7 @@ from actowl.features import Features, build_features
 from actowl.model import Hyperparameters
 from actowl.predictive import answer_predictive, owner_marginals
 from actowl.scene import SHARED, Scene, SceneError, normalise_owner
-from actowl.selection import SELECTORS, select
+from actowl.selection import LOOKAHEADS, SELECTORS, select
 
 REBUILD_MAX_OBJECTS = 200
 #: How reliable a person's answer is taken to be when weighing the language's guess against it.
@@ -52,7 +52,10 @@ class LearnerConfig:
     particles : int
         R (paper: 100).
     selector : str
-        ``paper-ig`` (the paper's estimator), ``exact-ig``, ``ig-min`` or ``random``.
+        ``paper-ig`` (the paper's estimator), ``exact-ig``, ``ig-min``, ``random``,
+        ``lookahead`` / ``expected-accuracy`` (the expected change of every owner marginal,
+        :func:`actowl.selection.lookahead_gain`) or ``hybrid`` (exact IG plus the chance the
+        current guess is wrong, :func:`actowl.selection.hybrid_utility`).
     pseudo_answers : int
         J for ``paper-ig`` (paper: 10).
     concepts, components : int or None
@@ -624,7 +627,9 @@ class Learner:
         idx = np.array([self._index_of(o) for o in ids], dtype=int)
         rng = np.random.default_rng([self.seed, 1, self._n_questions, len(self._answers)])
         pred = answer_predictive(self.spec, self.state, self._obs, idx)
-        utilities = self._lookahead(idx, pred) if sel == "lookahead" else None
+        utilities = None
+        if sel in LOOKAHEADS:
+            utilities = self._lookahead(idx, pred, LOOKAHEADS[sel])
         choice = select(
             rng,
             sel,
@@ -642,8 +647,8 @@ class Learner:
         n = self._index.get(object_id)
         return self.scene.index_of(object_id) if n is None else n
 
-    def _lookahead(self, idx: np.ndarray, pred: np.ndarray) -> np.ndarray:
-        from actowl.predictive import concept_posterior, word_given_concept
+    def _lookahead(self, idx: np.ndarray, pred: np.ndarray, criterion: str) -> np.ndarray:
+        from actowl.predictive import concept_posterior, word_probabilities
         from actowl.selection import lookahead_gain
 
         s = self.state
@@ -654,11 +659,12 @@ class Learner:
             s.weights(),
             pred,
             q_all,
-            word_given_concept(self.spec, s),
             s.n_lw,
             s.C[:, idx],
             idx,
-            self.spec.hyper.beta,
+            lambda counts: word_probabilities(self.spec, counts),
+            criterion=criterion,
+            local=self.spec.elimination <= 0.0,
         )
 
     def tell(
