@@ -256,6 +256,31 @@ VARIANTS: dict[str, Variant] = {
                 ("weights", "auto"),
             ),
         ),
+        Variant(
+            "calibrated",
+            "auto weights + the deviation calibration of the read-out",
+            (("weights", "auto"), ("calibration", "deviation")),
+        ),
+        Variant(
+            "ig-elimination",
+            "exact IG + auto weights + elimination + the deviation calibration",
+            (
+                ("selector", "exact-ig"),
+                ("weights", "auto"),
+                ("elimination", 3.0),
+                ("calibration", "deviation"),
+            ),
+        ),
+        Variant(
+            "recommended",
+            "hybrid selector + auto weights + elimination + the deviation calibration",
+            (
+                ("selector", "hybrid"),
+                ("weights", "auto"),
+                ("elimination", 3.0),
+                ("calibration", "deviation"),
+            ),
+        ),
     )
 }
 

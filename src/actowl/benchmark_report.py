@@ -50,6 +50,9 @@ STYLE = {
     "elimination": ("tab:purple", "D"),
     "auto-weights": ("tab:brown", "P"),
     "combined": ("tab:red", "*"),
+    "calibrated": ("tab:pink", "X"),
+    "ig-elimination": ("tab:cyan", "h"),
+    "recommended": ("tab:olive", "p"),
 }
 
 
