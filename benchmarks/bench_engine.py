@@ -59,8 +59,25 @@ def paper_size(repeats):
         timed(lambda: learner.ask("lookahead"), repeats),
         20,
     )
+    report(
+        "ask(), hybrid (exact IG + chance the guess is wrong)",
+        timed(lambda: learner.ask("hybrid"), repeats),
+    )
     report("UPDATE-MODEL after one answer", timed(learner.update_model, repeats), 20)
     report("ownership() read-out of every object", timed(learner.ownership, repeats))
+    elim = Learner(scene, LearnerConfig(selector="exact-ig", elimination=3.0), seed=0)
+    for oid in scene.object_ids[:10]:
+        elim.tell(oid, truth[oid])
+    report(
+        "ask(), look-ahead with the elimination prior",
+        timed(lambda: elim.ask("lookahead"), repeats),
+        20,
+    )
+    report(
+        "ask(), expected-accuracy with the elimination prior",
+        timed(lambda: elim.ask("expected-accuracy"), repeats),
+        20,
+    )
 
 
 def large(repeats):

@@ -8,11 +8,12 @@ from actowl.learner import Learner, LearnerConfig
 from actowl.predictive import owner_marginals
 
 
-def _objective(eps, p, W, mean, strength):
+def _objective(eps, p, ok, W, mean, strength):
     """The penalised log-likelihood deviation_rate maximises (Beta(m·s + 1, (1 − m)·s + 1))."""
     eps = eps[:, None]
-    d = (1 - p[None]) / (W - 1)
-    return np.sum(np.log((1 - eps) * p[None] + eps * d), axis=1) + strength * (
+    q = (1 - eps) * p[None] + eps * (1 - p[None]) / (W - 1)  # P(the guess is right)
+    lik = np.where(ok[None], q, 1 - q)
+    return np.sum(np.log(lik), axis=1) + strength * (
         mean * np.log(eps[:, 0]) + (1 - mean) * np.log(1 - eps[:, 0])
     )
 
@@ -21,32 +22,35 @@ def _objective(eps, p, W, mean, strength):
 def test_em_finds_the_maximum_of_the_penalised_likelihood(seed):
     rng = np.random.default_rng(seed)
     K, W = int(rng.integers(1, 40)), int(rng.integers(2, 9))
-    # a mixture of sure-and-right, sure-and-wrong and unsure predictions
-    p = np.concatenate([rng.uniform(0.9, 1.0, K), rng.uniform(0.0, 0.05, K // 3 + 1)])
-    p = np.concatenate([p, rng.uniform(0.1, 0.6, K // 2)])
+    p = rng.uniform(1.0 / W, 1.0, K)
+    ok = rng.random(K) < 0.8
     mean, strength = float(rng.uniform(0.02, 0.3)), float(rng.uniform(1, 20))
-    eps = deviation_rate(p, W, (mean, strength))
+    eps = deviation_rate(p, ok, W, (mean, strength))
     grid = np.linspace(1e-5, 1 - 1e-5, 200_001)
-    best = grid[np.argmax(_objective(grid, p, W, mean, strength))]
+    best = grid[np.argmax(_objective(grid, p, ok, W, mean, strength))]
     assert eps == pytest.approx(best, abs=2e-5)
 
 
 def test_without_answers_the_rate_is_the_prior_mean():
-    assert deviation_rate(np.array([]), 5, (0.12, 7.0)) == pytest.approx(0.12)
+    assert deviation_rate(np.array([]), np.array([], dtype=bool), 5, (0.12, 7.0)) == (
+        pytest.approx(0.12)
+    )
 
 
 def test_sure_mistakes_raise_the_rate_and_sure_hits_lower_it():
     prior = (0.1, 10.0)
-    hits = deviation_rate(np.full(20, 0.98), 4, prior)
-    misses = deviation_rate(np.full(20, 0.01), 4, prior)
-    unsure = deviation_rate(np.full(20, 0.25), 4, prior)  # p = d = 1/W: says nothing about ε
+    sure = np.full(20, 0.98)
+    hits = deviation_rate(sure, np.ones(20, dtype=bool), 4, prior)
+    misses = deviation_rate(sure, np.zeros(20, dtype=bool), 4, prior)
+    # an unsure guess (p = 1/W) is right with probability 1/W whether or not it deviates
+    unsure = deviation_rate(np.full(20, 0.25), np.arange(20) % 4 == 0, 4, prior)
     assert hits < 0.1 < misses
     assert unsure == pytest.approx(0.1, abs=1e-6)
 
 
 def test_bad_prior_is_refused():
     with pytest.raises(ValueError, match="deviation prior"):
-        deviation_rate(np.array([0.5]), 3, (0.0, 5.0))
+        deviation_rate(np.array([0.5]), np.array([True]), 3, (0.0, 5.0))
     with pytest.raises(ValueError, match="deviation_prior"):
         LearnerConfig(deviation_prior=(0.1, -1.0))
     with pytest.raises(ValueError, match="unknown calibration"):
@@ -74,23 +78,26 @@ def test_the_learner_records_its_prediction_before_each_first_answer(example_sce
     for _ in range(4):
         q = learner.ask()
         before = owner_marginals(learner.spec, learner.state, learner.observations())
+        row = before[learner._index_of(q.object_id)]
         w = learner.scene.answer_words.index(truth[q.object_id])
-        expected.append(
-            (q.object_id, truth[q.object_id], float(before[learner._index_of(q.object_id), w]))
-        )
+        top = int(np.argmax(row))
+        expected.append((q.object_id, truth[q.object_id], float(row[w]), float(row[top]), top == w))
         learner.tell(q.object_id, truth[q.object_id])
     # a second answer about an already answered object adds no record
     learner.tell(expected[0][0], expected[0][1])
     assert learner.prequential == expected
 
     raw = owner_marginals(learner.spec, learner.state, learner.observations())
-    eps = deviation_rate(np.array([p for *_, p in expected]), raw.shape[1], config.deviation_prior)
+    W = raw.shape[1]
+    eps = deviation_rate(
+        np.array([e[3] for e in expected]), np.array([e[4] for e in expected]), W,
+        config.deviation_prior,
+    )  # fmt: skip
     assert learner.deviation == pytest.approx(eps)
     probs = learner.owner_probabilities()
-    answered = [learner._index_of(o) for o, *_ in expected]
+    answered = [learner._index_of(e[0]) for e in expected]
     mask = np.ones(len(probs), dtype=bool)
     mask[answered] = False
-    W = raw.shape[1]
     np.testing.assert_allclose(probs[mask], (1 - eps) * raw[mask] + eps * (1 - raw[mask]) / (W - 1))
     np.testing.assert_allclose(probs[answered], raw[answered])
     assert learner.ownership()[expected[1][0]].owner == expected[1][1]

@@ -463,8 +463,11 @@ def hard_shared(scene: Any, priors: Mapping[str, float], threshold: float = 0.5)
     return [o.id for o in scene.objects if priors.get(o.class_, 1.0) < threshold]
 
 
-def run_benchmark_task(task: BenchTask) -> dict[str, Any]:
+def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[str, Any]:
     """Run one task and return its JSON-able record.
+
+    ``variant`` runs a configuration that is not in :data:`VARIANTS` under the task's
+    variant name (studies of settings; default: ``VARIANTS[task.variant]``).
 
     The record holds the scene key, variant, trial, seed, the steps (``step, asked,
     accuracy, ari, min_confidence``; ``min_confidence`` is the lowest top probability over
@@ -476,7 +479,7 @@ def run_benchmark_task(task: BenchTask) -> dict[str, Any]:
     """
     from actowl.simulation import run_trial
 
-    variant = VARIANTS[task.variant]
+    variant = VARIANTS[task.variant] if variant is None else variant
     scene = _scene(task.scene)
     priors = dict(_priors(task.scene))
     config = variant.learner_config(task.particles)

@@ -297,8 +297,9 @@ class Learner:
         self._reliability: dict[str | None, float] = {}
         self._loo_cache: np.ndarray | None = None
         self._probs_cache: np.ndarray | None = None
-        # (object index, answer word, P(that word) just before the first answer about it)
-        self._prequential: list[tuple[int, int, float]] = []
+        # (object index, answer word, P(that word) and the top probability, both just before
+        # the first answer about it, and whether the most probable owner was the answer)
+        self._prequential: list[tuple[int, int, float, float, bool]] = []
         # object index -> (weight, count) of a Shared pseudo-answer; soft ones stay candidates
         self._pseudo: dict[int, tuple[float, float]] = {}
         self._soft: set[int] = set()
@@ -695,7 +696,9 @@ class Learner:
         fresh = n not in self._answers and n not in self._pseudo
         w = self._words.index(word)
         if n not in self._history:
-            self._prequential.append((n, w, float(self._model_probabilities()[n, w])))
+            row = self._model_probabilities()[n]
+            top = int(np.argmax(row))
+            self._prequential.append((n, w, float(row[w]), float(row[top]), top == w))
         self._answers.pop(n, None)
         self._answers[n] = w
         if replace_old or self.config.reliability == "trust":
@@ -756,13 +759,20 @@ class Learner:
         """The learned deviation rate ε (``calibration="deviation"``; None otherwise)."""
         if self.config.calibration != "deviation":
             return None
-        p = np.array([p for _, _, p in self._prequential])
-        return deviation_rate(p, len(self._words), self.config.deviation_prior)
+        top = np.array([r[3] for r in self._prequential])
+        right = np.array([r[4] for r in self._prequential], dtype=bool)
+        return deviation_rate(top, right, len(self._words), self.config.deviation_prior)
 
     @property
-    def prequential(self) -> list[tuple[str, str, float]]:
-        """(object, answer, the probability the model gave that answer just before it)."""
-        return [(self._ids[n], self._words[w], p) for n, w, p in self._prequential]
+    def prequential(self) -> list[tuple[str, str, float, float, bool]]:
+        """What the model predicted just before each first answer about an object.
+
+        (object, answer, the probability it gave that answer, the probability of its most
+        probable owner, whether that owner was the answer) — uncalibrated, in answer order.
+        """
+        return [
+            (self._ids[n], self._words[w], p, top, ok) for n, w, p, top, ok in self._prequential
+        ]
 
     def owner_probabilities(self) -> np.ndarray:
         """P(owner_n = w), shape (N, W); words are the owners then ``shared``.
