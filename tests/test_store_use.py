@@ -110,6 +110,8 @@ def test_ask_takes_the_learner_settings_for_a_new_store(tmp_path):
             "soft",
             "--calibration",
             "deviation",
+            "--selector",
+            "hybrid",
         ],
         input="stop\n",
         capture_output=True,
@@ -120,6 +122,7 @@ def test_ask_takes_the_learner_settings_for_a_new_store(tmp_path):
     with Store.open(db) as s:
         assert s.learner().config.reliability == "fixed"
         assert s.learner().config.calibration == "deviation"
+        assert s.learner().config.selector == "hybrid"
     r = subprocess.run(
         [
             sys.executable,
@@ -138,3 +141,13 @@ def test_ask_takes_the_learner_settings_for_a_new_store(tmp_path):
         timeout=120,
     )
     assert r.returncode == 2 and "--reliability" in r.stderr
+    r = subprocess.run(
+        [sys.executable, "-m", "actowl.cli", "ask", scene, "--db", str(tmp_path / "y.sqlite"),
+         "--selector", "best"],
+        input="stop\n",
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )  # fmt: skip
+    assert r.returncode == 2 and "--selector" in r.stderr
+    assert not (tmp_path / "y.sqlite").exists()

@@ -273,6 +273,9 @@ def register(app: typer.Typer) -> None:
         ),
         sharedness: str = typer.Option("hard", help="New store: hard | soft pre-classification."),
         weights: str | None = typer.Option(None, help="New store: 'auto' learns the weights."),
+        selector: str = typer.Option(
+            "paper-ig", help="New store: question selector (paper-ig | exact-ig | hybrid | ...)."
+        ),
         elimination: float | None = typer.Option(
             None, min=0.0, help="New store: strength of the owner-elimination prior (off)."
         ),
@@ -295,11 +298,13 @@ def register(app: typer.Typer) -> None:
             raise _usage("--max-age-days must be >= 0 (0 turns the age limit off)")
         from actowl.calibration import CALIBRATIONS
         from actowl.cli import choice
+        from actowl.selection import SELECTORS
 
         choice(reliability, ("trust", "fixed", "learn"), "--reliability")
         choice(sharedness, ("hard", "soft"), "--sharedness")
         choice(weights, ("auto",), "--weights")
         choice(calibration, CALIBRATIONS, "--calibration")
+        choice(selector, SELECTORS, "--selector")
         lang = _backend(backend)
         settings = {
             "reliability": reliability,
@@ -307,6 +312,7 @@ def register(app: typer.Typer) -> None:
             "weights": weights,
             "elimination": elimination,
             "calibration": calibration,
+            "selector": selector,
         }
         store = open_store(
             db, scene, seed=seed, particles=particles, backend=lang, learner=settings
