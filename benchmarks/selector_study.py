@@ -15,12 +15,16 @@ from __future__ import annotations
 
 import argparse
 import multiprocessing
+import sys
 from pathlib import Path
 
 import numpy as np
 
 from actowl import benchmark as B
 from actowl import selection
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _table import emit
 
 BEST = {"weights": "auto", "elimination": 3.0, "calibration": "deviation"}
 CONFIGS: dict[str, tuple[dict, str | None]] = {
@@ -101,11 +105,7 @@ def main() -> None:
             f"{100 * saving:+7.1f}% {100 * np.mean([s >= 0.9 for s in stops]):9.1f}% "
             f"{B.expected_calibration_error(cal):6.3f}"
         )
-    text = "\n".join(lines) + "\n"
-    print(text, end="")
-    if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(text, encoding="utf-8")
+    emit(lines, args.out)
 
 
 if __name__ == "__main__":

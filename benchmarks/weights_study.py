@@ -14,6 +14,7 @@ means over the trials (paired seeds).
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -22,6 +23,9 @@ from actowl.learner import LearnerConfig
 from actowl.scene import load_scene
 from actowl.scenes import bundled_scene_path
 from actowl.simulation import class_priors, run_trial, trial_seeds
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _table import emit
 
 SCENES = ("exp1-small-house", "exp2-small-house", "exp3-laboratory")
 CONFIGS = {
@@ -60,11 +64,7 @@ def main() -> None:
                 f"{name:<18} {label:<17} {np.mean(mean_ari):9.3f} {np.mean(ari_u):6.3f} "
                 f"{np.mean(acc_u):6.3f} {np.mean(q09):7.1f}"
             )
-    text = "\n".join(lines) + "\n"
-    print(text, end="")
-    if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(text, encoding="utf-8")
+    emit(lines, args.out)
 
 
 if __name__ == "__main__":
