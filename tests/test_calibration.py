@@ -51,7 +51,7 @@ def test_sure_mistakes_raise_the_rate_and_sure_hits_lower_it():
 def test_bad_prior_is_refused():
     with pytest.raises(ValueError, match="deviation prior"):
         deviation_rate(np.array([0.5]), np.array([True]), 3, (0.0, 5.0))
-    with pytest.raises(ValueError, match="deviation_prior"):
+    with pytest.raises(ValueError, match="deviation prior"):
         LearnerConfig(deviation_prior=(0.1, -1.0))
     with pytest.raises(ValueError, match="unknown calibration"):
         LearnerConfig(calibration="platt")
@@ -108,6 +108,7 @@ def test_without_calibration_the_read_out_is_the_model(example_scene):
     q = learner.ask()
     learner.tell(q.object_id, example_scene.ground_truth()[q.object_id])
     assert learner.deviation is None
+    assert learner.prequential == []  # nothing recorded, no extra read-out per answer
     np.testing.assert_array_equal(
         learner.owner_probabilities(),
         owner_marginals(learner.spec, learner.state, learner.observations()),

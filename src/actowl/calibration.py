@@ -40,6 +40,13 @@ DEVIATION_PRIOR = (0.1, 10.0)
 _TINY = 1e-300
 
 
+def check_prior(prior: tuple[float, float]) -> None:
+    """Raise ValueError unless ``prior`` is (mean in (0, 1), strength > 0)."""
+    mean, strength = prior
+    if not 0.0 < mean < 1.0 or strength <= 0.0:
+        raise ValueError("the deviation prior needs a mean in (0, 1) and a positive strength")
+
+
 def deviation_rate(
     p_top: np.ndarray,
     right: np.ndarray,
@@ -67,9 +74,8 @@ def deviation_rate(
     -------
     float in (0, 1)
     """
+    check_prior(prior)
     mean, strength = prior
-    if not 0.0 < mean < 1.0 or strength <= 0.0:
-        raise ValueError("the deviation prior needs a mean in (0, 1) and a positive strength")
     if n_words < 2:
         raise ValueError("the deviation rate needs at least two answer words")
     p = np.clip(np.asarray(p_top, dtype=float), 0.0, 1.0)

@@ -17,7 +17,13 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from actowl import filter as pf
-from actowl.calibration import CALIBRATIONS, DEVIATION_PRIOR, calibrate, deviation_rate
+from actowl.calibration import (
+    CALIBRATIONS,
+    DEVIATION_PRIOR,
+    calibrate,
+    check_prior,
+    deviation_rate,
+)
 from actowl.features import Features, build_features
 from actowl.model import Hyperparameters
 from actowl.predictive import answer_predictive, owner_marginals
@@ -160,9 +166,7 @@ class LearnerConfig:
             raise ValueError(
                 f"unknown calibration {self.calibration!r} (expected {' or '.join(CALIBRATIONS)})"
             )
-        mean, strength = self.deviation_prior
-        if not 0.0 < mean < 1.0 or strength <= 0.0:
-            raise ValueError("deviation_prior needs a mean in (0, 1) and a positive strength")
+        check_prior(self.deviation_prior)
         if self.map_rule not in ("joint", "weight"):
             raise ValueError(f"unknown map rule {self.map_rule!r} (expected joint or weight)")
 
@@ -297,8 +301,8 @@ class Learner:
         self._reliability: dict[str | None, float] = {}
         self._loo_cache: np.ndarray | None = None
         self._probs_cache: np.ndarray | None = None
-        # (object index, answer word, P(that word) and the top probability, both just before
-        # the first answer about it, and whether the most probable owner was the answer)
+        # with calibration: (object index, answer word, P(that word) and the top probability,
+        # both just before the first answer about it, and whether the top owner was the answer)
         self._prequential: list[tuple[int, int, float, float, bool]] = []
         # object index -> (weight, count) of a Shared pseudo-answer; soft ones stay candidates
         self._pseudo: dict[int, tuple[float, float]] = {}
@@ -695,7 +699,7 @@ class Learner:
         word = normalise_owner(self.scene, answer)
         fresh = n not in self._answers and n not in self._pseudo
         w = self._words.index(word)
-        if n not in self._history:
+        if self.config.calibration != "none" and n not in self._history:
             row = self._model_probabilities()[n]
             top = int(np.argmax(row))
             self._prequential.append((n, w, float(row[w]), float(row[top]), top == w))
@@ -769,6 +773,8 @@ class Learner:
 
         (object, answer, the probability it gave that answer, the probability of its most
         probable owner, whether that owner was the answer) — uncalibrated, in answer order.
+        Kept only with a calibration (empty with ``calibration="none"``: no extra read-out
+        per answer).
         """
         return [
             (self._ids[n], self._words[w], p, top, ok) for n, w, p, top, ok in self._prequential
