@@ -16,10 +16,10 @@ import time
 
 import numpy as np
 
-from actowl.generate import generate_scene
-from actowl.learner import Learner, LearnerConfig
-from actowl.scene import load_scene
-from actowl.scenes import bundled_scene_path
+from actowl.engine.learner import Learner, LearnerConfig
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.generate import generate_scene
+from actowl.scenes.scene import load_scene
 
 
 def timed(fn, repeats):

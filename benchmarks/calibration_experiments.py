@@ -14,10 +14,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from actowl.learner import LearnerConfig
-from actowl.scene import load_scene
-from actowl.scenes import bundled_scene_path
-from actowl.simulation import class_priors, run_trial, trial_seeds
+from actowl.engine.learner import LearnerConfig
+from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.scene import load_scene
 
 sys.path.insert(0, str(Path(__file__).parent))
 from rejuvenation_calibration import ece

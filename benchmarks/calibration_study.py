@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from actowl import benchmark as B
-from actowl import learner as L
+from actowl.engine import learner as L
+from actowl.experiments import benchmark as B
 
 sys.path.insert(0, str(Path(__file__).parent))
 from _table import emit

@@ -18,10 +18,10 @@ import time
 
 import numpy as np
 
-from actowl.learner import LearnerConfig
-from actowl.scene import load_scene
-from actowl.scenes import bundled_scene_path
-from actowl.simulation import class_priors, run_trial, trial_seeds
+from actowl.engine.learner import LearnerConfig
+from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.scene import load_scene
 
 VARIANTS = {
     "paper defaults (joint MAP, rebuild)": {},

@@ -26,10 +26,16 @@ from typing import Any
 import numpy as np
 import yaml
 
-from actowl.generate import generate_scene, write_scene
-from actowl.scene import Scene, load_scene
-from actowl.scenes import bundled_scene_path
-from actowl.simulation import TrialResult, UserModel, class_priors, run_trial, trial_seeds
+from actowl.experiments.simulation import (
+    TrialResult,
+    UserModel,
+    class_priors,
+    run_trial,
+    trial_seeds,
+)
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.generate import generate_scene, write_scene
+from actowl.scenes.scene import Scene, load_scene
 
 EXP1_GROUP = ["hanako", "jiro"]
 EXP1_GROUP_OBJECTS = ("book-1", "book-2")

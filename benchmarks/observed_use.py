@@ -17,10 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
-from actowl.generate import generate_scene
-from actowl.learner import LearnerConfig
-from actowl.scene import load_scene
-from actowl.simulation import class_priors, run_trial, trial_seeds
+from actowl.engine.learner import LearnerConfig
+from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
+from actowl.scenes.generate import generate_scene
+from actowl.scenes.scene import load_scene
 
 
 def with_sightings(data: dict, noise: float, seed: int, per_object: int = 2) -> dict:

@@ -13,10 +13,10 @@ from __future__ import annotations
 import numpy as np
 from joblib import Parallel, delayed
 
-from actowl.generate import generate_scene
-from actowl.learner import LearnerConfig
-from actowl.scene import load_scene
-from actowl.simulation import class_priors, run_trial, trial_seeds
+from actowl.engine.learner import LearnerConfig
+from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
+from actowl.scenes.generate import generate_scene
+from actowl.scenes.scene import load_scene
 
 SCENES = [
     ("household", 4, 30, 0.5, 1),

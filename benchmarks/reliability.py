@@ -18,11 +18,11 @@ from pathlib import Path
 import numpy as np
 from joblib import Parallel, delayed
 
-from actowl.generate import generate_scene
-from actowl.learner import Learner, LearnerConfig
-from actowl.scene import load_scene
-from actowl.scenes import bundled_scene_path
-from actowl.simulation import UserModel, class_priors, run_trial, trial_seeds
+from actowl.engine.learner import Learner, LearnerConfig
+from actowl.experiments.simulation import UserModel, class_priors, run_trial, trial_seeds
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.generate import generate_scene
+from actowl.scenes.scene import load_scene
 
 IMPROVED = {"sharedness": "soft", "weights": "auto"}
 VARIANTS = {

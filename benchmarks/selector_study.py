@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from actowl import benchmark as B
-from actowl import selection
+from actowl.experiments import benchmark as B
+from actowl.policies import selection
 
 sys.path.insert(0, str(Path(__file__).parent))
 from _table import emit

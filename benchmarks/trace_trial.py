@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import argparse
 
-from actowl import benchmark as B
-from actowl.learner import LearnerConfig
-from actowl.simulation import run_trial
+from actowl.engine.learner import LearnerConfig
+from actowl.experiments import benchmark as B
+from actowl.experiments.simulation import run_trial
 
 
 def main() -> None:

@@ -34,9 +34,9 @@ from pathlib import Path
 
 import numpy as np
 
-from actowl.scene import SHARED, Scene, load_scene
-from actowl.scenes import bundled_scene_path
-from actowl.store import Store, StoreConfig
+from actowl.app.store import Store, StoreConfig
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.scene import SHARED, Scene, load_scene
 
 DAYS = 7
 POLICIES = {"forget": {}, "trust": {"forget_moved": False}}

@@ -5,8 +5,8 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from actowl.scene import load_scene
-from actowl.scenes import bundled_scene_path
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.scene import load_scene
 
 
 @pytest.fixture(scope="session")

@@ -11,7 +11,7 @@ from pathlib import Path
 import pexpect
 import pytest
 
-from actowl.store import Store
+from actowl.app.store import Store
 
 ACTOWL = str(Path(sys.executable).parent / "actowl")
 SCENE = "example-small-house"
@@ -95,8 +95,8 @@ def test_pipe_reads_one_answer_per_line_and_stops_at_eof(tmp_path):
 @pytest.mark.slow
 def test_runs_until_confident_and_says_so(tmp_path):
     """The ground-truth owner for every question: the session stops by itself."""
-    from actowl.scene import load_scene
-    from actowl.scenes import bundled_scene_path
+    from actowl.scenes.bundled import bundled_scene_path
+    from actowl.scenes.scene import load_scene
 
     truth = load_scene(bundled_scene_path(SCENE)).ground_truth()
     db = tmp_path / "h.sqlite"

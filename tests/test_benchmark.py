@@ -8,7 +8,7 @@ import json
 import pytest
 from typer.testing import CliRunner
 
-from actowl.benchmark import (
+from actowl.experiments.benchmark import (
     COLOR_LEVELS,
     PAPER,
     VARIANTS,
@@ -33,9 +33,9 @@ from actowl.benchmark import (
     targets,
     trial_metrics,
 )
-from actowl.experiments.runner import strip_timing
-from actowl.scene import load_scene
-from actowl.simulation import StepRecord, TrialResult
+from actowl.experiments.harness import strip_timing
+from actowl.experiments.simulation import StepRecord, TrialResult
+from actowl.scenes.scene import load_scene
 
 FAST = dict(quick=True, variants=[PAPER, "exact-ig"], particles=16)
 
@@ -293,8 +293,8 @@ def test_stop_matches_run_trial_confidence():
     """The stop read off a full run is where run_trial(confidence=τ) stops."""
     import inspect
 
-    from actowl.benchmark import _priors, _scene
-    from actowl.simulation import run_trial
+    from actowl.experiments.benchmark import _priors, _scene
+    from actowl.experiments.simulation import run_trial
 
     if "confidence" not in inspect.signature(run_trial).parameters:
         pytest.skip("run_trial has no confidence stop")
@@ -312,7 +312,7 @@ def test_stop_matches_run_trial_confidence():
 
 # -- the command ----------------------------------------------------------------------------
 def invoke(*args):
-    from actowl.cli import app
+    from actowl.cli.main import app
 
     return CliRunner().invoke(app, ["benchmark", *args])
 

@@ -9,7 +9,7 @@ from importlib import resources
 
 import pytest
 
-from actowl.scene import COLORS, SHAPES, SHARED, SIZES, Scene, load_scene
+from actowl.scenes.scene import COLORS, SHAPES, SHARED, SIZES, Scene, load_scene
 
 SCENES = resources.files("actowl") / "data" / "scenes"
 

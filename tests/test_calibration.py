@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from actowl.calibration import calibrate, deviation_rate
-from actowl.learner import Learner, LearnerConfig
-from actowl.predictive import owner_marginals
+from actowl.core.predictive import owner_marginals
+from actowl.engine.learner import Learner, LearnerConfig
+from actowl.policies.calibration import calibrate, deviation_rate
 
 
 def _objective(eps, p, ok, W, mean, strength):

@@ -16,7 +16,7 @@ def run_inprocess(*args, stdin=None):
     """The same command, in this process (fast; used where many variants are checked)."""
     from typer.testing import CliRunner
 
-    from actowl.cli import app
+    from actowl.cli.main import app
 
     result = CliRunner().invoke(app, list(args), input=stdin)
     return subprocess.CompletedProcess(args, result.exit_code, result.stdout, result.stderr)

@@ -7,8 +7,7 @@ import json
 import pytest
 from typer.testing import CliRunner
 
-from actowl.experiments.report import evaluate_claims, write_outputs
-from actowl.experiments.runner import (
+from actowl.experiments.harness import (
     VARIANTS,
     build_document,
     efficiency,
@@ -17,7 +16,8 @@ from actowl.experiments.runner import (
     run_experiments,
     strip_timing,
 )
-from actowl.simulation import StepRecord, TrialResult, trial_seeds
+from actowl.experiments.report import evaluate_claims, write_outputs
+from actowl.experiments.simulation import StepRecord, TrialResult, trial_seeds
 
 FAST = dict(trials=2, particles=8, max_questions=3)
 VARIANTS_FAST = ["actowl", "random", "no-llm", "color-only"]
@@ -173,7 +173,7 @@ def test_outputs_and_claims(tmp_path, serial_doc):
 
 def test_interrupted_document_keeps_finished():
     tasks = make_tasks(["exp1"], trials=2, variants=["random"], particles=4, max_questions=1)
-    from actowl.experiments.runner import run_task
+    from actowl.experiments.harness import run_task
 
     done = [run_task(tasks[1])]
     doc = build_document(
@@ -202,7 +202,7 @@ def test_interrupted_document_keeps_finished():
     ],
 )
 def test_cli_errors_exit_2(args, message, tmp_path):
-    from actowl.cli import app
+    from actowl.cli.main import app
 
     result = CliRunner().invoke(app, [*args, "--out", str(tmp_path / "o")])
     assert result.exit_code == 2, result.output
@@ -212,7 +212,7 @@ def test_cli_errors_exit_2(args, message, tmp_path):
 
 
 def test_cli_unreachable_scheduler(tmp_path):
-    from actowl.cli import app
+    from actowl.cli.main import app
 
     result = CliRunner().invoke(
         app,
@@ -233,7 +233,7 @@ def test_cli_unreachable_scheduler(tmp_path):
 
 
 def test_cli_runs_and_prints_report(tmp_path):
-    from actowl.cli import app
+    from actowl.cli.main import app
 
     result = CliRunner().invoke(
         app,

@@ -4,14 +4,14 @@ import numpy as np
 import pytest
 from scipy.special import logsumexp
 
-from actowl import filter as pf
-from actowl.model import (
+from actowl.core import filter as pf
+from actowl.core.model import (
     Hyperparameters,
     categorical_log_predictive,
     dirmult_log_predictive,
     niw_log_predictive,
 )
-from actowl.predictive import owner_marginals
+from actowl.core.predictive import owner_marginals
 from reference import enumerate_posterior, log_polya_sequence
 
 H = Hyperparameters()

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import yaml
 
-from actowl.generate import (
+from actowl.scenes.generate import (
     CLASS_LOOK,
     OWNED_CLASSES,
     SHARED_CLASSES,
@@ -21,7 +21,7 @@ from actowl.generate import (
     split_box,
     write_scene,
 )
-from actowl.scene import COLORS, SHARED, SceneError, load_scene
+from actowl.scenes.scene import COLORS, SHARED, SceneError, load_scene
 
 KINDS = ("household", "laboratory")
 

@@ -15,17 +15,23 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from actowl.generate import generate_scene, pair_groups, write_scene
+from actowl.app.resolve import parse_instruction, resolve_instruction
+from actowl.experiments.metrics import (
+    jaccard,
+    mean_jaccard,
+    member_set,
+    owner_accuracy,
+    set_accuracy,
+)
+from actowl.experiments.simulation import UserModel, run_trial
+from actowl.experiments.user import SimulatedUser
 from actowl.language.base import UNKNOWN, Interpretation, validate_interpretation
 from actowl.language.openai_backend import NeutralBackend, parse_owner_reply
 from actowl.language.prompts import understanding_messages
 from actowl.language.rules import RulesBackend
-from actowl.metrics import jaccard, mean_jaccard, member_set, owner_accuracy, set_accuracy
-from actowl.resolve import parse_instruction, resolve_instruction
-from actowl.scene import SHARED, SceneError, load_scene
-from actowl.scenes import bundled_scene_path
-from actowl.simulation import UserModel, run_trial
-from actowl.user import SimulatedUser
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.generate import generate_scene, pair_groups, write_scene
+from actowl.scenes.scene import SHARED, SceneError, load_scene
 
 CORPUS = Path(__file__).resolve().parent / "data" / "answer_corpus.yaml"
 OWNERS = ["taro", "hanako", "jiro"]

@@ -21,7 +21,7 @@ from actowl.language.rules import (
     max_name_edits,
     spoken_name,
 )
-from actowl.scene import SHARED, SceneError, load_scene
+from actowl.scenes.scene import SHARED, SceneError, load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "src/actowl/data/scenes/example-small-house.yaml"

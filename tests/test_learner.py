@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from actowl.learner import Learner, LearnerConfig
-from actowl.scene import SHARED, SceneError, load_scene
+from actowl.engine.learner import Learner, LearnerConfig
+from actowl.scenes.scene import SHARED, SceneError, load_scene
 
 
 def test_cold_start_asks_and_reads_out(example_scene):
@@ -76,7 +76,7 @@ def test_preclassification_adds_pseudo_answers_and_removes_candidates(example_sc
 
 
 def test_all_answers_give_perfect_accuracy_and_ari(example_scene):
-    from actowl.metrics import owner_accuracy, ownership_ari
+    from actowl.experiments.metrics import owner_accuracy, ownership_ari
 
     learner = Learner(example_scene, seed=1)
     truth = example_scene.ground_truth()
@@ -128,7 +128,7 @@ def test_rejuvenation_keeps_statistics_consistent(example_scene):
 
 @pytest.mark.parametrize("update", ["rebuild", "incremental"])
 def test_both_update_modes_learn_the_example(example_scene, update):
-    from actowl.metrics import owner_accuracy
+    from actowl.experiments.metrics import owner_accuracy
 
     learner = Learner(example_scene, LearnerConfig(update=update), seed=2)
     learner.preclassify({"Clock": 0.1, "Potted Plant": 0.1, "Bottle": 0.2})
@@ -142,7 +142,7 @@ def test_both_update_modes_learn_the_example(example_scene, update):
 
 
 def test_soft_fraction_is_the_log_odds_ratio():
-    from actowl.learner import soft_fraction
+    from actowl.engine.learner import soft_fraction
 
     assert soft_fraction(0.5) == 0.0 and soft_fraction(0.3) == 0.0
     assert soft_fraction(0.99) == pytest.approx(1.0) and soft_fraction(0.999) == 1.0
@@ -163,9 +163,9 @@ def test_soft_sharedness_keeps_shared_leaning_objects_askable(example_scene):
 
 
 def test_elimination_prior_gives_an_unanswered_concept_the_unclaimed_owner():
-    from actowl import filter as pf
-    from actowl.model import Hyperparameters
-    from actowl.predictive import word_probabilities
+    from actowl.core import filter as pf
+    from actowl.core.model import Hyperparameters
+    from actowl.core.predictive import word_probabilities
 
     spec = pf.ModelSpec(
         n_concepts=4,
@@ -213,7 +213,7 @@ def test_confident_stops_only_when_every_candidate_is_sure(example_scene):
 
 
 def test_lookahead_selector_runs_and_learns(example_scene):
-    from actowl.metrics import owner_accuracy
+    from actowl.experiments.metrics import owner_accuracy
 
     learner = Learner(example_scene, LearnerConfig(selector="lookahead"), seed=0)
     learner.preclassify({"Clock": 0.1, "Potted Plant": 0.1, "Bottle": 0.2})

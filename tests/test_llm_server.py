@@ -21,7 +21,7 @@ import pytest
 
 from actowl.language.base import UNKNOWN, Interpretation, SceneContext
 from actowl.language.openai_backend import OpenAIBackend, check_question
-from actowl.scene import SHARED, Scene, load_scene
+from actowl.scenes.scene import SHARED, Scene, load_scene
 
 pytestmark = pytest.mark.llm_server
 

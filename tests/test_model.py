@@ -5,7 +5,7 @@ import pytest
 from scipy import stats
 from scipy.special import gammaln
 
-from actowl.model import (
+from actowl.core.model import (
     categorical_log_predictive,
     dirmult_log_predictive,
     multihot_log_predictive,

@@ -27,7 +27,7 @@ from actowl.language.openai_backend import (
     parse_owner_reply,
     parse_predictions,
 )
-from actowl.scene import SHARED, Scene, load_scene
+from actowl.scenes.scene import SHARED, Scene, load_scene
 
 SCENE_PATH = Path(__file__).resolve().parents[1] / "src/actowl/data/scenes/example-small-house.yaml"
 OWNERS = ("taro", "hanako", "jiro")

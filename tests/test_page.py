@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from actowl.scene import load_scene
-from actowl.scenes import bundled_scene_path
-from actowl.server import create_app, running
-from actowl.store import Store, StoreConfig
+from actowl.app.server import create_app, running
+from actowl.app.store import Store, StoreConfig
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.scene import load_scene
 
 CHROMIUM = Path("/usr/bin/chromium")
 ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from actowl.learner import Learner, LearnerConfig
-from actowl.relevance import learn_weights, loo_score_terms, score
-from actowl.scene import load_scene
+from actowl.engine.learner import Learner, LearnerConfig
+from actowl.policies.relevance import learn_weights, loo_score_terms, score
+from actowl.scenes.scene import load_scene
 
 
 def misleading_class_scene():

@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 import yaml
 
-from actowl.learner import Learner, LearnerConfig
-from actowl.resolve import clarify, parse_instruction, resolve_instruction
-from actowl.scene import load_scene
-from actowl.scenes import bundled_scene_path
+from actowl.app.resolve import clarify, parse_instruction, resolve_instruction
+from actowl.engine.learner import Learner, LearnerConfig
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.scene import load_scene
 
 CASES = yaml.safe_load((Path(__file__).parent / "data" / "resolve_cases.yaml").read_text())
 
@@ -90,7 +90,7 @@ def test_parse_reads_whose_what_and_which(scene):
 
 
 def test_cli_resolve_json(tmp_path, scene):
-    from actowl.store import Store, StoreConfig
+    from actowl.app.store import Store, StoreConfig
 
     db = tmp_path / "home.sqlite"
     st = Store.create(db, scene, StoreConfig(particles=50), seed=0)

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from scipy.special import logsumexp
 
-from actowl import filter as pf
-from actowl.predictive import answer_predictive, concept_posterior
-from actowl.selection import exact_ig, paper_ig, rand_argmax, select
+from actowl.core import filter as pf
+from actowl.core.predictive import answer_predictive, concept_posterior
+from actowl.policies.selection import exact_ig, paper_ig, rand_argmax, select
 from test_filter import H, loop_table, tiny_problem
 
 
@@ -102,7 +102,7 @@ def test_paper_ig_converges_to_exact_as_one_over_sqrt_j(problem):
 
 
 def test_hybrid_is_exact_ig_plus_the_chance_the_guess_is_wrong_with_plain_loops(problem):
-    from actowl.selection import hybrid_utility
+    from actowl.policies.selection import hybrid_utility
 
     spec, obs, state = problem
     pred = answer_predictive(spec, state, obs, np.array([2, 4, 5, 6]))
@@ -187,8 +187,8 @@ def brute_force_lookahead(weights, pred, q_all, counts, c_cand, cand_index, word
 def test_lookahead_equals_its_definition_with_plain_loops(problem, criterion, elimination):
     from dataclasses import replace
 
-    from actowl.predictive import word_probabilities
-    from actowl.selection import lookahead_gain
+    from actowl.core.predictive import word_probabilities
+    from actowl.policies.selection import lookahead_gain
 
     spec, obs, state = problem
     spec = replace(spec, elimination=elimination)
@@ -218,8 +218,8 @@ def test_lookahead_gain_is_at_most_the_entropy_there_is(problem):
     """A valid P' for every answer: the entropy gain never exceeds the entropy now."""
     from dataclasses import replace
 
-    from actowl.predictive import word_probabilities
-    from actowl.selection import lookahead_gain
+    from actowl.core.predictive import word_probabilities
+    from actowl.policies.selection import lookahead_gain
 
     spec, obs, state = problem
     spec = replace(spec, elimination=3.0)

@@ -15,10 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from actowl.learner import Learner, LearnerConfig
-from actowl.scene import SceneError, load_scene
-from actowl.scenes import bundled_scene_path
-from actowl.store import (
+from actowl.app.store import (
     MIGRATIONS,
     SCHEMA_VERSION,
     Store,
@@ -27,6 +24,9 @@ from actowl.store import (
     StoreError,
     effective_answers,
 )
+from actowl.engine.learner import Learner, LearnerConfig
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.scene import SceneError, load_scene
 
 SCENE = bundled_scene_path("example-small-house")
 PRIORS = {"Clock": 0.1, "Potted Plant": 0.1}
@@ -211,7 +211,7 @@ def test_refuses_a_newer_schema(tmp_path, scene):
 WRITER = textwrap.dedent(
     """
     import sys
-    from actowl.store import Store
+    from actowl.app.store import Store
     st = Store.open(sys.argv[1])
     i = 0
     while True:
@@ -256,7 +256,7 @@ def test_second_process_gets_a_clear_in_use_message(tmp_path, scene, monkeypatch
     make(p, scene).close()
     holder = sqlite3.connect(p, isolation_level=None)
     holder.execute("BEGIN IMMEDIATE")  # another process holds the write lock
-    monkeypatch.setattr("actowl.store.BUSY_TIMEOUT_MS", 300)
+    monkeypatch.setattr("actowl.app.store.BUSY_TIMEOUT_MS", 300)
     st = Store.open(p)
     st._db.execute("PRAGMA busy_timeout = 300")
     with pytest.raises(StoreBusy, match="in use by another process"):
@@ -287,7 +287,7 @@ def test_two_writers_interleave_without_corruption(tmp_path, scene):
 
 
 def test_plot_map_writes_a_png(tmp_path, scene):
-    from actowl.mapplot import owner_colors, plot_map
+    from actowl.app.mapplot import owner_colors, plot_map
 
     with make(tmp_path / "h.sqlite", scene) as st:
         beliefs = st.learner().ownership()

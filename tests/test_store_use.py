@@ -5,9 +5,9 @@ import sys
 
 import pytest
 
-from actowl.scene import SceneError
-from actowl.scenes import bundled_scene_path
-from actowl.store import SEEN_USING, Store, StoreConfig
+from actowl.app.store import SEEN_USING, Store, StoreConfig
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.scene import SceneError
 
 
 @pytest.fixture()

@@ -17,12 +17,9 @@ from pathlib import Path
 
 import pytest
 
-from actowl.language.registry import get_backend
-from actowl.resolve import resolve_instruction
-from actowl.scene import SceneError, load_scene
-from actowl.scenes import bundled_scene_path
-from actowl.session import Session
-from actowl.store import (
+from actowl.app.resolve import resolve_instruction
+from actowl.app.session import Session
+from actowl.app.store import (
     AGED,
     IN_EFFECT,
     MOVED,
@@ -36,6 +33,9 @@ from actowl.store import (
     answer_states,
     effective_answers,
 )
+from actowl.language.registry import get_backend
+from actowl.scenes.bundled import bundled_scene_path
+from actowl.scenes.scene import SceneError, load_scene
 
 SCENE = bundled_scene_path("example-small-house")
 PRIORS = {"Clock": 0.1, "Potted Plant": 0.1}
@@ -360,7 +360,7 @@ def run(*args: str) -> subprocess.CompletedProcess:
     """The command in this process (fast)."""
     from typer.testing import CliRunner
 
-    from actowl.cli import app
+    from actowl.cli.main import app
 
     result = CliRunner().invoke(app, list(args), env={"COLUMNS": "200"})
     return subprocess.CompletedProcess(args, result.exit_code, result.stdout, result.stderr)
@@ -411,7 +411,7 @@ def test_edit_commands_and_ask_asks_again_about_a_moved_object(tmp_path):
 def test_api_edits(tmp_path):
     from fastapi.testclient import TestClient
 
-    from actowl.server import create_app
+    from actowl.app.server import create_app
 
     db = tmp_path / "h.sqlite"
     with Store.create(db, load_scene(SCENE), StoreConfig(particles=20, priors=PRIORS)) as st:

@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from actowl.experiments.user import OWN_PHRASES, SimulatedUser, Utterance, typo
 from actowl.language.base import UNKNOWN
 from actowl.language.rules import RulesBackend
-from actowl.scene import SHARED, SceneError, load_scene
-from actowl.user import OWN_PHRASES, SimulatedUser, Utterance, typo
+from actowl.scenes.scene import SHARED, SceneError, load_scene
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "src/actowl/data/scenes/example-small-house.yaml"
 

@@ -1,6 +1,6 @@
 """actowl — active ownership learning: who owns which object, learned by asking few questions."""
 
-from actowl.scene import SHARED, Scene, SceneError, load_scene
+from actowl.scenes.scene import SHARED, Scene, SceneError, load_scene
 
 __all__ = ["SHARED", "Scene", "SceneError", "load_scene"]
 __version__ = "0.1.0"

@@ -1,14 +1,14 @@
 """Reproduction of the paper's three experiments (``actowl experiment``).
 
-- :mod:`actowl.experiments.runner`: the tasks (experiment × method × trial), their parallel
+- :mod:`actowl.experiments.harness`: the tasks (experiment × method × trial), their parallel
   execution (joblib/loky or Dask) and the results document;
 - :mod:`actowl.experiments.figures`: the paper's figures rebuilt from the results;
 - :mod:`actowl.experiments.report`: results.csv, results.json and report.md, with the paper's
   qualitative claims checked against the numbers;
-- :mod:`actowl.experiments.command`: the ``actowl experiment`` command.
+- :mod:`actowl.cli.experiment`: the ``actowl experiment`` command.
 """
 
-from actowl.experiments.runner import (
+from actowl.experiments.harness import (
     EXPERIMENTS,
     VARIANTS,
     efficiency,

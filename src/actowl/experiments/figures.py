@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from actowl.experiments.runner import ABLATION_VARIANTS, COMPARISON
+from actowl.experiments.harness import ABLATION_VARIANTS, COMPARISON
 
 DPI = 100
 LABELS = {

@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from actowl.experiments.figures import LABELS, make_figures
-from actowl.experiments.runner import (
+from actowl.experiments.harness import (
     ABLATION_VARIANTS,
     COMPARISON,
     THRESHOLDS,

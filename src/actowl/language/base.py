@@ -12,7 +12,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
-from actowl.scene import SHARED, Scene
+from actowl.scenes.scene import SHARED, Scene
 
 UNKNOWN = "unknown"
 

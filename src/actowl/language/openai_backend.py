@@ -40,7 +40,7 @@ from actowl.language.base import (
     validate_interpretation,
 )
 from actowl.language.cache import ResponseCache
-from actowl.scene import SHARED, Scene
+from actowl.scenes.scene import SHARED, Scene
 
 log = logging.getLogger(__name__)
 

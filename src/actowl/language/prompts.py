@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 
-from actowl.scene import SHARED, Scene, SceneObject
+from actowl.scenes.scene import SHARED, Scene, SceneObject
 
 Message = dict[str, str]
 

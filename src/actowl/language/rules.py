@@ -42,7 +42,7 @@ from actowl.language.base import (
     group_members,
     validate_interpretation,
 )
-from actowl.scene import SHARED, Scene, SceneError, SceneObject, normalise_owner
+from actowl.scenes.scene import SHARED, Scene, SceneError, SceneObject, normalise_owner
 
 log = logging.getLogger(__name__)
 

@@ -16,19 +16,19 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from actowl import filter as pf
-from actowl.calibration import (
+from actowl.core import filter as pf
+from actowl.core.features import Features, build_features
+from actowl.core.model import Hyperparameters
+from actowl.core.predictive import answer_predictive, owner_marginals
+from actowl.policies.calibration import (
     CALIBRATIONS,
     DEVIATION_PRIOR,
     calibrate,
     check_prior,
     deviation_rate,
 )
-from actowl.features import Features, build_features
-from actowl.model import Hyperparameters
-from actowl.predictive import answer_predictive, owner_marginals
-from actowl.scene import SHARED, Scene, SceneError, normalise_owner
-from actowl.selection import LOOKAHEADS, SELECTORS, select
+from actowl.policies.selection import LOOKAHEADS, SELECTORS, select
+from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
 REBUILD_MAX_OBJECTS = 200
 #: How reliable a person's answer is taken to be when weighing the language's guess against it.
@@ -60,8 +60,8 @@ class LearnerConfig:
     selector : str
         ``paper-ig`` (the paper's estimator), ``exact-ig``, ``ig-min``, ``random``,
         ``lookahead`` / ``expected-accuracy`` (the expected change of every owner marginal,
-        :func:`actowl.selection.lookahead_gain`) or ``hybrid`` (exact IG plus the chance the
-        current guess is wrong, :func:`actowl.selection.hybrid_utility`).
+        :func:`actowl.policies.selection.lookahead_gain`) or ``hybrid`` (exact IG plus the chance the
+        current guess is wrong, :func:`actowl.policies.selection.hybrid_utility`).
     pseudo_answers : int
         J for ``paper-ig`` (paper: 10).
     concepts, components : int or None
@@ -70,7 +70,7 @@ class LearnerConfig:
         Modality weights {position, attribute, answer} and optionally per-block attribute
         weights {class, color, size, shape}; None takes the scene's, else the paper's
         (1, 1, 5). ``"auto"`` learns position and block weights from the answers
-        (:mod:`actowl.relevance`).
+        (:mod:`actowl.policies.relevance`).
     pseudo_answer_weight : float or None
         ω for the ``Shared`` pseudo-answers of the pre-classification; None = ω_answer.
     ablation : str or None
@@ -78,12 +78,12 @@ class LearnerConfig:
     rejuvenation : int
         Gibbs sweeps over (C, i) after each UPDATE-MODEL (0 = plain RBPF, as the paper).
     map_rule : {"joint", "weight"}
-        Which particle's C_{1:N} is the point estimate (see :func:`actowl.filter.map_particle`).
+        Which particle's C_{1:N} is the point estimate (see :func:`actowl.core.filter.map_particle`).
     sharedness : {"hard", "soft"}
         How the pre-classification is used (:meth:`Learner.preclassify`).
     elimination : float or None
         Strength of the concept → owner matching prior in the read-out and the answer
-        predictive (:func:`actowl.predictive.word_probabilities`); None = off (the paper).
+        predictive (:func:`actowl.core.predictive.word_probabilities`); None = off (the paper).
     reliability : {"trust", "fixed", "learn"}
         How far an answer is believed. ``trust`` (the paper): every answer is right and a new
         answer about an object replaces the old one. ``fixed``: an answer is right with
@@ -103,12 +103,12 @@ class LearnerConfig:
     update : {"auto", "rebuild", "incremental"}
         UPDATE-MODEL after an answer: ``rebuild`` reprocesses every object, answered first;
         ``incremental`` reweights the particles by the answer's predictive and redraws that
-        object (:func:`actowl.filter.absorb_answer`); ``auto`` rebuilds up to
+        object (:func:`actowl.core.filter.absorb_answer`); ``auto`` rebuilds up to
         ``REBUILD_MAX_OBJECTS`` objects and is incremental beyond (docs/method.md).
     calibration : {"none", "deviation"}
         ``deviation`` lets every object nobody has answered about depart from the model's
         prediction at a rate learned from the session's own out-of-sample predictions of
-        its answers (:mod:`actowl.calibration`); ``none`` reads the model as it is (the
+        its answers (:mod:`actowl.policies.calibration`); ``none`` reads the model as it is (the
         paper).
     deviation_prior : (mean, strength)
         The prior of that rate: ``strength`` answers' worth at rate ``mean``.
@@ -405,7 +405,7 @@ class Learner:
     def _loo_predictive(self) -> np.ndarray:
         """P(owner_n = w | everything but n's own answers) for every object, shape (N, W)."""
         if self._loo_cache is None:
-            from actowl.predictive import loo_answer_predictive
+            from actowl.core.predictive import loo_answer_predictive
 
             idx = np.arange(len(self._ids))
             pred = loo_answer_predictive(self.spec, self.state, self._obs, idx)
@@ -414,7 +414,7 @@ class Learner:
 
     def _learn_reliability(self, state: pf.ParticleState, obs: pf.Observations) -> bool:
         """EM for one reliability per responder; True when any changed by more than 0.02."""
-        from actowl.predictive import loo_answer_predictive
+        from actowl.core.predictive import loo_answer_predictive
 
         answered = np.array(sorted(self._history), dtype=int)
         if answered.size < 2:
@@ -473,7 +473,7 @@ class Learner:
 
     def _relearn(self, state: pf.ParticleState, obs: pf.Observations) -> bool:
         """``weights="auto"``: re-fit the weights to the answers; True when they changed."""
-        from actowl.relevance import learn_weights
+        from actowl.policies.relevance import learn_weights
 
         if self.spec.block_weights is None or len(set(self._answers.values())) < 2:
             return False
@@ -614,7 +614,7 @@ class Learner:
 
     def information_gain(self, object_ids: list[str] | None = None) -> dict[str, float]:
         """Exact IG (nats) of asking about each object (default: every candidate)."""
-        from actowl.selection import exact_ig
+        from actowl.policies.selection import exact_ig
 
         ids = self.candidates() if object_ids is None else object_ids
         if not ids:
@@ -653,8 +653,8 @@ class Learner:
         return self.scene.index_of(object_id) if n is None else n
 
     def _lookahead(self, idx: np.ndarray, pred: np.ndarray, criterion: str) -> np.ndarray:
-        from actowl.predictive import concept_posterior, word_probabilities
-        from actowl.selection import lookahead_gain
+        from actowl.core.predictive import concept_posterior, word_probabilities
+        from actowl.policies.selection import lookahead_gain
 
         s = self.state
         q_all = concept_posterior(
@@ -784,7 +784,7 @@ class Learner:
         """P(owner_n = w), shape (N, W); words are the owners then ``shared``.
 
         With ``calibration="deviation"`` the objects nobody has answered about are mixed with
-        the learned deviation rate (:func:`actowl.calibration.calibrate`).
+        the learned deviation rate (:func:`actowl.policies.calibration.calibrate`).
         """
         probs = self._model_probabilities()
         eps = self.deviation

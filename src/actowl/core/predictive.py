@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import gammaln
 
-from actowl.filter import NO_ANSWER, ModelSpec, Observations, ParticleState, logsumexp
-from actowl.model import niw_log_predictive
+from actowl.core.filter import NO_ANSWER, ModelSpec, Observations, ParticleState, logsumexp
+from actowl.core.model import niw_log_predictive
 
 _CHUNK_ELEMENTS = 4_000_000
 
@@ -100,7 +100,7 @@ def block_attribute_terms(
     One Dirichlet-multinomial per block (one active dimension at most per block); a block
     the object has no value in contributes 0.
     """
-    from actowl.filter import block_totals
+    from actowl.core.filter import block_totals
 
     assert spec.block_of_dim is not None and spec.block_weights is not None
     h = spec.hyper
@@ -128,7 +128,7 @@ def _sighting_term(
     s: ParticleState, obs: Observations, idx: np.ndarray, one_l: np.ndarray
 ) -> np.ndarray:
     """log p(sightings of a | concept l without a), shape (R, A, L)."""
-    from actowl.filter import USE_CONCENTRATION
+    from actowl.core.filter import USE_CONCENTRATION
 
     assert obs.sightings is not None
     a = USE_CONCENTRATION

@@ -1,6 +1,6 @@
 """Write a benchmark run: results.json, results.csv, the figures and report.md.
 
-- ``results.json``: the whole document (:func:`actowl.benchmark.run_benchmark`), compact;
+- ``results.json``: the whole document (:func:`actowl.experiments.benchmark.run_benchmark`), compact;
 - ``results.csv``: tidy, one row per scene × variant × trial with the scene's parameters and
   the trial's numbers;
 - ``figures/questions-to-0.9.png``: questions to owner accuracy 0.9 per family and variant;
@@ -17,9 +17,15 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from actowl.benchmark import PAPER, TARGET_ECE, TARGET_SAVING, TARGET_STOP_SCENES, VARIANTS
+from actowl.experiments.benchmark import (
+    PAPER,
+    TARGET_ECE,
+    TARGET_SAVING,
+    TARGET_STOP_SCENES,
+    VARIANTS,
+)
+from actowl.experiments.harness import strip_timing
 from actowl.experiments.report import NOTES_BEGIN, NOTES_END, _dumps, _read_notes
-from actowl.experiments.runner import strip_timing
 
 DPI = 100
 CSV_FIELDS = (

@@ -22,9 +22,9 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from typing import Any
 
+from actowl.app.store import AGED, IN_EFFECT, MOVED, AnswerState, Event, Store
 from actowl.language.base import UNKNOWN, SceneContext
-from actowl.scene import SHARED, Scene, SceneError, normalise_owner
-from actowl.store import AGED, IN_EFFECT, MOVED, AnswerState, Event, Store
+from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
 #: Default probability the owner of every owned object must reach before the session stops.
 DEFAULT_CONFIDENCE = 0.9
@@ -140,7 +140,7 @@ class Session:
 
     @property
     def answer_states(self) -> list[AnswerState]:
-        """Every answer of the log and whether it is still in effect (see :mod:`actowl.store`)."""
+        """Every answer of the log and whether it is still in effect (see :mod:`actowl.app.store`)."""
         return list(self._states)
 
     def stale(self) -> dict[str, AnswerState]:
@@ -176,7 +176,7 @@ class Session:
         return known
 
     def ownership(self) -> dict[str, Any]:
-        """Object id → :class:`~actowl.learner.Belief`."""
+        """Object id → :class:`~actowl.engine.learner.Belief`."""
         return self._learner.ownership()
 
     def status(self) -> Status:

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from actowl.language.base import UNKNOWN
-from actowl.scene import SHARED, Scene, SceneError
+from actowl.scenes.scene import SHARED, Scene, SceneError
 
 #: Phrasings when the responder owns the object ({cls} is the class, lower case).
 OWN_PHRASES: tuple[str, ...] = (

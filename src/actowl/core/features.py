@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from actowl.scene import COLORS, SHAPES, SIZES, Scene, SceneError
+from actowl.scenes.scene import COLORS, SHAPES, SIZES, Scene, SceneError
 
 ABLATIONS = ("color-only", "position-only", "attribute-only")
 

@@ -101,8 +101,8 @@ class Task:
 # -- one task -------------------------------------------------------------------------------
 @functools.lru_cache(maxsize=8)
 def _scene(name: str) -> Any:
-    from actowl.scene import load_scene
-    from actowl.scenes import bundled_scene_path
+    from actowl.scenes.bundled import bundled_scene_path
+    from actowl.scenes.scene import load_scene
 
     path = bundled_scene_path(name)
     if path is None:
@@ -112,7 +112,7 @@ def _scene(name: str) -> Any:
 
 @functools.lru_cache(maxsize=8)
 def _priors(name: str) -> tuple[tuple[str, float], ...]:
-    from actowl.simulation import class_priors
+    from actowl.experiments.simulation import class_priors
 
     return tuple(sorted(class_priors(_scene(name)).items()))
 
@@ -128,8 +128,8 @@ def run_task(task: Task) -> dict[str, Any]:
     step (``step, asked, ari, accuracy, object_id, answer, ig, utility, tied``) and, under
     ``timing``, the task's wall time and the per-step select/update seconds.
     """
-    from actowl.learner import LearnerConfig
-    from actowl.simulation import run_trial
+    from actowl.engine.learner import LearnerConfig
+    from actowl.experiments.simulation import run_trial
 
     method, ablation = VARIANTS[task.variant]
     scene = _scene(task.scene)
@@ -225,7 +225,7 @@ def make_tasks(
     ``trials`` None takes each experiment's paper count (20, 20, 10). Every variant of an
     experiment gets the same trial seeds ``trial_seeds(seed, trials)``.
     """
-    from actowl.simulation import trial_seeds
+    from actowl.experiments.simulation import trial_seeds
 
     variants = list(VARIANTS) if variants is None else list(variants)
     tasks = []
@@ -530,7 +530,7 @@ def build_document(
     execution: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Assemble results.json's document from finished records (any completion order)."""
-    from actowl.simulation import trial_seeds
+    from actowl.experiments.simulation import trial_seeds
 
     rank = {v: i for i, v in enumerate(variants)}
     by_exp: dict[str, list[dict[str, Any]]] = {k: [] for k in experiments}

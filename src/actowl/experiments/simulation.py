@@ -25,9 +25,9 @@ from typing import Any
 
 import numpy as np
 
-from actowl.learner import Learner, LearnerConfig
-from actowl.metrics import mean_jaccard, owner_accuracy, ownership_ari, set_accuracy
-from actowl.scene import Scene, SceneError
+from actowl.engine.learner import Learner, LearnerConfig
+from actowl.experiments.metrics import mean_jaccard, owner_accuracy, ownership_ari, set_accuracy
+from actowl.scenes.scene import Scene, SceneError
 
 METHODS = ("actowl", "ig-min", "random", "no-llm", "llm-only")
 _SELECTOR_OF = {"ig-min": "ig-min", "random": "random"}
@@ -119,7 +119,7 @@ def _make_answerer(scene: Scene, seed: int, user: UserModel, backend: Any | None
             return truth[object_id], None
 
         return oracle
-    from actowl.user import SimulatedUser
+    from actowl.experiments.user import SimulatedUser
 
     lang = _language(backend)
     sim = SimulatedUser(

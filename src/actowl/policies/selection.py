@@ -236,7 +236,7 @@ def lookahead_gain(
         The candidates' object indices (0..N-1).
     word_probs : callable
         counts of shape (..., L, W) → p(u | l) of the same shape (the read-out's table,
-        :func:`actowl.predictive.word_probabilities`).
+        :func:`actowl.core.predictive.word_probabilities`).
     criterion : {"entropy", "accuracy"}
     local : bool
         True when ``word_probs`` computes each concept's row from that row's counts alone

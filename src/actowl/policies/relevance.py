@@ -19,8 +19,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from actowl.filter import NO_ANSWER, ModelSpec, Observations, ParticleState, logsumexp
-from actowl.predictive import _position_term, answer_log_likelihood, block_attribute_terms
+from actowl.core.filter import NO_ANSWER, ModelSpec, Observations, ParticleState, logsumexp
+from actowl.core.predictive import _position_term, answer_log_likelihood, block_attribute_terms
 
 GRID = (0.0, 0.1, 0.3, 1.0, 3.0)
 

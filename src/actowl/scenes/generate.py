@@ -161,7 +161,7 @@ def generate_scene(
     name: str | None = None,
     group_fraction: float = 0.0,
 ) -> dict[str, Any]:
-    """Generate a scene as plain data, valid for :func:`actowl.scene.load_scene`.
+    """Generate a scene as plain data, valid for :func:`actowl.scenes.scene.load_scene`.
 
     Parameters
     ----------

@@ -11,6 +11,7 @@ import json
 import os
 import sys
 from collections.abc import Callable, Mapping
+from functools import wraps
 from pathlib import Path
 from typing import Any
 
@@ -18,36 +19,28 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from actowl.scene import SHARED, Scene
-from actowl.store import Store, StoreConfig, StoreError
+from actowl.app.store import Store, StoreConfig, StoreError
+from actowl.cli.common import (
+    UsageProblem,
+    choice,
+    fail,
+    print_json,
+    resolve_scene,
+    user_errors,
+)
+from actowl.cli.common import backend as _backend
+from actowl.scenes.scene import SHARED, Scene
 
 out = Console()
 STOP_WORDS = ("stop", "quit", "exit")
 
 
 def _usage(message: str) -> Exception:
-    from actowl.cli import UsageProblem
-
     return UsageProblem(message)
-
-
-def resolve_scene(path: str) -> Scene:
-    from actowl.cli import resolve_scene as resolve
-
-    return resolve(path)
-
-
-def print_json(data: Any) -> None:
-    from actowl.cli import print_json as write
-
-    write(data)
 
 
 def _errors(func: Callable[..., Any]) -> Callable[..., Any]:
     """Store problems are user mistakes too: one line, exit status 2."""
-    from functools import wraps
-
-    from actowl.cli import fail, user_errors
 
     @wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
@@ -93,7 +86,7 @@ def open_store(
         raise _usage(f"{db}: no such store")
     if scene_path is None:
         raise _usage(f"{db} does not exist yet: give the scene file to start it")
-    from actowl.simulation import class_priors
+    from actowl.experiments.simulation import class_priors
 
     scene = resolve_scene(scene_path)
     config = StoreConfig(
@@ -119,7 +112,7 @@ def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
     set of answers in effect has changed)."""
     from datetime import UTC, datetime
 
-    from actowl.store import IN_EFFECT, ownership_json
+    from actowl.app.store import IN_EFFECT, ownership_json
 
     events = store.events()
     seq = events[-1].seq if events else 0
@@ -200,7 +193,7 @@ def _understood(outcome: Any, responder: str | None) -> str:
 
 def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
     """The interactive loop; returns why it stopped (``done``, ``stop`` or ``eof``)."""
-    from actowl.session import Pending
+    from actowl.app.session import Pending
 
     scene = session.scene
     if responder is None:
@@ -289,16 +282,14 @@ def register(app: typer.Typer) -> None:
         line from stdin (end of input stops cleanly). An object that moved to another area
         since it was answered is asked about again.
         """
-        from actowl.cli import _backend
-        from actowl.session import Session
+        from actowl.app.session import Session
 
         if confidence <= 0.0:
             raise _usage("--confidence must be greater than 0")
         if max_age_days is not None and max_age_days < 0:
             raise _usage("--max-age-days must be >= 0 (0 turns the age limit off)")
-        from actowl.calibration import CALIBRATIONS
-        from actowl.cli import choice
-        from actowl.selection import SELECTORS
+        from actowl.policies.calibration import CALIBRATIONS
+        from actowl.policies.selection import SELECTORS
 
         choice(reliability, ("trust", "fixed", "learn"), "--reliability")
         choice(sharedness, ("hard", "soft"), "--sharedness")
@@ -346,7 +337,7 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json"),
     ) -> None:
         """Which object an instruction means, its probability and the runner-up."""
-        from actowl.resolve import clarify, resolve_instruction
+        from actowl.app.resolve import clarify, resolve_instruction
 
         scene, beliefs = stored_beliefs(db)
         if speaker is not None and speaker not in scene.owners:
@@ -384,7 +375,6 @@ def register(app: typer.Typer) -> None:
         backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
     ) -> None:
         """Serve the HTTP API and the map page for a store."""
-        from actowl.cli import _backend
 
         token = token or os.environ.get("ACTOWL_TOKEN") or None
         if not is_loopback(host) and not token:
@@ -397,7 +387,7 @@ def register(app: typer.Typer) -> None:
         try:
             import uvicorn
 
-            from actowl.server import create_app
+            from actowl.app.server import create_app
         except ImportError as exc:
             raise _usage(
                 f"the server needs the 'server' extra (pip install 'actowl[server]'): {exc}"
@@ -454,7 +444,7 @@ def register(app: typer.Typer) -> None:
         highlight: str | None = typer.Option(None, help="Ring this object."),
     ) -> None:
         """Draw the map (areas, furniture, objects coloured by their most probable owner)."""
-        from actowl.mapplot import plot_map
+        from actowl.app.mapplot import plot_map
 
         scene, beliefs = stored_beliefs(db)
         if highlight is not None:
@@ -467,7 +457,7 @@ def register(app: typer.Typer) -> None:
 
 
 def _at(value: str | None) -> Any:
-    from actowl.store import parse_time
+    from actowl.app.store import parse_time
 
     return None if value is None else parse_time(value)
 
@@ -489,8 +479,7 @@ def register_edit(app: typer.Typer) -> None:
     at_help = "When it happened (ISO 8601, e.g. 2025-03-01T09:30Z; default now)."
 
     def session_for(db: str, backend: str = "rules") -> Any:
-        from actowl.cli import _backend
-        from actowl.session import Session
+        from actowl.app.session import Session
 
         store = open_store(db, None, create=False)
         return Session(store, _backend(backend))

@@ -20,7 +20,7 @@ again. :func:`answer_states` computes this as a pure function of scene + log + c
 (+ the clock when an age limit is set).
 
 The learner's state is never stored as the truth: :meth:`Store.learner` rebuilds it
-deterministically from scene + log + seed (a :class:`~actowl.learner.Learner` with the same
+deterministically from scene + log + seed (a :class:`~actowl.engine.learner.Learner` with the same
 seed, then ``tell``/``skip`` in log order), because the learner's UPDATE-MODEL is a pure
 function of those. Posterior marginals are cached per log position only to answer read-only
 requests quickly.
@@ -45,7 +45,7 @@ from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from typing import Any
 
-from actowl.scene import SHARED, Scene, SceneError, scene_from_data
+from actowl.scenes.scene import SHARED, Scene, SceneError, scene_from_data
 
 #: The schema version this code writes (2: events have ``seen_at``; ``owner_changed``).
 SCHEMA_VERSION = 2
@@ -97,7 +97,7 @@ class StoreConfig:
     particles : int
         R of the particle filter.
     selector : str
-        Question selector (see :class:`~actowl.learner.LearnerConfig`).
+        Question selector (see :class:`~actowl.engine.learner.LearnerConfig`).
     preclassify : bool
         Apply the shared/owned pre-classification (the ``actowl`` method).
     priors : mapping of class -> P(owned)
@@ -113,7 +113,7 @@ class StoreConfig:
     max_age_days : float or None
         Answers seen longer ago than this are stale (None: answers do not age).
     reliability, sharedness, weights, elimination, calibration
-        The learner's settings of the same names (:class:`~actowl.learner.LearnerConfig`):
+        The learner's settings of the same names (:class:`~actowl.engine.learner.LearnerConfig`):
         how far answers are believed, how the pre-classification is used, whether the
         modality weights are learned (``"auto"``) or the paper's (None), the strength of the
         owner-elimination prior (None: off) and the read-out's calibration.
@@ -633,7 +633,7 @@ class Store:
             For an unknown object, owner (not an owner, ``shared`` or a known group) or
             responder.
         """
-        from actowl.scene import normalise_owner
+        from actowl.scenes.scene import normalise_owner
 
         scene = self.scene()
         scene.index_of(object_id)
@@ -1057,14 +1057,14 @@ def rebuild_learner(
     *,
     now: datetime | None = None,
 ) -> Any:
-    """A :class:`~actowl.learner.Learner` in the state the log describes.
+    """A :class:`~actowl.engine.learner.Learner` in the state the log describes.
 
     Same seed and configuration, the pre-classification with the stored priors (and those
     recorded with added objects), then ``tell``/``skip`` for every answer still in effect
     (:func:`answer_states`), in log order; an owner change is told with ``replace_old``.
     Stale answers are simply not replayed, which is what ``Learner.forget`` would leave.
     """
-    from actowl.learner import Learner, LearnerConfig
+    from actowl.engine.learner import Learner, LearnerConfig
 
     current = apply_edits(scene, events)
     learner = Learner(

@@ -21,8 +21,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.special import gammaln
 
-from actowl.features import Features
-from actowl.model import (
+from actowl.core.features import Features
+from actowl.core.model import (
     Hyperparameters,
     categorical_log_predictive,
     log_component_given_concept,
@@ -75,7 +75,7 @@ class ModelSpec:
         False when positions are ablated (then K = 1 and i_n carries nothing).
     elimination : float
         Strength of the concept → owner matching prior of the read-out (0 = off; see
-        :func:`actowl.predictive.word_probabilities`).
+        :func:`actowl.core.predictive.word_probabilities`).
     block_of_dim : array of shape (D,) of int, optional
         The attribute block (class, colour, size, shape) of every dimension.
     block_weights : array of shape (B,), optional

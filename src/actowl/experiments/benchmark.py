@@ -18,7 +18,7 @@ Tasks
 A task is one trial of one variant on one scene; it is a pure function of its fields. Trial
 seeds come from the master seed and the scene's index (:func:`scene_trial_seeds`) and are the
 same for every variant (a paired comparison). Tasks run on the experiment harness's executors
-(serial, joblib/loky, Dask: :func:`actowl.experiments.runner.execute`), so the numbers do not
+(serial, joblib/loky, Dask: :func:`actowl.experiments.harness.execute`), so the numbers do not
 depend on the backend or the number of workers; Ctrl-C keeps the finished tasks.
 
 Every trial runs until no candidate is left. From its steps come the questions needed to
@@ -35,12 +35,11 @@ import inspect
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from actowl.experiments.runner import cpu_count, execution_record
+from actowl.experiments.harness import execution_record
 
 FORMAT = "actowl-benchmark/1"
 #: Owner-accuracy thresholds of the questions-to-threshold columns.
@@ -102,8 +101,8 @@ class SceneSpec:
         return size_band(self.objects)
 
     def data(self) -> dict[str, Any]:
-        """The scene as plain data (:func:`actowl.generate.generate_scene`)."""
-        from actowl.generate import generate_scene
+        """The scene as plain data (:func:`actowl.scenes.generate.generate_scene`)."""
+        from actowl.scenes.generate import generate_scene
 
         return generate_scene(
             self.kind,
@@ -200,7 +199,7 @@ class Variant:
     name : str
     description : str
     config : tuple of (field, value)
-        :class:`actowl.learner.LearnerConfig` fields that differ from the paper's defaults.
+        :class:`actowl.engine.learner.LearnerConfig` fields that differ from the paper's defaults.
     method : str
         The ``run_trial`` method (always ``actowl``: the pre-classification, then IG).
     """
@@ -211,7 +210,7 @@ class Variant:
     method: str = "actowl"
 
     def learner_config(self, particles: int = 100) -> Any:
-        from actowl.learner import LearnerConfig
+        from actowl.engine.learner import LearnerConfig
 
         return LearnerConfig(particles=particles, **dict(self.config))
 
@@ -291,8 +290,8 @@ def variant_problem(name: str) -> str | None:
 
     The variant's learner is built on a tiny generated scene and asked one question.
     """
-    from actowl.learner import Learner
-    from actowl.scene import load_scene
+    from actowl.engine.learner import Learner
+    from actowl.scenes.scene import load_scene
 
     variant = VARIANTS[name]
     try:
@@ -392,20 +391,20 @@ def task_cost(task: BenchTask) -> float:
 
 @functools.lru_cache(maxsize=16)
 def _scene(spec: SceneSpec) -> Any:
-    from actowl.scene import load_scene
+    from actowl.scenes.scene import load_scene
 
     return load_scene(spec.data())
 
 
 @functools.lru_cache(maxsize=16)
 def _priors(spec: SceneSpec) -> tuple[tuple[str, float], ...]:
-    from actowl.simulation import class_priors
+    from actowl.experiments.simulation import class_priors
 
     return tuple(sorted(class_priors(_scene(spec)).items()))
 
 
 def _supports_beliefs() -> bool:
-    from actowl.simulation import run_trial
+    from actowl.experiments.simulation import run_trial
 
     return "record_beliefs" in inspect.signature(run_trial).parameters
 
@@ -477,7 +476,7 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
     the same over every object with a ground truth, answered ones included), and under
     ``timing`` the wall time.
     """
-    from actowl.simulation import run_trial
+    from actowl.experiments.simulation import run_trial
 
     variant = VARIANTS[task.variant] if variant is None else variant
     scene = _scene(task.scene)
@@ -527,7 +526,7 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
 # -- per-trial metrics ----------------------------------------------------------------------
 def questions_to_accuracy(steps: Sequence[Any], threshold: float) -> int | None:
     """Questions asked when owner accuracy first reaches ``threshold`` (None: never)."""
-    from actowl.experiments.runner import questions_to_reach
+    from actowl.experiments.harness import questions_to_reach
 
     return questions_to_reach(steps, threshold, "accuracy")
 
@@ -926,7 +925,7 @@ def run_benchmark(
     the ``timing`` and ``execution`` keys is identical for the same seed whatever the backend
     or the number of workers.
     """
-    from actowl.experiments.runner import execute
+    from actowl.experiments.harness import execute
 
     if trials is not None and trials < 1:
         raise BenchmarkError("--trials must be at least 1")
@@ -989,7 +988,7 @@ def build_document(
     execution: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Assemble the document from finished records (any completion order)."""
-    from actowl.experiments.runner import versions
+    from actowl.experiments.harness import versions
 
     rank = {v: i for i, v in enumerate(variants)}
     runs = sorted(records, key=lambda r: (r["index"], rank[r["variant"]], r["trial"]))
@@ -1015,124 +1014,3 @@ def build_document(
     if execution is not None:
         doc["execution"] = dict(execution)
     return doc
-
-
-# -- the command ----------------------------------------------------------------------------
-def register(app: Any) -> None:
-    """Add the ``benchmark`` command to the typer ``app``."""
-    import typer
-
-    from actowl.cli import err, fail, user_errors
-
-    @app.command()
-    @user_errors
-    def benchmark(
-        out: Path = typer.Option(Path("benchmark"), help="Directory for the report and data."),
-        quick: bool = typer.Option(False, "--quick", help="A tiny subset (2 scenes, 1 trial)."),
-        seed: int = typer.Option(0, help="Master seed; trial seeds are spawned from it."),
-        variants: str | None = typer.Option(
-            None, help=f"Comma-separated, among {', '.join(VARIANTS)} (default: all available)."
-        ),
-        trials: int | None = typer.Option(
-            None, help="Trials per scene (default: 3, 2 for the large scenes)."
-        ),
-        particles: int = typer.Option(100, help="Particles R."),
-        tau: float = typer.Option(TAU, help="τ of the confidence stop."),
-        workers: int | None = typer.Option(None, help="Worker processes (default: every CPU)."),
-        backend: str = typer.Option("loky", help="loky (local processes) | dask"),
-        scheduler: str | None = typer.Option(
-            None, help="Dask scheduler address (tcp://host:8786); default: a LocalCluster."
-        ),
-        timing: bool = typer.Option(
-            True, "--timing/--no-timing", help="Record wall-clock times (off: deterministic files)."
-        ),
-    ) -> None:
-        """Benchmark the paper's method against the project's variants on generated scenes."""
-        import shlex
-        import sys
-
-        from actowl.benchmark_report import write_outputs
-        from actowl.experiments.command import check_run_options, task_progress
-        from actowl.experiments.runner import connect_dask
-
-        n_workers = cpu_count() if workers is None else workers
-        check_run_options(
-            workers=n_workers,
-            trials=trials,
-            particles=particles,
-            backend=backend,
-            scheduler=scheduler,
-            out=out,
-        )
-        if not 0.0 < tau <= 1.0:
-            fail("--tau must be in (0, 1]")
-        names = parse_variants(variants)
-        parts = ["actowl", "benchmark", "--out", str(out)]
-        if quick:
-            parts.append("--quick")
-        for flag, value, default in (
-            ("--seed", seed, 0),
-            ("--variants", variants, None),
-            ("--trials", trials, None),
-            ("--particles", particles, 100),
-            ("--tau", tau, TAU),
-            ("--backend", backend, "loky"),
-            ("--scheduler", scheduler, None),
-        ):
-            if value != default:
-                parts += [flag, str(value)]
-        if not timing:
-            parts.append("--no-timing")
-        client: Any = None
-        cluster: Any = None
-        if backend == "dask":
-            client, cluster = connect_dask(scheduler, n_workers)
-        progress = task_progress(err)
-        state: dict[str, Any] = {}
-
-        def on_start(n: int) -> None:
-            state["task"] = progress.add_task("benchmark", total=n)
-
-        def on_done(rec: dict[str, Any]) -> None:
-            progress.update(
-                state["task"], advance=1, description=f"{rec['scene']} {rec['variant']}"
-            )
-            if not err.is_terminal:  # a log: one line per 5 % of the tasks
-                done = int(progress.tasks[0].completed)
-                total = int(progress.tasks[0].total or 1)
-                if done == total or done % max(total // 20, 1) == 0:
-                    sys.stderr.write(f"actowl: benchmark: {done}/{total} tasks\n")
-                    sys.stderr.flush()
-
-        try:
-            with progress:
-                doc = run_benchmark(
-                    quick=quick,
-                    seed=seed,
-                    variants=names,
-                    trials=trials,
-                    particles=particles,
-                    tau=tau,
-                    workers=n_workers,
-                    backend=backend,
-                    scheduler=scheduler,
-                    client=client,
-                    on_start=on_start,
-                    on_done=on_done,
-                )
-        finally:
-            if client is not None:
-                client.close()
-            if cluster is not None:
-                cluster.close()
-        written = write_outputs(doc, out, command=shlex.join(parts), timing=timing)
-        report = written["report"]
-        if not doc["complete"]:
-            sys.stderr.write(
-                f"actowl: interrupted: kept {doc['finished']} of {doc['expected']} finished "
-                f"trials; partial report: {report}\n"
-            )
-            raise typer.Exit(130)
-        secs = doc.get("execution", {}).get("total_seconds")
-        took = f" ({secs:.1f} s)" if secs is not None else ""
-        sys.stdout.write(f"report: {report}{took}\n")

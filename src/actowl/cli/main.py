@@ -9,79 +9,23 @@ from __future__ import annotations
 
 import json
 import sys
-from collections.abc import Callable
-from functools import wraps
 from pathlib import Path
-from typing import Any, NoReturn, TypeVar
+from typing import Any
 
 import typer
-from rich.console import Console
 
-from actowl.scene import Scene, SceneError, load_scene
-
-app = typer.Typer(
-    add_completion=False,
-    no_args_is_help=True,
-    help="Learn who owns which object by asking few, well-chosen questions.",
-    pretty_exceptions_enable=False,
+from actowl.cli.common import (
+    UsageProblem,
+    app,
+    choice,
+    err,
+    out,
+    print_json,
+    resolve_scene,
+    user_errors,
 )
-err = Console(stderr=True)
-out = Console()
-
-F = TypeVar("F", bound=Callable[..., Any])
-
-
-class UsageProblem(Exception):
-    """A user mistake outside the scene (option values, files): exit 2 with this message."""
-
-
-def fail(problems: list[str] | str, code: int = 2) -> NoReturn:
-    for line in [problems] if isinstance(problems, str) else problems:
-        sys.stderr.write(f"actowl: error: {line}\n")
-    sys.stderr.flush()
-    raise typer.Exit(code)
-
-
-def user_errors(func: F) -> F:
-    """Turn user mistakes into one-line messages and exit status 2."""
-
-    @wraps(func)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return func(*args, **kwargs)
-        except SceneError as exc:
-            fail(exc.problems)
-        except UsageProblem as exc:
-            fail(str(exc))
-        except (ValueError, FileNotFoundError) as exc:
-            fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
-        except KeyboardInterrupt:
-            fail("interrupted", code=130)
-
-    return wrapper  # type: ignore[return-value]
-
-
-def choice(value: str | None, allowed: tuple[str, ...], option: str) -> str | None:
-    if value is not None and value not in allowed:
-        raise UsageProblem(f"{option}: {value!r} is not one of {', '.join(allowed)}")
-    return value
-
-
-def print_json(data: Any) -> None:
-    sys.stdout.write(json.dumps(data, indent=2, ensure_ascii=False) + "\n")
-    sys.stdout.flush()
-
-
-def resolve_scene(path: str) -> Scene:
-    """A scene file, or the name of a bundled scene (``actowl scenes`` lists them)."""
-    from actowl.scenes import bundled_scene_path
-
-    p = Path(path)
-    if not p.exists():
-        bundled = bundled_scene_path(path)
-        if bundled is not None:
-            p = bundled
-    return load_scene(p)
+from actowl.cli.common import backend as _backend
+from actowl.scenes.scene import Scene, SceneError, load_scene
 
 
 # -- simulate -------------------------------------------------------------------------------
@@ -147,12 +91,12 @@ def simulate(
     """Simulate question sessions with a user who answers from the ground truth."""
     from rich.progress import Progress
 
-    from actowl.calibration import CALIBRATIONS
-    from actowl.features import ABLATIONS
-    from actowl.learner import LearnerConfig
-    from actowl.selection import SELECTORS
-    from actowl.simulation import METHODS, UserModel
-    from actowl.simulation import simulate as run
+    from actowl.core.features import ABLATIONS
+    from actowl.engine.learner import LearnerConfig
+    from actowl.experiments.simulation import METHODS, UserModel
+    from actowl.experiments.simulation import simulate as run
+    from actowl.policies.calibration import CALIBRATIONS
+    from actowl.policies.selection import SELECTORS
 
     choice(method, METHODS, "--method")
     choice(ablation, ABLATIONS, "--ablation")
@@ -220,16 +164,10 @@ def simulate(
     out.print(table)
 
 
-def _backend(name: str, **options: Any) -> Any:
-    from actowl.language.registry import get_backend
-
-    return get_backend(name, **options)
-
-
 # -- ownership ------------------------------------------------------------------------------
 def load_answers(path: str, scene: Scene, backend: Any) -> list[tuple[str, str]]:
     """Read an answers file (docs/interface.md §3): structured or free-text items, validated."""
-    from actowl.scene import normalise_owner, read_data_file
+    from actowl.scenes.scene import normalise_owner, read_data_file
 
     data = read_data_file(path)
     if data is None:
@@ -293,8 +231,8 @@ def ownership(
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """What the model believes about every object's owner, given some answers."""
-    from actowl.learner import Learner, LearnerConfig
-    from actowl.simulation import class_priors
+    from actowl.engine.learner import Learner, LearnerConfig
+    from actowl.experiments.simulation import class_priors
 
     sc = resolve_scene(scene)
     lang = _backend(backend)
@@ -417,7 +355,7 @@ def generate(
     ),
 ) -> None:
     """Write a procedurally generated household or laboratory scene."""
-    from actowl.generate import generate_scene, write_scene
+    from actowl.scenes.generate import generate_scene, write_scene
 
     choice(kind, ("household", "laboratory"), "--kind")
     data = generate_scene(
@@ -439,7 +377,7 @@ def generate(
 @user_errors
 def scenes() -> None:
     """List the bundled scenes."""
-    from actowl.scenes import bundled_scenes
+    from actowl.scenes.bundled import bundled_scenes
 
     for name, path in bundled_scenes().items():
         sc = load_scene(path)
@@ -450,12 +388,13 @@ def scenes() -> None:
 
 def _register_commands() -> None:
     """Commands that live beside their concept: the experiments, the store and its interfaces."""
-    from actowl.commands_store import register as register_store
-    from actowl.experiments.command import register as register_experiment
+    from actowl.cli.benchmark import register as register_benchmark
+    from actowl.cli.experiment import register as register_experiment
+    from actowl.cli.store import register as register_store
 
     register_experiment(app)
     register_store(app)
-    __import__("actowl.benchmark", fromlist=["register"]).register(app)
+    register_benchmark(app)
 
 
 _register_commands()

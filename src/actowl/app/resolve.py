@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
-from actowl.scene import COLORS, SHARED, Scene, SceneObject
+from actowl.scenes.scene import COLORS, SHARED, Scene, SceneObject
 
 #: Best probability below which the robot asks which object is meant.
 DEFAULT_THRESHOLD = 0.9

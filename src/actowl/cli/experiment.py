@@ -9,6 +9,8 @@ from typing import Any
 
 import typer
 
+from actowl.cli.common import err, fail, user_errors
+
 
 def _command_line(
     names: list[str],
@@ -79,7 +81,6 @@ def check_run_options(
     out: Path,
 ) -> None:
     """The checks every parallel run command makes: a one-line error and exit 2 for each."""
-    from actowl.cli import fail
 
     if workers < 1:
         fail("--workers must be at least 1")
@@ -97,7 +98,6 @@ def check_run_options(
 
 def register(app: typer.Typer) -> None:
     """Add the ``experiment`` command to ``app``."""
-    from actowl.cli import err, fail, user_errors
 
     @app.command()
     @user_errors
@@ -127,13 +127,13 @@ def register(app: typer.Typer) -> None:
         ),
     ) -> None:
         """Reproduce the paper's experiments: figures, tables and report.md in --out."""
-        from actowl.experiments.report import JSON_LIMIT, write_outputs
-        from actowl.experiments.runner import (
+        from actowl.experiments.harness import (
             connect_dask,
             parse_experiments,
             parse_variants,
             run_experiments,
         )
+        from actowl.experiments.report import JSON_LIMIT, write_outputs
 
         keys = parse_experiments(names)
         variants = parse_variants(methods)

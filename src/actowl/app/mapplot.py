@@ -9,7 +9,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from actowl.scene import SHARED, Scene
+from actowl.scenes.scene import SHARED, Scene
 
 #: Owner colours, in owner order (colour-blind-safe Okabe-Ito palette, then tab10 tones).
 PALETTE = (

@@ -52,11 +52,11 @@ from fastapi.responses import HTMLResponse, JSONResponse, Response
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from actowl.mapplot import owner_colors
-from actowl.resolve import DEFAULT_THRESHOLD, clarify, resolve_instruction
-from actowl.scene import SceneError
-from actowl.session import DEFAULT_CONFIDENCE, Session
-from actowl.store import Store, StoreBusy, StoreError, ownership_json
+from actowl.app.mapplot import owner_colors
+from actowl.app.resolve import DEFAULT_THRESHOLD, clarify, resolve_instruction
+from actowl.app.session import DEFAULT_CONFIDENCE, Session
+from actowl.app.store import Store, StoreBusy, StoreError, ownership_json
+from actowl.scenes.scene import SceneError
 
 SEEN_AT = "When it happened (ISO 8601; default: now). The age limit counts from it."
 
@@ -127,7 +127,7 @@ class ResolveIn(BaseModel):
 
 
 def _static(name: str) -> str:
-    return resources.files("actowl").joinpath("static", name).read_text("utf-8")
+    return resources.files("actowl.app").joinpath("static", name).read_text("utf-8")
 
 
 def create_app(

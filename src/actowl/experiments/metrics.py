@@ -8,7 +8,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from sklearn.metrics import adjusted_rand_score
 
-from actowl.scene import SHARED, Scene
+from actowl.scenes.scene import SHARED, Scene
 
 
 def ownership_ari(

@@ -1,0 +1,2 @@
+"""The robot-facing application: the store, the question session, instruction grounding,
+the HTTP API and the map."""

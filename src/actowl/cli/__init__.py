@@ -1,0 +1,1 @@
+"""The ``actowl`` command line (the only place that knows typer)."""

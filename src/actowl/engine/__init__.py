@@ -1,0 +1,1 @@
+"""The learner: its settings, its state and the steps that change it."""
