@@ -2,10 +2,11 @@
 
 import numpy as np
 import pytest
+from scipy.special import logsumexp
 
-from actowl.core.predictive import owner_marginals
 from actowl.engine.learner import Learner, LearnerConfig
 from actowl.policies.calibration import calibrate, deviation_rate
+from test_filter import H, loop_table
 
 
 def _objective(eps, p, ok, W, mean, strength):
@@ -70,36 +71,71 @@ def test_calibrate_mixes_only_unanswered_rows_and_keeps_the_most_probable_owner(
     np.testing.assert_array_equal(out.argmax(axis=1), probs.argmax(axis=1))
 
 
+def loop_read_out(learner):
+    """P(owner_n = u) = Σ_r ω_r Σ_l p(C_n = l | r) p(u | l, r) with plain loops.
+
+    p(C_n = l | r) from the joint table recomputed from each particle's raw assignments
+    (:func:`test_filter.loop_table`), p(u | l, r) = (n_lu + β)/(n_l + Wβ) from the answers of
+    the objects in l (n's own included).
+    """
+    spec, state, obs = learner.spec, learner.state, learner.observations()
+    N, W, L = obs.positions.shape[0], spec.n_words, spec.n_concepts
+    weights = state.weights()
+    out = np.zeros((N, W))
+    for n in range(N):
+        table = loop_table(spec, state, obs, n)
+        for r in range(state.n_particles):
+            t = logsumexp(table[r], axis=1)
+            q = np.exp(t - logsumexp(t))
+            for l in range(L):
+                counts = np.zeros(W)
+                for m in range(N):
+                    if (m == n or state.C[r, m] == l) and obs.answers[m] >= 0:
+                        counts[obs.answers[m]] += obs.counts(np.array([m]))[0]
+                out[n] += weights[r] * q[l] * (counts + H.beta) / (counts.sum() + W * H.beta)
+    return out
+
+
+def grid_rate(p_top, right, W, prior):
+    """The maximiser of the penalised likelihood on a fine grid (independent of the EM)."""
+    grid = np.linspace(1e-5, 1 - 1e-5, 200_001)
+    return grid[np.argmax(_objective(grid, np.array(p_top), np.array(right), W, *prior))]
+
+
 def test_the_learner_records_its_prediction_before_each_first_answer(example_scene):
     config = LearnerConfig(particles=30, calibration="deviation")
     learner = Learner(example_scene, config, seed=4)
     truth = example_scene.ground_truth()
+    words = example_scene.answer_words
     expected = []
     for _ in range(4):
         q = learner.ask()
-        before = owner_marginals(learner.spec, learner.state, learner.observations())
-        row = before[learner._index_of(q.object_id)]
-        w = learner.scene.answer_words.index(truth[q.object_id])
+        row = loop_read_out(learner)[example_scene.object_ids.index(q.object_id)]
+        w = words.index(truth[q.object_id])
         top = int(np.argmax(row))
-        expected.append((q.object_id, truth[q.object_id], float(row[w]), float(row[top]), top == w))
+        expected.append((q.object_id, truth[q.object_id], row[w], row[top], top == w))
         learner.tell(q.object_id, truth[q.object_id])
     # a second answer about an already answered object adds no record
     learner.tell(expected[0][0], expected[0][1])
-    assert learner.prequential == expected
+    record = learner.prequential
+    assert [r[0] for r in record] == [e[0] for e in expected]
+    assert [r[1] for r in record] == [e[1] for e in expected]
+    assert [r[4] for r in record] == [e[4] for e in expected]
+    np.testing.assert_allclose([r[2:4] for r in record], [e[2:4] for e in expected], rtol=1e-9)
 
-    raw = owner_marginals(learner.spec, learner.state, learner.observations())
-    W = raw.shape[1]
-    eps = deviation_rate(
-        np.array([e[3] for e in expected]), np.array([e[4] for e in expected]), W,
-        config.deviation_prior,
-    )  # fmt: skip
-    assert learner.deviation == pytest.approx(eps)
+    W = len(words)
+    eps = learner.deviation
+    p_top, right = [e[3] for e in expected], [e[4] for e in expected]
+    assert eps == pytest.approx(grid_rate(p_top, right, W, config.deviation_prior), abs=2e-5)
+    raw = loop_read_out(learner)
     probs = learner.owner_probabilities()
-    answered = [learner._index_of(e[0]) for e in expected]
+    answered = [example_scene.object_ids.index(e[0]) for e in expected]
     mask = np.ones(len(probs), dtype=bool)
     mask[answered] = False
-    np.testing.assert_allclose(probs[mask], (1 - eps) * raw[mask] + eps * (1 - raw[mask]) / (W - 1))
-    np.testing.assert_allclose(probs[answered], raw[answered])
+    np.testing.assert_allclose(
+        probs[mask], (1 - eps) * raw[mask] + eps * (1 - raw[mask]) / (W - 1), rtol=1e-9
+    )
+    np.testing.assert_allclose(probs[answered], raw[answered], rtol=1e-9)
     assert learner.ownership()[expected[1][0]].owner == expected[1][1]
 
 
@@ -109,7 +145,4 @@ def test_without_calibration_the_read_out_is_the_model(example_scene):
     learner.tell(q.object_id, example_scene.ground_truth()[q.object_id])
     assert learner.deviation is None
     assert learner.prequential == []  # nothing recorded, no extra read-out per answer
-    np.testing.assert_array_equal(
-        learner.owner_probabilities(),
-        owner_marginals(learner.spec, learner.state, learner.observations()),
-    )
+    np.testing.assert_allclose(learner.owner_probabilities(), loop_read_out(learner), rtol=1e-9)

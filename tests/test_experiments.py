@@ -164,11 +164,89 @@ def test_outputs_and_claims(tmp_path, serial_doc):
     assert "Colour decides exp1." in (tmp_path / "report.md").read_text()
     claims = evaluate_claims(serial_doc)
     assert {c.experiment for c in claims} == {"exp1"}
-    assert all(c.verdict in {"held", "partly held", "did not hold", "not run"} for c in claims)
+    # the verdicts, from the summary by hand: with actowl, random, no-llm and colour-only the
+    # claims that need IG-min, LLM-only or the other ablations are not run; No-LLM is slower
+    # when ActOwL's mean ARI over steps 1..3 is higher; ActOwL's curve has 3 steps, so it
+    # converges by the paper's step 9
+    summary = serial_doc["experiments"]["exp1"]["summary"]
+
+    def mean_ari(variant):
+        rows = {r["step"]: r["ari_mean"] for r in summary[variant]}
+        return (rows[1] + rows[2] + rows[3]) / 3
+
+    slower = "held" if mean_ari("actowl") > mean_ari("no-llm") else "did not hold"
+    verdicts = ["not run", slower, "not run", "not run", "not run", "held"]
+    assert [c.verdict for c in claims] == verdicts
+    assert claims[1].claim == "No-LLM learns more slowly than ActOwL"
+    assert f"ActOwL {mean_ari('actowl'):.3f}" in claims[1].evidence
     # without timing the files hold no wall-clock field
     write_outputs(serial_doc, tmp_path / "nt", command="x", timing=False)
     data = json.loads((tmp_path / "nt" / "results.json").read_text())
     assert "execution" not in data and "timing" not in data["experiments"]["exp1"]["runs"][0]
+
+
+def _synthetic(curves, paper):
+    """An experiment block with the given mean ARI per step 0, 1, 2, ... for each method."""
+    return {
+        "summary": {
+            v: [{"step": t, "ari_mean": a} for t, a in enumerate(c)] for v, c in curves.items()
+        },
+        "efficiency": {"ari": {v: {"≥0.9": {"stay_mean": 2.0, "stay_never": 0}} for v in curves}},
+        "paper_convergence_step": paper,
+    }
+
+
+def test_claim_verdicts_follow_the_numbers():
+    """Curves chosen by hand so that each verdict is known (mean ARI over steps 1..4)."""
+    exp1 = {
+        "actowl": [0, 0.5, 0.8, 0.9, 1.0],  # mean 0.8, converges at step 4
+        "ig-min": [0, 0.4, 0.7, 0.95, 1.0],  # above ActOwL at step 3 only
+        "random": [0, 0.2, 0.3, 0.5, 0.6],
+        "no-llm": [0, 0.3, 0.6, 0.8, 1.0],  # 0.675
+        "llm-only": [0, 0.6, 0.6, 0.6, 0.6],  # 0.6
+        "color-only": [0, 0.6, 0.9, 1.0, 1.0],  # 0.875
+        "position-only": [0, 0.4, 0.5, 0.6, 0.7],  # 0.55
+        "attribute-only": [0, 0.9, 0.9, 0.9, 0.9],  # 0.9
+    }
+    exp2 = {
+        "actowl": [0, 0.5, 0.6, 0.7],  # mean 0.6, final 0.7
+        "no-llm": [0, 0.2, 0.4, 0.9],  # mean 0.5, final 0.9: one of the two
+        "random": [0, 0.1, 0.2, 0.3],
+        "ig-min": [0, 0.9, 0.9, 0.9],
+    }
+    exp3 = {v: [0, 0.5, 0.5] for v in ("actowl", "ig-min", "random", "no-llm", "llm-only")}
+    exp3["actowl"] = [0, 0.2, 0.6, 0.61, 0.9]  # converges at step 4, the paper says 3
+    doc = {
+        "experiments": {
+            "exp1": _synthetic(exp1, 9),
+            "exp2": _synthetic(exp2, 16),
+            "exp3": _synthetic(exp3, 3),
+        }
+    }
+    got = [(c.experiment, c.verdict) for c in evaluate_claims(doc)]
+    assert got == [
+        ("exp1", "partly held"),  # highest at 3 of 4 steps
+        ("exp1", "held"),  # 0.8 > 0.675
+        ("exp1", "held"),  # 0.8 > 0.6
+        (
+            "exp1",
+            "partly held",
+        ),  # colour-only 0.875 above ActOwL and position-only, not attribute-only
+        ("exp1", "partly held"),  # ActOwL 0.8 above position-only 0.55, not attribute-only 0.9
+        ("exp1", "held"),  # converges at step 4 <= 9
+        ("exp2", "partly held"),  # No-LLM below in mean, above at the end
+        ("exp2", "partly held"),  # above Random, below IG-min
+        ("exp2", "held"),
+        ("exp3", "held"),  # over steps 1..4: ActOwL 0.5775, the others 0.5 (carried)
+        ("exp3", "held"),
+        ("exp3", "did not hold"),  # step 4 > 3
+    ]
+    # a method that always wins holds every-step; one that never does, does not
+    exp1["actowl"] = [0, 1.0, 1.0, 1.0, 1.0]
+    assert evaluate_claims({"experiments": {"exp1": _synthetic(exp1, 9)}})[0].verdict == "held"
+    exp1["actowl"] = [0, 0.0, 0.0, 0.0, 0.0]
+    first = evaluate_claims({"experiments": {"exp1": _synthetic(exp1, 9)}})
+    assert first[0].verdict == "did not hold" and first[1].verdict == "did not hold"
 
 
 def test_interrupted_document_keeps_finished():

@@ -47,12 +47,25 @@ def test_same_seed_same_questions(example_scene):
 
 @pytest.mark.parametrize("seed", range(5))
 def test_told_owner_has_high_probability(example_scene, seed):
-    learner = Learner(example_scene, seed=seed)
+    """Every answer so far keeps its owner on top, even random answers that fight the scene.
+
+    An answer alone in its concept reads (1 + β)/(1 + Wβ) = 0.971; a concept-mate with another
+    answer costs e^-ω_answer, so with the default ω_answer = 5 no told owner falls below 0.95
+    (with ω_answer = 1 they fall to about 0.83). The scene gives no weights: the default acts.
+    """
+    data = example_scene.to_dict()
+    data["model"].pop("weights")
+    learner = Learner(load_scene(data), seed=seed)
     rng = np.random.default_rng(seed)
+    told = {}
     for oid in rng.permutation(example_scene.object_ids)[:5]:
         owner = example_scene.owners[rng.integers(len(example_scene.owners))]
         learner.tell(str(oid), owner)
-        assert learner.ownership()[str(oid)].probabilities[owner] >= 0.9
+        told[str(oid)] = owner
+        own = learner.ownership()
+        for o, u in told.items():
+            assert own[o].owner == u
+            assert own[o].probabilities[u] >= 0.95
 
 
 def test_tell_validates(example_scene):
@@ -70,9 +83,24 @@ def test_preclassification_adds_pseudo_answers_and_removes_candidates(example_sc
     shared = learner.preclassify({"Clock": 0.1, "Potted Plant": 0.2, "Cup": 0.9})
     assert shared == ["clock-1", "plant-1"]
     assert "clock-1" not in learner.candidates() and "cup-1" in learner.candidates()
-    own = learner.ownership()
-    assert own["clock-1"].owner == SHARED and own["clock-1"].confidence > 0.9
+    assert learner.pseudo_shared == ["clock-1", "plant-1"]
     assert learner.answers == {}
+    # a pseudo-answer is the answer "shared" the robot gives itself: the model sees the same
+    # observations as when a person says so (weight ω_answer, one count)
+    told = Learner(example_scene, seed=0)
+    told.tell("clock-1", SHARED)
+    told.tell("plant-1", SHARED)
+    mine, theirs = learner.observations(), told.observations()
+    np.testing.assert_array_equal(mine.answers, theirs.answers)
+    np.testing.assert_array_equal(mine.answer_weight, theirs.answer_weight)
+    everyone = np.arange(len(example_scene.objects))
+    np.testing.assert_array_equal(mine.counts(everyone), theirs.counts(everyone))
+    # with no other answer, Shared alone in a concept reads (1 + β)/(1 + Wβ); with the other
+    # shared object, more
+    own = learner.ownership()
+    W = len(example_scene.answer_words)
+    assert own["clock-1"].owner == SHARED
+    assert own["clock-1"].confidence >= (1 + 0.01) / (1 + W * 0.01) - 1e-12
 
 
 def test_all_answers_give_perfect_accuracy_and_ari(example_scene):
@@ -227,17 +255,24 @@ def test_lookahead_selector_runs_and_learns(example_scene):
 
 
 def test_reliability_fixed_combines_answers_and_flags_contradictions(example_scene):
-    learner = Learner(
-        example_scene, LearnerConfig(reliability="fixed", reliability_value=0.9), seed=0
-    )
+    # the example's first three objects: once book-1 and bag-1 are answered, the
+    # contradicted cup-1 is the only candidate, so the question is about it
+    data = example_scene.to_dict()
+    data["objects"] = data["objects"][:3]
+    scene = load_scene(data)
+    learner = Learner(scene, LearnerConfig(reliability="fixed", reliability_value=0.9), seed=0)
+    learner.tell("book-1", "hanako", "hanako")
+    learner.tell("bag-1", "hanako", "hanako")
+    q = learner.ask()
+    assert q.object_id == "cup-1" and q.avoid == ()  # nobody answered about it yet
     learner.tell("cup-1", "hanako", "hanako")
     learner.tell("cup-1", "jiro", "taro")  # a second, contradicting answer is kept, not replaced
     assert learner.answer_history["cup-1"] == [("hanako", "hanako"), ("jiro", "taro")]
     assert "cup-1" in learner.contradictions()
-    assert "cup-1" in learner.candidates()  # may be asked once more, to someone else
+    assert learner.candidates() == ["cup-1"]  # may be asked once more, to someone else
     q = learner.ask()
-    if q.object_id == "cup-1":
-        assert set(q.avoid) == {"hanako", "taro"}
+    assert q.object_id == "cup-1"
+    assert q.avoid == ("hanako", "taro")  # everyone who answered, oldest first
     learner.tell("cup-1", "hanako", "jiro")
     own = learner.ownership()["cup-1"]
     assert own.owner == "hanako"

@@ -524,14 +524,11 @@ def test_nothing_is_sent_by_default(
     import actowl.language  # noqa: F401
 
     OpenAIBackend()  # constructing sends nothing either
-    try:
-        from actowl.language.registry import get_backend
-        from actowl.language.rules import RulesBackend  # noqa: F401
-    except ImportError:
-        get_backend = None
-    if get_backend is not None:
-        default = get_backend("rules")
-        default.understand("Whose cup?", "mine", "hanako", OWNERS, RELATIONS)
+    from actowl.language.registry import get_backend
+
+    default = get_backend("rules")
+    answer = default.understand("Whose cup?", "mine", "hanako", OWNERS, RELATIONS)
+    assert answer.owner == "hanako"  # understood offline, by the rules
     assert server.count == 0
 
 

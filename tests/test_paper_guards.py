@@ -104,6 +104,7 @@ def test_the_pseudo_answer_hook_defaults_to_a_full_answer(example_scene):
     learner = Learner(example_scene, seed=0)
     learner.add_shared_pseudo_answers(["clock-1"])
     answers, weights, counts = _pseudo_rows(learner, ["clock-1"])
+    assert answers[0] == example_scene.answer_words.index(SHARED)
     assert weights[0] == 5.0 and counts[0] == 1.0
     np.testing.assert_allclose(learner.state.n_lw.sum(axis=(1, 2)), 1.0)
     assert "clock-1" not in learner.candidates()

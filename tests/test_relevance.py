@@ -2,10 +2,13 @@
 
 import numpy as np
 import pytest
+from scipy.special import logsumexp
 
+from actowl.core.model import Hyperparameters
 from actowl.engine.learner import Learner, LearnerConfig
-from actowl.policies.relevance import learn_weights, loo_score_terms, score
-from actowl.scenes.scene import load_scene
+from actowl.policies.relevance import GRID, learn_weights, loo_score_terms, score
+from actowl.scenes.scene import COLORS, SHAPES, SIZES, load_scene
+from reference import log_niw_marginal
 
 
 def misleading_class_scene():
@@ -36,27 +39,79 @@ def misleading_class_scene():
     )
 
 
-def test_score_equals_a_plain_loop():
+def reference_score(scene, learner, answered, w):
+    """The leave-one-out score recomputed from the scene and the particles' raw assignments.
+
+    Plain loops and closed forms only (the NIW marginal ratio, counts of block values), so it
+    shares nothing with :func:`loo_score_terms`: for each particle r, answered object a and
+    concept l, with every statistic counted over the other objects,
+
+        logit_l = log (n_l + γ/L)/(N − 1 + γ) + w_pos log Σ_k (n_lk + λ/K)/(n_l + λ) p(x_a | k)
+                  + Σ_b w_b log (α + n_{l, v_ab})/(n_{l, b} + α |b|)
+
+    and score = Σ_a log Σ_r ω_r Σ_l softmax(logit)_l (n_{l, w_a} + β)/(n_l^(w) + Wβ).
+    """
+    h = Hyperparameters()
+    objs = scene.objects
+    N, L, K = len(objs), scene.model.concepts, scene.model.position_components
+    x = np.array([[o.x, o.y] for o in objs])
+    m0, v0 = x.mean(axis=0), h.v0 * np.eye(2)
+    blocks = [
+        (lambda o: o.class_, len(scene.classes)),
+        (lambda o: o.color, len(COLORS)),
+        (lambda o: o.size, len(SIZES)),
+        (lambda o: o.shape, len(SHAPES)),
+    ]
+    words = scene.answer_words
+    told = {scene.index_of(o): words.index(u) for o, u in learner.answers.items()}
+    C, I = learner.state.C, learner.state.I
+    particle_weights = learner.state.weights()
+    total = 0.0
+    for a in answered:
+        others = [m for m in range(N) if m != a]
+        p_a = 0.0
+        for r in range(C.shape[0]):
+            logits, lik = np.zeros(L), np.zeros(L)
+            for l in range(L):
+                mem = [m for m in others if C[r, m] == l]
+                logits[l] = np.log(len(mem) + h.gamma / L) - np.log(N - 1 + h.gamma)
+                pos = []
+                for k in range(K):
+                    n_lk = sum(1 for m in mem if I[r, m] == k)
+                    pts = x[[m for m in others if I[r, m] == k]].reshape(-1, 2)
+                    log_px = log_niw_marginal(
+                        np.vstack([pts, x[a]]), m0, h.kappa0, v0, h.nu0
+                    ) - log_niw_marginal(pts, m0, h.kappa0, v0, h.nu0)
+                    pos.append(np.log((n_lk + h.lam / K) / (len(mem) + h.lam)) + log_px)
+                logits[l] += w[0] * logsumexp(pos)
+                for wb, (value, size) in zip(w[1:], blocks, strict=True):
+                    same = sum(1 for m in mem if value(objs[m]) == value(objs[a]))
+                    given = sum(1 for m in mem if value(objs[m]) is not None)
+                    logits[l] += wb * np.log((h.alpha + same) / (given + h.alpha * size))
+                hits = sum(1 for m in mem if told.get(m) == told[a])
+                answers = sum(1 for m in mem if m in told)
+                lik[l] = (hits + h.beta) / (answers + len(words) * h.beta)
+            q = np.exp(logits - logsumexp(logits))
+            p_a += particle_weights[r] * float(q @ lik)
+        total += np.log(p_a)
+    return total
+
+
+@pytest.mark.parametrize(
+    "w", [[0.3, 1.0, 0.1, 3.0, 0.0], [1.0, 1.0, 1.0, 1.0, 1.0], [3, 0, 0.3, 1, 1]]
+)
+def test_score_equals_a_plain_loop(w):
     scene = misleading_class_scene()
     learner = Learner(scene, LearnerConfig(weights="auto", particles=20), seed=0)
     for oid in ("ann-0", "bob-0", "ann-1"):
         learner.tell(oid, scene.object(oid).owner)
-    spec, state, obs = learner.spec, learner.state, learner._obs
+    spec, state, obs = learner.spec, learner.state, learner.observations()
     idx = np.array([scene.index_of(o) for o in ("ann-0", "bob-0", "ann-1")])
     terms = loo_score_terms(spec, state, obs, idx)
-    w = np.array([0.3, 1.0, 0.1, 3.0, 0.0])[: 1 + spec.block_weights.size]
-    base, t_pos, t_blocks, log_answer = terms
-    expected = 0.0
-    pw = state.weights()
-    for a in range(idx.size):
-        total = 0.0
-        for r in range(state.n_particles):
-            logits = base[r, a] + w[0] * t_pos[r, a] + t_blocks[r, a] @ w[1:]
-            q = np.exp(logits - logits.max())
-            q /= q.sum()
-            total += pw[r] * np.sum(q * np.exp(log_answer[r, a]))
-        expected += np.log(total)
-    assert score(w, terms, pw) == pytest.approx(expected, rel=1e-10)
+    w = np.array(w, dtype=float)
+    assert spec.block_weights.size == 4  # class, colour, size, shape
+    expected = reference_score(scene, learner, idx, w)
+    assert score(w, terms, state.weights()) == pytest.approx(expected, rel=1e-10)
 
 
 def look_alike_scene():
@@ -97,15 +152,24 @@ def test_auto_weights_follow_the_evidence_and_raise_the_score():
         learner.tell(oid, scene.object(oid).owner)
     weights = learner.learned_weights
     assert set(weights) == {"position", "class", "color", "size", "shape"}
-    # classes are shared across owners (misleading); the desks are not
-    assert weights["class"] < 1.0 or weights["position"] > 1.0
-    spec, state, obs = learner.spec, learner.state, learner._obs
+    # classes are shared across owners (misleading), the desks are not: position goes to the
+    # top of the grid
+    assert weights["position"] == max(GRID)
+    spec, state, obs = learner.spec, learner.state, learner.observations()
     idx = np.array([scene.index_of(o) for o in learner.answers])
     terms = loo_score_terms(spec, state, obs, idx)
     learned = np.array(
         [weights["position"], weights["class"], weights["color"], weights["size"], weights["shape"]]
     )
-    assert score(learned, terms, state.weights()) > score(np.ones(5), terms, state.weights())
+    pw = state.weights()
+    best = score(learned, terms, pw)
+    assert best > score(np.ones(5), terms, pw) + 0.5 * np.log(idx.size)  # beat the BIC price
+    # where coordinate ascent stopped, no single move on the grid gains the price
+    for j in range(learned.size):
+        for value in GRID:
+            trial = learned.copy()
+            trial[j] = value
+            assert score(trial, terms, pw) <= best + 0.5 * np.log(idx.size)
     own = learner.ownership()
     for oid in ("ann-1", "bob-2", "cho-3"):
         assert own[oid].owner == oid.split("-")[0]
@@ -117,7 +181,7 @@ def test_weights_stay_put_without_enough_answers():
     learner.tell("ann-0", "ann")
     assert all(v == 1.0 for v in learner.learned_weights.values())
     spec = learner.spec
-    new, s = learn_weights(spec, learner.state, learner._obs, np.array([0]))
+    new, s = learn_weights(spec, learner.state, learner.observations(), np.array([0]))
     assert np.isnan(s) and np.all(new == 1.0)
 
 
