@@ -68,13 +68,17 @@ def log_joint(
     w_attribute=1.0,
     w_answer=1.0,
     w_phi=1.0,
+    block_of_dim=None,
+    block_weights=None,
 ):
     """log p(C, i, x, o, w) of the collapsed model, tempered by the modality weights.
 
     o is a list of multi-hot vectors; w a list of word indices or -1. The weights are
     exponents on each modality's likelihood (METHOD.md): the joint is
     p(C) p(i | C)^ω_φ p(x | i)^ω_p p(o | C)^ω_o p(w | C)^ω_w, each factor computed in closed
-    form from the raw assignments (all weights 1: the paper's untempered joint).
+    form from the raw assignments (all weights 1: the paper's untempered joint). With
+    ``block_of_dim`` and ``block_weights`` the attributes are one Dirichlet-multinomial per
+    block (one value per block at most), p(o | C) = Π_b p(o_b | C)^ω_b, and ω_o is unused.
     """
     N = len(C)
     n_l = np.array([sum(1 for c in C if c == l) for l in range(L)], dtype=float)
@@ -95,7 +99,12 @@ def log_joint(
         for n in members:
             tok += o[n]
             attr += math.lgamma(o[n].sum() + 1) - sum(math.lgamma(v + 1) for v in o[n])
-        total += w_attribute * (attr + log_polya_sequence(tok, h.alpha))
+        if block_weights is None:
+            total += w_attribute * (attr + log_polya_sequence(tok, h.alpha))
+        else:
+            for b, wb in enumerate(block_weights):
+                dims = [d for d in range(len(tok)) if block_of_dim[d] == b]
+                total += wb * log_polya_sequence(tok[dims], h.alpha)
         ans = np.zeros(W)
         for n in members:
             if w[n] >= 0:

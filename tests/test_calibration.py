@@ -2,11 +2,10 @@
 
 import numpy as np
 import pytest
-from scipy.special import logsumexp
 
 from actowl.engine.learner import Learner, LearnerConfig
 from actowl.policies.calibration import calibrate, deviation_rate
-from test_filter import H, loop_table
+from test_readout import loop_read_out
 
 
 def _objective(eps, p, ok, W, mean, strength):
@@ -71,29 +70,9 @@ def test_calibrate_mixes_only_unanswered_rows_and_keeps_the_most_probable_owner(
     np.testing.assert_array_equal(out.argmax(axis=1), probs.argmax(axis=1))
 
 
-def loop_read_out(learner):
-    """P(owner_n = u) = Σ_r ω_r Σ_l p(C_n = l | r) p(u | l, r) with plain loops.
-
-    p(C_n = l | r) from the joint table recomputed from each particle's raw assignments
-    (:func:`test_filter.loop_table`), p(u | l, r) = (n_lu + β)/(n_l + Wβ) from the answers of
-    the objects in l (n's own included).
-    """
-    spec, state, obs = learner.spec, learner.state, learner.observations()
-    N, W, L = obs.positions.shape[0], spec.n_words, spec.n_concepts
-    weights = state.weights()
-    out = np.zeros((N, W))
-    for n in range(N):
-        table = loop_table(spec, state, obs, n)
-        for r in range(state.n_particles):
-            t = logsumexp(table[r], axis=1)
-            q = np.exp(t - logsumexp(t))
-            for l in range(L):
-                counts = np.zeros(W)
-                for m in range(N):
-                    if (m == n or state.C[r, m] == l) and obs.answers[m] >= 0:
-                        counts[obs.answers[m]] += obs.counts(np.array([m]))[0]
-                out[n] += weights[r] * q[l] * (counts + H.beta) / (counts.sum() + W * H.beta)
-    return out
+def read_out(learner):
+    """The uncalibrated read-out recomputed with plain loops from the learner's particles."""
+    return loop_read_out(learner.spec, learner.state, learner.observations())
 
 
 def grid_rate(p_top, right, W, prior):
@@ -110,7 +89,7 @@ def test_the_learner_records_its_prediction_before_each_first_answer(example_sce
     expected = []
     for _ in range(4):
         q = learner.ask()
-        row = loop_read_out(learner)[example_scene.object_ids.index(q.object_id)]
+        row = read_out(learner)[example_scene.object_ids.index(q.object_id)]
         w = words.index(truth[q.object_id])
         top = int(np.argmax(row))
         expected.append((q.object_id, truth[q.object_id], row[w], row[top], top == w))
@@ -127,7 +106,7 @@ def test_the_learner_records_its_prediction_before_each_first_answer(example_sce
     eps = learner.deviation
     p_top, right = [e[3] for e in expected], [e[4] for e in expected]
     assert eps == pytest.approx(grid_rate(p_top, right, W, config.deviation_prior), abs=2e-5)
-    raw = loop_read_out(learner)
+    raw = read_out(learner)
     probs = learner.owner_probabilities()
     answered = [example_scene.object_ids.index(e[0]) for e in expected]
     mask = np.ones(len(probs), dtype=bool)
@@ -145,4 +124,4 @@ def test_without_calibration_the_read_out_is_the_model(example_scene):
     learner.tell(q.object_id, example_scene.ground_truth()[q.object_id])
     assert learner.deviation is None
     assert learner.prequential == []  # nothing recorded, no extra read-out per answer
-    np.testing.assert_allclose(learner.owner_probabilities(), loop_read_out(learner), rtol=1e-9)
+    np.testing.assert_allclose(learner.owner_probabilities(), read_out(learner), rtol=1e-9)

@@ -15,9 +15,10 @@ from actowl.core import filter as pf
 from actowl.core.model import Hyperparameters
 from actowl.core.predictive import owner_marginals
 from actowl.engine.learner import Learner, LearnerConfig, soft_fraction
+from actowl.policies.calibration import DEVIATION_PRIOR
 from actowl.policies.selection import paper_ig, select
 from actowl.scenes.scene import SHARED, load_scene
-from reference import enumerate_posterior, exact_marginals
+from reference import enumerate_posterior, exact_marginals, log_joint
 from test_filter import tiny_problem
 
 
@@ -39,6 +40,11 @@ def test_particles_and_pseudo_answers_are_the_papers():
     np.testing.assert_array_equal(
         chosen.utilities, paper_ig(np.random.default_rng(7), pred, weights, 10)
     )
+
+
+def test_the_deviation_prior_is_one_in_ten_worth_ten_answers():
+    assert DEVIATION_PRIOR == (0.1, 10.0)
+    assert LearnerConfig().deviation_prior == DEVIATION_PRIOR
 
 
 def _without_weights(scene):
@@ -117,6 +123,8 @@ def test_a_soft_pseudo_answer_is_a_fraction_of_a_full_answer(example_scene):
     _, weights, counts = _pseudo_rows(learner, ["clock-1", "plant-1"])
     np.testing.assert_allclose(weights, [5.0, 5.0 * f])
     np.testing.assert_allclose(counts, [1.0, f])
+    # the particles hold 1 + f answers' worth of word counts
+    np.testing.assert_allclose(learner.state.n_lw.sum(axis=(1, 2)), 1.0 + f)
 
 
 # -- the resampling rule ----------------------------------------------------------------------
@@ -148,7 +156,7 @@ def test_a_run_resamples_by_the_same_rule():
 TEMPERED = [
     pytest.param(
         dict(seed=1, answers=[0, -1, 1, -1]),
-        dict(w_position=0.5, w_attribute=0.3, w_answer=5.0),
+        dict(w_position=0.5, w_attribute=0.3, w_answer=5.0, w_phi=2.0),
         id="latent-areas",
     ),
     pytest.param(
@@ -172,30 +180,107 @@ def _exact(spec, x, o, w, fixed, **weights):
     return exact_marginals(rows, list(w), spec.n_words, spec.hyper.beta)
 
 
+def _tempered(case, weights):
+    spec, obs, x, o, w, fixed = tiny_problem(**case)
+    spec = replace(spec, **{k: v for k, v in weights.items() if k != "w_answer"})
+    obs = obs.with_answers(w, np.where(w >= 0, weights["w_answer"], 0.0))
+    return spec, obs, x, o, w, fixed
+
+
+def _matches_enumeration(spec, obs, exact, plain):
+    """The filter's co-clustering and owner marginals within 5 Monte-Carlo SE of ``exact``.
+
+    ``plain`` is the untempered posterior: it must differ from ``exact`` by more than the
+    tolerance somewhere, else the weights would not be tested.
+    """
+    (co_exact, own_exact), (co_plain, own_plain) = exact, plain
+    assert max(np.abs(co_plain - co_exact).max(), np.abs(own_plain - own_exact).max()) > 0.05
+    co, own = [], []
+    for seed in range(8):
+        state, _ = pf.run(np.random.default_rng(seed), spec, obs, range(len(obs.answers)), 3000)
+        wts = state.weights()
+        same = (state.C[:, :, None] == state.C[:, None, :]).astype(float)
+        co.append(np.einsum("r,rab->ab", wts, same))
+        own.append(owner_marginals(spec, state, obs))
+    for est, ex in ((np.array(co), co_exact), (np.array(own), own_exact)):
+        se = est.std(0, ddof=1) / np.sqrt(len(est))
+        # 5 standard errors of the mean over independent filters, plus a floor for the
+        # O(1/R) bias of a particle filter with resampling (as the untempered test)
+        err = np.abs(est.mean(0) - ex)
+        assert np.all(err <= 5 * se + 0.01), err.max()
+
+
 @pytest.mark.parametrize(("case", "weights"), TEMPERED)
 def test_tempered_filter_matches_exact_enumeration(case, weights):
     """Weights as exponents on the log-likelihoods: the filter targets the tempered joint
 
     p(C) p(i | C)^ω_φ p(x | i)^ω_p p(o | C)^ω_o p(w | C)^ω_w, enumerated over every (C, i).
     """
-    spec, obs, x, o, w, fixed = tiny_problem(**case)
-    w_answer = weights["w_answer"]
-    spec = replace(spec, **{k: v for k, v in weights.items() if k != "w_answer"})
-    obs = obs.with_answers(w, np.where(w >= 0, w_answer, 0.0))
-    co_exact, own_exact = _exact(spec, x, o, w, fixed, **weights)
-    # the weights matter here: the untempered posterior is far from the tempered one
-    co_plain, own_plain = _exact(spec, x, o, w, fixed)
-    assert max(np.abs(co_plain - co_exact).max(), np.abs(own_plain - own_exact).max()) > 0.05
-    co, own = [], []
-    for seed in range(8):
-        state, _ = pf.run(np.random.default_rng(seed), spec, obs, range(len(x)), 3000)
-        wts = state.weights()
-        same = (state.C[:, :, None] == state.C[:, None, :]).astype(float)
-        co.append(np.einsum("r,rab->ab", wts, same))
-        own.append(owner_marginals(spec, state, obs))
-    for est, exact in ((np.array(co), co_exact), (np.array(own), own_exact)):
-        se = est.std(0, ddof=1) / np.sqrt(len(est))
-        # 5 standard errors of the mean over independent filters, plus a floor for the
-        # O(1/R) bias of a particle filter with resampling (as the untempered test)
-        err = np.abs(est.mean(0) - exact)
-        assert np.all(err <= 5 * se + 0.01), err.max()
+    spec, obs, x, o, w, fixed = _tempered(case, weights)
+    exact = _exact(spec, x, o, w, fixed, **weights)
+    _matches_enumeration(spec, obs, exact, _exact(spec, x, o, w, fixed))
+
+
+def _blockwise_problem():
+    """Attributes in two blocks (dims 0-1 and 2-4), one value per block, one value missing."""
+    rng = np.random.default_rng(21)
+    N, D = 4, 5
+    x = rng.normal(size=(N, 2)) * 0.5 + rng.integers(0, 2, size=(N, 1)) * 1.0
+    values = [(0, 2), (1, 4), (0, None), (1, 2)]
+    o = np.zeros((N, D))
+    active = np.full((N, 2), D)
+    for n, dims in enumerate(values):
+        dims = [d for d in dims if d is not None]
+        o[n, dims] = 1
+        active[n, : len(dims)] = dims
+    w = np.array([0, -1, 1, -1])
+    block_of_dim = np.array([0, 0, 1, 1, 1])
+    spec = pf.ModelSpec(
+        n_concepts=3, n_components=2, n_words=3, n_dims=D, hyper=Hyperparameters(),
+        m0=x.mean(0), v0=0.1 * np.eye(2), w_position=0.7, block_of_dim=block_of_dim,
+        block_weights=np.array([2.5, 0.2]),
+    )  # fmt: skip
+    obs = pf.Observations(
+        positions=x, active=active, n_tokens=o.sum(1).astype(int), fixed_area=np.full(N, -1),
+        answers=w, answer_weight=np.where(w >= 0, 5.0, 0.0),
+    )  # fmt: skip
+    return spec, obs, x, o, w
+
+
+def test_block_weights_temper_each_block_as_enumeration_says():
+    """Per-block attribute weights: p(o | C) = Π_b p(o_b | C)^ω_b, each block its own Pólya."""
+    spec, obs, x, o, w = _blockwise_problem()
+    blocks = dict(block_of_dim=list(spec.block_of_dim))
+    exact = _exact(
+        spec, x, o, w, None, w_position=0.7, w_answer=5.0, block_weights=[2.5, 0.2], **blocks
+    )
+    plain = _exact(spec, x, o, w, None, block_weights=[1.0, 1.0], **blocks)
+    _matches_enumeration(spec, obs, exact, plain)
+
+
+@pytest.mark.parametrize(("case", "weights"), TEMPERED)
+def test_each_particles_log_joint_is_its_own_tempered_joint(case, weights):
+    """log_joint (the MAP particle's criterion) is the tempered joint of the particle's own
+    (C, i): after the sequential pass, after a Gibbs sweep, and after absorbing an answer."""
+    spec, obs, x, o, w, _ = _tempered(case, weights)
+    kw = dict(L=spec.n_concepts, K=spec.n_components, W=spec.n_words, h=spec.hyper)
+
+    def check(state, answers):
+        for r in range(state.n_particles):
+            ref = log_joint(
+                state.C[r], state.I[r], x, list(o), list(answers), m0=spec.m0, v0=spec.v0,
+                **kw, **weights,
+            )  # fmt: skip
+            assert state.log_joint[r] == pytest.approx(ref, rel=1e-9, abs=1e-9)
+
+    rng = np.random.default_rng(5)
+    first = int(np.flatnonzero(w >= 0)[0])
+    without = w.copy()
+    without[first] = -1
+    obs0 = obs.with_answers(without, np.where(without >= 0, weights["w_answer"], 0.0))
+    state, _ = pf.run(rng, spec, obs0, range(len(w)), 20)
+    check(state, without)
+    state, _ = pf.absorb_answer(rng, spec, state, obs, first)
+    check(state, w)
+    state = pf.gibbs_sweep(rng, spec, state, obs)
+    check(state, w)

@@ -1,0 +1,266 @@
+"""Mutation testing of the method's code: does the test suite notice when a formula changes?
+
+Run:  python benchmarks/mutation.py [--jobs 2] [--only NAME ...] [--list] [--timeout 300]
+                                     [--out docs/results/mutation/output.txt]
+
+Each mutant in ``benchmarks/mutants.toml`` names a file under ``src/actowl/``, a snippet that
+must occur in it exactly once, its replacement and the reason the change is wrong. For every
+mutant the script copies the repository's ``src/`` to a temporary folder, applies the
+mutation there, and runs a subset of the tests (``-x -q``, with a time limit; the tests are
+copied too, so that the repository may change meanwhile) against the copy: ``PYTHONPATH`` puts the copy first and a small pytest plugin checks that
+``actowl.__file__`` is inside it before any test runs. A mutant is *killed* when a test
+fails, *survived* when all pass, *timeout* when the limit is hit (counted as killed: the
+change made the code hang). A snippet that is missing or occurs more than once makes the
+script refuse to run (the list must be updated after a refactor), never skip silently.
+Before the mutants the unmutated copy must pass the same tests.
+
+Prints one row per mutant, then the kill rate per module and overall. The repository is
+never modified.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+import tomllib
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+MUTANTS = Path(__file__).resolve().parent / "mutants.toml"
+#: The tests each mutant runs, fastest first so that a kill comes early with -x.
+DEFAULT_TESTS = (
+    "tests/test_model.py",
+    "tests/test_paper_guards.py",
+    "tests/test_filter.py",
+    "tests/test_readout.py",
+    "tests/test_selection.py",
+    "tests/test_calibration.py",
+    "tests/test_learner.py",
+    "tests/test_relevance.py",
+)
+GUARD = """
+import os
+from pathlib import Path
+
+
+def pytest_sessionstart(session):
+    import actowl
+
+    expected = Path(os.environ["ACTOWL_MUTATION_SRC"]).resolve()
+    got = Path(actowl.__file__).resolve()
+    if expected not in got.parents:
+        raise SystemExit(f"mutation: error: imported {got}, not the mutated copy under {expected}")
+"""
+
+
+@dataclass(frozen=True)
+class Mutant:
+    name: str
+    file: str
+    find: str
+    replace: str
+    reason: str
+    tests: tuple[str, ...] = DEFAULT_TESTS
+
+    @property
+    def module(self) -> str:
+        return self.file.removesuffix(".py").replace("/", ".")
+
+
+@dataclass(frozen=True)
+class Outcome:
+    mutant: Mutant
+    status: str  # killed | survived | timeout
+    seconds: float
+    detail: str
+
+
+def load_mutants(path: Path = MUTANTS) -> list[Mutant]:
+    data = tomllib.loads(path.read_text(encoding="utf-8"))
+    out = []
+    for row in data["mutant"]:
+        tests = tuple(row.pop("tests", DEFAULT_TESTS))
+        out.append(Mutant(tests=tests, **row))
+    names = [m.name for m in out]
+    dupes = sorted({n for n in names if names.count(n) > 1})
+    if dupes:
+        raise SystemExit(f"mutation: error: mutant names used twice: {', '.join(dupes)}")
+    return out
+
+
+def stale(mutants: list[Mutant], src: Path) -> list[str]:
+    """One message per mutant whose snippet does not occur exactly once (or is a no-op)."""
+    problems = []
+    for m in mutants:
+        path = src / "actowl" / m.file
+        if not path.exists():
+            problems.append(f"mutant {m.name}: {m.file} does not exist under src/actowl/")
+            continue
+        n = path.read_text(encoding="utf-8").count(m.find)
+        if n != 1:
+            problems.append(
+                f"mutant {m.name}: its snippet occurs {n} times in src/actowl/{m.file} "
+                f"(expected exactly once): {m.find.strip()[:70]!r}"
+            )
+        elif m.find == m.replace:
+            problems.append(f"mutant {m.name}: the replacement equals the snippet")
+    return problems
+
+
+def _copy(work: Path) -> Path:
+    """Copy src/, tests/ and pyproject.toml (the pytest settings) into ``work``."""
+    skip = shutil.ignore_patterns("__pycache__", "*.egg-info", ".pytest_cache")
+    src = work / "src"
+    shutil.copytree(ROOT / "src", src, ignore=skip)
+    shutil.copytree(ROOT / "tests", work / "tests", ignore=skip)
+    shutil.copy2(ROOT / "pyproject.toml", work / "pyproject.toml")
+    (work / "_mutation_guard.py").write_text(GUARD, encoding="utf-8")
+    return src
+
+
+def _run_tests(work: Path, src: Path, tests: tuple[str, ...], timeout: float) -> tuple[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(src), str(work)])
+    env["ACTOWL_MUTATION_SRC"] = str(src)
+    env["PYTHONDONTWRITEBYTECODE"] = "1"
+    cmd = [
+        sys.executable,
+        "-m",
+        "pytest",
+        "-x",
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        "-p",
+        "_mutation_guard",
+        *tests,
+    ]
+    try:
+        proc = subprocess.run(
+            cmd, cwd=work, env=env, capture_output=True, text=True, timeout=timeout
+        )
+    except subprocess.TimeoutExpired:
+        return "timeout", f"no result within {timeout:g} s"
+    text = proc.stdout + proc.stderr
+    wrong_copy = re.search(r"SystemExit: (mutation: error: .*)", text)
+    if wrong_copy:
+        raise SystemExit(wrong_copy.group(1))
+    if proc.returncode == 0:
+        return "survived", "all passed"
+    failed = re.findall(r"^(?:FAILED|ERROR) (\S+)", text, re.M)
+    return "killed", (failed[0] if failed else f"pytest exit {proc.returncode}")
+
+
+def run_mutant(m: Mutant, timeout: float) -> Outcome:
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="actowl-mutant-") as tmp:
+        work = Path(tmp)
+        src = _copy(work)
+        path = src / "actowl" / m.file
+        text = path.read_text(encoding="utf-8")
+        assert text.count(m.find) == 1, m.name  # checked before any mutant runs
+        path.write_text(text.replace(m.find, m.replace), encoding="utf-8")
+        status, detail = _run_tests(work, src, m.tests, timeout)
+    return Outcome(m, status, time.perf_counter() - t0, detail)
+
+
+def baseline(tests: tuple[str, ...], timeout: float) -> None:
+    with tempfile.TemporaryDirectory(prefix="actowl-mutant-") as tmp:
+        work = Path(tmp)
+        src = _copy(work)
+        status, detail = _run_tests(work, src, tests, timeout)
+    if status != "survived":
+        raise SystemExit(
+            f"mutation: error: the unmutated code fails the tests ({detail}); fix that first"
+        )
+
+
+def table(outcomes: list[Outcome]) -> list[str]:
+    lines = [
+        "| mutant | module | status | seconds | killed by / reason |",
+        "|---|---|---|---|---|",
+    ]
+    for o in outcomes:
+        why = o.detail if o.status == "killed" else o.mutant.reason
+        lines.append(
+            f"| {o.mutant.name} | {o.mutant.module} | {o.status} | {o.seconds:.1f} | {why} |"
+        )
+    lines += ["", "| module | mutants | killed | survived | timeout | kill rate |"]
+    lines.append("|---|---|---|---|---|---|")
+    modules = sorted({o.mutant.module for o in outcomes})
+    for mod in [*modules, "all"]:
+        rows = [o for o in outcomes if mod == "all" or o.mutant.module == mod]
+        k = sum(o.status == "killed" for o in rows)
+        s = sum(o.status == "survived" for o in rows)
+        t = sum(o.status == "timeout" for o in rows)
+        rate = 100.0 * (k + t) / len(rows)
+        lines.append(f"| {mod} | {len(rows)} | {k} | {s} | {t} | {rate:.1f} % |")
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--list", action="store_true", help="list the mutants and exit")
+    ap.add_argument("--only", action="append", metavar="NAME", help="run only this mutant")
+    ap.add_argument("--jobs", type=int, default=1, help="mutants run at once (default 1)")
+    ap.add_argument("--timeout", type=float, default=300.0, help="seconds per mutant")
+    ap.add_argument("--out", type=Path, help="also write the tables to this file")
+    ap.add_argument("--mutants", type=Path, default=MUTANTS, help="the mutant list (TOML)")
+    args = ap.parse_args(argv)
+    if args.jobs < 1:
+        ap.error("--jobs must be at least 1")
+    mutants = load_mutants(args.mutants)
+    if args.only:
+        known = {m.name for m in mutants}
+        unknown = [n for n in args.only if n not in known]
+        if unknown:
+            ap.error(f"unknown mutant(s): {', '.join(unknown)} (see --list)")
+        mutants = [m for m in mutants if m.name in args.only]
+    problems = stale(mutants, ROOT / "src")
+    if problems:
+        for p in problems:
+            print(f"mutation: error: {p}", file=sys.stderr)
+        print(
+            "mutation: error: stale mutants; update benchmarks/mutants.toml to the code",
+            file=sys.stderr,
+        )
+        return 2
+    if args.list:
+        for m in mutants:
+            print(f"{m.name:32s} {m.module:26s} {m.reason}")
+        return 0
+    t0 = time.perf_counter()
+    baseline(DEFAULT_TESTS, args.timeout)
+    t_base = time.perf_counter() - t0
+    print(f"baseline: the unmutated copy passes ({t_base:.1f} s)", flush=True)
+    outcomes: list[Outcome] = []
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = [pool.submit(run_mutant, m, args.timeout) for m in mutants]
+        for fut in futures:
+            o = fut.result()
+            outcomes.append(o)
+            print(f"  {o.mutant.name}: {o.status} ({o.seconds:.1f} s)", flush=True)
+    lines = table(outcomes)
+    lines.append("")
+    lines.append(
+        f"{len(outcomes)} mutants, --jobs {args.jobs}: {time.perf_counter() - t0:.0f} s "
+        f"wall time (baseline {t_base:.0f} s)"
+    )
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text, encoding="utf-8")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
