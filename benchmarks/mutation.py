@@ -46,6 +46,15 @@ DEFAULT_TESTS = (
     "tests/test_learner.py",
     "tests/test_relevance.py",
 )
+#: Tests closest to each file run first.
+FIRST = {
+    "core/model.py": ("tests/test_model.py",),
+    "core/filter.py": ("tests/test_filter.py", "tests/test_paper_guards.py"),
+    "core/predictive.py": ("tests/test_readout.py", "tests/test_selection.py"),
+    "policies/selection.py": ("tests/test_selection.py",),
+    "policies/calibration.py": ("tests/test_calibration.py",),
+    "engine/learner.py": ("tests/test_paper_guards.py", "tests/test_learner.py"),
+}
 GUARD = """
 import os
 from pathlib import Path
@@ -87,7 +96,9 @@ def load_mutants(path: Path = MUTANTS) -> list[Mutant]:
     data = tomllib.loads(path.read_text(encoding="utf-8"))
     out = []
     for row in data["mutant"]:
-        tests = tuple(row.pop("tests", DEFAULT_TESTS))
+        first = FIRST.get(row["file"], ())
+        default = (*first, *(t for t in DEFAULT_TESTS if t not in first))
+        tests = tuple(row.pop("tests", default))
         out.append(Mutant(tests=tests, **row))
     names = [m.name for m in out]
     dupes = sorted({n for n in names if names.count(n) > 1})
