@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from actowl.app.store import Store, StoreConfig
+from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import SHARED, Scene, load_scene
 
@@ -110,7 +111,7 @@ def run_policy(
 ) -> list[float]:
     priors = {"Clock": 0.1, "Potted Plant": 0.1}
     path = folder / f"{seed}-{'-'.join(map(str, policy.values())) or 'forget'}.sqlite"
-    store = Store.create(path, scene, StoreConfig(particles=particles, priors=priors, **policy),
+    store = Store.create(path, scene, StoreConfig(settings=Settings(particles=particles), priors=priors, **policy),
                          seed=seed)  # fmt: skip
     accuracy = []
     try:

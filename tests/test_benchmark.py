@@ -155,21 +155,24 @@ def test_stop_and_trial_metrics():
     assert trial_metrics(_trial([0.2, 0.5], [0, 0]), 1)["stop_questions"] is None
 
 
-def test_candidate_beliefs_leave_out_asked_and_preclassified():
-    def rec(step, asked_id, beliefs):
+def test_candidate_beliefs_are_the_learners_candidates():
+    def rec(step, asked_id, beliefs, candidates):
         return StepRecord(step=step, ari=0.0, accuracy=0.0, asked=max(step, 0),
-                          object_id=asked_id, beliefs=beliefs)  # fmt: skip
+                          object_id=asked_id, beliefs=beliefs, candidates=candidates)  # fmt: skip
 
     b = lambda p1, p2, p3: (  # noqa: E731
         ("a", "u", p1, True),
         ("b", "v", p2, False),
         ("clock", "shared", p3, True),
     )
-    steps = [rec(-1, None, b(0.5, 0.5, 0.5)), rec(0, None, b(0.4, 0.6, 0.99)),
-             rec(1, "a", b(1.0, 0.7, 0.99))]  # fmt: skip
-    out = candidate_beliefs(steps, excluded=["clock"])
+    steps = [rec(-1, None, b(0.5, 0.5, 0.5), ("a", "b", "clock")),
+             rec(0, None, b(0.4, 0.6, 0.99), ("a", "b")),
+             rec(1, "a", b(1.0, 0.7, 0.99), ("b",))]  # fmt: skip
+    out = candidate_beliefs(steps)
     assert out == [None, [(0.4, True), (0.6, False)], [(0.7, False)]]
-    assert candidate_beliefs(steps, excluded=[])[2] == [(0.7, False), (0.99, True)]
+    soft = [rec(1, "a", b(1.0, 0.7, 0.99), ("b", "clock"))]  # a soft-shared object stays one
+    assert candidate_beliefs(soft) == [[(0.7, False), (0.99, True)]]
+    assert candidate_beliefs([rec(1, "a", b(1.0, 0.7, 0.99), None)]) == [None]
 
 
 # -- calibration ----------------------------------------------------------------------------
@@ -348,7 +351,7 @@ def test_cli_quick_end_to_end(tmp_path):
         (["--tau", "1.5"], "--tau must be in (0, 1]"),
         (["--workers", "0"], "--workers must be at least 1"),
         (["--trials", "0"], "--trials must be at least 1"),
-        (["--particles", "0"], "--particles must be at least 1"),
+        (["--particles", "0"], "--particles: must be >= 1"),
         (["--variants", "bogus"], "unknown variant 'bogus'"),
         (["--variants", "exact-ig"], "include 'paper'"),
         (["--backend", "spark"], "is not one of loky, dask"),

@@ -53,7 +53,7 @@ def test_bad_prior_is_refused():
         deviation_rate(np.array([0.5]), np.array([True]), 3, (0.0, 5.0))
     with pytest.raises(ValueError, match="deviation prior"):
         LearnerConfig(deviation_prior=(0.1, -1.0))
-    with pytest.raises(ValueError, match="unknown calibration"):
+    with pytest.raises(ValueError, match=r"--calibration: .platt. is not one of"):
         LearnerConfig(calibration="platt")
 
 

@@ -139,16 +139,9 @@ def test_simulate_methods_and_ablations_run():
         ["--selector", "exact-ig"],
         ["--max-questions", "2"],
     ):
-        r = run_inprocess(
-            "simulate",
-            "example-small-house",
-            "--trials",
-            "2",
-            "--particles",
-            "30",
-            "--json",
-            *extra,
-        )
+        particles = [] if "llm-only" in extra else ["--particles", "30"]  # it builds no learner
+        r = run_inprocess("simulate", "example-small-house", "--trials", "2", *particles,
+                          "--json", *extra)  # fmt: skip
         assert r.returncode == 0, (extra, r.stderr)
         steps = json.loads(r.stdout)["steps"]
         if "--max-questions" in extra:

@@ -91,9 +91,10 @@ def test_parse_reads_whose_what_and_which(scene):
 
 def test_cli_resolve_json(tmp_path, scene):
     from actowl.app.store import Store, StoreConfig
+    from actowl.engine.settings import Settings
 
     db = tmp_path / "home.sqlite"
-    st = Store.create(db, scene, StoreConfig(particles=50), seed=0)
+    st = Store.create(db, scene, StoreConfig(settings=Settings(particles=50)), seed=0)
     for oid, owner in scene.ground_truth().items():
         st.record_answer(oid, text=owner, responder=None, owner=owner, confidence=1.0,
                          effect="tell")  # fmt: skip

@@ -11,6 +11,7 @@ import pytest
 
 from actowl.app.server import create_app, running
 from actowl.app.store import Store, StoreConfig
+from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import load_scene
 
@@ -21,7 +22,7 @@ TOKEN = "s3cret"
 def server(tmp_path):
     scene = load_scene(bundled_scene_path("example-small-house"))
     db = tmp_path / "home.sqlite"
-    Store.create(db, scene, StoreConfig(particles=40, priors={"Clock": 0.1, "Potted Plant": 0.1}),
+    Store.create(db, scene, StoreConfig(settings=Settings(particles=40), priors={"Clock": 0.1, "Potted Plant": 0.1}),
                  seed=0).close()  # fmt: skip
     app = create_app(db, token=TOKEN)
     with running(app, timeout=10) as url:

@@ -25,6 +25,7 @@ from actowl.app.store import (
     effective_answers,
 )
 from actowl.engine.learner import Learner, LearnerConfig
+from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import SceneError, load_scene
 
@@ -38,7 +39,9 @@ def scene():
 
 
 def make(path: Path, scene, particles: int = 30) -> Store:
-    return Store.create(path, scene, StoreConfig(particles=particles, priors=PRIORS), seed=3)
+    return Store.create(
+        path, scene, StoreConfig(settings=Settings(particles=particles), priors=PRIORS), seed=3
+    )
 
 
 def test_create_open_and_wal(tmp_path, scene):
@@ -51,7 +54,7 @@ def test_create_open_and_wal(tmp_path, scene):
     assert db.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
     db.close()
     with Store.open(p) as st:
-        assert st.seed == 3 and st.config.particles == 30
+        assert st.seed == 3 and st.config.settings.particles == 30
         assert st.base_scene == scene
         (e,) = st.events()
         assert (e.seq, e.kind, e.object_id, e.data["owner"], e.data["responder"]) == (

@@ -6,13 +6,16 @@ import sys
 import pytest
 
 from actowl.app.store import SEEN_USING, Store, StoreConfig
+from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import SceneError
 
 
 @pytest.fixture()
 def store(tmp_path, example_scene):
-    s = Store.create(tmp_path / "home.sqlite", example_scene, StoreConfig(particles=30), 0)
+    s = Store.create(
+        tmp_path / "home.sqlite", example_scene, StoreConfig(settings=Settings(particles=30)), 0
+    )
     yield s
     s.close()
 
@@ -65,12 +68,14 @@ def test_edit_seen_command(tmp_path):
 
 def test_learner_settings_are_stored_and_used(tmp_path, example_scene):
     config = StoreConfig(
-        particles=30,
-        reliability="learn",
-        sharedness="soft",
-        weights="auto",
-        elimination=3.0,
-        calibration="deviation",
+        settings=Settings(
+            particles=30,
+            reliability="learn",
+            sharedness="soft",
+            weights="auto",
+            elimination=3.0,
+            calibration="deviation",
+        )
     )
     with Store.create(tmp_path / "s.sqlite", example_scene, config, 0) as s:
         pass
@@ -84,10 +89,34 @@ def test_learner_settings_are_stored_and_used(tmp_path, example_scene):
 
 
 def test_a_store_written_before_the_calibration_setting_opens_with_the_defaults():
-    old = StoreConfig().to_json()
-    del old["elimination"], old["calibration"]
+    # the flat form of stores written before the settings were kept whole
+    old = {
+        "particles": 30,
+        "selector": "exact-ig",
+        "reliability": "fixed",
+        "preclassify": True,
+        "priors": {"Clock": 0.1},
+        "backend": "rules",
+        "forget_moved": True,
+        "move_distance": 1.5,
+        "max_age_days": None,
+        "sharedness": "hard",
+        "weights": None,
+    }
     config = StoreConfig.from_json(old)
-    assert config.elimination is None and config.calibration == "none"
+    assert config.settings == Settings(particles=30, selector="exact-ig", reliability="fixed")
+    assert config.settings.elimination is None and config.settings.calibration == "none"
+
+
+def test_the_settings_round_trip_whole_through_a_store(tmp_path, example_scene):
+    settings = Settings(particles=20, selector="hybrid", weights={"position": 2.0, "color": 0.5},
+                        reliability="fixed", reliability_value=0.8, skip_cooldown=5,
+                        deviation_prior=(0.2, 4.0), calibration="deviation")  # fmt: skip
+    with Store.create(tmp_path / "s.sqlite", example_scene, StoreConfig(settings=settings), 0):
+        pass
+    with Store.open(tmp_path / "s.sqlite") as s:
+        assert s.config.settings == settings
+        assert s.learner().config == settings
 
 
 def test_ask_takes_the_learner_settings_for_a_new_store(tmp_path):

@@ -33,6 +33,7 @@ from actowl.app.store import (
     answer_states,
     effective_answers,
 )
+from actowl.engine.settings import Settings
 from actowl.language.registry import get_backend
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import SceneError, load_scene
@@ -69,7 +70,9 @@ def week(tmp_path_factory):
     path = tmp_path_factory.mktemp("week") / "home.sqlite"
     scene = load_scene(SCENE)
     truth = scene.ground_truth() | {"box-1": "shared"}
-    Store.create(path, scene, StoreConfig(particles=30, priors=PRIORS), seed=3).close()
+    Store.create(
+        path, scene, StoreConfig(settings=Settings(particles=30), priors=PRIORS), seed=3
+    ).close()
     seen: dict[int, dict] = {}
     log: list = []
 
@@ -178,7 +181,7 @@ def test_day2_a_moved_cup_is_a_candidate_again_and_its_old_answer_is_not_trusted
 
 def test_stale_answers_are_trusted_forever_when_the_rule_is_off(week):
     events = [e for e in week["log"] if e.seq <= max(week["seen"][2]["states"]) + 2]
-    keep = StoreConfig(particles=30, priors=PRIORS, forget_moved=False)
+    keep = StoreConfig(settings=Settings(particles=30), priors=PRIORS, forget_moved=False)
     assert ("cup-1", "hanako") in effective_answers(events, week["scene"], keep)
     assert ("cup-1", "hanako") not in effective_answers(events, week["scene"], StoreConfig())
 
@@ -252,7 +255,9 @@ def test_rebuild_is_deterministic(week):
 @pytest.fixture
 def store(tmp_path):
     scene = load_scene(SCENE)
-    st = Store.create(tmp_path / "h.sqlite", scene, StoreConfig(particles=20, priors=PRIORS))
+    st = Store.create(
+        tmp_path / "h.sqlite", scene, StoreConfig(settings=Settings(particles=20), priors=PRIORS)
+    )
     yield st
     st.close()
 
@@ -368,7 +373,9 @@ def run(*args: str) -> subprocess.CompletedProcess:
 
 def test_edit_commands_and_ask_asks_again_about_a_moved_object(tmp_path):
     db = str(tmp_path / "h.sqlite")
-    Store.create(db, load_scene(SCENE), StoreConfig(particles=20, priors=PRIORS)).close()
+    Store.create(
+        db, load_scene(SCENE), StoreConfig(settings=Settings(particles=20), priors=PRIORS)
+    ).close()
     with Store.open(db) as st:
         tell(st, "cup-1", "hanako")
     r = run("edit", "move", "cup-1", "--db", db, "--x", "6", "--y", "0", "--area", "kitchen",
@@ -414,7 +421,9 @@ def test_api_edits(tmp_path):
     from actowl.app.server import create_app
 
     db = tmp_path / "h.sqlite"
-    with Store.create(db, load_scene(SCENE), StoreConfig(particles=20, priors=PRIORS)) as st:
+    with Store.create(
+        db, load_scene(SCENE), StoreConfig(settings=Settings(particles=20), priors=PRIORS)
+    ) as st:
         tell(st, "cup-1", "hanako")
     client = TestClient(create_app(db))
     r = client.patch("/api/objects/cup-1", json={"x": 6.0, "y": 0.0, "area": "kitchen",

@@ -204,9 +204,9 @@ def _words(text: str) -> str:
 @lru_cache(maxsize=1)
 def _table() -> Any:
     """The rules backend's bundled commonsense table (synonyms and class phrases)."""
-    from actowl.language.rules import CommonsenseTable, _load_table
+    from actowl.language.rules import bundled_table
 
-    return CommonsenseTable(_load_table(None))
+    return bundled_table()
 
 
 def _plurals(word: str) -> list[str]:

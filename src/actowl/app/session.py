@@ -5,9 +5,10 @@ store's log (and again whenever another process has appended to it), phrases the
 with the language backend, understands free-text answers, logs each answer in its own
 transaction and says when to stop.
 
-Stopping rule: the session is finished when no candidate is left, or when every object that is
-not pre-classified as shared has a most probable label (an owner or ``shared``) with probability
-≥ ``confidence``.
+Stopping rule: the learner's one stop rule (:meth:`actowl.engine.learner.Learner.stop_reason`),
+the same that ``simulate`` and ``benchmark`` apply: the session is finished when no candidate
+is left, or when every remaining candidate's most probable label (an owner or ``shared``) has
+probability ≥ ``confidence``.
 
 Scene edits (an object added, moved or removed, "this is now Jiro's") go through the session
 too. An object whose answers went stale (it moved to another area, or too far; or they aged)
@@ -180,21 +181,22 @@ class Session:
         return self._learner.ownership()
 
     def status(self) -> Status:
-        """Finished or not (see the module docstring for the rule)."""
-        if not self._learner.candidates():
-            return Status(True, "no-candidates", "No object is left to ask about.")
-        pseudo = set(self._learner.pseudo_shared)
-        beliefs = self.ownership()
-        unsure = [
-            o for o, b in beliefs.items() if o not in pseudo and b.confidence < self.confidence
-        ]
-        if not unsure:
+        """Finished or not, by the learner's stop rule (see the module docstring)."""
+        reason = self._learner.stop_reason(self.confidence)
+        if reason == "no-candidates":
+            return Status(True, reason, "No object is left to ask about.")
+        if reason == "confident":
             return Status(
                 True,
-                "confident",
-                f"Every object's owner is known with probability ≥ {self.confidence:g}.",
+                reason,
+                f"Every object left to ask about is known with probability ≥ {self.confidence:g}.",
             )
-        return Status(False, None, f"{len(unsure)} object(s) below {self.confidence:g}")
+        left = len(self._learner.candidates())
+        return Status(
+            False,
+            None,
+            f"{left} object(s) left to ask about, some below {self.confidence:g}",
+        )
 
     # -- asking ------------------------------------------------------------------------
     def question(self) -> Pending | None:

@@ -45,6 +45,8 @@ from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from typing import Any
 
+from actowl.engine.learner import Learner
+from actowl.engine.settings import Settings
 from actowl.scenes.scene import SHARED, Scene, SceneError, scene_from_data
 
 #: The schema version this code writes (2: events have ``seen_at``; ``owner_changed``).
@@ -90,14 +92,12 @@ class StoreBusy(StoreError):
 
 @dataclass(frozen=True)
 class StoreConfig:
-    """How the learner of a store is built.
+    """How the learner of a store is built, and how answers go stale.
 
     Attributes
     ----------
-    particles : int
-        R of the particle filter.
-    selector : str
-        Question selector (see :class:`~actowl.engine.learner.LearnerConfig`).
+    settings : Settings
+        The learner's settings, kept whole (:class:`~actowl.engine.settings.Settings`).
     preclassify : bool
         Apply the shared/owned pre-classification (the ``actowl`` method).
     priors : mapping of class -> P(owned)
@@ -112,26 +112,15 @@ class StoreConfig:
         Metres, see ``forget_moved``.
     max_age_days : float or None
         Answers seen longer ago than this are stale (None: answers do not age).
-    reliability, sharedness, weights, elimination, calibration
-        The learner's settings of the same names (:class:`~actowl.engine.learner.LearnerConfig`):
-        how far answers are believed, how the pre-classification is used, whether the
-        modality weights are learned (``"auto"``) or the paper's (None), the strength of the
-        owner-elimination prior (None: off) and the read-out's calibration.
     """
 
-    particles: int = 100
-    selector: str = "paper-ig"
+    settings: Settings = field(default_factory=Settings)
     preclassify: bool = True
     priors: Mapping[str, float] = field(default_factory=dict)
     backend: str = "rules"
     forget_moved: bool = True
     move_distance: float = MOVE_DISTANCE
     max_age_days: float | None = None
-    reliability: str = "trust"
-    sharedness: str = "hard"
-    weights: str | None = None
-    elimination: float | None = None
-    calibration: str = "none"
 
     def __post_init__(self) -> None:
         if not self.move_distance >= 0.0:
@@ -140,28 +129,28 @@ class StoreConfig:
             raise StoreError("max age must be > 0 days")
 
     def to_json(self) -> dict[str, Any]:
+        """The stored form: the policy, and the learner's settings whole under ``settings``."""
         return {
-            "particles": self.particles,
-            "selector": self.selector,
+            "settings": self.settings.to_json(),
             "preclassify": self.preclassify,
             "priors": dict(self.priors),
             "backend": self.backend,
             "forget_moved": self.forget_moved,
             "move_distance": self.move_distance,
             "max_age_days": self.max_age_days,
-            "reliability": self.reliability,
-            "sharedness": self.sharedness,
-            "weights": self.weights,
-            "elimination": self.elimination,
-            "calibration": self.calibration,
         }
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> StoreConfig:
+        """The inverse of :meth:`to_json`; a store written before the settings were kept whole
+        gives its flat keys (the rest take their defaults)."""
         try:
+            if "settings" in data:
+                settings = Settings.from_json(data["settings"])
+            else:
+                settings = Settings.from_json({k: data[k] for k in LEGACY_SETTINGS if k in data})
             return cls(
-                particles=int(data.get("particles", 100)),
-                selector=str(data.get("selector", "paper-ig")),
+                settings=settings,
                 preclassify=bool(data.get("preclassify", True)),
                 priors={str(k): float(v) for k, v in dict(data.get("priors", {})).items()},
                 backend=str(data.get("backend", "rules")),
@@ -170,16 +159,15 @@ class StoreConfig:
                 max_age_days=(
                     None if data.get("max_age_days") is None else float(data["max_age_days"])
                 ),
-                reliability=str(data.get("reliability", "trust")),
-                sharedness=str(data.get("sharedness", "hard")),
-                weights=None if data.get("weights") is None else str(data["weights"]),
-                elimination=(
-                    None if data.get("elimination") is None else float(data["elimination"])
-                ),
-                calibration=str(data.get("calibration", "none")),
             )
         except (TypeError, ValueError, AttributeError) as exc:
             raise StoreError(f"store configuration is malformed ({exc})") from None
+
+
+#: Learner settings that stores written before the settings were kept whole had as flat keys.
+LEGACY_SETTINGS = (
+    "particles", "selector", "reliability", "sharedness", "weights", "elimination", "calibration"
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -1064,22 +1052,8 @@ def rebuild_learner(
     (:func:`answer_states`), in log order; an owner change is told with ``replace_old``.
     Stale answers are simply not replayed, which is what ``Learner.forget`` would leave.
     """
-    from actowl.engine.learner import Learner, LearnerConfig
-
     current = apply_edits(scene, events)
-    learner = Learner(
-        current,
-        LearnerConfig(
-            particles=config.particles,
-            selector=config.selector,
-            reliability=config.reliability,
-            sharedness=config.sharedness,
-            weights=config.weights,
-            elimination=config.elimination,
-            calibration=config.calibration,
-        ),
-        seed,
-    )
+    learner = Learner(current, config.settings, seed)
     if config.preclassify:
         priors = dict(config.priors)
         for e in events:

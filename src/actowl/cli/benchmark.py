@@ -6,6 +6,8 @@ from pathlib import Path
 from typing import Any
 
 from actowl.cli.common import err, fail, user_errors
+from actowl.cli.options import learner_options
+from actowl.engine.settings import Settings
 from actowl.experiments.benchmark import TAU, VARIANTS, parse_variants, run_benchmark
 from actowl.experiments.harness import cpu_count
 
@@ -17,6 +19,7 @@ def register(app: Any) -> None:
 
     @app.command()
     @user_errors
+    @learner_options(include=("particles",), presets=False)
     def benchmark(
         out: Path = typer.Option(Path("benchmark"), help="Directory for the report and data."),
         quick: bool = typer.Option(False, "--quick", help="A tiny subset (2 scenes, 1 trial)."),
@@ -27,7 +30,6 @@ def register(app: Any) -> None:
         trials: int | None = typer.Option(
             None, help="Trials per scene (default: 3, 2 for the large scenes)."
         ),
-        particles: int = typer.Option(100, help="Particles R."),
         tau: float = typer.Option(TAU, help="τ of the confidence stop."),
         workers: int | None = typer.Option(None, help="Worker processes (default: every CPU)."),
         backend: str = typer.Option("loky", help="loky (local processes) | dask"),
@@ -37,8 +39,13 @@ def register(app: Any) -> None:
         timing: bool = typer.Option(
             True, "--timing/--no-timing", help="Record wall-clock times (off: deterministic files)."
         ),
+        settings: Settings = None,  # type: ignore[assignment]
     ) -> None:
-        """Benchmark the paper's method against the project's variants on generated scenes."""
+        """Benchmark the paper's method against the project's variants on generated scenes.
+
+        Each variant is a set of learner settings (--variants); --particles applies to every
+        variant.
+        """
         import shlex
         import sys
 
@@ -46,6 +53,7 @@ def register(app: Any) -> None:
         from actowl.experiments.benchmark_report import write_outputs
         from actowl.experiments.harness import connect_dask
 
+        particles = settings.particles
         n_workers = cpu_count() if workers is None else workers
         check_run_options(
             workers=n_workers,

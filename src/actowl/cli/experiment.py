@@ -10,6 +10,8 @@ from typing import Any
 import typer
 
 from actowl.cli.common import err, fail, user_errors
+from actowl.cli.options import learner_options
+from actowl.engine.settings import Settings, option_name
 
 
 def _command_line(
@@ -25,6 +27,7 @@ def _command_line(
     methods: str | None,
     max_questions: int | None,
     timing: bool,
+    settings: Settings | None = None,
 ) -> str:
     parts = ["actowl", "experiment", *names]
     if trials is not None:
@@ -41,6 +44,9 @@ def _command_line(
         parts += ["--particles", str(particles)]
     if methods:
         parts += ["--methods", methods]
+    for name, value in (settings.changed() if settings else {}).items():
+        if name != "particles":
+            parts += [option_name(name), str(value)]
     if max_questions is not None:
         parts += ["--max-questions", str(max_questions)]
     if not timing:
@@ -101,6 +107,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command()
     @user_errors
+    @learner_options(exclude=("ablation",))
     def experiment(
         names: list[str] = typer.Argument(..., help="exp1 | exp2 | exp3 | all (several allowed)."),
         trials: int | None = typer.Option(
@@ -113,7 +120,6 @@ def register(app: typer.Typer) -> None:
         scheduler: str | None = typer.Option(
             None, help="Dask scheduler address (tcp://host:8786); default: a LocalCluster."
         ),
-        particles: int = typer.Option(100, help="Particles R."),
         methods: str | None = typer.Option(
             None,
             help="Comma-separated: actowl, ig-min, random, no-llm, llm-only, color-only, "
@@ -125,8 +131,13 @@ def register(app: typer.Typer) -> None:
         timing: bool = typer.Option(
             True, "--timing/--no-timing", help="Record wall-clock times (off: deterministic files)."
         ),
+        settings: Settings = None,  # type: ignore[assignment]
     ) -> None:
-        """Reproduce the paper's experiments: figures, tables and report.md in --out."""
+        """Reproduce the paper's experiments: figures, tables and report.md in --out.
+
+        The learner options apply to the model-based methods (ActOwL, No-LLM and the
+        ablations; IG-min and Random are selectors themselves, LLM-only builds no learner).
+        """
         from actowl.experiments.harness import (
             connect_dask,
             parse_experiments,
@@ -137,6 +148,7 @@ def register(app: typer.Typer) -> None:
 
         keys = parse_experiments(names)
         variants = parse_variants(methods)
+        particles = settings.particles
         check_run_options(
             workers=workers,
             trials=trials,
@@ -163,6 +175,7 @@ def register(app: typer.Typer) -> None:
             methods=methods,
             max_questions=max_questions,
             timing=timing,
+            settings=settings,
         )
         progress = task_progress(err)
         state: dict[str, Any] = {}
@@ -184,6 +197,7 @@ def register(app: typer.Typer) -> None:
                     variants=variants,
                     particles=particles,
                     max_questions=max_questions,
+                    settings=settings,
                     workers=workers,
                     backend=backend,
                     scheduler=scheduler,

@@ -25,25 +25,20 @@ from actowl.cli.common import (
     user_errors,
 )
 from actowl.cli.common import backend as _backend
+from actowl.cli.options import learner_options
+from actowl.engine.settings import Settings
 from actowl.scenes.scene import Scene, SceneError, load_scene
 
 
 # -- simulate -------------------------------------------------------------------------------
 @app.command()
 @user_errors
+@learner_options()
 def simulate(
     scene: str = typer.Argument(..., help="Scene file (YAML/JSON) or a bundled scene name."),
     method: str = typer.Option("actowl", help="actowl | ig-min | random | no-llm | llm-only"),
     trials: int = typer.Option(20, min=1, help="Number of trials."),
     seed: int = typer.Option(0, help="Master seed; each trial gets its own child seed."),
-    ablation: str | None = typer.Option(None, help="color-only | position-only | attribute-only"),
-    particles: int = typer.Option(100, min=1, help="Particles R."),
-    pseudo_answers: int = typer.Option(10, min=1, help="Pseudo-answers J of the paper's IG."),
-    selector: str | None = typer.Option(
-        None,
-        help="paper-ig | exact-ig | ig-min | random | lookahead | expected-accuracy | hybrid "
-        "(default: the method's own)",
-    ),
     max_questions: int | None = typer.Option(None, min=0, help="Stop after this many questions."),
     confidence: float | None = typer.Option(
         None,
@@ -51,26 +46,8 @@ def simulate(
         max=1.0,
         help="Stop when every remaining candidate's most probable owner has this probability.",
     ),
-    sharedness: str = typer.Option("hard", help="hard (the paper) | soft: P(owned) as a prior."),
-    elimination: float | None = typer.Option(
-        None, min=0.0, help="Strength of the owner-elimination prior in the read-out (off)."
-    ),
-    weights: str | None = typer.Option(
-        None, help="Modality weights: 'auto' learns position and per-block attribute weights."
-    ),
-    reliability: str = typer.Option(
-        "trust", help="trust (the paper) | fixed | learn: how far answers are believed."
-    ),
-    calibration: str = typer.Option(
-        "none",
-        help="none (the paper) | deviation: learn how often objects break the pattern, "
-        "and say so in the probabilities.",
-    ),
     reask_budget: float | None = typer.Option(
         None, min=0.0, help="Extra questions allowed for re-asks, as a fraction of the candidates."
-    ),
-    map_rule: str = typer.Option(
-        "joint", help="Point estimate for ARI: joint (posterior mode among particles) | weight."
     ),
     free_text: bool = typer.Option(
         True,
@@ -87,39 +64,19 @@ def simulate(
     ),
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
     as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object on stdout."),
+    settings: Settings = None,  # type: ignore[assignment]
 ) -> None:
     """Simulate question sessions with a user who answers from the ground truth."""
     from rich.progress import Progress
 
-    from actowl.core.features import ABLATIONS
-    from actowl.engine.learner import LearnerConfig
     from actowl.experiments.simulation import METHODS, UserModel
     from actowl.experiments.simulation import simulate as run
-    from actowl.policies.calibration import CALIBRATIONS
-    from actowl.policies.selection import SELECTORS
 
     choice(method, METHODS, "--method")
-    choice(ablation, ABLATIONS, "--ablation")
-    choice(selector, SELECTORS, "--selector")
-    choice(map_rule, ("joint", "weight"), "--map-rule")
-    choice(sharedness, ("hard", "soft"), "--sharedness")
-    choice(weights, ("auto",), "--weights")
-    choice(reliability, ("trust", "fixed", "learn"), "--reliability")
-    choice(calibration, CALIBRATIONS, "--calibration")
     sc = resolve_scene(scene)
     lang = _backend(backend)
-    config = LearnerConfig(
-        particles=particles,
-        pseudo_answers=pseudo_answers,
-        ablation=ablation,
-        selector=selector or "paper-ig",
-        map_rule=map_rule,
-        sharedness=sharedness,
-        elimination=elimination,
-        weights=weights,
-        reliability=reliability,
-        calibration=calibration,
-    )
+    config = settings
+    ablation = settings.ablation
     user = UserModel(
         free_text=free_text,
         typo_rate=typo_rate,

@@ -10,7 +10,7 @@ import ipaddress
 import json
 import os
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from functools import wraps
 from pathlib import Path
 from typing import Any
@@ -22,16 +22,19 @@ from rich.table import Table
 from actowl.app.store import Store, StoreConfig, StoreError
 from actowl.cli.common import (
     UsageProblem,
-    choice,
     fail,
     print_json,
     resolve_scene,
     user_errors,
 )
 from actowl.cli.common import backend as _backend
+from actowl.cli.options import learner_options
+from actowl.engine.settings import PRESETS, Settings, option_name
 from actowl.scenes.scene import SHARED, Scene
 
 out = Console()
+#: The settings of a store that ``ask`` or ``serve`` starts (the benchmark's best).
+STORE_PRESET = "recommended"
 STOP_WORDS = ("stop", "quit", "exit")
 
 
@@ -57,15 +60,15 @@ def open_store(
     scene_path: str | None,
     *,
     seed: int | None = None,
-    particles: int | None = None,
     backend: Any = None,
     create: bool = True,
-    learner: Mapping[str, Any] | None = None,
+    settings: Settings | None = None,
+    settings_given: tuple[str, ...] = (),
 ) -> Store:
     """Open ``db``; create it from ``scene_path`` when it does not exist (and ``create``).
 
     When the store exists, a given scene must be the stored one and a given seed the stored
-    seed.
+    seed, and no learner option may be given (a store keeps the settings it was made with).
     """
     path = Path(db)
     if path.exists():
@@ -81,6 +84,13 @@ def open_store(
         if seed is not None and seed != store.seed:
             store.close()
             raise _usage(f"{db} was created with --seed {store.seed}, not {seed}")
+        if settings_given:
+            store.close()
+            flag = "--preset" if settings_given[0] == "preset" else option_name(settings_given[0])
+            raise _usage(
+                f"{flag} applies only to a new store: {db} keeps the settings it was made with "
+                "(actowl export shows them)"
+            )
         return store
     if not create:
         raise _usage(f"{db}: no such store")
@@ -90,8 +100,7 @@ def open_store(
 
     scene = resolve_scene(scene_path)
     config = StoreConfig(
-        **dict(learner or {}),
-        particles=particles or 100,
+        settings=settings or PRESETS[STORE_PRESET],
         priors=class_priors(scene, backend),
         backend=getattr(backend, "name", "rules"),
     )
@@ -244,6 +253,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command()
     @_errors
+    @learner_options(default_preset=STORE_PRESET)
     def ask(
         scene: str | None = typer.Argument(
             None, help="Scene file or bundled scene name (needed only to start a new store)."
@@ -254,27 +264,14 @@ def register(app: typer.Typer) -> None:
             0.9, min=0.0, max=1.0, help="Stop when every owned object's owner is this sure."
         ),
         seed: int | None = typer.Option(None, help="Seed of a new store (default 0)."),
-        particles: int | None = typer.Option(None, min=1, help="Particles R of a new store."),
         backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
         max_age_days: float | None = typer.Option(
             None,
             "--max-age-days",
             help="Treat answers older than this as stale and ask again (stored; 0 turns it off).",
         ),
-        reliability: str = typer.Option(
-            "trust", help="New store: trust | fixed | learn (answers may be wrong)."
-        ),
-        sharedness: str = typer.Option("hard", help="New store: hard | soft pre-classification."),
-        weights: str | None = typer.Option(None, help="New store: 'auto' learns the weights."),
-        selector: str = typer.Option(
-            "paper-ig", help="New store: question selector (paper-ig | exact-ig | hybrid | ...)."
-        ),
-        elimination: float | None = typer.Option(
-            None, min=0.0, help="New store: strength of the owner-elimination prior (off)."
-        ),
-        calibration: str = typer.Option(
-            "none", help="New store: none | deviation (learn how often objects break the pattern)."
-        ),
+        settings: Settings = None,  # type: ignore[assignment]
+        settings_given: tuple[str, ...] = (),
     ) -> None:
         """Ask the best next question, read free-text answers, and learn who owns what.
 
@@ -288,25 +285,9 @@ def register(app: typer.Typer) -> None:
             raise _usage("--confidence must be greater than 0")
         if max_age_days is not None and max_age_days < 0:
             raise _usage("--max-age-days must be >= 0 (0 turns the age limit off)")
-        from actowl.policies.calibration import CALIBRATIONS
-        from actowl.policies.selection import SELECTORS
-
-        choice(reliability, ("trust", "fixed", "learn"), "--reliability")
-        choice(sharedness, ("hard", "soft"), "--sharedness")
-        choice(weights, ("auto",), "--weights")
-        choice(calibration, CALIBRATIONS, "--calibration")
-        choice(selector, SELECTORS, "--selector")
         lang = _backend(backend)
-        settings = {
-            "reliability": reliability,
-            "sharedness": sharedness,
-            "weights": weights,
-            "elimination": elimination,
-            "calibration": calibration,
-            "selector": selector,
-        }
         store = open_store(
-            db, scene, seed=seed, particles=particles, backend=lang, learner=settings
+            db, scene, seed=seed, backend=lang, settings=settings, settings_given=settings_given
         )
         try:
             if max_age_days is not None:
@@ -362,6 +343,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command()
     @_errors
+    @learner_options(default_preset=STORE_PRESET)
     def serve(
         db: str = typer.Option(..., "--db", help="The store."),
         scene: str | None = typer.Option(None, help="Start a new store from this scene file."),
@@ -373,6 +355,8 @@ def register(app: typer.Typer) -> None:
         confidence: float = typer.Option(0.9, min=0.0, max=1.0),
         seed: int | None = typer.Option(None, help="Seed of a new store (default 0)."),
         backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+        settings: Settings = None,  # type: ignore[assignment]
+        settings_given: tuple[str, ...] = (),
     ) -> None:
         """Serve the HTTP API and the map page for a store."""
 
@@ -383,7 +367,9 @@ def register(app: typer.Typer) -> None:
                 "change the store. Give --token T (or set ACTOWL_TOKEN), or use --host 127.0.0.1"
             )
         lang = _backend(backend)
-        open_store(db, scene, seed=seed, backend=lang).close()
+        open_store(
+            db, scene, seed=seed, backend=lang, settings=settings, settings_given=settings_given
+        ).close()
         try:
             import uvicorn
 

@@ -1,5 +1,14 @@
 """The ask/tell learner: the object a robot asks about next, and what it believes so far.
 
+The learner holds its :class:`~actowl.engine.settings.Settings`, a
+:class:`~actowl.engine.state.Record` of what it was told (a value: every step returns a new
+one) and the particle approximation computed from them. Its components are small and
+replaceable: the question selector (:mod:`actowl.policies.selection`), the answer model
+(:mod:`actowl.policies.answers`), the pre-classification (:mod:`actowl.policies.sharedness`),
+the weight learning (:mod:`actowl.policies.relevance`) and the read-out's calibration
+(:mod:`actowl.policies.calibration`). One stop rule (:meth:`Learner.stop_reason`) serves
+``simulate``, ``benchmark``, ``ask`` and ``serve``.
+
 UPDATE-MODEL (the paper's Algorithm 1) is implemented by rebuilding the particle
 approximation from all observations after each answer, with the answered objects processed
 first in the order they were answered, from a stream seeded by (seed, number of answers).
@@ -12,163 +21,35 @@ alternatives).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from actowl.core import filter as pf
 from actowl.core.features import Features, build_features
-from actowl.core.model import Hyperparameters
 from actowl.core.predictive import answer_predictive, owner_marginals
-from actowl.policies.calibration import (
-    CALIBRATIONS,
-    DEVIATION_PRIOR,
-    calibrate,
-    check_prior,
-    deviation_rate,
-)
-from actowl.policies.selection import LOOKAHEADS, SELECTORS, select
+from actowl.core.streams import Stream, generator
+from actowl.engine import state as st
+from actowl.engine.settings import BLOCKS, Settings
+from actowl.policies.answers import AnswerModel
+from actowl.policies.calibration import calibrate, deviation_rate
+from actowl.policies.selection import LOOKAHEADS, select
+from actowl.policies.sharedness import Sharedness, soft_fraction
 from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
+#: Beyond this many objects ``update="auto"`` is incremental (docs/method.md).
 REBUILD_MAX_OBJECTS = 200
-#: How reliable a person's answer is taken to be when weighing the language's guess against it.
-ANSWER_RELIABILITY = 0.99
-
-
-def soft_fraction(p_shared: float) -> float:
-    """How much of an answer a soft ``Shared`` pseudo-answer is worth.
-
-    Evidence of different reliabilities is weighed by its log-odds (as naive Bayes does):
-    the language's P(shared) carries logit(P(shared)) nats against a person's
-    logit(ANSWER_RELIABILITY), so the fraction is their ratio, clipped to [0, 1]. P(shared)
-    = 0.5 is no evidence; 0.65 (a leaning, like "Box") is 0.13 of an answer; 0.9 is 0.48;
-    0.99 and above is a full answer.
-    """
-    p = min(max(float(p_shared), 1e-12), 1.0 - 1e-12)
-    ratio = np.log(p / (1.0 - p)) / np.log(ANSWER_RELIABILITY / (1.0 - ANSWER_RELIABILITY))
-    return float(min(1.0, max(0.0, ratio)))
-
-
-@dataclass(frozen=True)
-class LearnerConfig:
-    """Configuration of a learner (every default is the paper's or docs/method.md's).
-
-    Attributes
-    ----------
-    particles : int
-        R (paper: 100).
-    selector : str
-        ``paper-ig`` (the paper's estimator), ``exact-ig``, ``ig-min``, ``random``,
-        ``lookahead`` / ``expected-accuracy`` (the expected change of every owner marginal,
-        :func:`actowl.policies.selection.lookahead_gain`) or ``hybrid`` (exact IG plus the chance the
-        current guess is wrong, :func:`actowl.policies.selection.hybrid_utility`).
-    pseudo_answers : int
-        J for ``paper-ig`` (paper: 10).
-    concepts, components : int or None
-        L and K; None takes the scene's ``model`` block, else L = U + 1 and K = areas or L.
-    weights : mapping, "auto" or None
-        Modality weights {position, attribute, answer} and optionally per-block attribute
-        weights {class, color, size, shape}; None takes the scene's, else the paper's
-        (1, 1, 5). ``"auto"`` learns position and block weights from the answers
-        (:mod:`actowl.policies.relevance`).
-    pseudo_answer_weight : float or None
-        ω for the ``Shared`` pseudo-answers of the pre-classification; None = ω_answer.
-    ablation : str or None
-        ``color-only``, ``position-only`` or ``attribute-only``.
-    rejuvenation : int
-        Gibbs sweeps over (C, i) after each UPDATE-MODEL (0 = plain RBPF, as the paper).
-    map_rule : {"joint", "weight"}
-        Which particle's C_{1:N} is the point estimate (see :func:`actowl.core.filter.map_particle`).
-    sharedness : {"hard", "soft"}
-        How the pre-classification is used (:meth:`Learner.preclassify`).
-    elimination : float or None
-        Strength of the concept → owner matching prior in the read-out and the answer
-        predictive (:func:`actowl.core.predictive.word_probabilities`); None = off (the paper).
-    reliability : {"trust", "fixed", "learn"}
-        How far an answer is believed. ``trust`` (the paper): every answer is right and a new
-        answer about an object replaces the old one. ``fixed``: an answer is right with
-        probability ``reliability_value``, several answers about one object combine, and a
-        contradicted object may be asked again. ``learn``: as ``fixed`` with one reliability
-        per responder, learned from how their answers agree with the rest (Beta prior with
-        mean ``reliability_value`` and the weight of 5 answers).
-    use_observations : bool
-        Use who was seen using an object (the scene's ``seen`` lists and
-        :meth:`Learner.observe_use`) as a weak modality (weight ``use``, default 1).
-    reask_limit : int or None
-        How many more times a contradicted object may be asked (None: 0 with ``trust``, 2
-        otherwise — a second opinion, and a third to break a tie).
-    skip_cooldown : int
-        After "I don't know" an object is left out for this many questions, then may be
-        asked once more.
-    update : {"auto", "rebuild", "incremental"}
-        UPDATE-MODEL after an answer: ``rebuild`` reprocesses every object, answered first;
-        ``incremental`` reweights the particles by the answer's predictive and redraws that
-        object (:func:`actowl.core.filter.absorb_answer`); ``auto`` rebuilds up to
-        ``REBUILD_MAX_OBJECTS`` objects and is incremental beyond (docs/method.md).
-    calibration : {"none", "deviation"}
-        ``deviation`` lets every object nobody has answered about depart from the model's
-        prediction at a rate learned from the session's own out-of-sample predictions of
-        its answers (:mod:`actowl.policies.calibration`); ``none`` reads the model as it is (the
-        paper).
-    deviation_prior : (mean, strength)
-        The prior of that rate: ``strength`` answers' worth at rate ``mean``.
-    hyper : Hyperparameters
-    """
-
-    particles: int = 100
-    selector: str = "paper-ig"
-    pseudo_answers: int = 10
-    concepts: int | None = None
-    components: int | None = None
-    weights: Mapping[str, float] | str | None = None
-    pseudo_answer_weight: float | None = None
-    ablation: str | None = None
-    rejuvenation: int = 0
-    map_rule: str = "joint"
-    update: str = "auto"
-    sharedness: str = "hard"
-    elimination: float | None = None
-    reliability: str = "trust"
-    use_observations: bool = True
-    reliability_value: float = 0.9
-    reask_limit: int | None = None
-    skip_cooldown: int = 3
-    calibration: str = "none"
-    deviation_prior: tuple[float, float] = DEVIATION_PRIOR
-    hyper: Hyperparameters = field(default_factory=Hyperparameters)
-
-    def __post_init__(self) -> None:
-        if self.selector not in SELECTORS:
-            raise ValueError(
-                f"unknown selector {self.selector!r} (expected one of {', '.join(SELECTORS)})"
-            )
-        if self.particles < 1:
-            raise ValueError("particles must be at least 1")
-        if self.pseudo_answers < 1:
-            raise ValueError("pseudo-answers must be at least 1")
-        if self.update not in ("auto", "rebuild", "incremental"):
-            raise ValueError(
-                f"unknown update {self.update!r} (expected auto, rebuild or incremental)"
-            )
-        if isinstance(self.weights, str) and self.weights != "auto":
-            raise ValueError(f"unknown weights {self.weights!r} (expected a mapping or 'auto')")
-        if self.reliability not in ("trust", "fixed", "learn"):
-            raise ValueError(
-                f"unknown reliability {self.reliability!r} (expected trust, fixed or learn)"
-            )
-        if not 0.0 < self.reliability_value <= 1.0:
-            raise ValueError("reliability_value must be in (0, 1]")
-        if self.sharedness not in ("hard", "soft"):
-            raise ValueError(f"unknown sharedness {self.sharedness!r} (expected hard or soft)")
-        if self.elimination is not None and self.elimination < 0:
-            raise ValueError("elimination strength must be >= 0")
-        if self.calibration not in CALIBRATIONS:
-            raise ValueError(
-                f"unknown calibration {self.calibration!r} (expected {' or '.join(CALIBRATIONS)})"
-            )
-        check_prior(self.deviation_prior)
-        if self.map_rule not in ("joint", "weight"):
-            raise ValueError(f"unknown map rule {self.map_rule!r} (expected joint or weight)")
+#: The learner's settings under their former name.
+LearnerConfig = Settings
+__all__ = [
+    "Belief",
+    "Learner",
+    "LearnerConfig",
+    "Question",
+    "Settings",
+    "make_spec",
+    "soft_fraction",
+]
 
 
 @dataclass(frozen=True)
@@ -205,10 +86,7 @@ class Belief:
     probabilities: dict[str, float]
 
 
-BLOCKS = ("class", "color", "size", "shape")
-
-
-def make_spec(scene: Scene, features: Features, config: LearnerConfig) -> pf.ModelSpec:
+def make_spec(scene: Scene, features: Features, config: Settings) -> pf.ModelSpec:
     """The model for a scene: sizes, hyperparameters and weights.
 
     ``config.weights`` may hold the paper's modality weights (position, attribute, answer)
@@ -220,9 +98,6 @@ def make_spec(scene: Scene, features: Features, config: LearnerConfig) -> pf.Mod
         weights.update(scene.model.weights.model_dump())
     block_given: dict[str, float] = {}
     if isinstance(config.weights, Mapping):
-        unknown = set(config.weights) - set(weights) - set(BLOCKS)
-        if unknown:
-            raise ValueError(f"unknown modality weight(s): {', '.join(sorted(unknown))}")
         for k, v in config.weights.items():
             (block_given if k in BLOCKS else weights)[k] = float(v)
     blockwise = bool(block_given) or config.weights == "auto"
@@ -266,10 +141,11 @@ class Learner:
     Parameters
     ----------
     scene : Scene
-    config : LearnerConfig, optional
+    config : Settings, optional
+        Every option of the learner (:class:`~actowl.engine.settings.Settings`).
     seed : int
-        The single source of randomness; the same scene, config, seed and answers give the
-        same questions and beliefs.
+        The single source of randomness; the same scene, settings, seed and answers give the
+        same questions and beliefs (:mod:`actowl.core.streams`).
 
     Examples
     --------
@@ -278,9 +154,9 @@ class Learner:
     >>> learner.ownership()["cup-1"].owner
     """
 
-    def __init__(self, scene: Scene, config: LearnerConfig | None = None, seed: int = 0):
+    def __init__(self, scene: Scene, config: Settings | None = None, seed: int = 0):
         self.scene = scene
-        self.config = config or LearnerConfig()
+        self.config = config or Settings()
         self.seed = int(seed)
         if self.config.components is not None:
             features = build_features(
@@ -290,105 +166,111 @@ class Learner:
             features = build_features(scene, ablation=self.config.ablation)
         self.features = features
         self.spec = make_spec(scene, features, self.config)
+        self.answer_model = AnswerModel(self.config.reliability, self.config.reliability_value)
+        self.sharedness = Sharedness(self.config.sharedness)
         self._ids = scene.object_ids
         self._index = {oid: n for n, oid in enumerate(self._ids)}
         self._words = scene.answer_words
-        self._answers: dict[int, int] = {}  # object index -> latest word index, in answer order
-        # object index -> every (word index, responder) given about it, oldest first
-        self._history: dict[int, list[tuple[int, str | None]]] = {}
-        self._skipped: dict[int, int] = {}  # object index -> question count at the last skip
-        self._skips: dict[int, int] = {}
-        self._reliability: dict[str | None, float] = {}
-        self._loo_cache: np.ndarray | None = None
-        self._probs_cache: np.ndarray | None = None
-        # with calibration: (object index, answer word, P(that word) and the top probability,
-        # both just before the first answer about it, and whether the top owner was the answer)
-        self._prequential: list[tuple[int, int, float, float, bool]] = []
-        # object index -> (weight, count) of a Shared pseudo-answer; soft ones stay candidates
-        self._pseudo: dict[int, tuple[float, float]] = {}
-        self._soft: set[int] = set()
-        self._asked: set[int] = set()
-        self._n_questions = 0
+        users = {u: j for j, u in enumerate(scene.owners)}
+        sightings = np.zeros((len(self._ids), len(scene.owners)))
+        for n, obj in enumerate(scene.objects):
+            for who in obj.seen:
+                sightings[n, users[who]] += 1
+        self.record = st.Record(sightings=sightings)
         self._obs_base = pf.Observations.from_features(
             features, np.full(len(self._ids), pf.NO_ANSWER), np.zeros(len(self._ids))
         )
-        users = {u: j for j, u in enumerate(scene.owners)}
-        self._sightings = np.zeros((len(self._ids), len(scene.owners)))
-        for n, obj in enumerate(scene.objects):
-            for who in obj.seen:
-                self._sightings[n, users[who]] += 1
         self._state: pf.ParticleState | None = None
+        self._obs: pf.Observations
+        self._loo_cache: np.ndarray | None = None
+        self._probs_cache: np.ndarray | None = None
         self.update_model()
+
+    @property
+    def settings(self) -> Settings:
+        """The learner's settings (the same object as ``config``)."""
+        return self.config
+
+    # the record's fields under the names the selection code reads
+    @property
+    def _answers(self) -> Mapping[int, int]:
+        return self.record.answers
+
+    @property
+    def _history(self) -> Mapping[int, tuple[st.Answer, ...]]:
+        return self.record.history
+
+    @property
+    def _n_questions(self) -> int:
+        return self.record.questions
 
     # -- observations ----------------------------------------------------------------
     @property
     def answers(self) -> dict[str, str]:
         """Object id → answer (owner name or ``shared``) for every real answer, in order."""
-        return {self._ids[n]: self._words[w] for n, w in self._answers.items()}
+        return {self._ids[n]: self._words[w] for n, w in self.record.answers.items()}
 
     @property
     def pseudo_shared(self) -> list[str]:
         """Objects carrying a ``Shared`` pseudo-answer from the pre-classification."""
-        return [self._ids[n] for n in self._pseudo]
+        return [self._ids[n] for n in self.record.pseudo]
+
+    @property
+    def current_observations(self) -> pf.Observations:
+        """The observations the particles were last computed from."""
+        return self._obs
 
     def observations(self) -> pf.Observations:
+        """The filter's observations of the record: answers (or, unless answers are trusted,
+        their evidence), pseudo-answers and sightings."""
+        rec = self.record
         answers = np.full(len(self._ids), pf.NO_ANSWER)
         weight = np.zeros(len(self._ids))
         count = np.ones(len(self._ids))
         shared = self._words.index(SHARED)
-        for n, (w_pseudo, c_pseudo) in self._pseudo.items():
+        for n, (w_pseudo, c_pseudo) in rec.pseudo.items():
             answers[n], weight[n], count[n] = shared, w_pseudo, c_pseudo
-        for n, w in self._answers.items():
+        for n, w in rec.answers.items():
             answers[n], weight[n], count[n] = w, self.spec.w_answer, 1.0
         base = self._obs_base
-        if self._sightings.any():
-            base = replace(base, sightings=self._sightings.copy())
-        if self.config.reliability == "trust":
+        if rec.sightings.any():
+            base = replace(base, sightings=rec.sightings.copy())
+        if self.answer_model.trusting:
             return base.with_answers(answers, weight, count)
         W = len(self._words)
-        evidence = np.ones((len(self._ids), W))
-        for n in self._pseudo:
-            evidence[n] = np.eye(W)[shared]
-        for n, hist in self._history.items():
-            evidence[n] = 1.0
-            for w, who in hist:
-                rho = self.reliability_of(who)
-                evidence[n] *= rho * (np.arange(W) == w) + (1.0 - rho) / W
-            evidence[n] /= evidence[n].max()
+        evidence = self.answer_model.evidence(rec.history, len(self._ids), W, rec.reliabilities)
+        for n in rec.pseudo:
+            if n not in rec.history:
+                evidence[n] = np.eye(W)[shared]
+        for n in rec.history:
             answers[n] = int(np.argmax(evidence[n]))
         return base.with_answers(answers, weight, count, evidence)
 
     def reliability_of(self, responder: str | None) -> float:
         """How likely an answer from ``responder`` is to be right (1 with ``trust``)."""
-        if self.config.reliability == "trust":
-            return 1.0
-        if self.config.reliability == "fixed":
-            return self.config.reliability_value
-        return self._reliability.get(responder, self.config.reliability_value)
+        return self.answer_model.reliability_of(responder, self.record.reliabilities)
 
     @property
     def reliabilities(self) -> dict[str | None, float]:
         """The learned reliability of every responder seen so far (``reliability="learn"``)."""
-        return dict(self._reliability)
+        return dict(self.record.reliabilities)
 
     @property
     def answer_history(self) -> dict[str, list[tuple[str, str | None]]]:
         """Object id → every (answer, responder) given about it, oldest first."""
         return {
             self._ids[n]: [(self._words[w], who) for w, who in hist]
-            for n, hist in self._history.items()
+            for n, hist in self.record.history.items()
         }
 
-    def _n_answers(self) -> int:
-        return sum(len(h) for h in self._history.values())
-
-    def _order(self) -> list[int]:
-        first = [*self._answers, *(n for n in self._pseudo if n not in self._answers)]
-        seen = set(first)
-        return first + [n for n in range(len(self._ids)) if n not in seen]
-
+    # -- UPDATE-MODEL ------------------------------------------------------------------
     def update_model(self) -> list[pf.StepInfo]:
-        """UPDATE-MODEL: rebuild the particles from every observation so far."""
+        """UPDATE-MODEL: rebuild the particles from every observation so far.
+
+        Then the learned components take their turn: the weights (``weights="auto"``) and
+        the reliabilities (``reliability="learn"``) are re-fitted to the new particles, and
+        when they change the particles are rebuilt with them.
+        """
         obs = self.observations()
         state, infos = self._rebuild(obs)
         if self.config.weights == "auto" and self._relearn(state, obs):
@@ -396,11 +278,31 @@ class Learner:
         if self.config.reliability == "learn" and self._learn_reliability(state, obs):
             obs = self.observations()
             state, infos = self._rebuild(obs)
+        self._set(state, obs)
+        return infos
+
+    def _set(self, state: pf.ParticleState, obs: pf.Observations) -> None:
         self._state = state
         self._obs = obs
         self._loo_cache = None
         self._probs_cache = None
-        return infos
+
+    def _rebuild(self, obs: pf.Observations) -> tuple[pf.ParticleState, list[pf.StepInfo]]:
+        rec = self.record
+        rng = generator(self.seed, Stream.REBUILD, rec.n_answers, len(rec.pseudo))
+        state, infos = pf.run(rng, self.spec, obs, rec.order(len(self._ids)), self.config.particles)
+        for _ in range(self.config.rejuvenation):
+            state = pf.gibbs_sweep(rng, self.spec, state, obs)
+        return state, infos
+
+    def _absorb(self, n: int) -> None:
+        """The incremental UPDATE-MODEL of a first answer about object ``n``."""
+        rng = generator(self.seed, Stream.ABSORB, len(self.record.answers))
+        obs = self.observations()
+        state, _ = pf.absorb_answer(rng, self.spec, self.state, obs, n)
+        if self.config.weights == "auto" and self._relearn(state, obs):
+            state, _ = self._rebuild(obs)
+        self._set(state, obs)
 
     def _loo_predictive(self) -> np.ndarray:
         """P(owner_n = w | everything but n's own answers) for every object, shape (N, W)."""
@@ -415,32 +317,18 @@ class Learner:
     def _learn_reliability(self, state: pf.ParticleState, obs: pf.Observations) -> bool:
         """EM for one reliability per responder; True when any changed by more than 0.02."""
         from actowl.core.predictive import loo_answer_predictive
+        from actowl.policies.answers import CHANGE
 
-        answered = np.array(sorted(self._history), dtype=int)
+        rec = self.record
+        answered = np.array(sorted(rec.history), dtype=int)
         if answered.size < 2:
             return False
         pred = np.einsum(
             "r,raw->aw", state.weights(), loo_answer_predictive(self.spec, state, obs, answered)
         )
-        W = len(self._words)
-        prior_a = 5.0 * self.config.reliability_value
-        prior_b = 5.0 * (1.0 - self.config.reliability_value)
-        rows = [
-            (who, float(pred[j, w]))
-            for j, n in enumerate(answered)
-            for w, who in self._history[int(n)]
-        ]
-        rho = {who: self.reliability_of(who) for who, _ in rows}
-        for _ in range(20):
-            sums: dict[str | None, list[float]] = {who: [] for who in rho}
-            for who, p in rows:
-                r = rho[who]
-                sums[who].append(r * p / (r * p + (1.0 - r) / W))
-            rho = {
-                who: (prior_a + sum(g)) / (prior_a + prior_b + len(g)) for who, g in sums.items()
-            }
-        changed = any(abs(rho[w] - self.reliability_of(w)) > 0.02 for w in rho)
-        self._reliability.update(rho)
+        rho = self.answer_model.learn(pred, answered.tolist(), rec.history, rec.reliabilities)
+        changed = any(abs(rho[w] - self.reliability_of(w)) > CHANGE for w in rho)
+        self.record = replace(rec, reliabilities=st._frozen({**rec.reliabilities, **rho}))
         return changed
 
     def contradictions(self, evidence_threshold: float = 0.1, strong: float = 0.7) -> list[str]:
@@ -451,7 +339,7 @@ class Learner:
         """
         out = []
         loo = None
-        for n, hist in self._history.items():
+        for n, hist in self.record.history.items():
             words = {w for w, _ in hist}
             if len(words) > 1:
                 out.append(self._ids[n])
@@ -464,21 +352,15 @@ class Learner:
                 out.append(self._ids[n])
         return out
 
-    def _rebuild(self, obs: pf.Observations) -> tuple[pf.ParticleState, list[pf.StepInfo]]:
-        rng = np.random.default_rng([self.seed, 0, self._n_answers(), len(self._pseudo)])
-        state, infos = pf.run(rng, self.spec, obs, self._order(), self.config.particles)
-        for _ in range(self.config.rejuvenation):
-            state = pf.gibbs_sweep(rng, self.spec, state, obs)
-        return state, infos
-
     def _relearn(self, state: pf.ParticleState, obs: pf.Observations) -> bool:
         """``weights="auto"``: re-fit the weights to the answers; True when they changed."""
         from actowl.policies.relevance import learn_weights
 
-        if self.spec.block_weights is None or len(set(self._answers.values())) < 2:
+        answers = self.record.answers
+        if self.spec.block_weights is None or len(set(answers.values())) < 2:
             return False
         start = np.concatenate([[self.spec.w_position], self.spec.block_weights])
-        new, _ = learn_weights(self.spec, state, obs, np.array(list(self._answers)), start=start)
+        new, _ = learn_weights(self.spec, state, obs, np.array(list(answers)), start=start)
         if np.array_equal(new, start):
             return False
         self.spec = replace(
@@ -499,6 +381,7 @@ class Learner:
 
     @property
     def state(self) -> pf.ParticleState:
+        """The particle approximation (computed from the record)."""
         assert self._state is not None
         return self._state
 
@@ -522,24 +405,22 @@ class Learner:
         ask : bool
             Keep the objects as candidates (soft sharedness); the paper never asks them.
         """
-        w = self.config.pseudo_answer_weight if weight is None else weight
-        w = self.spec.w_answer if w is None else float(w)
-        for oid in object_ids:
-            n = self._index_of(oid)
-            self._pseudo[n] = (w * fraction, fraction)
-            if ask:
-                self._soft.add(n)
+        w = self._pseudo_weight() if weight is None else float(weight)
+        marks = {self._index_of(oid): (w * fraction, fraction) for oid in object_ids}
+        self.record = st.pseudo_answered(self.record, marks, ask=ask)
         self.update_model()
+
+    def _pseudo_weight(self) -> float:
+        w = self.config.pseudo_answer_weight
+        return self.spec.w_answer if w is None else float(w)
 
     def preclassify(self, p_owned: Mapping[str, float], threshold: float = 0.5) -> list[str]:
         """The shared/owned pre-classification from a language backend's P(owned).
 
-        With ``config.sharedness == "hard"`` (the paper) a class with P(owned) < threshold is
-        shared: its objects get a full ``Shared`` pseudo-answer and are never asked. With
-        ``"soft"`` the pseudo-answer is a fraction of an answer (in its weight and in its
-        count) that grows with P(shared) (:func:`soft_fraction`), so that the language's
-        confidence becomes a prior, and the objects stay candidates, asked when their
-        expected gain beats the others'.
+        The rule is the settings' ``sharedness`` (:class:`~actowl.policies.sharedness.Sharedness`):
+        ``hard`` (the paper) gives a full ``Shared`` pseudo-answer to every object of a class
+        with P(owned) < threshold and never asks it; ``soft`` gives a fraction of an answer
+        growing with P(shared) and keeps the objects as candidates.
 
         Parameters
         ----------
@@ -551,33 +432,41 @@ class Learner:
         list of str
             The objects given a ``Shared`` pseudo-answer.
         """
-        if self.config.sharedness == "hard":
-            shared = [o.id for o in self.scene.objects if p_owned.get(o.class_, 1.0) < threshold]
-            if shared:
-                self.add_shared_pseudo_answers(shared)
-            return shared
-        marked = []
-        w = self.config.pseudo_answer_weight
-        w = self.spec.w_answer if w is None else float(w)
-        for obj in self.scene.objects:
-            fraction = soft_fraction(1.0 - p_owned.get(obj.class_, 1.0))
-            if fraction > 0.0:
-                n = self._index_of(obj.id)
-                self._pseudo[n] = (w * fraction, fraction)
-                self._soft.add(n)
-                marked.append(obj.id)
-        if marked:
+        classes = [(o.id, o.class_) for o in self.scene.objects]
+        fractions = self.sharedness.fractions(classes, p_owned, threshold)
+        if fractions:
+            w = self._pseudo_weight()
+            marks = {self._index_of(oid): (w * f, f) for oid, f in fractions.items()}
+            self.record = st.pseudo_answered(self.record, marks, ask=self.sharedness.asks_shared)
             self.update_model()
-        return marked
+        return list(fractions)
+
+    # -- the stop rule ------------------------------------------------------------------
+    def least_confidence(self) -> float:
+        """The lowest top-owner probability among the remaining candidates (1 when none)."""
+        ids = self.candidates()
+        if not ids:
+            return 1.0
+        probs = self.owner_probabilities()
+        idx = [self._index_of(o) for o in ids]
+        return float(probs[idx].max(axis=1).min())
 
     def confident(self, threshold: float) -> bool:
         """True when every remaining candidate's most probable owner has probability ≥ threshold."""
-        ids = self.candidates()
-        if not ids:
-            return True
-        probs = self.owner_probabilities()
-        idx = [self._index_of(o) for o in ids]
-        return bool(np.all(probs[idx].max(axis=1) >= threshold))
+        return self.least_confidence() >= threshold
+
+    def stop_reason(self, confidence: float | None) -> str | None:
+        """Why a session should stop now, or None to ask on.
+
+        The one stop rule of every command: ``no-candidates`` when nothing is left to ask;
+        ``confident`` when ``confidence`` is given and every remaining candidate's most
+        probable owner has at least that probability (:meth:`confident`).
+        """
+        if not self.candidates():
+            return "no-candidates"
+        if confidence is not None and self.confident(confidence):
+            return "confident"
+        return None
 
     # -- ask / tell ---------------------------------------------------------------------
     def candidates(self) -> list[str]:
@@ -587,28 +476,29 @@ class Learner:
         after "I don't know", again once ``skip_cooldown`` questions later; and, unless
         answers are trusted, a contradicted object up to ``reask_limit`` more times.
         """
+        rec = self.record
         reask = self.config.reask_limit
         if reask is None:
-            reask = 0 if self.config.reliability == "trust" else 2
+            reask = 0 if self.answer_model.trusting else 2
         contradicted = set()
-        if reask > 0 and self._history:
+        if reask > 0 and rec.history:
             contradicted = {self._index[o] for o in self.contradictions()}
         out = []
         for n, oid in enumerate(self._ids):
-            if n in self._history:
-                if n in contradicted and len(self._history[n]) <= reask:
+            if n in rec.history:
+                if n in contradicted and len(rec.history[n]) <= reask:
                     out.append(oid)
                 continue
-            if n in self._pseudo and n not in self._soft:
+            if n in rec.pseudo and n not in rec.soft:
                 continue
-            if n in self._skipped:
+            if n in rec.skipped:
                 if (
-                    self._skips[n] <= 1
-                    and self._n_questions - self._skipped[n] >= self.config.skip_cooldown
+                    rec.skips[n] <= 1
+                    and rec.questions - rec.skipped[n] >= self.config.skip_cooldown
                 ):
                     out.append(oid)
                 continue
-            if n not in self._asked:
+            if n not in rec.asked:
                 out.append(oid)
         return out
 
@@ -697,26 +587,18 @@ class Learner:
         """
         n = self._index_of(object_id)
         word = normalise_owner(self.scene, answer)
-        fresh = n not in self._answers and n not in self._pseudo
+        rec = self.record
+        fresh = n not in rec.answers and n not in rec.pseudo
         w = self._words.index(word)
-        if self.config.calibration != "none" and n not in self._history:
+        if self.config.calibration != "none" and n not in rec.history:
             row = self._model_probabilities()[n]
             top = int(np.argmax(row))
-            self._prequential.append((n, w, float(row[w]), float(row[top]), top == w))
-        self._answers.pop(n, None)
-        self._answers[n] = w
-        if replace_old or self.config.reliability == "trust":
-            self._history.pop(n, None)
-        self._history.setdefault(n, []).append((w, responder))
-        self._asked.add(n)
-        self._skipped.pop(n, None)
-        self._n_questions += 1
-        if fresh and self._incremental() and self.config.reliability == "trust":
-            rng = np.random.default_rng([self.seed, 2, len(self._answers)])
-            self._obs = self.observations()
-            self._state, _ = pf.absorb_answer(rng, self.spec, self.state, self._obs, n)
-            self._loo_cache = None
-            self._probs_cache = None
+            p = st.Prediction(n, w, float(row[w]), float(row[top]), top == w)
+            rec = replace(rec, predictions=(*rec.predictions, p))
+        keep_old = not (replace_old or self.answer_model.trusting)
+        self.record = st.told(rec, n, w, responder, keep_old=keep_old)
+        if fresh and self._incremental() and self.answer_model.trusting:
+            self._absorb(n)
         else:
             self.update_model()
 
@@ -725,17 +607,12 @@ class Learner:
         n = self._index_of(object_id)
         if user not in self.scene.owners:
             raise SceneError([f"seen: {user!r} is not an owner of this scene"])
-        self._sightings[n, self.scene.owners.index(user)] += count
+        self.record = st.seen_using(self.record, n, self.scene.owners.index(user), count)
         self.update_model()
 
     def forget(self, object_id: str) -> None:
         """Drop every answer about an object (its situation changed): it may be asked again."""
-        n = self._index_of(object_id)
-        self._answers.pop(n, None)
-        self._history.pop(n, None)
-        self._asked.discard(n)
-        self._skipped.pop(n, None)
-        self._skips.pop(n, None)
+        self.record = st.forgotten(self.record, self._index_of(object_id))
         self.update_model()
 
     def _incremental(self) -> bool:
@@ -744,12 +621,7 @@ class Learner:
 
     def skip(self, object_id: str) -> None:
         """\"I don't know\": no model change; the object waits ``skip_cooldown`` questions."""
-        n = self._index_of(object_id)
-        self._asked.add(n)
-        self._n_questions += 1
-        if n not in self._history:
-            self._skipped[n] = self._n_questions
-            self._skips[n] = self._skips.get(n, 0) + 1
+        self.record = st.skipped(self.record, self._index_of(object_id))
 
     # -- read-out -------------------------------------------------------------------------
     def _model_probabilities(self) -> np.ndarray:
@@ -763,8 +635,9 @@ class Learner:
         """The learned deviation rate ε (``calibration="deviation"``; None otherwise)."""
         if self.config.calibration != "deviation":
             return None
-        top = np.array([r[3] for r in self._prequential])
-        right = np.array([r[4] for r in self._prequential], dtype=bool)
+        preds = self.record.predictions
+        top = np.array([p.p_top for p in preds])
+        right = np.array([p.right for p in preds], dtype=bool)
         return deviation_rate(top, right, len(self._words), self.config.deviation_prior)
 
     @property
@@ -777,7 +650,8 @@ class Learner:
         per answer).
         """
         return [
-            (self._ids[n], self._words[w], p, top, ok) for n, w, p, top, ok in self._prequential
+            (self._ids[p.object], self._words[p.word], p.p_word, p.p_top, p.right)
+            for p in self.record.predictions
         ]
 
     def owner_probabilities(self) -> np.ndarray:
@@ -791,7 +665,7 @@ class Learner:
         if eps is None:
             return probs.copy()
         unanswered = np.ones(len(self._ids), dtype=bool)
-        unanswered[list(self._history)] = False
+        unanswered[list(self.record.history)] = False
         return calibrate(probs, eps, unanswered)
 
     def ownership(self) -> dict[str, Belief]:

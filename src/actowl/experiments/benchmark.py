@@ -31,7 +31,6 @@ owner has probability ≥ τ) with its accuracy, and the calibration counts of t
 from __future__ import annotations
 
 import functools
-import inspect
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass
@@ -39,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from actowl.engine.settings import Settings
 from actowl.experiments.harness import execution_record
 
 FORMAT = "actowl-benchmark/1"
@@ -209,10 +209,14 @@ class Variant:
     config: tuple[tuple[str, Any], ...] = ()
     method: str = "actowl"
 
-    def learner_config(self, particles: int = 100) -> Any:
-        from actowl.engine.learner import LearnerConfig
+    def settings(self, particles: int = 100) -> Settings:
+        """The variant's learner settings (validated when the variant is defined)."""
+        return Settings(particles=particles, **dict(self.config))
 
-        return LearnerConfig(particles=particles, **dict(self.config))
+    learner_config = settings
+
+    def __post_init__(self) -> None:
+        self.settings()  # a combination that cannot work is refused here, with its reason
 
     @property
     def sharedness(self) -> str:
@@ -284,32 +288,9 @@ VARIANTS: dict[str, Variant] = {
 }
 
 
-@functools.cache
-def variant_problem(name: str) -> str | None:
-    """Why a variant cannot run with this engine (None: it can).
-
-    The variant's learner is built on a tiny generated scene and asked one question.
-    """
-    from actowl.engine.learner import Learner
-    from actowl.scenes.scene import load_scene
-
-    variant = VARIANTS[name]
-    try:
-        config = variant.learner_config(particles=4)
-        scene = load_scene(
-            SceneSpec(0, "probe", "probe", "household", "strong", 2, 6, 0.0, 0, 1).data()
-        )
-        learner = Learner(scene, config, 0)
-        learner.ask()
-    except (TypeError, ValueError, KeyError) as exc:
-        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        return f"not supported by this engine ({text})"
-    return None
-
-
 def available_variants() -> list[str]:
-    """The variants this engine can run, in order."""
-    return [v for v in VARIANTS if variant_problem(v) is None]
+    """The variants, in order (each one's settings were validated when it was defined)."""
+    return list(VARIANTS)
 
 
 def parse_variants(value: str | Sequence[str] | None) -> list[str]:
@@ -332,9 +313,6 @@ def parse_variants(value: str | Sequence[str] | None) -> list[str]:
             raise BenchmarkError(
                 f"--variants: unknown variant {item!r} (expected some of {', '.join(VARIANTS)})"
             )
-        problem = variant_problem(item)
-        if problem is not None:
-            raise BenchmarkError(f"--variants: {item} is {problem}")
         out.append(item)
     if not out:
         raise BenchmarkError("--variants: name at least one variant")
@@ -403,12 +381,6 @@ def _priors(spec: SceneSpec) -> tuple[tuple[str, float], ...]:
     return tuple(sorted(class_priors(_scene(spec)).items()))
 
 
-def _supports_beliefs() -> bool:
-    from actowl.experiments.simulation import run_trial
-
-    return "record_beliefs" in inspect.signature(run_trial).parameters
-
-
 def belief_rows(beliefs: Any) -> list[tuple[str, float, bool]]:
     """(object id, top probability, correct) from a step's recorded beliefs.
 
@@ -431,35 +403,24 @@ def belief_rows(beliefs: Any) -> list[tuple[str, float, bool]]:
     return out
 
 
-def candidate_beliefs(
-    steps: Sequence[Any], excluded: Iterable[str]
-) -> list[list[tuple[float, bool]] | None]:
+def candidate_beliefs(steps: Sequence[Any]) -> list[list[tuple[float, bool]] | None]:
     """Per step, (top probability, correct) of every remaining candidate (None: not recorded).
 
-    A candidate is an object not asked so far and not in ``excluded`` (the objects the
-    paper's hard pre-classification never asks). Step −1 (before the pre-classification)
+    The candidates are the learner's own at that step (``StepRecord.candidates``, what
+    :meth:`~actowl.engine.learner.Learner.stop_reason` looks at), so the confidence stop read
+    off these rows is the stop every command applies. Step −1 (before the pre-classification)
     gets None.
     """
-    skip = set(excluded)
-    asked: set[str] = set()
     out: list[list[tuple[float, bool]] | None] = []
     for s in steps:
-        oid = getattr(s, "object_id", None)
-        if oid is not None:
-            asked.add(oid)
         beliefs = getattr(s, "beliefs", None)
-        if s.step < 0 or beliefs is None:
+        candidates = getattr(s, "candidates", None)
+        if s.step < 0 or beliefs is None or candidates is None:
             out.append(None)
             continue
-        out.append(
-            [(p, ok) for o, p, ok in belief_rows(beliefs) if o not in asked and o not in skip]
-        )
+        keep = set(candidates)
+        out.append([(p, ok) for o, p, ok in belief_rows(beliefs) if o in keep])
     return out
-
-
-def hard_shared(scene: Any, priors: Mapping[str, float], threshold: float = 0.5) -> list[str]:
-    """The objects the hard pre-classification gives a Shared pseudo-answer and never asks."""
-    return [o.id for o in scene.objects if priors.get(o.class_, 1.0) < threshold]
 
 
 def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[str, Any]:
@@ -481,13 +442,12 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
     variant = VARIANTS[task.variant] if variant is None else variant
     scene = _scene(task.scene)
     priors = dict(_priors(task.scene))
-    config = variant.learner_config(task.particles)
-    extra: dict[str, Any] = {"record_beliefs": True} if _supports_beliefs() else {}
+    config = variant.settings(task.particles)
+    extra: dict[str, Any] = {"record_beliefs": True}
     t0 = time.perf_counter()
     result = run_trial(scene, variant.method, task.seed, config, priors=priors, **extra)
     seconds = time.perf_counter() - t0
-    excluded = hard_shared(scene, priors) if variant.sharedness == "hard" else []
-    per_step = candidate_beliefs(result.steps, excluded)
+    per_step = candidate_beliefs(result.steps)
     steps = [
         {
             "step": s.step,
@@ -959,7 +919,7 @@ def run_benchmark(
             "quick": quick,
             "seed": seed,
             "variants": names,
-            "unavailable": {v: variant_problem(v) for v in VARIANTS if variant_problem(v)},
+            "unavailable": {},
             "trials": trials,
             "particles": particles,
             "tau": tau,

@@ -32,6 +32,8 @@ from typing import Any
 
 import numpy as np
 
+from actowl.engine.settings import Settings, option_name
+
 FORMAT = "actowl-experiment/1"
 TIMING_KEYS = ("timing", "execution")
 #: Thresholds of the learning-efficiency table (questions needed to reach them).
@@ -81,6 +83,8 @@ VARIANTS: dict[str, tuple[str, str | None]] = {
     "position-only": ("actowl", "position-only"),
     "attribute-only": ("actowl", "attribute-only"),
 }
+#: Methods that are selectors themselves (a --selector cannot act on them).
+SELF_SELECTING = ("ig-min", "random")
 COMPARISON = ("actowl", "ig-min", "random", "no-llm", "llm-only")
 ABLATION_VARIANTS = ("actowl", "color-only", "position-only", "attribute-only")
 
@@ -96,6 +100,9 @@ class Task:
     seed: int
     particles: int = 100
     max_questions: int | None = None
+    #: Learner settings changed from the paper's (JSON values; particles aside), applied to
+    #: the model-based variants; IG-min and Random keep their own selector.
+    settings: tuple[tuple[str, Any], ...] = ()
 
 
 # -- one task -------------------------------------------------------------------------------
@@ -128,13 +135,12 @@ def run_task(task: Task) -> dict[str, Any]:
     step (``step, asked, ari, accuracy, object_id, answer, ig, utility, tied``) and, under
     ``timing``, the task's wall time and the per-step select/update seconds.
     """
-    from actowl.engine.learner import LearnerConfig
     from actowl.experiments.simulation import run_trial
 
     method, ablation = VARIANTS[task.variant]
     scene = _scene(task.scene)
     priors = None if method == "no-llm" else dict(_priors(task.scene))
-    config = LearnerConfig(particles=task.particles, ablation=ablation)
+    config = task_settings(task)
     t0 = time.perf_counter()
     result = run_trial(
         scene, method, task.seed, config, max_questions=task.max_questions, priors=priors
@@ -168,6 +174,43 @@ def run_task(task: Task) -> dict[str, Any]:
             "update_seconds": [round(s.update_seconds, 6) for s in result.steps],
         },
     }
+
+
+def task_settings(task: Task) -> Settings | None:
+    """The learner settings of a task's variant (None for LLM-only, which builds none)."""
+    method, ablation = VARIANTS[task.variant]
+    if method == "llm-only":
+        return None
+    changes = dict(task.settings)
+    if method in SELF_SELECTING:
+        changes.pop("selector", None)
+    return Settings.from_json({**changes, "particles": task.particles, "ablation": ablation})
+
+
+def acting_variants(settings: Settings, variants: Sequence[str]) -> list[str]:
+    """The variants that a change of the settings acts on.
+
+    Raises
+    ------
+    ExperimentError
+        When a changed setting acts on none of ``variants`` (one line naming both).
+    """
+    changed = {k for k in settings.changed() if k != "particles"}
+    if "ablation" in changed:
+        raise ExperimentError(
+            "--ablation is chosen by the experiment's variants: use --methods color-only, ..."
+        )
+    model = [v for v in variants if VARIANTS[v][0] != "llm-only"]
+    selecting = [v for v in model if VARIANTS[v][0] not in SELF_SELECTING]
+    if "selector" in changed and not selecting:
+        raise ExperimentError(
+            f"--selector cannot act on --methods {','.join(variants)} "
+            "(ig-min and random are selectors themselves, llm-only builds no learner)"
+        )
+    if changed and not model:
+        first = option_name(sorted(changed)[0])
+        raise ExperimentError(f"{first} cannot act on --methods llm-only (it builds no learner)")
+    return model
 
 
 # -- the task list --------------------------------------------------------------------------
@@ -219,6 +262,7 @@ def make_tasks(
     variants: Sequence[str] | None = None,
     particles: int = 100,
     max_questions: int | None = None,
+    settings: Settings | None = None,
 ) -> list[Task]:
     """Every experiment × variant × trial, in document order.
 
@@ -228,6 +272,7 @@ def make_tasks(
     from actowl.experiments.simulation import trial_seeds
 
     variants = list(VARIANTS) if variants is None else list(variants)
+    changes = _changes(settings, variants)
     tasks = []
     for key in experiments:
         exp = EXPERIMENTS[key]
@@ -235,8 +280,15 @@ def make_tasks(
         seeds = trial_seeds(seed, n)
         for variant in variants:
             for j, s in enumerate(seeds):
-                tasks.append(Task(key, exp.scene, variant, j, s, particles, max_questions))
+                tasks.append(Task(key, exp.scene, variant, j, s, particles, max_questions, changes))
     return tasks
+
+
+def _changes(settings: Settings | None, variants: Sequence[str]) -> tuple[tuple[str, Any], ...]:
+    if settings is None:
+        return ()
+    acting_variants(settings, variants)
+    return tuple((k, v) for k, v in settings.changed().items() if k != "particles")
 
 
 def _cost(task: Task) -> int:
@@ -529,7 +581,11 @@ def build_document(
     interrupted: bool = False,
     execution: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """Assemble results.json's document from finished records (any completion order)."""
+    """Assemble results.json's document from finished records (any completion order).
+
+    The ``config`` block names the learner settings changed from the paper's (``settings``)
+    only when some are.
+    """
     from actowl.experiments.simulation import trial_seeds
 
     rank = {v: i for i, v in enumerate(variants)}
@@ -580,6 +636,9 @@ def build_document(
         "complete": not interrupted and len(records) == len(tasks),
         "experiments": exps,
     }
+    changed = dict(tasks[0].settings) if tasks else {}
+    if changed:
+        doc["config"]["settings"] = changed
     if execution is not None:
         doc["execution"] = dict(execution)
     return doc
@@ -602,6 +661,7 @@ def run_experiments(
     variants: Sequence[str] | None = None,
     particles: int = 100,
     max_questions: int | None = None,
+    settings: Settings | None = None,
     workers: int = 1,
     backend: str = "loky",
     scheduler: str | None = None,
@@ -644,6 +704,7 @@ def run_experiments(
         variants=variants,
         particles=particles,
         max_questions=max_questions,
+        settings=settings,
     )
     if on_start is not None:
         on_start(len(tasks))

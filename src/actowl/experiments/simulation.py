@@ -25,7 +25,9 @@ from typing import Any
 
 import numpy as np
 
-from actowl.engine.learner import Learner, LearnerConfig
+from actowl.core.streams import Stream, generator
+from actowl.engine.learner import Learner
+from actowl.engine.settings import Settings, option_name
 from actowl.experiments.metrics import mean_jaccard, owner_accuracy, ownership_ari, set_accuracy
 from actowl.scenes.scene import Scene, SceneError
 
@@ -67,6 +69,7 @@ class StepRecord:
     select_seconds: float = 0.0
     update_seconds: float = 0.0
     beliefs: tuple[tuple[str, str, float, bool], ...] | None = None
+    candidates: tuple[str, ...] | None = None  # the learner's candidates (with beliefs)
     set_accuracy: float = float("nan")  # exact owner-set match (docs/groups.md)
     jaccard: float = float("nan")  # mean Jaccard of owner sets (docs/groups.md)
 
@@ -124,7 +127,7 @@ def _make_answerer(scene: Scene, seed: int, user: UserModel, backend: Any | None
     lang = _language(backend)
     sim = SimulatedUser(
         scene,
-        np.random.default_rng([seed, 7]),
+        generator(seed, Stream.USER),
         typo_rate=user.typo_rate,
         wrong_answer_rate=user.wrong_answer_rate,
         unknown_rate=user.unknown_rate,
@@ -142,11 +145,40 @@ def _make_answerer(scene: Scene, seed: int, user: UserModel, backend: Any | None
     return speak
 
 
+def method_settings(method: str, settings: Settings | None) -> Settings:
+    """The settings a method runs with; a setting the method cannot use is refused.
+
+    ``ig-min`` and ``random`` are selectors themselves, so they refuse another ``selector``;
+    ``llm-only`` builds no learner, so it refuses every changed setting.
+
+    Raises
+    ------
+    ValueError
+        For an unknown method, or a setting that cannot act with it (one line naming both).
+    """
+    if method not in METHODS:
+        raise ValueError(f"--method: {method!r} is not one of {', '.join(METHODS)}")
+    settings = settings or Settings()
+    if method in _SELECTOR_OF:
+        if settings.selector != Settings().selector:
+            raise ValueError(
+                f"--method {method} is its own selector: --selector {settings.selector} "
+                "cannot act with it"
+            )
+        settings = replace(settings, selector=_SELECTOR_OF[method])
+    elif method == "llm-only" and settings.changed():
+        first = next(iter(settings.changed()))
+        raise ValueError(
+            f"--method llm-only builds no learner: {option_name(first)} cannot act with it"
+        )
+    return settings
+
+
 def run_trial(
     scene: Scene,
     method: str,
     seed: int,
-    config: LearnerConfig | None = None,
+    config: Settings | None = None,
     *,
     max_questions: int | None = None,
     priors: Mapping[str, float] | None = None,
@@ -177,11 +209,7 @@ def run_trial(
         Cap the questions at (1 + reask_budget) × the candidates after step 0 (re-asks of
         contradicted objects, and of "I don't know", come out of that budget).
     """
-    if method not in METHODS:
-        raise ValueError(f"unknown method {method!r} (expected one of {', '.join(METHODS)})")
-    config = config or LearnerConfig()
-    if method in _SELECTOR_OF:
-        config = replace(config, selector=_SELECTOR_OF[method])
+    config = method_settings(method, config)
     user = user or UserModel()
     if method == "llm-only":
         return _run_llm_only(scene, seed, max_questions, priors, user, backend)
@@ -194,8 +222,9 @@ def run_trial(
     def record(step: int, **extra: Any) -> None:
         own = learner.ownership()
         predicted = {o: b.owner for o, b in own.items()}
-        beliefs = None
+        beliefs = candidates = None
         if record_beliefs:
+            candidates = tuple(learner.candidates())
             beliefs = tuple(
                 (o, own[o].owner, round(own[o].confidence, 6), own[o].owner == truth[o])
                 for o in ids
@@ -208,6 +237,7 @@ def run_trial(
                 accuracy=owner_accuracy(truth, predicted),
                 asked=max(step, 0),
                 beliefs=beliefs,
+                candidates=candidates,
                 set_accuracy=set_accuracy(truth, predicted, scene),
                 jaccard=mean_jaccard(truth, predicted, scene),
                 **extra,
@@ -224,7 +254,7 @@ def run_trial(
         budget = int(np.ceil((1.0 + reask_budget) * len(learner.candidates())))
         cap = budget if cap is None else min(cap, budget)
     while cap is None or step < cap:
-        if confidence is not None and learner.confident(confidence):
+        if learner.stop_reason(confidence) is not None:
             break
         t0 = time.perf_counter()
         question = learner.ask()
@@ -286,7 +316,7 @@ def _run_llm_only(
     p_owned = priors if priors is not None else class_priors(scene, lang)
     owned = [o.id for o in scene.objects if p_owned.get(o.class_, 1.0) >= 0.5]
     record(0, 0)
-    order = np.random.default_rng([seed, 3]).permutation(len(owned))
+    order = generator(seed, Stream.LLM_ONLY_ORDER).permutation(len(owned))
     for step, j in enumerate(order, start=1):
         if max_questions is not None and step > max_questions:
             break
@@ -326,7 +356,7 @@ def simulate(
     method: str,
     trials: int,
     seed: int,
-    config: LearnerConfig | None = None,
+    config: Settings | None = None,
     *,
     max_questions: int | None = None,
     user: UserModel | None = None,

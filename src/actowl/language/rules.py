@@ -186,6 +186,11 @@ def _load_table(table: str | Path | Mapping[str, Any] | None) -> dict[str, Any]:
         raise ValueError(f"commonsense table {path}: cannot read ({exc})") from None
 
 
+def bundled_table() -> CommonsenseTable:
+    """The bundled commonsense table (classes, synonyms and class phrases)."""
+    return CommonsenseTable(_load_table(None))
+
+
 class CommonsenseTable:
     """P(owned) per class and environment, with synonym, plural and fuzzy name matching.
 
