@@ -307,3 +307,10 @@ def test_ask_does_not_stop_while_soft_shared_candidates_are_unsure(tmp_path):
         assert learner.stop_reason(0.9) is None
         assert not session.status().done
         assert session.question() is not None
+
+
+def test_the_settings_page_lists_every_setting_as_the_code_defines_it():
+    from actowl.engine.settings import settings_table
+
+    page = (Path(__file__).parents[1] / "docs" / "settings.md").read_text()
+    assert settings_table() in page

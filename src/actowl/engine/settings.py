@@ -202,22 +202,26 @@ class Settings:
              high=MAX_SWEEPS), 0
     )  # fmt: skip
     map_rule: str = _rule(
-        Rule("point estimate for ARI: joint (posterior mode among particles) | weight",
+        Rule("point estimate for ARI: joint (posterior mode among particles) or weight",
              choices=("joint", "weight")), "joint"
     )  # fmt: skip
     update: str = _rule(
-        Rule("UPDATE-MODEL: auto | rebuild | incremental",
+        Rule("UPDATE-MODEL after an answer (auto: rebuild up to 200 objects)",
              choices=("auto", "rebuild", "incremental")), "auto"
     )  # fmt: skip
     sharedness: str = _rule(
-        Rule("hard (the paper) | soft: P(owned) as a prior", choices=("hard", "soft")), "hard"
+        Rule(
+            "pre-classification: hard (the paper) or soft (P(owned) as a prior)",
+            choices=("hard", "soft"),
+        ),
+        "hard",
     )
     elimination: float | None = _rule(
         Rule("strength of the owner-elimination prior (default: off)", float, low=0.0,
              high=1e6, nullable=True)
     )  # fmt: skip
     reliability: str = _rule(
-        Rule("trust (the paper) | fixed | learn: how far answers are believed",
+        Rule("how far answers are believed (trust: the paper)",
              choices=("trust", "fixed", "learn")), "trust"
     )  # fmt: skip
     use_observations: bool = _rule(Rule("use who was seen using an object", bool, cli=False), True)
@@ -233,7 +237,7 @@ class Settings:
         Rule('questions an object waits after "I don\'t know"', int, low=0, high=10_000), 3
     )
     calibration: str = _rule(
-        Rule("none (the paper) | deviation: learn how often objects break the pattern",
+        Rule("read-out calibration (deviation: learn how often objects break the pattern)",
              choices=CALIBRATIONS), "none"
     )  # fmt: skip
     deviation_prior: tuple[float, float] = _rule(
@@ -410,3 +414,24 @@ def preset_of(settings: Settings) -> str | None:
         if s == settings:
             return name
     return None
+
+
+def settings_table() -> str:
+    """Every setting as a Markdown table (name, option, default, rule) — docs/settings.md."""
+    rows = ["| setting | option | default | what |", "|---|---|---|---|"]
+    defaults = Settings().to_json()
+    for f in fields(Settings):
+        rule: Rule = f.metadata["rule"]
+        flag = f"`{option_name(f.name)}`" if rule.cli else "(library only)"
+        allowed = rule.allowed()
+        what = rule.help + (f" — one of {', '.join(allowed)}" if allowed else "")
+        if rule.low is not None or rule.high is not None:
+            low = "" if rule.low is None else f"{'>' if rule.open_low else '≥'} {rule.low:g}"
+            high = "" if rule.high is None else f"≤ {rule.high:g}"
+            what += f" ({', '.join(b for b in (low, high) if b)})"
+        default = defaults[f.name]
+        shown = "none" if default is None else f"`{default}`"
+        if f.name == "hyper":
+            shown = "METHOD.md's"
+        rows.append(f"| `{f.name}` | {flag} | {shown} | {what} |")
+    return "\n".join(rows)
