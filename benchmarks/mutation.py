@@ -54,6 +54,7 @@ FIRST = {
     "policies/selection.py": ("tests/test_selection.py",),
     "policies/calibration.py": ("tests/test_calibration.py",),
     "engine/learner.py": ("tests/test_paper_guards.py", "tests/test_learner.py"),
+    "engine/settings.py": ("tests/test_paper_guards.py",),
 }
 GUARD = """
 import os
