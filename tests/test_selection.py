@@ -240,15 +240,118 @@ def test_lookahead_gain_is_at_most_the_entropy_there_is(problem):
     assert np.all(gain <= h_now + 1e-9)
 
 
-def test_lookahead_selector_needs_utilities(problem):
-    spec, obs, state = problem
-    pred = answer_predictive(spec, state, obs, np.array([2, 4]))
-    with pytest.raises(ValueError, match="lookahead"):
-        select(np.random.default_rng(0), "lookahead", pred, state.weights())
-    s = select(
-        np.random.default_rng(0), "lookahead", pred, state.weights(), utilities=np.array([0.1, 0.3])
+def test_lookahead_selector_reads_the_model_only_when_it_needs_it(problem):
+    from dataclasses import replace
+
+    from actowl.core.predictive import word_probabilities
+    from actowl.policies.selection import (
+        LookaheadModel,
+        SelectionContext,
+        choose,
+        get_selector,
+        lookahead_gain,
     )
-    assert s.index == 1
+
+    spec, obs, state = problem
+    spec = replace(spec, elimination=3.0)
+    cand = np.array([2, 4, 5, 6])
+    pred = answer_predictive(spec, state, obs, cand)
+    built = []
+
+    def model():
+        built.append(1)
+        return LookaheadModel(
+            q_all=concept_posterior(spec, state, obs, np.arange(7), with_answer=True),
+            counts=state.n_lw,
+            concepts=state.C[:, cand],
+            word_probs=lambda c: word_probabilities(spec, c),
+            local=False,
+        )
+
+    ctx = SelectionContext(cand, pred, state.weights(), 10, model)
+    for name in ("paper-ig", "exact-ig", "ig-min", "random", "hybrid"):
+        choose(np.random.default_rng(0), name, ctx)
+    assert built == []  # the IG selectors never pay for the look-ahead's inputs
+    index, utilities = get_selector("lookahead").query(
+        np.random.default_rng(0), ctx, return_utilities=True
+    )
+    m = model()
+    expected = lookahead_gain(
+        state.weights(), pred, m.q_all, m.counts, m.concepts, cand, m.word_probs
+    )
+    np.testing.assert_array_equal(utilities, expected)
+    assert index == int(np.argmax(expected))
+    assert get_selector("expected-accuracy").query(np.random.default_rng(0), ctx) >= 0
+    assert built == [1, 1]  # once for the context (cached), once above
+    bare = SelectionContext(cand, pred, state.weights())
+    with pytest.raises(ValueError, match="no look-ahead model"):
+        choose(np.random.default_rng(0), "lookahead", bare)
+
+
+def test_lookahead_in_object_blocks_equals_one_block(problem):
+    from dataclasses import replace
+
+    from actowl.core.predictive import word_probabilities
+    from actowl.policies.selection import lookahead_gain
+
+    spec, obs, state = problem
+    spec = replace(spec, elimination=3.0)
+    cand = np.array([2, 4, 5, 6])
+    args = (
+        state.weights(),
+        answer_predictive(spec, state, obs, cand),
+        concept_posterior(spec, state, obs, np.arange(7), with_answer=True),
+        state.n_lw,
+        state.C[:, cand],
+        cand,
+        lambda c: word_probabilities(spec, c),
+    )
+    for criterion in ("entropy", "accuracy"):
+        whole = lookahead_gain(*args, criterion=criterion)
+        for block, chunk in ((1, 1), (3, 2), (2, 4)):
+            np.testing.assert_allclose(
+                lookahead_gain(*args, criterion=criterion, object_block=block, chunk=chunk),
+                whole,
+                rtol=1e-12,
+                atol=1e-12,
+            )
+
+
+def test_tie_count_matches_rand_argmax_for_maxima_and_minima():
+    from actowl.policies.selection import tie_count
+
+    values = np.array([0.0, 1.0, 1.0 - 5e-10, 0.5, 1.0, 5e-10])
+    index, tied = rand_argmax(np.random.default_rng(0), values)
+    assert tie_count(values, index) == tied == 3
+    index, tied = rand_argmax(np.random.default_rng(0), -values)
+    assert tie_count(values, index) == tied == 2
+    assert tie_count(values, 3) == 1
+    assert tie_count(np.full(4, 0.25), 2) == 4
+
+
+def test_paper_ig_draws_follow_the_predictive(problem):
+    """The pseudo-answers of the estimator are distributed as p_r (plain-loop inverse cdf)."""
+    from actowl.policies.selection import paper_ig
+
+    spec, obs, state = problem
+    pred = answer_predictive(spec, state, obs, np.array([2, 4, 5, 6]))
+    w = state.weights()
+    R, A, W = pred.shape
+    J = 7
+    u = np.random.default_rng(3).random((R, A, J))
+    expected = np.zeros(A)
+    for a in range(A):
+        mix = [sum(w[r] * pred[r, a, k] for r in range(R)) for k in range(W)]
+        for r in range(R):
+            cdf = np.cumsum(pred[r, a])
+            total = 0.0
+            for j in range(J):
+                x = u[r, a, j] * cdf[-1]
+                k = min(sum(1 for v in cdf if v < x), W - 1)
+                total += np.log(pred[r, a, k]) - np.log(mix[k])
+            expected[a] += w[r] * total / J
+    got = paper_ig(np.random.default_rng(3), pred, w, J)
+    np.testing.assert_allclose(got, expected, rtol=1e-10, atol=1e-12)
 
 
 def test_concept_posterior_with_observed_use_matches_loop(problem):

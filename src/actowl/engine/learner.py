@@ -27,7 +27,7 @@ from actowl.policies.calibration import (
     check_prior,
     deviation_rate,
 )
-from actowl.policies.selection import LOOKAHEADS, SELECTORS, select
+from actowl.policies.selection import LookaheadModel, get_selector
 from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
 REBUILD_MAX_OBJECTS = 200
@@ -138,10 +138,7 @@ class LearnerConfig:
     hyper: Hyperparameters = field(default_factory=Hyperparameters)
 
     def __post_init__(self) -> None:
-        if self.selector not in SELECTORS:
-            raise ValueError(
-                f"unknown selector {self.selector!r} (expected one of {', '.join(SELECTORS)})"
-            )
+        get_selector(self.selector)  # a one-line error for an unknown name or a broken plugin
         if self.particles < 1:
             raise ValueError("particles must be at least 1")
         if self.pseudo_answers < 1:
@@ -624,25 +621,26 @@ class Learner:
         return dict(zip(ids, exact_ig(pred, self.state.weights()).tolist(), strict=True))
 
     def ask(self, selector: str | None = None) -> Question | None:
-        """The next question, or None when no candidate is left."""
+        """The next question, or None when no candidate is left.
+
+        ``selector`` overrides ``config.selector`` for this question: any name
+        :func:`actowl.policies.selection.available_selectors` lists.
+        """
+        from actowl.policies.selection import SelectionContext, choose
+
         ids = self.candidates()
         if not ids:
             return None
-        sel = selector or self.config.selector
         idx = np.array([self._index_of(o) for o in ids], dtype=int)
         rng = np.random.default_rng([self.seed, 1, self._n_questions, len(self._answers)])
-        pred = answer_predictive(self.spec, self.state, self._obs, idx)
-        utilities = None
-        if sel in LOOKAHEADS:
-            utilities = self._lookahead(idx, pred, LOOKAHEADS[sel])
-        choice = select(
-            rng,
-            sel,
-            pred,
-            self.state.weights(),
+        context = SelectionContext(
+            candidates=idx,
+            pred=answer_predictive(self.spec, self.state, self._obs, idx),
+            weights=self.state.weights(),
             n_samples=self.config.pseudo_answers,
-            utilities=utilities,
+            model=lambda: self._lookahead(idx),
         )
+        choice = choose(rng, selector or self.config.selector, context)
         by_id = dict(zip(ids, (float(u) for u in choice.utilities), strict=True))
         chosen = ids[choice.index]
         avoid = tuple(dict.fromkeys(w for _, w in self._history.get(self._index[chosen], []) if w))
@@ -652,24 +650,20 @@ class Learner:
         n = self._index.get(object_id)
         return self.scene.index_of(object_id) if n is None else n
 
-    def _lookahead(self, idx: np.ndarray, pred: np.ndarray, criterion: str) -> np.ndarray:
+    def _lookahead(self, idx: np.ndarray) -> LookaheadModel:
+        """What the look-ahead selectors read beyond the answer predictive (built on demand)."""
         from actowl.core.predictive import concept_posterior, word_probabilities
-        from actowl.policies.selection import lookahead_gain
 
         s = self.state
-        q_all = concept_posterior(
-            self.spec, s, self._obs, np.arange(len(self._ids)), with_answer=True
-        )
-        return lookahead_gain(
-            s.weights(),
-            pred,
-            q_all,
-            s.n_lw,
-            s.C[:, idx],
-            idx,
-            lambda counts: word_probabilities(self.spec, counts),
-            criterion=criterion,
-            local=self.spec.elimination <= 0.0,
+        spec = self.spec
+        return LookaheadModel(
+            q_all=concept_posterior(
+                spec, s, self._obs, np.arange(len(self._ids)), with_answer=True
+            ),
+            counts=s.n_lw,
+            concepts=s.C[:, idx],
+            word_probs=lambda counts: word_probabilities(spec, counts),
+            local=spec.elimination <= 0.0,
         )
 
     def tell(

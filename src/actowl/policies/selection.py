@@ -1,7 +1,23 @@
-"""Choosing the next question: the paper's IG, exact IG, IG-min, random, look-ahead, hybrid.
+"""Choosing the next question: selectors, the context they read, and their registry.
 
-A selector maps the particles' answer predictives to one utility per candidate and picks
-one; ties are broken with the seeded generator, never by position (docs/method.md).
+A selector maps what the particles predict about every candidate's answer to one utility
+per candidate and picks one; ties are broken with the seeded generator, never by position
+(docs/method.md). Selectors follow one small protocol (:class:`Selector`)::
+
+    index = selector.query(rng, context)
+    index, utilities = selector.query(rng, context, return_utilities=True)
+
+where ``context`` is a :class:`SelectionContext`. The built-ins are ``paper-ig`` (the
+paper's estimator), ``exact-ig``, ``ig-min``, ``random``, ``lookahead``,
+``expected-accuracy`` and ``hybrid``. More come from :func:`register_selector` or from an
+installed package that declares an entry point in the group ``actowl.selectors``::
+
+    [project.entry-points."actowl.selectors"]
+    my-selector = "my_package.selectors:MySelector"
+
+(an object with a ``query`` method, or a class whose no-argument instance is one). Entry
+points are read the first time a name is not a built-in or the list of names is asked for,
+and a plugin is imported only when it is used.
 
 Information gain is a mutual information between the particle identity Z and the answer W_a,
 in nats:
@@ -16,10 +32,14 @@ information that does not grow with J and converges to the exact value.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
+from importlib import metadata
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
+#: The built-in selectors, in the order :func:`available_selectors` lists them.
 SELECTORS = (
     "paper-ig",
     "exact-ig",
@@ -31,8 +51,14 @@ SELECTORS = (
 )
 #: The look-ahead selectors and the criterion of :func:`lookahead_gain` each uses.
 LOOKAHEADS = {"lookahead": "entropy", "expected-accuracy": "accuracy"}
+#: The entry-point group through which installed packages add selectors.
+ENTRY_POINT_GROUP = "actowl.selectors"
 TIE_TOLERANCE = 1e-9
 _TINY = 1e-300
+
+
+class SelectorError(ValueError):
+    """An unknown selector name, a name taken twice, or a selector plugin that fails."""
 
 
 @dataclass(frozen=True)
@@ -47,7 +73,7 @@ class Selection:
         Every candidate's utility (IG in nats for the IG selectors; the selection probability
         for random).
     tied : int
-        How many candidates shared the best utility (1 = no tie).
+        How many candidates shared the chosen utility (1 = no tie): :func:`tie_count`.
     """
 
     index: int
@@ -55,8 +81,100 @@ class Selection:
     tied: int
 
 
+@dataclass(frozen=True)
+class LookaheadModel:
+    """What the look-ahead needs beyond the answer predictive (see :func:`lookahead_gain`).
+
+    Attributes
+    ----------
+    q_all : (R, N, L)
+        p(C_m = l | ...) for every object (the read-out's conditional).
+    counts : (R, L, W)
+        Answer counts per concept in every particle.
+    concepts : (R, A) of int
+        The concept of each candidate in each particle.
+    word_probs : callable
+        counts of shape (..., L, W) → p(u | l) of the same shape (the read-out's table).
+    local : bool
+        True when ``word_probs`` computes each row from that row's counts alone.
+    """
+
+    q_all: np.ndarray
+    counts: np.ndarray
+    concepts: np.ndarray
+    word_probs: Callable[[np.ndarray], np.ndarray]
+    local: bool
+
+
+@dataclass(frozen=True)
+class SelectionContext:
+    """Everything a selector may read about the candidates.
+
+    Attributes
+    ----------
+    candidates : (A,) of int
+        The candidates' object indices (0..N-1).
+    pred : (R, A, W)
+        The answer predictive p_r(w_a = w) of every particle and candidate.
+    weights : (R,)
+        Normalised particle weights ω_r.
+    n_samples : int
+        J, the pseudo-answers per particle and candidate of the paper's estimator.
+    model : callable, optional
+        Builds the :class:`LookaheadModel`; called once, the first time
+        :attr:`lookahead` is read, so that selectors that do not need it never pay for it.
+    """
+
+    candidates: np.ndarray
+    pred: np.ndarray
+    weights: np.ndarray
+    n_samples: int = 10
+    model: Callable[[], LookaheadModel] | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.pred.ndim != 3:
+            raise ValueError(f"pred must have shape (R, A, W), not {self.pred.shape}")
+        R, A, _ = self.pred.shape
+        if A == 0:
+            raise ValueError("no candidates to choose from")
+        if np.shape(self.candidates) != (A,):
+            raise ValueError(f"{A} candidates in pred but {np.size(self.candidates)} indices")
+        if np.shape(self.weights) != (R,):
+            raise ValueError(f"{R} particles in pred but {np.size(self.weights)} weights")
+        if self.n_samples < 1:
+            raise ValueError("the number of pseudo-answers J must be at least 1")
+
+    @property
+    def n_candidates(self) -> int:
+        return int(self.pred.shape[1])
+
+    @cached_property
+    def lookahead(self) -> LookaheadModel:
+        """The look-ahead's inputs, built on first use."""
+        if self.model is None:
+            raise ValueError("this selection context has no look-ahead model (model=None)")
+        return self.model()
+
+
+@runtime_checkable
+class Selector(Protocol):
+    """A question selector (the scikit-activeml query convention)."""
+
+    def query(
+        self, rng: np.random.Generator, context: SelectionContext, return_utilities: bool = False
+    ) -> Any:
+        """The chosen candidate's position in ``context.candidates``, and with
+        ``return_utilities`` a pair (position, every candidate's utility of shape (A,)).
+        Ties must be broken with ``rng``."""
+        ...
+
+
 def exact_ig(pred: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Exact IG by enumerating the answer words.
+
+    IG_a = Σ_r ω_r Σ_w p_r(w) log [p_r(w) / p̄(w)] with p̄ = Σ_r ω_r p_r: the paper's
+    IG(Z; W_a | W_{n_0}) with the expectation over the answer taken exactly instead of by
+    pseudo-answers.
 
     Parameters
     ----------
@@ -75,32 +193,43 @@ def exact_ig(pred: np.ndarray, weights: np.ndarray) -> np.ndarray:
     return np.maximum(ig, 0.0)
 
 
-def hybrid_utility(pred: np.ndarray, weights: np.ndarray) -> np.ndarray:
+def hybrid_utility(pred: np.ndarray, weights: np.ndarray, ig_weight: float = 1.0) -> np.ndarray:
     """Exact IG plus the probability that the current guess about the object is wrong.
 
-    IG_a is what the answer teaches about the particles — which clustering, which weights —
-    and is ≈ 0 for an object whose concept has no answer yet, since every particle predicts
-    it equally uniformly. 1 − max_w p̄(w_a = w) is the expected number of owners the answer
-    corrects on the object itself, largest exactly there. One nat counts as one object (the
-    saving is flat between weights 0.5 and 2: docs/improvements.md).
+    U_a = ig_weight · IG_a + 1 − max_w p̄(w_a = w). IG_a is what the answer teaches about the
+    particles — which clustering, which weights — and is ≈ 0 for an object whose concept has
+    no answer yet, since every particle predicts it equally uniformly. 1 − max_w p̄(w_a = w)
+    is the expected number of owners the answer corrects on the object itself, largest
+    exactly there. One nat counts as one object (``ig_weight`` = 1: the saving is flat
+    between weights 0.5 and 2, docs/improvements.md).
 
     Parameters
     ----------
     pred : array of shape (R, A, W)
     weights : array of shape (R,)
+    ig_weight : float
+        Objects one nat of IG is worth.
 
     Returns
     -------
     array of shape (A,)
     """
     mix = np.einsum("r,raw->aw", weights, pred)
-    return exact_ig(pred, weights) + (1.0 - mix.max(axis=1))
+    ig = exact_ig(pred, weights)
+    if ig_weight != 1.0:
+        ig = ig_weight * ig
+    return ig + (1.0 - mix.max(axis=1))
 
 
 def paper_ig(
     rng: np.random.Generator, pred: np.ndarray, weights: np.ndarray, n_samples: int
 ) -> np.ndarray:
     """The paper's IG estimator with J pseudo-answers per particle and candidate, divided by J.
+
+    IG_a ≈ Σ_r ω_r (1/J) Σ_j log [p_r(W_a^{rj}) / Σ_r' ω_r' p_r'(W_a^{rj})] with
+    W_a^{rj} ~ p_r(w_a) — the paper's approximation of IG(Z; W_a | W_{n_0}) (its sum over j
+    has no 1/J). The pseudo-answers are drawn by inverting each p_r's cumulative sum with one
+    uniform number per (r, a, j).
 
     Parameters
     ----------
@@ -120,10 +249,13 @@ def paper_ig(
     mix = np.einsum("r,raw->aw", weights, pred)
     cdf = np.cumsum(pred, axis=2)
     u = rng.random((R, A, n_samples)) * cdf[:, :, -1:]
-    draws = np.minimum((cdf[:, :, None, :] < u[..., None]).sum(axis=3), W - 1)  # (R, A, J)
-    p_r = np.take_along_axis(pred, draws, axis=2)
-    p_bar = np.take_along_axis(np.broadcast_to(mix, (R, A, W)), draws, axis=2)
-    terms = np.log(np.maximum(p_r, _TINY)) - np.log(np.maximum(p_bar, _TINY))
+    draws = np.zeros((R, A, n_samples), dtype=np.intp)  # how many cdf values lie below u
+    for w in range(W):
+        draws += cdf[:, :, w : w + 1] < u
+    np.minimum(draws, W - 1, out=draws)
+    log_p = np.take_along_axis(np.log(np.maximum(pred, _TINY)), draws, axis=2)
+    log_mix = np.broadcast_to(np.log(np.maximum(mix, _TINY)), (R, A, W))
+    terms = log_p - np.take_along_axis(log_mix, draws, axis=2)
     return np.einsum("r,ra->a", weights, terms.mean(axis=2))
 
 
@@ -142,6 +274,277 @@ def rand_argmax(
     return int(best[rng.integers(best.size)]) if best.size > 1 else int(best[0]), int(best.size)
 
 
+def tie_count(utilities: np.ndarray, index: int, tol: float = TIE_TOLERANCE) -> int:
+    """How many candidates share the chosen candidate's utility (within ``tol``).
+
+    For a chosen maximum this is the count :func:`rand_argmax` reports, for a chosen minimum
+    the same count of minima; otherwise the candidates within ``tol`` of the chosen one.
+    """
+    best = utilities[index]
+    if best >= utilities.max():
+        return int(np.count_nonzero(utilities >= best - tol))
+    if best <= utilities.min():
+        return int(np.count_nonzero(utilities <= best + tol))
+    return int(np.count_nonzero(np.abs(utilities - best) <= tol))
+
+
+class UtilitySelector:
+    """A selector that scores every candidate and takes the best (ties: seeded).
+
+    Subclasses implement :meth:`utilities`; ``maximise = False`` takes the lowest instead.
+    """
+
+    maximise = True
+
+    def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
+        raise NotImplementedError
+
+    def query(
+        self, rng: np.random.Generator, context: SelectionContext, return_utilities: bool = False
+    ) -> int | tuple[int, np.ndarray]:
+        utilities = self.utilities(rng, context)
+        index, _ = rand_argmax(rng, utilities if self.maximise else -utilities)
+        return (index, utilities) if return_utilities else index
+
+
+class PaperIG(UtilitySelector):
+    """``paper-ig``: a* = argmax_a IG_a with the paper's J-sample estimator (:func:`paper_ig`)."""
+
+    def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
+        return paper_ig(rng, context.pred, context.weights, context.n_samples)
+
+
+class ExactIG(UtilitySelector):
+    """``exact-ig``: a* = argmax_a IG_a, the IG enumerated over the answers (:func:`exact_ig`)."""
+
+    def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
+        return exact_ig(context.pred, context.weights)
+
+
+class IGMin(ExactIG):
+    """``ig-min`` (the paper's baseline): the candidate with the lowest exact IG."""
+
+    maximise = False
+
+
+class RandomSelector:
+    """``random`` (the paper's baseline): uniform over the candidates; utility 1/A each."""
+
+    def query(
+        self, rng: np.random.Generator, context: SelectionContext, return_utilities: bool = False
+    ) -> int | tuple[int, np.ndarray]:
+        A = context.n_candidates
+        index = int(rng.integers(A))
+        return (index, np.full(A, 1.0 / A)) if return_utilities else index
+
+
+class Hybrid(UtilitySelector):
+    """``hybrid``: exact IG plus the chance the current guess is wrong (:func:`hybrid_utility`).
+
+    Parameters
+    ----------
+    ig_weight : float
+        Objects one nat of IG is worth (1 for the built-in).
+    """
+
+    def __init__(self, ig_weight: float = 1.0):
+        self.ig_weight = float(ig_weight)
+
+    def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
+        return hybrid_utility(context.pred, context.weights, self.ig_weight)
+
+
+class Lookahead(UtilitySelector):
+    """``lookahead`` / ``expected-accuracy``: the expected improvement of every owner marginal
+    after the answer (:func:`lookahead_gain`); reads ``context.lookahead``.
+
+    Parameters
+    ----------
+    criterion : {"entropy", "accuracy"}
+    """
+
+    def __init__(self, criterion: str = "entropy"):
+        if criterion not in ("entropy", "accuracy"):
+            raise ValueError(
+                f"unknown look-ahead criterion {criterion!r} (expected entropy or accuracy)"
+            )
+        self.criterion = criterion
+
+    def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
+        m = context.lookahead
+        return lookahead_gain(
+            context.weights,
+            context.pred,
+            m.q_all,
+            m.counts,
+            m.concepts,
+            np.asarray(context.candidates),
+            m.word_probs,
+            criterion=self.criterion,
+            local=m.local,
+        )
+
+
+# -- the registry ----------------------------------------------------------------------------
+_BUILTINS: dict[str, Selector] = {
+    "paper-ig": PaperIG(),
+    "exact-ig": ExactIG(),
+    "ig-min": IGMin(),
+    "random": RandomSelector(),
+    "lookahead": Lookahead("entropy"),
+    "expected-accuracy": Lookahead("accuracy"),
+    "hybrid": Hybrid(),
+}
+_registered: dict[str, Selector] = {}  # register_selector and loaded plugins
+_entry_points: dict[str, metadata.EntryPoint] | None = None  # discovered, not yet loaded
+
+
+def _plugin_label(ep: metadata.EntryPoint) -> str:
+    dist = getattr(ep, "dist", None)
+    return f"{ep.value} from {dist.name}" if dist is not None else ep.value
+
+
+def _discovered() -> dict[str, metadata.EntryPoint]:
+    """The entry points of group ``actowl.selectors``, read once (nothing is imported)."""
+    global _entry_points
+    if _entry_points is None:
+        found: dict[str, metadata.EntryPoint] = {}
+        for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
+            if ep.name in _BUILTINS:
+                raise SelectorError(
+                    f"selector plugin {ep.name!r} ({_plugin_label(ep)}) takes the name of a "
+                    "built-in selector"
+                )
+            if ep.name in found and found[ep.name].value != ep.value:
+                raise SelectorError(
+                    f"selector plugin {ep.name!r} is declared twice ({_plugin_label(found[ep.name])}"
+                    f" and {_plugin_label(ep)})"
+                )
+            found[ep.name] = ep
+        _entry_points = found
+    return _entry_points
+
+
+def _as_selector(name: str, obj: Any) -> Selector:
+    if isinstance(obj, type):
+        obj = obj()
+    if not callable(getattr(obj, "query", None)):
+        raise SelectorError(
+            f"selector {name!r} has no query(rng, context, return_utilities=False) method"
+        )
+    return obj
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return f"{type(exc).__name__}: {text.splitlines()[0]}" if text else type(exc).__name__
+
+
+class _Plugin:
+    """A selector from an entry point: its failures become one-line :class:`SelectorError`."""
+
+    def __init__(self, name: str, selector: Selector):
+        self.name = name
+        self.selector = selector
+
+    def query(
+        self, rng: np.random.Generator, context: SelectionContext, return_utilities: bool = False
+    ) -> Any:
+        try:
+            return self.selector.query(rng, context, return_utilities=return_utilities)
+        except Exception as exc:
+            raise SelectorError(
+                f"selector plugin {self.name!r} failed: {_first_line(exc)}"
+            ) from None
+
+
+def register_selector(name: str, selector: Any) -> None:
+    """Make ``selector`` available as ``name`` (for ``LearnerConfig(selector=name)``).
+
+    Parameters
+    ----------
+    name : str
+        A new name: a built-in's, an installed plugin's or an earlier registration's is refused.
+    selector : object with ``query(rng, context, return_utilities=False)``, or a class whose
+        no-argument instance is one.
+
+    Raises
+    ------
+    SelectorError
+    """
+    if not isinstance(name, str) or not name or name != name.strip() or " " in name:
+        raise SelectorError(f"a selector name must be a non-empty word, not {name!r}")
+    if name in _BUILTINS or name in _registered or name in _discovered():
+        raise SelectorError(f"selector {name!r} is already registered")
+    _registered[name] = _as_selector(name, selector)
+
+
+def available_selectors() -> tuple[str, ...]:
+    """Every selector name: the built-ins, then registered ones, then installed plugins."""
+    names = [*_BUILTINS, *_registered]
+    return tuple(names + sorted(n for n in _discovered() if n not in _registered))
+
+
+def get_selector(name: str) -> Selector:
+    """The selector called ``name``, importing its plugin on first use.
+
+    Raises
+    ------
+    SelectorError
+        For an unknown name (the message lists the available ones) or a plugin that cannot
+        be loaded (the message names it).
+    """
+    found = _BUILTINS.get(name) or _registered.get(name)
+    if found is not None:
+        return found
+    ep = _discovered().get(name)
+    if ep is None:
+        raise SelectorError(
+            f"unknown selector {name!r} (expected one of {', '.join(available_selectors())})"
+        )
+    try:
+        obj = _as_selector(name, ep.load())
+    except Exception as exc:
+        raise SelectorError(
+            f"selector plugin {name!r} ({_plugin_label(ep)}) failed to load: {_first_line(exc)}"
+        ) from None
+    plugin = _Plugin(name, obj)
+    _registered[name] = plugin
+    return plugin
+
+
+def _checked(name: str, result: Any, n_candidates: int) -> tuple[int, np.ndarray]:
+    """The (index, utilities) a non-built-in selector returned, or a one-line error."""
+    try:
+        index, utilities = result
+        utilities = np.asarray(utilities, dtype=float)
+    except (TypeError, ValueError):
+        raise SelectorError(
+            f"selector {name!r} must return (index, utilities) when asked for its utilities"
+        ) from None
+    if not isinstance(index, int | np.integer) or not 0 <= int(index) < n_candidates:
+        raise SelectorError(
+            f"selector {name!r} chose {index!r}, not a candidate position 0..{n_candidates - 1}"
+        )
+    if utilities.shape != (n_candidates,) or np.isnan(utilities).any():
+        raise SelectorError(
+            f"selector {name!r} returned utilities of shape {utilities.shape} "
+            f"(expected ({n_candidates},), no NaN)"
+        )
+    return int(index), utilities
+
+
+def choose(rng: np.random.Generator, name: str, context: SelectionContext) -> Selection:
+    """Apply the selector called ``name``: the chosen candidate, every utility, the tie count."""
+    selector = get_selector(name)
+    result = selector.query(rng, context, return_utilities=True)
+    if name in _BUILTINS:
+        index, utilities = result
+    else:
+        index, utilities = _checked(name, result, context.n_candidates)
+    return Selection(int(index), utilities, tie_count(utilities, int(index)))
+
+
 def select(
     rng: np.random.Generator,
     selector: str,
@@ -149,44 +552,11 @@ def select(
     weights: np.ndarray,
     *,
     n_samples: int = 10,
-    utilities: np.ndarray | None = None,
 ) -> Selection:
-    """Apply a selector to the answer predictives of the candidates.
-
-    Parameters
-    ----------
-    rng : numpy.random.Generator
-    selector : one of SELECTORS
-    pred : array of shape (R, A, W)
-    weights : array of shape (R,)
-    n_samples : int
-        J for ``paper-ig``.
-    utilities : array of shape (A,), optional
-        Precomputed utilities (``lookahead`` needs the whole model: see
-        :func:`lookahead_gain`); the best is chosen with the seeded tie-break.
-    """
-    A = pred.shape[1]
-    if A == 0:
-        raise ValueError("no candidates to choose from")
-    if selector == "random":
-        utilities = np.full(A, 1.0 / A)
-        return Selection(int(rng.integers(A)), utilities, A)
-    if selector in LOOKAHEADS:
-        if utilities is None:
-            raise ValueError(f"the {selector} selector needs its utilities (see lookahead_gain)")
-    elif selector == "paper-ig":
-        utilities = paper_ig(rng, pred, weights, n_samples)
-    elif selector in ("exact-ig", "ig-min"):
-        utilities = exact_ig(pred, weights)
-    elif selector == "hybrid":
-        utilities = hybrid_utility(pred, weights)
-    else:
-        raise ValueError(f"unknown selector {selector!r} (expected one of {', '.join(SELECTORS)})")
-    if selector == "ig-min":
-        index, tied = rand_argmax(rng, -utilities)
-    else:
-        index, tied = rand_argmax(rng, utilities)
-    return Selection(index, utilities, tied)
+    """:func:`choose` on bare arrays (candidates 0..A-1, no look-ahead model)."""
+    return choose(
+        rng, selector, SelectionContext(np.arange(pred.shape[1]), pred, weights, n_samples)
+    )
 
 
 def _entropy(p: np.ndarray, axis: int = -1) -> np.ndarray:
@@ -205,6 +575,7 @@ def lookahead_gain(
     criterion: str = "entropy",
     local: bool = False,
     chunk: int | None = None,
+    object_block: int | None = None,
 ) -> np.ndarray:
     """Expected improvement of every object's owner marginal after each candidate's answer.
 
@@ -220,6 +591,10 @@ def lookahead_gain(
     Σ_m H(P_m) − Σ_w p̄(w) Σ_m H(P'_m(· | a, w)) in nats; with ``"accuracy"`` it is the
     expected increase of Σ_m max_u P_m(u), the expected number of objects whose most probable
     owner is right.
+
+    p'_{r,a,w} depends on a only through its concept c = C_a^r, so without ``local`` the
+    table is computed once per (r, c, w) and so is Y[r, c, w] = Σ_l q[r, ·, l] p'(· | l);
+    P' is then Σ_r ω'_r Y[r, C_a^r, w], one matrix product per answer word.
 
     Parameters
     ----------
@@ -240,9 +615,12 @@ def lookahead_gain(
     criterion : {"entropy", "accuracy"}
     local : bool
         True when ``word_probs`` computes each concept's row from that row's counts alone
-        (no elimination prior): only the row of a's concept changes, which is much cheaper.
+        (no elimination prior): only the row of a's concept changes, which is cheaper.
     chunk : int, optional
         Candidates per vectorised block (default: as many as fit in about 16 M numbers).
+    object_block : int, optional
+        Without ``local``: objects m per block of Y (default: as many as fit in about 16 M
+        numbers); the score is a sum over objects, so blocks add up.
 
     Returns
     -------
@@ -253,9 +631,7 @@ def lookahead_gain(
             f"unknown look-ahead criterion {criterion!r} (expected entropy or accuracy)"
         )
     R, A, W = pred.shape
-    N, L = q_all.shape[1], q_all.shape[2]
-    if chunk is None:
-        chunk = max(1, int(16_000_000 // max(1, R * W * max(N * W, L * W * 2))))
+    N = q_all.shape[1]
 
     def score(P: np.ndarray) -> np.ndarray:
         if criterion == "entropy":
@@ -265,33 +641,87 @@ def lookahead_gain(
     pw = word_probs(counts)  # (R, L, W)
     base = np.einsum("rml,rlu->rmu", q_all, pw)  # (R, N, W)
     now = score(np.einsum("r,rmu->mu", weights, base))
+    if not local:
+        mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
+        w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
+        return _lookahead_by_concept(
+            w_new, mix, q_all, counts, c_cand, cand_index, word_probs, score, float(now), chunk,
+            object_block,
+        )  # fmt: skip
+    eye = np.eye(W)
+    if chunk is None:
+        chunk = max(1, int(16_000_000 // max(1, R * W * N * W)))
     out = np.empty(A)
     rows = np.arange(R)[:, None]
-    eye = np.eye(W)
     for start in range(0, A, chunk):
         sl = slice(start, min(A, start + chunk))
         c = c_cand[:, sl]  # (R, a)
         a_n = c.shape[1]
         mix = np.einsum("r,raw->aw", weights, pred[:, sl])  # (a, W)
-        w_new = weights[:, None, None] * pred[:, sl] / np.maximum(mix, _TINY)[None]  # (R, a, W)
+        wn = weights[:, None, None] * pred[:, sl] / np.maximum(mix, _TINY)[None]  # (R, a, W)
         # Σ_r ω'_r base_r as one matrix product (BLAS): (aW, NU)
-        after = (w_new.reshape(R, a_n * W).T @ base.reshape(R, N * W)).reshape(a_n, W, N, W)
-        if local:
-            # only the row of a's concept changes: (R, a, W, U)
-            row = counts[rows, c][:, :, None, None, :]  # (R, a, 1, 1, U)
-            delta = (word_probs(row + eye[:, None, :]) - word_probs(row))[:, :, :, 0, :]
-            g = q_all[rows[:, :, None], np.arange(N)[None, None, :], c[:, :, None]]  # (R, a, N)
-            wd = (w_new[..., None] * delta).transpose(1, 0, 2, 3).reshape(a_n, R, W * W)
-            after += (g.transpose(1, 2, 0) @ wd).reshape(a_n, N, W, W).transpose(0, 2, 1, 3)
-        else:
-            # every row may change (a claimed word, with elimination): (R, a, W, L, U)
-            new = np.broadcast_to(counts[:, None, None], (R, a_n, W, L, W)).copy()
-            new[rows, np.arange(a_n)[None, :], :, c, :] += eye
-            delta = word_probs(new) - pw[:, None, None]
-            wd = (w_new[..., None, None] * delta).transpose(0, 3, 1, 2, 4)  # (R, L, a, W, U)
-            term2 = q_all.transpose(1, 0, 2).reshape(N, R * L) @ wd.reshape(R * L, -1)
-            after += term2.reshape(N, a_n, W, W).transpose(1, 2, 0, 3)
+        after = (wn.reshape(R, a_n * W).T @ base.reshape(R, N * W)).reshape(a_n, W, N, W)
+        # only the row of a's concept changes: (R, a, W, U)
+        row = counts[rows, c][:, :, None, None, :]  # (R, a, 1, 1, U)
+        delta = (word_probs(row + eye[:, None, :]) - word_probs(row))[:, :, :, 0, :]
+        g = q_all[rows[:, :, None], np.arange(N)[None, None, :], c[:, :, None]]  # (R, a, N)
+        wd = (wn[..., None] * delta).transpose(1, 0, 2, 3).reshape(a_n, R, W * W)
+        after += (g.transpose(1, 2, 0) @ wd).reshape(a_n, N, W, W).transpose(0, 2, 1, 3)
         own = cand_index[sl]
         after[np.arange(a_n), :, own] = eye[0]  # the asked object becomes certain
         out[sl] = np.einsum("aw,aw->a", mix, score(after)) - now
     return out
+
+
+def _lookahead_by_concept(
+    w_new: np.ndarray,
+    mix: np.ndarray,
+    q_all: np.ndarray,
+    counts: np.ndarray,
+    c_cand: np.ndarray,
+    cand_index: np.ndarray,
+    word_probs: Callable[[np.ndarray], np.ndarray],
+    score: Callable[[np.ndarray], np.ndarray],
+    now: float,
+    chunk: int | None,
+    object_block: int | None,
+) -> np.ndarray:
+    """:func:`lookahead_gain` when an answer may change every row of p(u | l)."""
+    R, A, W = w_new.shape
+    N, L = q_all.shape[1], q_all.shape[2]
+    eye = np.eye(W)
+    # the table after answer w about an object of concept c, once per distinct count matrix
+    # (resampled particles share theirs): (R, c, w, u, l)
+    distinct, which = np.unique(counts.reshape(R, L * W), axis=0, return_inverse=True)
+    D = distinct.shape[0]
+    new = np.broadcast_to(distinct.reshape(D, 1, 1, L, W), (D, L, W, L, W)).copy()
+    concepts = np.arange(L)
+    new[:, concepts, :, concepts, :] += eye
+    table = word_probs(new).transpose(0, 1, 2, 4, 3)[which.reshape(-1)].reshape(R, L * W * W, L)
+    q_t = q_all.transpose(0, 2, 1)  # (R, L, N)
+    if object_block is None:
+        object_block = max(1, int(16_000_000 // max(1, R * L * W * W)))
+    if chunk is None:
+        chunk = max(1, int(4_000_000 // max(1, W * R * L + W * W * object_block)))
+    expected = np.zeros((A, W))  # Σ_m score of P'_m(· | a, w)
+    for m0 in range(0, N, object_block):
+        mb = min(N, m0 + object_block) - m0
+        # Y[r, c, w, u, m] = Σ_l p'_{r,c,w}(u | l) q[r, m, l]
+        Y = np.matmul(table, q_t[:, :, m0 : m0 + mb]).reshape(R, L, W, W, mb)
+        for start in range(0, A, chunk):
+            a_n = min(A, start + chunk) - start
+            sl = slice(start, start + a_n)
+            # M[w, a, (r, c)] = ω'_r(a, w) at c = C_a^r
+            M = np.zeros((W, a_n, R, L))
+            M[:, np.arange(a_n)[None, :], np.arange(R)[:, None], c_cand[:, sl]] = w_new[
+                :, sl
+            ].transpose(2, 0, 1)
+            after = np.empty((a_n, W, mb, W))
+            for w in range(W):
+                part = M[w].reshape(a_n, R * L) @ Y[:, :, w].reshape(R * L, W * mb)
+                after[:, w] = part.reshape(a_n, W, mb).transpose(0, 2, 1)
+            own = cand_index[sl] - m0
+            here = np.flatnonzero((own >= 0) & (own < mb))
+            after[here[:, None], np.arange(W)[None, :], own[here][:, None]] = eye[0]
+            expected[sl] += score(after)
+    return np.einsum("aw,aw->a", mix, expected) - now
