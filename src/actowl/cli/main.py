@@ -42,7 +42,7 @@ def simulate(
     selector: str | None = typer.Option(
         None,
         help="paper-ig | exact-ig | ig-min | random | lookahead | expected-accuracy | hybrid "
-        "(default: the method's own)",
+        "| an installed plugin's (default: the method's own)",
     ),
     max_questions: int | None = typer.Option(None, min=0, help="Stop after this many questions."),
     confidence: float | None = typer.Option(
@@ -96,11 +96,11 @@ def simulate(
     from actowl.experiments.simulation import METHODS, UserModel
     from actowl.experiments.simulation import simulate as run
     from actowl.policies.calibration import CALIBRATIONS
-    from actowl.policies.selection import SELECTORS
+    from actowl.policies.selection import available_selectors
 
     choice(method, METHODS, "--method")
     choice(ablation, ABLATIONS, "--ablation")
-    choice(selector, SELECTORS, "--selector")
+    choice(selector, available_selectors(), "--selector")
     choice(map_rule, ("joint", "weight"), "--map-rule")
     choice(sharedness, ("hard", "soft"), "--sharedness")
     choice(weights, ("auto",), "--weights")

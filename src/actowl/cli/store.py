@@ -289,13 +289,13 @@ def register(app: typer.Typer) -> None:
         if max_age_days is not None and max_age_days < 0:
             raise _usage("--max-age-days must be >= 0 (0 turns the age limit off)")
         from actowl.policies.calibration import CALIBRATIONS
-        from actowl.policies.selection import SELECTORS
+        from actowl.policies.selection import available_selectors
 
         choice(reliability, ("trust", "fixed", "learn"), "--reliability")
         choice(sharedness, ("hard", "soft"), "--sharedness")
         choice(weights, ("auto",), "--weights")
         choice(calibration, CALIBRATIONS, "--calibration")
-        choice(selector, SELECTORS, "--selector")
+        choice(selector, available_selectors(), "--selector")
         lang = _backend(backend)
         settings = {
             "reliability": reliability,
