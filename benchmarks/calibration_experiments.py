@@ -3,7 +3,7 @@
 Run:  python benchmarks/calibration_experiments.py [--trials 3]
 
 For each configuration, pools the most probable owner and its probability at every step
-t >= 0 of every trial, and prints the expected calibration error (10 equal-width bins) per
+t >= 0 of every trial, and prints the expected calibration error (the library's 10 equal-width bins) per
 scene and pooled, twice: over every object (answered ones included) and over the objects not
 asked yet (the hard pre-classification's Shared objects left out: they are never asked).
 """
@@ -11,16 +11,13 @@ asked yet (the hard pre-classification's Shared objects left out: they are never
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
+
+from rejuvenation_calibration import ece
 
 from actowl.engine.learner import LearnerConfig
 from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import load_scene
-
-sys.path.insert(0, str(Path(__file__).parent))
-from rejuvenation_calibration import ece
 
 CONFIGS = {
     "paper": LearnerConfig(),

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from actowl.engine.learner import LearnerConfig
+from actowl.experiments.benchmark import questions_to_accuracy
 from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
 from actowl.scenes.generate import generate_scene
 from actowl.scenes.scene import load_scene
@@ -40,10 +41,9 @@ def with_sightings(data: dict, noise: float, seed: int, per_object: int = 2) -> 
 
 
 def questions_to(steps, threshold=0.9):
-    for s in steps:
-        if s.step >= 1 and s.accuracy >= threshold:
-            return s.step
-    return steps[-1].step
+    """Questions to owner accuracy ``threshold``; a trial that never gets there counts all."""
+    q = questions_to_accuracy(steps, threshold)
+    return steps[-1].asked if q is None else q
 
 
 def main() -> None:

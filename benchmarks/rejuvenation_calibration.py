@@ -5,7 +5,7 @@ Run:  python benchmarks/rejuvenation_calibration.py
 Four generated scenes (households and laboratories, 4-8 owners, 30-60 objects, weak to no
 colour preference), 2 trials each, learned weights, with and without one Gibbs sweep over
 (C, i) after every UPDATE-MODEL. Prints the expected calibration error of the beliefs about
-objects not asked yet (10 bins, every step t >= 0) and the mean questions to owner accuracy 0.9.
+objects not asked yet (the library's 10 bins, every step t >= 0) and the mean questions to owner accuracy 0.9.
 """
 
 from __future__ import annotations
@@ -14,6 +14,11 @@ import numpy as np
 from joblib import Parallel, delayed
 
 from actowl.engine.learner import LearnerConfig
+from actowl.experiments.benchmark import (
+    calibration_counts,
+    expected_calibration_error,
+    questions_to_accuracy,
+)
 from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
 from actowl.scenes.generate import generate_scene
 from actowl.scenes.scene import load_scene
@@ -30,15 +35,10 @@ CONFIGS = {
 }
 
 
-def ece(probabilities: list[float], right: list[bool], bins: int = 10) -> float:
-    p = np.asarray(probabilities)
-    ok = np.asarray(right, dtype=float)
-    total = 0.0
-    for b in range(bins):
-        in_bin = (p > b / bins) & (p <= (b + 1) / bins)
-        if in_bin.any():
-            total += in_bin.mean() * abs(ok[in_bin].mean() - p[in_bin].mean())
-    return total
+def ece(probabilities: list[float], right: list[bool]) -> float:
+    """The library's ECE (10 equal-width bins [b/10, (b+1)/10), the last one closed)."""
+    value = expected_calibration_error(calibration_counts(zip(probabilities, right)))
+    return float("nan") if value is None else value
 
 
 def one(spec: tuple, name: str, seed: int) -> tuple[str, list[float], list[bool], int]:
@@ -52,19 +52,17 @@ def one(spec: tuple, name: str, seed: int) -> tuple[str, list[float], list[bool]
     asked: set[str] = set()
     probabilities: list[float] = []
     right: list[bool] = []
-    to_09 = None
     for step in result.steps:
         if step.object_id:
             asked.add(step.object_id)
-        if to_09 is None and step.step >= 1 and step.accuracy >= 0.9:
-            to_09 = step.step
         if step.step < 0 or step.beliefs is None:
             continue
         for object_id, _owner, p, ok in step.beliefs:
             if object_id not in asked:
                 probabilities.append(p)
                 right.append(ok)
-    return name, probabilities, right, to_09 if to_09 is not None else result.steps[-1].step
+    to_09 = questions_to_accuracy(result.steps, 0.9)
+    return name, probabilities, right, result.steps[-1].asked if to_09 is None else to_09
 
 
 def main() -> None:

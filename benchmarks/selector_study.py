@@ -6,66 +6,56 @@ Each configuration runs the 32 small and medium scenes of ``actowl benchmark`` w
 benchmark's paired trial seeds, and the table gives what the benchmark reports: questions to
 owner accuracy 0.9 (mean over scenes), the mean per-scene saving against the paper's settings,
 the share of scenes where the τ = 0.9 stop has accuracy ≥ 0.9, and the ECE of the remaining
-candidates. Besides the library's selectors it tries two utilities that are not in the
-library, to show how the choices were made: the total entropy of the answer predictive, and
-the hybrid selector with its information term weighted 0.5 and 2 instead of 1.
+candidates. Besides the library's selectors it tries selectors that are not built in, registered
+through :func:`actowl.policies.selection.register_selector` to show how the choices were
+made: the total entropy of the answer predictive, and the hybrid selector with its
+information term weighted 0.5 and 2 instead of 1.
 """
 
 from __future__ import annotations
 
 import argparse
 import multiprocessing
-import sys
 from pathlib import Path
 
 import numpy as np
-
-from actowl.experiments import benchmark as B
-from actowl.policies import selection
-
-sys.path.insert(0, str(Path(__file__).parent))
 from _table import emit
 
+from actowl.experiments import benchmark as B
+from actowl.policies.selection import Hybrid, SelectionContext, UtilitySelector, register_selector
+
+
+class PredictiveEntropy(UtilitySelector):
+    """The total entropy of the answer predictive, H(p̄(w_a)) (not a library selector)."""
+
+    def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
+        mix = np.einsum("r,raw->aw", context.weights, context.pred)
+        return -np.sum(mix * np.log(np.maximum(mix, 1e-300)), axis=1)
+
+
+# the study's own selectors, registered under names of their own (fork workers inherit them)
+register_selector("study-entropy", PredictiveEntropy())
+register_selector("study-hybrid-0.5", Hybrid(ig_weight=0.5))
+register_selector("study-hybrid-2", Hybrid(ig_weight=2.0))
+
 BEST = {"weights": "auto", "elimination": 3.0, "calibration": "deviation"}
-CONFIGS: dict[str, tuple[dict, str | None]] = {
-    "paper": ({}, None),
-    "auto-weights": ({"weights": "auto"}, None),
-    "exact-ig + auto": ({"weights": "auto", "selector": "exact-ig"}, None),
-    "lookahead + auto": ({"weights": "auto", "selector": "lookahead"}, None),
-    "exact-ig + auto + elim + dev": ({**BEST, "selector": "exact-ig"}, None),
-    "lookahead + auto + elim + dev": ({**BEST, "selector": "lookahead"}, None),
-    "expected-accuracy + auto + elim + dev": ({**BEST, "selector": "expected-accuracy"}, None),
-    "entropy + auto + elim + dev": ({**BEST, "selector": "hybrid"}, "entropy"),
-    "hybrid(0.5) + auto + elim + dev": ({**BEST, "selector": "hybrid"}, "half"),
-    "hybrid + auto + elim + dev": ({**BEST, "selector": "hybrid"}, None),
-    "hybrid(2) + auto + elim + dev": ({**BEST, "selector": "hybrid"}, "double"),
+CONFIGS: dict[str, dict] = {
+    "paper": {},
+    "auto-weights": {"weights": "auto"},
+    "exact-ig + auto": {"weights": "auto", "selector": "exact-ig"},
+    "lookahead + auto": {"weights": "auto", "selector": "lookahead"},
+    "exact-ig + auto + elim + dev": {**BEST, "selector": "exact-ig"},
+    "lookahead + auto + elim + dev": {**BEST, "selector": "lookahead"},
+    "expected-accuracy + auto + elim + dev": {**BEST, "selector": "expected-accuracy"},
+    "entropy + auto + elim + dev": {**BEST, "selector": "study-entropy"},
+    "hybrid(0.5) + auto + elim + dev": {**BEST, "selector": "study-hybrid-0.5"},
+    "hybrid + auto + elim + dev": {**BEST, "selector": "hybrid"},
+    "hybrid(2) + auto + elim + dev": {**BEST, "selector": "study-hybrid-2"},
 }
 
 
-def _entropy(pred: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    mix = np.einsum("r,raw->aw", weights, pred)
-    return -np.sum(mix * np.log(np.maximum(mix, 1e-300)), axis=1)
-
-
-def _weighted(ig_weight: float):
-    def utility(pred: np.ndarray, weights: np.ndarray) -> np.ndarray:
-        mix = np.einsum("r,raw->aw", weights, pred)
-        return ig_weight * selection.exact_ig(pred, weights) + (1.0 - mix.max(axis=1))
-
-    return utility
-
-
-UTILITIES = {
-    None: selection.hybrid_utility,
-    "entropy": _entropy,
-    "half": _weighted(0.5),
-    "double": _weighted(2.0),
-}
-
-
-def run(job: tuple[B.BenchTask, B.Variant, str | None]) -> dict:
-    task, variant, utility = job
-    selection.hybrid_utility = UTILITIES[utility]  # what the hybrid selector uses in this job
+def run(job: tuple[B.BenchTask, B.Variant]) -> dict:
+    task, variant = job
     return B.run_benchmark_task(task, variant)
 
 
@@ -73,15 +63,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=1)
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--scenes", type=int, default=None, help="Only the first N scenes.")
     parser.add_argument("--out", type=Path, default=None, help="Also write the table here.")
     args = parser.parse_args()
-    specs = [s for s in B.suite() if s.family != "large"]
+    specs = [s for s in B.suite() if s.family != "large"][: args.scenes]
     jobs = []
-    for name, (fields, utility) in CONFIGS.items():
+    for name, fields in CONFIGS.items():
         variant = B.Variant(name, name, tuple(fields.items()))
         for task in B.make_tasks(specs, [name], trials=args.trials):
-            jobs.append((task, variant, utility))
-    # fork: every worker starts from this module's state; utilities are set per job
+            jobs.append((task, variant))
     with multiprocessing.get_context("fork").Pool(args.workers) as pool:
         records = pool.map(run, jobs, chunksize=1)
     by: dict[str, dict[str, list[dict]]] = {}

@@ -13,7 +13,8 @@ import argparse
 
 from actowl.engine.learner import LearnerConfig
 from actowl.experiments import benchmark as B
-from actowl.experiments.simulation import run_trial
+from actowl.experiments.simulation import class_priors, run_trial
+from actowl.scenes.scene import load_scene
 
 
 def main() -> None:
@@ -37,7 +38,8 @@ def main() -> None:
         elimination=args.elimination,
         calibration=args.calibration,
     )
-    result = run_trial(B._scene(spec), "actowl", seed, config, priors=dict(B._priors(spec)))
+    scene = load_scene(spec.data())
+    result = run_trial(scene, "actowl", seed, config, priors=class_priors(scene))
     print(f"{'step':>4} {'object':<20} {'answer':<10} {'accuracy':>8} {'ARI':>6}")
     for s in result.steps[: args.steps + 2]:
         print(f"{s.step:>4} {s.object_id or '-':<20} {s.answer or '-':<10} "

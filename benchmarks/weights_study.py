@@ -14,18 +14,16 @@ means over the trials (paired seeds).
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
+from _table import emit
 
 from actowl.engine.learner import LearnerConfig
+from actowl.experiments.benchmark import questions_to_accuracy
 from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import load_scene
-
-sys.path.insert(0, str(Path(__file__).parent))
-from _table import emit
 
 SCENES = ("exp1-small-house", "exp2-small-house", "exp3-laboratory")
 CONFIGS = {
@@ -59,7 +57,8 @@ def main() -> None:
                 at_u = next((s for s in steps if s.asked >= U), steps[-1])
                 ari_u.append(at_u.ari)
                 acc_u.append(at_u.accuracy)
-                q09.append(next((s.asked for s in steps if s.accuracy >= 0.9), steps[-1].asked))
+                q = questions_to_accuracy(steps, 0.9)
+                q09.append(steps[-1].asked if q is None else q)
             lines.append(
                 f"{name:<18} {label:<17} {np.mean(mean_ari):9.3f} {np.mean(ari_u):6.3f} "
                 f"{np.mean(acc_u):6.3f} {np.mean(q09):7.1f}"

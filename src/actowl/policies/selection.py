@@ -249,14 +249,13 @@ def paper_ig(
     mix = np.einsum("r,raw->aw", weights, pred)
     cdf = np.cumsum(pred, axis=2)
     u = rng.random((R, A, n_samples)) * cdf[:, :, -1:]
-    draws = np.zeros((R, A, n_samples), dtype=np.intp)  # how many cdf values lie below u
-    for w in range(W):
+    # the draw is how many cdf values lie below u; u ≤ cdf[W-1] never counts the last one
+    draws = np.zeros((R, A, n_samples), dtype=np.intp)
+    for w in range(W - 1):
         draws += cdf[:, :, w : w + 1] < u
-    np.minimum(draws, W - 1, out=draws)
-    log_p = np.take_along_axis(np.log(np.maximum(pred, _TINY)), draws, axis=2)
-    log_mix = np.broadcast_to(np.log(np.maximum(mix, _TINY)), (R, A, W))
-    terms = log_p - np.take_along_axis(log_mix, draws, axis=2)
-    return np.einsum("r,ra->a", weights, terms.mean(axis=2))
+    log_p = np.log(np.maximum(pred, _TINY)).ravel()[draws + W * np.arange(R * A).reshape(R, A, 1)]
+    log_mix = np.log(np.maximum(mix, _TINY)).ravel()[draws + W * np.arange(A).reshape(1, A, 1)]
+    return np.einsum("r,ra->a", weights, (log_p - log_mix).mean(axis=2))
 
 
 def rand_argmax(
