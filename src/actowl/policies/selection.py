@@ -685,39 +685,45 @@ def _lookahead_by_concept(
     chunk: int | None,
     object_block: int | None,
 ) -> np.ndarray:
-    """:func:`lookahead_gain` when an answer may change every row of p(u | l)."""
+    """:func:`lookahead_gain` when an answer may change every row of p(u | l).
+
+    Works on the (particle, concept) pairs some candidate sits in; the table after each
+    answer is computed once per distinct (count matrix, concept), since resampled particles
+    share their counts.
+    """
     R, A, W = w_new.shape
     N, L = q_all.shape[1], q_all.shape[2]
     eye = np.eye(W)
-    # the table after answer w about an object of concept c, once per distinct count matrix
-    # (resampled particles share theirs): (R, c, w, u, l)
+    pairs, slot = np.unique(np.arange(R)[:, None] * L + c_cand, return_inverse=True)
+    slot = slot.reshape(R, A)  # the pair of candidate a in particle r
+    K = pairs.size
+    pair_r, pair_c = pairs // L, pairs % L
     distinct, which = np.unique(counts.reshape(R, L * W), axis=0, return_inverse=True)
-    D = distinct.shape[0]
-    new = np.broadcast_to(distinct.reshape(D, 1, 1, L, W), (D, L, W, L, W)).copy()
-    concepts = np.arange(L)
-    new[:, concepts, :, concepts, :] += eye
-    table = word_probs(new).transpose(0, 1, 2, 4, 3)[which.reshape(-1)].reshape(R, L * W * W, L)
-    q_t = q_all.transpose(0, 2, 1)  # (R, L, N)
+    keys, key_of = np.unique(which.reshape(-1)[pair_r] * L + pair_c, return_inverse=True)
+    T = keys.size
+    # p'(u | l) after answer w about an object of the key's concept: (T, w, l, u)
+    new = np.broadcast_to(distinct[keys // L].reshape(T, 1, L, W), (T, W, L, W)).copy()
+    new[np.arange(T)[:, None], np.arange(W)[None, :], (keys % L)[:, None], :] += eye
+    table = word_probs(new).transpose(0, 1, 3, 2)[key_of.reshape(-1)].reshape(K, W * W, L)
+    q_t = q_all.transpose(0, 2, 1)[pair_r]  # (K, L, N)
     if object_block is None:
-        object_block = max(1, int(16_000_000 // max(1, R * L * W * W)))
+        object_block = max(1, int(16_000_000 // max(1, K * W * W)))
     if chunk is None:
-        chunk = max(1, int(4_000_000 // max(1, W * R * L + W * W * object_block)))
+        chunk = max(1, int(4_000_000 // max(1, W * K + W * W * object_block)))
     expected = np.zeros((A, W))  # Σ_m score of P'_m(· | a, w)
     for m0 in range(0, N, object_block):
         mb = min(N, m0 + object_block) - m0
-        # Y[r, c, w, u, m] = Σ_l p'_{r,c,w}(u | l) q[r, m, l]
-        Y = np.matmul(table, q_t[:, :, m0 : m0 + mb]).reshape(R, L, W, W, mb)
+        # Y[k, w, u, m] = Σ_l p'_{k,w}(u | l) q[r_k, m, l]
+        Y = np.matmul(table, q_t[:, :, m0 : m0 + mb]).reshape(K, W, W, mb)
         for start in range(0, A, chunk):
             a_n = min(A, start + chunk) - start
             sl = slice(start, start + a_n)
-            # M[w, a, (r, c)] = ω'_r(a, w) at c = C_a^r
-            M = np.zeros((W, a_n, R, L))
-            M[:, np.arange(a_n)[None, :], np.arange(R)[:, None], c_cand[:, sl]] = w_new[
-                :, sl
-            ].transpose(2, 0, 1)
+            # M[w, a, k] = ω'_r(a, w) at the pair k = (r, C_a^r)
+            M = np.zeros((W, a_n, K))
+            M[:, np.arange(a_n)[None, :], slot[:, sl]] = w_new[:, sl].transpose(2, 0, 1)
             after = np.empty((a_n, W, mb, W))
             for w in range(W):
-                part = M[w].reshape(a_n, R * L) @ Y[:, :, w].reshape(R * L, W * mb)
+                part = M[w] @ Y[:, w].reshape(K, W * mb)
                 after[:, w] = part.reshape(a_n, W, mb).transpose(0, 2, 1)
             own = cand_index[sl] - m0
             here = np.flatnonzero((own >= 0) & (own < mb))
