@@ -108,19 +108,28 @@ def test_hybrid_is_exact_ig_plus_the_chance_the_guess_is_wrong_with_plain_loops(
     pred = answer_predictive(spec, state, obs, np.array([2, 4, 5, 6]))
     w = state.weights()
     R, A, W = pred.shape
-    expected = []
+    ig_loop, wrong_loop = [], []
     for a in range(A):
         mix = [sum(w[r] * pred[r, a, u] for r in range(R)) for u in range(W)]
-        ig = sum(
-            w[r] * pred[r, a, u] * np.log(pred[r, a, u] / mix[u])
-            for r in range(R)
-            for u in range(W)
-            if pred[r, a, u] > 0
+        ig_loop.append(
+            sum(
+                w[r] * pred[r, a, u] * np.log(pred[r, a, u] / mix[u])
+                for r in range(R)
+                for u in range(W)
+                if pred[r, a, u] > 0
+            )
         )
-        expected.append(ig + 1.0 - max(mix))
+        wrong_loop.append(1.0 - max(mix))
+    expected = np.array(ig_loop) + np.array(wrong_loop)
     np.testing.assert_allclose(hybrid_utility(pred, w), expected, rtol=1e-9)
     s = select(np.random.default_rng(0), "hybrid", pred, w)
     assert s.index == int(np.argmax(expected))
+    from actowl.policies.selection import Hybrid, SelectionContext
+
+    ctx = SelectionContext(np.arange(A), pred, w)
+    for k in (0.5, 2.0):  # the IG term weighted: k · IG + the chance the guess is wrong
+        got = Hybrid(k).utilities(np.random.default_rng(0), ctx)
+        np.testing.assert_allclose(got, k * np.array(ig_loop) + wrong_loop, rtol=1e-9)
 
 
 def test_rand_argmax_breaks_ties_with_the_generator():
