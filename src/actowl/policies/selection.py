@@ -34,10 +34,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
-from importlib import metadata
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from importlib.metadata import EntryPoint
 
 #: The built-in selectors, in the order :func:`available_selectors` lists them.
 SELECTORS = (
@@ -395,19 +397,21 @@ _BUILTINS: dict[str, Selector] = {
     "hybrid": Hybrid(),
 }
 _registered: dict[str, Selector] = {}  # register_selector and loaded plugins
-_entry_points: dict[str, metadata.EntryPoint] | None = None  # discovered, not yet loaded
+_entry_points: dict[str, EntryPoint] | None = None  # discovered, not yet loaded
 
 
-def _plugin_label(ep: metadata.EntryPoint) -> str:
+def _plugin_label(ep: EntryPoint) -> str:
     dist = getattr(ep, "dist", None)
     return f"{ep.value} from {dist.name}" if dist is not None else ep.value
 
 
-def _discovered() -> dict[str, metadata.EntryPoint]:
+def _discovered() -> dict[str, EntryPoint]:
     """The entry points of group ``actowl.selectors``, read once (nothing is imported)."""
     global _entry_points
     if _entry_points is None:
-        found: dict[str, metadata.EntryPoint] = {}
+        from importlib import metadata
+
+        found: dict[str, EntryPoint] = {}
         for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
             if ep.name in _BUILTINS:
                 raise SelectorError(
