@@ -80,7 +80,7 @@ def run(task: B.BenchTask) -> dict[str, dict]:
     words = scene.answer_words
     priors = class_priors(scene)
     excluded = set(B.hard_shared(scene, priors)) if RECOMMENDED.sharedness == "hard" else set()
-    learner = Learner(scene, RECOMMENDED.learner_config(task.particles), task.seed)
+    learner = Learner(scene, RECOMMENDED.settings(task.particles), task.seed)
     learner.preclassify(priors)
     asked: set[str] = set()
     rows: dict[str, list[tuple[float, bool]]] = {e: [] for e in ESTIMATORS}

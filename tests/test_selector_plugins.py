@@ -196,8 +196,8 @@ def test_unknown_name_lists_every_available_one(fresh_registry):
     assert str(err.value) == (
         f"unknown selector 'best' (expected one of {', '.join((*SELECTORS, 'last'))})"
     )
-    with pytest.raises(ValueError, match="unknown selector 'best'"):
-        LearnerConfig(selector="best")
+    with pytest.raises(ValueError, match=r"'best' is not one of .*hybrid, last$"):
+        LearnerConfig(selector="best")  # the settings list the registered names too
 
 
 @pytest.mark.parametrize(
