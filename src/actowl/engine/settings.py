@@ -26,6 +26,7 @@ from typing import Any
 from actowl.core.features import ABLATIONS
 from actowl.core.model import Hyperparameters
 from actowl.policies.calibration import CALIBRATIONS, DEVIATION_PRIOR, check_prior
+from actowl.policies.selection import SELECTORS as BUILTIN_SELECTORS
 
 #: Modality weights a scene or the settings may give, and the per-block attribute weights.
 MODALITIES = ("position", "attribute", "answer", "use")
@@ -38,10 +39,9 @@ MAX_SWEEPS = 100
 
 
 def _selectors() -> tuple[str, ...]:
-    from actowl.policies import selection
+    from actowl.policies.selection import available_selectors
 
-    names = getattr(selection, "available_selectors", None)
-    return tuple(names()) if callable(names) else tuple(selection.SELECTORS)
+    return tuple(available_selectors())
 
 
 @dataclass(frozen=True)
@@ -72,6 +72,9 @@ class Rule:
     open_low: bool = False
     nullable: bool = False
     cli: bool = True
+    #: Values known to be allowed without calling ``choices`` (the built-in selectors: a
+    #: plugin's name makes the registry look for entry points).
+    known: tuple[str, ...] = ()
 
     def allowed(self) -> tuple[str, ...] | None:
         return self.choices() if callable(self.choices) else self.choices
@@ -97,9 +100,11 @@ class Rule:
             if self.high is not None and value > self.high:
                 return f"{flag}: must be <= {self.high:g}, got {value:g}"
             return None
-        allowed = self.allowed()
         if not isinstance(value, str):
             return f"{flag}: expected a name, got {value!r}"
+        if value in self.known:
+            return None
+        allowed = self.allowed()
         if allowed is not None and value not in allowed:
             return f"{flag}: {value!r} is not one of {', '.join(allowed)}"
         return None
@@ -176,7 +181,9 @@ class Settings:
     """
 
     particles: int = _rule(Rule("particles R", int, low=1, high=MAX_PARTICLES), 100)
-    selector: str = _rule(Rule("question selector", choices=_selectors), "paper-ig")
+    selector: str = _rule(
+        Rule("question selector", choices=_selectors, known=BUILTIN_SELECTORS), "paper-ig"
+    )
     pseudo_answers: int = _rule(
         Rule("pseudo-answers J of the paper's IG", int, low=1, high=MAX_PSEUDO_ANSWERS), 10
     )
