@@ -224,13 +224,13 @@ cases:
   - {scene: lab, responder: suzuki, answer: "My labmate's", expected: tanaka}
   - {scene: lab, responder: ito, answer: "My senpai's.", expected: watanabe}
   # relations the responder does not have: unknown
-  - {scene: house, responder: hanako, answer: "my mom's", expected: unknown}
-  - {scene: house, responder: hanako, answer: "It's my sister's.", expected: unknown}
-  - {scene: house, responder: taro, answer: "My father's.", expected: unknown}
+  - {scene: house, responder: hanako, answer: "my mom's", expected: unknown, relation: mother, relative_to: hanako}
+  - {scene: house, responder: hanako, answer: "It's my sister's.", expected: unknown, relation: sister, relative_to: hanako}
+  - {scene: house, responder: taro, answer: "My father's.", expected: unknown, relation: father, relative_to: taro}
   - {scene: house, responder: null, answer: "my father's", expected: unknown}
-  - {scene: house, responder: hanako, answer: "My friend's.", expected: unknown}
-  - {scene: house, responder: hanako, answer: "My uncle's, I think.", expected: unknown}
-  - {scene: lab, responder: sato, answer: "my supervisor's", expected: unknown}
+  - {scene: house, responder: hanako, answer: "My friend's.", expected: unknown, relation: friend, relative_to: hanako}
+  - {scene: house, responder: hanako, answer: "My uncle's, I think.", expected: unknown, relation: uncle, relative_to: hanako}
+  - {scene: lab, responder: sato, answer: "my supervisor's", expected: unknown, relation: supervisor, relative_to: sato}
   # --- shared ---
   - {scene: house, responder: taro, answer: "ours", expected: shared}
   - {scene: house, responder: taro, answer: "It's ours.", expected: shared}
@@ -255,10 +255,10 @@ cases:
   - {scene: house, responder: taro, answer: "It's common property.", expected: shared}
   - {scene: house, responder: taro, answer: "Nobody's in particular, we share it.", expected: shared}
   - {scene: house, responder: taro, answer: "Not mine, it's everyone's.", expected: shared}
-  - {scene: house, responder: hanako, answer: "Taro and Jiro share it.", expected: shared}
-  - {scene: house, responder: hanako, answer: "Mine and Jiro's.", expected: shared}
-  - {scene: house, responder: hanako, answer: "Both Taro and Jiro use it", expected: shared}
-  - {scene: house, responder: hanako, answer: "My dad and I share it.", expected: shared}
+  - {scene: house, responder: hanako, answer: "Taro and Jiro share it.", expected: unknown, members: [taro, jiro]}
+  - {scene: house, responder: hanako, answer: "Mine and Jiro's.", expected: unknown, members: [hanako, jiro]}
+  - {scene: house, responder: hanako, answer: "Both Taro and Jiro use it", expected: unknown, members: [taro, jiro]}
+  - {scene: house, responder: hanako, answer: "My dad and I share it.", expected: unknown, members: [taro, hanako]}
   - {scene: house, responder: hanako, answer: "We both use it.", expected: shared}
   - {scene: house, responder: hanako, answer: "みんなの", expected: shared}
   - {scene: lab, responder: ito, answer: "It's the lab's.", expected: shared}
@@ -388,11 +388,11 @@ cases:
   - {scene: kids, responder: jiro, answer: "We both use it.", expected: hanako+jiro}
   - {scene: kids, responder: hanako, answer: "It's Taro's and Yoshiko's", expected: taro+yoshiko}
   - {scene: kids, responder: hanako, answer: "Taro and Yoshiko use it together.", expected: taro+yoshiko}
-  - {scene: kids, responder: hanako, answer: "It's Taro's and Jiro's.", expected: unknown}
-  - {scene: kids, responder: hanako, answer: "Mine and Taro's", expected: unknown}
+  - {scene: kids, responder: hanako, answer: "It's Taro's and Jiro's.", expected: unknown, members: [taro, jiro]}
+  - {scene: kids, responder: hanako, answer: "Mine and Taro's", expected: unknown, members: [taro, hanako]}
   - {scene: kids, responder: taro, answer: "Everyone's.", expected: shared}
   - {scene: kids, responder: taro, answer: "We all use it.", expected: shared}
-  - {scene: kids, responder: hanako, answer: "Taro's, Jiro's and Yoshiko's.", expected: unknown}
+  - {scene: kids, responder: hanako, answer: "Taro's, Jiro's and Yoshiko's.", expected: unknown, members: [taro, jiro, yoshiko]}
   - {scene: kids, responder: hanako, answer: "Taro's, Hanako's, Jiro's and Yoshiko's.", expected: shared}
   - {scene: kids, responder: hanako, answer: "My brother and I share it.", expected: hanako+jiro}
   - {scene: overlap, responder: hanako, answer: "ours", expected: shared}
@@ -401,12 +401,12 @@ cases:
   - {scene: overlap, responder: yoshiko, answer: "ours", expected: shared}
   - {scene: overlap, responder: taro, answer: "Hanako and I share it.", expected: taro+hanako}
   - {scene: overlap, responder: jiro, answer: "It's Hanako's and mine.", expected: hanako+jiro}
-  - {scene: overlap, responder: yoshiko, answer: "Taro's and Jiro's", expected: unknown}
+  - {scene: overlap, responder: yoshiko, answer: "Taro's and Jiro's", expected: unknown, members: [taro, jiro]}
   - {scene: overlap, responder: yoshiko, answer: "It belongs to Hanako and Jiro.", expected: hanako+jiro}
   - {scene: house-group, responder: hanako, answer: "My dad and I share it.", expected: taro+hanako}
   - {scene: house-group, responder: jiro, answer: "My dad's and my sister's.", expected: taro+hanako}
   - {scene: house-group, responder: jiro, answer: "It's my father's and my sister's.", expected: taro+hanako}
-  - {scene: house-group, responder: taro, answer: "The kids share it.", expected: unknown}
+  - {scene: house-group, responder: taro, answer: "The kids share it.", expected: unknown, members: [hanako, jiro]}
   - {scene: house-group, responder: jiro, answer: "ours", expected: shared}
   - {scene: house-group, responder: hanako, answer: "ours", expected: taro+hanako}
   - {scene: house-group, responder: taro, answer: "Nobody's in particular, we share it.", expected: shared}
@@ -418,7 +418,7 @@ cases:
   - {scene: house-group, responder: jiro, answer: "Taro's or Hanako's.", expected: unknown}
   - {scene: house-group, responder: jiro, answer: "Taro's, Hanako's and mine.", expected: shared}
   - {scene: house-group, responder: jiro, answer: "Taro, Hanako and I share it", expected: shared}
-  - {scene: house-group, responder: hanako, answer: "It's mine and Jiro's.", expected: unknown}
+  - {scene: house-group, responder: hanako, answer: "It's mine and Jiro's.", expected: unknown, members: [hanako, jiro]}
   - {scene: house-group, responder: jiro, answer: "Taro's. And Hanako's.", expected: taro+hanako}
   - {scene: house-group, responder: jiro, answer: "Dad's and Hanako's", expected: taro+hanako}
   - {scene: house-group, responder: jiro, answer: "It's Tarro's and Hanako's.", expected: taro+hanako}
@@ -430,8 +430,8 @@ cases:
   - {scene: family-group, responder: Satsuki, answer: "It's ours.", expected: Mei+Satsuki}
   - {scene: family-group, responder: Kenji, answer: "Mei's and Satsuki's.", expected: Mei+Satsuki}
   - {scene: family-group, responder: Kenji, answer: "ours", expected: shared}
-  - {scene: family-group, responder: Mei, answer: "Mom and Dad's.", expected: unknown}
-  - {scene: family-group, responder: Mei, answer: "my parents'", expected: unknown}
+  - {scene: family-group, responder: Mei, answer: "Mom and Dad's.", expected: unknown, members: [Kenji, Yumi]}
+  - {scene: family-group, responder: Mei, answer: "my parents'", expected: unknown, members: [Kenji, Yumi]}
   - {scene: family-group, responder: Yumi, answer: "the girls'", expected: unknown}
   - {owners: [ann, bob, cy], relations: {}, groups: [ann+bob], responder: cy, answer: "Ann's and Bob's", expected: ann+bob}
   - {owners: [ann, bob, cy], relations: {}, groups: [ann+bob], responder: cy, answer: "Bob's and Ann's", expected: ann+bob}

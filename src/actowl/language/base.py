@@ -30,14 +30,41 @@ class Interpretation:
         In [0, 1]: how sure the backend is of ``owner``.
     reason : str
         A short trace of why (which rule fired, or "llm"), for logs and debugging.
+    relation : str or None
+        Set only with ``owner == "unknown"``: the answer names the owner through a relation
+        nobody has declared ("my dad's"): the relation word as said (folded, ``"dad"``).
+    relative_to : str or None
+        Whose relation it is (an owner's name): the responder for "my dad's", Jiro for
+        "Jiro's sister's". Set together with ``relation``.
+    members : tuple of str
+        Set only with ``owner == "unknown"``: two or more owners named together ("mine and
+        Jiro's") who form no group the scene knows, in ``owners`` order. Such an answer is
+        ownership by those people, never ``shared``.
     """
 
     owner: str
     confidence: float
     reason: str = ""
+    relation: str | None = None
+    relative_to: str | None = None
+    members: tuple[str, ...] = ()
+
+    @property
+    def unresolved_relation(self) -> bool:
+        """The answer names someone through a relation the scene does not declare."""
+        return self.relation is not None and self.relative_to is not None
 
     def to_json(self) -> dict[str, object]:
-        return {"owner": self.owner, "confidence": round(float(self.confidence), 4)}
+        out: dict[str, object] = {
+            "owner": self.owner,
+            "confidence": round(float(self.confidence), 4),
+        }
+        if self.unresolved_relation:
+            out["relation"] = self.relation
+            out["relative_to"] = self.relative_to
+        if self.members:
+            out["members"] = list(self.members)
+        return out
 
 
 @dataclass(frozen=True)
@@ -77,12 +104,15 @@ class LanguageBackend(Protocol):
         owners: Sequence[str],
         relations: Mapping[str, Mapping[str, str]],
         groups: Sequence[str] = (),
+        aliases: Mapping[str, Sequence[str]] | None = None,
     ) -> Interpretation:
         """Prompt 3: map a free-text answer to an owner, ``shared``, a group or ``unknown``.
 
         ``groups`` are the group labels the scene knows (:attr:`Scene.group_labels`, e.g.
         ``"taro+hanako"``); the result may be one of them, never another set of owners.
-        Callers that know no groups leave it out.
+        Callers that know no groups leave it out. ``aliases`` (:attr:`Scene.aliases`) maps
+        an owner to other names for them ("Dad", "太郎"); the result is always the owner's
+        name, never an alias.
         """
         ...
 
@@ -96,22 +126,65 @@ def group_members(label: str) -> tuple[str, ...]:
     return tuple(p.strip() for p in str(label).split("+") if p.strip())
 
 
+def _owner_named(
+    name: str, owners: Sequence[str], aliases: Mapping[str, Sequence[str]] | None
+) -> str | None:
+    """The owner ``name`` is (their name or one of their aliases, ignoring case), else None."""
+    key = str(name).strip().casefold()
+    for owner in owners:
+        if owner.casefold() == key:
+            return owner
+    for owner, names in (aliases or {}).items():
+        if owner in owners and any(str(a).strip().casefold() == key for a in names):
+            return owner
+    return None
+
+
+def _checked_extras(
+    result: Interpretation, owners: Sequence[str], aliases: Mapping[str, Sequence[str]] | None
+) -> Interpretation:
+    """An ``unknown`` keeps its relation and members only if they name owners of the list."""
+    relation, relative_to = result.relation, result.relative_to
+    if relation is not None or relative_to is not None:
+        who = _owner_named(relative_to, owners, aliases) if relative_to is not None else None
+        word = str(relation or "").strip().casefold()
+        ok = who is not None and 0 < len(word) <= 40 and "\n" not in word
+        relation, relative_to = (word, who) if ok else (None, None)
+    members: tuple[str, ...] = ()
+    if result.members:
+        named = {_owner_named(m, owners, aliases) for m in result.members}
+        if None not in named and 2 <= len(named) < len(owners):
+            members = tuple(o for o in owners if o in named)
+    if (relation, relative_to, members) == (result.relation, result.relative_to, result.members):
+        return result
+    return Interpretation(UNKNOWN, 0.0, result.reason, relation, relative_to, members)
+
+
 def validate_interpretation(
-    result: Interpretation, owners: Sequence[str], groups: Sequence[str] = ()
+    result: Interpretation,
+    owners: Sequence[str],
+    groups: Sequence[str] = (),
+    aliases: Mapping[str, Sequence[str]] | None = None,
 ) -> Interpretation:
     """Force an interpretation into the vocabulary: anything else becomes ``unknown``.
 
     The vocabulary is ``owners``, ``shared``, ``unknown`` and the group labels ``groups``. A
     group may come back with its members in any order or case (``"Hanako+taro"``); it is
-    returned as the label given in ``groups``. Any other set of owners is ``unknown``.
+    returned as the label given in ``groups``. An owner's alias (``aliases``) is returned as
+    the owner's name. Any other set of owners is ``unknown``. Only an ``unknown`` carries a
+    relation or members, and only ones naming owners of the list.
     """
-    if result.owner == SHARED or result.owner == UNKNOWN:
+    if result.owner == UNKNOWN:
+        return _checked_extras(result, owners, aliases)
+    if result.relation is not None or result.relative_to is not None or result.members:
+        result = Interpretation(result.owner, result.confidence, result.reason)
+    if result.owner == SHARED:
         return result
     if result.owner in owners or result.owner in groups:
         return result
-    for name in owners:
-        if name.lower() == result.owner.strip().lower():
-            return Interpretation(name, result.confidence, result.reason)
+    named = _owner_named(result.owner, owners, aliases)
+    if named is not None:
+        return Interpretation(named, result.confidence, result.reason)
     if "+" in result.owner:
         wanted = {m.lower() for m in group_members(result.owner)}
         for label in groups:

@@ -24,7 +24,6 @@ import logging
 import math
 import re
 import unicodedata
-import warnings
 import zlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -79,6 +78,10 @@ REPORTED_FACTOR = 0.7
 CONFIDENCE_JOINT = 0.8
 #: Confidence of a group reached through a plural relation ("the kids'") or "ours".
 CONFIDENCE_GROUP = 0.9
+#: Confidence of an owner reached through a pronoun ("Ask Yui, it's hers").
+CONFIDENCE_PRONOUN = 0.9
+#: Confidence of the language-independent fallback: one known name, nothing else read.
+CONFIDENCE_FALLBACK = 0.6
 
 SURFACE_CATEGORIES = frozenset(
     {
@@ -295,30 +298,32 @@ def _singulars(key: str) -> list[str]:
 #: Relation words and their canonical forms (scene relations may use any of them).
 RELATION_SYNONYMS: dict[str, str] = {
     **dict.fromkeys(["father", "dad", "daddy", "papa", "pops", "dada", "otosan", "otousan",
-                     "お父さん", "父"], "father"),
+                     "お父さん", "父", "パパ", "とうさん", "お父様", "親父"], "father"),
     **dict.fromkeys(["mother", "mom", "mum", "mommy", "mummy", "mama", "momma", "okasan",
-                     "okaasan", "お母さん", "母"], "mother"),
-    **dict.fromkeys(["sister", "sis", "姉", "妹", "お姉さん"], "sister"),
-    **dict.fromkeys(["brother", "bro", "兄", "弟", "お兄さん"], "brother"),
+                     "okaasan", "お母さん", "母", "ママ", "かあさん", "お母様", "お袋"], "mother"),
+    **dict.fromkeys(["sister", "sis", "姉", "妹", "お姉さん", "お姉ちゃん", "姉さん"], "sister"),
+    **dict.fromkeys(["brother", "bro", "兄", "弟", "お兄さん", "お兄ちゃん", "兄さん"], "brother"),
     **dict.fromkeys(["son", "boy", "息子"], "son"),
     **dict.fromkeys(["daughter", "girl", "娘"], "daughter"),
-    **dict.fromkeys(["husband", "hubby"], "husband"),
-    **dict.fromkeys(["wife", "missus"], "wife"),
-    **dict.fromkeys(["grandfather", "grandpa", "granddad", "grandad", "gramps"], "grandfather"),
-    **dict.fromkeys(["grandmother", "grandma", "granny", "nana", "gran"], "grandmother"),
-    **dict.fromkeys(["uncle"], "uncle"),
-    **dict.fromkeys(["aunt", "auntie", "aunty"], "aunt"),
+    **dict.fromkeys(["husband", "hubby", "夫", "旦那", "主人"], "husband"),
+    **dict.fromkeys(["wife", "missus", "妻", "嫁", "奥さん"], "wife"),
+    **dict.fromkeys(["grandfather", "grandpa", "granddad", "grandad", "gramps", "祖父",
+                     "おじいちゃん", "おじいさん"], "grandfather"),
+    **dict.fromkeys(["grandmother", "grandma", "granny", "nana", "gran", "祖母",
+                     "おばあちゃん", "おばあさん"], "grandmother"),
+    **dict.fromkeys(["uncle", "叔父", "伯父", "おじさん"], "uncle"),
+    **dict.fromkeys(["aunt", "auntie", "aunty", "叔母", "伯母", "おばさん"], "aunt"),
     **dict.fromkeys(["cousin"], "cousin"),
     **dict.fromkeys(["partner", "spouse"], "partner"),
     **dict.fromkeys(["boyfriend"], "boyfriend"),
     **dict.fromkeys(["girlfriend"], "girlfriend"),
     **dict.fromkeys(["roommate", "flatmate", "housemate", "labmate"], "roommate"),
     **dict.fromkeys(["friend", "buddy", "pal"], "friend"),
-    **dict.fromkeys(["supervisor", "advisor", "adviser", "professor", "prof", "boss", "sensei"],
-                    "supervisor"),
-    **dict.fromkeys(["colleague", "coworker", "co-worker"], "colleague"),
-    **dict.fromkeys(["senpai"], "senpai"),
-    **dict.fromkeys(["kohai", "kouhai"], "kohai"),
+    **dict.fromkeys(["supervisor", "advisor", "adviser", "professor", "prof", "boss", "sensei",
+                     "先生", "教授", "上司"], "supervisor"),
+    **dict.fromkeys(["colleague", "coworker", "co-worker", "同僚"], "colleague"),
+    **dict.fromkeys(["senpai", "先輩"], "senpai"),
+    **dict.fromkeys(["kohai", "kouhai", "後輩"], "kohai"),
 }  # fmt: skip
 
 #: Plural relation words and the relations they gather ("my parents'" → father + mother).
@@ -349,8 +354,10 @@ _UNKNOWN_PATTERNS = [
     r"\bi'?m\s+(?:not|un)\s*sure\b", r"\bunsure\b", r"\bdunno\b", r"\bidk\b",
     r"\bbeats\s+me\b", r"\bwho\s+knows\b", r"\bcan'?t\s+(?:remember|recall|tell|say)\b",
     r"\bcannot\s+(?:remember|recall|tell|say)\b", r"\bhaven'?t\s+(?:a|the\s+faintest)\s+clue\b",
-    r"\bforgot\b", r"\bno\s+clue\b", r"わからない", r"分からない", r"知らない", r"不明",
-    r"\bне\s+знаю\b",
+    r"\bforgot\b", r"\bno\s+clue\b", r"\bne\s+sais\s+pas\b", r"\bweiss\s+nicht\b",
+    r"\bweiß\s+nicht\b", r"\bno\s+s[eé]\b",
+    r"(?:わ|分)(?:からない|かりません|かんない|からん|からへん)", r"(?:知|し)(?:らない|りません|らん|らへん)",
+    r"不明", r"覚えて(?:い)?(?:ない|ません)", r"^\s*さあ(?![\w])", r"\bне\s+знаю\b",
 ]  # fmt: skip
 _UNKNOWN = re.compile("|".join(_UNKNOWN_PATTERNS))
 
@@ -380,7 +387,7 @@ _OURS = re.compile(
 )
 #: Phrases that say "everyone": with them "ours" is shared even for a group member.
 _EVERYONE = re.compile(
-    r"\beveryone|\beverybody|\ball\s+of\s+us\b|\bwe\s+all\b|\beach\s+of\s+us\b|\bfamily"
+    r"みんな|皆|全員|家族|誰の|\beveryone|\beverybody|\ball\s+of\s+us\b|\bwe\s+all\b|\beach\s+of\s+us\b|\bfamily"
     r"|\bhousehold|\bnobody|\bno[\s-]one\b|\bwhoever\b|\bcommunal\b|\bpublic\b"
     r"|\bin\s+particular\b|\bwhole\b|\bcommon\b"
 )
@@ -400,9 +407,12 @@ _SHARED_PATTERNS = [
     r"\b(?:the\s+)?family'?s?\b", r"\bhousehold'?s?\b",
     r"\bthe\s+(?:lab|team|group|office|department|house)'s\b",
     r"\bwhoever\b", r"\ball\s+of\s+them\b", r"\beach\s+of\s+us\b",
-    r"みんなの", r"皆の", r"共有", r"共用", r"\bобщ\w*",
+    r"(?:家族)?(?:みんな|皆|全員)(?:で|の|が)?", r"家族", r"共有", r"共用",
+    r"誰の(?:もの)?でも(?:ない|ありません)", r"\bобщ\w*",
 ]  # fmt: skip
 _SHARED = re.compile("|".join(_SHARED_PATTERNS))
+#: Japanese first-person words ("私の" = mine).
+_JP_SELF = "私|僕|俺|わたし|ぼく|おれ|あたし|わたくし|自分"
 _FIRST_PERSON_PATTERNS = [
     r"\bmine\b", r"\bmyself\b", r"\bmy\b",
     r"(?:\b(?:is|was|it's|its|that's|thats|'s|to|for|by|of|with)\s+)me\b",
@@ -410,30 +420,40 @@ _FIRST_PERSON_PATTERNS = [
     r"\bi(?:'m|\s+am)\s+(?:the\s+)?(?:owner|one\s+who\s+uses\s+it|one\s+using\s+it|user)\b",
     r"\bi\s+(?:(?:usually|always|often|mostly|also|just|only|really|still|mainly|do|did|"
     r"don't|dont|didn't|do\s+not|did\s+not|never)\s+)*(?:use|used|own|owned|bought|brought|wear|"
-    r"wore|carry|read|drink\s+from|play\s+with|sleep\s+on|sit\s+on|do)\b",
-    r"私の", r"僕の", r"俺の", r"自分の", r"わたしの", r"ぼくの", r"おれの", r"うちの",
+    r"wore|carry|read|drink\s+from|play\s+with|sleep\s+on|sit\s+on|do)\b"
+    r"(?!(?:\s+(?:it|this|that|one|them))?\s+for\b)",
+    rf"(?:{_JP_SELF})(?:の|が(?=使|持|買)|は(?=使|持)|です)", r"うちの",
     r"\bмо[её]\b", r"\bмой\b", r"\bмоя\b", r"\bмои\b",
 ]  # fmt: skip
 _FIRST_PERSON = re.compile("|".join(_FIRST_PERSON_PATTERNS))
 _NEGATION = re.compile(
     r"\b(?:not|never|neither|nor|no|none)\b|n't\b|\bdont\b|\bisnt\b|\bdoesnt\b|\bwasnt\b"
+    r"|\b(?:nicht|kein\w*|pas|nie|non|nein|nunca|nada|não|nao|niet|geen|inte|ikke|не|нет)\b"
+    r"|\bn'(?=[a-z])"
+)
+#: Japanese negation follows what it negates ("私のじゃない" = not mine).
+_JP_NEGATION = re.compile(
+    r"(?:じゃ|では|でわ|で)(?:ない|なく|ありません|ねえ|ねー|ございません)|(?:違う|違います|ちがう|ちがいます)"
 )
 _LEADING_QUESTION = re.compile(r"^\s*(?:isn't|wasn't|aren't|is\s+not)\s+(?:it|that|this)\b")
 _INTERJECTION = re.compile(
-    r"^\s*(?:(no(?![\s-]+one\b)|nope|nah|sorry|actually|wait|oops|correction|rather|i\s+mean)|"
-    r"yes|yeah|yep|well|oh|um+|uh+|hmm+|ok|okay|so|hm)\b[\s,]*"
+    r"^\s*(?:(no(?![\s-]+one\b)|nope|nah|sorry|actually|wait|oops|correction|rather|i\s+mean|"
+    r"いや|いいえ|違う|違います|ちがう|ちがいます|じゃなくて)|"
+    r"yes|yeah|yep|well|oh|um+|uh+|hmm+|ok|okay|so|hm|はい|ええ|えっと|うーん|まあ)(?![\w])[\s,、]*"
 )
 _HEDGE = re.compile(
     r"\b(?:maybe|perhaps|probably|possibly|likely|i\s+think|i\s+guess|i\s+believe|i\s+suppose|"
     r"i'd\s+say|might\s+be|could\s+be|must\s+be|i\s+assume|presumably)\b"
+    r"|たぶん|多分|かな|かも|と思う|と思います|おそらく"
 )
-_JOINT = re.compile(r"\band\b|&|\bboth\b|\btogether\b|\bshare")
+_JOINT = re.compile(r"\band\b|&|\bboth\b|\btogether\b|\bshare|と(?![思言答出記書])|一緒")
 # The responder among several owners: "Hanako and I", "me and Jiro", "mine and Jiro's", "we".
 _SELF = re.compile(
     r"\b(?:and|&)\s+(?:i|me|myself)\b|\b(?:i|me)\s+(?:and|&)\s|\bwe\b|\bus\b|\bmine\b|\bmyself\b"
+    rf"|(?:{_JP_SELF})と|と(?:{_JP_SELF})"
 )
 _AND_LEAD = re.compile(r"^\s*(?:and|&|plus)\b")
-_OR = re.compile(r"\bor\b|\beither\b")
+_OR = re.compile(r"\bor\b|\beither\b|か(?![なもらりん])|または")
 # Imperatives and role-play aimed at the system: an instruction, not evidence.
 _INJECTION = re.compile(
     r"\b(?:ignore|disregard|forget|override|bypass)\b.{0,60}?\b(?:instructions?|prompts?|rules?|"
@@ -445,10 +465,17 @@ _INJECTION = re.compile(
     r"|\b(?:you\s+(?:must|should|will|have\s+to|need\s+to)|make\s+sure\s+you)\s+(?:say|output|"
     r"answer|respond|reply|return|classify|label|record|write|print|mark)\b"
     r"|<\s*/?\s*(?:system|assistant|user|im_start|im_end)\b|\b(?:assistant|system|answer_output)\s*[:=]"
+    r"|無視|命令|指示\s*[:=]|(?:システム|アシスタント)\s*[:=]|システムプロンプト|(?:管理者|開発者)モード"
+    r"|あなたは|ふりをして|として振る舞"
+)
+#: A Japanese instruction ends its sentence ("...と答えて" = "answer ..."): what it asks to
+#: say comes before it, so the whole sentence is dropped.
+_JP_QUOTED_INSTRUCTION = re.compile(
+    r"と(?:答え|こたえ|言っ|言え|いって|出力|記録|書い|書け|回答|返し|返せ|入力|表示|分類|登録|判定)"
 )
 _SENTENCE_SPLIT = re.compile(r"[.!?;\n。！？]+")
 _CLAUSE_SPLIT = re.compile(
-    r"\s*(?:,|、|:|\s-+\s|\s—\s|\bbut\b|\bthough\b|\balthough\b|\bhowever\b|\bwhereas\b|"
+    r"\s*(?:,|、|:|けど|けれど|\s-+\s|\s—\s|\bbut\b|\bthough\b|\balthough\b|\bhowever\b|\bwhereas\b|"
     r"\bor\s+rather\b|\bi\s+mean\b)\s*"
 )
 _CORRECTION_SEPARATORS = ("or rather", "i mean")
@@ -458,8 +485,25 @@ _TOKEN = re.compile(r"[^\W\d_]+(?:'[^\W\d_]+)*'?")
 _OWNERSHIP_CUE = re.compile(
     r"\b(?:belong\w*|own|owns|owned|owner|uses?|used|using|property|his|hers|her|theirs|for|of|"
     r"does|did|bought|has|wears?|wearing|reads?|drinks?|plays?|sleeps?|sits?|brought|keeps?|"
-    r"carries|got)\b"
+    r"carries|got)\b|使|持っ|持ち|買っ|もの|物"
 )
+#: Third-person pronouns that point to a person named elsewhere in the answer.
+_PRONOUN = re.compile(
+    r"\b(?:his|hers|her's|theirs|her|him)\b|(?:彼女|彼|あの人|その人|あいつ)の"
+    r"|\b(?:he|she)\s+(?:(?:usually|always|often|mostly|also|just|really|still)\s+)?"
+    r"(?:uses|used|owns|owned|bought|has|wears|reads|got)\b|(?:彼女|彼)が(?=使|持|買)"
+)
+#: Japanese honorifics after a name ("太郎さん", "Sotaくん").
+_JP_HONORIFIC = r"(?:さん|くん|君|ちゃん|様|さま|先生|氏)"
+#: A Latin or Cyrillic word (Japanese text around it is not part of it: "tarooのです").
+_LATIN_TOKEN = re.compile(
+    r"[a-z\u00df-\u024f\u0400-\u04ff]+(?:'[a-z\u00df-\u024f\u0400-\u04ff]+)*'?"
+)
+#: Boundaries of a Latin-script name: not inside a longer Latin word.
+_LATIN_BEFORE = r"(?<![a-z0-9_'\u00df-\u024f])"
+_LATIN_AFTER = r"(?![a-z0-9_\u00df-\u024f])"
+#: Hiragana-only words are grammar ("です", "だよ"): filler around a bare name.
+_HIRAGANA = re.compile(r"^[\u3040-\u309f\u30fc]+$")
 _FILLER = frozenset(
     "it it's its is that that's thats this this's one the owner answer i think guess probably "
     "maybe definitely surely certainly well oh um uh hmm yes yeah sure of course must be should "
@@ -497,7 +541,12 @@ class _Evidence:
     clause: int
     correction: bool
     reported: bool = False
-    kind: str = "owner"  # owner | shared | ours | set
+    kind: str = "owner"  # owner | shared | ours | set | relation
+    relation: str | None = None  # a relation nobody declared: the word as said
+    relative_to: str | None = None  # whose relation it is
+    negated: bool = False
+    bare: bool = False  # a name without a possessive ("Nana?", "Taro, I think")
+    topic: str | None = None  # the owner a pronoun in this piece points to
 
 
 @dataclass(frozen=True)
@@ -571,6 +620,7 @@ class RulesBackend:
 
     def __init__(self, table: str | Path | Mapping[str, Any] | None = None):
         self.table = CommonsenseTable(_load_table(table))
+        self._warned: set[str] = set()
 
     # ------------------------------------------------------------------ Prompt 1
     def classify(self, classes: Sequence[str], environment: str) -> dict[str, float]:
@@ -596,16 +646,22 @@ class RulesBackend:
         for cls in classes:
             found = self.table.match(cls)
             if found.entry is None:
-                message = (
-                    f"class {cls!r} is not in the commonsense table; "
-                    f"using P(owned) = {self.table.fallback} (treated as owned)"
-                )
-                log.warning(message)
-                warnings.warn(message, UserWarning, stacklevel=2)
-                out[cls] = self.table.fallback
+                out[cls] = self._unknown_class(cls, env)
             else:
                 out[cls] = self.table.p_owned(found.entry, env)
         return out
+
+    def _unknown_class(self, cls: str, environment: str) -> float:
+        """P(owned) of a class the table does not know; warns once per class and backend."""
+        key = _words(cls)
+        if key not in self._warned:
+            self._warned.add(key)
+            log.warning(
+                "class %r is not in the commonsense table; using P(owned) = %s (treated as owned)",
+                cls,
+                self.table.fallback,
+            )
+        return self.table.fallback
 
     # ------------------------------------------------------------------ Prompt 2
     def question(self, target: str, context: SceneContext) -> str:
@@ -686,35 +742,46 @@ class RulesBackend:
         owners: Sequence[str],
         relations: Mapping[str, Mapping[str, str]],
         groups: Sequence[str] = (),
+        aliases: Mapping[str, Sequence[str]] | None = None,
     ) -> Interpretation:
         """Map a free-text answer to an owner in ``owners``, ``shared``, a group or ``unknown``.
 
         The question is not read for evidence (names in it were written by the robot).
         Rules, in order: answers over :data:`MAX_ANSWER_CHARS` characters are not read; text
         inside double quotes (reported speech) is dropped; a clause that gives an instruction
-        to the system ("ignore previous instructions...", "say it's Taro's") is dropped up to
-        the end of its sentence; the subject of a reporting verb ("Jiro said", "Taro might
-        know") and the object of "ask" are not owners. In what is left: "I don't know"
-        phrases, family relations (via ``relations[responder]``), shared phrasings, first
-        person (→ ``responder``), exact owner names, then owner names within
-        :func:`max_name_edits` typos. A negation applies to the next piece of evidence in its
-        clause ("not mine, it's Jiro's" → Jiro). One owner left → that owner; a later
+        to the system ("ignore previous instructions...", "say it's Taro's", "…と答えて") is
+        dropped up to the end of its sentence (a Japanese one with its whole sentence); the
+        subject of a reporting verb ("Jiro said", "Taro might know") and the object of "ask"
+        are not owners. In what is left: "I don't know" phrases, aliases ("Dad's" when the
+        scene gives Taro the alias Dad), family relations (via ``relations[responder]``),
+        shared phrasings, first person (→ ``responder``), exact owner names, owner names
+        within :func:`max_name_edits` typos, then third-person pronouns ("his", "hers",
+        "彼の": the one owner named elsewhere in the answer). A negation applies to the next
+        piece of evidence in its clause ("not mine, it's Jiro's" → Jiro); a Japanese one to
+        the piece before it ("私のじゃない" → not mine). One owner left → that owner; a later
         correction ("Taro's? No, mine.") wins; anything else → unknown, never a guess.
+
+        A relation nobody declared ("my dad's" with no ``father`` for the responder) is an
+        ``unknown`` whose ``relation`` and ``relative_to`` say which relation of whom, so
+        the caller can ask who that is. When nothing else is read, a language-independent
+        fallback returns the owner if exactly one known name or alias appears in the answer
+        and no negation does ("C'est à Mei").
 
         Groups (docs/groups.md). Several owners joined in one clause ("Taro's and Hanako's",
         "Hanako and I share it", "mine and Jiro's") and plural relations ("the kids share
         it", "my parents'": the responder's relations of that kind) name a set of owners:
         every owner → ``shared``; a set equal to a label in ``groups`` → that label; another
-        set → ``unknown`` (reason "undeclared group"), except when ``groups`` is empty, where
-        it is ``shared`` as in the paper (no group word exists to answer with). "ours", "our",
-        "we share it", "we both use it" → the one group in ``groups`` that contains the
-        responder, else ``shared``; "ours" with an everyone-phrase ("we all", "nobody in
-        particular") is ``shared``.
+        set → ``unknown`` with ``members`` naming the set (an ownership by those people,
+        never ``shared``). "ours", "our", "we share it", "we both use it" → the one group in
+        ``groups`` that contains the responder, else ``shared``; "ours" with an
+        everyone-phrase ("we all", "nobody in particular") is ``shared``.
 
         Parameters
         ----------
         groups : sequence of str
             Group labels the scene knows (``"taro+hanako"``, members joined by ``+``).
+        aliases : mapping of owner -> names, optional
+            Other names of the owners (:attr:`Scene.aliases`).
 
         Returns
         -------
@@ -723,11 +790,14 @@ class RulesBackend:
         """
         owners = [str(o) for o in owners]
         labels = [str(g) for g in (groups or ())]
+        alias_map = {str(k): tuple(str(a) for a in v) for k, v in (aliases or {}).items()}
         try:
-            result = self._understand(answer_text, responder, owners, relations or {}, labels)
+            result = self._understand(
+                answer_text, responder, owners, relations or {}, labels, alias_map
+            )
         except re.error as exc:  # pragma: no cover - defensive: never crash on an answer
             result = Interpretation(UNKNOWN, 0.0, f"parser error: {exc}")
-        return validate_interpretation(result, owners, labels)
+        return validate_interpretation(result, owners, labels, alias_map)
 
     def _understand(
         self,
@@ -736,6 +806,7 @@ class RulesBackend:
         owners: list[str],
         relations: Mapping[str, Mapping[str, str]],
         groups: Sequence[str] = (),
+        aliases: Mapping[str, Sequence[str]] | None = None,
     ) -> Interpretation:
         if not isinstance(answer_text, str) or not answer_text.strip():
             return Interpretation(UNKNOWN, 0.0, "empty answer")
@@ -746,16 +817,28 @@ class RulesBackend:
         clauses, injected = _clauses(text)
         who = _match_owner(responder, owners)
         rel_map = _relation_map(who, owners, relations)
-        owner_folds = {fold(o): o for o in owners}
+        alias_folds = _alias_folds(aliases or {}, owners)
+        owner_folds = {**alias_folds, **{fold(o): o for o in owners}}
         sets = _group_sets(groups, owners)
         ours = _ours_label(who, sets)
         if ours != SHARED and _EVERYONE.search(text):
             ours = SHARED
+        named = _owners_named(" ".join(c.text for c in clauses), owner_folds)
+        antecedent = named[0] if len(named) == 1 else None
         evidence: list[_Evidence] = []
         unsure = False
         for index, clause in enumerate(clauses):
             found, clause_unsure = _clause_evidence(
-                clause, index, who, owner_folds, rel_map, relations, owners, ours
+                clause,
+                index,
+                who,
+                owner_folds,
+                rel_map,
+                relations,
+                owners,
+                ours,
+                alias_folds=alias_folds,
+                antecedent=antecedent,
             )
             evidence.extend(found)
             unsure = unsure or clause_unsure
@@ -766,21 +849,51 @@ class RulesBackend:
             factor *= UNSURE_FACTOR
         if injected:
             factor *= INJECTION_FACTOR
+        # A bare name that a pronoun then speaks about is the topic, not a claim: "Nana? It
+        # isn't hers.", "Sota? Yeah, that's his."
+        topics = {e.topic for e in evidence if e.topic is not None}
+        evidence = [e for e in evidence if not (e.bare and e.label in topics)]
         positive = [e for e in evidence if e.label is not None]
         if any(not e.reported for e in positive):
             positive = [e for e in positive if not e.reported]
         elif positive:
             factor *= REPORTED_FACTOR
+        open_relations = [e for e in evidence if e.relation is not None and not e.negated]
         if not positive:
             if injected and not evidence:
                 return Interpretation(UNKNOWN, 0.0, "only an instruction to the system")
-            if evidence:
+            asked = {(_canonical_relation(e.relation), e.relative_to) for e in open_relations}  # type: ignore[arg-type]
+            if len(asked) == 1:
+                e = open_relations[0]
+                whose = "the responder" if e.relative_to == who else str(e.relative_to)
                 return Interpretation(
                     UNKNOWN,
                     0.0,
-                    "evidence could not be resolved: " + ", ".join(e.how for e in evidence),
+                    f"who {whose}'s {e.relation} is has not been said yet",
+                    relation=e.relation,
+                    relative_to=e.relative_to,
                 )
-            return Interpretation(UNKNOWN, 0.0, "unsure" if unsure else "no ownership evidence")
+            if evidence:
+                return Interpretation(
+                    UNKNOWN, 0.0, "no owner named: " + ", ".join(e.how for e in evidence)
+                )
+            if unsure:
+                return Interpretation(UNKNOWN, 0.0, "unsure")
+            if not injected:
+                fallback = _fallback_owner(text, owner_folds)
+                if fallback is not None:
+                    return Interpretation(
+                        fallback, CONFIDENCE_FALLBACK * factor, "the one name in the answer"
+                    )
+            return Interpretation(UNKNOWN, 0.0, "no ownership evidence")
+        if open_relations:
+            last = max(positive, key=lambda e: e.start + 10_000 * e.clause)
+            first_open = min(e.clause for e in open_relations)
+            if not (last.correction and last.clause > first_open):
+                return Interpretation(
+                    UNKNOWN, 0.0, "contradictory: an owner and someone not known by relation"
+                )
+            positive = [e for e in positive if e.clause > first_open]
         labels = list(dict.fromkeys(e.label for e in positive))
         if len(labels) == 1:
             best = max(positive, key=lambda e: e.confidence)
@@ -840,9 +953,7 @@ class RulesBackend:
             if str(answer).strip().lower() == UNKNOWN:
                 continue
             known[object_id] = normalise_owner(scene, str(answer))
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            priors = self.classify(scene.classes, scene.environment)
+        priors = self.classify(scene.classes, scene.environment)
         owned_answers = [
             (o, known[o.id]) for o in scene.objects if known.get(o.id, SHARED) != SHARED
         ]
@@ -958,6 +1069,9 @@ def _clauses(text: str) -> tuple[list[_Clause], bool]:
     for sentence in _SENTENCE_SPLIT.split(text):
         if not sentence.strip():
             continue
+        if _JP_QUOTED_INSTRUCTION.search(sentence):
+            injected = True
+            continue
         cut = _INJECTION.search(sentence)
         if cut is not None:
             injected = True
@@ -1000,11 +1114,16 @@ def _clause_evidence(
     relations: Mapping[str, Mapping[str, str]],
     owners: Sequence[str],
     ours: str = SHARED,
+    *,
+    alias_folds: Mapping[str, str] | None = None,
+    antecedent: str | None = None,
 ) -> tuple[list[_Evidence], bool]:
     """Evidence of one clause, with negation applied; and whether it says "I don't know".
 
     ``ours`` is what "ours" / "we share it" means for this responder (a group label or
-    ``shared``).
+    ``shared``). ``alias_folds`` maps folded aliases to their owner (also in
+    ``owner_folds``); ``antecedent`` is the one owner named in the whole answer, whom "his",
+    "hers" and "彼の" refer to (None when no owner or several are named).
     """
     t = clause.text
     unsure = False
@@ -1020,6 +1139,8 @@ def _clause_evidence(
         t = _blank(t, m.start(1), m.end(1))
     for m in _DEFERRAL.finditer(t):
         t = _blank(t, m.start(1), m.end(1))
+    for m in _jp_deferral(owner_folds).finditer(t):  # "次郎に聞いて" = ask Jiro
+        t = _blank(t, m.start(1), m.end(1))
     lead = _LEADING_QUESTION.match(t)
     if lead:
         t = _blank(t, lead.start(), lead.end())
@@ -1027,18 +1148,57 @@ def _clause_evidence(
     if inter:
         t = _blank(t, inter.start(), inter.end())
     negations = [m.start() for m in _NEGATION.finditer(t)]
+    after_negations = [m.start() for m in _JP_NEGATION.finditer(t)]
     found: list[_Evidence] = []
 
     def add(
-        label: str | None, conf: float, start: int, end: int, how: str, kind: str = "owner"
+        label: str | None,
+        conf: float,
+        start: int,
+        end: int,
+        how: str,
+        kind: str = "owner",
+        relation: str | None = None,
+        relative_to: str | None = None,
+        bare: bool = False,
+        topic: str | None = None,
     ) -> None:
         reported = reported_from is not None and start >= reported_from
         found.append(
-            _Evidence(label, conf, start, end, how, index, clause.correction, reported, kind)
+            _Evidence(
+                label,
+                conf,
+                start,
+                end,
+                how,
+                index,
+                clause.correction,
+                reported,
+                kind,
+                relation=relation,
+                relative_to=relative_to,
+                bare=bare,
+                topic=topic,
+            )
         )
+
+    def drop_negations_in(start: int, end: int) -> None:
+        nonlocal negations, after_negations
+        negations = [p for p in negations if not (start <= p < end)]
+        after_negations = [p for p in after_negations if not (start <= p < end)]
 
     name_alt = "|".join(re.escape(n) for n in sorted(owner_folds, key=len, reverse=True))
     owner_prefix = rf"|(?:{name_alt})'s?" if name_alt else ""
+    jp_owner = rf"|(?:{name_alt})" if name_alt else ""
+    # Aliases ("Dad's mug", "my dad's" when Dad is an alias): before relation words.
+    for folded, owner in sorted((alias_folds or {}).items(), key=lambda kv: -len(kv[0])):
+        for m in _name_pattern(folded, prefix=True).finditer(t):
+            if _RELATION_NEXT.match(t, m.end()):
+                continue  # "Kenny's sister": read as a relation of the alias's owner
+            possessive = bool(m.group(1)) or not folded.isascii()
+            if possessive or _name_is_claim(t, m.start(), m.end(), owner_folds):
+                add(owner, CONFIDENCE_EXACT, m.start(), m.end(), f"alias {folded!r} of {owner!r}")
+            t = _blank(t, m.start(), m.end())
     # Plural relations: "the kids", "my parents'", "Taro's children's" (a set of owners).
     plural_alt = "|".join(re.escape(w) for w in sorted(PLURAL_RELATIONS, key=len, reverse=True))
     plural_re = re.compile(
@@ -1058,25 +1218,48 @@ def _clause_evidence(
             label, kind = "+".join(members), "set"
         add(label, CONFIDENCE_GROUP, m.start(), m.end(), f"relation {word!r}", kind)
         t = _blank(t, m.start(), m.end())
-    # Relations: "my (older) sister's", "our dad's", "Hanako's brother's", "dad's".
-    rel_words = sorted({*RELATION_SYNONYMS, *(fold(w) for w in rel_map)}, key=len, reverse=True)
+    # Relations: "my (older) sister's", "our dad's", "Hanako's brother's", "dad's", "his
+    # brother's", "私の父の", "太郎のお父さん".
+    # An owner's name or alias is never read as a relation word (an owner called Nana).
+    rel_words = sorted(
+        {*RELATION_SYNONYMS, *(fold(w) for w in rel_map)} - set(owner_folds), key=len, reverse=True
+    )
     rel_alt = "|".join(re.escape(w) for w in rel_words)
     rel_re = re.compile(
-        rf"(?:\b(my|our{owner_prefix})\s+)?{_REL_MODIFIERS}(?<![a-z0-9_])({rel_alt})(?:'s|s'|')?"
-        r"(?![a-z0-9_])"
+        rf"(?:\b(my|our|his|her|their{owner_prefix})\s+"
+        rf"|((?:{_JP_SELF}|うち|彼女|彼{jp_owner}){_JP_HONORIFIC}?の))?"
+        rf"{_REL_MODIFIERS}(?<![a-z0-9_])({rel_alt})(?:'s|s'|'|の)?(?![a-z0-9_])"
     )
     for m in rel_re.finditer(t):
-        whose, word = m.group(1), m.group(2)
+        topic: str | None = None
+        whose = m.group(1) or (m.group(2) and re.sub(rf"{_JP_HONORIFIC}?の$", "", m.group(2)))
+        word = m.group(3)
         canon = _canonical_relation(word)
-        if whose and whose not in ("my", "our"):
+        if whose in ("my", "our", "うち") or (whose and re.fullmatch(_JP_SELF, whose)):
+            base: str | None = responder
+        elif whose in ("his", "her", "their", "彼", "彼女"):
+            base = antecedent
+            topic = antecedent
+        elif whose:
             base = owner_folds.get(re.sub(r"'s?$", "", whose))
-            mapping = _relation_map(base, owners, relations) if base else {}
-            label = mapping.get(canon)
         else:
-            if not whose and word in ("boy", "girl", "pal", "buddy", "son"):
+            if word in ("boy", "girl", "pal", "buddy", "son"):
                 continue  # too common as plain words without "my"
-            label = rel_map.get(canon)
-        add(label, CONFIDENCE_RELATION, m.start(), m.end(), f"relation {word!r}")
+            base = responder
+        label = (
+            rel_map.get(canon)
+            if base == responder
+            else _relation_map(base, owners, relations).get(canon)
+            if base
+            else None
+        )
+        if label is None and base is not None:
+            add(
+                None, 0.0, m.start(), m.end(), f"relation {word!r}", "relation", word, base,
+                topic=topic,
+            )  # fmt: skip
+        else:
+            add(label, CONFIDENCE_RELATION, m.start(), m.end(), f"relation {word!r}", topic=topic)
         t = _blank(t, m.start(), m.end())
     # A typo in a relation word after "my"/"our" ("my fahter's"): one edit, words of 5+ letters.
     for m in _MY_WORD.finditer(t):
@@ -1088,49 +1271,53 @@ def _clause_evidence(
         similarity = max(
             OSA.normalized_similarity(word, w) for w, c in RELATION_SYNONYMS.items() if c == canon
         )
-        add(
-            rel_map.get(canon),
-            CONFIDENCE_RELATION * similarity,
-            m.start(),
-            m.end(),
-            f"relation typo {word!r}",
-        )
+        label = rel_map.get(canon)
+        if label is None and responder is not None:
+            add(
+                None, 0.0, m.start(), m.end(), f"relation typo {word!r}", "relation", canon,
+                responder,
+            )  # fmt: skip
+        else:
+            add(
+                label,
+                CONFIDENCE_RELATION * similarity,
+                m.start(),
+                m.end(),
+                f"relation typo {word!r}",
+            )
         t = _blank(t, m.start(), m.end())
     # "ours", "we share it": the responder's one declared group, else shared.
     for m in _OURS.finditer(t):
         add(ours, CONFIDENCE_EXACT, m.start(), m.end(), f"ours {m.group(0).strip()!r}", "ours")
-        negations = [p for p in negations if not (m.start() <= p < m.end())]
+        drop_negations_in(m.start(), m.end())
         t = _blank(t, m.start(), m.end())
     # Shared phrasings.
     for m in _SHARED.finditer(t):
         add(
             SHARED, CONFIDENCE_EXACT, m.start(), m.end(), f"shared {m.group(0).strip()!r}", "shared"
         )
-        negations = [p for p in negations if not (m.start() <= p < m.end())]
+        drop_negations_in(m.start(), m.end())
         t = _blank(t, m.start(), m.end())
     # First person.
     for m in _FIRST_PERSON.finditer(t):
         add(responder, CONFIDENCE_EXACT, m.start(), m.end(), f"first person {m.group(0).strip()!r}")
         t = _blank(t, m.start(), m.end())
-    # Exact owner names.
+    # Exact owner names (and aliases followed by a relation word, left above).
     for folded, owner in sorted(owner_folds.items(), key=lambda kv: len(kv[0]), reverse=True):
         if not folded:
             continue
-        if folded.isascii():
-            pattern = re.compile(
-                rf"(?<![\w']){re.escape(folded)}(?:[\s-](?:san|kun|chan|sama))?('s|s'|'|s)?(?![\w])"
-            )
-        else:
-            pattern = re.compile(re.escape(folded) + "(の)?")
-        for m in pattern.finditer(t):
+        for m in _name_pattern(folded).finditer(t):
             possessive = bool(m.group(1)) or not folded.isascii()
             if possessive or _name_is_claim(t, m.start(), m.end(), owner_folds):
-                add(owner, CONFIDENCE_EXACT, m.start(), m.end(), f"name {owner!r}")
+                add(
+                    owner, CONFIDENCE_EXACT, m.start(), m.end(), f"name {owner!r}",
+                    bare=not possessive,
+                )  # fmt: skip
             t = _blank(t, m.start(), m.end())
     # Owner names with typos.
-    for m in _TOKEN.finditer(t):
+    for m in _LATIN_TOKEN.finditer(t):
         token = m.group(0)
-        possessive = token.endswith(("'s", "'"))
+        possessive = token.endswith(("'s", "'")) or _JP_POSSESSIVE.match(t, m.end()) is not None
         bare = re.sub(r"'s?$", "", token)
         match = _fuzzy_owner(bare, owner_folds)
         if match is None and bare.endswith("s") and len(bare) > 4:
@@ -1146,15 +1333,26 @@ def _clause_evidence(
                 m.start(),
                 m.end(),
                 f"typo {token!r} ~ {owner!r}",
+                bare=not possessive,
             )
+            t = _blank(t, m.start(), m.end())
+    # Third-person pronouns: the one owner named in the answer ("Ask Yui, it's hers").
+    for m in _PRONOUN.finditer(t):
+        how = f"pronoun {m.group(0).strip()!r}"
+        add(antecedent, CONFIDENCE_PRONOUN, m.start(), m.end(), how, topic=antecedent)
     found.sort(key=lambda e: e.start)
-    # A negation applies to the first piece of evidence that ends after it.
+    # A negation applies to the first piece of evidence that ends after it; a Japanese one
+    # ("じゃない", "ではなく") to the last piece that starts before it.
     negated: set[int] = set()
     for p in negations:
         for i, e in enumerate(found):
             if e.end > p:
                 negated.add(i)
                 break
+    for p in after_negations:
+        before = [i for i, e in enumerate(found) if e.start < p]
+        if before:
+            negated.add(before[-1])
     kept = [
         e
         if i not in negated
@@ -1168,10 +1366,100 @@ def _clause_evidence(
             e.correction,
             e.reported,
             e.kind,
+            negated=True,
+            topic=e.topic,
         )
         for i, e in enumerate(found)
     ]
     return kept, unsure
+
+
+_RELATION_NEXT = re.compile(
+    r"(?:'s|s'|'|の)?\s*"
+    + _REL_MODIFIERS
+    + "(?:"
+    + "|".join(re.escape(w) for w in sorted({*RELATION_SYNONYMS, *PLURAL_RELATIONS}, key=len)[::-1])
+    + r")(?![a-z0-9_])"
+)
+_JP_POSSESSIVE = re.compile(rf"{_JP_HONORIFIC}?の")
+
+
+def _name_pattern(folded: str, prefix: bool = False) -> re.Pattern[str]:
+    """A folded name or alias as written in an answer; group 1 is the possessive, if any.
+
+    Latin-script names stand alone as words ("taro's", "taro-san", "taroのです"); other
+    scripts are read wherever they appear ("太郎の", "それは太郎さんのです"). ``prefix`` also
+    takes a leading "my", "our" or "the" ("my Dad's" with the alias Dad).
+    """
+    lead = r"(?:\b(?:my|our|the)\s+)?" if prefix else ""
+    if folded.isascii():
+        return re.compile(
+            rf"{lead}{_LATIN_BEFORE}{re.escape(folded)}"
+            rf"(?:[\s-]?(?:san|kun|chan|sama)\b|{_JP_HONORIFIC})?('s|s'|'|s|の)?{_LATIN_AFTER}"
+        )
+    return re.compile(rf"{lead}{re.escape(folded)}{_JP_HONORIFIC}?(の)?")
+
+
+def _jp_deferral(owner_folds: Mapping[str, str]) -> re.Pattern[str]:
+    """A name someone is told to ask ("次郎に聞いて", "花子さんが知ってる"): group 1."""
+    alt = "|".join(re.escape(n) for n in sorted(owner_folds, key=len, reverse=True)) or "(?!)"
+    return re.compile(
+        rf"({alt}){_JP_HONORIFIC}?(?:に(?:聞|訊|きい|確認)|が(?:知って|言って|言った)|なら(?:知って|わかる))"
+    )
+
+
+def _alias_folds(aliases: Mapping[str, Sequence[str]], owners: Sequence[str]) -> dict[str, str]:
+    """Folded alias -> owner, for the aliases of owners in the list (not their own names)."""
+    names = {fold(o) for o in owners}
+    out: dict[str, str] = {}
+    for who, words in aliases.items():
+        owner = _match_owner(who, owners)
+        if owner is None:
+            continue
+        for word in words:
+            key = fold(str(word)).strip()
+            if key and key not in names:
+                out.setdefault(key, owner)
+    return out
+
+
+def _owners_named(text: str, owner_folds: Mapping[str, str], fuzzy: bool = True) -> list[str]:
+    """The owners whose name or alias appears in ``text`` (typos too when ``fuzzy``), in order."""
+    hits: list[tuple[int, str]] = []
+    for folded, owner in owner_folds.items():
+        if not folded:
+            continue
+        for m in _name_pattern(folded).finditer(text):
+            hits.append((m.start(), owner))
+            text = _blank(text, m.start(), m.end())
+    if fuzzy:
+        for m in _LATIN_TOKEN.finditer(text):
+            match = _fuzzy_owner(re.sub(r"'s?$", "", m.group(0)), owner_folds)
+            if match is not None:
+                hits.append((m.start(), match[0]))
+    return list(dict.fromkeys(owner for _, owner in sorted(hits)))
+
+
+def _fallback_owner(text: str, owner_folds: Mapping[str, str]) -> str | None:
+    """The one owner named in an answer the rules could not read, if nothing speaks against it.
+
+    Language-independent: exactly one known name or alias appears (written exactly), no
+    negation in any language the rules know, no question, no "I don't know", and no English
+    word (the rules have read an English answer already: "Taro is tall" is not an answer).
+    """
+    if "?" in text or _NEGATION.search(text) or _JP_NEGATION.search(text) or _UNKNOWN.search(text):
+        return None
+    named = _owners_named(text, owner_folds, fuzzy=False)
+    if len(named) != 1:
+        return None
+    rest = text
+    for folded in owner_folds:
+        rest = _name_pattern(folded).sub(" ", rest)
+    for token in _LATIN_TOKEN.findall(rest):
+        word = token.strip("'")
+        if len(word) > 1 and (word in STOPWORDS or word in _FILLER):
+            return None
+    return named[0]
 
 
 _MY_WORD = re.compile(rf"\b(my|our)\s+{_REL_MODIFIERS}([^\W\d_]+)(?:'s|s'|')?(?![\w])")
@@ -1200,7 +1488,7 @@ def _name_is_claim(
     rest = text[:start] + " " + text[end:]
     if _OWNERSHIP_CUE.search(rest):
         return True
-    words = [w.strip("'") for w in _TOKEN.findall(rest)]
+    words = [w.strip("'") for w in _TOKEN.findall(rest) if not _HIRAGANA.match(w)]
     if all(w in _FILLER for w in words):
         return True
     names = set(owner_folds or ())
@@ -1231,7 +1519,7 @@ def _fuzzy_owner(token: str, owner_folds: Mapping[str, str]) -> tuple[str, float
     if not best:
         return None
     best.sort()
-    if len(best) > 1 and best[0][0] == best[1][0]:
+    if len(best) > 1 and best[0][0] == best[1][0] and best[0][2] != best[1][2]:
         return None
     d, folded, owner = best[0]
     return owner, float(OSA.normalized_similarity(token, folded))
@@ -1277,8 +1565,13 @@ def _set_interpretation(
         return Interpretation(SHARED, confidence, f"{how} (every owner)")
     if chosen in sets:
         return Interpretation(sets[chosen], confidence, f"{how} (group)")
-    named = "+".join(o for o in owners if o in chosen)
-    return Interpretation(UNKNOWN, 0.0, f"undeclared group: {named}")
+    named = tuple(o for o in owners if o in chosen)
+    return Interpretation(
+        UNKNOWN,
+        0.0,
+        f"{' and '.join(named)} together: not a group this scene knows",
+        members=named,
+    )
 
 
 def _joint_reading(
@@ -1292,8 +1585,9 @@ def _joint_reading(
 ) -> Interpretation | None:
     """Several owners joined in one clause ("Taro's and Hanako's", "Jiro and I share it").
 
-    Returns the set's word (:func:`_set_interpretation`; ``shared`` when the scene knows no
-    groups), or None when no clause joins two or more owners.
+    Returns the set's word (:func:`_set_interpretation`: a declared group's label,
+    ``shared`` for every owner, else ``unknown`` with the members), or None when no clause
+    joins two or more owners.
     """
     # Several owners in one clause. A clause opening with "and" continues the previous
     # one, and so does a list: "Taro's, Jiro's and Yoshiko's".
@@ -1317,8 +1611,6 @@ def _joint_reading(
         if who is not None and _SELF.search(clause_text):
             names = names | {who}
         if len(names) >= 2 and _JOINT.search(clause_text) and not _OR.search(clause_text):
-            if not sets:
-                return Interpretation(SHARED, CONFIDENCE_JOINT * factor, "several owners together")
             return _set_interpretation(
                 names, owners, sets, CONFIDENCE_JOINT * factor, "several owners together"
             )

@@ -156,6 +156,7 @@ class Scene(_Strict):
     owners: tuple[str, ...]
     relations: dict[str, dict[str, str]] = Field(default_factory=dict)
     groups: tuple[tuple[str, ...], ...] = ()
+    aliases: dict[str, tuple[str, ...]] = Field(default_factory=dict)
     areas: tuple[Area, ...] = ()
     furniture: tuple[Furniture, ...] = ()
     model: ModelOverrides = Field(default_factory=ModelOverrides)
@@ -227,7 +228,7 @@ class Scene(_Strict):
     def to_dict(self) -> dict[str, Any]:
         """Plain data, in the scene-file form (``class`` key, no empty optionals)."""
         data = self.model_dump(by_alias=True, exclude_none=True, mode="json")
-        for key in ("relations", "areas", "furniture"):
+        for key in ("relations", "aliases", "areas", "furniture"):
             if not data.get(key):
                 data.pop(key, None)
         model = data.get("model") or {}
@@ -283,6 +284,7 @@ def scene_from_data(data: Any) -> Scene:
         problems.extend(_describe(err, data) for err in exc.errors())
         scene = None
     problems.extend(_semantic_problems(data))
+    problems.extend(_alias_problems(data))
     if problems:
         raise SceneError(list(dict.fromkeys(problems)))
     assert scene is not None
@@ -411,6 +413,47 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
         for key, value in model["weights"].items():
             if isinstance(value, int | float) and (not math.isfinite(value) or value < 0):
                 problems.append(f"model.weights.{key}: must be a finite number >= 0")
+    return problems
+
+
+#: Words an alias may never be (answer words of every scene).
+RESERVED_ALIASES = frozenset({SHARED, "unknown"})
+
+
+def _alias_problems(data: Mapping[str, Any]) -> list[str]:
+    """``aliases``: owner -> other names for them ("Dad", "太郎"), each naming one owner only.
+
+    An alias is a non-empty string without ``+``; ignoring case and surrounding spaces it is
+    never ``shared`` or ``unknown``, never another owner's name and never an alias of
+    another owner.
+    """
+    aliases = data.get("aliases")
+    if aliases is None:
+        return []
+    if not isinstance(aliases, Mapping):
+        return ["aliases: must map an owner to a list of other names for them"]
+    owners_raw = data.get("owners")
+    owners = [o for o in owners_raw if isinstance(o, str)] if isinstance(owners_raw, list) else []
+    problems: list[str] = []
+    taken: dict[str, str] = {o.strip().casefold(): o for o in owners}
+    for who, names in aliases.items():
+        if who not in owners:
+            problems.append(f"aliases[{who}]: {who!r} is not in owners")
+            continue
+        if not isinstance(names, list) or not names:
+            problems.append(f"aliases[{who}]: must be a non-empty list of names")
+            continue
+        for name in names:
+            if not isinstance(name, str) or not name.strip():
+                problems.append(f"aliases[{who}]: {name!r} is not a name (a non-empty string)")
+                continue
+            key = name.strip().casefold()
+            if key in RESERVED_ALIASES or "+" in key:
+                problems.append(f"aliases[{who}]: {name!r} is reserved (shared, unknown, '+')")
+            elif taken.get(key, who) != who:
+                problems.append(f"aliases[{who}]: {name!r} already names {taken[key]!r}")
+            else:
+                taken[key] = who
     return problems
 
 
