@@ -17,6 +17,7 @@ from actowl.language.rules import (
     FURNITURE_NEAR_DISTANCE,
     KNOWN_OWNER_DISTANCE,
     RulesBackend,
+    _canonical_relation,
     fold,
     max_name_edits,
     spoken_name,
@@ -26,6 +27,7 @@ from actowl.scenes.scene import SHARED, SceneError, load_scene
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "src/actowl/data/scenes/example-small-house.yaml"
 CORPUS = Path(__file__).resolve().parent / "data" / "answer_corpus.yaml"
+PEOPLE = Path(__file__).resolve().parent / "data" / "answer_corpus_people.yaml"
 
 
 @pytest.fixture(scope="module")
@@ -100,10 +102,17 @@ def test_keys_are_the_names_as_given(rules):
     assert list(rules.classify(names, "household")) == names
 
 
-def test_unknown_class_gets_fallback_with_a_warning(rules):
-    with pytest.warns(UserWarning, match="Frobnicator"):
-        p = rules.classify(["Frobnicator", "Cup"], "household")
+def test_unknown_class_gets_fallback_with_one_warning(caplog):
+    backend = RulesBackend()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a log line, never a Python warning with a source line
+        with caplog.at_level("WARNING", logger="actowl.language.rules"):
+            p = backend.classify(["Frobnicator", "Cup"], "household")
+            again = backend.classify(["frobnicator", "Frobnicator"], "laboratory")
     assert p == {"Frobnicator": 0.5, "Cup": 0.8}
+    assert again == {"frobnicator": 0.5, "Frobnicator": 0.5}
+    messages = [r.getMessage() for r in caplog.records]
+    assert len(messages) == 1 and "Frobnicator" in messages[0]
 
 
 @pytest.mark.parametrize(
@@ -249,9 +258,47 @@ def test_question_unknown_object_is_a_scene_error(rules, example):
 
 
 # ------------------------------------------------------------------ understand (Prompt 3)
-def _corpus():
-    data = yaml.safe_load(CORPUS.read_text(encoding="utf-8"))
+def _corpus(path=CORPUS):
+    data = yaml.safe_load(path.read_text(encoding="utf-8"))
     return data["scenes"], data["cases"]
+
+
+def corpus_misses(backend, path):
+    """The cases of a corpus file the backend gets wrong, and the number of cases.
+
+    A case is right when the owner is, and the unresolved relation (canonical word and whose)
+    and the members named together are exactly those the case gives (none when it gives
+    none).
+    """
+    scenes, cases = _corpus(path)
+    wrong = []
+    for case in cases:
+        scene = scenes[case["scene"]] if "scene" in case else case
+        text = case["answer"] * int(case.get("repeat", 1))
+        result = backend.understand(
+            case.get("question", "Whose is this?"),
+            text,
+            case["responder"],
+            scene["owners"],
+            scene.get("relations") or {},
+            tuple(case.get("groups", scene.get("groups", ()))),
+            scene.get("aliases"),
+        )
+        relation = _canonical_relation(result.relation) if result.relation else None
+        got = (result.owner, relation, result.relative_to, list(result.members))
+        want = (
+            case["expected"],
+            case.get("relation"),
+            case.get("relative_to"),
+            list(case.get("members", [])),
+        )
+        if got != want:
+            wrong.append((case["answer"][:60], case["responder"], got, want))
+        if result.owner == UNKNOWN:
+            assert result.confidence == 0.0
+        else:
+            assert 0.0 < result.confidence <= 1.0
+    return wrong, len(cases)
 
 
 def test_corpus_is_large_and_covers_every_kind():
@@ -261,27 +308,18 @@ def test_corpus_is_large_and_covers_every_kind():
     assert {"taro", "hanako", "jiro", SHARED, UNKNOWN} <= expected
 
 
-def test_corpus_all_right(rules):
-    scenes, cases = _corpus()
-    wrong = []
-    for case in cases:
-        scene = scenes[case["scene"]] if "scene" in case else case
-        text = case["answer"] * int(case.get("repeat", 1))
-        result = rules.understand(
-            case.get("question", "Whose is this?"),
-            text,
-            case["responder"],
-            scene["owners"],
-            scene.get("relations") or {},
-            tuple(case.get("groups", scene.get("groups", ()))),
-        )
-        if result.owner != case["expected"]:
-            wrong.append((case["answer"][:60], case["responder"], result.owner, case["expected"]))
-        if result.owner == UNKNOWN:
-            assert result.confidence == 0.0
-        else:
-            assert 0.0 < result.confidence <= 1.0
-    assert wrong == [], f"{len(wrong)}/{len(cases)} wrong: {wrong}"
+@pytest.mark.parametrize("path", [CORPUS, PEOPLE], ids=["corpus", "corpus-people"])
+def test_corpus_all_right(rules, path):
+    wrong, n = corpus_misses(rules, path)
+    assert wrong == [], f"{len(wrong)}/{n} wrong: {wrong}"
+
+
+def test_people_corpus_covers_every_new_kind():
+    scenes, cases = _corpus(PEOPLE)
+    assert len(cases) >= 100
+    assert any("relation" in c for c in cases) and any("members" in c for c in cases)
+    assert any(scenes[c["scene"]].get("aliases") for c in cases)
+    assert sum(bool(re.search(r"[\u3040-\u30ff\u4e00-\u9fff]", c["answer"])) for c in cases) >= 30
 
 
 OWNERS = ["taro", "hanako", "jiro"]

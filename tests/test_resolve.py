@@ -113,3 +113,17 @@ def test_cli_resolve_json(tmp_path, scene):
     res = subprocess.run([*run, "--speaker", "bob", "my cup"], capture_output=True, text=True,
                          timeout=60)  # fmt: skip
     assert res.returncode == 2 and "bob" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_aliases_name_their_owner(scene, beliefs):
+    data = scene.to_dict()
+    data["aliases"] = {"taro": ["Dad", "太郎"], "hanako": ["Hana"]}
+    aliased = load_scene(data)
+    for text in ("bring Dad's mug", "bring me my dad's cup", "the cup of 太郎の", "Hana's book"):
+        ref = parse_instruction(aliased, "jiro", text)
+        assert ref.owner == ("hanako" if "Hana" in text else "taro"), text
+        assert ref.unknown_words == ()
+    # without aliases, "Hana" is nobody
+    assert parse_instruction(scene, "jiro", "Hana's book").owner is None
+    r = resolve_instruction(aliased, beliefs, "jiro", "bring me Dad's laptop")
+    assert r.object == resolve_instruction(scene, beliefs, "jiro", "bring me Taro's laptop").object

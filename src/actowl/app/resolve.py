@@ -272,7 +272,19 @@ def _find_phrases(text: str, phrases: Sequence[str]) -> tuple[list[str], str]:
     return found, text
 
 
-def _match_owner_token(token: str, owners: Sequence[str]) -> str | None:
+def _alias_owners(scene: Scene) -> dict[str, str]:
+    """Each alias of the scene (as instruction words: "dad", "太郎") -> its owner."""
+    return {
+        _words(name): owner
+        for owner, names in scene.aliases.items()
+        for name in names
+        if _words(name)
+    }
+
+
+def _match_owner_token(
+    token: str, owners: Sequence[str], aliases: Mapping[str, str] | None = None
+) -> str | None:
     from rapidfuzz.distance import OSA
 
     from actowl.language.rules import STOPWORDS, max_name_edits
@@ -281,6 +293,8 @@ def _match_owner_token(token: str, owners: Sequence[str]) -> str | None:
     for owner in owners:
         if _fold(owner) == key:
             return owner
+    if aliases and key in aliases:
+        return aliases[key]
     if key in STOPWORDS:
         return None
     best: tuple[int, str] | None = None
@@ -332,12 +346,15 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
     owner: str | None = None
     unresolved: str | None = None
     owner_words: tuple[str, ...] = ()
+    aliases = _alias_owners(scene)
     # "Taro and Hanako's X", "Taro's and Hanako's X", "mine and Taro's": a group, if declared
     if scene.group_labels:
         m = re.search(r"(?<![\w'])([^\W\d_]+)(?:'s?)?\s+(?:and|&)\s+([^\W\d_]+)'s?(?![\w])", words)
         if m:
             pair = [
-                speaker if w in ("my", "mine", "me") else _match_owner_token(w, scene.owners)
+                speaker
+                if w in ("my", "mine", "me")
+                else _match_owner_token(w, scene.owners, aliases)
                 for w in (m.group(1), m.group(2))
             ]
             if None not in pair and len(set(pair)) == 2:
@@ -347,9 +364,20 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
                 else:  # two owners who are no group of this scene: ask, never guess
                     unresolved = f"{m.group(1)} and {m.group(2)}'s (not a group here)"
                 words = words[: m.start()] + " " * (m.end() - m.start()) + words[m.end() :]
+    # An alias: "Dad's mug", "my Dad's mug" (Dad an alias of Taro), "太郎のマグ"
+    for phrase, who in sorted(aliases.items(), key=lambda kv: -len(kv[0])):
+        if owner is not None or unresolved is not None:
+            break
+        tail = r"(?:'s?|の)(?![\w])" if phrase.isascii() else "(?:の)?"
+        found = re.search(rf"(?:\b(?:my|the)\s+)?(?<![\w']){re.escape(phrase)}{tail}", words)
+        if found:
+            owner = who
+            words = (
+                words[: found.start()] + " " * (found.end() - found.start()) + words[found.end() :]
+            )
     # "my father's", "my dad's"
     m = re.search(r"\b(?:my|mine)\s+([^\W\d_]+)'s?(?![\w])", words)
-    if m and _is_relation_word(m.group(1)):
+    if owner is None and m and _is_relation_word(m.group(1)):
         owner = _relation_owner(scene, speaker, m.group(1))
         if owner is None:
             unresolved = f"my {m.group(1)}'s"
@@ -386,6 +414,7 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
         from actowl.language.rules import STOPWORDS
 
         skip = STOPWORDS | _COMMAND_WORDS | set(COLORS) | {_fold(o) for o in scene.owners}
+        skip |= {w for phrase in aliases for w in phrase.split()}
         for token in re.findall(r"[^\W\d_]+(?:'s)?", words):
             bare = token.removesuffix("'s")
             if bare not in skip and not _is_relation_word(bare) and len(bare) > 2:
