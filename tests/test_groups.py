@@ -135,8 +135,8 @@ def test_corpus_group_cases_all_right(rules):
         ("It's Taro's and Jiro's.", "hanako", ["taro+hanako"], UNKNOWN, "undeclared group"),
         ("Taro's and Hanako's", "jiro", ["taro+hanako"], "taro+hanako", "group"),
         ("Taro's, Hanako's and Jiro's", "jiro", ["taro+hanako"], SHARED, "every owner"),
-        # no group declared: several owners together is shared, as the paper reads it
-        ("Taro's and Hanako's", "jiro", [], SHARED, "several owners together"),
+        # no group declared: two owners together are still not everyone (never shared)
+        ("Taro's and Hanako's", "jiro", [], UNKNOWN, "undeclared group"),
         ("ours", "hanako", ["taro+hanako"], "taro+hanako", "ours"),
         ("ours", "jiro", ["taro+hanako"], SHARED, "ours"),
         ("We all use it.", "hanako", ["taro+hanako"], SHARED, "shared"),

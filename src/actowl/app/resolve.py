@@ -365,13 +365,13 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
                     unresolved = f"{m.group(1)} and {m.group(2)}'s (not a group here)"
                 words = words[: m.start()] + " " * (m.end() - m.start()) + words[m.end() :]
     # An alias: "Dad's mug", "my Dad's mug" (Dad an alias of Taro), "太郎のマグ"
-    for phrase, who in sorted(aliases.items(), key=lambda kv: -len(kv[0])):
+    for phrase, alias_owner in sorted(aliases.items(), key=lambda kv: -len(kv[0])):
         if owner is not None or unresolved is not None:
             break
         tail = r"(?:'s?|の)(?![\w])" if phrase.isascii() else "(?:の)?"
         found = re.search(rf"(?:\b(?:my|the)\s+)?(?<![\w']){re.escape(phrase)}{tail}", words)
         if found:
-            owner = who
+            owner = alias_owner
             words = (
                 words[: found.start()] + " " * (found.end() - found.start()) + words[found.end() :]
             )

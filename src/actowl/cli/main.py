@@ -85,6 +85,15 @@ def simulate(
     unknown_rate: float = typer.Option(
         0.0, min=0.0, max=1.0, help='Simulated user: "I don\'t know" rate.'
     ),
+    pronoun_rate: float = typer.Option(
+        0.0, min=0.0, max=1.0, help='Simulated user: rate of "Ask Taro, it\'s theirs.".'
+    ),
+    alias_rate: float = typer.Option(
+        0.0, min=0.0, max=1.0, help="Simulated user: rate of naming an owner by a scene alias."
+    ),
+    japanese_rate: float = typer.Option(
+        0.0, min=0.0, max=1.0, help="Simulated user: rate of answers in Japanese."
+    ),
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
     as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object on stdout."),
 ) -> None:
@@ -125,7 +134,17 @@ def simulate(
         typo_rate=typo_rate,
         wrong_answer_rate=wrong_answer_rate,
         unknown_rate=unknown_rate,
+        pronoun_rate=pronoun_rate,
+        alias_rate=alias_rate,
+        japanese_rate=japanese_rate,
     )
+    if alias_rate and not sc.aliases:
+        raise UsageProblem(f"--alias-rate: scene {sc.name!r} declares no aliases to speak")
+    if not free_text and (pronoun_rate or alias_rate or japanese_rate):
+        raise UsageProblem(
+            "--pronoun-rate, --alias-rate and --japanese-rate shape free-text answers; "
+            "they cannot act with --structured"
+        )
     with Progress(console=err, transient=True, disable=not err.is_terminal) as bar:
         task = bar.add_task(f"{sc.name} / {method}", total=trials)
         summary, _ = run(
@@ -300,7 +319,9 @@ def interpret(
         return who
 
     def one(answer: str, who: str | None, q: str) -> dict[str, Any]:
-        groups = {"groups": tuple(sc.group_labels)} if sc.group_labels else {}
+        groups: dict[str, Any] = {"groups": tuple(sc.group_labels)} if sc.group_labels else {}
+        if sc.aliases:
+            groups["aliases"] = sc.aliases
         result = lang.understand(q, answer, who, sc.owners, sc.relations, **groups)
         return result.to_json()
 

@@ -43,12 +43,18 @@ class UserModel:
         Answer in words (through the language backend's parser) instead of structured names.
     typo_rate, wrong_answer_rate, unknown_rate : float
         Noise of the simulated user (all 0 by default).
+    pronoun_rate, alias_rate, japanese_rate : float
+        How often the simulated user points back with a pronoun, names someone by an alias
+        of the scene, or answers in Japanese (all 0 by default; docs/language.md).
     """
 
     free_text: bool = False
     typo_rate: float = 0.0
     wrong_answer_rate: float = 0.0
     unknown_rate: float = 0.0
+    pronoun_rate: float = 0.0
+    alias_rate: float = 0.0
+    japanese_rate: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -109,6 +115,7 @@ def _make_answerer(scene: Scene, seed: int, user: UserModel, backend: Any | None
     responder or None)."""
     truth = scene.ground_truth()
     noisy = user.free_text or user.typo_rate or user.wrong_answer_rate or user.unknown_rate
+    noisy = noisy or user.pronoun_rate or user.alias_rate or user.japanese_rate
     if not noisy:
 
         def oracle(object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str | None, str | None]:
@@ -128,9 +135,14 @@ def _make_answerer(scene: Scene, seed: int, user: UserModel, backend: Any | None
         typo_rate=user.typo_rate,
         wrong_answer_rate=user.wrong_answer_rate,
         unknown_rate=user.unknown_rate,
+        pronoun_rate=user.pronoun_rate,
+        alias_rate=user.alias_rate,
+        japanese_rate=user.japanese_rate,
     )
 
-    groups = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
+    groups: dict[str, Any] = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
+    if scene.aliases:
+        groups["aliases"] = scene.aliases
 
     def speak(object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str | None, str | None]:
         said = sim.answer(object_id, avoid)

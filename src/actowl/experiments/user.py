@@ -9,6 +9,13 @@ says "Hanako and I share it", "it's mine and Hanako's" or, when exactly one decl
 contains them, "it's ours"; anyone else says "it's Taro's and Hanako's". Noise is optional:
 typos in the owner's name, a wrong owner, "I don't know".
 
+Three speech styles are optional too, each at its own rate (all 0 by default): a third-person
+pronoun after the name ("Ask Taro, it's theirs."), an alias of the owner from the scene's
+``aliases`` instead of the name ("It's Dad's."), and the whole answer in Japanese ("太郎のです。",
+"みんなで使っています。", "私のです。"). Their draws come from a generator spawned from ``rng``
+(which leaves ``rng``'s own stream untouched), so a run with the styles sees the same
+responders and noise as one without, and with every rate 0 nothing changes at all.
+
 Every answer takes the same random draws in the same order, so :meth:`SimulatedUser.answer`
 (free text) and :meth:`SimulatedUser.structured` (a label) give the same noise for the same
 generator state.
@@ -21,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from actowl.language.base import UNKNOWN
+from actowl.language.rules import RELATION_SYNONYMS
 from actowl.scenes.scene import SHARED, Scene, SceneError
 
 #: Phrasings when the responder owns the object ({cls} is the class, lower case).
@@ -76,6 +84,38 @@ GROUP_PHRASES: tuple[str, ...] = (
 )
 #: Phrasings of "I don't know".
 UNKNOWN_PHRASES: tuple[str, ...] = ("I don't know.", "No idea.", "Not sure, sorry.")
+#: Phrasings naming another owner, then pointing back with a pronoun ({name}).
+PRONOUN_PHRASES: tuple[str, ...] = (
+    "Ask {name}, it's theirs.",
+    "{name} left it here, it's theirs.",
+    "I got it for {name}, it's theirs now.",
+    "{name}? Yes, that's theirs.",
+)
+#: Japanese phrasings, by what the answer says.
+JA_OWN_PHRASES: tuple[str, ...] = (
+    "私のです。",
+    "僕のだよ。",
+    "私が使っています。",
+    "それは私のです。",
+)
+JA_NAME_PHRASES: tuple[str, ...] = (
+    "{name}のです。",
+    "{name}さんのだよ。",
+    "それは{name}のです。",
+    "{name}が使っています。",
+)
+JA_PRONOUN_PHRASES: tuple[str, ...] = ("{name}に聞いて、その人のだから。",)
+JA_RELATION_PHRASES: tuple[str, ...] = ("{rel}のです。", "{rel}が使っています。")
+JA_SHARED_PHRASES: tuple[str, ...] = ("みんなで使っています。", "共有です。", "家族のものです。")
+JA_MEMBER_PHRASES: tuple[str, ...] = ("{others}と私のです。",)
+JA_GROUP_PHRASES: tuple[str, ...] = ("{all}のです。",)
+JA_UNKNOWN_PHRASES: tuple[str, ...] = ("わかりません。", "知らないです。")
+#: Japanese words for the relations the simulated user speaks of in Japanese.
+JA_RELATIONS: dict[str, str] = {
+    "father": "父", "mother": "母", "brother": "兄", "sister": "姉", "son": "息子",
+    "daughter": "娘", "husband": "夫", "wife": "妻", "grandfather": "祖父",
+    "grandmother": "祖母", "senpai": "先輩", "supervisor": "先生",
+}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -146,6 +186,10 @@ class _Draw:
     typo_position: int
     use_relation: bool
     phrase: int
+    pronoun: bool = False
+    alias: bool = False
+    japanese: bool = False
+    alias_pick: int = 0
 
 
 class SimulatedUser:
@@ -164,6 +208,14 @@ class SimulatedUser:
         ``shared``).
     unknown_rate : float
         Probability of "I don't know".
+    pronoun_rate : float
+        Probability that an answer naming another owner points back with a pronoun ("Ask
+        Taro, it's theirs.").
+    alias_rate : float
+        Probability that another owner is named by one of their aliases (scene ``aliases``),
+        when they have any.
+    japanese_rate : float
+        Probability that the answer is in Japanese.
     """
 
     def __init__(
@@ -174,13 +226,21 @@ class SimulatedUser:
         typo_rate: float = 0.0,
         wrong_answer_rate: float = 0.0,
         unknown_rate: float = 0.0,
+        pronoun_rate: float = 0.0,
+        alias_rate: float = 0.0,
+        japanese_rate: float = 0.0,
     ):
         self.scene = scene
         self.rng = rng
         self.typo_rate = _check_rate(typo_rate, "typo_rate")
         self.wrong_answer_rate = _check_rate(wrong_answer_rate, "wrong_answer_rate")
         self.unknown_rate = _check_rate(unknown_rate, "unknown_rate")
+        self.pronoun_rate = _check_rate(pronoun_rate, "pronoun_rate")
+        self.alias_rate = _check_rate(alias_rate, "alias_rate")
+        self.japanese_rate = _check_rate(japanese_rate, "japanese_rate")
         self._truth = scene.ground_truth()
+        styled = self.pronoun_rate > 0 or self.alias_rate > 0 or self.japanese_rate > 0
+        self._style = rng.spawn(1)[0] if styled else None
 
     def _draw(self, object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str, _Draw]:
         """All random draws of one answer, always the same number and in the same order.
@@ -207,6 +267,15 @@ class SimulatedUser:
         elif u_wrong < self.wrong_answer_rate and len(words) > 1:
             others = [w for w in words if w != truth]
             said = others[wrong_pick % len(others)]
+        style: dict[str, object] = {}
+        if self._style is not None:
+            u_pronoun, u_alias, u_japanese = self._style.random(3)
+            style = {
+                "pronoun": bool(u_pronoun < self.pronoun_rate),
+                "alias": bool(u_alias < self.alias_rate),
+                "japanese": bool(u_japanese < self.japanese_rate),
+                "alias_pick": int(self._style.integers(1 << 16)),
+            }
         draw = _Draw(
             responder=responder,
             said=said,
@@ -215,6 +284,7 @@ class SimulatedUser:
             typo_position=typo_position,
             use_relation=bool(u_relation < 0.5),
             phrase=phrase,
+            **style,  # type: ignore[arg-type]
         )
         return truth, draw
 
@@ -243,7 +313,19 @@ class SimulatedUser:
         cls = self.scene.object(object_id).class_.split("/")[0].strip().lower()
         return Utterance(self._text(draw, cls), draw.responder, truth, draw.said)
 
+    def _spoken(self, draw: _Draw, owner: str, with_typo: bool = True) -> str:
+        """How the responder says another owner's name: an alias at the alias rate, a typo."""
+        name = _display(owner)
+        names = self.scene.aliases.get(owner, ())
+        if draw.alias and names:
+            name = names[draw.alias_pick % len(names)]
+        if with_typo and draw.typo and name.isascii():
+            name = typo(name, draw.typo_kind, draw.typo_position)
+        return name
+
     def _text(self, draw: _Draw, cls: str) -> str:
+        if draw.japanese:
+            return self._japanese(draw)
         said, responder = draw.said, draw.responder
         if said == UNKNOWN:
             return UNKNOWN_PHRASES[draw.phrase % len(UNKNOWN_PHRASES)]
@@ -260,10 +342,48 @@ class SimulatedUser:
         if relation is not None and draw.use_relation:
             template = RELATION_PHRASES[draw.phrase % len(RELATION_PHRASES)]
             return template.format(rel=relation, cls=cls)
+        if self._style is not None:
+            name = self._spoken(draw, said)
+            if draw.pronoun:
+                return PRONOUN_PHRASES[draw.phrase % len(PRONOUN_PHRASES)].format(name=name)
+            return NAME_PHRASES[draw.phrase % len(NAME_PHRASES)].format(name=name, cls=cls)
         name = _display(said)
         if draw.typo:
             name = typo(name, draw.typo_kind, draw.typo_position)
         return NAME_PHRASES[draw.phrase % len(NAME_PHRASES)].format(name=name, cls=cls)
+
+    def _japanese(self, draw: _Draw) -> str:
+        """The answer in Japanese (names as the scene writes them, or an alias)."""
+        said, responder, k = draw.said, draw.responder, draw.phrase
+
+        def pick(phrases: tuple[str, ...]) -> str:
+            return phrases[k % len(phrases)]
+
+        if said == UNKNOWN:
+            return pick(JA_UNKNOWN_PHRASES)
+        if said == SHARED:
+            return pick(JA_SHARED_PHRASES)
+        if said in self.scene.group_labels:
+            members = list(self.scene.members(said))
+
+            def members_but(who: str) -> list[str]:
+                return [m for m in members if m != who]
+
+            names = [self._spoken(draw, m, i == 0) for i, m in enumerate(members_but(responder))]
+            if responder in members:
+                return pick(JA_MEMBER_PHRASES).format(others="と".join(names))
+            return pick(JA_GROUP_PHRASES).format(all="と".join(names))
+        if said == responder:
+            return pick(JA_OWN_PHRASES)
+        relation = self._relation_word(responder, said)
+        if relation is not None and draw.use_relation:
+            word = JA_RELATIONS.get(RELATION_SYNONYMS.get(relation.lower(), relation.lower()))
+            if word is not None:
+                return pick(JA_RELATION_PHRASES).format(rel=word)
+        name = self._spoken(draw, said)
+        if draw.pronoun:
+            return pick(JA_PRONOUN_PHRASES).format(name=name)
+        return pick(JA_NAME_PHRASES).format(name=name)
 
     def _ours_is_a_group(self, responder: str) -> bool:
         """Exactly one declared group contains the responder ("ours" is then that group)."""
@@ -274,6 +394,8 @@ class SimulatedUser:
         members = list(self.scene.members(label))
         responder = draw.responder
         names = [_display(m) for m in members if m != responder]
+        if self._style is not None:
+            names = [self._spoken(draw, m, with_typo=False) for m in members if m != responder]
         if draw.typo and names:
             names[0] = typo(names[0], draw.typo_kind, draw.typo_position)
         if responder in members:

@@ -186,9 +186,18 @@ def validate_interpretation(
     if named is not None:
         return Interpretation(named, result.confidence, result.reason)
     if "+" in result.owner:
+        found = [_owner_named(m, owners, aliases) for m in group_members(result.owner)]
+        members = {m for m in found if m is not None}
         wanted = {m.lower() for m in group_members(result.owner)}
         for label in groups:
-            if {m.lower() for m in group_members(label)} == wanted:
+            declared = {m.lower() for m in group_members(label)}
+            if declared in (wanted, {m.lower() for m in members}):
                 return Interpretation(label, result.confidence, result.reason)
-        return Interpretation(UNKNOWN, 0.0, f"not a declared group: {result.owner!r}")
+        if len(members) == len(found) and members == set(owners) and len(members) > 1:
+            return Interpretation(SHARED, result.confidence, result.reason)
+        reason = f"not a declared group: {result.owner!r}"
+        if len(members) < len(found):
+            return Interpretation(UNKNOWN, 0.0, reason)
+        together = Interpretation(UNKNOWN, 0.0, reason, members=tuple(members))
+        return _checked_extras(together, owners, aliases)
     return Interpretation(UNKNOWN, 0.0, f"not an owner: {result.owner!r}")

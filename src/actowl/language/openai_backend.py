@@ -21,6 +21,7 @@ second identical call sends nothing (see :mod:`actowl.language.cache`).
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import os
 import re
@@ -76,15 +77,21 @@ _PLACEHOLDER = re.compile(r"<[^<>\n]*>|\buser_list\b")
 _ANSWER_OUTPUT = re.compile(r"answer_output\s*[=:]\s*(.+)", re.IGNORECASE)
 
 
-def parse_owner_reply(reply: str, owners: Sequence[str], groups: Sequence[str] = ()) -> str | None:
+def parse_owner_reply(
+    reply: str,
+    owners: Sequence[str],
+    groups: Sequence[str] = (),
+    aliases: Mapping[str, Sequence[str]] | None = None,
+) -> str | None:
     """The one owner (or ``"shared"``, or a group label of ``groups``) a Prompt-3 reply names.
 
     ``None`` when it names no single candidate.
 
     Accepted: ``answer_output = "taro"`` (the value must name exactly one candidate) or a plain
     reply that contains exactly one of the owner names or ``Shared`` as a whole word
-    (case-insensitive). Zero or several candidates, a name outside the list, or an echo of the
-    prompt's template (``<a name from user_list, or Shared>``) give ``None``.
+    (case-insensitive). An alias of ``aliases`` counts as its owner (``"Dad"`` → ``taro``).
+    Zero or several candidates, a name outside the list, or an echo of the prompt's template
+    (``<a name from user_list, or Shared>``) give ``None``.
     """
     if _PLACEHOLDER.search(reply):  # the prompt's template echoed back, not an answer
         return None
@@ -101,15 +108,71 @@ def parse_owner_reply(reply: str, owners: Sequence[str], groups: Sequence[str] =
         if re.search(pattern, rest, flags=re.IGNORECASE):
             found.append(label)
             rest = re.sub(pattern, " ", rest, flags=re.IGNORECASE)
-    for name in candidates:
-        pattern = r"(?<![\w])" + re.escape(name) + r"(?![\w])"
+    spoken: dict[str, str] = {}  # the word found -> the candidate it names
+    names = [(n, n) for n in candidates]
+    names += [(str(a), o) for o, words in (aliases or {}).items() if o in owners for a in words]
+    for word, name in sorted(names, key=lambda wn: len(wn[0]), reverse=True):
+        pattern = r"(?<![\w])" + re.escape(word) + r"(?![\w])"
         if re.search(pattern, rest, flags=re.IGNORECASE):
-            found.append(name)
+            if name not in found:
+                found.append(name)
+            spoken.setdefault(name, word)
+            rest = re.sub(pattern, " ", rest, flags=re.IGNORECASE)
     if len(found) != 1:
         return None
-    if match and text not in (_norm(found[0]), _norm(found[0]) + "'s"):
+    said = spoken.get(found[0], found[0])
+    if match and text not in (_norm(said), _norm(said) + "'s", _norm(found[0])):
         return None
     return found[0]
+
+
+_RELATION_REPLY = re.compile(r"^relation\s*:\s*(.+?)\s+of\s+(.+?)$", re.IGNORECASE)
+
+
+def parse_structured_reply(
+    reply: str,
+    owners: Sequence[str],
+    relations: Mapping[str, Mapping[str, str]],
+    aliases: Mapping[str, Sequence[str]] | None = None,
+) -> Interpretation | None:
+    """A Prompt-3 reply that is not one candidate: a relation nobody listed, or several users.
+
+    ``answer_output = "relation: dad of hanako"`` → ``unknown`` with ``relation="dad"``,
+    ``relative_to="hanako"`` (or the owner, when ``relations`` does list that relation: the
+    model missed it); ``answer_output = "taro+jiro"`` → that set, as
+    :func:`~actowl.language.base.validate_interpretation` reads it. ``None`` for anything else.
+    The result is validated by the caller like any other.
+    """
+    values = {_norm(v) for v in _ANSWER_OUTPUT.findall(reply)}
+    if len(values) != 1 or _PLACEHOLDER.search(reply):
+        return None
+    value = values.pop()
+    m = _RELATION_REPLY.match(value)
+    if m:
+        from actowl.language.rules import _canonical_relation, _relation_map
+
+        word, whose = m.group(1).strip(" \"'"), m.group(2).strip(" \"'")
+        named = validate_interpretation(
+            Interpretation(UNKNOWN, 0.0, "llm", relation=word, relative_to=whose),
+            owners,
+            (),
+            aliases,
+        )
+        if named.relative_to is None:
+            return None
+        known = _relation_map(named.relative_to, owners, relations).get(_canonical_relation(word))
+        if known is not None:
+            return Interpretation(known, LLM_CONFIDENCE, "llm: a listed relation")
+        return Interpretation(
+            UNKNOWN,
+            0.0,
+            f"who {named.relative_to}'s {named.relation} is has not been said yet",
+            relation=named.relation,
+            relative_to=named.relative_to,
+        )
+    if "+" in value:
+        return Interpretation("+".join(p.strip() for p in value.split("+")), LLM_CONFIDENCE, "llm")
+    return None
 
 
 _OWNED_LIST = re.compile(r"owned_objects?\s*[=:]\s*\[([^\]]*)\]", re.IGNORECASE)
@@ -208,6 +271,7 @@ class NeutralBackend:
         owners: Sequence[str],
         relations: Mapping[str, Mapping[str, str]],
         groups: Sequence[str] = (),
+        aliases: Mapping[str, Sequence[str]] | None = None,
     ) -> Interpretation:
         return Interpretation(UNKNOWN, 0.0, "no fallback")
 
@@ -498,38 +562,49 @@ class OpenAIBackend:
         owners: Sequence[str],
         relations: Mapping[str, Mapping[str, str]],
         groups: Sequence[str] = (),
+        aliases: Mapping[str, Sequence[str]] | None = None,
     ) -> Interpretation:
         """The owner an answer names; the fallback's interpretation when the reply is unusable.
 
-        ``groups`` (the scene's group labels) are offered to the model only when given; the
-        prompt is then the same as before plus one line listing them.
+        ``groups`` (the scene's group labels) and ``aliases`` (other names of the owners) are
+        offered to the model only when given; each adds one line to the prompt. A reply
+        ``relation: <word> of <user>`` is an unresolved relation, a reply naming several
+        users a set of them (:func:`parse_structured_reply`); every result is validated as
+        the rules backend's is (never a name outside the owners, aliases and groups).
         """
         groups = tuple(str(g) for g in groups or ())
+        alias_map = {str(k): tuple(str(a) for a in v) for k, v in (aliases or {}).items()}
         messages = prompts.understanding_messages(
-            question, answer_text, responder, owners, relations, self.environment, groups
-        )
+            question, answer_text, responder, owners, relations, self.environment, groups,
+            alias_map or None,
+        )  # fmt: skip
         result = self.chat(messages, TOKEN_BUDGETS["understand"], ONE_LINE_STOP)
         if result.text is not None:
-            owner = parse_owner_reply(result.text, owners, groups)
+            reason = "llm (cached)" if result.cached else "llm"
+            owner = parse_owner_reply(result.text, owners, groups, alias_map)
             if owner is not None:
-                reason = "llm (cached)" if result.cached else "llm"
                 return validate_interpretation(
-                    Interpretation(owner, LLM_CONFIDENCE, reason), owners, groups
+                    Interpretation(owner, LLM_CONFIDENCE, reason), owners, groups, alias_map
                 )
+            structured = parse_structured_reply(result.text, owners, relations, alias_map)
+            if structured is not None:
+                return validate_interpretation(structured, owners, groups, alias_map)
             why = f"reply names no single user: {result.text.strip()[:60]!r}"
         else:
             why = result.error
         prefix = self._note_fallback("understand", why)
         try:
-            extra = {"groups": groups} if groups else {}
+            extra: dict[str, Any] = {"groups": groups} if groups else {}
+            if alias_map:
+                extra["aliases"] = alias_map
             got = self.fallback.understand(
                 question, answer_text, responder, owners, relations, **extra
             )
         except Exception as exc:
             log.warning("fallback understand failed (%s)", exc)
             got = Interpretation(UNKNOWN, 0.0, "fallback failed")
-        got = validate_interpretation(got, owners, groups)
-        return Interpretation(got.owner, got.confidence, f"{prefix}; {got.reason}".rstrip("; "))
+        got = validate_interpretation(got, owners, groups, alias_map)
+        return dataclasses.replace(got, reason=f"{prefix}; {got.reason}".rstrip("; "))
 
     # -- LLM-only -----------------------------------------------------------------------
     def predict_all(self, scene: Scene, answers: Mapping[str, str]) -> dict[str, str]:

@@ -210,11 +210,15 @@ def understanding_messages(
     relations: Mapping[str, Mapping[str, str]],
     environment: str = "household",
     groups: Sequence[str] = (),
+    aliases: Mapping[str, Sequence[str]] | None = None,
 ) -> list[Message]:
     """Prompt 3: ask whose object the answer names (a user from the list, or ``Shared``).
 
     With ``groups`` (labels such as ``taro+hanako``) the prompt also lists them as possible
-    answers; without, it is the paper's prompt unchanged.
+    answers; with ``aliases`` (``{user: [other names]}``) it lists the other names of the
+    users. One line beyond the paper's prompt is always there: an answer that names the owner
+    only through a relation nobody listed ("my dad") is answered
+    ``answer_output = "relation: <word> of <user>"``.
 
     Parameters
     ----------
@@ -260,8 +264,23 @@ def understanding_messages(
                 if groups
                 else []
             ),
+            *(
+                [
+                    "Other names the users go by (answer with the name in user_list): "
+                    + "; ".join(
+                        f"{who}: " + ", ".join(f'"{a}"' for a in names)
+                        for who, names in aliases.items()
+                        if names
+                    )
+                ]
+                if aliases
+                else []
+            ),
             "",
             "Answers may contain typos: then choose the closest name in the user list.",
+            "If the answer names the owner only through a relation that is not listed (such as "
+            '"my dad" when no dad is listed), reply answer_output = "relation: <the relation '
+            'word> of <the user whose relation it is>" instead.',
             "Reply with exactly one line in this form and nothing else:",
             'answer_output = "<a name from user_list, or Shared>"',
         ]

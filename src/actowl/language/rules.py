@@ -1381,7 +1381,7 @@ _RELATION_NEXT = re.compile(
     + "|".join(re.escape(w) for w in sorted({*RELATION_SYNONYMS, *PLURAL_RELATIONS}, key=len)[::-1])
     + r")(?![a-z0-9_])"
 )
-_JP_POSSESSIVE = re.compile(rf"{_JP_HONORIFIC}?の")
+_JP_POSSESSIVE = re.compile(rf"(?:[\s-]?(?:san|kun|chan|sama))?{_JP_HONORIFIC}?の")
 
 
 def _name_pattern(folded: str, prefix: bool = False) -> re.Pattern[str]:
@@ -1569,7 +1569,7 @@ def _set_interpretation(
     return Interpretation(
         UNKNOWN,
         0.0,
-        f"{' and '.join(named)} together: not a group this scene knows",
+        f"undeclared group: {' and '.join(named)} together",
         members=named,
     )
 
