@@ -13,6 +13,12 @@ Scene edits (an object added, moved or removed, "this is now Jiro's") go through
 too. An object whose answers went stale (it moved to another area, or too far; or they aged)
 is a candidate again, and its question says why: "The red cup moved to the kitchen since
 Taro said it was Taro's. Whose is it now?"
+
+An answer that names the owner through a relation nobody has told the robot ("It's my dad's"
+in a scene without relations) is logged as not understood and opens a
+:class:`Clarification`: "Who is your dad: taro, hanako or jiro?". :meth:`Session.clarify`
+reads the reply, logs the relation (a ``relation_set`` event of the store) and reads the
+waiting answer again; every later answer of that person uses the relation too.
 """
 
 from __future__ import annotations
@@ -22,7 +28,15 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from typing import Any
 
-from actowl.app.store import AGED, IN_EFFECT, MOVED, AnswerState, Event, Store
+from actowl.app.store import (
+    AGED,
+    IN_EFFECT,
+    MOVED,
+    AnswerState,
+    Event,
+    Store,
+    logged_relations,
+)
 from actowl.language.base import UNKNOWN, SceneContext
 from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
@@ -54,6 +68,56 @@ class Pending:
 
 
 @dataclass(frozen=True)
+class Clarification:
+    """A question to ask before an answer can be read: "Who is your dad: taro or jiro?".
+
+    Attributes
+    ----------
+    object_id : str
+        The object the waiting answer is about.
+    text : str
+        The question.
+    relation : str
+        The relation word as said (``"dad"``).
+    relative_to : str
+        Whose relation it is (an owner).
+    responder : str or None
+        Who gave the waiting answer.
+    answer_text : str
+        The waiting answer, read again once the relation is known.
+    candidates : tuple of str
+        The owners the reply may name.
+    """
+
+    object_id: str
+    text: str
+    relation: str
+    relative_to: str
+    responder: str | None
+    answer_text: str
+    candidates: tuple[str, ...]
+    seen_at: str | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "object": self.object_id,
+            "question": self.text,
+            "relation": self.relation,
+            "relative_to": self.relative_to,
+            "candidates": list(self.candidates),
+        }
+
+
+def clarification_text(
+    relation: str, relative_to: str, responder: str | None, names: list[str]
+) -> str:
+    """ "Who is your dad: taro, hanako or jiro?" ("Who is Jiro's sister: ...?" for another)."""
+    whose = "your" if relative_to == responder else f"{relative_to[:1].upper()}{relative_to[1:]}'s"
+    listed = names[0] if len(names) == 1 else ", ".join(names[:-1]) + f" or {names[-1]}"
+    return f"Who is {whose} {relation}: {listed}?"
+
+
+@dataclass(frozen=True)
 class Outcome:
     """What an answer did.
 
@@ -67,6 +131,9 @@ class Outcome:
     confidence : float
     reason : str
     event : Event
+    clarification : Clarification or None
+        Set when the answer named someone through a relation nobody has told the robot:
+        the question to ask (:meth:`Session.clarify` reads its reply).
     """
 
     effect: str
@@ -74,6 +141,7 @@ class Outcome:
     confidence: float
     reason: str
     event: Event
+    clarification: Clarification | None = None
 
 
 @dataclass(frozen=True)
@@ -117,6 +185,7 @@ class Session:
         self._states: list[AnswerState] = []
         self._learner: Any = None
         self._pending: Pending | None = None
+        self._clarification: Clarification | None = None
         self.sync()
 
     # -- state -------------------------------------------------------------------------
@@ -168,6 +237,16 @@ class Session:
     @property
     def events(self) -> list[Event]:
         return list(self._events)
+
+    @property
+    def relations(self) -> dict[str, dict[str, str]]:
+        """The scene's relations with those told since (:meth:`clarify`)."""
+        return logged_relations(self.scene, self._events)
+
+    @property
+    def clarification(self) -> Clarification | None:
+        """The question to ask before the last answer can be read, if any."""
+        return self._clarification
 
     def known_owners(self) -> dict[str, str]:
         """Answers so far and the pre-classified shared objects (for question wording)."""
@@ -240,10 +319,13 @@ class Session:
         scene.index_of(object_id)
         who = self._responder(responder)
         question = self._question_text(object_id)
-        groups = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
+        groups: dict[str, Any] = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
+        if scene.aliases:
+            groups["aliases"] = scene.aliases
         result = self.backend.understand(
-            question, text, who, scene.owners, scene.relations, **groups
+            question, text, who, scene.owners, self.relations, **groups
         )
+        self._clarification = None
         if result.owner == UNKNOWN:
             effect = "skip" if result.reason in DONT_KNOW_REASONS else "none"
         else:
@@ -260,7 +342,49 @@ class Session:
             seen_at=seen_at,
         )
         self.sync()
-        return Outcome(effect, result.owner, float(result.confidence), result.reason, event)
+        clarification = None
+        if result.owner == UNKNOWN and result.relation and result.relative_to in scene.owners:
+            names = [o for o in scene.owners if o != result.relative_to]
+            clarification = Clarification(
+                object_id,
+                clarification_text(result.relation, result.relative_to, who, names),
+                result.relation,
+                result.relative_to,
+                who,
+                text,
+                tuple(names),
+                event.seen,
+            )
+            self._clarification = clarification
+        return Outcome(
+            effect, result.owner, float(result.confidence), result.reason, event, clarification
+        )
+
+    def clarify(self, text: str) -> Outcome | None:
+        """Read the reply to :attr:`clarification`; None when it names none of the candidates.
+
+        A reply naming one candidate ("Taro", "it's taro", an alias) logs the relation for
+        the person it is relative to and reads the waiting answer again with it (that
+        answer's :class:`Outcome` is returned). Otherwise nothing is logged and the
+        clarification stays open.
+
+        Raises
+        ------
+        ValueError
+            When no clarification is open.
+        """
+        c = self._clarification
+        if c is None:
+            raise ValueError("no clarification is open: there is nothing to answer")
+        scene = self.scene
+        extra: dict[str, Any] = {"aliases": scene.aliases} if scene.aliases else {}
+        got = self.backend.understand(c.text, text, None, list(c.candidates), {}, **extra)
+        if got.owner not in c.candidates:
+            return None
+        self.store.record_relation(c.relative_to, c.relation, got.owner)
+        self.sync()
+        self._clarification = None
+        return self.answer(c.object_id, c.answer_text, c.responder, seen_at=c.seen_at)
 
     def answer_structured(
         self,
@@ -290,6 +414,7 @@ class Session:
 
     def skip(self, object_id: str) -> Event:
         """Skip the object without an answer (logged; it is not asked again)."""
+        self._clarification = None
         self.sync()
         event = self.store.record_skip(object_id, self._question_text(object_id))
         self.sync()

@@ -59,6 +59,8 @@ ANSWER, SKIP, UNDO = "answer", "skip", "undo"
 OBJECT_ADDED, OBJECT_MOVED, OBJECT_REMOVED = "object_added", "object_moved", "object_removed"
 OWNER_CHANGED = "owner_changed"
 SEEN_USING = "seen_using"
+#: A relation someone told the robot ("my dad is Taro"): used to read answers from then on.
+RELATION_SET = "relation_set"
 EVENT_KINDS = (
     ANSWER,
     SKIP,
@@ -68,6 +70,7 @@ EVENT_KINDS = (
     OBJECT_REMOVED,
     OWNER_CHANGED,
     SEEN_USING,
+    RELATION_SET,
 )
 #: Default distance (metres) an object may move within its area before its answers are stale.
 MOVE_DISTANCE = 1.5
@@ -616,6 +619,34 @@ class Store:
             raise SceneError([f"seen: {user!r} is not in owners"])
         return self.append(SEEN_USING, object_id, {"user": user}, seen_at)
 
+    def record_relation(
+        self, who: str, relation: str, owner: str, *, seen_at: str | datetime | None = None
+    ) -> Event:
+        """Log that ``owner`` is ``who``'s ``relation`` ("hanako's dad is taro").
+
+        Raises
+        ------
+        SceneError
+            When ``who`` or ``owner`` is not an owner, they are the same person, or the
+            relation word is empty or longer than 40 characters.
+        """
+        scene = self.scene()
+        problems = [
+            f"relation: {name!r} is not in owners"
+            for name in (who, owner)
+            if name not in scene.owners
+        ]
+        word = " ".join(str(relation).split())
+        if not word or len(word) > 40:
+            problems.append(f"relation: {relation!r} must be a word of 1 to 40 characters")
+        if who == owner and not problems:
+            problems.append(f"relation: {who!r} cannot be their own {word}")
+        if problems:
+            raise SceneError(problems)
+        return self.append(
+            RELATION_SET, None, {"who": who, "relation": word, "owner": owner}, seen_at
+        )
+
     def change_owner(
         self,
         object_id: str,
@@ -822,6 +853,15 @@ class _transaction:
 # ------------------------------------------------------------------------------------------
 # Pure functions of scene + log
 # ------------------------------------------------------------------------------------------
+def logged_relations(scene: Scene, events: Iterable[Event]) -> dict[str, dict[str, str]]:
+    """The scene's ``relations`` with every logged :data:`RELATION_SET` added (later wins)."""
+    out = {who: dict(rel) for who, rel in scene.relations.items()}
+    for e in events:
+        if e.kind == RELATION_SET:
+            out.setdefault(str(e.data["who"]), {})[str(e.data["relation"])] = str(e.data["owner"])
+    return out
+
+
 def undone_seqs(events: Iterable[Event]) -> set[int]:
     return {int(e.data["undoes"]) for e in events if e.kind == UNDO}
 

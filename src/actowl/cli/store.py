@@ -230,6 +230,11 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
                 out.print(ownership_table(session.scene, session.ownership(), "Ownership"))
             continue
         outcome = session.answer(q.object_id, line, responder)
+        while outcome.clarification is not None:  # "Who is your dad: taro, hanako or jiro?"
+            reply = reader.read(outcome.clarification.text + " ")
+            if reply is None or reply.strip().lower() in (*STOP_WORDS, "skip"):
+                break
+            outcome = session.clarify(reply) or outcome
         out.print(_understood(outcome, responder), highlight=False, soft_wrap=True)
         if outcome.effect == "tell":
             out.print(ownership_table(session.scene, session.ownership(), "Ownership"))

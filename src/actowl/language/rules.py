@@ -865,11 +865,10 @@ class RulesBackend:
             asked = {(_canonical_relation(e.relation), e.relative_to) for e in open_relations}  # type: ignore[arg-type]
             if len(asked) == 1:
                 e = open_relations[0]
-                whose = "the responder" if e.relative_to == who else str(e.relative_to)
                 return Interpretation(
                     UNKNOWN,
                     0.0,
-                    f"who {whose}'s {e.relation} is has not been said yet",
+                    f"who {e.relative_to}'s {e.relation} is has not been said yet",
                     relation=e.relation,
                     relative_to=e.relative_to,
                 )
