@@ -10,7 +10,6 @@ import pytest
 from actowl.language.base import UNKNOWN, Interpretation
 from actowl.language.openai_backend import OpenAIBackend, parse_owner_reply
 from actowl.language.rules import RulesBackend
-
 from test_openai_backend import ScriptedServer
 
 OWNERS = ("taro", "hanako", "jiro")
@@ -44,8 +43,9 @@ def test_aliases_are_in_the_prompt_and_a_reply_alias_is_the_owner(server):
     got = ask(backend(server), "Dad's")
     assert got == Interpretation("taro", 0.9, "llm")
     prompt = server.requests[0]["messages"][1]["content"]
-    assert 'Other names the users go by (answer with the name in user_list): taro: "Dad", "太郎"' in (
-        prompt
+    assert (
+        'Other names the users go by (answer with the name in user_list): taro: "Dad", "太郎"'
+        in (prompt)
     )
     assert "relation: <the relation word> of <the user whose relation it is>" in prompt
 
