@@ -103,7 +103,7 @@ def test_keys_are_the_names_as_given(rules):
 
 
 def test_unknown_class_gets_fallback_with_one_warning(caplog):
-    backend = RulesBackend()
+    backend = RulesBackend(embeddings="off")  # the table alone, whatever is installed
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a log line, never a Python warning with a source line
         with caplog.at_level("WARNING", logger="actowl.language.rules"):

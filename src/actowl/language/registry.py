@@ -25,7 +25,8 @@ def get_backend(name: str, **options: Any) -> LanguageBackend:
     **options
         Keyword options of the backend. ``openai`` takes ``model``, ``base_url``, ``api_key``,
         ``cache_dir``, ``timeout``, ``fallback``. ``rules`` takes ``table`` (a path to, or the
-        data of, a commonsense table); options given as ``None`` are ignored.
+        data of, a commonsense table) and ``embeddings`` (``auto``, ``on``, ``off``: how
+        classes the table does not know are placed); options given as ``None`` are ignored.
 
     Raises
     ------
@@ -37,7 +38,7 @@ def get_backend(name: str, **options: Any) -> LanguageBackend:
         from actowl.language.rules import RulesBackend
 
         given = {k: v for k, v in options.items() if v is not None}
-        extra = sorted(set(given) - {"table"})
+        extra = sorted(set(given) - {"table", "embeddings"})
         if extra:
             raise ValueError(f"the rules backend takes no option {', '.join(extra)}")
         return RulesBackend(**given)

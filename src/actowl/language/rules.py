@@ -153,6 +153,8 @@ def _words(text: str) -> str:
 # The commonsense table
 # ------------------------------------------------------------------------------------------
 ENVIRONMENTS: tuple[str, ...] = ("household", "laboratory")
+#: How :class:`RulesBackend` places classes the table does not know.
+EMBEDDING_MODES: tuple[str, ...] = ("auto", "on", "off")
 
 
 @dataclass(frozen=True)
@@ -614,13 +616,25 @@ class RulesBackend:
     ----------
     table : path or mapping, optional
         A commonsense table in the form of the bundled ``commonsense.json`` (the default).
+    embeddings : str
+        How a class the table does not know is placed: ``auto`` (the default) by sentence
+        embeddings when the ``embeddings`` extra and its model are installed, else
+        P(owned) = 0.5; ``on`` always by embeddings (an error without them); ``off`` never.
     """
 
     name = "rules"
 
-    def __init__(self, table: str | Path | Mapping[str, Any] | None = None):
+    def __init__(
+        self, table: str | Path | Mapping[str, Any] | None = None, embeddings: str = "auto"
+    ):
+        if embeddings not in EMBEDDING_MODES:
+            raise ValueError(
+                f"embeddings must be one of {', '.join(EMBEDDING_MODES)}, not {embeddings!r}"
+            )
         self.table = CommonsenseTable(_load_table(table))
+        self.embeddings = embeddings
         self._warned: set[str] = set()
+        self._class_placer: Any = None
 
     # ------------------------------------------------------------------ Prompt 1
     def classify(self, classes: Sequence[str], environment: str) -> dict[str, float]:
@@ -652,16 +666,57 @@ class RulesBackend:
         return out
 
     def _unknown_class(self, cls: str, environment: str) -> float:
-        """P(owned) of a class the table does not know; warns once per class and backend."""
+        """P(owned) of a class the table does not know; warns once per class and backend.
+
+        With sentence embeddings (:mod:`actowl.language.embedding`) the similarity-weighted
+        P(owned) of its nearest table classes; else the table's fallback (0.5).
+        """
         key = _words(cls)
+        placer = self._placer()
+        if placer is None:
+            if key not in self._warned:
+                self._warned.add(key)
+                log.warning(
+                    "class %r is not in the commonsense table; using P(owned) = %s "
+                    "(treated as owned)",
+                    cls,
+                    self.table.fallback,
+                )
+            return self.table.fallback
+        p = placer.p_owned(cls, environment)
         if key not in self._warned:
             self._warned.add(key)
+            near = ", ".join(name for name, _ in placer.neighbours(cls))
             log.warning(
-                "class %r is not in the commonsense table; using P(owned) = %s (treated as owned)",
+                "class %r is not in the commonsense table; placed by its nearest classes "
+                "(%s): P(owned) = %.2f in a %s",
                 cls,
-                self.table.fallback,
+                near,
+                p,
+                environment,
             )
-        return self.table.fallback
+        return p
+
+    def _placer(self) -> Any:
+        """The embedding placer, loaded on first use; None when off or not installed."""
+        if self.embeddings == "off":
+            return None
+        if self._class_placer is None:
+            from actowl.language import embedding
+
+            model = embedding.find_model_dir() if embedding.embeddings_available() else None
+            if model is None:
+                if self.embeddings == "on":
+                    raise ValueError(
+                        "embeddings='on' needs the embeddings extra and the MiniLM model "
+                        "(docs/language.md)"
+                    )
+                self._class_placer = False
+            else:
+                self._class_placer = embedding.ClassPlacer(
+                    embedding.MiniLM(model), self.table.classes
+                )
+        return self._class_placer or None
 
     # ------------------------------------------------------------------ Prompt 2
     def question(self, target: str, context: SceneContext) -> str:
