@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from pathlib import Path
 
@@ -182,3 +183,72 @@ def test_utterance_is_frozen():
     assert u.said == ""
     with pytest.raises(AttributeError):
         u.text = "x"  # type: ignore[misc]
+
+
+# ------------------------------------------------------------------ speech styles
+ALIASES = {"taro": ["Dad", "太郎"], "hanako": ["Hana", "ハナコ"], "jiro": ["Jiji"]}
+
+
+@pytest.fixture(scope="module")
+def aliased(scene):
+    return load_scene({**scene.to_dict(), "aliases": ALIASES})
+
+
+def _said(user, scene, rounds=40):
+    return [user.answer(o.id) for _ in range(rounds) for o in scene.objects]
+
+
+def test_rate_zero_is_the_old_user_exactly(aliased):
+    plain = SimulatedUser(aliased, np.random.default_rng(5))
+    zero = SimulatedUser(
+        aliased, np.random.default_rng(5), pronoun_rate=0, alias_rate=0, japanese_rate=0
+    )
+    assert _said(plain, aliased) == _said(zero, aliased)
+    assert plain.rng.random() == zero.rng.random()  # the same stream, the same place
+
+
+def test_styles_keep_responders_and_meaning(aliased):
+    plain = _said(SimulatedUser(aliased, np.random.default_rng(5), wrong_answer_rate=0.2), aliased)
+    styled = _said(
+        SimulatedUser(
+            aliased,
+            np.random.default_rng(5),
+            wrong_answer_rate=0.2,
+            pronoun_rate=0.5,
+            alias_rate=0.5,
+            japanese_rate=0.5,
+        ),  # fmt: skip
+        aliased,
+    )
+    assert [(u.responder, u.said, u.truth) for u in plain] == [
+        (u.responder, u.said, u.truth) for u in styled
+    ]
+    assert sum(a.text != b.text for a, b in zip(plain, styled)) > len(plain) // 3
+
+
+@pytest.mark.parametrize(
+    ("rates", "pattern"),
+    [
+        ({"pronoun_rate": 1.0}, r"theirs|その人"),
+        ({"alias_rate": 1.0}, r"Dad|太郎|Hana|ハナコ|Jiji"),
+        ({"japanese_rate": 1.0}, r"[\u3040-\u30ff\u4e00-\u9fff]"),
+    ],
+)
+def test_each_style_is_spoken_and_understood(aliased, rules, rates, pattern):
+    said = _said(SimulatedUser(aliased, np.random.default_rng(1), **rates), aliased)
+    if "japanese_rate" in rates:  # every answer in Japanese
+        assert all(re.search(pattern, u.text) for u in said)
+    else:  # answers naming another owner use the style
+        named_other = [u for u in said if u.said not in (u.responder, SHARED, UNKNOWN)]
+        styled = [u for u in named_other if re.search(pattern, u.text)]
+        assert len(styled) > len(named_other) // 3
+    for u in said:
+        got = rules.understand("", u.text, u.responder, aliased.owners, aliased.relations, (),
+                               aliased.aliases)  # fmt: skip
+        assert got.owner == u.said, (u.text, got)
+
+
+def test_style_rates_are_checked(scene):
+    for name in ("pronoun_rate", "alias_rate", "japanese_rate"):
+        with pytest.raises(ValueError, match=name):
+            SimulatedUser(scene, np.random.default_rng(0), **{name: 1.5})
