@@ -217,7 +217,7 @@ def test_styles_keep_responders_and_meaning(aliased):
             pronoun_rate=0.5,
             alias_rate=0.5,
             japanese_rate=0.5,
-        ),  # fmt: skip
+        ),
         aliased,
     )
     assert [(u.responder, u.said, u.truth) for u in plain] == [
