@@ -166,12 +166,12 @@ class MiniLM:
         encoded = [self.tokenizer.encode(str(t)).ids for t in texts]
         out = np.zeros((len(texts), self.hidden), dtype=np.float64)
         by_length: dict[int, list[int]] = {}
-        for j, ids in enumerate(encoded):
-            by_length.setdefault(len(ids), []).append(j)
+        for j, tokens in enumerate(encoded):
+            by_length.setdefault(len(tokens), []).append(j)
         with threadpool_limits(1):
             for rows in by_length.values():
-                ids = np.asarray([encoded[j] for j in rows], dtype=np.int64)
-                vecs = self._encode(ids).mean(axis=1).astype(np.float64)
+                batch = np.asarray([encoded[j] for j in rows], dtype=np.int64)
+                vecs = self._encode(batch).mean(axis=1).astype(np.float64)
                 norms = np.maximum(np.linalg.norm(vecs, axis=1, keepdims=True), 1e-12)
                 out[rows] = vecs / norms
         return out
