@@ -140,10 +140,12 @@ def simulate(
     )
     if alias_rate and not sc.aliases:
         raise UsageProblem(f"--alias-rate: scene {sc.name!r} declares no aliases to speak")
-    if not free_text and (pronoun_rate or alias_rate or japanese_rate):
+    styles = {"--pronoun-rate": pronoun_rate, "--alias-rate": alias_rate,
+              "--japanese-rate": japanese_rate}  # fmt: skip
+    given = [name for name, rate in styles.items() if rate]
+    if not free_text and given:
         raise UsageProblem(
-            "--pronoun-rate, --alias-rate and --japanese-rate shape free-text answers; "
-            "they cannot act with --structured"
+            f"{', '.join(given)} shape(s) free-text answers; cannot act with --structured"
         )
     with Progress(console=err, transient=True, disable=not err.is_terminal) as bar:
         task = bar.add_task(f"{sc.name} / {method}", total=trials)
