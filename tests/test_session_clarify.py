@@ -10,6 +10,7 @@ import pytest
 
 from actowl.app.session import Session
 from actowl.app.store import RELATION_SET, Store, StoreConfig
+from actowl.engine.settings import Settings
 from actowl.language.rules import RulesBackend
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import SceneError, load_scene
@@ -27,7 +28,8 @@ def scene():
 
 
 def make(tmp_path: Path, scene) -> Store:
-    return Store.create(tmp_path / "h.sqlite", scene, StoreConfig(particles=30, priors=PRIORS), 3)
+    config = StoreConfig(settings=Settings(particles=30), priors=PRIORS)
+    return Store.create(tmp_path / "h.sqlite", scene, config, 3)
 
 
 def test_relation_question_reply_and_every_later_answer(tmp_path, scene):
