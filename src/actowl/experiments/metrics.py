@@ -3,12 +3,42 @@ owners the exact set accuracy and the mean Jaccard index of owner sets (docs/gro
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections import Counter
+from collections.abc import Hashable, Mapping, Sequence
 
 import numpy as np
-from sklearn.metrics import adjusted_rand_score
 
 from actowl.scenes.scene import SHARED, Scene
+
+
+def adjusted_rand_index(labels_true: Sequence[Hashable], labels_pred: Sequence[Hashable]) -> float:
+    """The adjusted Rand index of two labelings (Hubert & Arabie 1985), in exact integers.
+
+    From the pair counts of the contingency table n_ij (objects with true label i and
+    predicted label j), a_i = Σ_j n_ij, b_j = Σ_i n_ij and N objects:
+
+        tp = Σ n_ij² − N,  fp = Σ_j b_j² − Σ n_ij²,  fn = Σ_i a_i² − Σ n_ij²,
+        tn = N² − tp − fp − fn − N,
+        ARI = 2 (tp·tn − fn·fp) / ((tp + fn)(fn + tn) + (tp + fp)(fp + tn)),
+
+    (ordered pairs, so every count is twice the number of unordered pairs) and 1 when no pair
+    is split differently (fp = fn = 0: identical partitions, one object, or none). The
+    integers are Python's, so nothing overflows and the one division is the only rounding.
+    """
+    if len(labels_true) != len(labels_pred):
+        raise ValueError("the two labelings must have the same length")
+    n = len(labels_true)
+    cells = Counter(zip(labels_true, labels_pred, strict=True))
+    rows = Counter(labels_true)
+    cols = Counter(labels_pred)
+    squares = sum(c * c for c in cells.values())
+    tp = squares - n
+    fp = sum(c * c for c in cols.values()) - squares
+    fn = sum(c * c for c in rows.values()) - squares
+    tn = n * n - fp - fn - squares
+    if fn == 0 and fp == 0:
+        return 1.0
+    return 2.0 * (tp * tn - fn * fp) / ((tp + fn) * (fn + tn) + (tp + fp) * (fp + tn))
 
 
 def ownership_ari(
@@ -29,7 +59,7 @@ def ownership_ari(
     if not pairs:
         return float("nan")
     true, pred = zip(*pairs, strict=True)
-    return float(adjusted_rand_score(list(true), list(pred)))
+    return adjusted_rand_index(true, pred)
 
 
 def owner_accuracy(truth: Mapping[str, str], predicted: Mapping[str, str]) -> float:
