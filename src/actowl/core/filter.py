@@ -19,7 +19,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.special import gammaln
 
 from actowl.core.features import Features
 from actowl.core.model import (
@@ -29,6 +28,7 @@ from actowl.core.model import (
     log_concept_prior,
     multihot_log_predictive,
     niw_log_predictive,
+    sighting_log_predictive,
 )
 
 NO_ANSWER = -1
@@ -406,12 +406,8 @@ def _table(
     table = log_concept_prior(state.n_l, float(state.n_assigned), h.gamma)[:, :, None]
     if spec.use_position and k_fixed >= 0:
         k = k_fixed
-        table = (
-            table
-            + spec.w_phi
-            * (np.log(state.n_lk[:, :, k] + h.lam / spec.n_components) - np.log(state.n_l + h.lam))[
-                :, :, None
-            ]
+        table = table + spec.w_phi * log_component_given_concept(
+            state.n_lk[:, :, k : k + 1], state.n_l, h.lam, spec.n_components
         )
         if spec.w_position != 0.0:
             log_px = niw_log_predictive(
@@ -456,27 +452,6 @@ def _table(
             table + spec.w_use * sighting_log_predictive(obs.sightings[n], state.n_lu)[:, :, None]
         )
     return np.asarray(table), (k_fixed if k_fixed >= 0 else None)
-
-
-#: Dirichlet parameter per user of the observed-use modality.
-USE_CONCENTRATION = 1.0
-
-
-def sighting_log_predictive(c: np.ndarray, n_lu: np.ndarray) -> np.ndarray:
-    """log p(the sightings c of one object | sightings n_lu already in each concept).
-
-    The Pólya probability of the sequence of sightings (a Dirichlet-categorical over users
-    with parameter USE_CONCENTRATION, integrated out), shape (..., L) for c (U,) and
-    n_lu (..., L, U).
-    """
-    a = USE_CONCENTRATION
-    total = n_lu.sum(axis=-1)
-    k = c.sum()
-    return (
-        (gammaln(a + n_lu + c) - gammaln(a + n_lu)).sum(axis=-1)
-        - gammaln(a * n_lu.shape[-1] + total + k)
-        + gammaln(a * n_lu.shape[-1] + total)
-    )
 
 
 def block_totals(spec: ModelSpec, n_ld: np.ndarray) -> np.ndarray:

@@ -53,6 +53,10 @@ class Hyperparameters:
 def log_concept_prior(n_l: Array, n_total: Array | float, gamma: float) -> Array:
     """log p(C_n = l | C_{-n}) = log (n_l + γ/L) / (N_{-n} + γ) — weak-limit Dirichlet.
 
+    The paper's Eqs. (1) and (7), π ~ Dir(γ) and C_n ~ Cat(π), with π integrated out
+    (METHOD.md, "Generative model"). The one place this prior is written: the filter's
+    sequential table, the leave-one-out conditionals and the weight learning call it.
+
     Parameters
     ----------
     n_l : array of shape (..., L)
@@ -64,15 +68,25 @@ def log_concept_prior(n_l: Array, n_total: Array | float, gamma: float) -> Array
     return np.log(n_l + gamma / L) - np.log(np.asarray(n_total, dtype=float) + gamma)[..., None]
 
 
-def log_component_given_concept(n_lk: Array, n_l: Array, lam: float) -> Array:
-    """log p(i_n = k | C_n = l) = log (n_lk + λ/K) / (n_l + λ) — truncated DP (weak limit).
+def log_component_given_concept(
+    n_lk: Array, n_l: Array, lam: float, n_components: int | None = None
+) -> Array:
+    """log p(i_n = k | C_n = l) = log (n_lk + λ/K) / (n_l + λ) — truncated DP (weak limit): φ.
+
+    The paper's Eqs. (4) and (8), φ_l ~ DP(λ) and i_n ~ Cat(φ_{C_n}), with φ integrated out
+    (METHOD.md, "Generative model"). The one place the φ term is written: the filter's table
+    (latent or fixed i_n) and the leave-one-out conditionals call it.
 
     Parameters
     ----------
-    n_lk : array of shape (..., L, K)
+    n_lk : array of shape (..., L, K')
+        Objects per concept and component, for every component (K' = K) or for a selection
+        of them (K' = 1 for a fixed i_n).
     n_l : array of shape (..., L)
+    n_components : int, optional
+        K, when ``n_lk`` holds only some of the components (default: K' = K).
     """
-    K = n_lk.shape[-1]
+    K = n_lk.shape[-1] if n_components is None else n_components
     return np.log(n_lk + lam / K) - np.log(n_l + lam)[..., None]
 
 
@@ -229,3 +243,40 @@ def categorical_log_predictive(counts: Array, beta: float) -> Array:
     """
     W = counts.shape[-1]
     return np.log(counts + beta) - np.log(counts.sum(axis=-1, keepdims=True) + W * beta)
+
+
+# -- observed use: Dirichlet-categorical sequence -----------------------------------------
+#: Dirichlet parameter per user of the observed-use modality.
+USE_CONCENTRATION = 1.0
+
+
+def sighting_log_predictive(c: Array, n_lu: Array) -> Array:
+    """log p(the sightings c of one object | sightings n_lu already in each concept).
+
+    The Pólya probability of the sequence of sightings: a Dirichlet-categorical over the U
+    users with parameter a = USE_CONCENTRATION, integrated out (docs/method.md, "Observed
+    use"; not in the paper),
+
+        log p(c | n) = Σ_u [log Γ(a + n_u + c_u) − log Γ(a + n_u)]
+                       − log Γ(aU + Σ n + Σ c) + log Γ(aU + Σ n).
+
+    The one place it is written: the filter's table and the leave-one-out conditionals call it.
+
+    Parameters
+    ----------
+    c : array of shape (..., U)
+        The object's sightings per user (broadcasts against ``n_lu``).
+    n_lu : array of shape (..., L, U)
+
+    Returns
+    -------
+    array of shape (..., L)
+    """
+    a = USE_CONCENTRATION
+    total = n_lu.sum(axis=-1)
+    k = c.sum(axis=-1)
+    return (
+        (gammaln(a + n_lu + c) - gammaln(a + n_lu)).sum(axis=-1)
+        - gammaln(a * n_lu.shape[-1] + total + k)
+        + gammaln(a * n_lu.shape[-1] + total)
+    )

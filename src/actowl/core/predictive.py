@@ -17,8 +17,20 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import gammaln
 
-from actowl.core.filter import NO_ANSWER, ModelSpec, Observations, ParticleState, logsumexp
-from actowl.core.model import niw_log_predictive
+from actowl.core.filter import (
+    NO_ANSWER,
+    ModelSpec,
+    Observations,
+    ParticleState,
+    block_totals,
+    logsumexp,
+)
+from actowl.core.model import (
+    log_component_given_concept,
+    log_concept_prior,
+    niw_log_predictive,
+    sighting_log_predictive,
+)
 
 _CHUNK_ELEMENTS = 4_000_000
 
@@ -57,20 +69,33 @@ def concept_logits(
     return out
 
 
-def _concept_logits_chunk(
-    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, with_answer: bool
-) -> np.ndarray:
-    h = spec.hyper
-    L = spec.n_concepts
+def leave_one_out(
+    spec: ModelSpec, s: ParticleState, idx: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Each object's concept and the counts of every concept without it.
+
+    Returns
+    -------
+    c_a : (R, A) int       C_a in every particle
+    one_l : (R, A, L)      onehot(C_a)
+    n_l : (R, A, L)        objects per concept without a
+    prior : (R, A, L)      log p(C_a = l | C_-a) (:func:`actowl.core.model.log_concept_prior`)
+    """
     c_a = s.C[:, idx]  # (R, A)
     if np.any(c_a < 0):
         raise ValueError("concept_logits needs objects the filter has processed")
-    one_l = (c_a[:, :, None] == np.arange(L)).astype(float)  # (R, A, L)
+    one_l = (c_a[:, :, None] == np.arange(spec.n_concepts)).astype(float)  # (R, A, L)
     n_l = s.n_l[:, None, :] - one_l
-    logits = np.log(n_l + h.gamma / L) - np.log(s.n_assigned - 1.0 + h.gamma)
+    return c_a, one_l, n_l, log_concept_prior(n_l, s.n_assigned - 1.0, spec.hyper.gamma)
+
+
+def _concept_logits_chunk(
+    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, with_answer: bool
+) -> np.ndarray:
+    c_a, one_l, n_l, logits = leave_one_out(spec, s, idx)
 
     if spec.use_position:
-        logits = logits + _position_term(spec, s, obs, idx, one_l, n_l)
+        logits = logits + position_term(spec, s, obs, idx, one_l, n_l)
 
     if spec.block_weights is not None:
         logits = logits + np.einsum(
@@ -100,8 +125,6 @@ def block_attribute_terms(
     One Dirichlet-multinomial per block (one active dimension at most per block); a block
     the object has no value in contributes 0.
     """
-    from actowl.core.filter import block_totals
-
     assert spec.block_of_dim is not None and spec.block_weights is not None
     h = spec.hyper
     B = spec.block_weights.size
@@ -127,21 +150,15 @@ def block_attribute_terms(
 def _sighting_term(
     s: ParticleState, obs: Observations, idx: np.ndarray, one_l: np.ndarray
 ) -> np.ndarray:
-    """log p(sightings of a | concept l without a), shape (R, A, L)."""
-    from actowl.core.filter import USE_CONCENTRATION
+    """log p(sightings of a | concept l without a), shape (R, A, L).
 
+    :func:`actowl.core.model.sighting_log_predictive` against each concept's sightings with
+    a's own taken out of C_a.
+    """
     assert obs.sightings is not None
-    a = USE_CONCENTRATION
-    c = obs.sightings[idx]  # (A, U)
-    counts = s.n_lu[:, None] - one_l[..., None] * c[None, :, None, :]  # (R, A, L, U)
-    total = counts.sum(axis=3)
-    k = c.sum(axis=1)[None, :, None]
-    U = counts.shape[3]
-    return (
-        (gammaln(a + counts + c[None, :, None, :]) - gammaln(a + counts)).sum(axis=3)
-        - gammaln(a * U + total + k)
-        + gammaln(a * U + total)
-    )
+    c = obs.sightings[idx][None, :, None, :]  # (1, A, 1, U)
+    counts = s.n_lu[:, None] - one_l[..., None] * c  # (R, A, L, U)
+    return sighting_log_predictive(c, counts)
 
 
 def answer_log_likelihood(
@@ -207,7 +224,7 @@ def _attribute_term(
     return np.where(n_tok[None, :, None] > 0, out, 0.0)
 
 
-def _position_term(
+def position_term(
     spec: ModelSpec,
     s: ParticleState,
     obs: Observations,
@@ -229,14 +246,16 @@ def _position_term(
     if f.size:
         k0 = fixed[f]
         n_lk = np.moveaxis(s.n_lk[:, :, k0], 1, 2) - one_l[:, f]  # i_a = k0 in every particle
-        out[:, f] = spec.w_phi * (np.log(n_lk + h.lam / K) - np.log(n_l[:, f] + h.lam))
+        out[:, f] = (
+            spec.w_phi * log_component_given_concept(n_lk[..., None], n_l[:, f], h.lam, K)[..., 0]
+        )
     z = np.flatnonzero(fixed < 0)
     if z.size:
         sub = idx[z]
         i_a = s.I[:, sub]
         one_k = (i_a[:, :, None] == np.arange(K)).astype(float)  # (R, Z, K)
         n_lk = s.n_lk[:, None] - one_l[:, z, :, None] * one_k[:, :, None, :]  # (R, Z, L, K)
-        log_phi = spec.w_phi * (np.log(n_lk + h.lam / K) - np.log(n_l[:, z] + h.lam)[..., None])
+        log_phi = spec.w_phi * log_component_given_concept(n_lk, n_l[:, z], h.lam)
         x = obs.positions[sub]  # (Z, 2)
         n_k = s.n_k[:, None] - one_k
         sx = s.sx[:, None] - one_k[..., None] * x[None, :, None, :]

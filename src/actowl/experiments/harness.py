@@ -501,19 +501,15 @@ def timing_medians(runs: Sequence[Mapping[str, Any]]) -> dict[str, float | None]
 
 # -- the document ---------------------------------------------------------------------------
 def versions() -> dict[str, str]:
-    import joblib
-    import scipy
-    import sklearn
+    """The versions of Python and of the packages the results depend on (read, not imported)."""
+    from importlib.metadata import version
 
     import actowl
 
     return {
         "actowl": actowl.__version__,
         "python": platform.python_version(),
-        "numpy": np.__version__,
-        "scipy": scipy.__version__,
-        "scikit-learn": sklearn.__version__,
-        "joblib": joblib.__version__,
+        **{name: version(name) for name in ("numpy", "scipy", "joblib")},
     }
 
 

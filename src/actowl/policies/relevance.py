@@ -20,7 +20,12 @@ from dataclasses import replace
 import numpy as np
 
 from actowl.core.filter import NO_ANSWER, ModelSpec, Observations, ParticleState, logsumexp
-from actowl.core.predictive import _position_term, answer_log_likelihood, block_attribute_terms
+from actowl.core.predictive import (
+    answer_log_likelihood,
+    block_attribute_terms,
+    leave_one_out,
+    position_term,
+)
 
 GRID = (0.0, 0.1, 0.3, 1.0, 3.0)
 
@@ -37,15 +42,10 @@ def loo_score_terms(
     t_blocks : (R, A, L, B)  per-block attribute terms at weight 1
     log_answer : (R, A, L)   log p(w_a | l) without a's own answer
     """
-    h = spec.hyper
-    L = spec.n_concepts
-    c_a = state.C[:, idx]
-    one_l = (c_a[:, :, None] == np.arange(L)).astype(float)
-    n_l = state.n_l[:, None, :] - one_l
-    base = np.log(n_l + h.gamma / L) - np.log(state.n_assigned - 1.0 + h.gamma)
+    _, one_l, n_l, base = leave_one_out(spec, state, idx)
     if spec.use_position:
         unit = replace(spec, w_phi=1.0, w_position=1.0)
-        t_pos = _position_term(unit, state, obs, idx, one_l, n_l)
+        t_pos = position_term(unit, state, obs, idx, one_l, n_l)
     else:
         t_pos = np.zeros_like(base)
     t_blocks = block_attribute_terms(spec, state, obs, idx, one_l)
