@@ -23,6 +23,7 @@ import numpy as np
 from actowl.core.features import Features
 from actowl.core.model import (
     Hyperparameters,
+    block_log_predictive,
     categorical_log_predictive,
     log_component_given_concept,
     log_concept_prior,
@@ -472,7 +473,7 @@ def _block_attribute_term(
     blocks = spec.block_of_dim[act]
     sizes = np.bincount(spec.block_of_dim, minlength=spec.block_weights.size)
     tot = block_totals(spec, state.n_ld)[:, :, blocks]  # (R, L, m)
-    terms = np.log(h.alpha + state.n_ld[:, :, act]) - np.log(tot + h.alpha * sizes[blocks])
+    terms = block_log_predictive(state.n_ld[:, :, act], tot, h.alpha, sizes[blocks])
     return terms @ spec.block_weights[blocks]
 
 

@@ -50,7 +50,9 @@ class Hyperparameters:
 
 
 # -- concept and component priors -------------------------------------------------------
-def log_concept_prior(n_l: Array, n_total: Array | float, gamma: float) -> Array:
+def log_concept_prior(
+    n_l: Array, n_total: Array | float, gamma: float, n_concepts: int | None = None
+) -> Array:
     """log p(C_n = l | C_{-n}) = log (n_l + γ/L) / (N_{-n} + γ) — weak-limit Dirichlet.
 
     The paper's Eqs. (1) and (7), π ~ Dir(γ) and C_n ~ Cat(π), with π integrated out
@@ -63,8 +65,10 @@ def log_concept_prior(n_l: Array, n_total: Array | float, gamma: float) -> Array
         Objects per concept, excluding n.
     n_total : array broadcastable to (...) or float
         N_{-n}, the number of other assigned objects.
+    n_concepts : int, optional
+        L, when ``n_l`` holds only some of the concepts (default: its last axis).
     """
-    L = n_l.shape[-1]
+    L = n_l.shape[-1] if n_concepts is None else n_concepts
     return np.log(n_l + gamma / L) - np.log(np.asarray(n_total, dtype=float) + gamma)[..., None]
 
 
@@ -227,6 +231,20 @@ def multihot_log_predictive(
         + np.log(alpha + active_counts).sum(axis=-1)
         - (gammaln(big_a + m) - gammaln(big_a))
     )
+
+
+def block_log_predictive(
+    count: Array, block_total: Array, alpha: float, block_size: Array | float
+) -> Array:
+    """log p(o_b = d | counts) = log (α + n_d) / (T_b + α S_b) for one block of o_n.
+
+    With per-block weights each attribute block b (class, colour, size, shape) is its own
+    Dirichlet-multinomial over its S_b dimensions and an object has at most one active
+    dimension d in it; n_d counts that dimension and T_b the whole block (docs/method.md,
+    "Learned weights"). The one place it is written: the filter's table and the
+    leave-one-out conditionals call it. Arrays broadcast.
+    """
+    return np.log(alpha + count) - np.log(block_total + alpha * np.asarray(block_size))
 
 
 # -- answers: Dirichlet-categorical -------------------------------------------------------

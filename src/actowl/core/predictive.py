@@ -14,6 +14,9 @@ W answer words.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.special import gammaln
 
@@ -26,18 +29,102 @@ from actowl.core.filter import (
     logsumexp,
 )
 from actowl.core.model import (
+    block_log_predictive,
     log_component_given_concept,
     log_concept_prior,
     niw_log_predictive,
     sighting_log_predictive,
 )
 
-_CHUNK_ELEMENTS = 4_000_000
+#: Elements of the largest temporary array a chunk of objects may build: the conditionals are
+#: computed a chunk of objects at a time, so memory stays flat in N (docs/method.md, "Speed").
+_CHUNK_ELEMENTS = 2_000_000
 
 
 def _chunks(idx: np.ndarray, per_object: int) -> list[np.ndarray]:
     size = max(1, _CHUNK_ELEMENTS // max(1, per_object))
     return [idx[i : i + size] for i in range(0, idx.size, size)] or [idx]
+
+
+@dataclass(frozen=True)
+class StateTables:
+    """Per-particle tables of one state that every object's conditional reads.
+
+    Leaving object a out changes only the counts of its own concept C_a, so each term is
+    read from a table over the full counts, shape (R, L, ...), and replaced at l = C_a by the
+    value with a taken out. Built once per call instead of once per object.
+
+    Attributes
+    ----------
+    prior : (R, L)             log p(C = l | all assigned objects but one)
+    phi : (R, K, L) or None    log p(i = k | l) over the full counts, components first
+    block_dim : (R, D + 1, L) or None  the per-dimension block term (row D, the padding, is 0)
+    block_total : (R, L, B) or None    attribute tokens per concept and block
+    """
+
+    prior: np.ndarray
+    phi: np.ndarray | None
+    block_dim: np.ndarray | None
+    block_total: np.ndarray | None
+
+
+def state_tables(spec: ModelSpec, s: ParticleState) -> StateTables:
+    """The :class:`StateTables` of a state."""
+    h = spec.hyper
+    prior = log_concept_prior(s.n_l, s.n_assigned - 1.0, h.gamma)
+    phi = None
+    if spec.use_position:
+        phi = np.ascontiguousarray(
+            np.moveaxis(log_component_given_concept(s.n_lk, s.n_l, h.lam), 2, 1)
+        )
+    block_dim = block_total = None
+    if spec.block_weights is not None:
+        assert spec.block_of_dim is not None
+        D = spec.n_dims
+        sizes = np.bincount(spec.block_of_dim, minlength=spec.block_weights.size).astype(float)
+        block_total = block_totals(spec, s.n_ld)
+        per_dim = block_log_predictive(
+            s.n_ld[:, :, :D],
+            block_total[:, :, spec.block_of_dim],
+            h.alpha,
+            sizes[spec.block_of_dim],
+        )  # (R, L, D)
+        block_dim = np.zeros((s.n_particles, D + 1, spec.n_concepts))
+        block_dim[:, :D] = np.moveaxis(per_dim, 2, 1)
+    return StateTables(prior=prior, phi=phi, block_dim=block_dim, block_total=block_total)
+
+
+def _per_object(spec: ModelSpec, state: ParticleState, obs: Observations) -> int:
+    """Elements per object of the largest temporary of a chunk (for :func:`_chunks`)."""
+    widths = [obs.active.shape[1], 1]
+    if spec.block_weights is not None:
+        widths.append(spec.block_weights.size)
+    if spec.use_position and np.any(obs.fixed_area < 0):
+        widths.append(spec.n_components)
+    if obs.sightings is not None:
+        widths.append(obs.sightings.shape[1])
+    return state.n_particles * spec.n_concepts * max(widths)
+
+
+def concept_logit_chunks(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray, *, with_answer: bool
+) -> Iterator[tuple[slice, np.ndarray]]:
+    """:func:`concept_logits` a chunk of objects at a time: (positions in ``idx``, logits).
+
+    For callers that reduce over the objects as they go, so that no (R, A, L) array of every
+    object is ever held.
+    """
+    idx = np.asarray(idx, dtype=int)
+    if np.any(state.C[:, idx] < 0):
+        raise ValueError("concept_logits needs objects the filter has processed")
+    tables = state_tables(spec, state)
+    start = 0
+    for part in _chunks(idx, _per_object(spec, state, obs)):
+        yield (
+            slice(start, start + part.size),
+            _concept_logits_chunk(spec, state, obs, part, with_answer, tables),
+        )
+        start += part.size
 
 
 def concept_logits(
@@ -57,108 +144,137 @@ def concept_logits(
     array of shape (R, A, L)
     """
     idx = np.asarray(idx, dtype=int)
-    R, L, K = state.n_particles, spec.n_concepts, spec.n_components
-    out = np.empty((R, idx.size, L))
-    per_object = R * L * max(K, obs.active.shape[1], 1)
-    start = 0
-    for part in _chunks(idx, per_object):
-        out[:, start : start + part.size] = _concept_logits_chunk(
-            spec, state, obs, part, with_answer
-        )
-        start += part.size
+    out = np.empty((state.n_particles, idx.size, spec.n_concepts))
+    for part, logits in concept_logit_chunks(spec, state, obs, idx, with_answer=with_answer):
+        out[:, part] = logits
     return out
 
 
+def _own(table: np.ndarray, c_a: np.ndarray, own: np.ndarray) -> np.ndarray:
+    """``table`` (R, A, L) with the entry at l = C_a replaced by ``own`` (R, A), in place."""
+    np.put_along_axis(table, c_a[:, :, None], own[:, :, None], axis=2)
+    return table
+
+
 def leave_one_out(
-    spec: ModelSpec, s: ParticleState, idx: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Each object's concept and the counts of every concept without it.
+    spec: ModelSpec, s: ParticleState, idx: np.ndarray, tables: StateTables | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Each object's concept and log p(C_a = l | C_-a), the prior with a left out.
 
     Returns
     -------
     c_a : (R, A) int       C_a in every particle
-    one_l : (R, A, L)      onehot(C_a)
-    n_l : (R, A, L)        objects per concept without a
-    prior : (R, A, L)      log p(C_a = l | C_-a) (:func:`actowl.core.model.log_concept_prior`)
+    prior : (R, A, L)      :func:`actowl.core.model.log_concept_prior` of the counts without a
     """
+    idx = np.asarray(idx, dtype=int)
     c_a = s.C[:, idx]  # (R, A)
     if np.any(c_a < 0):
         raise ValueError("concept_logits needs objects the filter has processed")
-    one_l = (c_a[:, :, None] == np.arange(spec.n_concepts)).astype(float)  # (R, A, L)
-    n_l = s.n_l[:, None, :] - one_l
-    return c_a, one_l, n_l, log_concept_prior(n_l, s.n_assigned - 1.0, spec.hyper.gamma)
+    tab = tables if tables is not None else state_tables(spec, s)
+    full = np.repeat(tab.prior[:, None, :], idx.size, axis=1)
+    own_n = np.take_along_axis(s.n_l, c_a, axis=1) - 1.0
+    own = log_concept_prior(
+        own_n[:, :, None], s.n_assigned - 1.0, spec.hyper.gamma, spec.n_concepts
+    )[:, :, 0]
+    return c_a, _own(full, c_a, own)
 
 
 def _concept_logits_chunk(
-    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, with_answer: bool
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    with_answer: bool,
+    tables: StateTables,
 ) -> np.ndarray:
-    c_a, one_l, n_l, logits = leave_one_out(spec, s, idx)
+    c_a, logits = leave_one_out(spec, s, idx, tables)
 
     if spec.use_position:
-        logits = logits + position_term(spec, s, obs, idx, one_l, n_l)
+        logits = logits + position_term(spec, s, obs, idx, c_a, tables)
 
     if spec.block_weights is not None:
         logits = logits + np.einsum(
-            "ralb,b->ral", block_attribute_terms(spec, s, obs, idx, one_l), spec.block_weights
+            "ralb,b->ral", block_attribute_terms(spec, s, obs, idx, c_a, tables), spec.block_weights
         )
     elif spec.n_dims and spec.w_attribute != 0.0:
-        logits = logits + spec.w_attribute * _attribute_term(spec, s, obs, idx, c_a, one_l)
+        logits = logits + spec.w_attribute * _attribute_term(spec, s, obs, idx, c_a)
 
     if obs.sightings is not None and spec.w_use != 0.0:
-        logits = logits + spec.w_use * _sighting_term(s, obs, idx, one_l)
+        logits = logits + spec.w_use * _sighting_term(spec, s, obs, idx, c_a)
 
     if with_answer:
         answered = np.flatnonzero(obs.answers[idx] != NO_ANSWER)
         if answered.size:
             sub = idx[answered]
             weight = obs.answer_weight[sub]
-            log_pw = answer_log_likelihood(spec, s, obs, sub, one_l[:, answered])
+            log_pw = answer_log_likelihood(
+                spec, s, obs, sub, onehot_concepts(spec, c_a[:, answered])
+            )
             logits[:, answered] = logits[:, answered] + weight[None, :, None] * log_pw
     return logits
 
 
+def onehot_concepts(spec: ModelSpec, c_a: np.ndarray) -> np.ndarray:
+    """onehot(C_a) of concepts c_a (R, A), shape (R, A, L)."""
+    return (c_a[:, :, None] == np.arange(spec.n_concepts)).astype(float)
+
+
 def block_attribute_terms(
-    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, one_l: np.ndarray
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    c_a: np.ndarray,
+    tables: StateTables | None = None,
 ) -> np.ndarray:
     """log p(o_ab | concept l without a) per block, unweighted, shape (R, A, L, B).
 
-    One Dirichlet-multinomial per block (one active dimension at most per block); a block
-    the object has no value in contributes 0.
+    One Dirichlet-multinomial per block (one active dimension at most per block,
+    :func:`actowl.core.model.block_log_predictive`); a block the object has no value in
+    contributes 0.
     """
     assert spec.block_of_dim is not None and spec.block_weights is not None
+    tab = tables if tables is not None else state_tables(spec, s)
+    assert tab.block_dim is not None and tab.block_total is not None
     h = spec.hyper
     B = spec.block_weights.size
     D = spec.n_dims
     active = obs.active[idx]  # (A, M)
     valid = active < D
-    safe = np.where(valid, active, 0)
-    blocks = spec.block_of_dim[safe]  # (A, M)
     sizes = np.bincount(spec.block_of_dim, minlength=B).astype(float)
-    counts = np.moveaxis(s.n_ld[:, :, safe], 1, 2) - one_l[..., None] * valid[None, :, None, :]
-    tot = (
-        np.moveaxis(block_totals(spec, s.n_ld)[:, :, blocks], 1, 2)
-        - one_l[..., None] * valid[None, :, None, :]
-    )
-    terms = (
-        np.log(h.alpha + counts) - np.log(tot + h.alpha * sizes[blocks][None, :, None, :])
-    ) * valid[None, :, None, :]
-    out = np.zeros(terms.shape[:3] + (B,))
-    onehot = (blocks[..., None] == np.arange(B)) & valid[..., None]  # (A, M, B)
-    return out + np.einsum("ralm,amb->ralb", terms, onehot.astype(float))
+    # the active dimension of every object in every block (D, the zero row, when it has none)
+    dim_of_block = np.full((idx.size, B), D, dtype=int)
+    rows, cols = np.nonzero(valid)
+    dim_of_block[rows, spec.block_of_dim[active[rows, cols]]] = active[rows, cols]
+    out = np.empty((s.n_particles, idx.size, spec.n_concepts, B))
+    for b in range(B):
+        dims = dim_of_block[:, b]
+        table = tab.block_dim[:, dims, :]  # (R, A, L), full counts
+        has = dims < D
+        own_count = s.n_ld[np.arange(s.n_particles)[:, None], c_a, dims[None, :]] - 1.0
+        own_total = np.take_along_axis(tab.block_total[:, :, b], c_a, axis=1) - 1.0
+        own = np.where(has, block_log_predictive(own_count, own_total, h.alpha, sizes[b]), 0.0)
+        out[..., b] = _own(table, c_a, own)
+    return out
 
 
 def _sighting_term(
-    s: ParticleState, obs: Observations, idx: np.ndarray, one_l: np.ndarray
+    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, c_a: np.ndarray
 ) -> np.ndarray:
     """log p(sightings of a | concept l without a), shape (R, A, L).
 
     :func:`actowl.core.model.sighting_log_predictive` against each concept's sightings with
-    a's own taken out of C_a.
+    a's own taken out of C_a; exactly 0 for an object nobody was seen using.
     """
     assert obs.sightings is not None
-    c = obs.sightings[idx][None, :, None, :]  # (1, A, 1, U)
-    counts = s.n_lu[:, None] - one_l[..., None] * c  # (R, A, L, U)
-    return sighting_log_predictive(c, counts)
+    out = np.zeros((s.n_particles, idx.size, spec.n_concepts))
+    seen = np.flatnonzero(obs.sightings[idx].any(axis=1))
+    if seen.size:
+        c = obs.sightings[idx[seen]][None, :, None, :]  # (1, S, 1, U)
+        one_l = onehot_concepts(spec, c_a[:, seen])
+        counts = s.n_lu[:, None] - one_l[..., None] * c  # (R, S, L, U)
+        out[:, seen] = sighting_log_predictive(c, counts)
+    return out
 
 
 def answer_log_likelihood(
@@ -183,12 +299,7 @@ def answer_log_likelihood(
 
 
 def _attribute_term(
-    spec: ModelSpec,
-    s: ParticleState,
-    obs: Observations,
-    idx: np.ndarray,
-    c_a: np.ndarray,
-    one_l: np.ndarray,
+    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, c_a: np.ndarray
 ) -> np.ndarray:
     """log p(o_a | concept l without a), shape (R, A, L) (:func:`multihot_log_predictive`).
 
@@ -220,7 +331,7 @@ def _attribute_term(
         + np.log(h.alpha + own_counts).sum(axis=2)
         - (gammaln(own_a + n_tok[None, :]) - gammaln(own_a))
     )
-    out = out * (1.0 - one_l) + own[:, :, None] * one_l
+    out = _own(out, c_a, own)
     return np.where(n_tok[None, :, None] > 0, out, 0.0)
 
 
@@ -229,8 +340,8 @@ def position_term(
     s: ParticleState,
     obs: Observations,
     idx: np.ndarray,
-    one_l: np.ndarray,
-    n_l: np.ndarray,
+    c_a: np.ndarray,
+    tables: StateTables | None = None,
 ) -> np.ndarray:
     """log Σ_k p(i_a = k | l) p(x_a | k)^ω_p without a, shape (R, A, L).
 
@@ -239,23 +350,29 @@ def position_term(
     """
     h = spec.hyper
     K = spec.n_components
-    R, A, L = one_l.shape
+    R, A, L = s.n_particles, idx.size, spec.n_concepts
     out = np.empty((R, A, L))
     fixed = obs.fixed_area[idx]
     f = np.flatnonzero(fixed >= 0)
     if f.size:
+        tab = tables if tables is not None else state_tables(spec, s)
+        assert tab.phi is not None
         k0 = fixed[f]
-        n_lk = np.moveaxis(s.n_lk[:, :, k0], 1, 2) - one_l[:, f]  # i_a = k0 in every particle
-        out[:, f] = (
-            spec.w_phi * log_component_given_concept(n_lk[..., None], n_l[:, f], h.lam, K)[..., 0]
-        )
+        c_f = c_a[:, f]
+        table = tab.phi[:, k0, :]  # (R, F, L), full counts
+        own_lk = s.n_lk[np.arange(R)[:, None], c_f, k0[None, :]] - 1.0  # i_a = k0 everywhere
+        own_l = np.take_along_axis(s.n_l, c_f, axis=1) - 1.0
+        own = log_component_given_concept(own_lk[..., None], own_l, h.lam, K)[..., 0]
+        out[:, f] = spec.w_phi * _own(table, c_f, own)
     z = np.flatnonzero(fixed < 0)
     if z.size:
         sub = idx[z]
+        one_l = onehot_concepts(spec, c_a[:, z])
+        n_l = s.n_l[:, None, :] - one_l
         i_a = s.I[:, sub]
         one_k = (i_a[:, :, None] == np.arange(K)).astype(float)  # (R, Z, K)
-        n_lk = s.n_lk[:, None] - one_l[:, z, :, None] * one_k[:, :, None, :]  # (R, Z, L, K)
-        log_phi = spec.w_phi * log_component_given_concept(n_lk, n_l[:, z], h.lam)
+        n_lk = s.n_lk[:, None] - one_l[..., None] * one_k[:, :, None, :]  # (R, Z, L, K)
+        log_phi = spec.w_phi * log_component_given_concept(n_lk, n_l, h.lam)
         x = obs.positions[sub]  # (Z, 2)
         n_k = s.n_k[:, None] - one_k
         sx = s.sx[:, None] - one_k[..., None] * x[None, :, None, :]
@@ -269,22 +386,34 @@ def position_term(
     return out
 
 
+def concept_posterior_chunks(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray, *, with_answer: bool
+) -> Iterator[tuple[slice, np.ndarray]]:
+    """:func:`concept_posterior` a chunk of objects at a time: (positions in ``idx``, q)."""
+    for part, logits in concept_logit_chunks(spec, state, obs, idx, with_answer=with_answer):
+        yield part, np.exp(logits - logsumexp(logits, axis=2, keepdims=True))
+
+
 def concept_posterior(
     spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray, *, with_answer: bool
 ) -> np.ndarray:
     """Normalised p(C_a = l | ...) per particle, shape (R, A, L)."""
-    logits = concept_logits(spec, state, obs, idx, with_answer=with_answer)
-    return np.exp(logits - logsumexp(logits, axis=2, keepdims=True))
+    idx = np.asarray(idx, dtype=int)
+    out = np.empty((state.n_particles, idx.size, spec.n_concepts))
+    for part, q in concept_posterior_chunks(spec, state, obs, idx, with_answer=with_answer):
+        out[:, part] = q
+    return out
 
 
 def word_probabilities(spec: ModelSpec, counts: np.ndarray) -> np.ndarray:
     """p(w | l) = (n_lw + β_lw) / (n_l + Σ_w β_lw) from answer counts of shape (..., L, W).
 
-    Without elimination β_lw = β. With elimination strength s > 0 the concept → owner map is
-    treated as a matching: a word that another concept already claims (its most frequent
-    answer) gets β_lw = β·e^(−s), so a concept with no answer of its own leans towards the
-    words nobody has claimed yet. A soft prior, not a rule: with evidence the counts win, and
-    an owner who owns nothing only costs a little mass.
+    The paper's Eqs. (6) and (11), η_l ~ Dir(β) and w_n ~ Mult(η_{C_n}), with η integrated
+    out (METHOD.md, "Generative model"). Without elimination β_lw = β. With elimination
+    strength s > 0 the concept → owner map is treated as a matching: a word that another
+    concept already claims (its most frequent answer) gets β_lw = β·e^(−s), so a concept with
+    no answer of its own leans towards the words nobody has claimed yet. A soft prior, not a
+    rule: with evidence the counts win, and an owner who owns nothing only costs a little mass.
     """
     beta = spec.hyper.beta
     if spec.elimination <= 0.0:
@@ -311,11 +440,54 @@ def _own_answer_counts(
     return state.n_lw[:, None] - one_l[..., None] * own[None, :, None, :]
 
 
+#: Elements of one chunk of per-object word tables (R, a, L, W).
+_WORD_CHUNK_ELEMENTS = 8_000_000
+
+
+def own_word_tables(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray, *, add_back: bool
+) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """p(w | l) with each answered object's own answer taken out, a chunk of objects at a time.
+
+    Yields (positions in ``idx``, :func:`word_probabilities` of the counts without a's own
+    answer — plus that answer at every concept with ``add_back`` — shape (R, a, L, W)). The
+    table depends on a only through its own count vector and C_a, so objects with the same
+    answer (every ``Shared`` pseudo-answer, every answer naming one owner) share one table
+    per removal concept, shape (R, L, L, W), and are read from it.
+    """
+    idx = np.asarray(idx, dtype=int)
+    R, L, W = state.n_particles, spec.n_concepts, spec.n_words
+    own = obs.count_vectors(idx, W)  # (A, W)
+    uniq, inv = np.unique(own, axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    size = max(1, _WORD_CHUNK_ELEMENTS // (R * L * W))
+    rows = np.arange(R)[:, None]
+    for g in range(uniq.shape[0]):
+        members = np.flatnonzero(inv == g)
+        table = None
+        if members.size > L:
+            one = np.eye(L)[None, :, :, None]  # onehot of the removal concept (1, L, L, 1)
+            counts = state.n_lw[:, None] - one * uniq[g][None, None, None, :]
+            if add_back:
+                counts = counts + uniq[g]
+            table = word_probabilities(spec, counts)  # (R, removal concept, L, W)
+        for i in range(0, members.size, size):
+            part = members[i : i + size]
+            if table is not None:
+                yield part, table[rows, state.C[:, idx[part]]]
+                continue
+            counts = _own_answer_counts(spec, state, obs, idx[part])
+            if add_back:
+                counts = counts + own[part][None, :, None, :]
+            yield part, word_probabilities(spec, counts)
+
+
 def answer_predictive(
     spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
 ) -> np.ndarray:
     """p_r(w_a = w): what a person would answer about each object a, shape (R, A, W).
 
+    The paper's Eq. (16), p(w_a | Z^r, x_a, o_a) = Σ_{C_a, i_a} p(w_a | C_a) p(C_a, i_a | ...).
     For an object without an answer this is the paper's predictive. For an object that
     carries a (pseudo-)answer — a soft pre-classification — the answer is part of what is
     known: the conditional includes it, and p(w | l) is computed without its own count.
@@ -327,14 +499,15 @@ def answer_predictive(
     out = np.empty((state.n_particles, idx.size, spec.n_words))
     plain = np.flatnonzero(~has)
     if plain.size:
-        q = concept_posterior(spec, state, obs, idx[plain], with_answer=False)
-        out[:, plain] = np.einsum("ral,rlw->raw", q, word_given_concept(spec, state))
+        pw = word_given_concept(spec, state)
+        for part, q in concept_posterior_chunks(spec, state, obs, idx[plain], with_answer=False):
+            out[:, plain[part]] = np.einsum("ral,rlw->raw", q, pw)
     hinted = np.flatnonzero(has)
     if hinted.size:
         sub = idx[hinted]
         q = concept_posterior(spec, state, obs, sub, with_answer=True)
-        pw = word_probabilities(spec, _own_answer_counts(spec, state, obs, sub))
-        out[:, hinted] = np.einsum("ral,ralw->raw", q, pw)
+        for part, pw_a in own_word_tables(spec, state, obs, sub, add_back=False):
+            out[:, hinted[part]] = np.einsum("ral,ralw->raw", q[:, part], pw_a)
     return out
 
 
@@ -347,13 +520,19 @@ def loo_answer_predictive(
     it (reliability learning, contradictions).
     """
     idx = np.asarray(idx, dtype=int)
-    q = concept_posterior(spec, state, obs, idx, with_answer=False)
     has = obs.answers[idx] != NO_ANSWER
-    out = np.einsum("ral,rlw->raw", q, word_given_concept(spec, state))
-    if np.any(has):
-        sub = np.flatnonzero(has)
-        pw = word_probabilities(spec, _own_answer_counts(spec, state, obs, idx[sub]))
-        out[:, sub] = np.einsum("ral,ralw->raw", q[:, sub], pw)
+    out = np.empty((state.n_particles, idx.size, spec.n_words))
+    pw = word_given_concept(spec, state)
+    hinted = np.flatnonzero(has)
+    q_hinted = np.empty((state.n_particles, hinted.size, spec.n_concepts))
+    slot = np.full(idx.size, -1)
+    slot[hinted] = np.arange(hinted.size)
+    for part, q in concept_posterior_chunks(spec, state, obs, idx, with_answer=False):
+        out[:, part] = np.einsum("ral,rlw->raw", q, pw)
+        mine = slot[part] >= 0
+        q_hinted[:, slot[part][mine]] = q[:, mine]
+    for part, pw_a in own_word_tables(spec, state, obs, idx[hinted], add_back=False):
+        out[:, hinted[part]] = np.einsum("ral,ralw->raw", q_hinted[:, part], pw_a)
     return out
 
 
@@ -361,17 +540,21 @@ def owner_marginals(spec: ModelSpec, state: ParticleState, obs: Observations) ->
     """P(owner_n = w) = Σ_r ω_r Σ_l p(C_n = l | r) p(w | l, r) for every object, shape (N, W).
 
     For an answered object, p(w | l) counts its own answer at l whichever l it takes.
+    Streams over chunks of objects: no (R, N, L) array is held.
     """
     N = obs.positions.shape[0]
     idx = np.arange(N)
     weights = state.weights()
-    q = concept_posterior(spec, state, obs, idx, with_answer=True)  # (R, N, L)
     pw = word_given_concept(spec, state)  # (R, L, W)
-    out = np.einsum("r,ral,rlw->aw", weights, q, pw)
+    out = np.empty((N, spec.n_words))
     answered = np.flatnonzero(obs.answers != NO_ANSWER)
-    if answered.size:
-        counts = _own_answer_counts(spec, state, obs, answered)
-        own = obs.count_vectors(answered, spec.n_words)
-        pw_a = word_probabilities(spec, counts + own[None, :, None, :])
-        out[answered] = np.einsum("r,ral,ralw->aw", weights, q[:, answered], pw_a)
+    q_answered = np.empty((state.n_particles, answered.size, spec.n_concepts))
+    slot = np.full(N, -1)
+    slot[answered] = np.arange(answered.size)
+    for part, q in concept_posterior_chunks(spec, state, obs, idx, with_answer=True):
+        out[part] = np.einsum("r,ral,rlw->aw", weights, q, pw)
+        mine = slot[part] >= 0
+        q_answered[:, slot[part][mine]] = q[:, mine]
+    for part, pw_a in own_word_tables(spec, state, obs, answered, add_back=True):
+        out[answered[part]] = np.einsum("r,ral,ralw->aw", weights, q_answered[:, part], pw_a)
     return out / out.sum(axis=1, keepdims=True)

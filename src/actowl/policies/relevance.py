@@ -24,7 +24,9 @@ from actowl.core.predictive import (
     answer_log_likelihood,
     block_attribute_terms,
     leave_one_out,
+    onehot_concepts,
     position_term,
+    state_tables,
 )
 
 GRID = (0.0, 0.1, 0.3, 1.0, 3.0)
@@ -42,14 +44,15 @@ def loo_score_terms(
     t_blocks : (R, A, L, B)  per-block attribute terms at weight 1
     log_answer : (R, A, L)   log p(w_a | l) without a's own answer
     """
-    _, one_l, n_l, base = leave_one_out(spec, state, idx)
+    tables = state_tables(spec, state)
+    c_a, base = leave_one_out(spec, state, idx, tables)
     if spec.use_position:
         unit = replace(spec, w_phi=1.0, w_position=1.0)
-        t_pos = position_term(unit, state, obs, idx, one_l, n_l)
+        t_pos = position_term(unit, state, obs, idx, c_a, tables)
     else:
         t_pos = np.zeros_like(base)
-    t_blocks = block_attribute_terms(spec, state, obs, idx, one_l)
-    log_answer = answer_log_likelihood(spec, state, obs, idx, one_l)
+    t_blocks = block_attribute_terms(spec, state, obs, idx, c_a, tables)
+    log_answer = answer_log_likelihood(spec, state, obs, idx, onehot_concepts(spec, c_a))
     return base, t_pos, t_blocks, log_answer
 
 
