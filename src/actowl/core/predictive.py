@@ -501,14 +501,19 @@ def answer_predictive(
     if plain.size:
         pw = word_given_concept(spec, state)
         for part, q in concept_posterior_chunks(spec, state, obs, idx[plain], with_answer=False):
-            out[:, plain[part]] = np.einsum("ral,rlw->raw", q, pw)
+            out[:, plain[part]] = q @ pw
     hinted = np.flatnonzero(has)
     if hinted.size:
         sub = idx[hinted]
         q = concept_posterior(spec, state, obs, sub, with_answer=True)
         for part, pw_a in own_word_tables(spec, state, obs, sub, add_back=False):
-            out[:, hinted[part]] = np.einsum("ral,ralw->raw", q[:, part], pw_a)
+            out[:, hinted[part]] = _contract(q[:, part], pw_a)
     return out
+
+
+def _contract(q: np.ndarray, pw_a: np.ndarray) -> np.ndarray:
+    """Σ_l q[r, a, l] pw_a[r, a, l, w], shape (R, A, W): one small product per (r, a)."""
+    return (q[:, :, None, :] @ pw_a)[:, :, 0, :]
 
 
 def loo_answer_predictive(
@@ -528,11 +533,11 @@ def loo_answer_predictive(
     slot = np.full(idx.size, -1)
     slot[hinted] = np.arange(hinted.size)
     for part, q in concept_posterior_chunks(spec, state, obs, idx, with_answer=False):
-        out[:, part] = np.einsum("ral,rlw->raw", q, pw)
+        out[:, part] = q @ pw
         mine = slot[part] >= 0
         q_hinted[:, slot[part][mine]] = q[:, mine]
     for part, pw_a in own_word_tables(spec, state, obs, idx[hinted], add_back=False):
-        out[:, hinted[part]] = np.einsum("ral,ralw->raw", q_hinted[:, part], pw_a)
+        out[:, hinted[part]] = _contract(q_hinted[:, part], pw_a)
     return out
 
 
@@ -552,9 +557,9 @@ def owner_marginals(spec: ModelSpec, state: ParticleState, obs: Observations) ->
     slot = np.full(N, -1)
     slot[answered] = np.arange(answered.size)
     for part, q in concept_posterior_chunks(spec, state, obs, idx, with_answer=True):
-        out[part] = np.einsum("r,ral,rlw->aw", weights, q, pw)
+        out[part] = np.einsum("r,raw->aw", weights, q @ pw)
         mine = slot[part] >= 0
         q_answered[:, slot[part][mine]] = q[:, mine]
     for part, pw_a in own_word_tables(spec, state, obs, answered, add_back=True):
-        out[answered[part]] = np.einsum("r,ral,ralw->aw", weights, q_answered[:, part], pw_a)
+        out[answered[part]] = np.einsum("r,raw->aw", weights, _contract(q_answered[:, part], pw_a))
     return out / out.sum(axis=1, keepdims=True)
