@@ -193,9 +193,7 @@ def _concept_logits_chunk(
         logits = logits + position_term(spec, s, obs, idx, c_a, tables)
 
     if spec.block_weights is not None:
-        logits = logits + np.einsum(
-            "ralb,b->ral", block_attribute_terms(spec, s, obs, idx, c_a, tables), spec.block_weights
-        )
+        logits = logits + weighted_block_term(spec, s, obs, idx, c_a, tables)
     elif spec.n_dims and spec.w_attribute != 0.0:
         logits = logits + spec.w_attribute * _attribute_term(spec, s, obs, idx, c_a)
 
@@ -219,6 +217,36 @@ def onehot_concepts(spec: ModelSpec, c_a: np.ndarray) -> np.ndarray:
     return (c_a[:, :, None] == np.arange(spec.n_concepts)).astype(float)
 
 
+def _block_dims(spec: ModelSpec, obs: Observations, idx: np.ndarray) -> np.ndarray:
+    """The active dimension of every object in every block, (A, B); D where it has none."""
+    assert spec.block_of_dim is not None and spec.block_weights is not None
+    D = spec.n_dims
+    active = obs.active[idx]  # (A, M)
+    dims = np.full((idx.size, spec.block_weights.size), D, dtype=int)
+    rows, cols = np.nonzero(active < D)
+    dims[rows, spec.block_of_dim[active[rows, cols]]] = active[rows, cols]
+    return dims
+
+
+def _own_block_terms(
+    spec: ModelSpec, s: ParticleState, dims: np.ndarray, c_a: np.ndarray, tab: StateTables
+) -> np.ndarray:
+    """The block terms at l = C_a with a's own tokens taken out, (R, A, B); 0 where a has none."""
+    assert spec.block_of_dim is not None and spec.block_weights is not None
+    assert tab.block_total is not None
+    D = spec.n_dims
+    B = spec.block_weights.size
+    sizes = np.bincount(spec.block_of_dim, minlength=B).astype(float)
+    rows = np.arange(s.n_particles)[:, None, None]
+    has = dims[None] < D
+    own_count = s.n_ld[rows, c_a[:, :, None], dims[None]] - 1.0  # (R, A, B)
+    own_total = np.take_along_axis(tab.block_total, c_a[:, :, None], axis=1) - 1.0  # (R, A, B)
+    # a block a has no value in: any positive count keeps the log finite, then 0
+    own_count = np.where(has, own_count, 1.0)
+    own = block_log_predictive(own_count, own_total, spec.hyper.alpha, sizes)
+    return np.where(has, own, 0.0)
+
+
 def block_attribute_terms(
     spec: ModelSpec,
     s: ParticleState,
@@ -231,31 +259,42 @@ def block_attribute_terms(
 
     One Dirichlet-multinomial per block (one active dimension at most per block,
     :func:`actowl.core.model.block_log_predictive`); a block the object has no value in
-    contributes 0.
+    contributes 0. For the weight learning, which re-weighs the blocks many times; the
+    conditionals use :func:`weighted_block_term`.
     """
-    assert spec.block_of_dim is not None and spec.block_weights is not None
     tab = tables if tables is not None else state_tables(spec, s)
-    assert tab.block_dim is not None and tab.block_total is not None
-    h = spec.hyper
-    B = spec.block_weights.size
-    D = spec.n_dims
-    active = obs.active[idx]  # (A, M)
-    valid = active < D
-    sizes = np.bincount(spec.block_of_dim, minlength=B).astype(float)
-    # the active dimension of every object in every block (D, the zero row, when it has none)
-    dim_of_block = np.full((idx.size, B), D, dtype=int)
-    rows, cols = np.nonzero(valid)
-    dim_of_block[rows, spec.block_of_dim[active[rows, cols]]] = active[rows, cols]
-    out = np.empty((s.n_particles, idx.size, spec.n_concepts, B))
-    for b in range(B):
-        dims = dim_of_block[:, b]
-        table = tab.block_dim[:, dims, :]  # (R, A, L), full counts
-        has = dims < D
-        own_count = s.n_ld[np.arange(s.n_particles)[:, None], c_a, dims[None, :]] - 1.0
-        own_total = np.take_along_axis(tab.block_total[:, :, b], c_a, axis=1) - 1.0
-        own = np.where(has, block_log_predictive(own_count, own_total, h.alpha, sizes[b]), 0.0)
-        out[..., b] = _own(table, c_a, own)
+    assert tab.block_dim is not None
+    dims = _block_dims(spec, obs, idx)
+    own = _own_block_terms(spec, s, dims, c_a, tab)
+    out = np.empty((s.n_particles, idx.size, spec.n_concepts, dims.shape[1]))
+    for b in range(dims.shape[1]):
+        out[..., b] = _own(np.take(tab.block_dim, dims[:, b], axis=1), c_a, own[:, :, b])
     return out
+
+
+def weighted_block_term(
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    c_a: np.ndarray,
+    tables: StateTables | None = None,
+) -> np.ndarray:
+    """Σ_b w_b log p(o_ab | concept l without a), shape (R, A, L).
+
+    :func:`block_attribute_terms` summed with the block weights, without the (R, A, L, B)
+    array: the weighted per-dimension table is gathered once per block and corrected at C_a.
+    """
+    assert spec.block_weights is not None
+    tab = tables if tables is not None else state_tables(spec, s)
+    assert tab.block_dim is not None
+    dims = _block_dims(spec, obs, idx)
+    own = _own_block_terms(spec, s, dims, c_a, tab) @ spec.block_weights  # (R, A)
+    out = np.zeros((s.n_particles, idx.size, spec.n_concepts))
+    for b, w in enumerate(spec.block_weights):
+        if w != 0.0:
+            out += w * np.take(tab.block_dim, dims[:, b], axis=1)
+    return _own(out, c_a, own)
 
 
 def _sighting_term(

@@ -1,0 +1,188 @@
+"""The leave-one-out conditionals and the read-out against the filter's own table and loops.
+
+The conditionals read every term from per-state tables and correct it at the object's own
+concept, chunk by chunk; the references take the object out of a copy of each particle and
+ask the filter's sequential table (tested against plain loops in test_filter.py), or loop
+over particles, objects and concepts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from actowl.core import filter as pf
+from actowl.core import predictive
+from actowl.core.model import Hyperparameters
+from actowl.core.predictive import (
+    answer_predictive,
+    block_attribute_terms,
+    concept_posterior,
+    loo_answer_predictive,
+    owner_marginals,
+    weighted_block_term,
+    word_probabilities,
+)
+
+H = Hyperparameters()
+
+
+def problem(seed=0, *, blockwise=True, sightings=True, elimination=0.0, N=14, L=3, K=3, U=3):
+    """A small scene: four attribute blocks, fixed and latent areas, answers, sightings."""
+    rng = np.random.default_rng(seed)
+    sizes = (4, 3, 2, 2)  # class, colour, size, shape
+    D = sum(sizes)
+    block_of_dim = np.repeat(np.arange(4), sizes)
+    starts = np.cumsum((0,) + sizes[:-1])
+    active = np.full((N, 4), D)
+    n_tokens = np.zeros(N, dtype=int)
+    for n in range(N):
+        dims = [
+            s + rng.integers(z) for s, z in zip(starts, sizes, strict=True) if rng.random() < 0.8
+        ]
+        active[n, : len(dims)] = dims
+        n_tokens[n] = len(dims)
+    W = U + 1
+    # five objects say word 0 (a group larger than L), two more say 1 and 2, the rest unknown
+    answers = np.array([0, 0, 0, 0, 0, 1, 2] + [-1] * (N - 7))
+    fixed = np.where(rng.random(N) < 0.6, rng.integers(0, K, N), -1)
+    spec = pf.ModelSpec(
+        n_concepts=L,
+        n_components=K,
+        n_words=W,
+        n_dims=D,
+        hyper=H,
+        m0=np.zeros(2),
+        v0=0.1 * np.eye(2),
+        w_position=0.7,
+        w_attribute=0.5,
+        w_answer=2.0,
+        w_use=1.0,
+        n_users=U,
+        elimination=elimination,
+        block_of_dim=block_of_dim if blockwise else None,
+        block_weights=np.array([1.0, 3.0, 0.3, 0.0]) if blockwise else None,
+        w_phi=0.7 if blockwise else 1.0,
+    )
+    seen = np.zeros((N, U))
+    if sightings:
+        seen[rng.random(N) < 0.4, rng.integers(0, U)] = 1.0
+        seen[0, :] = [2.0, 0.0, 1.0]
+    obs = pf.Observations(
+        positions=rng.normal(size=(N, 2)),
+        active=active,
+        n_tokens=n_tokens,
+        fixed_area=fixed,
+        answers=answers,
+        answer_weight=np.where(answers >= 0, spec.w_answer, 0.0),
+        sightings=seen if sightings else None,
+    )
+    state, _ = pf.run(np.random.default_rng(seed + 1), spec, obs, range(N), 12)
+    state = replace(state, log_w=np.random.default_rng(seed + 2).normal(size=12))
+    return spec, obs, state
+
+
+def reference_posterior(spec, state, obs, a, with_answer):
+    """p(C_a = l | the rest) from the filter's table with a taken out of every particle."""
+    s = state.copy()
+    rows = np.arange(s.n_particles)
+    pf._move(spec, s, obs, a, rows, s.C[:, a], s.I[:, a], -1.0)
+    s = replace(s, n_assigned=s.n_assigned - 1)
+    view = obs if with_answer else obs.without_answer(a)
+    t = pf.object_table(spec, s, view, a)
+    t = pf.logsumexp(t, axis=2)
+    return np.exp(t - pf.logsumexp(t, axis=1, keepdims=True))
+
+
+CASES = [
+    dict(blockwise=True, sightings=True),
+    dict(blockwise=False, sightings=True),
+    dict(blockwise=True, sightings=False, elimination=3.0),
+    dict(blockwise=False, sightings=False, elimination=3.0),
+]
+
+
+@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("with_answer", [False, True])
+def test_conditionals_match_the_filter_table(case, with_answer):
+    spec, obs, state = problem(**case)
+    idx = np.arange(obs.positions.shape[0])
+    q = concept_posterior(spec, state, obs, idx, with_answer=with_answer)
+    for a in idx:
+        np.testing.assert_allclose(
+            q[:, a], reference_posterior(spec, state, obs, a, with_answer), rtol=1e-10, atol=1e-13
+        )
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_chunks_give_the_same_answer(case, monkeypatch):
+    spec, obs, state = problem(**case)
+    idx = np.arange(obs.positions.shape[0])
+    whole = (
+        concept_posterior(spec, state, obs, idx, with_answer=True),
+        answer_predictive(spec, state, obs, idx),
+        owner_marginals(spec, state, obs),
+    )
+    monkeypatch.setattr(predictive, "_CHUNK_ELEMENTS", 1)
+    monkeypatch.setattr(predictive, "_WORD_CHUNK_ELEMENTS", 1)
+    one_by_one = (
+        concept_posterior(spec, state, obs, idx, with_answer=True),
+        answer_predictive(spec, state, obs, idx),
+        owner_marginals(spec, state, obs),
+    )
+    for x, y in zip(whole, one_by_one, strict=True):
+        np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-15)
+
+
+def test_weighted_block_term_is_the_weighted_sum_of_block_terms():
+    spec, obs, state = problem(blockwise=True)
+    idx = np.arange(obs.positions.shape[0])
+    c_a = state.C[:, idx]
+    terms = block_attribute_terms(spec, state, obs, idx, c_a)
+    np.testing.assert_allclose(
+        weighted_block_term(spec, state, obs, idx, c_a),
+        np.einsum("ralb,b->ral", terms, spec.block_weights),
+        rtol=1e-12,
+    )
+
+
+def own_counts_loop(state, obs, r, a, W):
+    """Answer counts per concept in particle r from raw assignments, object a left out."""
+    counts = np.zeros((state.n_l.shape[1], W))
+    for m in range(obs.positions.shape[0]):
+        if m != a and obs.answers[m] >= 0:
+            counts[state.C[r, m], obs.answers[m]] += 1.0
+    return counts
+
+
+@pytest.mark.parametrize("elimination", [0.0, 3.0])
+def test_read_out_and_predictives_match_loops(elimination):
+    spec, obs, state = problem(blockwise=True, elimination=elimination)
+    N, W, L = obs.positions.shape[0], spec.n_words, spec.n_concepts
+    idx = np.arange(N)
+    q_with = concept_posterior(spec, state, obs, idx, with_answer=True)
+    q_without = concept_posterior(spec, state, obs, idx, with_answer=False)
+    weights = state.weights()
+    marg = np.zeros((N, W))
+    pred = np.zeros((state.n_particles, N, W))
+    loo = np.zeros((state.n_particles, N, W))
+    for a in idx:
+        answered = obs.answers[a] >= 0
+        for r in range(state.n_particles):
+            rest = own_counts_loop(state, obs, r, a, W)
+            own = np.eye(W)[obs.answers[a]] if answered else np.zeros(W)
+            # the read-out counts a's answer at whichever concept a takes
+            pw_read = word_probabilities(spec, rest + own)
+            pw_rest = word_probabilities(spec, rest)
+            pw_full = word_probabilities(spec, state.n_lw[r])
+            for l in range(L):
+                marg[a] += weights[r] * q_with[r, a, l] * (pw_read[l] if answered else pw_full[l])
+                q = q_with if answered else q_without
+                pred[r, a] += q[r, a, l] * (pw_rest[l] if answered else pw_full[l])
+                loo[r, a] += q_without[r, a, l] * (pw_rest[l] if answered else pw_full[l])
+    marg /= marg.sum(axis=1, keepdims=True)
+    np.testing.assert_allclose(owner_marginals(spec, state, obs), marg, rtol=1e-10)
+    np.testing.assert_allclose(answer_predictive(spec, state, obs, idx), pred, rtol=1e-10)
+    np.testing.assert_allclose(loo_answer_predictive(spec, state, obs, idx), loo, rtol=1e-10)
