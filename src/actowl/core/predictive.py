@@ -480,45 +480,76 @@ def _own_answer_counts(
 
 
 #: Elements of one chunk of per-object word tables (R, a, L, W).
-_WORD_CHUNK_ELEMENTS = 8_000_000
+_WORD_CHUNK_ELEMENTS = 4_000_000
 
 
-def own_word_tables(
-    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray, *, add_back: bool
-) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-    """p(w | l) with each answered object's own answer taken out, a chunk of objects at a time.
+def own_answer_mix(
+    spec: ModelSpec,
+    state: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    q: np.ndarray,
+    *,
+    add_back: bool,
+) -> np.ndarray:
+    """Σ_l q[r, a, l] p(w | l) with each answered object's own answer taken out, (R, A, W).
 
-    Yields (positions in ``idx``, :func:`word_probabilities` of the counts without a's own
-    answer — plus that answer at every concept with ``add_back`` — shape (R, a, L, W)). The
-    table depends on a only through its own count vector and C_a, so objects with the same
-    answer (every ``Shared`` pseudo-answer, every answer naming one owner) share one table
-    per removal concept, shape (R, L, L, W), and are read from it.
+    p(w | l) is :func:`word_probabilities` of the counts without a's own answer — plus that
+    answer at every concept with ``add_back`` (the read-out). The table depends on a only
+    through its own count vector and C_a, so objects with the same answer (every ``Shared``
+    pseudo-answer, every answer naming one owner) share one table per particle and removal
+    concept, shape (R, L, L, W), and each (particle, removal concept) pair is one matrix
+    product over the objects that have it. Smaller groups build their own tables, a chunk of
+    objects at a time.
+
+    Parameters
+    ----------
+    idx : array of shape (A,) of int
+        Objects with an answer.
+    q : array of shape (R, A, L)
+        The concept posterior of those objects.
     """
     idx = np.asarray(idx, dtype=int)
     R, L, W = state.n_particles, spec.n_concepts, spec.n_words
+    out = np.empty((R, idx.size, W))
     own = obs.count_vectors(idx, W)  # (A, W)
     uniq, inv = np.unique(own, axis=0, return_inverse=True)
     inv = inv.reshape(-1)
     size = max(1, _WORD_CHUNK_ELEMENTS // (R * L * W))
-    rows = np.arange(R)[:, None]
     for g in range(uniq.shape[0]):
         members = np.flatnonzero(inv == g)
-        table = None
         if members.size > L:
             one = np.eye(L)[None, :, :, None]  # onehot of the removal concept (1, L, L, 1)
             counts = state.n_lw[:, None] - one * uniq[g][None, None, None, :]
             if add_back:
                 counts = counts + uniq[g]
             table = word_probabilities(spec, counts)  # (R, removal concept, L, W)
+            out[:, members] = _mix_by_removal(q[:, members], table, state.C[:, idx[members]])
+            continue
         for i in range(0, members.size, size):
             part = members[i : i + size]
-            if table is not None:
-                yield part, table[rows, state.C[:, idx[part]]]
-                continue
             counts = _own_answer_counts(spec, state, obs, idx[part])
             if add_back:
                 counts = counts + own[part][None, :, None, :]
-            yield part, word_probabilities(spec, counts)
+            pw_a = word_probabilities(spec, counts)  # (R, a, L, W)
+            out[:, part] = (q[:, part, None, :] @ pw_a)[:, :, 0, :]
+    return out
+
+
+def _mix_by_removal(q: np.ndarray, table: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Σ_l q[r, a, l] table[r, c[r, a], l, w], shape (R, A, W): one product per (r, c)."""
+    R, A, L = q.shape
+    n_removal = table.shape[1]
+    key = (np.arange(R)[:, None] * n_removal + c).reshape(-1)  # (R·A,)
+    order = np.argsort(key, kind="stable")
+    keys = key[order]
+    rows = q.reshape(R * A, L)[order]
+    flat = table.reshape(R * n_removal, L, table.shape[3])
+    cuts = np.flatnonzero(np.diff(keys)) + 1
+    out = np.empty((R * A, table.shape[3]))
+    for start, end in zip(np.r_[0, cuts], np.r_[cuts, keys.size], strict=True):
+        out[order[start:end]] = rows[start:end] @ flat[keys[start]]
+    return out.reshape(R, A, -1)
 
 
 def answer_predictive(
@@ -545,14 +576,8 @@ def answer_predictive(
     if hinted.size:
         sub = idx[hinted]
         q = concept_posterior(spec, state, obs, sub, with_answer=True)
-        for part, pw_a in own_word_tables(spec, state, obs, sub, add_back=False):
-            out[:, hinted[part]] = _contract(q[:, part], pw_a)
+        out[:, hinted] = own_answer_mix(spec, state, obs, sub, q, add_back=False)
     return out
-
-
-def _contract(q: np.ndarray, pw_a: np.ndarray) -> np.ndarray:
-    """Σ_l q[r, a, l] pw_a[r, a, l, w], shape (R, A, W): one small product per (r, a)."""
-    return (q[:, :, None, :] @ pw_a)[:, :, 0, :]
 
 
 def loo_answer_predictive(
@@ -575,8 +600,8 @@ def loo_answer_predictive(
         out[:, part] = q @ pw
         mine = slot[part] >= 0
         q_hinted[:, slot[part][mine]] = q[:, mine]
-    for part, pw_a in own_word_tables(spec, state, obs, idx[hinted], add_back=False):
-        out[:, hinted[part]] = _contract(q_hinted[:, part], pw_a)
+    if hinted.size:
+        out[:, hinted] = own_answer_mix(spec, state, obs, idx[hinted], q_hinted, add_back=False)
     return out
 
 
@@ -599,6 +624,7 @@ def owner_marginals(spec: ModelSpec, state: ParticleState, obs: Observations) ->
         out[part] = np.einsum("r,raw->aw", weights, q @ pw)
         mine = slot[part] >= 0
         q_answered[:, slot[part][mine]] = q[:, mine]
-    for part, pw_a in own_word_tables(spec, state, obs, answered, add_back=True):
-        out[answered[part]] = np.einsum("r,raw->aw", weights, _contract(q_answered[:, part], pw_a))
+    if answered.size:
+        mix = own_answer_mix(spec, state, obs, answered, q_answered, add_back=True)
+        out[answered] = np.einsum("r,raw->aw", weights, mix)
     return out / out.sum(axis=1, keepdims=True)
