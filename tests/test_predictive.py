@@ -186,3 +186,33 @@ def test_read_out_and_predictives_match_loops(elimination):
     np.testing.assert_allclose(owner_marginals(spec, state, obs), marg, rtol=1e-10)
     np.testing.assert_allclose(answer_predictive(spec, state, obs, idx), pred, rtol=1e-10)
     np.testing.assert_allclose(loo_answer_predictive(spec, state, obs, idx), loo, rtol=1e-10)
+
+
+def word_probabilities_loop(counts, beta, strength):
+    """p(w | l) with the elimination prior, one concept and word at a time."""
+    L, W = counts.shape
+    claims = [int(np.argmax(counts[l])) if counts[l].max() > 0 else None for l in range(L)]
+    out = np.zeros((L, W))
+    for l in range(L):
+        b = np.array(
+            [
+                beta * np.exp(-strength)
+                if any(claims[m] == w for m in range(L) if m != l)
+                else beta
+                for w in range(W)
+            ]
+        )
+        out[l] = (counts[l] + b) / (counts[l].sum() + b.sum())
+    return out
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_elimination_word_probabilities_match_a_loop(seed):
+    rng = np.random.default_rng(seed)
+    counts = rng.integers(0, 3, size=(4, 5, 6)).astype(float) * (rng.random((4, 5, 1)) < 0.6)
+    spec = replace(problem()[0], elimination=2.5)
+    got = word_probabilities(spec, counts)
+    for t in range(counts.shape[0]):
+        np.testing.assert_allclose(
+            got[t], word_probabilities_loop(counts[t], H.beta, 2.5), rtol=1e-14
+        )

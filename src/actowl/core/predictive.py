@@ -457,11 +457,14 @@ def word_probabilities(spec: ModelSpec, counts: np.ndarray) -> np.ndarray:
     beta = spec.hyper.beta
     if spec.elimination <= 0.0:
         return (counts + beta) / (counts.sum(axis=-1, keepdims=True) + counts.shape[-1] * beta)
+    W = counts.shape[-1]
     top = np.argmax(counts, axis=-1)  # (..., L)
-    has = counts.max(axis=-1) > 0
-    claim = (top[..., None] == np.arange(counts.shape[-1])) & has[..., None]  # (..., L, W)
-    others = claim.sum(axis=-2, keepdims=True) - claim
-    b = beta * np.exp(-spec.elimination * (others > 0))
+    has = np.take_along_axis(counts, top[..., None], axis=-1)[..., 0] > 0
+    claim = (top[..., None] == np.arange(W)) & has[..., None]  # (..., L, W)
+    # how many concepts claim each word, and whether one other than l does
+    claimed = claim.sum(axis=-2, keepdims=True, dtype=np.int16)  # (..., 1, W)
+    by_other = claimed > claim
+    b = np.where(by_other, beta * np.exp(-spec.elimination), beta)
     return (counts + b) / (counts.sum(axis=-1, keepdims=True) + b.sum(axis=-1, keepdims=True))
 
 
