@@ -35,8 +35,8 @@ OWNERS = 50
 DEFAULT_OUT = Path("docs/results/speed/scale.jsonl")
 
 
-def measure(n: int, r: int, owners: int, steps: int, preset: str) -> dict:
-    """One point, in this process."""
+def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: str = "") -> dict:
+    """One point, in this process (a bundled scene instead of a generated one if named)."""
     import numpy as np
 
     from actowl.core.predictive import owner_marginals
@@ -47,7 +47,13 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str) -> dict:
     from actowl.scenes.generate import generate_scene
     from actowl.scenes.scene import load_scene
 
-    scene = load_scene(generate_scene("household", owners=owners, objects=n, seed=0))
+    if scene_name:
+        from actowl.scenes.bundled import bundled_scene_path
+
+        scene = load_scene(bundled_scene_path(scene_name))
+        n, owners = len(scene.objects), len(scene.owners)
+    else:
+        scene = load_scene(generate_scene("household", owners=owners, objects=n, seed=0))
     if preset == "recommended":
         config = LearnerConfig(
             particles=r,
@@ -63,55 +69,63 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str) -> dict:
     learner.preclassify(class_priors(scene))
     build = time.perf_counter() - t0
     truth = scene.ground_truth()
-    ask, tell, relearn, em, readout = [], [], [], [], []
+    times: dict[str, list[tuple[float, float]]] = {
+        k: [] for k in ("ask", "tell", "relearn_weights", "calibration_em", "owner_marginals")
+    }
+
+    def timed(key, fn, *a, **kw):
+        w, c = time.perf_counter(), time.process_time()
+        out = fn(*a, **kw)
+        times[key].append((time.perf_counter() - w, time.process_time() - c))
+        return out
+
     for _ in range(steps):
-        t = time.perf_counter()
-        q = learner.ask()
-        ask.append(time.perf_counter() - t)
+        q = timed("ask", learner.ask)
         assert q is not None
-        t = time.perf_counter()
-        learner.tell(q.object_id, truth[q.object_id])
-        tell.append(time.perf_counter() - t)
+        timed("tell", learner.tell, q.object_id, truth[q.object_id])
         spec, state, obs = learner.spec, learner.state, learner.observations()
         answered = np.array([scene.index_of(o) for o in learner.answers], dtype=int)
         if spec.block_weights is not None:
             start = np.concatenate([[spec.w_position], spec.block_weights])
-            t = time.perf_counter()
-            learn_weights(spec, state, obs, answered, start=start)
-            relearn.append(time.perf_counter() - t)
-        t = time.perf_counter()
-        owner_marginals(spec, state, obs)
-        readout.append(time.perf_counter() - t)
+            timed("relearn_weights", learn_weights, spec, state, obs, answered, start=start)
+        timed("owner_marginals", owner_marginals, spec, state, obs)
         if config.calibration == "deviation":
             record = learner.prequential
-            t = time.perf_counter()
-            deviation_rate(
+            timed(
+                "calibration_em",
+                deviation_rate,
                 np.array([p[3] for p in record]),
                 np.array([p[4] for p in record], dtype=bool),
                 len(scene.answer_words),
             )
-            em.append(time.perf_counter() - t)
-    ms = lambda v: round(1000 * statistics.median(v), 2) if v else None  # noqa: E731
-    return {
+
+    def ms(key: str, which: int) -> float | None:
+        v = [t[which] for t in times[key]]
+        v = v[1:] or v  # the first call warms caches
+        return round(1000 * statistics.median(v), 2) if v else None
+
+    row = {
         "preset": preset,
+        "scene": scene.name,
         "n": n,
         "r": r,
         "owners": owners,
         "steps": steps,
         "build_s": round(build, 2),
-        "ask_ms": ms(ask[1:] or ask),
-        "tell_ms": ms(tell[1:] or tell),
-        "relearn_weights_ms": ms(relearn[1:] or relearn),
-        "calibration_em_ms": ms(em[1:] or em),
-        "owner_marginals_ms": ms(readout[1:] or readout),
+    }
+    for key in times:
+        row[f"{key}_ms"] = ms(key, 0)
+        row[f"{key}_cpu_ms"] = ms(key, 1)
+    return {
+        **row,
         "peak_mib": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
         "load": round(os.getloadavg()[0], 2),
     }
 
 
-def run_point(n: int, r: int, owners: int, steps: int, preset: str) -> dict:
+def run_point(n: int, r: int, owners: int, steps: int, preset: str, scene: str = "") -> dict:
     """One point in a fresh process (its peak memory is its own)."""
-    cmd = [sys.executable, __file__, "--one", f"{n},{r},{owners},{steps},{preset}"]
+    cmd = [sys.executable, __file__, "--one", f"{n},{r},{owners},{steps},{preset},{scene}"]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -162,12 +176,13 @@ def main() -> None:
     parser.add_argument("--owners", type=int, default=OWNERS)
     parser.add_argument("--steps", type=int, default=6, help="Questions per point.")
     parser.add_argument("--preset", default="recommended", choices=("recommended", "paper"))
+    parser.add_argument("--scene", default="", help="A bundled scene instead of a generated one.")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     parser.add_argument("--plot", type=Path, help="Draw the PNG from --out and stop.")
     args = parser.parse_args()
     if args.one:
-        n, r, owners, steps, preset = args.one.split(",")
-        print(json.dumps(measure(int(n), int(r), int(owners), int(steps), preset)))
+        n, r, owners, steps, preset, scene = args.one.split(",")
+        print(json.dumps(measure(int(n), int(r), int(owners), int(steps), preset, scene)))
         return
     if args.plot:
         rows = [json.loads(line) for line in args.out.read_text().splitlines() if line]
@@ -175,25 +190,29 @@ def main() -> None:
         print(f"wrote {args.plot}")
         return
     points = (
-        [(args.n, args.r)]
-        if args.n
+        [(args.n or 0, args.r)]
+        if args.n or args.scene
         else [(n, 100) for n in N_SWEEP] + [(R_SWEEP_N, r) for r in R_SWEEP if r != 100]
     )
+    print("median ms per call, wall / CPU of the process (the CPU figure is what a busy machine")
+    print("inflates least); weights, EM and read-out are timed on their own after each answer")
     print(
-        f"{'preset':12s} {'N':>6s} {'R':>5s} {'ask ms':>8s} {'tell ms':>8s} {'weights ms':>10s} "
-        f"{'EM ms':>7s} {'read-out ms':>11s} {'peak MiB':>9s} {'load':>5s}"
+        f"{'preset':12s} {'N':>6s} {'R':>5s} {'ask':>13s} {'tell':>13s} {'weights':>13s} "
+        f"{'EM':>11s} {'read-out':>13s} {'peak MiB':>9s} {'load':>5s}"
     )
     rows = []
     for n, r in points:
-        row = run_point(n, r, args.owners, args.steps, args.preset)
+        row = run_point(n, r, args.owners, args.steps, args.preset, args.scene)
+        n = row["n"]
         rows.append(row)
+        pair = lambda k, row=row: f"{row[k + '_ms'] or 0:6.1f}/{row[k + '_cpu_ms'] or 0:6.1f}"  # noqa: E731
         print(
-            f"{row['preset']:12s} {n:6d} {r:5d} {row['ask_ms']:8.1f} {row['tell_ms']:8.1f} "
-            f"{row['relearn_weights_ms'] or 0:10.1f} {row['calibration_em_ms'] or 0:7.2f} "
-            f"{row['owner_marginals_ms']:11.1f} {row['peak_mib']:9.1f} {row['load']:5.2f}",
+            f"{row['preset']:12s} {n:6d} {r:5d} {pair('ask')} {pair('tell')} "
+            f"{pair('relearn_weights')} {pair('calibration_em')[2:]} {pair('owner_marginals')} "
+            f"{row['peak_mib']:9.1f} {row['load']:5.2f}",
             flush=True,
         )
-    if not args.n:
+    if not (args.n or args.scene):
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text("".join(json.dumps(x) + "\n" for x in rows))
 

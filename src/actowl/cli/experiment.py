@@ -212,6 +212,8 @@ def register(app: typer.Typer) -> None:
                 f"partial report: {report}\n"
             )
             raise typer.Exit(130)
-        secs = doc.get("execution", {}).get("total_seconds")
-        took = f" ({secs:.1f} s)" if secs is not None else ""
+        ex = doc.get("execution", {})
+        secs, cpu = ex.get("total_seconds"), ex.get("cpu_seconds")
+        took = f" ({secs:.1f} s wall" if secs is not None else ""
+        took += (f", {cpu:.1f} CPU-s)" if cpu is not None else ")") if took else ""
         sys.stdout.write(f"report: {report}{took}\n")

@@ -24,6 +24,7 @@ byte for byte for the same seed whatever the backend or the number of workers.
 from __future__ import annotations
 
 import functools
+import os
 import platform
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -135,11 +136,12 @@ def run_task(task: Task) -> dict[str, Any]:
     scene = _scene(task.scene)
     priors = None if method == "no-llm" else dict(_priors(task.scene))
     config = LearnerConfig(particles=task.particles, ablation=ablation)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     result = run_trial(
         scene, method, task.seed, config, max_questions=task.max_questions, priors=priors
     )
     seconds = time.perf_counter() - t0
+    cpu = time.process_time()
     steps = [
         {
             "step": s.step,
@@ -164,6 +166,10 @@ def run_task(task: Task) -> dict[str, Any]:
         "steps": steps,
         "timing": {
             "seconds": round(seconds, 6),
+            "cpu_seconds": round(cpu - c0, 6),
+            # the worker's CPU since it started (imports included), for the run's total
+            "worker": os.getpid(),
+            "worker_cpu_seconds": round(cpu, 6),
             "select_seconds": [round(s.select_seconds, 6) for s in result.steps],
             "update_seconds": [round(s.update_seconds, 6) for s in result.steps],
         },
@@ -240,8 +246,24 @@ def make_tasks(
 
 
 def _cost(task: Task) -> int:
-    """A rough relative cost, to start the longest tasks first."""
-    return len(_scene(task.scene).objects) ** 2 * (0 if task.variant == "llm-only" else 1)
+    """The relative cost of a task, to start the longest first so that workers finish together.
+
+    A trial asks Q questions (every candidate: all N objects without the pre-classification,
+    the owned ones with it, at most ``max_questions``) and each question costs a rebuild over
+    the N objects and a look at the remaining candidates, so the cost is about N·Q; the
+    language-only method has no model and costs about a twentieth of that.
+    """
+    n = len(_scene(task.scene).objects)
+    method, _ = VARIANTS[task.variant]
+    if method == "no-llm":
+        q = n
+    else:
+        owned = dict(_priors(task.scene))
+        q = sum(1 for o in _scene(task.scene).objects if owned.get(o.class_, 1.0) >= 0.5)
+    if task.max_questions is not None:
+        q = min(q, task.max_questions)
+    cost = n * max(q, 1)
+    return cost // 20 if method == "llm-only" else cost
 
 
 # -- executors ------------------------------------------------------------------------------
@@ -643,7 +665,7 @@ def run_experiments(
     )
     if on_start is not None:
         on_start(len(tasks))
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     records, interrupted = execute(
         tasks, workers=workers, backend=backend, scheduler=scheduler, client=client, on_done=on_done
     )
@@ -656,6 +678,7 @@ def run_experiments(
         tasks=len(tasks),
         finished=len(records),
         interrupted=interrupted,
+        cpu_seconds=cpu_seconds(records, time.process_time() - c0),
     )
     return build_document(
         experiments,
@@ -670,9 +693,24 @@ def run_experiments(
     )
 
 
-def cpu_count() -> int:
-    import os
+def cpu_seconds(records: Sequence[Mapping[str, Any]], own: float) -> float:
+    """CPU seconds of a run: this process's ``own`` plus every other worker's whole life.
 
+    Each record carries its worker's process id and CPU time when the task ended; a worker's
+    last record gives its total (start-up and imports included). Tasks run in this process
+    are already in ``own``.
+    """
+    me = os.getpid()
+    workers: dict[int, float] = {}
+    for rec in records:
+        t = rec.get("timing", {})
+        pid = t.get("worker")
+        if pid is not None and pid != me:
+            workers[pid] = max(workers.get(pid, 0.0), float(t["worker_cpu_seconds"]))
+    return round(own + sum(workers.values()), 3)
+
+
+def cpu_count() -> int:
     return os.cpu_count() or 1
 
 
@@ -685,6 +723,7 @@ def execution_record(
     tasks: int,
     finished: int,
     interrupted: bool,
+    cpu_seconds: float | None = None,
 ) -> dict[str, Any]:
     """How a run was executed (the ``execution`` block of results.json)."""
     return {
@@ -692,6 +731,7 @@ def execution_record(
         "workers": workers,
         "scheduler": scheduler,
         "total_seconds": round(seconds, 3),
+        "cpu_seconds": cpu_seconds,
         "tasks": tasks,
         "finished": finished,
         "interrupted": interrupted,
