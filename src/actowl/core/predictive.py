@@ -522,12 +522,9 @@ def own_answer_mix(
     for g in range(uniq.shape[0]):
         members = np.flatnonzero(inv == g)
         if members.size > L:
-            one = np.eye(L)[None, :, :, None]  # onehot of the removal concept (1, L, L, 1)
-            counts = state.n_lw[:, None] - one * uniq[g][None, None, None, :]
-            if add_back:
-                counts = counts + uniq[g]
-            table = word_probabilities(spec, counts)  # (R, removal concept, L, W)
-            out[:, members] = _mix_by_removal(q[:, members], table, state.C[:, idx[members]])
+            out[:, members] = _shared_answer_mix(
+                spec, state, q[:, members], state.C[:, idx[members]], uniq[g], add_back
+            )
             continue
         for i in range(0, members.size, size):
             part = members[i : i + size]
@@ -539,19 +536,41 @@ def own_answer_mix(
     return out
 
 
-def _mix_by_removal(q: np.ndarray, table: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Σ_l q[r, a, l] table[r, c[r, a], l, w], shape (R, A, W): one product per (r, c)."""
+def _shared_answer_mix(
+    spec: ModelSpec,
+    state: ParticleState,
+    q: np.ndarray,
+    c: np.ndarray,
+    own: np.ndarray,
+    add_back: bool,
+) -> np.ndarray:
+    """:func:`own_answer_mix` for objects that all gave the answer counts ``own`` (W,).
+
+    The word table of object a in particle r depends only on the pair (r, C_a): it is built
+    once per pair that occurs, and each pair is one matrix product over its objects.
+
+    Parameters
+    ----------
+    q : (R, A, L)    concept posteriors
+    c : (R, A)       C_a in every particle
+    """
     R, A, L = q.shape
-    n_removal = table.shape[1]
-    key = (np.arange(R)[:, None] * n_removal + c).reshape(-1)  # (R·A,)
-    order = np.argsort(key, kind="stable")
-    keys = key[order]
-    rows = q.reshape(R * A, L)[order]
-    flat = table.reshape(R * n_removal, L, table.shape[3])
+    key = (np.arange(R)[:, None] * L + c).reshape(-1)  # (R·A,)
+    pairs, slot = np.unique(key, return_inverse=True)
+    r_p, c_p = pairs // L, pairs % L
+    rows = np.arange(pairs.size)
+    # the counts without a's answer at C_a (and, for the read-out, with it at every concept)
+    counts = state.n_lw[r_p] + own if add_back else state.n_lw[r_p].copy()  # (P, L, W)
+    removed = state.n_lw[r_p, c_p] - own
+    counts[rows, c_p] = removed + own if add_back else removed
+    table = word_probabilities(spec, counts)  # (P, L, W)
+    order = np.argsort(slot.reshape(-1), kind="stable")
+    keys = slot.reshape(-1)[order]
+    flat_q = q.reshape(R * A, L)[order]
     cuts = np.flatnonzero(np.diff(keys)) + 1
-    out = np.empty((R * A, table.shape[3]))
+    out = np.empty((R * A, table.shape[2]))
     for start, end in zip(np.r_[0, cuts], np.r_[cuts, keys.size], strict=True):
-        out[order[start:end]] = rows[start:end] @ flat[keys[start]]
+        out[order[start:end]] = flat_q[start:end] @ table[keys[start]]
     return out.reshape(R, A, -1)
 
 
