@@ -126,7 +126,6 @@ def test_chunks_give_the_same_answer(case, monkeypatch):
         owner_marginals(spec, state, obs),
     )
     monkeypatch.setattr(predictive, "_CHUNK_ELEMENTS", 1)
-    monkeypatch.setattr(predictive, "_WORD_CHUNK_ELEMENTS", 1)
     one_by_one = (
         concept_posterior(spec, state, obs, idx, with_answer=True),
         answer_predictive(spec, state, obs, idx),

@@ -482,10 +482,6 @@ def _own_answer_counts(
     return state.n_lw[:, None] - one_l[..., None] * own[None, :, None, :]
 
 
-#: Elements of one chunk of per-object word tables (R, a, L, W).
-_WORD_CHUNK_ELEMENTS = 4_000_000
-
-
 def own_answer_mix(
     spec: ModelSpec,
     state: ParticleState,
@@ -500,10 +496,8 @@ def own_answer_mix(
     p(w | l) is :func:`word_probabilities` of the counts without a's own answer — plus that
     answer at every concept with ``add_back`` (the read-out). The table depends on a only
     through its own count vector and C_a, so objects with the same answer (every ``Shared``
-    pseudo-answer, every answer naming one owner) share one table per particle and removal
-    concept, shape (R, L, L, W), and each (particle, removal concept) pair is one matrix
-    product over the objects that have it. Smaller groups build their own tables, a chunk of
-    objects at a time.
+    pseudo-answer, every answer naming one owner) share one table per (particle, C_a) pair
+    (:func:`_shared_answer_mix`).
 
     Parameters
     ----------
@@ -513,26 +507,15 @@ def own_answer_mix(
         The concept posterior of those objects.
     """
     idx = np.asarray(idx, dtype=int)
-    R, L, W = state.n_particles, spec.n_concepts, spec.n_words
-    out = np.empty((R, idx.size, W))
-    own = obs.count_vectors(idx, W)  # (A, W)
+    out = np.empty((state.n_particles, idx.size, spec.n_words))
+    own = obs.count_vectors(idx, spec.n_words)  # (A, W)
     uniq, inv = np.unique(own, axis=0, return_inverse=True)
     inv = inv.reshape(-1)
-    size = max(1, _WORD_CHUNK_ELEMENTS // (R * L * W))
     for g in range(uniq.shape[0]):
         members = np.flatnonzero(inv == g)
-        if members.size > L:
-            out[:, members] = _shared_answer_mix(
-                spec, state, q[:, members], state.C[:, idx[members]], uniq[g], add_back
-            )
-            continue
-        for i in range(0, members.size, size):
-            part = members[i : i + size]
-            counts = _own_answer_counts(spec, state, obs, idx[part])
-            if add_back:
-                counts = counts + own[part][None, :, None, :]
-            pw_a = word_probabilities(spec, counts)  # (R, a, L, W)
-            out[:, part] = (q[:, part, None, :] @ pw_a)[:, :, 0, :]
+        out[:, members] = _shared_answer_mix(
+            spec, state, q[:, members], state.C[:, idx[members]], uniq[g], add_back
+        )
     return out
 
 
