@@ -110,3 +110,28 @@ def test_categorical_predictive():
     lp = categorical_log_predictive(counts, 0.01)
     np.testing.assert_allclose(np.exp(lp), (counts + 0.01) / (4 + 0.04))
     assert np.exp(lp).sum() == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("m", [0, 1, 2, 3, 4, 8, 9, 15])
+def test_log_rising_is_a_ratio_of_gamma_functions(m):
+    from actowl.core.model import log_rising
+
+    x = np.array([0.3, 1.0, 7.5, 123.0, 4.0e4])
+    np.testing.assert_allclose(log_rising(x, m), gammaln(x + m) - gammaln(x), rtol=1e-9, atol=1e-9)
+    # an increment per entry
+    ms = np.array([0, 1, 3, 9, 2])
+    np.testing.assert_allclose(
+        log_rising(x, ms), gammaln(x + ms) - gammaln(x), rtol=1e-9, atol=1e-9
+    )
+
+
+def test_log_factorial_and_refusals():
+    from actowl.core.model import log_factorial, log_rising
+
+    for k in range(12):
+        assert float(log_factorial(k)) == pytest.approx(gammaln(k + 1.0), abs=1e-12)
+    np.testing.assert_allclose(log_factorial(np.array([0.0, 3.0, 5.0])), gammaln([1.0, 4.0, 6.0]))
+    with pytest.raises(ValueError, match="whole"):
+        log_rising(2.0, 1.5)
+    with pytest.raises(ValueError, match="whole"):
+        log_factorial(-1)

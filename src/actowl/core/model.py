@@ -8,10 +8,10 @@ concepts, components) and works in log space.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import gammaln
 
 Array = np.ndarray
 
@@ -47,6 +47,47 @@ class Hyperparameters:
     nu0: float = 5.0
     v0: float = 0.1
     m0: tuple[float, float] | None = None
+
+
+# -- Gamma-function ratios ------------------------------------------------------------------
+def log_rising(x: Array | float, m: Array | float) -> Array:
+    """log Γ(x + m) − log Γ(x) = Σ_{j<m} log(x + j), the log rising factorial, for integer m ≥ 0.
+
+    Every Gamma ratio of the collapsed predictives (Pólya, Student-t in 2-D) is of this kind:
+    a count added to a count. A sum of m logs (m is a token or sighting count, a few at most)
+    instead of a log-Gamma, which keeps scipy off the path. Broadcasts.
+    """
+    x = np.asarray(x, dtype=float)
+    m = np.asarray(m, dtype=float)
+    if np.any(m < 0) or np.any(m != np.floor(m)):
+        raise ValueError("log_rising needs whole, non-negative increments")
+    if m.ndim == 0 and m <= _PRODUCT_TERMS:
+        # one increment for every entry (the filter's hot path): the log of a short product
+        if m == 0:
+            return np.zeros(x.shape)
+        acc = x
+        for j in range(1, int(m)):
+            acc = acc * (x + j)
+        return np.log(acc)
+    out = np.zeros(np.broadcast_shapes(x.shape, m.shape))
+    for j in range(int(m.max(initial=0.0))):
+        out = out + np.where(j < m, np.log(x + j), 0.0)
+    return out
+
+
+#: Up to this many factors, a rising factorial is one product and one log (no overflow: the
+#: counts it multiplies are at most the number of objects).
+_PRODUCT_TERMS = 8
+
+
+def log_factorial(m: Array | float) -> Array:
+    """log m! = :func:`log_rising` (1, m) for whole m ≥ 0."""
+    if np.ndim(m) == 0:
+        k = float(m)  # type: ignore[arg-type]
+        if k < 0 or k != math.floor(k):
+            raise ValueError("log_factorial needs a whole, non-negative number")
+        return np.asarray(math.lgamma(k + 1.0))
+    return log_rising(1.0, m)
 
 
 # -- concept and component priors -------------------------------------------------------
@@ -156,9 +197,13 @@ def student_t_logpdf(x: Array, loc: Array, scale: Array, dof: Array) -> Array:
         maha = np.sum(diff * sol, axis=-1)
         logdet = np.linalg.slogdet(scale)[1]
     dof = np.asarray(dof, dtype=float)
+    if d % 2 == 0:
+        log_gamma_ratio = log_rising(dof / 2.0, d // 2)  # Γ((ν + d)/2) / Γ(ν/2)
+    else:
+        lgamma = np.vectorize(math.lgamma, otypes=[float])
+        log_gamma_ratio = lgamma((dof + d) / 2.0) - lgamma(dof / 2.0)
     return (
-        gammaln((dof + d) / 2.0)
-        - gammaln(dof / 2.0)
+        log_gamma_ratio
         - 0.5 * d * np.log(dof * np.pi)
         - 0.5 * logdet
         - 0.5 * (dof + d) * np.log1p(maha / dof)
@@ -196,11 +241,10 @@ def dirmult_log_predictive(o: Array, counts: Array, alpha: float) -> Array:
     m = o.sum(axis=-1)
     big_a = counts.sum(axis=-1) + alpha * counts.shape[-1]
     return (
-        gammaln(m + 1.0)
-        - gammaln(o + 1.0).sum(axis=-1)
-        + gammaln(big_a)
-        - gammaln(big_a + m)
-        + (gammaln(alpha + counts + o) - gammaln(alpha + counts)).sum(axis=-1)
+        log_factorial(m)
+        - log_factorial(o).sum(axis=-1)
+        - log_rising(big_a, m)
+        + log_rising(alpha + counts, o).sum(axis=-1)
     )
 
 
@@ -226,11 +270,7 @@ def multihot_log_predictive(
     """
     big_a = token_total + alpha * n_dims
     m = np.asarray(n_tokens, dtype=float)
-    return (
-        gammaln(m + 1.0)
-        + np.log(alpha + active_counts).sum(axis=-1)
-        - (gammaln(big_a + m) - gammaln(big_a))
-    )
+    return log_factorial(m) + np.log(alpha + active_counts).sum(axis=-1) - log_rising(big_a, m)
 
 
 def block_log_predictive(
@@ -276,7 +316,9 @@ def sighting_log_predictive(c: Array, n_lu: Array) -> Array:
     use"; not in the paper),
 
         log p(c | n) = Σ_u [log Γ(a + n_u + c_u) − log Γ(a + n_u)]
-                       − log Γ(aU + Σ n + Σ c) + log Γ(aU + Σ n).
+                       − log Γ(aU + Σ n + Σ c) + log Γ(aU + Σ n)
+
+    (sightings are whole counts, so each ratio is a :func:`log_rising`).
 
     The one place it is written: the filter's table and the leave-one-out conditionals call it.
 
@@ -293,8 +335,4 @@ def sighting_log_predictive(c: Array, n_lu: Array) -> Array:
     a = USE_CONCENTRATION
     total = n_lu.sum(axis=-1)
     k = c.sum(axis=-1)
-    return (
-        (gammaln(a + n_lu + c) - gammaln(a + n_lu)).sum(axis=-1)
-        - gammaln(a * n_lu.shape[-1] + total + k)
-        + gammaln(a * n_lu.shape[-1] + total)
-    )
+    return log_rising(a + n_lu, c).sum(axis=-1) - log_rising(a * n_lu.shape[-1] + total, k)

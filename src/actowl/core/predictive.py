@@ -18,7 +18,6 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import gammaln
 
 from actowl.core.filter import (
     NO_ANSWER,
@@ -32,6 +31,8 @@ from actowl.core.model import (
     block_log_predictive,
     log_component_given_concept,
     log_concept_prior,
+    log_factorial,
+    log_rising,
     niw_log_predictive,
     sighting_log_predictive,
 )
@@ -357,8 +358,8 @@ def _attribute_term(
     big_a = s.tok_l + h.alpha * D  # (R, L)
     # Γ(A + m) − Γ(A) for the few distinct token counts m
     m_values, m_inv = np.unique(n_tok, return_inverse=True)
-    gam = np.stack([gammaln(big_a + m) - gammaln(big_a) for m in m_values], axis=1)  # (R, V, L)
-    out = gammaln(n_tok + 1.0)[None, :, None] + act_sum - gam[:, m_inv.reshape(-1), :]
+    gam = np.stack([log_rising(big_a, m) for m in m_values], axis=1)  # (R, V, L)
+    out = log_factorial(n_tok)[None, :, None] + act_sum - gam[:, m_inv.reshape(-1), :]
     # correction at the object's own concept
     rows = np.arange(s.n_particles)[:, None]
     own_counts = (
@@ -366,9 +367,9 @@ def _attribute_term(
     )  # (R, A, M)
     own_a = big_a[rows, c_a] - n_tok[None, :]  # (R, A)
     own = (
-        gammaln(n_tok + 1.0)[None, :]
+        log_factorial(n_tok)[None, :]
         + np.log(h.alpha + own_counts).sum(axis=2)
-        - (gammaln(own_a + n_tok[None, :]) - gammaln(own_a))
+        - log_rising(own_a, n_tok[None, :])
     )
     out = _own(out, c_a, own)
     return np.where(n_tok[None, :, None] > 0, out, 0.0)

@@ -531,7 +531,7 @@ def versions() -> dict[str, str]:
     return {
         "actowl": actowl.__version__,
         "python": platform.python_version(),
-        **{name: version(name) for name in ("numpy", "scipy", "joblib")},
+        **{name: version(name) for name in ("numpy", "joblib")},
     }
 
 
