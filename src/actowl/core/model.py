@@ -83,7 +83,7 @@ _PRODUCT_TERMS = 8
 def log_factorial(m: Array | float) -> Array:
     """log m! = :func:`log_rising` (1, m) for whole m ≥ 0."""
     if np.ndim(m) == 0:
-        k = float(m)  # type: ignore[arg-type]
+        k = float(m)
         if k < 0 or k != math.floor(k):
             raise ValueError("log_factorial needs a whole, non-negative number")
         return np.asarray(math.lgamma(k + 1.0))
