@@ -201,10 +201,17 @@ def main() -> None:
         f"{'EM':>11s} {'read-out':>13s} {'peak MiB':>9s} {'load':>5s}"
     )
     rows = []
+    sweep = not (args.n or args.scene)
+    if sweep:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text("")
     for n, r in points:
         row = run_point(n, r, args.owners, args.steps, args.preset, args.scene)
         n = row["n"]
         rows.append(row)
+        if sweep:  # written as it goes: a long sweep keeps what it measured
+            with args.out.open("a") as fh:
+                fh.write(json.dumps(row) + "\n")
         pair = lambda k, row=row: f"{row[k + '_ms'] or 0:6.1f}/{row[k + '_cpu_ms'] or 0:6.1f}"  # noqa: E731
         print(
             f"{row['preset']:12s} {n:6d} {r:5d} {pair('ask')} {pair('tell')} "
@@ -212,9 +219,6 @@ def main() -> None:
             f"{row['peak_mib']:9.1f} {row['load']:5.2f}",
             flush=True,
         )
-    if not (args.n or args.scene):
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text("".join(json.dumps(x) + "\n" for x in rows))
 
 
 if __name__ == "__main__":
