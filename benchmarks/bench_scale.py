@@ -152,7 +152,7 @@ def plot(rows: list[dict], path: Path) -> None:
             ax.plot(xs, [x[name] for x in sweep], marker="o", label=label)
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_ylabel("median time (ms)")
+        ax.set_ylabel("median CPU time per call (ms)")
         ax.set_title(f"recommended settings, {'R = 100' if key == 'n' else f'N = {R_SWEEP_N}'}")
         ax.legend()
         ax.grid(True, which="both", alpha=0.3)

@@ -58,17 +58,21 @@ def log_rising(x: Array | float, m: Array | float) -> Array:
     instead of a log-Gamma, which keeps scipy off the path. Broadcasts.
     """
     x = np.asarray(x, dtype=float)
+    if np.ndim(m) == 0:
+        k = float(m)
+        if k < 0 or k != math.floor(k):
+            raise ValueError("log_rising needs whole, non-negative increments")
+        if k <= _PRODUCT_TERMS:
+            # one increment for every entry (the filter's hot path): the log of a short product
+            if k == 0:
+                return np.zeros(x.shape)
+            acc = x
+            for j in range(1, int(k)):
+                acc = acc * (x + j)
+            return np.log(acc)
     m = np.asarray(m, dtype=float)
     if np.any(m < 0) or np.any(m != np.floor(m)):
         raise ValueError("log_rising needs whole, non-negative increments")
-    if m.ndim == 0 and m <= _PRODUCT_TERMS:
-        # one increment for every entry (the filter's hot path): the log of a short product
-        if m == 0:
-            return np.zeros(x.shape)
-        acc = x
-        for j in range(1, int(m)):
-            acc = acc * (x + j)
-        return np.log(acc)
     out = np.zeros(np.broadcast_shapes(x.shape, m.shape))
     for j in range(int(m.max(initial=0.0))):
         out = out + np.where(j < m, np.log(x + j), 0.0)
