@@ -73,15 +73,72 @@ def print_json(data: Any) -> None:
 
 
 def resolve_scene(path: str) -> Scene:
-    """A scene file, or the name of a bundled scene (``actowl scenes`` lists them)."""
-    from actowl.scenes.bundled import bundled_scene_path
+    """A scene file, or the name of a bundled scene (``actowl scenes`` lists them).
+
+    A name that is neither is refused with the nearest bundled names as suggestions.
+    """
+    from actowl.scenes.bundled import bundled_scene_path, bundled_scenes
 
     p = Path(path)
     if not p.exists():
         bundled = bundled_scene_path(path)
-        if bundled is not None:
-            p = bundled
+        if bundled is None:
+            hint = did_you_mean(p.stem if p.suffix in (".yaml", ".yml", ".json") else path,
+                                list(bundled_scenes()))  # fmt: skip
+            raise UsageProblem(
+                f"{path}: no such file, nor a bundled scene ({hint or 'actowl scenes lists them'})"
+            )
+        p = bundled
     return load_scene(p)
+
+
+def did_you_mean(word: str, choices: list[str], limit: int = 3) -> str:
+    """\"did you mean a or b?\" for the ``choices`` nearest to ``word`` (empty when none is
+    near: normalised Levenshtein similarity below 70 %)."""
+    from rapidfuzz import fuzz, process
+
+    found = process.extract(word, choices, scorer=fuzz.ratio, limit=limit, score_cutoff=70)
+    names = [name for name, _, _ in found]
+    if not names:
+        return ""
+    return "did you mean " + (names[0] if len(names) == 1 else ", ".join(names[:-1])
+                              + " or " + names[-1]) + "?"  # fmt: skip
+
+
+def _click_exceptions() -> Any:
+    """The exception classes of the click that typer runs on (typer >= 0.20 vendors its own)."""
+    try:
+        from typer._click import exceptions
+    except ImportError:  # typer on the click package
+        from click import exceptions  # type: ignore[no-redef]
+    return exceptions
+
+
+def run_app(args: list[str] | None = None) -> int:
+    """Run the ``actowl`` application with one error format for every mistake.
+
+    click's own usage errors (an option out of range, a missing argument, an unknown
+    option) are printed as ``actowl: error: ...`` on one line, with the command's ``--help``
+    to read, and exit status 2, instead of typer's boxed panel.
+    """
+    click = _click_exceptions()
+    try:
+        result = app(args=args, standalone_mode=False)
+    except click.NoArgsIsHelpError as exc:
+        sys.stdout.write(exc.ctx.get_help() + "\n" if exc.ctx is not None else "")
+        return 0
+    except click.UsageError as exc:
+        where = exc.ctx.command_path if exc.ctx is not None else "actowl"
+        message = " ".join(exc.format_message().split()).rstrip(".")
+        sys.stderr.write(f"actowl: error: {message} (see {where} --help)\n")
+        return 2
+    except click.ClickException as exc:
+        sys.stderr.write(f"actowl: error: {' '.join(exc.format_message().split())}\n")
+        return exc.exit_code
+    except typer.Abort:
+        sys.stderr.write("actowl: error: interrupted\n")
+        return 130
+    return result if isinstance(result, int) else 0
 
 
 def backend(name: str, **options: Any) -> Any:

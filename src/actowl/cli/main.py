@@ -402,7 +402,9 @@ _register_commands()
 
 def main() -> None:
     """Entry point of the ``actowl`` console script."""
-    app()
+    from actowl.cli.common import run_app
+
+    sys.exit(run_app())
 
 
 if __name__ == "__main__":

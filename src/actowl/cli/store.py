@@ -10,7 +10,7 @@ import ipaddress
 import json
 import os
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from functools import wraps
 from pathlib import Path
 from typing import Any
@@ -127,14 +127,34 @@ def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
     return scene, {o["id"]: o["probabilities"] for o in data["objects"]}
 
 
-def ownership_table(scene: Scene, beliefs: dict[str, Any], title: str) -> Table:
+def ownership_table(
+    scene: Scene, beliefs: Mapping[str, Any], title: str, confidence: float = 0.9
+) -> Table:
+    """Every object: its most probable owner when that is likely, "not sure yet" otherwise,
+    P(owned by someone), and the smallest set of owners holding 90 %."""
+    from actowl.app.status import belief_words, owner_set, p_owned
+
     table = Table(title=title)
-    for col in ("object", "class", "colour", "owner", "confidence"):
-        table.add_column(col, justify="right" if col == "confidence" else "left")
+    for col in ("object", "class", "colour", "belief", "P(owned)", "owners (90 %)"):
+        table.add_column(col, justify="right" if col == "P(owned)" else "left")
     for obj in scene.objects:
-        b = beliefs[obj.id]
-        table.add_row(obj.id, obj.class_, obj.color or "", b.owner, f"{b.confidence:.2f}")
+        probs = _probabilities(beliefs[obj.id])
+        words = belief_words(probs)
+        sure = max(probs.values()) >= confidence
+        table.add_row(
+            obj.id,
+            obj.class_,
+            obj.color or "",
+            f"[bold]{words}[/bold]" if sure else words,
+            f"{p_owned(probs):.2f}",
+            ", ".join(owner_set(probs)),
+        )
     return table
+
+
+def _probabilities(belief: Any) -> dict[str, float]:
+    """The owner probabilities of a :class:`~actowl.engine.learner.Belief` or of a mapping."""
+    return dict(belief.probabilities if hasattr(belief, "probabilities") else belief)
 
 
 # ------------------------------------------------------------------------------------------
@@ -152,7 +172,7 @@ class LineReader:
                 return input(prompt)
             except EOFError:
                 return None
-        out.print(prompt, end="")
+        out.print(prompt, end="", markup=False, highlight=False)
         line = sys.stdin.readline()
         if not line:
             out.print()
@@ -162,49 +182,157 @@ class LineReader:
         return text
 
 
-def _ask_responder(scene: Scene, reader: LineReader) -> str | None:
-    owners = ", ".join(scene.owners)
+def ask_responder(owners: Sequence[str], reader: LineReader) -> str | None:
+    """"Who is answering?" until an owner is named; None at end of input.
+
+    Without a terminal a name that is not an owner is refused (exit 2).
+    """
+    listed = ", ".join(owners)
     while True:
-        line = reader.read(f"Who is answering? ({owners}): ")
+        line = reader.read(f"Who is answering? ({listed}): ")
         if line is None:
             return None
         name = line.strip()
-        for owner in scene.owners:
+        for owner in owners:
             if owner.lower() == name.lower():
                 return owner
         if not reader.interactive:
-            raise _usage(f"responder {name!r} is not one of {owners}")
-        out.print(f"Please give one of: {owners}")
+            raise _usage(f"responder {name!r} is not one of {listed}")
+        out.print(f"Please give one of: {listed}")
 
 
-def _understood(outcome: Any, responder: str | None) -> str:
-    if outcome.effect == "skip":
-        return "Understood: you don't know. Skipping this object."
-    if outcome.effect == "none":
+HELP_TEXT = (
+    "Answer in your own words (\"it's mine\", \"Taro's\", \"we all use it\", \"no idea\"), or type:\n"
+    "  skip   don't ask about this object now\n"
+    "  undo   take back the last answer or skip\n"
+    "  table  every object: its owner when likely, \"not sure yet\" otherwise\n"
+    "  help   this list\n"
+    "  stop   end the session (every answer is saved; run the same command to resume)"
+)
+
+
+def left_to_ask(session: Any) -> list[str]:
+    """Candidates whose owner is still below the session's confidence ([] when it is done)."""
+    if session.status().done:
+        return []
+    beliefs = session.ownership()
+    pseudo = set(session.learner.pseudo_shared)
+    return [
+        o
+        for o in session.learner.candidates()
+        if o not in pseudo and beliefs[o].confidence < session.confidence
+    ]
+
+
+def banner(session: Any, responder: str) -> str:
+    """Who is answering, how many objects are left, and the commands."""
+    scene = session.scene
+    left = len(left_to_ask(session))
+    shared = len(session.learner.pseudo_shared)
+    note = f" ({shared} look shared to everyone and are not asked about)" if shared else ""
+    return (
+        f"Answering as {responder}. {left} of {len(scene.objects)} objects are left to ask "
+        f"about{note}.\nAnswer in your own words, or type skip, undo, table, help or stop."
+    )
+
+
+def changes_line(
+    scene: Scene,
+    before: Mapping[str, Any],
+    after: Mapping[str, Any],
+    limit: int = 3,
+    min_change: float = 0.1,
+) -> str:
+    """What an answer changed, in one line: the objects whose verdict changed (an owner became
+    likely, or stopped being) or whose top probability moved by ``min_change`` or more, the
+    largest changes first."""
+    from actowl.app.status import belief_words, ranked, verdict
+
+    changed: list[tuple[float, str, str]] = []
+    for obj in scene.objects:
+        if obj.id not in before or obj.id not in after:
+            continue
+        old, new = _probabilities(before[obj.id]), _probabilities(after[obj.id])
+        label, p = ranked(new)[0]
+        delta = abs(p - old.get(label, 0.0))
+        if verdict(old) != verdict(new) or delta >= min_change:
+            changed.append((delta, obj.id, belief_words(new)))
+    if not changed:
+        return "Nothing else changed much."
+    changed.sort(key=lambda c: (-c[0], c[1]))
+    shown = "; ".join(f"{oid} {words}" for _, oid, words in changed[:limit])
+    more = f"; {len(changed) - limit} more (type table)" if len(changed) > limit else ""
+    return f"Changed: {shown}{more}."
+
+
+def _owner_words(owner: str, responder: str | None) -> str:
+    if owner == SHARED:
+        return "shared by everyone"
+    if owner == responder:
+        return f"{owner}'s (yours)"
+    return f"{owner}'s"
+
+
+def _not_understood(outcome: Any, scene: Scene, responder: str | None) -> str:
+    """Why an answer taught nothing, without the language layer's internal reasons."""
+    import re
+
+    owners = list(scene.owners)
+    listed = ", ".join(owners[:-1]) + f" or {owners[-1]}" if len(owners) > 1 else owners[0]
+    relation = re.search(r"relation '([^']+)'", outcome.reason or "")
+    if relation is not None:
+        who = f"your {relation.group(1)}" if responder else f"the {relation.group(1)}"
         return (
-            "Sorry, I did not understand that "
-            f"({outcome.reason}). Name the owner, or say skip, undo or stop."
+            f"Sorry, I don't know who {who} is. Who owns it: {listed}, or is it shared? "
+            "(Or skip, undo, stop.)"
         )
-    who = "shared" if outcome.owner == SHARED else f"{outcome.owner}'s"
-    if outcome.owner == responder:
-        who += " (yours)"
-    return f"Understood: {who}, confidence {outcome.confidence:.2f}."
+    return (
+        f"Sorry, I did not understand that. Who owns it: {listed}, or is it shared? "
+        "(Or skip, undo, help, stop.)"
+    )
+
+
+def _clarify(session: Any, object_id: str, outcome: Any, responder: str | None,
+             reader: LineReader) -> Any:  # fmt: skip
+    """The clarification question for an answer naming someone the session cannot resolve
+    ("Who is your dad: taro, hanako or jiro?").
+
+    Hook: when the session offers ``clarification(outcome) -> str | None`` and
+    ``clarify(object_id, outcome, reply, responder) -> Outcome`` (the language helper's API),
+    the question is asked and the reply recorded through it; otherwise the outcome stays as it
+    is and :func:`_not_understood` lists the owners.
+    """
+    ask_back = getattr(session, "clarification", None)
+    resolve_reply = getattr(session, "clarify", None)
+    if ask_back is None or resolve_reply is None:
+        return outcome
+    question = ask_back(outcome)
+    if not question:
+        return outcome
+    reply = reader.read(f"{question} ")
+    if reply is None or not reply.strip():
+        return outcome
+    return resolve_reply(object_id, outcome, reply, responder)
 
 
 def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
-    """The interactive loop; returns why it stopped (``done``, ``stop`` or ``eof``)."""
+    """The interactive loop; returns why it stopped (``done``, ``stop`` or ``eof``).
+
+    Starts with a banner; after each answer one line says what was understood and one line
+    what changed (``table`` prints every object).
+    """
     from actowl.app.session import Pending
 
-    scene = session.scene
     if responder is None:
-        responder = _ask_responder(scene, reader)
+        responder = ask_responder(session.scene.owners, reader)
         if responder is None:
             out.print("No answers given; stopping.")
             return "eof"
+    out.print(banner(session, responder), highlight=False, soft_wrap=True)
     while True:
         q: Pending | None = session.question()
         if q is None:
-            out.print(session.status().message + " Done.")
+            out.print(session.status().message + " Done.", highlight=False, soft_wrap=True)
             return "done"
         out.print(f"[bold]{q.object_id}[/bold]: {q.text}", highlight=False, soft_wrap=True)
         line = reader.read("> ")
@@ -217,22 +345,48 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
         if cmd in STOP_WORDS:
             out.print("Stopped. Every answer so far is saved; run the same command to resume.")
             return "stop"
+        if cmd == "help":
+            out.print(HELP_TEXT, markup=False, highlight=False)
+            continue
+        if cmd == "table":
+            out.print(ownership_table(session.scene, session.ownership(), "Ownership",
+                                      session.confidence))  # fmt: skip
+            continue
+        before = session.ownership()
         if cmd == "skip":
             session.skip(q.object_id)
-            out.print(f"Skipped {q.object_id}.")
+            out.print(f"Skipped {q.object_id}. {_left_words(session)}", highlight=False)
             continue
         if cmd == "undo":
             event = session.undo()
             if event is None:
                 out.print("Nothing to undo.")
             else:
-                out.print(f"Undid the last answer (about {event.object_id}).")
-                out.print(ownership_table(session.scene, session.ownership(), "Ownership"))
+                out.print(f"Undid the last answer (about {event.object_id}).", highlight=False)
+                _print_changes(session, before)
             continue
         outcome = session.answer(q.object_id, line, responder)
-        out.print(_understood(outcome, responder), highlight=False, soft_wrap=True)
-        if outcome.effect == "tell":
-            out.print(ownership_table(session.scene, session.ownership(), "Ownership"))
+        if outcome.effect == "none":
+            outcome = _clarify(session, q.object_id, outcome, responder, reader)
+        if outcome.effect == "skip":
+            out.print("Understood: you don't know. Skipping this object.")
+        elif outcome.effect == "none":
+            out.print(_not_understood(outcome, session.scene, responder), highlight=False,
+                      soft_wrap=True)  # fmt: skip
+        else:
+            words = _owner_words(outcome.owner, responder)
+            out.print(f"Understood: {q.object_id} is {words}.", highlight=False, soft_wrap=True)
+            _print_changes(session, before)
+
+
+def _left_words(session: Any) -> str:
+    left = len(left_to_ask(session))
+    return f"{left} object{'s' if left != 1 else ''} left to ask about."
+
+
+def _print_changes(session: Any, before: Mapping[str, Any]) -> None:
+    line = changes_line(session.scene, before, session.ownership())
+    out.print(f"{line} {_left_words(session)}", highlight=False, soft_wrap=True)
 
 
 # ------------------------------------------------------------------------------------------
@@ -296,6 +450,8 @@ def register(app: typer.Typer) -> None:
         choice(weights, ("auto",), "--weights")
         choice(calibration, CALIBRATIONS, "--calibration")
         choice(selector, SELECTORS, "--selector")
+        from actowl.app.status import answers_in_effect
+
         lang = _backend(backend)
         settings = {
             "reliability": reliability,
@@ -305,6 +461,20 @@ def register(app: typer.Typer) -> None:
             "calibration": calibration,
             "selector": selector,
         }
+        reader = LineReader(sys.stdin.isatty())
+        responder: str | None = None
+        if not Path(db).exists():
+            # A new store: who answers is asked before the file is made, so that a session
+            # that ends there (end of input, a name that is no owner) leaves nothing behind.
+            if scene is None:
+                raise _usage(f"{db} does not exist yet: give the scene file to start it")
+            owners = resolve_scene(scene).owners
+            responder = _owner_named(as_, owners) if as_ is not None else None
+            if responder is None:
+                responder = ask_responder(owners, reader)
+                if responder is None:
+                    out.print(f"No answers given; stopping ({db} was not created).")
+                    return
         store = open_store(
             db, scene, seed=seed, particles=particles, backend=lang, learner=settings
         )
@@ -312,13 +482,17 @@ def register(app: typer.Typer) -> None:
             if max_age_days is not None:
                 store.set_policy(max_age_days=max_age_days or None)
             session = Session(store, lang, confidence)
-            responder = None
-            if as_ is not None:
+            if responder is None and as_ is not None:
                 responder = session._responder(as_)
-            answered = len([e for e in store.events() if e.kind == "answer"])
-            if answered:
-                out.print(f"Resuming {db}: {answered} answer(s) so far.", soft_wrap=True)
-            run_ask(session, responder, LineReader(sys.stdin.isatty()))
+            in_effect = answers_in_effect(session.answer_states)
+            if store.events():
+                out.print(
+                    f"Resuming {db}: {in_effect} answer{'s' if in_effect != 1 else ''} in "
+                    "effect.",
+                    soft_wrap=True,
+                    highlight=False,
+                )
+            run_ask(session, responder, reader)
         finally:
             store.close()
 
@@ -454,6 +628,14 @@ def register(app: typer.Typer) -> None:
         except OSError as exc:
             raise _usage(f"{out_}: cannot write ({exc.strerror or exc})") from None
         sys.stderr.write(f"actowl: wrote {out_}\n")
+
+
+def _owner_named(name: str, owners: Sequence[str]) -> str:
+    """The owner ``name`` stands for (case-insensitive); refused when it is none of them."""
+    for owner in owners:
+        if owner.lower() == name.strip().lower():
+            return owner
+    raise _usage(f"--as: {name!r} is not one of {', '.join(owners)}")
 
 
 def _at(value: str | None) -> Any:

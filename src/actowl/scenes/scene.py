@@ -252,11 +252,15 @@ def read_data_file(path: str | Path) -> Any:
         if p.suffix.lower() == ".json":
             return json.loads(text)
         return yaml.safe_load(text)
-    except (json.JSONDecodeError, yaml.YAMLError) as exc:
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    except json.JSONDecodeError as exc:
         raise SceneError(
-            [f"{p}: not valid {'JSON' if p.suffix.lower() == '.json' else 'YAML'}: {first}"]
+            [f"{p}: not valid JSON: line {exc.lineno}, column {exc.colno}: {exc.msg}"]
         ) from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        problem = getattr(exc, "problem", None) or str(exc).strip().splitlines()[0]
+        where = "" if mark is None else f"line {mark.line + 1}, column {mark.column + 1}: "
+        raise SceneError([f"{p}: not valid YAML: {where}{problem}"]) from None
 
 
 def load_scene(source: str | Path | Mapping[str, Any]) -> Scene:

@@ -1,0 +1,202 @@
+"""What a store currently believes, said honestly: who owns what, how sure, what is left to ask.
+
+Three read-outs of one object's owner probabilities (the posterior marginals of METHOD.md,
+"Ownership read-out"), shared by ``actowl status``, the ``ask`` loop and its ``table``:
+
+* :func:`owner_set` — the smallest set of labels (owners, ``shared`` or a group), taken in
+  order of probability, whose probabilities sum to at least ``mass`` (0.9 by default): the
+  answer a conformal method would give ("one of taro or hanako"). Its coverage — how often the
+  true owner is in it — is measured on the benchmark's generated scenes by
+  ``benchmarks/owner_set_coverage.py`` (docs/robot.md quotes the figure).
+* :func:`verdict` — the label in words, or "not sure yet" when the most probable label has
+  probability below :data:`NOT_SURE_BELOW`.
+* :func:`p_owned` — P(owned by someone) = 1 − P(shared): before any answer an object whose most
+  probable single label is ``shared`` at 0.33 may still be owned by someone with 0.67.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from actowl.scenes.scene import SHARED, Scene
+
+#: Mass of an owner set (the smallest set of labels holding at least this probability).
+OWNER_SET_MASS = 0.9
+#: Below this top probability an object's owner is "not sure yet".
+NOT_SURE_BELOW = 0.5
+#: The ``word`` of an answer the language did not understand (nothing learned from it).
+_UNKNOWN = "unknown"
+
+
+def ranked(probabilities: Mapping[str, float]) -> list[tuple[str, float]]:
+    """Labels by decreasing probability; equal probabilities in label order."""
+    return sorted(probabilities.items(), key=lambda kv: (-kv[1], kv[0]))
+
+
+def owner_set(probabilities: Mapping[str, float], mass: float = OWNER_SET_MASS) -> list[str]:
+    """The smallest set of labels, in probability order, whose probabilities sum to ≥ ``mass``.
+
+    Parameters
+    ----------
+    probabilities : mapping of label -> probability
+        One object's owner marginals (they sum to 1).
+    mass : float in (0, 1]
+
+    Examples
+    --------
+    >>> owner_set({"taro": 0.6, "hanako": 0.35, "shared": 0.05})
+    ['taro', 'hanako']
+    """
+    if not 0.0 < mass <= 1.0:
+        raise ValueError("mass must be in (0, 1]")
+    out: list[str] = []
+    total = 0.0
+    for label, p in ranked(probabilities):
+        out.append(label)
+        total += p
+        if total >= mass - 1e-9:
+            break
+    return out
+
+
+def p_owned(probabilities: Mapping[str, float]) -> float:
+    """P(owned by someone): one minus the probability of ``shared``."""
+    return 1.0 - float(probabilities.get(SHARED, 0.0))
+
+
+def verdict(probabilities: Mapping[str, float], not_sure_below: float = NOT_SURE_BELOW) -> str:
+    """The most probable label, or ``"not sure yet"`` when its probability is below the limit.
+
+    Examples
+    --------
+    >>> verdict({"taro": 0.42, "hanako": 0.3, "shared": 0.28})
+    'not sure yet'
+    """
+    label, p = ranked(probabilities)[0]
+    return label if p >= not_sure_below else "not sure yet"
+
+
+def belief_words(probabilities: Mapping[str, float], not_sure_below: float = NOT_SURE_BELOW) -> str:
+    """One object's belief in a few words, owned-vs-shared told apart.
+
+    ``"taro (0.93)"``, ``"shared (0.88)"``, ``"not sure yet: owned by someone 0.67"`` (no single
+    label likely, but owned more likely than not), ``"not sure yet: shared 0.45"``.
+    """
+    label, p = ranked(probabilities)[0]
+    if p >= not_sure_below:
+        return f"{label} ({p:.2f})"
+    owned = p_owned(probabilities)
+    if owned >= 0.5:
+        return f"not sure yet: owned by someone {owned:.2f}"
+    return f"not sure yet: shared {1.0 - owned:.2f}"
+
+
+def answers_in_effect(states: Iterable[Any]) -> int:
+    """Answers of the log that are still in effect and told the model something.
+
+    Undone, superseded, stale and removed answers do not count, nor "I don't know" and
+    answers that were not understood.
+    """
+    from actowl.app.store import IN_EFFECT
+
+    return sum(
+        1 for s in states if s.status == IN_EFFECT and s.word is not None and s.word != _UNKNOWN
+    )
+
+
+@dataclass(frozen=True)
+class ObjectStatus:
+    """One object as ``actowl status`` reports it."""
+
+    id: str
+    class_: str
+    owner: str
+    probability: float
+    p_owned: float
+    owner_set: list[str]
+    owner_set_probability: float
+    verdict: str
+    answered: bool
+    left_to_ask: bool
+    probabilities: dict[str, float]
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "id": self.id,
+            "class": self.class_,
+            "owner": self.owner,
+            "probability": round(self.probability, 6),
+            "p_owned": round(self.p_owned, 6),
+            "verdict": self.verdict,
+            "owner_set": self.owner_set,
+            "owner_set_probability": round(self.owner_set_probability, 6),
+            "answered": self.answered,
+            "left_to_ask": self.left_to_ask,
+            "probabilities": {k: round(v, 6) for k, v in self.probabilities.items()},
+        }
+
+
+def store_status(
+    scene: Scene,
+    probabilities: Mapping[str, Mapping[str, float]],
+    *,
+    answered: Iterable[str],
+    left_to_ask: Sequence[str],
+    confidence: float,
+    answers: int,
+    mass: float = OWNER_SET_MASS,
+) -> dict[str, Any]:
+    """The status of a store as plain data (the JSON of ``actowl status --json``).
+
+    Parameters
+    ----------
+    scene : Scene
+        The current scene (after edits).
+    probabilities : mapping of object id -> (label -> probability)
+    answered : iterable of str
+        Objects with an answer in effect.
+    left_to_ask : sequence of str
+        The candidates still below ``confidence`` (empty when the session is finished), in
+        scene order.
+    confidence : float
+        The stopping threshold the session uses.
+    answers : int
+        Answers in effect (:func:`answers_in_effect`).
+    mass : float
+        The owner sets' mass.
+    """
+    done = set(answered)
+    left = set(left_to_ask)
+    rows = []
+    for obj in scene.objects:
+        probs = dict(probabilities[obj.id])
+        label, p = ranked(probs)[0]
+        members = owner_set(probs, mass)
+        rows.append(
+            ObjectStatus(
+                obj.id,
+                obj.class_,
+                label,
+                float(p),
+                p_owned(probs),
+                members,
+                float(sum(probs[m] for m in members)),
+                verdict(probs),
+                obj.id in done,
+                obj.id in left,
+                probs,
+            )
+        )
+    sure = sum(1 for r in rows if r.probability >= confidence)
+    return {
+        "scene": scene.name,
+        "answers_in_effect": answers,
+        "confidence": confidence,
+        "owner_set_mass": mass,
+        "objects_sure": sure,
+        "objects": [r.to_json() for r in rows],
+        "left_to_ask": [o.id for o in scene.objects if o.id in left],
+        "finished": not left,
+    }
