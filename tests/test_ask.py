@@ -39,8 +39,8 @@ def test_terminal_session_with_skip_undo_and_stop(tmp_path):
     first = child.match.group(1)
     child.expect("> ")
     child.sendline("it's mine")
-    child.expect("Understood: hanako's \\(yours\\), confidence 0.95")
-    child.expect("Ownership")
+    child.expect(f"Understood: {first} is hanako's \\(yours\\)")
+    child.expect("Changed: ")
     child.expect(r"(\S+): (Who|Whose|Excuse)")
     second = child.match.group(1)
     child.expect("> ")
@@ -89,7 +89,7 @@ def test_pipe_reads_one_answer_per_line_and_stops_at_eof(tmp_path):
     # resuming: the scene may be omitted, and the answers so far are kept
     res = subprocess.run([ACTOWL, "ask", "--db", str(db), "--as", "jiro"], input="stop\n",
                          capture_output=True, text=True, timeout=60)  # fmt: skip
-    assert res.returncode == 0 and "Resuming" in res.stdout and "2 answer(s)" in res.stdout
+    assert res.returncode == 0 and "Resuming" in res.stdout and "2 answers in effect" in res.stdout
 
 
 @pytest.mark.slow

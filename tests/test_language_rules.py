@@ -19,6 +19,7 @@ from actowl.language.rules import (
     RulesBackend,
     fold,
     max_name_edits,
+    plain_place,
     spoken_name,
 )
 from actowl.scenes.scene import SHARED, SceneError, load_scene
@@ -157,7 +158,7 @@ def test_questions_have_no_digits_and_name_the_place(rules, example):
             assert obj.id not in q
             assert q.endswith("?") and len(q) < 140
             area = example.area_of(obj)
-            assert area is not None and area.name.replace("_", " ") in q
+            assert area is not None and plain_place(area.name) in q
 
 
 def test_lab_questions_speak_numbers_as_words(rules):
@@ -165,11 +166,9 @@ def test_lab_questions_speak_numbers_as_words(rules):
     known = dict(list(lab.ground_truth().items())[::2])
     questions = [rules.question(o, SceneContext(lab, known)) for o in lab.object_ids]
     assert [q for q in questions if re.search(r"\d", q)] == []
-    assert (
-        rules.question("desk-1", SceneContext(lab)) == "Whose is the large white desk at desk one?"
-    )
+    assert rules.question("desk-1", SceneContext(lab)) == "Whose is the large white desk?"
     assert "chair" in rules.question("chair-2", SceneContext(lab))
-    assert "by desk two" in rules.question("chair-2", SceneContext(lab))  # large: not "on"
+    assert "by a desk" in rules.question("chair-2", SceneContext(lab))  # large: not "on"
 
 
 @pytest.mark.parametrize(

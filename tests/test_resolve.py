@@ -52,7 +52,7 @@ def test_exact_clarification_and_its_answers(scene, beliefs):
     r = resolve_instruction(scene, beliefs, "taro", "bring me the cup")
     assert r.clarification == (
         "Do you mean the red cup in the bedroom, the green cup in the living room or the blue "
-        "cup in the north bay?"
+        "cup by the balcony table?"
     )
     assert r.to_json()["object"] is None
     assert [c.object_id for c in r.alternatives] == ["cup-1", "cup-2", "cup-3"]
@@ -103,7 +103,8 @@ def test_cli_resolve_json(tmp_path, scene):
                          text=True, timeout=60)  # fmt: skip
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
-    assert list(data) == ["object", "probability", "alternatives", "clarification"]
+    assert list(data) == ["object", "probability", "alternatives", "clarification",
+                          "owner_probability"]  # fmt: skip
     assert data["object"] == "cup-1" and data["probability"] > 0.9
     assert data["alternatives"][0]["object"] in ("cup-2", "cup-3")
     assert data["clarification"] is None

@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
+from actowl.language.rules import indefinite, is_plural, plain_place
 from actowl.scenes.scene import COLORS, SHARED, Scene, SceneObject
 
 #: Best probability below which the robot asks which object is meant.
@@ -91,13 +92,27 @@ _ORDINALS = {
 
 @dataclass(frozen=True)
 class Candidate:
-    """An object and the probability that it is the one meant."""
+    """An object and the probability that it is the one meant.
+
+    ``probability`` is the object's share among the candidates (the scores normalised over
+    them); ``owner_probability`` the learner's probability that the object belongs to the
+    owner the instruction names (None when it names nobody).
+    """
 
     object_id: str
     probability: float
+    owner_probability: float | None = None
 
     def to_json(self) -> dict[str, Any]:
-        return {"object": self.object_id, "probability": round(self.probability, 6)}
+        return {
+            "object": self.object_id,
+            "probability": round(self.probability, 6),
+            "owner_probability": _round(self.owner_probability),
+        }
+
+
+def _round(p: float | None) -> float | None:
+    return None if p is None else round(p, 6)
 
 
 @dataclass(frozen=True)
@@ -176,14 +191,18 @@ class Resolution:
     reference: Reference = field(default_factory=Reference)
     options: tuple[str, ...] = ()
     text: str = ""
+    owner_probability: float | None = None
 
     def to_json(self) -> dict[str, Any]:
-        """Exactly {object, probability, alternatives, clarification}."""
+        """{object, probability, alternatives, clarification}, and ``owner_probability`` (the
+        learner's probability that ``object`` is the named owner's; None when the instruction
+        names nobody or no object is chosen)."""
         return {
             "object": self.object,
             "probability": round(self.probability, 6),
             "alternatives": [c.to_json() for c in self.alternatives],
             "clarification": self.clarification,
+            "owner_probability": _round(self.owner_probability),
         }
 
 
@@ -468,12 +487,14 @@ def describe(scene: Scene, obj: SceneObject, *, place: str = "area") -> str:
         d = _distance(obj, item.x, item.y)
         if d <= FURNITURE_DISTANCE and (near is None or d < near[1]):
             near = (item, d)
-    if place == "furniture" and near is not None:
-        return f"{text} by the {near[0].name}"
-    if area is not None:
-        return f"{text} in the {area.name.replace('_', ' ')}"
-    if near is not None:
-        return f"{text} by the {near[0].name}"
+    by = "" if near is None else plain_place(near[0].name)
+    in_ = "" if area is None else plain_place(area.name)
+    if place == "furniture" and by:
+        return f"{text} by the {by}"
+    if in_:
+        return f"{text} in the {in_}"
+    if by:
+        return f"{text} by the {by}"
     return text
 
 
@@ -532,7 +553,12 @@ def resolve_instruction(
     if ref.unknown_words and among is None:
         what = " ".join(ref.colors + ref.unknown_words[-1:])
         return Resolution(
-            None, 0.0, (), f"I cannot find a {what} here. Which object do you mean?", ref, text=text
+            None,
+            0.0,
+            (),
+            f"I cannot find {indefinite(what)} here. Which object do you mean?",
+            ref,
+            text=text,
         )
     scores = score_objects(scene, beliefs, ref, among)
     total = sum(scores.values())
@@ -548,9 +574,9 @@ def resolve_instruction(
             return Resolution(
                 None,
                 0.0,
-                tuple(Candidate(o, scores[o] / total) for o in named),
-                f"I don't know of a {what} that is {whose}. "
-                + clarification_question(scene, named),
+                tuple(Candidate(o, scores[o] / total, _owner_p(ref, beliefs, o)) for o in named),
+                f"I don't know of {indefinite(what)} that {'are' if is_plural(what) else 'is'} "
+                f"{whose}. " + clarification_question(scene, named),
                 ref,
                 tuple(named),
                 text,
@@ -571,13 +597,14 @@ def resolve_instruction(
             text=text,
         )
     ranked = sorted(
-        (Candidate(o, s / total) for o, s in scores.items() if s > 0.0),
+        (Candidate(o, s / total, _owner_p(ref, beliefs, o)) for o, s in scores.items() if s > 0.0),
         key=lambda c: (-c.probability, scene.index_of(c.object_id)),
     )
     best = ranked[0]
     others = tuple(c for c in ranked[1:] if c.probability >= MIN_ALTERNATIVE)[:MAX_ALTERNATIVES]
     if best.probability >= threshold:
-        return Resolution(best.object_id, best.probability, others, None, ref, text=text)
+        return Resolution(best.object_id, best.probability, others, None, ref, text=text,
+                          owner_probability=best.owner_probability)  # fmt: skip
     options = [c.object_id for c in ranked if c.probability >= MIN_ALTERNATIVE][
         :MAX_CLARIFY_OPTIONS
     ]
@@ -593,6 +620,13 @@ def resolve_instruction(
         tuple(options),
         text,
     )
+
+
+def _owner_p(ref: Reference, beliefs: Mapping[str, Any], object_id: str) -> float | None:
+    """P(the object is the named owner's), None when the instruction names nobody."""
+    if ref.owner is None:
+        return None
+    return ref.matches(probabilities_of(beliefs.get(object_id)))
 
 
 def _whose(owner: str) -> str:
@@ -623,9 +657,12 @@ def clarify(
                 chosen = previous.options[_ORDINALS[word]]
                 if word == "latter":
                     chosen = previous.options[-1]
-                return Resolution(chosen, 1.0, (), None, previous.reference, text=answer)
+                return Resolution(chosen, 1.0, (), None, previous.reference, text=answer,
+                                  owner_probability=_owner_p(previous.reference, beliefs, chosen))  # fmt: skip
         if "last" in words:
-            return Resolution(previous.options[-1], 1.0, (), None, previous.reference, text=answer)
+            chosen = previous.options[-1]
+            return Resolution(chosen, 1.0, (), None, previous.reference, text=answer,
+                              owner_probability=_owner_p(previous.reference, beliefs, chosen))  # fmt: skip
     return resolve_instruction(
         scene, beliefs, speaker, f"{previous.text} {answer}", threshold=threshold, among=among
     )

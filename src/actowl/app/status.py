@@ -106,6 +106,18 @@ def answers_in_effect(states: Iterable[Any]) -> int:
     )
 
 
+def answered_objects(states: Iterable[Any]) -> set[str]:
+    """Objects with an answer in effect that told the model something (as
+    :func:`answers_in_effect` counts them)."""
+    from actowl.app.store import IN_EFFECT
+
+    return {
+        s.object_id
+        for s in states
+        if s.status == IN_EFFECT and s.word is not None and s.word != _UNKNOWN
+    }
+
+
 @dataclass(frozen=True)
 class ObjectStatus:
     """One object as ``actowl status`` reports it."""

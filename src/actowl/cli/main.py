@@ -307,7 +307,15 @@ def interpret(
     if not batch:
         if text is None:
             raise UsageProblem("give the answer text, or --batch to read JSON lines from stdin")
-        result = one(text, check_responder(responder, "--"), question)
+        who = check_responder(responder, "--")
+        result = one(text, who, question)
+        if who is None and result["owner"] == "unknown":
+            # An answer that is understood once someone answers it ("mine", "my dad's")
+            # cannot be interpreted without --responder: say so instead of "unknown".
+            if any(one(text, o, question)["owner"] != "unknown" for o in sc.owners):
+                raise UsageProblem(
+                    f"{text!r} speaks of whoever answers: give --responder ({', '.join(sc.owners)})"
+                )
         if as_json:
             sys.stdout.write(json.dumps(result, ensure_ascii=False) + "\n")
         else:

@@ -183,7 +183,7 @@ class LineReader:
 
 
 def ask_responder(owners: Sequence[str], reader: LineReader) -> str | None:
-    """"Who is answering?" until an owner is named; None at end of input.
+    """ "Who is answering?" until an owner is named; None at end of input.
 
     Without a terminal a name that is not an owner is refused (exit 2).
     """
@@ -202,10 +202,10 @@ def ask_responder(owners: Sequence[str], reader: LineReader) -> str | None:
 
 
 HELP_TEXT = (
-    "Answer in your own words (\"it's mine\", \"Taro's\", \"we all use it\", \"no idea\"), or type:\n"
+    'Answer in your own words ("it\'s mine", "Taro\'s", "we all use it", "no idea"), or type:\n'
     "  skip   don't ask about this object now\n"
     "  undo   take back the last answer or skip\n"
-    "  table  every object: its owner when likely, \"not sure yet\" otherwise\n"
+    '  table  every object: its owner when likely, "not sure yet" otherwise\n'
     "  help   this list\n"
     "  stop   end the session (every answer is saved; run the same command to resume)"
 )
@@ -487,14 +487,66 @@ def register(app: typer.Typer) -> None:
             in_effect = answers_in_effect(session.answer_states)
             if store.events():
                 out.print(
-                    f"Resuming {db}: {in_effect} answer{'s' if in_effect != 1 else ''} in "
-                    "effect.",
+                    f"Resuming {db}: {in_effect} answer{'s' if in_effect != 1 else ''} in effect.",
                     soft_wrap=True,
                     highlight=False,
                 )
             run_ask(session, responder, reader)
         finally:
             store.close()
+
+    @app.command()
+    @_errors
+    def status(
+        db: str = typer.Option(..., "--db", help="The store."),
+        confidence: float = typer.Option(
+            0.9, min=0.0, max=1.0, help="An owner at least this probable counts as known."
+        ),
+        as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    ) -> None:
+        """What a store believes now: who owns what, how sure, what is left to ask, and for
+        each object the smallest set of owners holding 90 %."""
+        from actowl.app.session import Session
+        from actowl.app.status import answered_objects, answers_in_effect, store_status
+
+        if confidence <= 0.0:
+            raise _usage("--confidence must be greater than 0")
+        store = open_store(db, None, create=False)
+        try:
+            session = Session(store, _backend("rules"), confidence)
+            scene = session.scene
+            beliefs = session.ownership()
+            answered = answered_objects(session.answer_states)
+            left = left_to_ask(session)
+            data = store_status(
+                scene,
+                {o: _probabilities(b) for o, b in beliefs.items()},
+                answered=answered,
+                left_to_ask=left,
+                confidence=confidence,
+                answers=answers_in_effect(session.answer_states),
+            )
+        finally:
+            store.close()
+        data["store"] = db
+        if as_json:
+            print_json(data)
+            return
+        sure = data["objects_sure"]
+        n = len(data["objects"])
+        out.print(
+            f"{db}: {scene.name}, {data['answers_in_effect']} answer(s) in effect; "
+            f"{sure} of {n} objects known with probability ≥ {confidence:g}.",
+            highlight=False,
+            soft_wrap=True,
+        )
+        out.print(ownership_table(scene, beliefs, "Ownership", confidence))
+        if left:
+            out.print(
+                f"Left to ask ({len(left)}): {', '.join(left)}", highlight=False, soft_wrap=True
+            )
+        else:
+            out.print("Nothing is left to ask.", highlight=False)
 
     @app.command()
     @_errors
@@ -513,6 +565,8 @@ def register(app: typer.Typer) -> None:
         """Which object an instruction means, its probability and the runner-up."""
         from actowl.app.resolve import clarify, resolve_instruction
 
+        if not instruction.strip():
+            raise _usage('the instruction is empty: say what to fetch, e.g. "bring me my cup"')
         scene, beliefs = stored_beliefs(db)
         if speaker is not None and speaker not in scene.owners:
             raise _usage(f"--speaker: {speaker!r} is not one of {', '.join(scene.owners)}")
@@ -526,11 +580,22 @@ def register(app: typer.Typer) -> None:
             return
         if result.object is not None:
             obj = scene.object(result.object)
-            out.print(f"{result.object} ({obj.class_}), probability {result.probability:.3f}")
+            owner = (
+                ""
+                if result.owner_probability is None
+                else f"; {result.reference.owner}'s with probability {result.owner_probability:.3f}"
+            )
+            out.print(
+                f"{result.object} ({obj.class_}): share among the candidates "
+                f"{result.probability:.3f}{owner}",
+                highlight=False,
+                soft_wrap=True,
+            )
         if result.alternatives:
             label = "runner-up" if result.object is not None else "candidates"
             items = ", ".join(f"{c.object_id} {c.probability:.3f}" for c in result.alternatives)
-            out.print(f"{label}: {items}")
+            out.print(f"{label} (share among the candidates): {items}", highlight=False,
+                      soft_wrap=True)  # fmt: skip
         if result.clarification is not None:
             out.print(f"clarification: {result.clarification}")
 
@@ -622,7 +687,7 @@ def register(app: typer.Typer) -> None:
 
         scene, beliefs = stored_beliefs(db)
         if highlight is not None:
-            scene.index_of(highlight)
+            known_object(scene, highlight, "--highlight")
         try:
             plot_map(scene, beliefs, out_, highlight=highlight)
         except OSError as exc:
@@ -644,9 +709,39 @@ def _at(value: str | None) -> Any:
     return None if value is None else parse_time(value)
 
 
+def known_object(scene: Scene, object_id: str, where: str) -> str:
+    """``object_id`` when the scene has it; refused naming ``where`` (the option or command)
+    and the nearest ids otherwise."""
+    from actowl.cli.common import did_you_mean
+
+    if object_id in scene.object_ids:
+        return object_id
+    hint = did_you_mean(object_id, list(scene.object_ids))
+    raise _usage(f"{where}: unknown object {object_id!r}" + (f" ({hint})" if hint else ""))
+
+
+def check_position(scene: Scene, x: float, y: float, area: str | None, where: str) -> None:
+    """Refuse a position outside every area of a scene that has areas, or outside the area
+    it is said to be in."""
+    if not scene.areas:
+        return
+    if area is not None:
+        named = {a.name: a for a in scene.areas}
+        if area in named and not named[area].contains(x, y):
+            box = ", ".join(f"{v:g}" for v in named[area].box)
+            raise _usage(f"{where}: ({x:g}, {y:g}) is not inside the area {area} (box {box})")
+        return
+    if not any(a.contains(x, y) for a in scene.areas):
+        names = ", ".join(a.name for a in scene.areas)
+        raise _usage(
+            f"{where}: ({x:g}, {y:g}) is outside every area of the scene ({names}); "
+            "give a point inside one of them"
+        )
+
+
 def _stale_note(session: Any, object_id: str) -> str:
     st = session.stale().get(object_id)
-    if st is None:
+    if st is None or st.word in (None, "unknown"):
         return ""
     return f" Its earlier answers are stale ({st.status}: {st.why}); it will be asked again."
 
@@ -695,6 +790,7 @@ def register_edit(app: typer.Typer) -> None:
                 obj[key] = value
         session = session_for(db, backend)
         try:
+            check_position(session.scene, x, y, area, "edit add")
             event = session.add_object(obj, _at(at))
             report(session, event, as_json, f"added {object_id} ({class_}).")
         finally:
@@ -714,6 +810,8 @@ def register_edit(app: typer.Typer) -> None:
         """An object moved. A move to another area (or far) makes its answers stale."""
         session = session_for(db)
         try:
+            known_object(session.scene, object_id, "edit move")
+            check_position(session.scene, x, y, area, "edit move")
             event = session.move_object(object_id, x, y, area, _at(at))
             where = f" to {area}" if area else ""
             note = _stale_note(session, object_id)
@@ -732,6 +830,7 @@ def register_edit(app: typer.Typer) -> None:
         """An object is gone: out of the questions, the ownership table and resolve."""
         session = session_for(db)
         try:
+            known_object(session.scene, object_id, "edit remove")
             event = session.remove_object(object_id, _at(at))
             report(session, event, as_json, f"removed {object_id}.")
         finally:
@@ -753,6 +852,7 @@ def register_edit(app: typer.Typer) -> None:
             word = word[:-2]
         session = session_for(db)
         try:
+            known_object(session.scene, object_id, "edit owner")
             event = session.change_owner(object_id, word, by, owner, _at(at))
             report(session, event, as_json, f"{object_id} is now {event.data['owner']}'s.")
         finally:
@@ -770,6 +870,7 @@ def register_edit(app: typer.Typer) -> None:
         """Someone was seen using an object: weak evidence, never stronger than an answer."""
         session = session_for(db)
         try:
+            known_object(session.scene, object_id, "edit seen")
             session.sync()
             event = session.store.record_use(object_id, user, seen_at=_at(at))
             session.sync()

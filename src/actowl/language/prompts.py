@@ -120,7 +120,8 @@ def describe_object(obj: SceneObject) -> str:
 
 
 def place_of(scene: Scene, obj: SceneObject, radius: float = 1.5) -> str:
-    """Where an object is, in words: the nearest furniture within ``radius`` metres and the area.
+    """Where an object is, in words: the nearest furniture within ``radius`` metres and the area,
+    named as a person says them (:func:`actowl.language.rules.plain_place`: no numbers, no bays).
 
     Returns an empty string when the scene has neither.
     """
@@ -130,11 +131,15 @@ def place_of(scene: Scene, obj: SceneObject, radius: float = 1.5) -> str:
         d = math.hypot(item.x - obj.x, item.y - obj.y)
         if d <= radius and (best is None or d < best[0]):
             best = (d, item.name)
-    if best is not None:
-        parts.append(f"near the {best[1]}")
+    from actowl.language.rules import plain_place
+
+    furniture = "" if best is None else plain_place(best[1])
+    if furniture:
+        parts.append(f"near the {furniture}")
     area = scene.area_of(obj)
-    if area is not None:
-        parts.append(f"in the {area.name.replace('_', ' ')}")
+    area_name = "" if area is None else plain_place(area.name)
+    if area_name and area_name != furniture:
+        parts.append(f"in the {area_name}")
     return " ".join(parts)
 
 

@@ -546,11 +546,54 @@ def spoken_name(name: str) -> str:
     return " ".join(text.split())
 
 
-def _with_article(name: str) -> str:
-    """``the reading desk``, but ``desk three`` and ``Taro's desk`` without one."""
-    if "'" in name or _NUMBERED.search(name):
+_COMPASS = r"(?:north|south|east|west)"
+_COMPASS_BAY = re.compile(rf"(?:^|\s){_COMPASS}?(?:[\s-]?{_COMPASS})?\s*bay$")
+_TRAILING_NUMBER = re.compile(
+    r"\s*\b(?:" + "|".join(_ONES + _TENS[2:]) + r")(?:[\s-](?:" + "|".join(_ONES[1:10]) + r"))?$"
+)
+#: Nouns that are plural in English although they name one thing ("the glasses are...").
+PLURAL_NOUNS = frozenset(
+    "glasses sunglasses eyeglasses spectacles scissors headphones earphones earbuds pliers "
+    "tongs tweezers binoculars trousers pants jeans shorts slippers shoes sneakers socks "
+    "boots gloves mittens chopsticks keys clothes goggles".split()
+)
+
+
+def plain_place(name: str) -> str:
+    """A place or furniture name as a person says it: no number, no bay of a room.
+
+    ``living_room_north_bay`` → ``living room``, ``living_room_1`` → ``living room``,
+    ``chair 7`` → ``chair``, ``desk_3`` → ``desk``, ``monitor/tv`` → ``monitor``,
+    ``north_bay`` → ``""`` (nothing a person would say), ``Taro's room`` unchanged.
+    """
+    text = spoken_name(name)
+    if "'" in text:
+        return text
+    text = _TRAILING_NUMBER.sub("", text.split("/")[0].strip())
+    text = _COMPASS_BAY.sub("", text.strip()).strip()
+    return _TRAILING_NUMBER.sub("", text).strip()
+
+
+def is_plural(noun: str) -> bool:
+    """True for a plural noun phrase ("small blue glasses", "keys"): its last word is one of
+    :data:`PLURAL_NOUNS`."""
+    words = noun.lower().split()
+    return bool(words) and words[-1] in PLURAL_NOUNS
+
+
+def indefinite(noun: str) -> str:
+    """``a cup``, ``an orange mug``, ``any glasses`` (plural nouns take no "a")."""
+    if is_plural(noun):
+        return f"any {noun}"
+    return f"{'an' if noun[:1].lower() in 'aeiou' else 'a'} {noun}"
+
+
+def _with_article(name: str, several: bool = False) -> str:
+    """``the reading desk``; ``a chair`` when the scene has several of that name; ``Taro's
+    desk`` as it is."""
+    if "'" in name:
         return name
-    return f"the {name}"
+    return indefinite(name) if several else f"the {name}"
 
 
 def _display(name: str) -> str:
@@ -623,19 +666,23 @@ class RulesBackend:
         desc = self._describe(obj)
         place: list[str] = []
         furniture = nearest_furniture(scene, obj, exclude=self._is_itself)
-        furniture_name = None
+        said = {self.table.phrase(obj.class_)}
         if furniture is not None:
             item, dist = furniture
-            furniture_name = spoken_name(item.name)
-            prep = self._furniture_preposition(item.category, dist, obj.size)
-            place.append(f"{prep} {_with_article(furniture_name)}")
+            name = plain_place(item.name)
+            if name:
+                said.add(name)
+                several = sum(1 for f in scene.furniture if plain_place(f.name) == name) > 1
+                prep = self._furniture_preposition(item.category, dist, obj.size)
+                place.append(f"{prep} {_with_article(name, several)}")
         area = scene.area_of(obj)
-        if area is not None and spoken_name(area.name) != furniture_name:
-            area_name = spoken_name(area.name)
+        area_name = "" if area is None else plain_place(area.name)
+        if area_name and area_name not in said:
+            furnished = sum(1 for f in scene.furniture if plain_place(f.name) == area_name)
             if "'" in area_name:
                 place.append(f"in {area_name}")
-            elif _NUMBERED.search(area_name):
-                place.append(f"at {area_name}")
+            elif furnished:  # an area named after its furniture: "at a desk"
+                place.append(f"at {_with_article(area_name, furnished > 1)}")
             else:
                 place.append(f"in the {area_name}")
         known = nearest_known_owner(scene, obj, context.known_owners)
@@ -645,13 +692,18 @@ class RulesBackend:
             place.append(f", {beside}" if place else beside)
         where = " ".join(place)
         variant = zlib.crc32(target.encode("utf-8")) % 4
+        plural = is_plural(desc)
         templates = (
-            "Whose is the {desc}{where}?",
-            "Who does the {desc}{where} belong to?",
-            "Excuse me, whose {desc} is this{where}?",
+            "Whose are the {desc}{where}?" if plural else "Whose is the {desc}{where}?",
+            "Who do the {desc}{where} belong to?" if plural
+            else "Who does the {desc}{where} belong to?",
+            "Excuse me, whose {desc} are these{where}?" if plural
+            else "Excuse me, whose {desc} is this{where}?",
             "Who owns the {desc}{where}?",
-        )
+        )  # fmt: skip
         where = (" " + where).replace(" ,", ",") if where else ""
+        if variant == 1 and ", next to" in where:
+            where += ","  # "Who does the cup on the desk, next to Taro's book, belong to?"
         return templates[variant].format(desc=desc, where=where)
 
     def _describe(self, obj: SceneObject, with_size: bool = True) -> str:
