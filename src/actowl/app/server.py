@@ -38,7 +38,7 @@ import html
 import socket
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from datetime import datetime
 from importlib import resources
@@ -52,7 +52,7 @@ from fastapi.responses import HTMLResponse, JSONResponse, Response
 from pydantic import BaseModel, ConfigDict, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from actowl.app.mapplot import owner_colors
+from actowl.app.mapplot import label_layout, map_svg, owner_colors
 from actowl.app.resolve import DEFAULT_THRESHOLD, clarify, resolve_instruction
 from actowl.app.session import DEFAULT_CONFIDENCE, Session
 from actowl.app.store import Store, StoreBusy, StoreError, ownership_json
@@ -124,6 +124,44 @@ class ResolveIn(BaseModel):
     speaker: str | None = Field(None, description="Who gives it (an owner).")
     answers: list[str] = Field(default_factory=list, description="Clarification answers.")
     confidence: float = Field(DEFAULT_THRESHOLD, gt=0.0, le=1.0)
+
+
+def first_paint(page: str, state: Mapping[str, Any]) -> str:
+    """The page with its initial state filled in: the map's SVG, the question, the scene name
+    and the owners, and the state as inline JSON for ``app.js`` (nothing waits for a fetch)."""
+    import html as _html
+    import json as _json
+
+    from actowl.scenes.scene import scene_from_data
+
+    data = dict(state["scene"])
+    data.pop("colors", None)
+    scene = scene_from_data(data)
+    beliefs = {o["id"]: o["probabilities"] for o in state["ownership"]["objects"]}
+    q = state["question"]
+    svg = map_svg(scene, beliefs, question=q.get("object"), layout=state["labels"])
+    said = q["text"] if not q.get("done") else f"{q['message']} Done."
+    options = "".join(f'<option value="{_html.escape(o)}">{_html.escape(o)}</option>'
+                      for o in scene.owners)  # fmt: skip
+    inline = _json.dumps(state, ensure_ascii=False).replace("<", "\\u003c")
+    replacements = {
+        '<svg id="map" role="img" aria-label="map of the objects, coloured by their most '
+        'probable owner"></svg>': svg,
+        '<p id="question-text">…</p>': f'<p id="question-text" data-object="'
+        f'{_html.escape(q.get("object") or "")}">{_html.escape(said)}</p>',
+        '<span id="scene-name"></span>': f'<span id="scene-name">{_html.escape(scene.name)}</span>',
+        '<select id="responder" name="responder"></select>':
+            f'<select id="responder" name="responder">{options}</select>',
+        '<select id="speaker" name="speaker"></select>':
+            f'<select id="speaker" name="speaker">{options}</select>',
+        '<script src="static/app.js">': '<script id="initial-state" type="application/json">'
+        f'{inline}</script>\n<script src="static/app.js">',
+    }  # fmt: skip
+    for old, new in replacements.items():
+        if old not in page:
+            raise RuntimeError(f"index.html lacks {old!r}")
+        page = page.replace(old, new)
+    return page
 
 
 def _static(name: str) -> str:
@@ -234,10 +272,20 @@ def create_app(
         return {"object": q.object_id, "text": q.text, "utility": round(q.utility, 6),
                 "tied": q.tied, "done": False, "reason": None, "message": status.message}  # fmt: skip
 
+    def page_state() -> dict[str, Any]:
+        """What the page shows first, computed here so that its first paint shows it."""
+        scene = session.scene
+        return {
+            "scene": {**scene.to_dict(), "colors": owner_colors(scene)},
+            "ownership": ownership_data(),
+            "question": question_data(),
+            "labels": label_layout(scene),
+        }
+
     # -- the page ----------------------------------------------------------------------
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
     def page() -> HTMLResponse:
-        text = _static("index.html")
+        text = first_paint(_static("index.html"), locked(page_state))
         if token:  # the page's own asset requests carry the token too
             q = "?token=" + quote(token, safe="")
             text = text.replace('static/style.css"', f'static/style.css{q}"')

@@ -71,6 +71,47 @@ def task_progress(console: Any) -> Any:
     )
 
 
+class ProgressLines:
+    """A progress line on any stream (a log, a pipe, CI): ``k/n trials, elapsed, left``.
+
+    Written when the share done crosses the next tenth, and at most every ``every`` seconds
+    otherwise; off when the rich progress bar is shown instead (a terminal).
+    """
+
+    def __init__(self, stream: Any, enabled: bool, every: float = 30.0):
+        self.stream, self.enabled, self.every = stream, enabled, every
+        self.total = self.done = 0
+        self.t0 = self.last = 0.0
+
+    def start(self, total: int) -> None:
+        import time
+
+        self.total, self.done = total, 0
+        self.t0 = self.last = time.perf_counter()
+        if self.enabled:
+            self.stream.write(f"actowl: {total} trials to run\n")
+            self.stream.flush()
+
+    def advance(self, what: str) -> None:
+        import time
+
+        self.done += 1
+        if not self.enabled or not self.total:
+            return
+        now = time.perf_counter()
+        tenth = self.done * 10 // self.total > (self.done - 1) * 10 // self.total
+        if not tenth and now - self.last < self.every:
+            return
+        self.last = now
+        elapsed = now - self.t0
+        left = elapsed / self.done * (self.total - self.done)
+        self.stream.write(
+            f"actowl: {self.done}/{self.total} trials ({what}), {elapsed:.0f} s elapsed, "
+            f"about {left:.0f} s left\n"
+        )
+        self.stream.flush()
+
+
 def check_run_options(
     *,
     workers: int,
@@ -164,16 +205,22 @@ def register(app: typer.Typer) -> None:
             max_questions=max_questions,
             timing=timing,
         )
+        import time
+
         progress = task_progress(err)
-        state: dict[str, Any] = {}
+        lines = ProgressLines(sys.stderr, enabled=not err.is_terminal)
+        state: dict[str, Any] = {"busy": 0.0}
+        wall0, cpu0 = time.perf_counter(), time.process_time()
 
         def on_start(n: int) -> None:
             state["task"] = progress.add_task("trials", total=n)
+            lines.start(n)
 
         def on_done(rec: dict[str, Any]) -> None:
-            progress.update(
-                state["task"], advance=1, description=f"{rec['experiment']} {rec['variant']}"
-            )
+            what = f"{rec['experiment']} {rec['variant']}"
+            progress.update(state["task"], advance=1, description=what)
+            state["busy"] += float((rec.get("timing") or {}).get("seconds") or 0.0)
+            lines.advance(what)
 
         try:
             with progress:
@@ -212,6 +259,11 @@ def register(app: typer.Typer) -> None:
                 f"partial report: {report}\n"
             )
             raise typer.Exit(130)
-        secs = doc.get("execution", {}).get("total_seconds")
-        took = f" ({secs:.1f} s)" if secs is not None else ""
-        sys.stdout.write(f"report: {report}{took}\n")
+        wall = time.perf_counter() - wall0
+        cpu = time.process_time() - cpu0
+        busy = f"; trials ran {state['busy']:.1f} s in the workers" if state["busy"] else ""
+        sys.stderr.write(
+            f"actowl: wall time {wall:.1f} s, CPU time of this process {cpu:.1f} s{busy} "
+            f"({workers} worker{'s' if workers != 1 else ''})\n"
+        )
+        sys.stdout.write(f"report: {report} ({wall:.1f} s)\n")

@@ -127,6 +127,19 @@ def _last_step(summary: Mapping[str, Any], variants: Sequence[str]) -> int:
     return max(max(r["step"] for r in summary[v]) for v in variants)
 
 
+#: How the claims' "mean ARI over steps 1..T" chooses T (one T per experiment, so that a
+#: method's mean ARI is the same number in every row of the experiment).
+AUC_HORIZON = (
+    "the longest run of any method of the experiment, the same in every row; a method that "
+    "ran out of questions earlier keeps its last value"
+)
+
+
+def _horizon(summary: Mapping[str, Any]) -> int:
+    """T of the claims' mean ARI: the last step of any variant of the experiment."""
+    return _last_step(summary, list(summary))
+
+
 def _auc(summary: Mapping[str, Any], variant: str, last: int) -> float:
     c = _curve(summary, variant, last)
     return sum(c) / len(c) if c else float("nan")
@@ -173,12 +186,12 @@ def _auc_claim(
     need = [better, *worse]
     missing = [v for v in need if v not in summary]
     crit = (
-        f"mean ARI over steps 1..T (T = the longest of these methods, last value carried) of "
+        f"mean ARI over steps 1..T (T = {AUC_HORIZON}) of "
         f"{LABELS[better]} above that of {', '.join(LABELS[w] for w in worse)}"
     )
     if missing:
         return Claim(key, claim, crit, "not run", f"missing: {', '.join(missing)}")
-    last = _last_step(summary, need)
+    last = _horizon(summary)
     a = {v: _auc(summary, v, last) for v in need}
     goods = [a[better] > a[w] for w in worse]
     ev = "; ".join(f"{LABELS[v]} {a[v]:.3f}" for v in need) + f" (T = {last})"
@@ -233,7 +246,7 @@ def _final_claim(key: str, exp: Mapping[str, Any], better: str, worse: str, clai
     )
     if better not in summary or worse not in summary:
         return Claim(key, claim, crit, "not run", f"needs {better} and {worse}")
-    last = _last_step(summary, [better, worse])
+    last = _horizon(summary)
     a_b, a_w = _auc(summary, better, last), _auc(summary, worse, last)
     f_b = _curve(summary, better, last)[-1]
     f_w = _curve(summary, worse, last)[-1]

@@ -3,7 +3,7 @@
 
 const token = new URLSearchParams(location.search).get("token");
 const SVG = "http://www.w3.org/2000/svg";
-const state = { scene: null, colors: {}, ownership: {}, question: null, highlight: null, bounds: null };
+const state = { scene: null, colors: {}, ownership: {}, question: null, highlight: null, bounds: null, labels: null };
 
 async function api(path, body) {
   const headers = { "Accept": "application/json" };
@@ -57,14 +57,18 @@ function drawMap() {
   const b = state.bounds;
   svg.setAttribute("viewBox", `0 0 ${b.xmax - b.xmin} ${b.ymax - b.ymin}`);
   svg.replaceChildren();
+  // Label places come from the server (mapplot.label_layout: no overlaps, none off the map);
+  // an object added since the page loaded gets the default place to its right.
+  const labels = state.labels || { areas: {}, objects: {}, furniture: {} };
+  const at = (box, x, y) => (box ? { x: X(box[0]), y: Y(box[1]) } : { x: X(x) + 0.25, y: Y(y) - 0.15 });
   for (const a of scene.areas || []) {
     el("rect", { class: "area", x: X(a.box[0]), y: Y(a.box[3]), width: a.box[2] - a.box[0], height: a.box[3] - a.box[1] }, svg);
-    const t = el("text", { class: "area-label", x: X(a.box[0]) + 0.12, y: Y(a.box[3]) + 0.4 }, svg);
+    const t = el("text", { class: "area-label", ...at(labels.areas[a.name], a.box[0] - 0.1, a.box[3] - 0.5) }, svg);
     t.textContent = a.name.replace(/_/g, " ");
   }
   for (const f of scene.furniture || []) {
     el("rect", { class: "furniture", x: X(f.x) - 0.15, y: Y(f.y) - 0.15, width: 0.3, height: 0.3 }, svg);
-    const t = el("text", { class: "furniture-label", x: X(f.x), y: Y(f.y) + 0.4, "text-anchor": "middle" }, svg);
+    const t = el("text", { class: "furniture-label", ...at(labels.furniture[f.name], f.x, f.y) }, svg);
     t.textContent = f.name;
   }
   const q = state.question && state.question.object;
@@ -79,7 +83,7 @@ function drawMap() {
     const title = el("title", {}, c);
     const probs = belief ? Object.entries(belief.probabilities).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(", ") : "";
     title.textContent = `${o.id} (${o.class}${o.color ? ", " + o.color : ""}): ${probs}`;
-    const t = el("text", { class: "marker-label", x: X(o.x) + 0.25, y: Y(o.y) - 0.15 }, svg);
+    const t = el("text", { class: "marker-label", ...at(labels.objects[o.id], o.x, o.y) }, svg);
     t.textContent = o.id;
     if (o.id === q) el("circle", { class: "ring question", cx: X(o.x), cy: Y(o.y), r: 0.35 }, svg);
     if (o.id === state.highlight) el("circle", { id: "highlight", class: "ring", cx: X(o.x), cy: Y(o.y), r: 0.45 }, svg);
@@ -147,17 +151,34 @@ async function refresh() {
   await refreshLog();
 }
 
+function useScene(scene) {
+  state.scene = scene;
+  state.colors = scene.colors;
+  state.bounds = computeBounds(scene);
+  document.getElementById("scene-name").textContent = scene.name;
+  fillSelect("responder", scene.owners);
+  fillSelect("speaker", scene.owners);
+  drawLegend();
+}
+
 async function init() {
   try {
-    const scene = await api("api/scene");
-    state.scene = scene;
-    state.colors = scene.colors;
-    state.bounds = computeBounds(scene);
-    document.getElementById("scene-name").textContent = scene.name;
-    fillSelect("responder", scene.owners);
-    fillSelect("speaker", scene.owners);
-    drawLegend();
-    await refresh();
+    // The server inlines the first state (and has already drawn the map and the question):
+    // take it over without waiting for a request.
+    const inline = document.getElementById("initial-state");
+    if (inline) {
+      const first = JSON.parse(inline.textContent);
+      useScene(first.scene);
+      state.labels = first.labels;
+      state.ownership = Object.fromEntries(first.ownership.objects.map((o) => [o.id, o]));
+      state.question = first.question;
+      showQuestion();
+      drawMap();
+      await refreshLog();
+    } else {
+      useScene(await api("api/scene"));
+      await refresh();
+    }
     setStatus("ready");
   } catch (err) {
     setStatus(err.message, true);
