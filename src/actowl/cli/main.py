@@ -265,9 +265,11 @@ def ownership(
     table.add_column("class")
     table.add_column("owner")
     table.add_column("confidence", justify="right")
+    from actowl.app.status import verdict
+
     for obj in sc.objects:
         b = beliefs[obj.id]
-        table.add_row(obj.id, obj.class_, b.owner, f"{b.confidence:.2f}")
+        table.add_row(obj.id, obj.class_, verdict(b.probabilities), f"{b.confidence:.2f}")
     out.print(table)
 
 
