@@ -28,7 +28,9 @@ from actowl.experiments.benchmark import VARIANTS, _priors, _scene, scene_trial_
 POINTS = (0.0, 0.25, 0.5, 0.75)
 
 
-def session_sets(spec, variant: str, seed: int, particles: int) -> dict[float, list[tuple[bool, int]]]:
+def session_sets(
+    spec, variant: str, seed: int, particles: int
+) -> dict[float, list[tuple[bool, int]]]:
     """(true owner in the set, set size) of every unanswered object at every point."""
     scene = _scene(spec)
     priors = dict(_priors(spec))
@@ -36,7 +38,7 @@ def session_sets(spec, variant: str, seed: int, particles: int) -> dict[float, l
     learner = Learner(scene, VARIANTS[variant].learner_config(particles), seed)
     learner.preclassify(priors)
     planned = len(learner.candidates())
-    stops = {p: int(math.floor(p * planned)) for p in POINTS}
+    stops = {p: math.floor(p * planned) for p in POINTS}
     out: dict[float, list[tuple[bool, int]]] = {}
     asked = 0
     while True:

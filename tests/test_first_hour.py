@@ -385,7 +385,10 @@ def test_plot_labels_do_not_overlap_and_stay_on_the_map(tmp_path):
     path = tmp_path / "home.yaml"
     assert actowl("generate", str(path), "--owners", "5", "--objects", "60",
                   "--seed", "1").returncode == 0  # fmt: skip
-    for scene in (load_scene(path), load_scene(ROOT / "src/actowl/data/scenes/exp3-laboratory.yaml")):
+    for scene in (
+        load_scene(path),
+        load_scene(ROOT / "src/actowl/data/scenes/exp3-laboratory.yaml"),
+    ):
         beliefs = {o.id: {"shared": 1.0} for o in scene.objects}
         fig = map_figure(scene, beliefs)
         renderer = fig.canvas.get_renderer()
