@@ -11,7 +11,7 @@ if [[ -z "${VIRTUAL_ENV:-}" && -f .venv/bin/activate ]]; then . .venv/bin/activa
 mapfile -t lines < <(python3 - <<'PY'
 import re
 text = open("README.md", encoding="utf-8").read()
-block = re.search(r"^## Quick start\n\n```\n(.*?)^```", text, re.S | re.M)
+block = re.search(r"^## Quick start\n.*?^```\n(.*?)^```", text, re.S | re.M)
 if block is None:
     raise SystemExit("quickstart: README.md has no ## Quick start code block")
 for line in block.group(1).splitlines():

@@ -407,3 +407,16 @@ def test_plot_labels_do_not_overlap_and_stay_on_the_map(tmp_path):
         import matplotlib.pyplot as plt
 
         plt.close(fig)
+
+
+# -- experiment: progress on any stream, and the time it took --------------------------------
+def test_experiment_reports_progress_and_its_times_without_a_terminal(tmp_path):
+    res = actowl("experiment", "exp1", "--trials", "2", "--methods", "actowl,random",
+                 "--out", str(tmp_path / "r"))  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    lines = res.stderr.splitlines()
+    assert "actowl: 4 trials to run" in lines
+    progress = [line for line in lines if re.match(r"actowl: \d/4 trials \(exp1 \w+\)", line)]
+    assert len(progress) == 4 and progress[-1].startswith("actowl: 4/4 trials")
+    assert all("elapsed" in line and "left" in line for line in progress)
+    assert re.search(r"wall time \d+\.\d s, CPU time of this process \d+\.\d s", res.stderr)
