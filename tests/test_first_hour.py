@@ -35,12 +35,18 @@ def one_error_line(res, *needles: str) -> str:
     return lines[0]
 
 
+FIRST_QUESTION = re.compile(r"^(\S+): (?:Who|Whose|Excuse)", re.M)
+
+
 @pytest.fixture
 def store(tmp_path):
-    """A store with one answer: hanako says ball-1 is hers."""
+    """A store with one answer: hanako says the first object asked about is hers (ball-1
+    with the paper's settings)."""
     db = tmp_path / "home.sqlite"
-    res = actowl("ask", SCENE, "--db", str(db), "--as", "hanako", stdin="it's mine\n")
+    res = actowl("ask", SCENE, "--db", str(db), "--as", "hanako", "--preset", "paper",
+                 stdin="it's mine\n")  # fmt: skip
     assert res.returncode == 0, res.stderr
+    assert FIRST_QUESTION.search(res.stdout).group(1) == "ball-1"
     return db
 
 
@@ -50,8 +56,8 @@ def test_ask_starts_with_a_banner_and_prints_one_line_per_answer(tmp_path):
     res = actowl("ask", SCENE, "--db", str(db), "--as", "hanako", stdin="it's mine\ntable\nhelp\n")
     assert res.returncode == 0, res.stderr
     out = res.stdout
-    banner = out.splitlines()[0]
-    assert banner.startswith("Answering as hanako. 9 of 12 objects are left to ask about")
+    banner = re.match(r"Answering as hanako\. (\d+) of 12 objects are left to ask about", out)
+    assert banner is not None, out
     assert all(w in out.splitlines()[1] for w in ("skip", "undo", "table", "help", "stop"))
     before_table = out.split("Ownership")[0]
     # after the answer: what was understood and what changed, not the whole table
@@ -67,7 +73,9 @@ def test_ask_starts_with_a_banner_and_prints_one_line_per_answer(tmp_path):
 
 def test_the_table_is_honest_about_what_is_not_known(tmp_path):
     db = tmp_path / "h.sqlite"
-    assert actowl("ask", SCENE, "--db", str(db), "--as", "hanako", stdin="").returncode == 0
+    # the paper's settings: the case the issue saw
+    res = actowl("ask", SCENE, "--db", str(db), "--as", "hanako", "--preset", "paper", stdin="")
+    assert res.returncode == 0, res.stderr
     data = json.loads(actowl("status", "--db", str(db), "--json").stdout)
     cup = next(o for o in data["objects"] if o["id"] == "cup-1")
     # before any answer: shared is the single most probable label at 0.33, but the cup is

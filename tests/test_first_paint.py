@@ -12,6 +12,7 @@ import pytest
 
 from actowl.app.server import create_app, running
 from actowl.app.store import Store, StoreConfig
+from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.generate import generate_scene
 from actowl.scenes.scene import load_scene
@@ -29,7 +30,7 @@ pytestmark = [
 
 def serve(tmp_path, scene):
     db = tmp_path / "home.sqlite"
-    Store.create(db, scene, StoreConfig(particles=30), seed=0).close()
+    Store.create(db, scene, StoreConfig(settings=Settings(particles=30)), seed=0).close()
     return create_app(db)
 
 
