@@ -108,12 +108,21 @@ def test_a_piped_ask_that_ends_at_who_is_answering_makes_no_store(tmp_path, stdi
     assert not db.exists()
 
 
-def test_an_unknown_relation_lists_the_owners_without_jargon(tmp_path):
+def test_an_unknown_relation_is_asked_back_without_jargon(tmp_path):
     db = tmp_path / "h.sqlite"
-    res = actowl("ask", SCENE, "--db", str(db), "--as", "taro", stdin="it belongs to my dad\n")
-    assert "I don't know who your dad is" in res.stdout
-    assert "taro, hanako or jiro" in res.stdout
+    res = actowl("ask", SCENE, "--db", str(db), "--as", "taro",
+                 stdin="it belongs to my dad\nnobody\njiro\n")  # fmt: skip
+    first = FIRST_QUESTION.search(res.stdout).group(1)
+    assert res.stdout.count("Who is your dad: hanako or jiro?") == 2  # asked again after "nobody"
+    assert f"Understood: {first} is jiro's." in res.stdout
     assert "evidence" not in res.stdout and "resolved" not in res.stdout
+
+
+def test_not_understood_lists_the_owners_without_jargon(tmp_path):
+    db = tmp_path / "h.sqlite"
+    res = actowl("ask", SCENE, "--db", str(db), "--as", "taro", stdin="blah blah\n")
+    assert "Sorry, I did not understand that. Who owns it: taro, hanako or jiro" in res.stdout
+    assert "evidence" not in res.stdout and "(no ownership" not in res.stdout
 
 
 # -- one error format -----------------------------------------------------------------------

@@ -301,29 +301,6 @@ def _not_understood(outcome: Any, scene: Scene, responder: str | None) -> str:
     )
 
 
-def _clarify(session: Any, object_id: str, outcome: Any, responder: str | None,
-             reader: LineReader) -> Any:  # fmt: skip
-    """The clarification question for an answer naming someone the session cannot resolve
-    ("Who is your dad: taro, hanako or jiro?").
-
-    Hook: when the session offers ``clarification(outcome) -> str | None`` and
-    ``clarify(object_id, outcome, reply, responder) -> Outcome`` (the language helper's API),
-    the question is asked and the reply recorded through it; otherwise the outcome stays as it
-    is and :func:`_not_understood` lists the owners.
-    """
-    ask_back = getattr(session, "clarification", None)
-    resolve_reply = getattr(session, "clarify", None)
-    if ask_back is None or resolve_reply is None:
-        return outcome
-    question = ask_back(outcome)
-    if not question:
-        return outcome
-    reply = reader.read(f"{question} ")
-    if reply is None or not reply.strip():
-        return outcome
-    return resolve_reply(object_id, outcome, reply, responder)
-
-
 def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
     """The interactive loop; returns why it stopped (``done``, ``stop`` or ``eof``).
 
@@ -375,8 +352,18 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
                 _print_changes(session, before)
             continue
         outcome = session.answer(q.object_id, line, responder)
-        if outcome.effect == "none":
-            outcome = _clarify(session, q.object_id, outcome, responder, reader)
+        while getattr(outcome, "clarification", None) is not None:
+            # "Who is your dad: taro, hanako or jiro?" (recorded as a relation for next time)
+            reply = reader.read(outcome.clarification.text + " ")
+            if reply is None:
+                out.print("End of input; stopping. Every answer so far is saved.")
+                return "eof"
+            if reply.strip().lower() in STOP_WORDS:
+                out.print("Stopped. Every answer so far is saved; run the same command to resume.")
+                return "stop"
+            if reply.strip().lower() == "skip":
+                break
+            outcome = session.clarify(reply) or outcome
         if outcome.effect == "skip":
             out.print("Understood: you don't know. Skipping this object.")
         elif outcome.effect == "none":
