@@ -436,4 +436,4 @@ def test_experiment_reports_progress_and_its_times_without_a_terminal(tmp_path):
     progress = [line for line in lines if re.match(r"actowl: \d/4 trials \(exp1 \w+\)", line)]
     assert len(progress) == 4 and progress[-1].startswith("actowl: 4/4 trials")
     assert all("elapsed" in line and "left" in line for line in progress)
-    assert re.search(r"wall time \d+\.\d s, CPU time of this process \d+\.\d s", res.stderr)
+    assert re.search(r"^report: .*report\.md \(\d+\.\d s wall, \d+\.\d CPU-s\)$", res.stdout, re.M)

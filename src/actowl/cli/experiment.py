@@ -218,12 +218,9 @@ def register(app: typer.Typer) -> None:
             timing=timing,
             settings=settings,
         )
-        import time
-
         progress = task_progress(err)
         lines = ProgressLines(sys.stderr, enabled=not err.is_terminal)
-        state: dict[str, Any] = {"busy": 0.0}
-        wall0, cpu0 = time.perf_counter(), time.process_time()
+        state: dict[str, Any] = {}
 
         def on_start(n: int) -> None:
             state["task"] = progress.add_task("trials", total=n)
@@ -232,7 +229,6 @@ def register(app: typer.Typer) -> None:
         def on_done(rec: dict[str, Any]) -> None:
             what = f"{rec['experiment']} {rec['variant']}"
             progress.update(state["task"], advance=1, description=what)
-            state["busy"] += float((rec.get("timing") or {}).get("seconds") or 0.0)
             lines.advance(what)
 
         try:
@@ -273,11 +269,8 @@ def register(app: typer.Typer) -> None:
                 f"partial report: {report}\n"
             )
             raise typer.Exit(130)
-        wall = time.perf_counter() - wall0
-        cpu = time.process_time() - cpu0
-        busy = f"; trials ran {state['busy']:.1f} s in the workers" if state["busy"] else ""
-        sys.stderr.write(
-            f"actowl: wall time {wall:.1f} s, CPU time of this process {cpu:.1f} s{busy} "
-            f"({workers} worker{'s' if workers != 1 else ''})\n"
-        )
-        sys.stdout.write(f"report: {report} ({wall:.1f} s)\n")
+        ex = doc.get("execution", {})
+        secs, cpu = ex.get("total_seconds"), ex.get("cpu_seconds")
+        took = f" ({secs:.1f} s wall" if secs is not None else ""
+        took += (f", {cpu:.1f} CPU-s)" if cpu is not None else ")") if took else ""
+        sys.stdout.write(f"report: {report}{took}\n")
