@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -92,6 +93,6 @@ def test_ask_pipe_asks_who_the_relation_is(tmp_path, scene):
     )
     assert res.returncode == 0, res.stderr
     assert res.stdout.count("Who is your dad: taro or jiro?") == 2
-    assert "Understood: taro's" in res.stdout
+    assert re.search(r"Understood: \S+ is taro's\.", res.stdout)
     with Store.open(db) as st:
         assert [e.kind for e in st.events()] == ["answer", RELATION_SET, "answer"]

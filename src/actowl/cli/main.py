@@ -243,9 +243,11 @@ def ownership(
     table.add_column("class")
     table.add_column("owner")
     table.add_column("confidence", justify="right")
+    from actowl.app.status import verdict
+
     for obj in sc.objects:
         b = beliefs[obj.id]
-        table.add_row(obj.id, obj.class_, b.owner, f"{b.confidence:.2f}")
+        table.add_row(obj.id, obj.class_, verdict(b.probabilities), f"{b.confidence:.2f}")
     out.print(table)
 
 
@@ -287,7 +289,15 @@ def interpret(
     if not batch:
         if text is None:
             raise UsageProblem("give the answer text, or --batch to read JSON lines from stdin")
-        result = one(text, check_responder(responder, "--"), question)
+        who = check_responder(responder, "--")
+        result = one(text, who, question)
+        if who is None and result["owner"] == "unknown":
+            # An answer that is understood once someone answers it ("mine", "my dad's")
+            # cannot be interpreted without --responder: say so instead of "unknown".
+            if any(one(text, o, question)["owner"] != "unknown" for o in sc.owners):
+                raise UsageProblem(
+                    f"{text!r} speaks of whoever answers: give --responder ({', '.join(sc.owners)})"
+                )
         if as_json:
             sys.stdout.write(json.dumps(result, ensure_ascii=False) + "\n")
         else:
@@ -382,7 +392,9 @@ _register_commands()
 
 def main() -> None:
     """Entry point of the ``actowl`` console script."""
-    app()
+    from actowl.cli.common import run_app
+
+    sys.exit(run_app())
 
 
 if __name__ == "__main__":
