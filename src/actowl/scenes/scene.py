@@ -12,15 +12,32 @@ import json
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator
 
 COLORS: tuple[str, ...] = ("red", "blue", "yellow", "green", "black", "white")
 SIZES: tuple[str, ...] = ("large", "medium", "small")
 SHAPES: tuple[str, ...] = ("round", "square", "triangle")
 SHARED = "shared"
+#: Words an owner may not be called: ``shared`` and ``unknown`` are answer words of their own
+#: (a shared object; an answer that was not understood).
+RESERVED_NAMES: tuple[str, ...] = (SHARED, "unknown")
+#: The largest coordinate (metres, in absolute value) any scene, edit or import may use.
+MAX_COORDINATE = 1.0e4
+#: How far (metres) beyond the map's extent an object may lie or move; the map's extent is the
+#: bounding box of its areas and furniture (else of its objects), widened by its own span too.
+MAP_MARGIN = 10.0
+#: Upper limits on what a scene may ask the model to hold (the work grows with each).
+MAX_OWNERS = 64
+MAX_OBJECTS = 2000
+MAX_AREAS = 256
+MAX_FURNITURE = 2000
+MAX_CONCEPTS = 128
+MAX_POSITION_COMPONENTS = 128
+#: The largest modality weight (an exponent on a log-likelihood).
+MAX_WEIGHT = 1.0e3
 
 
 class SceneError(ValueError):
@@ -37,6 +54,53 @@ class SceneError(ValueError):
         super().__init__("\n".join(self.problems))
 
 
+def check_number(value: Any, *, limit: float = MAX_COORDINATE) -> float:
+    """A finite number within ``±limit`` as a float; text, booleans and the rest are refused.
+
+    The one rule for every number of a scene, an edit, an API body and an import (a number
+    given as text, ``"nan"`` or a 400-digit integer is a mistake, not a number).
+
+    Raises
+    ------
+    ValueError
+        With the reason, for the caller to name the field.
+    """
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ValueError(f"must be a number, not {type(value).__name__} {_short(value)}")
+    if isinstance(value, int) and abs(value) > limit:
+        raise ValueError(f"must be within ±{limit:g}")
+    number = float(value)
+    if not math.isfinite(number):
+        raise ValueError("must be a finite number")
+    if abs(number) > limit:
+        raise ValueError(f"must be within ±{limit:g}")
+    return number
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _weight(value: Any) -> float:
+    number = check_number(value, limit=MAX_WEIGHT)
+    if number < 0:
+        raise ValueError("must be a finite number >= 0")
+    return number
+
+
+def _text(value: Any) -> str:
+    if not isinstance(value, str):
+        raise ValueError(f"must be text, not {type(value).__name__} {_short(value)}")
+    return value
+
+
+#: A coordinate (metres), a modality weight, a piece of text: checked by the functions above.
+Coordinate = Annotated[float, BeforeValidator(check_number)]
+WeightValue = Annotated[float, BeforeValidator(_weight)]
+Text = Annotated[str, BeforeValidator(_text)]
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
 
@@ -44,8 +108,8 @@ class _Strict(BaseModel):
 class Area(_Strict):
     """A named region; objects in it share one position distribution i_n."""
 
-    name: str
-    box: tuple[float, float, float, float]  # xmin, ymin, xmax, ymax
+    name: Text
+    box: tuple[Coordinate, Coordinate, Coordinate, Coordinate]  # xmin, ymin, xmax, ymax
 
     def contains(self, x: float, y: float) -> bool:
         xmin, ymin, xmax, ymax = self.box
@@ -60,39 +124,41 @@ class Area(_Strict):
 class Furniture(_Strict):
     """A landmark the robot can name in a question ("on the desk in the bedroom")."""
 
-    name: str
-    category: str
-    x: float
-    y: float
-    area: str | None = None
+    name: Text
+    category: Text
+    x: Coordinate
+    y: Coordinate
+    area: Text | None = None
 
 
 class Weights(_Strict):
     """Modality weights: exponents on the log-likelihoods (docs/method.md)."""
 
-    position: float = 1.0
-    attribute: float = 1.0
-    answer: float = 5.0
-    use: float = 1.0
+    position: WeightValue = 1.0
+    attribute: WeightValue = 1.0
+    answer: WeightValue = 5.0
+    use: WeightValue = 1.0
 
 
 class ModelOverrides(_Strict):
-    concepts: int | None = Field(default=None, ge=1)
-    position_components: int | None = Field(default=None, ge=1)
+    concepts: int | None = Field(default=None, ge=1, le=MAX_CONCEPTS, strict=True)
+    position_components: int | None = Field(
+        default=None, ge=1, le=MAX_POSITION_COMPONENTS, strict=True
+    )
     weights: Weights | None = None
 
 
 class SceneObject(_Strict):
-    id: str
-    class_: str = Field(alias="class")
-    x: float
-    y: float
-    color: str | None = None
-    size: str | None = None
-    shape: str | None = None
-    area: str | None = None
-    owner: str | tuple[str, ...] | None = None
-    seen: tuple[str, ...] = ()
+    id: Text
+    class_: Text = Field(alias="class")
+    x: Coordinate
+    y: Coordinate
+    color: Text | None = None
+    size: Text | None = None
+    shape: Text | None = None
+    area: Text | None = None
+    owner: Text | tuple[Text, ...] | None = None
+    seen: tuple[Text, ...] = ()
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
@@ -127,13 +193,6 @@ class SceneObject(_Strict):
             return value[0]
         return value
 
-    @field_validator("x", "y")
-    @classmethod
-    def _finite(cls, value: float) -> float:
-        if not math.isfinite(value):
-            raise ValueError("must be a finite number of metres")
-        return value
-
     @property
     def position(self) -> tuple[float, float]:
         return (self.x, self.y)
@@ -151,15 +210,15 @@ def _choice(value: str | None, allowed: Sequence[str], what: str) -> str | None:
 class Scene(_Strict):
     """A validated scene (docs/interface.md §1)."""
 
-    name: str
-    environment: str
-    owners: tuple[str, ...]
-    relations: dict[str, dict[str, str]] = Field(default_factory=dict)
-    groups: tuple[tuple[str, ...], ...] = ()
-    areas: tuple[Area, ...] = ()
-    furniture: tuple[Furniture, ...] = ()
+    name: Text
+    environment: Text
+    owners: tuple[Text, ...] = Field(max_length=MAX_OWNERS)
+    relations: dict[str, dict[str, Text]] = Field(default_factory=dict)
+    groups: tuple[tuple[Text, ...], ...] = ()
+    areas: tuple[Area, ...] = Field(default=(), max_length=MAX_AREAS)
+    furniture: tuple[Furniture, ...] = Field(default=(), max_length=MAX_FURNITURE)
     model: ModelOverrides = Field(default_factory=ModelOverrides)
-    objects: tuple[SceneObject, ...]
+    objects: tuple[SceneObject, ...] = Field(max_length=MAX_OBJECTS)
 
     # -- convenience ------------------------------------------------------------------
     @property
@@ -215,6 +274,20 @@ class Scene(_Strict):
             if area.contains(obj.x, obj.y):
                 return area
         return None
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """Where objects may lie: (xmin, ymin, xmax, ymax), in metres.
+
+        The bounding box of the areas and the furniture (of the objects when there are
+        neither), widened on every side by :data:`MAP_MARGIN` plus its own span, and cut to
+        ±:data:`MAX_COORDINATE`. Moves and added objects must stay inside the stored scene's
+        bounds (:func:`check_position`).
+        """
+        return map_bounds(
+            [a.box for a in self.areas],
+            [(f.x, f.y) for f in self.furniture]
+            or ([] if self.areas else [o.position for o in self.objects]),
+        )
 
     def ground_truth(self) -> dict[str, str]:
         """Object id → true owner name, group label or ``shared``, for objects that have one."""
@@ -323,6 +396,66 @@ def _describe(err: Any, data: Mapping[str, Any]) -> str:
     return f"{where}: {msg}"
 
 
+def map_bounds(
+    boxes: Sequence[Sequence[float]], points: Sequence[tuple[float, float]]
+) -> tuple[float, float, float, float]:
+    """The bounding box of ``boxes`` and ``points`` widened by :data:`MAP_MARGIN` plus its
+    span on every side, within ±:data:`MAX_COORDINATE` (see :meth:`Scene.bounds`)."""
+    xs = [v for b in boxes for v in (b[0], b[2])] + [p[0] for p in points]
+    ys = [v for b in boxes for v in (b[1], b[3])] + [p[1] for p in points]
+    if not xs:
+        return (-MAX_COORDINATE, -MAX_COORDINATE, MAX_COORDINATE, MAX_COORDINATE)
+    margin = MAP_MARGIN + max(max(xs) - min(xs), max(ys) - min(ys))
+    return (
+        max(-MAX_COORDINATE, min(xs) - margin),
+        max(-MAX_COORDINATE, min(ys) - margin),
+        min(MAX_COORDINATE, max(xs) + margin),
+        min(MAX_COORDINATE, max(ys) + margin),
+    )
+
+
+def check_position(scene: Scene, x: Any, y: Any, where: str = "") -> tuple[float, float]:
+    """(x, y) as floats when they are numbers inside ``scene.bounds()``.
+
+    Raises
+    ------
+    SceneError
+        Naming ``where`` (e.g. ``objects[cup-1]``) and the field.
+    """
+    prefix = f"{where}." if where else ""
+    problems = []
+    out = []
+    for name, value in (("x", x), ("y", y)):
+        try:
+            out.append(check_number(value))
+        except ValueError as exc:
+            problems.append(f"{prefix}{name}: {exc}")
+    if problems:
+        raise SceneError(problems)
+    xmin, ymin, xmax, ymax = scene.bounds()
+    if not (xmin <= out[0] <= xmax and ymin <= out[1] <= ymax):
+        raise SceneError(
+            [
+                f"{prefix}x, y: ({out[0]:g}, {out[1]:g}) is off the map (x in "
+                f"[{xmin:g}, {xmax:g}], y in [{ymin:g}, {ymax:g}])"
+            ]
+        )
+    return out[0], out[1]
+
+
+def owner_name_problem(name: str) -> str | None:
+    """Why ``name`` cannot be an owner's name (None when it can)."""
+    if not name.strip():
+        return "an owner's name must not be empty"
+    if name != name.strip():
+        return f"{name!r} has spaces around it"
+    if name.strip().lower() in RESERVED_NAMES:
+        return f"{name!r} is reserved (an answer word)"
+    if "+" in name:
+        return f"{name!r} contains '+', which joins the owners of a group"
+    return None
+
+
 def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
     """Cross-field rules that types alone cannot express."""
     problems: list[str] = []
@@ -331,13 +464,15 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
     if isinstance(owners_raw, list):
         if not owners_raw:
             problems.append("owners: must list at least one owner")
-        seen: set[str] = set()
+        seen: dict[str, str] = {}
         for name in owners:
-            if name in seen:
-                problems.append(f"owners: {name!r} is listed twice")
-            seen.add(name)
-            if name.strip().lower() == SHARED:
-                problems.append(f"owners: {name!r} is reserved for shared objects")
+            why = owner_name_problem(name)
+            if why is not None:
+                problems.append(f"owners: {why}")
+            key = name.strip().lower()
+            if key in seen:
+                problems.append(f"owners: {name!r} is listed twice (as {seen[key]!r})")
+            seen.setdefault(key, name)
     owner_set = set(owners)
     relations = data.get("relations")
     if isinstance(relations, Mapping):
@@ -365,30 +500,42 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                     problems.append(f"areas[{area_name}]: declared twice")
                 area_names.add(area_name)
             box = area.get("box")
-            if (
-                isinstance(box, list)
-                and len(box) == 4
-                and all(isinstance(v, int | float) for v in box)
-            ):
-                if not all(math.isfinite(v) for v in box):
-                    problems.append(f"areas[{area_name or j}].box: must be finite")
-                elif box[0] > box[2] or box[1] > box[3]:
+            if isinstance(box, list) and len(box) == 4 and all(_is_number(v) for v in box):
+                if box[0] > box[2] or box[1] > box[3]:
                     problems.append(
                         f"areas[{area_name or j}].box: must be [xmin, ymin, xmax, ymax] with min <= max"
                     )
+    furniture = data.get("furniture")
+    if isinstance(furniture, list):
+        for j, item in enumerate(furniture):
+            if isinstance(item, Mapping):
+                area = item.get("area")
+                if isinstance(area, str) and area not in area_names:
+                    name = item.get("name") if isinstance(item.get("name"), str) else f"#{j}"
+                    problems.append(f"furniture[{name}].area: {area!r} is not a declared area")
     objects = data.get("objects")
     if isinstance(objects, list):
         if not objects:
             problems.append("objects: must list at least one object")
-        ids: set[Any] = set()
+        ids: set[str] = set()
+        bounds = _bounds_of(data)
         for j, obj in enumerate(objects):
             if not isinstance(obj, Mapping):
                 continue
             label = _object_label(data, j)
             oid = obj.get("id")
-            if oid in ids:
-                problems.append(f"{label}.id: duplicate id {oid!r}")
-            ids.add(oid)
+            if isinstance(oid, str):
+                if oid in ids:
+                    problems.append(f"{label}.id: duplicate id {oid!r}")
+                ids.add(oid)
+            x, y = obj.get("x"), obj.get("y")
+            if bounds is not None and _is_number(x) and _is_number(y):
+                xmin, ymin, xmax, ymax = bounds
+                if not (xmin <= x <= xmax and ymin <= y <= ymax):
+                    problems.append(
+                        f"{label}.x, y: ({x:g}, {y:g}) is far off the map of areas and furniture"
+                        f" (x in [{xmin:g}, {xmax:g}], y in [{ymin:g}, {ymax:g}])"
+                    )
             owner = obj.get("owner")
             if (
                 isinstance(owner, str)
@@ -406,12 +553,32 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
             area = obj.get("area")
             if isinstance(area, str) and area not in area_names:
                 problems.append(f"{label}.area: {area!r} is not a declared area")
-    model = data.get("model")
-    if isinstance(model, Mapping) and isinstance(model.get("weights"), Mapping):
-        for key, value in model["weights"].items():
-            if isinstance(value, int | float) and (not math.isfinite(value) or value < 0):
-                problems.append(f"model.weights.{key}: must be a finite number >= 0")
     return problems
+
+
+def _is_number(value: Any) -> bool:
+    try:
+        check_number(value)
+    except ValueError:
+        return False
+    return True
+
+
+def _bounds_of(data: Mapping[str, Any]) -> tuple[float, float, float, float] | None:
+    """:func:`map_bounds` of the valid areas and furniture of raw scene data (None: neither)."""
+    boxes = []
+    areas, furniture = data.get("areas"), data.get("furniture")
+    for area in areas if isinstance(areas, list) else []:
+        box = area.get("box") if isinstance(area, Mapping) else None
+        if isinstance(box, list) and len(box) == 4 and all(_is_number(v) for v in box):
+            boxes.append([float(v) for v in box])
+    points = []
+    for item in furniture if isinstance(furniture, list) else []:
+        if isinstance(item, Mapping) and _is_number(item.get("x")) and _is_number(item.get("y")):
+            points.append((float(item["x"]), float(item["y"])))
+    if not boxes and not points:
+        return None
+    return map_bounds(boxes, points)
 
 
 def _group_problems(group: list[Any], owner_set: set[str], where: str) -> list[str]:
