@@ -344,7 +344,7 @@ def test_opens_a_version_1_file_and_gives_old_events_their_commit_time(tmp_path)
     db.commit()
     db.close()
     with Store.open(p) as st:
-        assert st.schema_version == 2
+        assert st.schema_version == SCHEMA_VERSION
         assert [e.seen_at for e in st.events()] == ["2025-01-01T00:00:01Z", "2025-01-01T00:00:02Z"]
         assert st.config.forget_moved and st.config.max_age_days is None
         assert st.learner().answers == {}  # the v1 move now makes the answer stale

@@ -19,11 +19,28 @@ answer out of effect is kept in the log but not replayed, so the object becomes 
 again. :func:`answer_states` computes this as a pure function of scene + log + configuration
 (+ the clock when an age limit is set).
 
-The learner's state is never stored as the truth: :meth:`Store.learner` rebuilds it
-deterministically from scene + log + seed (a :class:`~actowl.engine.learner.Learner` with the same
-seed, then ``tell``/``skip`` in log order), because the learner's UPDATE-MODEL is a pure
-function of those. Posterior marginals are cached per log position only to answer read-only
-requests quickly.
+The learner's state is never stored as the truth: it is a pure function of scene + log + seed
++ configuration (:func:`rebuild_learner`: a :class:`~actowl.engine.learner.Learner` with the
+same seed, then ``tell``/``skip`` in log order). An open store keeps the *live* learner
+(:class:`LiveState`) and applies each new event as one update: an answer about an object whose
+earlier answers it leaves alone is one ``tell`` on a copy, which is what the replay would do
+next; an event that rewrites the past (an undo, an edit of the scene, an owner change that
+supersedes earlier answers, answers that aged) is one rebuild from the log. Where the settings
+make the replay path-independent (:func:`replay_is_path_free`) that rebuild sets the answers
+and updates the model once, not once per answer. The live learner is pickled with its log
+position as a snapshot in the same transaction as each event, under a key of the code, the
+configuration, the seed and the scene (:func:`snapshot_key`); a snapshot with another key, a
+damaged one, or one that does not match the log is ignored and the learner rebuilt.
+
+Every event passes one validation before it is committed (:class:`LogCheck`): the object
+exists, coordinates are numbers on the map (:func:`~actowl.scenes.scene.check_position`),
+owners and responders are the scene's. A log written by an older version that holds an
+event these rules refuse still opens: the event is left out of the replay and named in
+:attr:`LiveState.problems` (``actowl check`` lists them).
+
+Files that are not actowl stores, damaged files and read-only files are refused with one line
+(:class:`StoreError`) before anything is written: a foreign SQLite file is only ever opened
+read-only.
 
 Durability: WAL journal, ``synchronous=FULL``, one ``BEGIN IMMEDIATE`` transaction per event.
 A process killed at any moment loses no committed event and leaves a file that opens. A
@@ -36,19 +53,40 @@ function that brings a file from it to the next, starting from an empty file (ve
 
 from __future__ import annotations
 
+import copy
+import hashlib
+import io
 import json
+import os
+import pickle
+import platform
 import sqlite3
 import time
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime, timedelta
+from functools import cache
 from pathlib import Path
 from typing import Any
 
-from actowl.scenes.scene import SHARED, Scene, SceneError, scene_from_data
+from actowl.scenes.scene import (
+    MAX_COORDINATE,
+    SHARED,
+    Scene,
+    SceneError,
+    check_number,
+    check_position,
+    scene_from_data,
+)
 
-#: The schema version this code writes (2: events have ``seen_at``; ``owner_changed``).
-SCHEMA_VERSION = 2
+#: The schema version this code writes (2: events have ``seen_at``; ``owner_changed``;
+#: 3: the learner snapshot and the idempotency keys).
+SCHEMA_VERSION = 3
+#: The oldest schema a read-only command reads without upgrading the file.
+READABLE_SCHEMA = 2
+#: Upper limits of a store's settings and of what an event may carry.
+MAX_PARTICLES = 5000
+MAX_TEXT = 2000
 #: Export format name and version (``actowl export``).
 EXPORT_FORMAT = "actowl-store"
 #: How long a writer waits for another process's transaction (milliseconds).
@@ -86,6 +124,10 @@ class StoreError(ValueError):
 
 class StoreBusy(StoreError):
     """Another process holds the store's write lock longer than the busy timeout."""
+
+
+class StoreUnavailable(StoreError):
+    """The store cannot take writes or reads now: read-only, damaged, or a disk error."""
 
 
 @dataclass(frozen=True)
@@ -253,10 +295,23 @@ def _migrate_1_to_2(db: sqlite3.Connection) -> None:
     db.execute("UPDATE events SET seen_at = time")
 
 
+def _migrate_2_to_3(db: sqlite3.Connection) -> None:
+    """Version 3: the learner snapshot (one row) and the idempotency keys of answers."""
+    db.execute(
+        "CREATE TABLE snapshot (id INTEGER PRIMARY KEY CHECK (id = 1), seq INTEGER NOT NULL,"
+        " key TEXT NOT NULL, states TEXT NOT NULL, digest TEXT NOT NULL, data BLOB NOT NULL)"
+    )
+    db.execute(
+        "CREATE TABLE idempotency (key TEXT PRIMARY KEY, seq INTEGER NOT NULL,"
+        " request TEXT NOT NULL, reply TEXT NOT NULL)"
+    )
+
+
 #: version -> function bringing a file from that version to version + 1 (inside a transaction).
 MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {
     0: _migrate_0_to_1,
     1: _migrate_1_to_2,
+    2: _migrate_2_to_3,
 }
 
 
@@ -321,8 +376,24 @@ def parse_time(value: str | datetime) -> datetime:
     return when.astimezone(UTC)
 
 
-def _connect(path: Path) -> sqlite3.Connection:
+SQLITE_HEADER = b"SQLite format 3\x00"
+#: The tables every actowl store has (whatever its version).
+STORE_TABLES = ("meta", "events")
+
+
+def _connect(path: Path, *, readonly: bool = False) -> sqlite3.Connection:
+    """A connection; read-only ones never write to the file (nor switch its journal)."""
     try:
+        if readonly:
+            db = sqlite3.connect(
+                path.resolve().as_uri() + "?mode=ro",
+                uri=True,
+                timeout=BUSY_TIMEOUT_MS / 1000.0,
+                isolation_level=None,
+                check_same_thread=False,
+            )
+            db.execute(f"PRAGMA busy_timeout = {BUSY_TIMEOUT_MS}")
+            return db
         db = sqlite3.connect(
             str(path),
             timeout=BUSY_TIMEOUT_MS / 1000.0,
@@ -335,7 +406,7 @@ def _connect(path: Path) -> sqlite3.Connection:
             raise StoreError(f"{path}: cannot switch the store to WAL mode (got {mode})")
         db.execute("PRAGMA synchronous = FULL")
         db.execute("PRAGMA foreign_keys = ON")
-    except sqlite3.DatabaseError as exc:
+    except sqlite3.Error as exc:
         raise _db_error(path, exc) from None
     return db
 
@@ -347,31 +418,99 @@ def _db_error(path: Path, exc: sqlite3.Error) -> StoreError:
             f"{path} is in use by another process (waited {BUSY_TIMEOUT_MS / 1000:.0f} s); "
             "try again when it has finished"
         )
-    if "not a database" in text or "malformed" in text:
+    if "not a database" in text:
         return StoreError(f"{path}: not an actowl store ({text})")
-    return StoreError(f"{path}: {text}")
+    if "malformed" in text or "corrupt" in text:
+        return StoreUnavailable(
+            f"{path}: the store is damaged ({text}); run actowl check --db {path}"
+        )
+    if "readonly" in text or "read-only" in text:
+        return StoreUnavailable(f"{path}: the store is read-only ({text}); nothing was changed")
+    return StoreUnavailable(f"{path}: {text}")
+
+
+def inspect_file(path: Path) -> tuple[int, set[str], dict[str, str]]:
+    """(schema version, tables, meta) of a file, read without writing to it.
+
+    Raises
+    ------
+    StoreError
+        For a file that is not SQLite, is damaged, or holds no actowl store.
+    """
+    try:
+        with path.open("rb") as fh:
+            head = fh.read(100)
+    except OSError as exc:
+        raise StoreUnavailable(f"{path}: cannot read ({exc.strerror})") from None
+    if len(head) < 100 or not head.startswith(SQLITE_HEADER):
+        raise StoreError(f"{path}: not an actowl store (not an SQLite file); nothing was changed")
+    db = _connect(path, readonly=True)
+    try:
+        version = int(db.execute("PRAGMA user_version").fetchone()[0])
+        tables = {
+            str(r[0]) for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")
+        }
+        meta: dict[str, str] = {}
+        if "meta" in tables:
+            meta = {str(k): str(v) for k, v in db.execute("SELECT key, value FROM meta")}
+    except sqlite3.Error as exc:
+        raise _db_error(path, exc) from None
+    finally:
+        db.close()
+    missing = [t for t in STORE_TABLES if t not in tables]
+    missing += [k for k in ("scene", "config", "seed") if tables and k not in meta]
+    if version > SCHEMA_VERSION:
+        raise StoreError(
+            f"store schema version {version} is newer than this actowl understands "
+            f"({SCHEMA_VERSION}); upgrade actowl"
+        )
+    if missing:
+        raise StoreError(
+            f"{path}: not an actowl store (no {missing[0]} {'table' if missing[0] in STORE_TABLES else 'recorded'}); "
+            "nothing was changed"
+        )
+    return version, tables, meta
+
+
+def _writable(path: Path) -> bool:
+    files = [path, *(Path(str(path) + s) for s in ("-wal", "-shm"))]
+    return os.access(path.parent, os.W_OK) and all(
+        os.access(f, os.W_OK) for f in files if f.exists()
+    )
 
 
 # ------------------------------------------------------------------------------------------
 # The store
 # ------------------------------------------------------------------------------------------
 class Store:
-    """An open store. Use :meth:`create` or :meth:`open`, and :meth:`close` (or ``with``)."""
+    """An open store. Use :meth:`create` or :meth:`open`, and :meth:`close` (or ``with``).
 
-    def __init__(self, path: Path, db: sqlite3.Connection):
+    ``readonly`` stores (:meth:`open` with ``readonly=True``) read the file without ever
+    writing to it; their write methods raise :class:`StoreUnavailable`.
+    """
+
+    def __init__(self, path: Path, db: sqlite3.Connection, *, readonly: bool = False):
         self.path = path
         self._db = db
-        meta = dict(db.execute("SELECT key, value FROM meta").fetchall())
+        self.readonly = readonly
+        meta = dict(self._read("SELECT key, value FROM meta"))
         for key in ("scene", "config", "seed"):
             if key not in meta:
                 raise StoreError(f"{path}: not an actowl store (no {key} recorded)")
         try:
             self.base_scene: Scene = scene_from_data(json.loads(meta["scene"]))
+            self.seed = int(meta["seed"])
+            config = json.loads(meta["config"])
         except SceneError as exc:
             raise StoreError(f"{path}: the stored scene is invalid: {exc.problems[0]}") from None
-        self.config = StoreConfig.from_json(json.loads(meta["config"]))
-        self.seed = int(meta["seed"])
+        except (ValueError, TypeError) as exc:
+            raise StoreError(f"{path}: the stored settings are damaged ({exc})") from None
+        if not isinstance(config, Mapping):
+            raise StoreError(f"{path}: the stored settings are damaged (not a mapping)")
+        self.config = StoreConfig.from_json(config)
+        check_store_config(self.config)
         self.created = meta.get("created", "")
+        self._live: LiveState | None = None
 
     # -- opening -----------------------------------------------------------------------
     @classmethod
@@ -392,17 +531,22 @@ class Store:
             If ``path`` exists (unless ``force``, which replaces it).
         """
         p = Path(path)
+        cfg = config or StoreConfig()
+        check_store_config(cfg)
         if p.exists():
             if not force:
                 raise StoreError(f"{p} already exists (use --force to replace it)")
+            if p.is_file() and p.stat().st_size > 0:
+                inspect_file(p)  # --force replaces a store, never some other file
             for suffix in ("", "-wal", "-shm"):
                 Path(str(p) + suffix).unlink(missing_ok=True)
         if not p.parent.exists():
             raise StoreError(f"{p.parent}: no such directory")
+        if not os.access(p.parent, os.W_OK):
+            raise StoreUnavailable(f"{p.parent}: cannot write there; nothing was made")
         db = _connect(p)
         try:
             migrate(db)
-            cfg = config or StoreConfig()
             with _transaction(db, p):
                 rows = {
                     "scene": json.dumps(scene.to_dict(), ensure_ascii=False),
@@ -417,22 +561,46 @@ class Store:
         return cls(p, db)
 
     @classmethod
-    def open(cls, path: str | Path) -> Store:
-        """Open an existing store, migrating an older schema.
+    def open(cls, path: str | Path, *, readonly: bool = False) -> Store:
+        """Open an existing store, migrating an older schema (never in ``readonly`` mode).
+
+        The file is looked at read-only first: one that is not an actowl store, is damaged,
+        or was written by a newer actowl is refused before anything is written to it. A
+        read-only file is refused unless ``readonly``.
 
         Raises
         ------
         StoreError
             If the file does not exist, is not a store, or was written by a newer actowl.
+        StoreUnavailable
+            If it is damaged, or read-only and ``readonly`` is False.
         """
         p = Path(path)
         if not p.is_file():
             raise StoreError(f"{p}: no such store")
-        db = _connect(p)
+        version, _, _ = inspect_file(p)
+        if readonly:
+            if version < READABLE_SCHEMA:
+                raise StoreError(
+                    f"{p}: store schema version {version} must be upgraded before it can be "
+                    "read; open it once with a command that writes (e.g. actowl ask)"
+                )
+        elif not _writable(p):
+            raise StoreUnavailable(
+                f"{p}: the store is read-only (no write permission); nothing was changed"
+            )
+        db = _connect(p, readonly=readonly)
         try:
-            migrate(db)
-            store = cls(p, db)
-        except sqlite3.DatabaseError as exc:
+            integrity = db.execute("PRAGMA quick_check(1)").fetchone()[0]
+            if str(integrity).lower() != "ok":
+                raise StoreUnavailable(
+                    f"{p}: the store is damaged (integrity check: {integrity}); "
+                    "nothing was changed; restore it from an export"
+                )
+            if not readonly:
+                migrate(db)
+            store = cls(p, db, readonly=readonly)
+        except sqlite3.Error as exc:
             db.close()
             raise _db_error(p, exc) from None
         except BaseException:
@@ -451,24 +619,39 @@ class Store:
 
     @property
     def schema_version(self) -> int:
-        return int(self._db.execute("PRAGMA user_version").fetchone()[0])
+        return int(self._read("PRAGMA user_version")[0][0])
+
+    def _read(self, sql: str, args: tuple[Any, ...] = ()) -> list[Any]:
+        try:
+            return self._db.execute(sql, args).fetchall()
+        except sqlite3.Error as exc:
+            raise _db_error(self.path, exc) from None
+
+    def _tables(self) -> set[str]:
+        return {str(r[0]) for r in self._read("SELECT name FROM sqlite_master WHERE type='table'")}
 
     # -- the log -----------------------------------------------------------------------
     def events(self, after: int = 0) -> list[Event]:
         """Every event with seq > ``after``, in log order."""
-        try:
-            rows = self._db.execute(
-                "SELECT seq, kind, object_id, data, time, seen_at FROM events WHERE seq > ?"
-                " ORDER BY seq",
-                (after,),
-            ).fetchall()
-        except sqlite3.DatabaseError as exc:
-            raise _db_error(self.path, exc) from None
-        return [Event(int(s), k, o, json.loads(d), t, a or t) for s, k, o, d, t, a in rows]
+        rows = self._read(
+            "SELECT seq, kind, object_id, data, time, seen_at FROM events WHERE seq > ?"
+            " ORDER BY seq",
+            (after,),
+        )
+        out = []
+        for s, k, o, d, t, a in rows:
+            try:
+                data = json.loads(d)
+            except (TypeError, ValueError):
+                data = None
+            if not isinstance(data, dict):  # left for LogCheck to name
+                data = {"__damaged__": str(d)[:60]}
+            out.append(Event(int(s), str(k), o, data, str(t), str(a or t)))
+        return out
 
     def last_seq(self) -> int:
-        row = self._db.execute("SELECT MAX(seq) FROM events").fetchone()
-        return int(row[0] or 0)
+        row = self._read("SELECT MAX(seq) FROM events")
+        return int(row[0][0] or 0)
 
     def append(
         self,
@@ -476,23 +659,87 @@ class Store:
         object_id: str | None,
         data: Mapping[str, Any],
         seen_at: str | datetime | None = None,
+        *,
+        idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None,
     ) -> Event:
-        """Append one event in its own transaction (committed when this returns).
+        """Check, apply and commit one event (all three or none); return it.
 
-        ``seen_at`` is when it happened (default: now, the commit time).
+        The event is checked (:class:`LogCheck`) and applied to a copy of the live learner
+        first; it is committed in its own transaction with the new snapshot, and only then
+        does the live state move on. ``seen_at`` is when it happened (default: now).
+
+        ``idempotency`` is (key, request, reply): a key already stored for the same request
+        returns the event it made without appending anything (see :meth:`replay_of`); for
+        another request it is refused. ``reply(event)`` is stored with the key.
+
+        Raises
+        ------
+        SceneError
+            For an event the rules refuse (nothing is committed).
+        StoreUnavailable
+            For a read-only or damaged store.
         """
         if kind not in EVENT_KINDS:
             raise ValueError(f"unknown event kind {kind!r}")
+        if self.readonly:
+            raise StoreUnavailable(f"{self.path}: opened read-only; nothing was changed")
         when = _now()
         seen = when if seen_at is None else format_time(parse_time(seen_at))
-        payload = json.dumps(dict(data), ensure_ascii=False)
+        payload = json.loads(json.dumps(dict(data), ensure_ascii=False))
+        now = self._clock()
         with _transaction(self._db, self.path):
-            cur = self._db.execute(
-                "INSERT INTO events (kind, object_id, data, time, seen_at) VALUES (?, ?, ?, ?, ?)",
-                (kind, object_id, payload, when, seen),
+            live = self.live(now)
+            if idempotency is not None:
+                done = self._idempotent(idempotency[0], idempotency[1])
+                if done is not None:
+                    return done
+            event = Event(live.seq + 1, kind, object_id, payload, when, seen)
+            new = live.advance([event], self, now, strict=True)
+            try:
+                self._db.execute(
+                    "INSERT INTO events (seq, kind, object_id, data, time, seen_at)"
+                    " VALUES (?, ?, ?, ?, ?, ?)",
+                    (
+                        event.seq,
+                        kind,
+                        object_id,
+                        json.dumps(payload, ensure_ascii=False),
+                        when,
+                        seen,
+                    ),
+                )
+                if idempotency is not None:
+                    key, request, reply = idempotency
+                    self._db.execute(
+                        "INSERT INTO idempotency (key, seq, request, reply) VALUES (?, ?, ?, ?)",
+                        (key, event.seq, request, json.dumps(dict(reply(event)))),
+                    )
+                self._write_snapshot(new)
+            except sqlite3.Error as exc:
+                raise _db_error(self.path, exc) from None
+        self._live = new
+        return event
+
+    def _idempotent(self, key: str, request: str) -> Event | None:
+        row = self._read("SELECT seq, request FROM idempotency WHERE key = ?", (key,))
+        if not row:
+            return None
+        if row[0][1] != request:
+            raise IdempotencyConflict(
+                f"Idempotency-Key {key!r} was used for another request (event {row[0][0]})"
             )
-            seq = int(cur.lastrowid or 0)
-        return Event(seq, kind, object_id, json.loads(payload), when, seen)
+        seq = int(row[0][0])
+        (event,) = [e for e in self.events(seq - 1) if e.seq == seq]
+        return replace(event, data={**event.data, "__replayed__": True})
+
+    def replay_of(self, key: str) -> dict[str, Any] | None:
+        """The stored reply of an idempotency key (None when the key is new)."""
+        if "idempotency" not in self._tables():
+            return None
+        row = self._read("SELECT seq, request, reply FROM idempotency WHERE key = ?", (key,))
+        if not row:
+            return None
+        return {"seq": int(row[0][0]), "request": row[0][1], "reply": json.loads(row[0][2])}
 
     def record_answer(
         self,
@@ -506,14 +753,11 @@ class Store:
         question: str = "",
         reason: str = "",
         seen_at: str | datetime | None = None,
+        idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None,
     ) -> Event:
         """Log an answer. ``effect`` says what it does to the learner (:data:`EFFECTS`)."""
-        scene = self.scene()
-        scene.index_of(object_id)
         if effect not in EFFECTS:
             raise ValueError(f"unknown effect {effect!r}")
-        if effect == "tell" and owner != SHARED and owner not in scene.owners:
-            raise SceneError([f"answer: {owner!r} is not an owner of this scene (nor 'shared')"])
         return self.append(
             ANSWER,
             object_id,
@@ -527,17 +771,17 @@ class Store:
                 "reason": reason,
             },
             seen_at,
+            idempotency=idempotency,
         )
 
     def record_skip(
         self, object_id: str, question: str = "", seen_at: str | datetime | None = None
     ) -> Event:
-        self.scene().index_of(object_id)
         return self.append(SKIP, object_id, {"question": question}, seen_at)
 
     def record_undo(self) -> Event | None:
         """Undo the last answer, skip or owner change not undone yet; None when there is none."""
-        target = undoable(self.events())
+        target = undoable(self.live().kept)
         if target is None:
             return None
         return self.append(UNDO, target.object_id, {"undoes": target.seq})
@@ -561,16 +805,13 @@ class Store:
             the stored priors have no entry for the class (a class new to the scene).
         """
         data = dict(obj)
-        scene = self.scene()
-        if data.get("id") in scene.object_ids:
-            raise SceneError([f"objects[{data.get('id')}].id: duplicate id {data.get('id')!r}"])
-        scene_from_data({**scene.to_dict(), "objects": [*scene.to_dict()["objects"], data]})
+        oid = data.get("id")
+        if not isinstance(oid, str):
+            raise SceneError([f"objects[{oid!r}].id: must be text"])
         payload: dict[str, Any] = {"object": data}
         if p_owned is not None and str(data.get("class")) not in self.config.priors:
-            if not 0.0 <= float(p_owned) <= 1.0:
-                raise StoreError("p_owned must be in [0, 1]")
             payload["p_owned"] = round(float(p_owned), 6)
-        return self.append(OBJECT_ADDED, str(data["id"]), payload, seen_at)
+        return self.append(OBJECT_ADDED, oid, payload, seen_at)
 
     def move_object(
         self,
@@ -585,19 +826,12 @@ class Store:
 
         A move to another area, or further than ``config.move_distance`` from where the
         object was when last answered, makes its answers stale (:func:`answer_states`).
+        The position must be on the map (:func:`~actowl.scenes.scene.check_position`).
         """
-        scene = self.scene()
-        scene.index_of(object_id)
-        apply_edits(scene, [Event(0, OBJECT_MOVED, object_id, {"x": x, "y": y, "area": area}, "")])
-        data = {"x": float(x), "y": float(y), "area": area}
-        return self.append(OBJECT_MOVED, object_id, data, seen_at)
+        return self.append(OBJECT_MOVED, object_id, {"x": x, "y": y, "area": area}, seen_at)
 
     def remove_object(self, object_id: str, *, seen_at: str | datetime | None = None) -> Event:
         """Log that an object is gone: it leaves the scene, the questions and resolve."""
-        scene = self.scene()
-        scene.index_of(object_id)
-        if len(scene.objects) == 1:
-            raise SceneError(["objects: must list at least one object"])
         return self.append(OBJECT_REMOVED, object_id, {}, seen_at)
 
     def record_use(
@@ -610,10 +844,6 @@ class Store:
         SceneError
             For an unknown object or a user who is not an owner.
         """
-        scene = self.scene()
-        scene.index_of(object_id)
-        if user not in scene.owners:
-            raise SceneError([f"seen: {user!r} is not in owners"])
         return self.append(SEEN_USING, object_id, {"user": user}, seen_at)
 
     def change_owner(
@@ -635,11 +865,9 @@ class Store:
         """
         from actowl.scenes.scene import normalise_owner
 
-        scene = self.scene()
+        scene = self.live().scene
         scene.index_of(object_id)
         word = normalise_owner(scene, owner)
-        if responder is not None and responder not in scene.owners:
-            raise SceneError([f"responder: {responder!r} is not in owners"])
         data = {"owner": word, "responder": responder, "text": text or owner}
         return self.append(OWNER_CHANGED, object_id, data, seen_at)
 
@@ -654,6 +882,8 @@ class Store:
 
         ``max_age_days=None`` turns the age rule off; ``"keep"`` leaves it as it is.
         """
+        if self.readonly:
+            raise StoreUnavailable(f"{self.path}: opened read-only; nothing was changed")
         changes: dict[str, Any] = {}
         if forget_moved is not None:
             changes["forget_moved"] = bool(forget_moved)
@@ -662,55 +892,116 @@ class Store:
         if max_age_days != "keep":
             changes["max_age_days"] = None if max_age_days is None else float(max_age_days)
         config = replace(self.config, **changes)
+        if config == self.config:
+            return config
         with _transaction(self._db, self.path):
-            self._db.execute(
-                "UPDATE meta SET value = ? WHERE key = 'config'",
-                (json.dumps(config.to_json(), ensure_ascii=False),),
-            )
+            try:
+                self._db.execute(
+                    "UPDATE meta SET value = ? WHERE key = 'config'",
+                    (json.dumps(config.to_json(), ensure_ascii=False),),
+                )
+            except sqlite3.Error as exc:
+                raise _db_error(self.path, exc) from None
         self.config = config
+        self._live = None
         return config
 
     def scene(self, events: Iterable[Event] | None = None) -> Scene:
         """The current scene: the stored scene with every logged edit applied."""
-        evs = self.events() if events is None else events
-        return apply_edits(self.base_scene, evs)
+        if events is None:
+            return self.live().scene
+        return apply_edits(self.base_scene, valid_log(self.base_scene, events)[0])
 
     # -- the learner -------------------------------------------------------------------
+    def live(self, now: str | datetime | None = None) -> LiveState:
+        """The live state: the log as read, the answers in effect and the learner.
+
+        Brought up to date with the file (another process may have appended) and with the
+        clock (answers may have aged); built from the snapshot, else rebuilt, on first use.
+        """
+        when = self._now(now) if now is not None else self._clock()
+        live = self._live
+        if live is None:
+            live = self._live = LiveState.load(self, when)
+            return live
+        live = self._advance(live, when)
+        self._live = live
+        return live
+
+    def _advance(self, live: LiveState, now: datetime | None) -> LiveState:
+        last = self.last_seq()
+        if last != live.seq:
+            return live.advance(self.events(live.seq), self, now)
+        return live.at(self, now)
+
+    def _clock(self) -> datetime | None:
+        return self._now(None)
+
     def learner(self, events: list[Event] | None = None, now: str | datetime | None = None) -> Any:
-        """Rebuild the learner from scene + log + seed (deterministic).
+        """The learner of the log (a copy of the live one, or rebuilt for ``events``).
 
         ``now`` (default: the clock) matters only with an age limit (``max_age_days``).
         """
-        evs = self.events() if events is None else events
-        return rebuild_learner(self.base_scene, self.config, self.seed, evs, now=self._now(now))
+        if events is None:
+            return copy.deepcopy(self.live(now).learner)
+        kept, _ = valid_log(self.base_scene, events)
+        return rebuild_learner(self.base_scene, self.config, self.seed, kept, now=self._now(now))
 
     def answer_states(
         self, events: list[Event] | None = None, now: str | datetime | None = None
     ) -> list[AnswerState]:
         """What happened to every answer of the log (:func:`answer_states`)."""
-        evs = self.events() if events is None else events
-        return answer_states(self.base_scene, evs, self.config, self._now(now))
+        if events is None:
+            return list(self.live(now).states)
+        kept, _ = valid_log(self.base_scene, events)
+        return answer_states(self.base_scene, kept, self.config, self._now(now))
 
     def _now(self, now: str | datetime | None) -> datetime | None:
         if self.config.max_age_days is None:
             return None
         return datetime.now(UTC) if now is None else parse_time(now)
 
-    def cached_ownership(self, seq: int) -> dict[str, Any] | None:
-        row = self._db.execute("SELECT data FROM posterior_cache WHERE seq = ?", (seq,)).fetchone()
-        return None if row is None else json.loads(row[0])
+    # -- the snapshot ------------------------------------------------------------------
+    def _write_snapshot(self, live: LiveState) -> None:
+        if "snapshot" not in self._tables():
+            return
+        try:
+            data = pickle.dumps(live.learner, protocol=pickle.HIGHEST_PROTOCOL)
+        except Exception:  # a learner that cannot be pickled is simply rebuilt next time
+            self._db.execute("DELETE FROM snapshot")
+            return
+        self._db.execute(
+            "INSERT OR REPLACE INTO snapshot (id, seq, key, states, digest, data)"
+            " VALUES (1, ?, ?, ?, ?, ?)",
+            (
+                live.seq,
+                snapshot_key(self),
+                live.signature(),
+                hashlib.sha256(data).hexdigest(),
+                data,
+            ),
+        )
 
-    def cache_ownership(self, seq: int, data: Mapping[str, Any]) -> None:
-        """Cache posterior marginals for log position ``seq`` (best effort, never blocks)."""
+    def read_snapshot(self) -> tuple[int, str, str, str, bytes] | None:
+        """(seq, key, states signature, digest, data) of the stored snapshot, or None."""
+        if "snapshot" not in self._tables():
+            return None
+        row = self._read("SELECT seq, key, states, digest, data FROM snapshot WHERE id = 1")
+        if not row:
+            return None
+        seq, key, states, digest, data = row[0]
+        return int(seq), str(key), str(states), str(digest), bytes(data)
+
+    def save_snapshot(self) -> bool:
+        """Store the live learner as the snapshot (best effort); True when written."""
+        if self.readonly:
+            return False
         try:
             with _transaction(self._db, self.path):
-                self._db.execute("DELETE FROM posterior_cache WHERE seq <> ?", (seq,))
-                self._db.execute(
-                    "INSERT OR REPLACE INTO posterior_cache (seq, data) VALUES (?, ?)",
-                    (seq, json.dumps(dict(data))),
-                )
-        except StoreBusy:
-            pass
+                self._write_snapshot(self.live())
+        except StoreError:
+            return False
+        return True
 
     # -- export / import ---------------------------------------------------------------
     def export(self) -> dict[str, Any]:
@@ -729,66 +1020,131 @@ class Store:
     def import_data(cls, path: str | Path, data: Any, *, force: bool = False) -> Store:
         """Make a store at ``path`` from :meth:`export` data.
 
+        Every event is checked as it would be when it was first written (:class:`LogCheck`);
+        the first one refused refuses the whole import, and nothing is written.
+
         Raises
         ------
         StoreError
             For data that is not an export, or an existing ``path`` without ``force``.
         """
-        if not isinstance(data, Mapping) or data.get("format") != EXPORT_FORMAT:
-            raise StoreError(f"not an actowl store export (expected format {EXPORT_FORMAT!r})")
-        for key in ("scene", "config", "seed", "events"):
-            if key not in data:
-                raise StoreError(f"store export: missing {key!r}")
-        if not isinstance(data["events"], list):
-            raise StoreError("store export: 'events' must be a list")
+        scene, config, seed, events, created = parse_export(data)
+        if Path(path).exists() and not force:
+            raise StoreError(f"{path} already exists (use --force to replace it)")
+        store = cls.create(path, scene, config, seed, force=force)
         try:
-            scene = scene_from_data(data["scene"])
-        except SceneError as exc:
-            raise StoreError(f"store export: scene: {exc.problems[0]}") from None
-        events: list[tuple[int, str, str | None, str, str, str]] = []
-        last = 0
-        for j, item in enumerate(data["events"]):
-            if not isinstance(item, Mapping) or item.get("kind") not in EVENT_KINDS:
-                raise StoreError(f"store export: events[{j}]: not an event")
-            seq = int(item.get("seq", last + 1))
-            if seq <= last:
-                raise StoreError(f"store export: events[{j}]: seq must increase")
-            last = seq
-            skip = ("seq", "kind", "object", "time", "seen_at")
-            rest = {k: v for k, v in item.items() if k not in skip}
-            object_id = item.get("object")
-            if item["kind"] == OBJECT_ADDED:
-                fields = rest.pop("fields", object_id)  # older exports: the dict as "object"
-                if not isinstance(fields, Mapping) or "id" not in fields:
-                    raise StoreError(f"store export: events[{j}]: the added object is missing")
-                rest["object"], object_id = dict(fields), str(fields["id"])
-            when = str(item.get("time", ""))
-            seen = item.get("seen_at") or when
-            if seen:
-                parse_time(str(seen))
-            events.append(
-                (
-                    seq,
-                    str(item["kind"]),
-                    object_id,
-                    json.dumps(rest, ensure_ascii=False),
-                    when,
-                    seen,
+            with _transaction(store._db, store.path):
+                store._db.executemany(
+                    "INSERT INTO events (seq, kind, object_id, data, time, seen_at)"
+                    " VALUES (?, ?, ?, ?, ?, ?)",
+                    [
+                        (
+                            e.seq,
+                            e.kind,
+                            e.object_id,
+                            json.dumps(e.data, ensure_ascii=False),
+                            e.time,
+                            e.seen,
+                        )
+                        for e in events
+                    ],
                 )
-            )
-        config = StoreConfig.from_json(data["config"])
-        store = cls.create(path, scene, config, int(data["seed"]), force=force)
-        with _transaction(store._db, store.path):
-            store._db.executemany(
-                "INSERT INTO events (seq, kind, object_id, data, time, seen_at)"
-                " VALUES (?, ?, ?, ?, ?, ?)",
-                events,
-            )
-            if data.get("created"):
-                store._db.execute(
-                    "UPDATE meta SET value = ? WHERE key = 'created'", (str(data["created"]),)
-                )
-        return cls(store.path, store._db)
+                if created:
+                    store._db.execute("UPDATE meta SET value = ? WHERE key = 'created'", (created,))
+            store.close()
+        except BaseException:
+            store.close()
+            for suffix in ("", "-wal", "-shm"):
+                Path(str(store.path) + suffix).unlink(missing_ok=True)
+            raise
+        return cls.open(store.path)
+
+
+class IdempotencyConflict(StoreError):
+    """An idempotency key given again for a different request."""
+
+
+def check_store_config(config: StoreConfig) -> None:
+    """The limits every store's settings must keep (particles, priors, distances)."""
+    if isinstance(config.particles, bool) or not 1 <= int(config.particles) <= MAX_PARTICLES:
+        raise StoreError(f"particles must be between 1 and {MAX_PARTICLES}")
+    for cls_, p in dict(config.priors).items():
+        try:
+            value = check_number(p, limit=1.0)
+        except ValueError as exc:
+            raise StoreError(f"priors[{cls_}]: {exc}") from None
+        if value < 0:
+            raise StoreError(f"priors[{cls_}]: must be in [0, 1]")
+    if not config.move_distance <= MAX_COORDINATE:
+        raise StoreError(f"move distance must be at most {MAX_COORDINATE:g} metres")
+
+
+def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
+    """(scene, configuration, seed, events, created) of :meth:`Store.export` data, checked.
+
+    Raises
+    ------
+    StoreError
+        Naming the first problem (``store export: events[3]: ...``).
+    """
+    if not isinstance(data, Mapping) or data.get("format") != EXPORT_FORMAT:
+        raise StoreError(f"not an actowl store export (expected format {EXPORT_FORMAT!r})")
+    for key in ("scene", "config", "seed", "events"):
+        if key not in data:
+            raise StoreError(f"store export: missing {key!r}")
+    if not isinstance(data["events"], list):
+        raise StoreError("store export: 'events' must be a list")
+    seed = data["seed"]
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63:
+        raise StoreError("store export: 'seed' must be a whole number >= 0")
+    if not isinstance(data["config"], Mapping):
+        raise StoreError("store export: 'config' must be a mapping")
+    created = data.get("created", "")
+    if not isinstance(created, str):
+        raise StoreError("store export: 'created' must be text")
+    try:
+        scene = scene_from_data(data["scene"])
+    except SceneError as exc:
+        raise StoreError(f"store export: scene: {exc.problems[0]}") from None
+    config = StoreConfig.from_json(data["config"])
+    check_store_config(config)
+    events: list[Event] = []
+    last = 0
+    check = LogCheck(scene)
+    for j, item in enumerate(data["events"]):
+        where = f"store export: events[{j}]"
+        if not isinstance(item, Mapping) or item.get("kind") not in EVENT_KINDS:
+            raise StoreError(f"{where}: not an event (a mapping with a known 'kind')")
+        seq = item.get("seq", last + 1)
+        if isinstance(seq, bool) or not isinstance(seq, int) or seq <= last:
+            raise StoreError(f"{where}: 'seq' must be a whole number that increases")
+        last = seq
+        skip = ("seq", "kind", "object", "time", "seen_at")
+        rest = {k: v for k, v in item.items() if k not in skip}
+        object_id = item.get("object")
+        if item["kind"] == OBJECT_ADDED:
+            fields = rest.pop("fields", object_id)  # older exports: the dict as "object"
+            if not isinstance(fields, Mapping) or not isinstance(fields.get("id"), str):
+                raise StoreError(f"{where}: the added object is missing")
+            rest["object"], object_id = dict(fields), fields["id"]
+        if object_id is not None and not isinstance(object_id, str):
+            raise StoreError(f"{where}: 'object' must be text")
+        when = item.get("time", "")
+        seen = item.get("seen_at") or when
+        if not isinstance(when, str) or not isinstance(seen, str):
+            raise StoreError(f"{where}: 'time' and 'seen_at' must be text")
+        if seen:
+            try:
+                parse_time(seen)
+            except StoreError as exc:
+                raise StoreError(f"{where}: {exc}") from None
+        event = Event(seq, str(item["kind"]), object_id, rest, when, seen)
+        why = check.problem(event)
+        if why is not None:
+            raise StoreError(f"{where}: {why}")
+        check.apply(event)
+        events.append(event)
+    return scene, config, int(seed), events, created
 
 
 class _transaction:
@@ -1063,6 +1419,9 @@ def rebuild_learner(
     recorded with added objects), then ``tell``/``skip`` for every answer still in effect
     (:func:`answer_states`), in log order; an owner change is told with ``replace_old``.
     Stale answers are simply not replayed, which is what ``Learner.forget`` would leave.
+    ``events`` must be ones :func:`valid_log` accepts. When the settings make the result
+    path-independent (:func:`replay_is_path_free`) the model is updated once at the end
+    rather than after every answer: the same learner, for a fraction of the work.
     """
     from actowl.engine.learner import Learner, LearnerConfig
 
@@ -1080,20 +1439,476 @@ def rebuild_learner(
         ),
         seed,
     )
-    if config.preclassify:
-        priors = dict(config.priors)
-        for e in events:
-            if e.kind == OBJECT_ADDED and "p_owned" in e.data:
-                priors.setdefault(str(e.data["object"].get("class")), float(e.data["p_owned"]))
-        learner.preclassify(priors)
-    for s in answer_states(scene, events, config, now):
-        if s.status != IN_EFFECT:
-            continue
-        if s.word is None:
-            learner.skip(s.object_id)
-        else:
-            learner.tell(s.object_id, s.word, s.responder, replace_old=s.replace_old)
+    states = [s for s in answer_states(scene, events, config, now) if s.status == IN_EFFECT]
+    with _one_update(learner) if replay_is_path_free(learner) else _nothing():
+        if config.preclassify:
+            priors = dict(config.priors)
+            for e in events:
+                if e.kind == OBJECT_ADDED and "p_owned" in e.data:
+                    priors.setdefault(str(e.data["object"].get("class")), float(e.data["p_owned"]))
+            learner.preclassify(priors)
+        for s in states:
+            _replay_one(learner, s)
     return learner
+
+
+class _nothing:
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+
+# ------------------------------------------------------------------------------------------
+# One validation for every event, at every door (a new event, a replay, an import)
+# ------------------------------------------------------------------------------------------
+class LogCheck:
+    """Walks a log with the scene as it stands after each event, and names what is wrong.
+
+    :meth:`problem` says why an event cannot be applied now (None when it can); :meth:`apply`
+    moves on past it. The rules: the object exists (or, for an added one, does not yet and
+    is a valid scene object on the map); coordinates are numbers inside the stored scene's
+    bounds (:func:`~actowl.scenes.scene.check_position`); areas are declared; owners,
+    responders and users are the scene's; texts are text of bounded length; an undo undoes
+    an earlier answer, skip or owner change not undone yet.
+    """
+
+    def __init__(self, base: Scene):
+        self.base = base
+        self._base_data = base.to_dict()
+        self.objects: dict[str, dict[str, Any]] = {
+            str(o["id"]): dict(o) for o in self._base_data["objects"]
+        }
+        self._areas = {a.name for a in base.areas}
+        self._scene: Scene | None = base
+        self._undoable: set[int] = set()
+
+    def copy(self) -> LogCheck:
+        other = copy.copy(self)
+        other.objects = {k: dict(v) for k, v in self.objects.items()}
+        other._undoable = set(self._undoable)
+        return other
+
+    @property
+    def scene(self) -> Scene:
+        """The scene after the events applied so far."""
+        if self._scene is None:
+            self._scene = scene_from_data(
+                {**self._base_data, "objects": list(self.objects.values())}
+            )
+        return self._scene
+
+    def problem(self, e: Event) -> str | None:
+        try:
+            self._check(e)
+        except SceneError as exc:
+            return exc.problems[0]
+        except (StoreError, ValueError, TypeError) as exc:
+            return str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        return None
+
+    def _check(self, e: Event) -> None:
+        d = e.data
+        if "__damaged__" in d:
+            raise StoreError("its data is damaged (not a JSON mapping)")
+        if e.kind not in EVENT_KINDS:
+            raise StoreError(f"unknown event kind {e.kind!r}")
+        parse_time(e.seen)
+        oid = e.object_id
+        if e.kind == OBJECT_ADDED:
+            obj = d.get("object")
+            if not isinstance(obj, Mapping) or obj.get("id") != oid or not isinstance(oid, str):
+                raise StoreError("the added object is missing or its id differs")
+            if oid in self.objects:
+                raise SceneError([f"objects[{oid}].id: duplicate id {oid!r}"])
+            check_position(self.base, obj.get("x"), obj.get("y"), f"objects[{oid}]")
+            scene_from_data({**self._base_data, "objects": [*self.objects.values(), dict(obj)]})
+            if "p_owned" in d:
+                p = check_number(d["p_owned"], limit=1.0)
+                if p < 0:
+                    raise StoreError("p_owned must be in [0, 1]")
+            return
+        if e.kind == UNDO:
+            target = d.get("undoes")
+            if isinstance(target, bool) or not isinstance(target, int):
+                raise StoreError("undo: 'undoes' must be the seq of an earlier event")
+            if target not in self._undoable:
+                raise StoreError(
+                    f"undo: event {target} is not an answer, skip or owner change to undo"
+                )
+            return
+        if not isinstance(oid, str) or oid not in self.objects:
+            raise SceneError([f"answers: unknown object {oid!r}"])
+        owners = self.base.owners
+        if e.kind == ANSWER:
+            for key in ("text", "question", "reason"):
+                value = d.get(key, "")
+                if not isinstance(value, str) or len(value) > MAX_TEXT:
+                    raise StoreError(
+                        f"answer: {key!r} must be text of at most {MAX_TEXT} characters"
+                    )
+            effect = d.get("effect")
+            if effect not in EFFECTS:
+                raise StoreError(f"answer: unknown effect {effect!r}")
+            self._person(d.get("responder"), "responder")
+            confidence = check_number(d.get("confidence"), limit=1.0)
+            if confidence < 0:
+                raise StoreError("answer: confidence must be in [0, 1]")
+            owner = d.get("owner")
+            if not isinstance(owner, str):
+                raise StoreError("answer: 'owner' must be text")
+            if effect == "tell":
+                self._word(owner)
+        elif e.kind == SKIP:
+            question = d.get("question", "")
+            if not isinstance(question, str) or len(question) > MAX_TEXT:
+                raise StoreError(f"skip: 'question' must be text of at most {MAX_TEXT} characters")
+        elif e.kind == OWNER_CHANGED:
+            owner = d.get("owner")
+            if not isinstance(owner, str):
+                raise StoreError("owner change: 'owner' must be text")
+            self._word(owner)
+            self._person(d.get("responder"), "responder")
+            text = d.get("text", "")
+            if not isinstance(text, str) or len(text) > MAX_TEXT:
+                raise StoreError(
+                    f"owner change: 'text' must be text of at most {MAX_TEXT} characters"
+                )
+        elif e.kind == OBJECT_MOVED:
+            check_position(self.base, d.get("x"), d.get("y"), f"objects[{oid}]")
+            area = d.get("area")
+            if area is not None and (not isinstance(area, str) or area not in self._areas):
+                raise SceneError([f"objects[{oid}].area: {area!r} is not a declared area"])
+        elif e.kind == OBJECT_REMOVED:
+            if len(self.objects) == 1:
+                raise SceneError(["objects: must list at least one object"])
+        elif e.kind == SEEN_USING:
+            user = d.get("user")
+            if not isinstance(user, str) or user not in owners:
+                raise SceneError([f"seen: {user!r} is not in owners"])
+
+    def _person(self, who: Any, field: str) -> None:
+        if who is not None and (not isinstance(who, str) or who not in self.base.owners):
+            raise SceneError([f"{field}: {who!r} is not in owners"])
+
+    def _word(self, word: str) -> None:
+        scene = self.scene
+        if word != SHARED and word not in scene.owners and word not in scene.group_labels:
+            raise SceneError([f"answer: {word!r} is not an owner of this scene (nor 'shared')"])
+
+    def apply(self, e: Event) -> None:
+        """Move on past ``e`` (which :meth:`problem` accepted)."""
+        oid = e.object_id
+        if e.kind == OBJECT_ADDED:
+            self.objects[str(oid)] = dict(e.data["object"])
+            self._scene = None
+        elif e.kind == OBJECT_MOVED and oid in self.objects:
+            o = self.objects[oid]
+            o["x"], o["y"] = float(e.data["x"]), float(e.data["y"])
+            if e.data.get("area") is None:
+                o.pop("area", None)
+            else:
+                o["area"] = e.data["area"]
+            self._scene = None
+        elif e.kind == OBJECT_REMOVED:
+            self.objects.pop(str(oid), None)
+            self._scene = None
+        elif e.kind == SEEN_USING and oid in self.objects:
+            o = self.objects[oid]
+            o["seen"] = [*o.get("seen", []), e.data["user"]]
+            self._scene = None
+        elif e.kind == UNDO:
+            self._undoable.discard(int(e.data["undoes"]))
+        elif _answer_like(e):
+            self._undoable.add(e.seq)
+
+
+def valid_log(base: Scene, events: Iterable[Event]) -> tuple[list[Event], list[str]]:
+    """The events :class:`LogCheck` accepts, in order, and one line per event it refuses.
+
+    A store written by an older version may hold an event today's rules refuse (a move far
+    off the map); it is left out of the replay, so the store still opens and can be repaired.
+    """
+    check = LogCheck(base)
+    kept, problems = [], []
+    for e in events:
+        why = check.problem(e)
+        if why is None:
+            check.apply(e)
+            kept.append(e)
+        else:
+            problems.append(f"event {e.seq} ({e.kind}) is left out: {why}")
+    return kept, problems
+
+
+# ------------------------------------------------------------------------------------------
+# The live state: the learner kept up to date one event at a time
+# ------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class LiveState:
+    """The log as applied, the answers in effect and the learner they give.
+
+    Never changed once made: :meth:`advance` returns a new state (on a copy of the learner),
+    so a reader always sees one whole applied state.
+
+    Attributes
+    ----------
+    seq : int
+        The last event of the log applied (refused ones count: they were read).
+    events : list of Event
+        Every event read (the log).
+    kept : list of Event
+        Those :class:`LogCheck` accepted (the replay's input).
+    problems : list of str
+        Why each other event was left out.
+    states : list of AnswerState
+    learner : Learner
+    check : LogCheck
+        The validation state after ``kept``.
+    now : datetime or None
+        The clock the states were computed at (only with an age limit).
+    rebuilds : int
+        How many times the learner was rebuilt from the log since the store was opened.
+    """
+
+    seq: int
+    events: tuple[Event, ...]
+    kept: tuple[Event, ...]
+    problems: tuple[str, ...]
+    states: tuple[AnswerState, ...]
+    learner: Any
+    check: LogCheck
+    now: datetime | None = None
+    rebuilds: int = 0
+    source: str = "rebuilt"
+
+    @property
+    def scene(self) -> Scene:
+        return self.check.scene
+
+    def signature(self) -> str:
+        """The answers' statuses as text, the part of a snapshot checked against the log."""
+        return json.dumps([[s.seq, s.status] for s in self.states])
+
+    @classmethod
+    def build(cls, store: Store, events: list[Event], now: datetime | None) -> LiveState:
+        """Rebuilt from the log (:func:`rebuild_learner`)."""
+        kept, problems = valid_log(store.base_scene, events)
+        check = LogCheck(store.base_scene)
+        for e in kept:
+            check.apply(e)
+        states = answer_states(store.base_scene, kept, store.config, now)
+        learner = rebuild_learner(store.base_scene, store.config, store.seed, kept, now=now)
+        seq = events[-1].seq if events else 0
+        return cls(seq, tuple(events), tuple(kept), tuple(problems), tuple(states), learner,
+                   check, now, 1)  # fmt: skip
+
+    @classmethod
+    def load(cls, store: Store, now: datetime | None) -> LiveState:
+        """From the stored snapshot and the events after it, else rebuilt from the log.
+
+        The snapshot is used only when its key is this code's, configuration's, seed's and
+        scene's (:func:`snapshot_key`), its digest matches, its log position exists and the
+        answers in effect up to there are what the log says now.
+        """
+        events = store.events()
+        snap = store.read_snapshot()
+        if snap is not None:
+            seq, key, states, digest, data = snap
+            if (
+                key == snapshot_key(store)
+                and hashlib.sha256(data).hexdigest() == digest
+                and seq <= (events[-1].seq if events else 0)
+            ):
+                prefix = [e for e in events if e.seq <= seq]
+                kept, problems = valid_log(store.base_scene, prefix)
+                st = answer_states(store.base_scene, kept, store.config, now)
+                learner = safe_unpickle(data)
+                if learner is not None and json.dumps([[s.seq, s.status] for s in st]) == states:
+                    check = LogCheck(store.base_scene)
+                    for e in kept:
+                        check.apply(e)
+                    live = cls(seq, tuple(prefix), tuple(kept), tuple(problems), tuple(st),
+                               learner, check, now, 0, "snapshot")  # fmt: skip
+                    return live.advance([e for e in events if e.seq > seq], store, now)
+        return cls.build(store, events, now)
+
+    def advance(
+        self, new: list[Event], store: Store, now: datetime | None, *, strict: bool = False
+    ) -> LiveState:
+        """The state after ``new`` events (the log's next ones), as one update.
+
+        Answers, skips and owner changes that leave every earlier answer's status alone are
+        told to a copy of the learner, which is what the replay does next; anything else
+        (an edit, an undo, earlier answers going stale) rebuilds from the log once. With
+        ``strict`` an event the rules refuse raises (a new write); otherwise it is left out
+        and named in ``problems`` (an old log).
+        """
+        if not new:
+            return self.at(store, now)
+        check = self.check.copy()
+        kept, problems = list(self.kept), list(self.problems)
+        for e in new:
+            why = check.problem(e)
+            if why is not None:
+                if strict:
+                    raise SceneError([why])
+                problems.append(f"event {e.seq} ({e.kind}) is left out: {why}")
+                continue
+            check.apply(e)
+            kept.append(e)
+        added = kept[len(self.kept) :]
+        states = answer_states(store.base_scene, kept, store.config, now)
+        old = list(self.states)
+        simple = all(e.kind in (ANSWER, SKIP, OWNER_CHANGED) for e in added)
+        fresh = states[len(old) :]
+        learner, rebuilds = self.learner, self.rebuilds
+        if simple and states[: len(old)] == old and all(s.status == IN_EFFECT for s in fresh):
+            if fresh:
+                learner = copy.deepcopy(self.learner)
+                for s in fresh:
+                    _replay_one(learner, s)
+        else:
+            learner = rebuild_learner(store.base_scene, store.config, store.seed, kept, now=now)
+            rebuilds += 1
+        events = (*self.events, *new)
+        return LiveState(new[-1].seq, events, tuple(kept), tuple(problems), tuple(states),
+                         learner, check, now, rebuilds, self.source)  # fmt: skip
+
+    def at(self, store: Store, now: datetime | None) -> LiveState:
+        """The same log at another clock: rebuilt only if an answer aged in between."""
+        if store.config.max_age_days is None or now == self.now:
+            return self
+        states = answer_states(store.base_scene, self.kept, store.config, now)
+        if states == list(self.states):
+            return replace(self, now=now)
+        learner = rebuild_learner(
+            store.base_scene, store.config, store.seed, list(self.kept), now=now
+        )
+        return replace(self, states=tuple(states), learner=learner, now=now,
+                       rebuilds=self.rebuilds + 1)  # fmt: skip
+
+
+def _replay_one(learner: Any, s: AnswerState) -> None:
+    if s.word is None:
+        learner.skip(s.object_id)
+    else:
+        learner.tell(s.object_id, s.word, s.responder, replace_old=s.replace_old)
+
+
+# ------------------------------------------------------------------------------------------
+# The snapshot's key and a loader that accepts nothing but a learner
+# ------------------------------------------------------------------------------------------
+#: The layers whose code defines the learner's state (their source is part of the key).
+_STATE_LAYERS = ("scenes", "core", "policies", "engine")
+
+
+@cache
+def code_fingerprint() -> str:
+    """A hash of the source of every module the learner's state depends on."""
+    import numpy
+
+    root = Path(__file__).resolve().parent.parent
+    h = hashlib.sha256()
+    for layer in _STATE_LAYERS:
+        for f in sorted((root / layer).glob("*.py")):
+            h.update(f.name.encode())
+            h.update(f.read_bytes())
+    h.update(Path(__file__).read_bytes())
+    h.update(f"{platform.python_version()} numpy {numpy.__version__}".encode())
+    return h.hexdigest()
+
+
+def snapshot_key(store: Store) -> str:
+    """The key a snapshot of ``store`` must carry: code, configuration, seed and scene."""
+    h = hashlib.sha256(code_fingerprint().encode())
+    h.update(json.dumps(store.config.to_json(), sort_keys=True).encode())
+    h.update(str(store.seed).encode())
+    h.update(json.dumps(store.base_scene.to_dict(), sort_keys=True).encode())
+    return h.hexdigest()
+
+
+_NUMPY_GLOBALS = {
+    ("numpy", "dtype"),
+    ("numpy", "ndarray"),
+    ("numpy._core.numeric", "_frombuffer"),
+    ("numpy.core.numeric", "_frombuffer"),
+    ("numpy._core.multiarray", "_reconstruct"),
+    ("numpy.core.multiarray", "_reconstruct"),
+    ("numpy._core.multiarray", "scalar"),
+    ("numpy.core.multiarray", "scalar"),
+    ("builtins", "slice"),
+}
+
+
+class _LearnerUnpickler(pickle.Unpickler):
+    """Resolves only the learner's own classes and numpy's array builders, nothing else."""
+
+    def find_class(self, module: str, name: str) -> Any:
+        if (module, name) in _NUMPY_GLOBALS:
+            return super().find_class(module, name)
+        parts = module.split(".")
+        if len(parts) >= 2 and parts[0] == "actowl" and parts[1] in _STATE_LAYERS:
+            found = super().find_class(module, name)
+            if isinstance(found, type):
+                return found
+        raise pickle.UnpicklingError(f"{module}.{name} is not part of a learner")
+
+
+def safe_unpickle(data: bytes) -> Any:
+    """The learner pickled in ``data``, or None for anything else (never raises)."""
+    from actowl.engine.learner import Learner
+
+    try:
+        learner = _LearnerUnpickler(io.BytesIO(data)).load()
+    except Exception:
+        return None
+    return learner if isinstance(learner, Learner) else None
+
+
+def replay_is_path_free(learner: Any) -> bool:
+    """Whether the learner after a replay depends only on the answers in the end.
+
+    Then the model can be updated once after every answer is set, instead of after each:
+    answers are trusted or of a fixed reliability (no EM per answer), the weights are not
+    learned, the read-out is not calibrated (no record of earlier predictions) and each
+    update rebuilds the particles (no incremental update that starts from the last state).
+    """
+    from actowl.engine.learner import REBUILD_MAX_OBJECTS
+
+    cfg = learner.config
+    update = getattr(cfg, "update", "auto")
+    rebuilds = update == "rebuild" or (
+        update == "auto" and len(learner.scene.objects) <= REBUILD_MAX_OBJECTS
+    )
+    return (
+        getattr(cfg, "reliability", "trust") in ("trust", "fixed")
+        and getattr(cfg, "weights", None) != "auto"
+        and getattr(cfg, "calibration", "none") == "none"
+        and rebuilds
+    )
+
+
+class _one_update:
+    """Within the block the learner's UPDATE-MODEL only notes that it is due; it runs once
+    at the end (for :func:`replay_is_path_free` learners, the same result as each time)."""
+
+    def __init__(self, learner: Any):
+        self.learner = learner
+        self.due = False
+
+    def __enter__(self) -> None:
+        def later() -> list[Any]:
+            self.due = True
+            return []
+
+        self.learner.update_model = later
+
+    def __exit__(self, exc_type: object, exc: object, tb: object) -> None:
+        del self.learner.update_model
+        if exc_type is None and self.due:
+            self.learner.update_model()
 
 
 def ownership_json(learner: Any) -> dict[str, Any]:

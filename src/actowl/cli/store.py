@@ -99,8 +99,10 @@ def open_store(
 
 
 def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
-    """:func:`current_beliefs` of an existing store, which is closed again."""
-    store = open_store(db, None, create=False)
+    """:func:`current_beliefs` of an existing store, opened read-only and closed again."""
+    if not Path(db).exists():
+        raise _usage(f"{db}: no such store")
+    store = Store.open(db, readonly=True)
     try:
         return current_beliefs(store)
     finally:
@@ -108,23 +110,13 @@ def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
 
 
 def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
-    """The current scene and ownership beliefs (from the cache when neither the log nor the
-    set of answers in effect has changed)."""
-    from datetime import UTC, datetime
+    """The current scene and ownership beliefs (the live learner: the snapshot and the
+    events after it)."""
+    from actowl.app.store import ownership_json
 
-    from actowl.app.store import IN_EFFECT, ownership_json
-
-    events = store.events()
-    seq = events[-1].seq if events else 0
-    scene = store.scene(events)
-    now = datetime.now(UTC)
-    in_effect = [s.seq for s in store.answer_states(events, now) if s.status == IN_EFFECT]
-    cached = store.cached_ownership(seq)
-    if cached is not None and cached.get("in_effect") == in_effect:
-        return scene, {o["id"]: o["probabilities"] for o in cached["objects"]}
-    data = ownership_json(store.learner(events, now))
-    store.cache_ownership(seq, {**data, "in_effect": in_effect})
-    return scene, {o["id"]: o["probabilities"] for o in data["objects"]}
+    live = store.live()
+    data = ownership_json(live.learner)
+    return live.scene, {o["id"]: o["probabilities"] for o in data["objects"]}
 
 
 def ownership_table(scene: Scene, beliefs: dict[str, Any], title: str) -> Table:
