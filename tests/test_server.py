@@ -92,7 +92,7 @@ def test_errors_are_json_with_the_right_status(server):
     r = client.post("/api/resolve", json={"text": "my cup", "speaker": "bob"})
     assert r.status_code == 422
     assert client.get("/nothing-here").status_code == 404
-    assert client.get("/api/log").json() == {"events": []}
+    assert client.get("/api/log").json() == {"events": [], "problems": []}
 
 
 def test_resolve_endpoint_and_clarification(server):

@@ -416,7 +416,7 @@ def test_api_edits(tmp_path):
     db = tmp_path / "h.sqlite"
     with Store.create(db, load_scene(SCENE), StoreConfig(particles=20, priors=PRIORS)) as st:
         tell(st, "cup-1", "hanako")
-    client = TestClient(create_app(db))
+    client = TestClient(create_app(db, allowed_hosts=["testserver"]))
     r = client.patch("/api/objects/cup-1", json={"x": 6.0, "y": 0.0, "area": "kitchen",
                                                   "seen_at": "2025-03-04T09:00:00Z"})  # fmt: skip
     assert r.status_code == 200, r.text

@@ -38,15 +38,15 @@ import html
 import socket
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from datetime import datetime
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 from urllib.parse import quote
 
-from fastapi import FastAPI, Request
+from fastapi import FastAPI, Header, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
 from pydantic import BaseModel, ConfigDict, Field
@@ -55,8 +55,16 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from actowl.app.mapplot import owner_colors
 from actowl.app.resolve import DEFAULT_THRESHOLD, clarify, resolve_instruction
 from actowl.app.session import DEFAULT_CONFIDENCE, Session
-from actowl.app.store import Store, StoreBusy, StoreError, ownership_json
-from actowl.scenes.scene import SceneError
+from actowl.app.store import (
+    MAX_TEXT,
+    IdempotencyConflict,
+    Store,
+    StoreBusy,
+    StoreError,
+    StoreUnavailable,
+    ownership_json,
+)
+from actowl.scenes.scene import MAX_COORDINATE, SceneError
 
 SEEN_AT = "When it happened (ISO 8601; default: now). The age limit counts from it."
 
@@ -70,17 +78,40 @@ class ApiError(Exception):
         self.message = message
 
 
+#: Longest id, name or class the API takes, and longest text.
+MAX_NAME = 200
+NOT_BLANK = r"\S"
+Coordinate = Annotated[
+    float,
+    Field(
+        strict=True,
+        allow_inf_nan=False,
+        ge=-MAX_COORDINATE,
+        le=MAX_COORDINATE,
+        description="Metres; a number on the map (see the scene's areas and furniture).",
+    ),
+]
+Name = Annotated[str, Field(min_length=1, max_length=MAX_NAME, pattern=NOT_BLANK)]
+Words = Annotated[str, Field(min_length=1, max_length=MAX_TEXT, pattern=NOT_BLANK)]
+
+
+class ErrorOut(BaseModel):
+    """Every error reply."""
+
+    error: str = Field(..., description="What is wrong, in one line.")
+
+
 class AnswerIn(BaseModel):
     """An answer: free text with the responder, or a structured owner name / ``shared``."""
 
-    object: str = Field(..., description="The object the answer is about.")
-    text: str | None = Field(None, description='The answer in words, e.g. "it\'s mine".')
-    responder: str | None = Field(None, description="Who answered (an owner).")
-    answer: str | None = Field(None, description="Structured: an owner's name or 'shared'.")
+    object: Name = Field(..., description="The object the answer is about.")
+    text: Words | None = Field(None, description='The answer in words, e.g. "it\'s mine".')
+    responder: Name | None = Field(None, description="Who answered (an owner).")
+    answer: Name | None = Field(None, description="Structured: an owner's name or 'shared'.")
 
 
 class ObjectIn(BaseModel):
-    object: str
+    object: Name
 
 
 class ObjectNew(BaseModel):
@@ -88,46 +119,84 @@ class ObjectNew(BaseModel):
 
     model_config = ConfigDict(populate_by_name=True)
 
-    id: str
-    class_: str = Field(..., alias="class", description="Its class, e.g. Cup.")
-    x: float
-    y: float
-    color: str | None = None
-    size: str | None = None
-    shape: str | None = None
-    area: str | None = None
+    id: Name
+    class_: Name = Field(..., alias="class", description="Its class, e.g. Cup.")
+    x: Coordinate
+    y: Coordinate
+    color: Name | None = None
+    size: Name | None = None
+    shape: Name | None = None
+    area: Name | None = None
     seen_at: datetime | None = Field(None, description=SEEN_AT)
 
 
 class ObjectMove(BaseModel):
     """Where an object is now."""
 
-    x: float
-    y: float
-    area: str | None = Field(None, description="Its area now (None: found from the boxes).")
+    x: Coordinate
+    y: Coordinate
+    area: Name | None = Field(None, description="Its area now (None: found from the boxes).")
     seen_at: datetime | None = Field(None, description=SEEN_AT)
 
 
 class OwnerChange(BaseModel):
     """\"This is now Jiro's\"."""
 
-    owner: str = Field(..., description="An owner's name, 'shared' or a group label.")
-    responder: str | None = Field(None, description="Who says so (an owner).")
-    text: str = Field("", description="What was said, for the log.")
+    owner: Name = Field(..., description="An owner's name, 'shared' or a group label.")
+    responder: Name | None = Field(None, description="Who says so (an owner).")
+    text: str = Field("", max_length=MAX_TEXT, description="What was said, for the log.")
     seen_at: datetime | None = Field(None, description=SEEN_AT)
 
 
 class ResolveIn(BaseModel):
     """An instruction, and answers to earlier clarification questions (in order)."""
 
-    text: str = Field(..., description='The instruction, e.g. "bring me my cup".')
-    speaker: str | None = Field(None, description="Who gives it (an owner).")
-    answers: list[str] = Field(default_factory=list, description="Clarification answers.")
-    confidence: float = Field(DEFAULT_THRESHOLD, gt=0.0, le=1.0)
+    text: Words = Field(..., description='The instruction, e.g. "bring me my cup".')
+    speaker: Name | None = Field(None, description="Who gives it (an owner).")
+    answers: list[Words] = Field(
+        default_factory=list, max_length=20, description="Clarification answers."
+    )
+    confidence: float = Field(DEFAULT_THRESHOLD, gt=0.0, le=1.0, strict=True)
 
 
 def _static(name: str) -> str:
     return resources.files("actowl.app").joinpath("static", name).read_text("utf-8")
+
+
+#: Host names every server answers to (loopback); ``allowed_hosts`` adds more.
+LOOPBACK_HOSTS = ("localhost", "127.0.0.1", "::1")
+
+
+def host_name(header: str) -> str:
+    """The host part of a ``Host`` header, lower case, without the port or IPv6 brackets."""
+    h = header.strip().lower()
+    if h.startswith("["):
+        return h[1 : h.index("]")] if "]" in h else h
+    if h.count(":") == 1:
+        return h.rsplit(":", 1)[0]
+    return h
+
+
+def check_token(token: str | None) -> str | None:
+    """The token, or None; a blank one, or one with spaces around it, is refused."""
+    if token is None:
+        return None
+    if not token.strip() or token != token.strip() or any(c.isspace() for c in token):
+        raise ValueError("the token must not be blank or contain spaces")
+    return token
+
+
+def _errors(*codes: int) -> dict[int | str, dict[str, Any]]:
+    text = {
+        400: "No Host header",
+        401: "Missing or wrong token",
+        404: "Unknown object",
+        409: "A conflict: the id is in use, nothing to undo, or an Idempotency-Key reused",
+        421: "The Host header is not one this server answers to",
+        422: "A bad body or value",
+        503: "The store is busy, read-only or damaged",
+    }
+    return {c: {"model": ErrorOut, "description": text[c]} for c in (400, 401, 421, 503, *codes)}
 
 
 def create_app(
@@ -136,26 +205,36 @@ def create_app(
     token: str | None = None,
     backend: Any = None,
     confidence: float = DEFAULT_CONFIDENCE,
+    allowed_hosts: Sequence[str] = (),
 ) -> FastAPI:
     """The FastAPI application serving the store at ``db``.
 
     Parameters
     ----------
     db : path of an existing store
+        Opened read-only when the file cannot be written (writes then answer 503).
     token : str, optional
-        When given, every request must carry it.
+        When given, every request must carry it (a blank token is refused).
     backend : language backend, optional
         Default: ``rules``.
     confidence : float
         The session's stopping threshold.
+    allowed_hosts : host names
+        Answered to besides the loopback names (:data:`LOOPBACK_HOSTS`); any other ``Host``
+        header gets 421 (a defence against DNS rebinding).
     """
+    token = check_token(token)
+    hosts = {h.strip().lower().strip("[]") for h in (*LOOPBACK_HOSTS, *allowed_hosts) if h.strip()}
     if backend is None:
         from actowl.language.registry import get_backend
 
         backend = get_backend("rules")
-    store = Store.open(db)
+    path = Path(db)
+    try:
+        store = Store.open(path)
+    except StoreUnavailable:
+        store = Store.open(path, readonly=True)
     session = Session(store, backend, confidence)
-    lock = threading.Lock()
     app = FastAPI(
         title="actowl",
         version="1",
@@ -166,7 +245,7 @@ def create_app(
     app.state.store = store
     app.state.session = session
 
-    # -- errors and the token ----------------------------------------------------------
+    # -- errors, the Host header and the token -----------------------------------------
     @app.exception_handler(ApiError)
     def _api_error(request: Request, exc: ApiError) -> JSONResponse:
         return JSONResponse({"error": exc.message}, status_code=exc.status)
@@ -184,32 +263,56 @@ def create_app(
         return JSONResponse({"error": str(exc.detail)}, status_code=exc.status_code)
 
     @app.middleware("http")
-    async def _auth(request: Request, call_next: Any) -> Response:
+    async def _guard(request: Request, call_next: Any) -> Response:
+        header = request.headers.get("host")
+        if not header:
+            return JSONResponse({"error": "a Host header is required"}, status_code=400)
+        if host_name(header) not in hosts:
+            return JSONResponse(
+                {"error": f"this server does not answer to host {host_name(header)!r} "
+                          "(actowl serve --allowed-host adds one)"},
+                status_code=421,
+            )  # fmt: skip
         if token:
             given = request.query_params.get("token", "")
-            header = request.headers.get("authorization", "")
-            if header.lower().startswith("bearer "):
-                given = header[7:].strip()
+            auth = request.headers.get("authorization", "")
+            if auth.lower().startswith("bearer "):
+                given = auth[7:].strip()
             if not hmac.compare_digest(given.encode(), token.encode()):
                 return JSONResponse(
                     {"error": "missing or wrong token (Authorization: Bearer T, or ?token=T)"},
                     status_code=401,
                     headers={"WWW-Authenticate": "Bearer"},
                 )
-        return await call_next(request)
+        try:
+            return await call_next(request)
+        except Exception as exc:  # a bug must still answer JSON, and say what failed
+            return JSONResponse(
+                {"error": f"internal error: {type(exc).__name__}: {exc}".splitlines()[0]},
+                status_code=500,
+            )
 
-    def locked(func: Any) -> Any:
+    def guarded(func: Callable[[], Any], *, edit: bool = False) -> Any:
+        """Run ``func`` with the store's errors as replies (reads: no lock, no wait)."""
+        try:
+            return func()
+        except StoreBusy as exc:
+            raise ApiError(503, str(exc)) from None
+        except StoreUnavailable as exc:
+            raise ApiError(503, str(exc)) from None
+        except IdempotencyConflict as exc:
+            raise ApiError(409, str(exc)) from None
+        except SceneError as exc:
+            raise ApiError(422, "; ".join(exc.problems)) from None
+        except StoreError as exc:
+            raise ApiError(422 if edit else 503, str(exc)) from None
+
+    def read(func: Callable[[], Any]) -> Any:
         def run() -> Any:
-            with lock:
-                try:
-                    session.sync()
-                    return func()
-                except StoreBusy as exc:
-                    raise ApiError(503, str(exc)) from None
-                except StoreError as exc:
-                    raise ApiError(500, str(exc)) from None
+            session.sync()
+            return func()
 
-        return run()
+        return guarded(run)
 
     def check_object(object_id: str) -> None:
         if object_id not in session.scene.object_ids:
@@ -221,8 +324,9 @@ def create_app(
             raise ApiError(422, f"{field}: {who!r} is not an owner ({owners})")
 
     def ownership_data() -> dict[str, Any]:
-        data = ownership_json(session.learner)
-        data["scene"] = session.scene.name
+        live = session.live
+        data = ownership_json(live.learner)
+        data["scene"] = live.scene.name
         return data
 
     def question_data() -> dict[str, Any]:
@@ -279,22 +383,44 @@ def create_app(
         return HTMLResponse(body)
 
     # -- the API -----------------------------------------------------------------------
-    @app.get("/api/scene", summary="The current scene and the owners' colours")
+    @app.get("/api/scene", summary="The current scene and the owners' colours", responses=_errors())
     def get_scene() -> dict[str, Any]:
         """The scene (in the scene-file form, with logged edits applied) and map colours."""
-        return locked(lambda: {**session.scene.to_dict(), "colors": owner_colors(session.scene)})
 
-    @app.get("/api/question", summary="The next question")
+        def run() -> dict[str, Any]:
+            scene = session.scene
+            return {**scene.to_dict(), "colors": owner_colors(scene)}
+
+        return read(run)
+
+    @app.get("/api/question", summary="The next question", responses=_errors())
     def get_question() -> dict[str, Any]:
-        """The best next question in natural language, or ``done: true`` and why."""
-        return locked(question_data)
+        """The best next question in natural language, or ``done: true`` and why.
 
-    @app.post("/api/answer", summary="Post an answer")
-    def post_answer(body: AnswerIn) -> dict[str, Any]:
+        Phrasing it may wait for the language backend (within its deadline); every other
+        endpoint answers meanwhile."""
+        return read(question_data)
+
+    @app.post("/api/answer", summary="Post an answer", responses=_errors(404, 409, 422))
+    def post_answer(
+        body: AnswerIn,
+        idempotency_key: Annotated[
+            str | None,
+            Header(
+                alias="Idempotency-Key",
+                min_length=1,
+                max_length=MAX_NAME,
+                pattern=r"^[\x21-\x7e]+$",
+                description="Give the same key when retrying: the answer is stored once.",
+            ),
+        ] = None,
+    ) -> dict[str, Any]:
         """Free text (``text`` + ``responder``) or structured (``answer``: owner or shared).
 
         The reply says what the answer was understood as (``effect``: tell, skip for "I don't
-        know", none when not understood) and the updated ownership.
+        know", none when not understood) and the updated ownership. With an
+        ``Idempotency-Key`` header a retried request is stored once (``replayed: true`` on
+        the retries); the same key with another body is refused with 409.
         """
 
         def run() -> dict[str, Any]:
@@ -302,13 +428,19 @@ def create_app(
             check_person(body.responder, "responder")
             if body.answer is not None:
                 try:
-                    outcome = session.answer_structured(body.object, body.answer, body.responder)
-                except SceneError:
+                    outcome = session.answer_structured(
+                        body.object, body.answer, body.responder, idempotency_key=idempotency_key
+                    )
+                except SceneError as exc:
+                    if "answer:" not in exc.problems[0]:
+                        raise
                     raise ApiError(
                         422, f"answer: {body.answer!r} is not an owner of this scene (nor 'shared')"
                     ) from None
             elif body.text is not None and body.text.strip():
-                outcome = session.answer(body.object, body.text, body.responder)
+                outcome = session.answer(
+                    body.object, body.text, body.responder, idempotency_key=idempotency_key
+                )
             else:
                 raise ApiError(422, "give 'text' (with 'responder') or 'answer'")
             return {
@@ -318,13 +450,14 @@ def create_app(
                 "confidence": round(outcome.confidence, 6),
                 "reason": outcome.reason,
                 "seq": outcome.event.seq,
+                "replayed": outcome.replayed,
                 "ownership": ownership_data()["objects"],
                 "question": question_data(),
             }
 
-        return locked(run)
+        return guarded(run)
 
-    @app.post("/api/skip", summary="Skip an object")
+    @app.post("/api/skip", summary="Skip an object", responses=_errors(404, 422))
     def post_skip(body: ObjectIn) -> dict[str, Any]:
         """Mark the object as asked without an answer; it is not asked again."""
 
@@ -333,9 +466,9 @@ def create_app(
             event = session.skip(body.object)
             return {"seq": event.seq, "question": question_data()}
 
-        return locked(run)
+        return guarded(run)
 
-    @app.post("/api/undo", summary="Undo the last answer")
+    @app.post("/api/undo", summary="Undo the last answer", responses=_errors(409))
     def post_undo() -> dict[str, Any]:
         """Undo the last answer or skip (logged as an undo event)."""
 
@@ -346,22 +479,23 @@ def create_app(
             return {"seq": event.seq, "undid": event.data["undoes"], "object": event.object_id,
                     "question": question_data()}  # fmt: skip
 
-        return locked(run)
+        return guarded(run)
 
-    @app.get("/api/ownership", summary="The ownership table")
+    @app.get("/api/ownership", summary="The ownership table", responses=_errors())
     def get_ownership() -> dict[str, Any]:
         """Every object's owner probabilities (as ``actowl ownership --json``)."""
-        return locked(ownership_data)
+        return read(ownership_data)
 
-    @app.post("/api/resolve", summary="Resolve an instruction")
+    @app.post("/api/resolve", summary="Resolve an instruction", responses=_errors(422))
     def post_resolve(body: ResolveIn) -> dict[str, Any]:
         """The object an instruction means, its probability, the alternatives, or the
         clarification question to ask instead."""
 
         def run() -> dict[str, Any]:
             check_person(body.speaker, "speaker")
-            scene = session.scene
-            beliefs = session.ownership()
+            live = session.live
+            scene = live.scene
+            beliefs = live.learner.ownership()
             result = resolve_instruction(
                 scene, beliefs, body.speaker, body.text, threshold=body.confidence
             )
@@ -373,14 +507,19 @@ def create_app(
                 )
             return {**result.to_json(), "options": list(result.options)}
 
-        return locked(run)
+        return read(run)
 
-    @app.get("/api/log", summary="The answer log")
+    @app.get("/api/log", summary="The answer log", responses=_errors())
     def get_log() -> dict[str, Any]:
-        """Every event of the log, oldest first."""
-        return locked(lambda: {"events": [e.to_json() for e in session.events]})
+        """Every event of the log, oldest first (and the events left out of the replay)."""
 
-    @app.get("/api/answers", summary="Which answers are in effect")
+        def run() -> dict[str, Any]:
+            live = session.live
+            return {"events": [e.to_json() for e in live.events], "problems": list(live.problems)}
+
+        return read(run)
+
+    @app.get("/api/answers", summary="Which answers are in effect", responses=_errors())
     def get_answers() -> dict[str, Any]:
         """Every answer, skip and owner change with its status: in-effect, undone,
         superseded, moved, aged or removed (and why, for moved and aged)."""
@@ -393,7 +532,7 @@ def create_app(
             ]  # fmt: skip
             return {"answers": rows, "stale": sorted(session.stale())}
 
-        return locked(run)
+        return read(run)
 
     # -- scene edits -------------------------------------------------------------------
     def edit_reply(event: Any) -> dict[str, Any]:
@@ -407,19 +546,9 @@ def create_app(
         }
 
     def edit(func: Callable[[], Any]) -> dict[str, Any]:
-        def run() -> dict[str, Any]:
-            try:
-                return edit_reply(func())
-            except SceneError as exc:
-                raise ApiError(422, "; ".join(exc.problems)) from None
-            except StoreBusy:
-                raise
-            except StoreError as exc:
-                raise ApiError(422, str(exc)) from None
+        return guarded(lambda: edit_reply(func()), edit=True)
 
-        return locked(run)
-
-    @app.post("/api/objects", summary="Add an object", status_code=201)
+    @app.post("/api/objects", summary="Add an object", status_code=201, responses=_errors(409, 422))
     def post_object(body: ObjectNew) -> dict[str, Any]:
         """A new object appeared (scene-file form); it becomes a candidate for questions."""
         obj = body.model_dump(by_alias=True, exclude_none=True, exclude={"seen_at"})
@@ -431,10 +560,11 @@ def create_app(
 
         return edit(run)
 
-    @app.patch("/api/objects/{object_id}", summary="Move an object")
+    @app.patch("/api/objects/{object_id}", summary="Move an object", responses=_errors(404, 422))
     def patch_object(object_id: str, body: ObjectMove) -> dict[str, Any]:
         """It moved. A move to another area, or further than the store's move distance,
-        makes its answers stale and it is asked about again."""
+        makes its answers stale and it is asked about again. The position must be on the
+        map (inside the scene's areas and furniture, with a margin)."""
 
         def run() -> Any:
             check_object(object_id)
@@ -442,7 +572,7 @@ def create_app(
 
         return edit(run)
 
-    @app.delete("/api/objects/{object_id}", summary="Remove an object")
+    @app.delete("/api/objects/{object_id}", summary="Remove an object", responses=_errors(404, 422))
     def delete_object(object_id: str, seen_at: datetime | None = None) -> dict[str, Any]:
         """It is gone: out of the questions, the ownership table and resolve."""
 
@@ -452,7 +582,11 @@ def create_app(
 
         return edit(run)
 
-    @app.post("/api/objects/{object_id}/owner", summary="Change an object's owner")
+    @app.post(
+        "/api/objects/{object_id}/owner",
+        summary="Change an object's owner",
+        responses=_errors(404, 422),
+    )
     def post_owner(object_id: str, body: OwnerChange) -> dict[str, Any]:
         """\"This is now Jiro's\": a new answer that supersedes every earlier one."""
 

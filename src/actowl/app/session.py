@@ -1,9 +1,13 @@
 """The question-and-answer loop over a store, independent of any terminal or HTTP I/O.
 
-``actowl ask`` and the HTTP API both drive a :class:`Session`: it rebuilds the learner from the
-store's log (and again whenever another process has appended to it), phrases the next question
-with the language backend, understands free-text answers, logs each answer in its own
-transaction and says when to stop.
+``actowl ask`` and the HTTP API both drive a :class:`Session`: it serves the store's live learner
+(:class:`~actowl.app.store.LiveState`, brought up to date when another process has appended to
+the log), phrases the next question with the language backend, understands free-text answers,
+logs each answer in its own transaction and says when to stop.
+
+Threads: one write at a time (a lock held only while the event is checked, applied to a copy
+and committed; never during a language-backend call). Reads never wait: they serve the last
+applied state, which a write replaces whole once it has committed.
 
 Stopping rule: the session is finished when no candidate is left, or when every object that is
 not pre-classified as shared has a most probable label (an owner or ``shared``) with probability
@@ -17,12 +21,23 @@ Taro said it was Taro's. Whose is it now?"
 
 from __future__ import annotations
 
+import json
+import threading
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from datetime import UTC, datetime
 from typing import Any
 
-from actowl.app.store import AGED, IN_EFFECT, MOVED, AnswerState, Event, Store
+from actowl.app.store import (
+    AGED,
+    IN_EFFECT,
+    MOVED,
+    AnswerState,
+    Event,
+    IdempotencyConflict,
+    LiveState,
+    Store,
+)
 from actowl.language.base import UNKNOWN, SceneContext
 from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
@@ -67,6 +82,8 @@ class Outcome:
     confidence : float
     reason : str
     event : Event
+    replayed : bool
+        The answer was stored before under the same idempotency key (nothing was added).
     """
 
     effect: str
@@ -74,6 +91,7 @@ class Outcome:
     confidence: float
     reason: str
     event: Event
+    replayed: bool = False
 
 
 @dataclass(frozen=True)
@@ -112,72 +130,80 @@ class Session:
         self.backend = backend
         self.confidence = float(confidence)
         self.clock = clock or (lambda: datetime.now(UTC))
-        self._seq = -1
-        self._events: list[Event] = []
-        self._states: list[AnswerState] = []
-        self._learner: Any = None
-        self._pending: Pending | None = None
-        self.sync()
+        self._write = threading.Lock()
+        self._live: LiveState = store.live(self.clock())
+        self._pending: tuple[LiveState, Pending] | None = None
 
     # -- state -------------------------------------------------------------------------
     def sync(self) -> bool:
-        """Rebuild the learner if the log has grown, or answers have aged, since; True when
-        it was rebuilt."""
-        last = self.store.last_seq()
-        now = self.clock()
-        if last == self._seq:
-            if self.store.config.max_age_days is None:
-                return False
-            states = self.store.answer_states(self._events, now)
-            if states == self._states:
-                return False
-        self._events = self.store.events()
-        self._states = self.store.answer_states(self._events, now)
-        self._learner = self.store.learner(self._events, now)
-        self._seq = last
-        self._pending = None
-        return True
+        """Catch up with the store (another process appended, or answers aged); True when
+        the state changed. Never waits: while a write is under way the last applied state
+        stays (the write brings it up to date)."""
+        if not self._write.acquire(blocking=False):
+            return False
+        try:
+            before = self._live
+            self._live = self.store.live(self.clock())
+            return self._live is not before
+        finally:
+            self._write.release()
+
+    @property
+    def live(self) -> LiveState:
+        """The state every read serves (replaced whole by each write)."""
+        return self._live
+
+    @property
+    def _learner(self) -> Any:
+        return self._live.learner
 
     @property
     def answer_states(self) -> list[AnswerState]:
         """Every answer of the log and whether it is still in effect (see :mod:`actowl.app.store`)."""
-        return list(self._states)
+        return list(self._live.states)
 
     def stale(self) -> dict[str, AnswerState]:
         """Objects with no answer in effect whose latest answer went stale (moved or aged)."""
-        ids = set(self.scene.object_ids)
+        live = self._live
+        ids = set(live.scene.object_ids)
         latest: dict[str, AnswerState] = {}
-        live: set[str] = set()
-        for st in self._states:
+        current: set[str] = set()
+        for st in live.states:
             if st.object_id not in ids:
                 continue
             if st.status == IN_EFFECT:
-                live.add(st.object_id)
+                current.add(st.object_id)
             elif st.status in (MOVED, AGED):
                 latest[st.object_id] = st
-        return {o: st for o, st in latest.items() if o not in live}
+        return {o: st for o, st in latest.items() if o not in current}
 
     @property
     def learner(self) -> Any:
-        return self._learner
+        return self._live.learner
 
     @property
     def scene(self) -> Scene:
-        return self._learner.scene
+        return self._live.scene
 
     @property
     def events(self) -> list[Event]:
-        return list(self._events)
+        return list(self._live.events)
+
+    @property
+    def problems(self) -> list[str]:
+        """Events of the log left out of the replay, and why (see :func:`~actowl.app.store.valid_log`)."""
+        return list(self._live.problems)
 
     def known_owners(self) -> dict[str, str]:
         """Answers so far and the pre-classified shared objects (for question wording)."""
-        known = dict.fromkeys(self._learner.pseudo_shared, SHARED)
-        known.update(self._learner.answers)
+        learner = self._live.learner
+        known = dict.fromkeys(learner.pseudo_shared, SHARED)
+        known.update(learner.answers)
         return known
 
     def ownership(self) -> dict[str, Any]:
         """Object id → :class:`~actowl.engine.learner.Belief`."""
-        return self._learner.ownership()
+        return self._live.learner.ownership()
 
     def status(self) -> Status:
         """Finished or not (see the module docstring for the rule)."""
@@ -198,28 +224,58 @@ class Session:
 
     # -- asking ------------------------------------------------------------------------
     def question(self) -> Pending | None:
-        """The next question, or None when :meth:`status` says the session is finished."""
+        """The next question, or None when :meth:`status` says the session is finished.
+
+        Phrased by the language backend outside any lock; kept until the state changes.
+        """
         self.sync()
-        if self._pending is not None:
-            return self._pending
+        live = self._live
+        pending = self._pending
+        if pending is not None and pending[0] is live:
+            return pending[1]
         if self.status().done:
             return None
-        q = self._learner.ask()
+        q = live.learner.ask()
         if q is None:
             return None
         stale = self.stale().get(q.object_id)
         if stale is not None:
-            text = reask_text(self.scene, q.object_id, stale)
+            text = reask_text(live.scene, q.object_id, stale)
         else:
-            context = SceneContext(self.scene, self.known_owners())
+            context = SceneContext(live.scene, self.known_owners())
             text = self.backend.question(q.object_id, context)
-        self._pending = Pending(q.object_id, text, q.utility, q.tied)
-        return self._pending
+        made = Pending(q.object_id, text, q.utility, q.tied)
+        self._pending = (live, made)
+        return made
 
     def _question_text(self, object_id: str) -> str:
-        if self._pending is not None and self._pending.object_id == object_id:
-            return self._pending.text
+        pending = self._pending
+        if pending is not None and pending[1].object_id == object_id:
+            return pending[1].text
         return ""
+
+    def _commit(self, write: Callable[[], Event]) -> tuple[Event, bool]:
+        """Run one store write under the write lock; (event, whether it was a replay)."""
+        with self._write:
+            before = self.store.live(self.clock())
+            event = write()
+            self._live = self.store.live(self.clock())
+        return event, event.seq <= before.seq
+
+    def _replayed(self, key: str | None, request: str) -> Outcome | None:
+        """The outcome stored under ``key`` for this request (None: a new key)."""
+        if key is None:
+            return None
+        with self._write:
+            found = self.store.replay_of(key)
+            if found is None:
+                return None
+            if found["request"] != request:
+                raise IdempotencyConflict(
+                    f"Idempotency-Key {key!r} was used for another request (event {found['seq']})"
+                )
+            (event,) = [e for e in self.store.events(found["seq"] - 1) if e.seq == found["seq"]]
+        return _outcome(event, replayed=True)
 
     def answer(
         self,
@@ -227,18 +283,29 @@ class Session:
         text: str,
         responder: str | None,
         seen_at: str | datetime | None = None,
+        *,
+        idempotency_key: str | None = None,
     ) -> Outcome:
         """Understand a free-text answer about ``object_id``, log it and update the learner.
+
+        With ``idempotency_key``, an answer already stored under that key is not stored
+        again (and not interpreted again): its outcome comes back with ``replayed``.
 
         Raises
         ------
         SceneError
             For an unknown object or a responder who is not an owner of the scene.
+        IdempotencyConflict
+            For a key already used for another request.
         """
         self.sync()
         scene = self.scene
         scene.index_of(object_id)
         who = self._responder(responder)
+        request = json.dumps(["text", object_id, text, who])
+        replay = self._replayed(idempotency_key, request)
+        if replay is not None:
+            return replay
         question = self._question_text(object_id)
         groups = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
         result = self.backend.understand(
@@ -248,19 +315,21 @@ class Session:
             effect = "skip" if result.reason in DONT_KNOW_REASONS else "none"
         else:
             effect = "tell"
-        event = self.store.record_answer(
-            object_id,
-            text=text,
-            responder=who,
-            owner=result.owner,
-            confidence=result.confidence,
-            effect=effect,
-            question=question,
-            reason=result.reason,
-            seen_at=seen_at,
+        event, replayed = self._commit(
+            lambda: self.store.record_answer(
+                object_id,
+                text=text,
+                responder=who,
+                owner=result.owner,
+                confidence=result.confidence,
+                effect=effect,
+                question=question,
+                reason=result.reason,
+                seen_at=seen_at,
+                idempotency=_key(idempotency_key, request),
+            )
         )
-        self.sync()
-        return Outcome(effect, result.owner, float(result.confidence), result.reason, event)
+        return _outcome(event, replayed)
 
     def answer_structured(
         self,
@@ -268,38 +337,45 @@ class Session:
         owner: str,
         responder: str | None = None,
         seen_at: str | datetime | None = None,
+        *,
+        idempotency_key: str | None = None,
     ) -> Outcome:
         """Log a structured answer (an owner's name or ``shared``)."""
         self.sync()
         self.scene.index_of(object_id)
         who = self._responder(responder) if responder is not None else None
         word = normalise_owner(self.scene, owner)
-        event = self.store.record_answer(
-            object_id,
-            text=owner,
-            responder=who,
-            owner=word,
-            confidence=1.0,
-            effect="tell",
-            question=self._question_text(object_id),
-            reason="structured",
-            seen_at=seen_at,
+        request = json.dumps(["answer", object_id, word, who])
+        replay = self._replayed(idempotency_key, request)
+        if replay is not None:
+            return replay
+        event, replayed = self._commit(
+            lambda: self.store.record_answer(
+                object_id,
+                text=owner,
+                responder=who,
+                owner=word,
+                confidence=1.0,
+                effect="tell",
+                question=self._question_text(object_id),
+                reason="structured",
+                seen_at=seen_at,
+                idempotency=_key(idempotency_key, request),
+            )
         )
-        self.sync()
-        return Outcome("tell", word, 1.0, "structured", event)
+        return _outcome(event, replayed)
 
     def skip(self, object_id: str) -> Event:
         """Skip the object without an answer (logged; it is not asked again)."""
-        self.sync()
-        event = self.store.record_skip(object_id, self._question_text(object_id))
-        self.sync()
-        return event
+        self.scene.index_of(object_id)
+        question = self._question_text(object_id)
+        return self._commit(lambda: self.store.record_skip(object_id, question))[0]
 
     def undo(self) -> Event | None:
         """Undo the last answer or skip (logged as an ``undo`` event); None if nothing to undo."""
-        self.sync()
-        event = self.store.record_undo()
-        self.sync()
+        with self._write:
+            event = self.store.record_undo()
+            self._live = self.store.live(self.clock())
         return event
 
     # -- scene edits -----------------------------------------------------------------------
@@ -307,16 +383,14 @@ class Session:
         """Log a new object (scene-file form); it becomes a candidate.
 
         A class the stored priors do not know is classified by the language backend now
-        (Prompt 1) and its P(owned) is logged with the event.
+        (Prompt 1, outside the write lock) and its P(owned) is logged with the event.
         """
         self.sync()
-        cls = str(obj.get("class", ""))
+        cls = obj.get("class")
         p_owned = None
-        if cls and cls not in self.store.config.priors:
+        if isinstance(cls, str) and cls.strip() and cls not in self.store.config.priors:
             p_owned = float(self.backend.classify([cls], self.scene.environment).get(cls, 1.0))
-        event = self.store.add_object(obj, p_owned=p_owned, seen_at=seen_at)
-        self.sync()
-        return event
+        return self._commit(lambda: self.store.add_object(obj, p_owned=p_owned, seen_at=seen_at))[0]
 
     def move_object(
         self,
@@ -327,17 +401,17 @@ class Session:
         seen_at: str | datetime | None = None,
     ) -> Event:
         """Log a move (its answers go stale when it changed area or moved far)."""
-        self.sync()
-        event = self.store.move_object(object_id, x, y, area, seen_at=seen_at)
-        self.sync()
-        return event
+        return self._commit(lambda: self.store.move_object(object_id, x, y, area, seen_at=seen_at))[
+            0
+        ]
 
     def remove_object(self, object_id: str, seen_at: str | datetime | None = None) -> Event:
         """Log that an object is gone (out of the questions, the table and resolve)."""
-        self.sync()
-        event = self.store.remove_object(object_id, seen_at=seen_at)
-        self.sync()
-        return event
+        return self._commit(lambda: self.store.remove_object(object_id, seen_at=seen_at))[0]
+
+    def record_use(self, object_id: str, user: str, seen_at: str | datetime | None = None) -> Event:
+        """Log that ``user`` was seen using the object."""
+        return self._commit(lambda: self.store.record_use(object_id, user, seen_at=seen_at))[0]
 
     def change_owner(
         self,
@@ -348,11 +422,10 @@ class Session:
         seen_at: str | datetime | None = None,
     ) -> Event:
         """Log "this is now Jiro's": it supersedes every earlier answer about the object."""
-        self.sync()
         who = self._responder(responder)
-        event = self.store.change_owner(object_id, owner, who, text=text, seen_at=seen_at)
-        self.sync()
-        return event
+        return self._commit(
+            lambda: self.store.change_owner(object_id, owner, who, text=text, seen_at=seen_at)
+        )[0]
 
     def _responder(self, responder: str | None) -> str | None:
         if responder is None:
@@ -361,6 +434,24 @@ class Session:
             if owner.lower() == responder.strip().lower():
                 return owner
         raise SceneError([f"responder: {responder!r} is not in owners"])
+
+
+def _key(key: str | None, request: str) -> Any:
+    if key is None:
+        return None
+    return (key, request, lambda e: {k: e.data.get(k) for k in ("effect", "owner", "confidence")})
+
+
+def _outcome(event: Event, replayed: bool = False) -> Outcome:
+    d = event.data
+    return Outcome(
+        str(d["effect"]),
+        str(d["owner"]),
+        float(d["confidence"]),
+        str(d.get("reason", "")),
+        event,
+        replayed,
+    )
 
 
 def belief_rows(scene: Scene, beliefs: Mapping[str, Any]) -> list[dict[str, Any]]:
