@@ -62,7 +62,7 @@ import pickle
 import platform
 import sqlite3
 import time
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime, timedelta
 from functools import cache
@@ -1182,7 +1182,7 @@ def undone_seqs(events: Iterable[Event]) -> set[int]:
     return {int(e.data["undoes"]) for e in events if e.kind == UNDO}
 
 
-def undoable(events: list[Event]) -> Event | None:
+def undoable(events: Sequence[Event]) -> Event | None:
     """The last answer, skip or owner change that changed the learner and is not undone yet."""
     undone = undone_seqs(events)
     for e in reversed(events):

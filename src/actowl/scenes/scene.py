@@ -511,8 +511,8 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
             if isinstance(item, Mapping):
                 area = item.get("area")
                 if isinstance(area, str) and area not in area_names:
-                    name = item.get("name") if isinstance(item.get("name"), str) else f"#{j}"
-                    problems.append(f"furniture[{name}].area: {area!r} is not a declared area")
+                    label = item.get("name") if isinstance(item.get("name"), str) else f"#{j}"
+                    problems.append(f"furniture[{label}].area: {area!r} is not a declared area")
     objects = data.get("objects")
     if isinstance(objects, list):
         if not objects:
@@ -528,8 +528,9 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                 if oid in ids:
                     problems.append(f"{label}.id: duplicate id {oid!r}")
                 ids.add(oid)
-            x, y = obj.get("x"), obj.get("y")
-            if bounds is not None and _is_number(x) and _is_number(y):
+            x_raw, y_raw = obj.get("x"), obj.get("y")
+            if bounds is not None and _is_number(x_raw) and _is_number(y_raw):
+                x, y = float(x_raw), float(y_raw)
                 xmin, ymin, xmax, ymax = bounds
                 if not (xmin <= x <= xmax and ymin <= y <= ymax):
                     problems.append(
