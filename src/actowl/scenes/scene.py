@@ -530,7 +530,7 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                 ids.add(oid)
             x_raw, y_raw = obj.get("x"), obj.get("y")
             if bounds is not None and _is_number(x_raw) and _is_number(y_raw):
-                x, y = float(x_raw), float(y_raw)
+                x, y = check_number(x_raw), check_number(y_raw)
                 xmin, ymin, xmax, ymax = bounds
                 if not (xmin <= x <= xmax and ymin <= y <= ymax):
                     problems.append(
