@@ -1924,3 +1924,99 @@ def ownership_json(learner: Any) -> dict[str, Any]:
             for oid, b in learner.ownership().items()
         ]
     }
+
+
+# ------------------------------------------------------------------------------------------
+# Health
+# ------------------------------------------------------------------------------------------
+def check_store(path: str | Path) -> dict[str, Any]:
+    """What a store file holds and whether it is healthy, read without writing to it.
+
+    Returns
+    -------
+    dict
+        ``healthy`` (bool), ``problems`` (one line each), ``notes``, ``schema_version``,
+        ``integrity`` (SQLite's ``integrity_check``), ``writable``, ``events`` (count per
+        kind and in all), ``objects``, ``owners``, ``answers_in_effect``, ``stale``,
+        ``left_out`` (events the replay leaves out, and why), ``snapshot`` (``current``,
+        ``behind`` (events after it are applied on opening), ``other code or settings``,
+        ``damaged``, ``none``) and ``scene``.
+
+    Raises
+    ------
+    StoreError
+        For a file that is missing or is not an actowl store at all (nothing is written).
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise StoreError(f"{p}: no such store")
+    version, _, _ = inspect_file(p)
+    report: dict[str, Any] = {
+        "path": str(p),
+        "bytes": p.stat().st_size,
+        "schema_version": version,
+        "writable": _writable(p),
+        "healthy": False,
+        "problems": [],
+        "notes": [],
+    }
+    db = _connect(p, readonly=True)
+    try:
+        rows = db.execute("PRAGMA integrity_check").fetchall()
+        integrity = "; ".join(str(r[0]) for r in rows[:5])
+    except sqlite3.Error as exc:
+        integrity = str(exc)
+    finally:
+        db.close()
+    report["integrity"] = integrity
+    if integrity != "ok":
+        report["problems"].append(f"SQLite integrity check: {integrity}")
+        return report
+    if version < SCHEMA_VERSION:
+        report["notes"].append(
+            f"schema version {version} (this actowl writes {SCHEMA_VERSION}); the next command "
+            "that writes upgrades it"
+        )
+    if version < READABLE_SCHEMA:
+        report["healthy"] = True
+        return report
+    try:
+        store = Store.open(p, readonly=True)
+    except StoreError as exc:
+        report["problems"].append(str(exc))
+        return report
+    try:
+        events = store.events()
+        kinds: dict[str, int] = {}
+        for e in events:
+            kinds[e.kind] = kinds.get(e.kind, 0) + 1
+        report["events"] = {"total": len(events), **dict(sorted(kinds.items()))}
+        snap = store.read_snapshot()
+        if snap is None:
+            report["snapshot"] = "none"
+        elif snap[1] != snapshot_key(store):
+            report["snapshot"] = "other code or settings (ignored; the learner is rebuilt)"
+        elif hashlib.sha256(snap[4]).hexdigest() != snap[3] or safe_unpickle(snap[4]) is None:
+            report["snapshot"] = "damaged (ignored; the learner is rebuilt)"
+            report["problems"].append("the learner snapshot is damaged; it is rebuilt")
+        elif snap[0] == (events[-1].seq if events else 0):
+            report["snapshot"] = "current"
+        else:
+            report["snapshot"] = f"behind (event {snap[0]} of {events[-1].seq if events else 0})"
+        try:
+            live = store.live()
+        except Exception as exc:  # a report, not a crash: name what failed
+            report["problems"].append(f"the learner cannot be rebuilt: {type(exc).__name__}: {exc}")
+            return report
+        states = live.states
+        report["scene"] = live.scene.name
+        report["objects"] = len(live.scene.objects)
+        report["owners"] = list(live.scene.owners)
+        report["answers_in_effect"] = sum(1 for s in states if s.status == IN_EFFECT)
+        report["stale"] = sum(1 for s in states if s.status in (MOVED, AGED))
+        report["left_out"] = list(live.problems)
+        report["problems"].extend(live.problems)
+    finally:
+        store.close()
+    report["healthy"] = not report["problems"]
+    return report

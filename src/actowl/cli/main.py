@@ -24,7 +24,7 @@ from actowl.cli.common import (
     resolve_scene,
     user_errors,
 )
-from actowl.cli.common import backend as _backend
+from actowl.cli.store import LLM_TIMEOUT_HELP, language_backend
 from actowl.scenes.scene import Scene, SceneError, load_scene
 
 
@@ -86,6 +86,7 @@ def simulate(
         0.0, min=0.0, max=1.0, help='Simulated user: "I don\'t know" rate.'
     ),
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object on stdout."),
 ) -> None:
     """Simulate question sessions with a user who answers from the ground truth."""
@@ -107,7 +108,7 @@ def simulate(
     choice(reliability, ("trust", "fixed", "learn"), "--reliability")
     choice(calibration, CALIBRATIONS, "--calibration")
     sc = resolve_scene(scene)
-    lang = _backend(backend)
+    lang = language_backend(backend, llm_timeout)
     config = LearnerConfig(
         particles=particles,
         pseudo_answers=pseudo_answers,
@@ -228,6 +229,7 @@ def ownership(
         help="Apply the shared/owned pre-classification (as the actowl method).",
     ),
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """What the model believes about every object's owner, given some answers."""
@@ -235,7 +237,7 @@ def ownership(
     from actowl.experiments.simulation import class_priors
 
     sc = resolve_scene(scene)
-    lang = _backend(backend)
+    lang = language_backend(backend, llm_timeout)
     items = load_answers(answers, sc, lang) if answers else []
     learner = Learner(sc, LearnerConfig(particles=particles), seed)
     if preclassify:
@@ -284,11 +286,12 @@ def interpret(
         False, "--batch", help='Read JSON lines {"text": ..., "responder": ...} from stdin.'
     ),
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """How an answer is understood: an owner, shared, or unknown."""
     sc = resolve_scene(scene)
-    lang = _backend(backend)
+    lang = language_backend(backend, llm_timeout)
 
     def check_responder(who: Any, where: str) -> str | None:
         if who is None:

@@ -33,6 +33,21 @@ from actowl.scenes.scene import SHARED, Scene
 
 out = Console()
 STOP_WORDS = ("stop", "quit", "exit")
+LLM_TIMEOUT_HELP = (
+    "Seconds one LLM call may take in all (connect, read, retries; default 20), then the "
+    "rules answer. Only with --backend openai."
+)
+
+
+def language_backend(name: str, llm_timeout: float | None) -> Any:
+    """The language backend ``--backend`` names, with ``--llm-timeout`` as its deadline."""
+    if llm_timeout is None:
+        return _backend(name)
+    if name.strip().lower() != "openai":
+        raise UsageProblem(f"--llm-timeout applies to --backend openai only, not --backend {name}")
+    if not 0.0 < llm_timeout <= 3600.0:
+        raise UsageProblem("--llm-timeout must be more than 0 and at most 3600 seconds")
+    return _backend(name, deadline=llm_timeout)
 
 
 def _usage(message: str) -> Exception:
@@ -248,6 +263,7 @@ def register(app: typer.Typer) -> None:
         seed: int | None = typer.Option(None, help="Seed of a new store (default 0)."),
         particles: int | None = typer.Option(None, min=1, help="Particles R of a new store."),
         backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+        llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
         max_age_days: float | None = typer.Option(
             None,
             "--max-age-days",
@@ -288,7 +304,7 @@ def register(app: typer.Typer) -> None:
         choice(weights, ("auto",), "--weights")
         choice(calibration, CALIBRATIONS, "--calibration")
         choice(selector, SELECTORS, "--selector")
-        lang = _backend(backend)
+        lang = language_backend(backend, llm_timeout)
         settings = {
             "reliability": reliability,
             "sharedness": sharedness,
@@ -365,16 +381,31 @@ def register(app: typer.Typer) -> None:
         confidence: float = typer.Option(0.9, min=0.0, max=1.0),
         seed: int | None = typer.Option(None, help="Seed of a new store (default 0)."),
         backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+        llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
+        allowed_host: list[str] | None = typer.Option(
+            None,
+            "--allowed-host",
+            help="Also answer requests whose Host header names this (loopback names always).",
+        ),
     ) -> None:
         """Serve the HTTP API and the map page for a store."""
+        from actowl.app.server import check_token
 
-        token = token or os.environ.get("ACTOWL_TOKEN") or None
+        if token is None:
+            token = os.environ.get("ACTOWL_TOKEN") or None  # an empty variable is unset
+        try:
+            token = check_token(token)
+        except ValueError as exc:
+            raise _usage(f"--token / ACTOWL_TOKEN: {exc}") from None
+        for name in allowed_host or []:
+            if not name.strip() or any(c.isspace() or c in "/@" for c in name.strip()):
+                raise _usage(f"--allowed-host: {name!r} is not a host name")
         if not is_loopback(host) and not token:
             raise _usage(
                 f"refusing to listen on {host} without a token: anyone on the network could "
                 "change the store. Give --token T (or set ACTOWL_TOKEN), or use --host 127.0.0.1"
             )
-        lang = _backend(backend)
+        lang = language_backend(backend, llm_timeout)
         open_store(db, scene, seed=seed, backend=lang).close()
         try:
             import uvicorn
@@ -384,9 +415,48 @@ def register(app: typer.Typer) -> None:
             raise _usage(
                 f"the server needs the 'server' extra (pip install 'actowl[server]'): {exc}"
             ) from None
-        app_ = create_app(db, token=token, backend=lang, confidence=confidence)
+        hosts = list(allowed_host or [])
+        if host.strip() not in ("0.0.0.0", "::", ""):
+            hosts.append(host.strip())
+        app_ = create_app(db, token=token, backend=lang, confidence=confidence, allowed_hosts=hosts)
         sys.stderr.write(f"actowl: serving {db} on http://{host}:{port}/\n")
-        uvicorn.run(app_, host=host, port=port, log_level="warning")
+        # SIGTERM and Ctrl-C stop it within a second, even with a request waiting on the LLM
+        uvicorn.run(app_, host=host, port=port, log_level="warning", timeout_graceful_shutdown=1)
+
+    @app.command()
+    @_errors
+    def check(
+        db: str = typer.Option(..., "--db", help="The store."),
+        as_json: bool = typer.Option(False, "--json", help="Print the report as JSON."),
+    ) -> None:
+        """A store's health and what it holds, read without writing to the file.
+
+        Exit status 0 when it is healthy, 1 when it has problems (each named), 2 when the
+        file is missing or is not an actowl store.
+        """
+        from actowl.app.store import check_store
+
+        report = check_store(db)
+        if as_json:
+            print_json(report)
+        else:
+            verdict = "healthy" if report["healthy"] else "PROBLEMS"
+            out.print(f"{db}: {verdict}", highlight=False)
+            for key in ("schema_version", "integrity", "writable", "scene", "objects", "owners",
+                        "events", "answers_in_effect", "stale", "snapshot"):  # fmt: skip
+                if key in report:
+                    value = report[key]
+                    if isinstance(value, dict):
+                        value = ", ".join(f"{k} {v}" for k, v in value.items())
+                    elif isinstance(value, list):
+                        value = ", ".join(map(str, value))
+                    out.print(f"  {key.replace('_', ' ')}: {value}", highlight=False)
+            for line in report["notes"]:
+                out.print(f"  note: {line}", highlight=False, soft_wrap=True)
+            for line in report["problems"]:
+                out.print(f"  problem: {line}", highlight=False, soft_wrap=True)
+        if not report["healthy"]:
+            raise typer.Exit(1)
 
     @app.command("export")
     @_errors
@@ -470,11 +540,12 @@ def register_edit(app: typer.Typer) -> None:
     app.add_typer(edit, name="edit")
     at_help = "When it happened (ISO 8601, e.g. 2025-03-01T09:30Z; default now)."
 
-    def session_for(db: str, backend: str = "rules") -> Any:
+    def session_for(db: str, backend: Any = "rules") -> Any:
         from actowl.app.session import Session
 
         store = open_store(db, None, create=False)
-        return Session(store, _backend(backend))
+        lang = _backend(backend) if isinstance(backend, str) else backend
+        return Session(store, lang)
 
     def report(session: Any, event: Any, as_json: bool, message: str) -> None:
         if as_json:
@@ -496,6 +567,7 @@ def register_edit(app: typer.Typer) -> None:
         area: str | None = typer.Option(None, help="The area it is in (fixes i_n)."),
         at: str | None = typer.Option(None, "--at", help=at_help),
         backend: str = typer.Option("rules", help="Language backend for a new class."),
+        llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
         as_json: bool = typer.Option(False, "--json", help="Print the logged event."),
     ) -> None:
         """A new object appeared: it becomes a candidate for questions."""
@@ -503,7 +575,7 @@ def register_edit(app: typer.Typer) -> None:
         for key, value in (("color", color), ("size", size), ("shape", shape), ("area", area)):
             if value is not None:
                 obj[key] = value
-        session = session_for(db, backend)
+        session = session_for(db, language_backend(backend, llm_timeout))
         try:
             event = session.add_object(obj, _at(at))
             report(session, event, as_json, f"added {object_id} ({class_}).")

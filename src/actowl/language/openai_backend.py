@@ -6,8 +6,13 @@ the project's default backend is the offline ``rules`` one.
 
 Failure handling
 ----------------
+* Every call has a total deadline (``deadline`` seconds, default :data:`DEFAULT_DEADLINE`):
+  connecting, reading, the retries and the waits between them together never take longer.
+  A server that sends its reply one byte at a time is cut off at the deadline like one that
+  sends nothing (the request runs in a worker thread whose connection is closed then).
 * Timeouts, connection errors, HTTP 429 and 5xx are retried ``max_retries`` times with
-  exponential backoff (``backoff * 2**attempt`` seconds, capped at ``max_backoff``).
+  exponential backoff (``backoff * 2**attempt`` seconds, capped at ``max_backoff``), while
+  the deadline allows.
 * Any other failure (a 4xx, a body that is not JSON, a reply without text) is not retried.
 * Every reply is validated strictly against what was asked (the owner list, the class list,
   no coordinates in a question). A server failure or a reply that does not validate is
@@ -24,6 +29,7 @@ from __future__ import annotations
 import logging
 import os
 import re
+import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -59,6 +65,10 @@ ONE_LINE_STOP = ["\n\n"]
 TOKENS_PER_PREDICTION = 16
 #: A generated question longer than this many words is rejected.
 MAX_QUESTION_WORDS = 40
+#: Seconds one call may take in all (connect, read, retries and the waits between them).
+DEFAULT_DEADLINE = 20.0
+#: Seconds a single request may wait for the server (within the deadline).
+DEFAULT_TIMEOUT = 10.0
 
 
 # ------------------------------------------------------------------------------------
@@ -145,8 +155,20 @@ _COORDINATES = re.compile(
 )
 
 
-def check_question(reply: str) -> tuple[str | None, str]:
-    """A Prompt-2 reply as a clean question, or ``(None, why)`` when it must be rejected."""
+def check_question(
+    reply: str,
+    scene: Scene | None = None,
+    target: str | None = None,
+    known_owners: Mapping[str, str] | None = None,
+) -> tuple[str | None, str]:
+    """A Prompt-2 reply as a clean question, or ``(None, why)`` when it must be rejected.
+
+    A question is one line that ends with ``?``, names no coordinates, is at most
+    :data:`MAX_QUESTION_WORDS` words long and, given the scene and the target object,
+    mentions the target (by its class, or its id) and no owner but those already known as
+    the owners of other objects (``known_owners``, which a question may use as landmarks:
+    "next to Taro's cup"); the model must not put a name into the household's mouth.
+    """
     text = reply.strip()
     text = re.sub(r"^(question|q)\s*[:：]\s*", "", text, flags=re.IGNORECASE).strip()
     text = text.strip("\"'`“”").strip()
@@ -157,6 +179,21 @@ def check_question(reply: str) -> tuple[str | None, str]:
         return None, "question mentions coordinates"
     if len(text.split()) > MAX_QUESTION_WORDS:
         return None, f"question longer than {MAX_QUESTION_WORDS} words"
+    if not text.endswith("?"):
+        return None, "not a question (no '?' at the end)"
+    if scene is not None and target is not None:
+        obj = scene.object(target)
+        low = _norm(text)
+        names = {_norm(obj.class_), _norm(obj.id)}
+        names |= {n[:-1] for n in names if n.endswith("s")}
+        if not any(re.search(r"(?<!\w)" + re.escape(n) + r"(?!\w)", low) for n in names if n):
+            return None, f"question does not mention the {obj.class_.lower()} ({target})"
+        known = {n for w in (known_owners or {}).values() for n in str(w).split("+")}
+        for owner in scene.owners:
+            if owner not in known and re.search(
+                r"(?<!\w)" + re.escape(_norm(owner)) + r"(?!\w)", low
+            ):
+                return None, f"question names an owner ({owner})"
     return text, ""
 
 
@@ -241,6 +278,10 @@ _RETRYABLE: tuple[type[BaseException], ...] = (
 )
 
 
+class _PastDeadline(Exception):
+    """A request still running when the call's deadline passed."""
+
+
 def _is_retryable(exc: BaseException) -> bool:
     if isinstance(exc, _RETRYABLE):
         return True
@@ -272,9 +313,12 @@ class OpenAIBackend:
         Default: env ``ACTOWL_LLM_API_KEY``, else ``OPENAI_API_KEY``, else a placeholder
         (enough for a local server that checks no key).
     timeout : float
-        Seconds per request.
+        Seconds a request may wait for the server (within the deadline).
     max_retries : int
-        Further attempts after a timeout, connection error, 429 or 5xx.
+        Further attempts after a timeout, connection error, 429 or 5xx (within the deadline).
+    deadline : float
+        Seconds one call may take in all: connecting, reading, retries and the waits
+        between them (default :data:`DEFAULT_DEADLINE`). Then the fallback answers.
     cache_dir : str, optional
         Folder of the on-disk reply cache. Default: env ``ACTOWL_LLM_CACHE``, else no cache.
     temperature : float
@@ -301,8 +345,9 @@ class OpenAIBackend:
         model: str | None = None,
         base_url: str | None = None,
         api_key: str | None = None,
-        timeout: float = 60.0,
+        timeout: float = DEFAULT_TIMEOUT,
         max_retries: int = 3,
+        deadline: float | None = None,
         cache_dir: str | os.PathLike[str] | None = None,
         temperature: float = 0.0,
         fallback: LanguageBackend | str | None = None,
@@ -318,6 +363,9 @@ class OpenAIBackend:
             api_key or _env("ACTOWL_LLM_API_KEY", "OPENAI_API_KEY") or PLACEHOLDER_API_KEY
         )
         self.timeout = float(timeout)
+        self.deadline = DEFAULT_DEADLINE if deadline is None else float(deadline)
+        if not (self.timeout > 0 and 0 < self.deadline <= 3600):
+            raise ValueError("the LLM timeout and deadline must be > 0 seconds (at most 3600)")
         self.max_retries = max(0, int(max_retries))
         self.temperature = float(temperature)
         self.backoff = max(0.0, float(backoff))
@@ -399,16 +447,28 @@ class OpenAIBackend:
                 return ChatResult(hit, cached=True)
         error = ""
         attempts = 0
+        end = time.monotonic() + self.deadline
         for attempt in range(self.max_retries + 1):
+            remaining = end - time.monotonic()
+            if remaining <= 0.0:
+                break
             attempts = attempt + 1
             self.stats["requests"] += 1
             try:
-                response = self.client.chat.completions.create(**request)
+                response = self._create(request, remaining)
                 text = response.choices[0].message.content
+            except _PastDeadline:
+                error = f"no reply within the {self.deadline:g} s deadline"
+                log.warning("LLM request failed (%s) after %d attempt(s)", error, attempts)
+                return ChatResult(None, error=error, attempts=attempts)
             except Exception as exc:  # every failure of the call is handled here
                 error = _describe_error(exc)
-                if _is_retryable(exc) and attempt < self.max_retries:
-                    delay = min(self.max_backoff, self.backoff * 2**attempt)
+                delay = min(self.max_backoff, self.backoff * 2**attempt)
+                if (
+                    _is_retryable(exc)
+                    and attempt < self.max_retries
+                    and time.monotonic() + delay < end
+                ):
                     log.warning(
                         "LLM request failed (%s), retry %d/%d in %.2f s",
                         error,
@@ -426,7 +486,39 @@ class OpenAIBackend:
             if self.cache is not None:
                 self.cache.put(request, text)
             return ChatResult(text, attempts=attempts)
-        return ChatResult(None, error=error, attempts=attempts)  # pragma: no cover
+        error = error or f"no reply within the {self.deadline:g} s deadline"
+        return ChatResult(None, error=error, attempts=attempts)
+
+    def _create(self, request: dict[str, Any], budget: float) -> Any:
+        """One chat-completions request, given ``budget`` seconds in all.
+
+        It runs in a daemon thread; past the budget the client (and its connections) is
+        closed and dropped, so a server that drips its reply cannot hold the caller.
+        """
+        client = self.client
+        box: dict[str, Any] = {}
+
+        def work() -> None:
+            try:
+                box["response"] = client.with_options(
+                    timeout=min(self.timeout, budget)
+                ).chat.completions.create(**request)
+            except BaseException as exc:  # handed to the caller
+                box["error"] = exc
+
+        worker = threading.Thread(target=work, name="actowl-llm-request", daemon=True)
+        worker.start()
+        worker.join(budget)
+        if worker.is_alive():
+            self._client = None
+            try:
+                client.close()
+            except Exception as exc:  # closing a half-read connection may fail; it is gone
+                log.debug("closing the LLM client failed (%s)", exc)
+            raise _PastDeadline
+        if "error" in box:
+            raise box["error"]
+        return box["response"]
 
     def _note_fallback(self, job: str, why: str) -> str:
         self.stats["fallbacks"] += 1
@@ -477,7 +569,9 @@ class OpenAIBackend:
             ONE_LINE_STOP,
         )
         if result.text is not None:
-            text, why = check_question(result.text)
+            text, why = check_question(
+                result.text, context.scene, target, dict(context.known_owners)
+            )
             if text is not None:
                 return text
         else:
