@@ -459,15 +459,15 @@ def inspect_file(path: Path) -> tuple[int, set[str], dict[str, str]]:
         db.close()
     missing = [t for t in STORE_TABLES if t not in tables]
     missing += [k for k in ("scene", "config", "seed") if tables and k not in meta]
-    if version > SCHEMA_VERSION:
-        raise StoreError(
-            f"store schema version {version} is newer than this actowl understands "
-            f"({SCHEMA_VERSION}); upgrade actowl"
-        )
     if missing:
         raise StoreError(
             f"{path}: not an actowl store (no {missing[0]} {'table' if missing[0] in STORE_TABLES else 'recorded'}); "
             "nothing was changed"
+        )
+    if version > SCHEMA_VERSION:
+        raise StoreError(
+            f"store schema version {version} is newer than this actowl understands "
+            f"({SCHEMA_VERSION}); upgrade actowl"
         )
     return version, tables, meta
 
@@ -591,11 +591,11 @@ class Store:
             )
         db = _connect(p, readonly=readonly)
         try:
-            integrity = db.execute("PRAGMA quick_check(1)").fetchone()[0]
-            if str(integrity).lower() != "ok":
+            integrity = " ".join(str(db.execute("PRAGMA quick_check(1)").fetchone()[0]).split())
+            if integrity.lower() != "ok":
                 raise StoreUnavailable(
-                    f"{p}: the store is damaged (integrity check: {integrity}); "
-                    "nothing was changed; restore it from an export"
+                    f"{p}: the store is damaged (integrity check: {integrity}); nothing was "
+                    f"changed; actowl check --db {p} says more"
                 )
             if not readonly:
                 migrate(db)
@@ -1963,7 +1963,7 @@ def check_store(path: str | Path) -> dict[str, Any]:
     db = _connect(p, readonly=True)
     try:
         rows = db.execute("PRAGMA integrity_check").fetchall()
-        integrity = "; ".join(str(r[0]) for r in rows[:5])
+        integrity = "; ".join(" ".join(str(r[0]).split()) for r in rows[:5])
     except sqlite3.Error as exc:
         integrity = str(exc)
     finally:
