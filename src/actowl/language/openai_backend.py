@@ -478,6 +478,8 @@ class OpenAIBackend:
                     )
                     self._sleep(delay)
                     continue
+                if _is_retryable(exc) and attempt < self.max_retries:
+                    error += f"; no time left for a retry within the {self.deadline:g} s deadline"
                 log.warning("LLM request failed (%s) after %d attempt(s)", error, attempts)
                 return ChatResult(None, error=error, attempts=attempts)
             if not isinstance(text, str) or not text.strip():
