@@ -181,9 +181,14 @@ def test_serve_answers_while_a_question_waits_and_stops_on_sigterm(tmp_path, exa
                     break
             except httpx.HTTPError:
                 time.sleep(0.1)
-        waiting = threading.Thread(
-            target=lambda: httpx.get(url + "/api/question", timeout=90), daemon=True
-        )
+
+        def ask() -> None:
+            try:
+                httpx.get(url + "/api/question", timeout=90)
+            except httpx.HTTPError:  # the server stops under it
+                pass
+
+        waiting = threading.Thread(target=ask, daemon=True)
         waiting.start()
         for _ in range(100):  # the question is waiting on the model
             if hang.requests:

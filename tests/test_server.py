@@ -131,3 +131,86 @@ def test_serve_refuses_a_public_address_without_a_token(tmp_path):
     assert res.returncode == 2
     assert "without a token" in res.stderr and "Traceback" not in res.stderr
     assert not (tmp_path / "h.sqlite").exists()
+
+
+def test_host_header_allow_list(server):
+    client, url, _ = server
+    auth = {"Authorization": f"Bearer {TOKEN}"}
+    for host in ("attacker.example", "127.0.0.1.evil.example", "10.0.0.5:8000"):
+        r = httpx.post(url + "/api/answer", json={"object": "cup-1", "answer": "taro"},
+                       headers={**auth, "Host": host}, timeout=10)  # fmt: skip
+        assert r.status_code == 421 and "does not answer to host" in r.json()["error"]
+    for host in ("localhost:8000", "127.0.0.1", "[::1]:80"):
+        assert httpx.get(url + "/api/scene", headers={**auth, "Host": host}).status_code == 200
+    assert client.get("/api/log").json()["events"] == []  # the refused answer was not stored
+
+
+def test_an_added_host_is_answered(tmp_path):
+    scene = load_scene(bundled_scene_path("example-small-house"))
+    db = tmp_path / "h.sqlite"
+    Store.create(db, scene, StoreConfig(particles=20)).close()
+    app = create_app(db, allowed_hosts=["robot.lan"])
+    with running(app, timeout=10) as url:
+        assert httpx.get(url + "/api/scene", headers={"Host": "robot.lan:8000"}).status_code == 200
+        assert httpx.get(url + "/api/scene", headers={"Host": "other.lan"}).status_code == 421
+    app.state.store.close()
+
+
+@pytest.mark.parametrize("token", ["", " ", "\t", " padded ", "two words"])
+def test_blank_or_spaced_tokens_are_refused(tmp_path, token):
+    scene = load_scene(bundled_scene_path("example-small-house"))
+    db = tmp_path / "h.sqlite"
+    Store.create(db, scene, StoreConfig(particles=20)).close()
+    with pytest.raises(ValueError, match="token"):
+        create_app(db, token=token)
+    actowl = str(Path(sys.executable).parent / "actowl")
+    res = subprocess.run(
+        [actowl, "serve", "--db", str(db), "--host", "0.0.0.0"],
+        capture_output=True, text=True, timeout=60,
+        env={"PATH": "/usr/bin:/bin", "ACTOWL_TOKEN": token},
+    )  # fmt: skip
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert ("token" in res.stderr) and "serving" not in res.stderr
+
+
+def test_a_plus_in_the_query_is_not_a_token(server):
+    _, url, _ = server
+    assert httpx.get(url + "/api/scene?token=+").status_code == 401
+
+
+def test_idempotency_key_over_http(server):
+    client, _, _ = server
+    body = {"object": "cup-1", "text": "it's mine", "responder": "hanako"}
+    first = client.post("/api/answer", json=body, headers={"Idempotency-Key": "r1"}).json()
+    again = client.post("/api/answer", json=body, headers={"Idempotency-Key": "r1"}).json()
+    assert (first["replayed"], again["replayed"]) == (False, True)
+    assert again["seq"] == first["seq"] == 1 and again["owner"] == "hanako"
+    other = client.post("/api/answer", json={**body, "text": "it's Taro's"},
+                        headers={"Idempotency-Key": "r1"})  # fmt: skip
+    assert other.status_code == 409 and "Idempotency-Key" in other.json()["error"]
+    bad = client.post("/api/answer", json=body, headers={"Idempotency-Key": "has space"})
+    assert bad.status_code == 422
+    assert [e["seq"] for e in client.get("/api/log").json()["events"]] == [1]
+
+
+def test_the_schema_declares_every_status_and_limit(server):
+    client, _, _ = server
+    schema = client.get("/openapi.json").json()
+    for path, methods in schema["paths"].items():
+        for method, op in methods.items():
+            codes = set(op["responses"])
+            assert {"400", "401", "421", "503"} <= codes, (method, path)
+            for code in codes - {"200", "201"}:
+                ref = op["responses"][code]["content"]["application/json"]["schema"]["$ref"]
+                assert ref.endswith("/ErrorOut"), (method, path, code)
+    answer = schema["paths"]["/api/answer"]["post"]
+    assert {"404", "409", "422"} <= set(answer["responses"])
+    (header,) = [p for p in answer["parameters"] if p["name"] == "Idempotency-Key"]
+    assert header["in"] == "header"
+    parts = schema["components"]["schemas"]
+    assert parts["AnswerIn"]["properties"]["object"]["minLength"] == 1
+    new = parts["ObjectNew"]["properties"]
+    assert new["id"]["minLength"] == 1 and new["class"]["minLength"] == 1
+    assert new["x"]["maximum"] == 1e4 and new["x"]["minimum"] == -1e4
+    speaker = parts["ResolveIn"]["properties"]["speaker"]["anyOf"][0]
+    assert speaker["minLength"] == 1 and speaker["pattern"] == r"\S"
