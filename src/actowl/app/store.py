@@ -57,6 +57,7 @@ import copy
 import hashlib
 import io
 import json
+import math
 import os
 import pickle
 import platform
@@ -1077,6 +1078,46 @@ def check_store_config(config: StoreConfig) -> None:
             raise StoreError(f"priors[{cls_}]: must be in [0, 1]")
     if not config.move_distance <= MAX_COORDINATE:
         raise StoreError(f"move distance must be at most {MAX_COORDINATE:g} metres")
+    if config.max_age_days is not None and not math.isfinite(config.max_age_days):
+        raise StoreError("max age must be a finite number of days")
+    try:
+        learner_config(config)
+    except ValueError as exc:
+        raise StoreError(f"store settings: {exc}") from None
+
+
+#: The JSON type each known setting of a store must have in an export (others are left to
+#: :meth:`StoreConfig.from_json`).
+_SETTING_TYPES: dict[str, tuple[type, ...]] = {
+    "particles": (int,),
+    "preclassify": (bool,),
+    "forget_moved": (bool,),
+    "move_distance": (int, float),
+    "max_age_days": (int, float, type(None)),
+    "elimination": (int, float, type(None)),
+    "selector": (str,),
+    "backend": (str,),
+    "reliability": (str,),
+    "sharedness": (str,),
+    "calibration": (str,),
+    "weights": (str, type(None)),
+    "priors": (dict,),
+}
+
+
+def check_settings_data(data: Mapping[str, Any]) -> None:
+    """Refuse stored settings of the wrong JSON type (``"100"`` particles, ``"false"``)."""
+    for key, kinds in _SETTING_TYPES.items():
+        if key not in data:
+            continue
+        value = data[key]
+        bad = not isinstance(value, kinds) or (isinstance(value, bool) and bool not in kinds)
+        if bad:
+            names = " or ".join("null" if k is type(None) else k.__name__ for k in kinds)
+            raise StoreError(f"store settings: {key!r} must be {names}, not {value!r}"[:200])
+    for cls_, p in dict(data.get("priors") or {}).items():
+        if isinstance(p, bool) or not isinstance(p, int | float):
+            raise StoreError(f"store settings: priors[{cls_}] must be a number")
 
 
 def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
@@ -1106,6 +1147,7 @@ def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
         scene = scene_from_data(data["scene"])
     except SceneError as exc:
         raise StoreError(f"store export: scene: {exc.problems[0]}") from None
+    check_settings_data(data["config"])
     config = StoreConfig.from_json(data["config"])
     check_store_config(config)
     events: list[Event] = []
@@ -1405,6 +1447,21 @@ def apply_edits(scene: Scene, events: Iterable[Event]) -> Scene:
     return scene_from_data({**data, "objects": objects})
 
 
+def learner_config(config: StoreConfig) -> Any:
+    """The learner's configuration a store's settings describe (raises ValueError)."""
+    from actowl.engine.learner import LearnerConfig
+
+    return LearnerConfig(
+        particles=config.particles,
+        selector=config.selector,
+        reliability=config.reliability,
+        sharedness=config.sharedness,
+        weights=config.weights,
+        elimination=config.elimination,
+        calibration=config.calibration,
+    )
+
+
 def rebuild_learner(
     scene: Scene,
     config: StoreConfig,
@@ -1423,22 +1480,10 @@ def rebuild_learner(
     path-independent (:func:`replay_is_path_free`) the model is updated once at the end
     rather than after every answer: the same learner, for a fraction of the work.
     """
-    from actowl.engine.learner import Learner, LearnerConfig
+    from actowl.engine.learner import Learner
 
     current = apply_edits(scene, events)
-    learner = Learner(
-        current,
-        LearnerConfig(
-            particles=config.particles,
-            selector=config.selector,
-            reliability=config.reliability,
-            sharedness=config.sharedness,
-            weights=config.weights,
-            elimination=config.elimination,
-            calibration=config.calibration,
-        ),
-        seed,
-    )
+    learner = Learner(current, learner_config(config), seed)
     states = [s for s in answer_states(scene, events, config, now) if s.status == IN_EFFECT]
     with _one_update(learner) if replay_is_path_free(learner) else _nothing():
         if config.preclassify:
