@@ -264,7 +264,7 @@ body = st.sampled_from(sorted(FIELDS)).flatmap(
 @FUZZ
 @given(body)
 def test_api_bodies_get_a_declared_status_and_json(api, case):
-    client, db = api
+    client, _ = api
     url, payload = case
     method = client.patch if url == "/api/objects/cup-2" else client.post
     try:
