@@ -211,6 +211,12 @@ def test_the_schema_declares_every_status_and_limit(server):
     assert parts["AnswerIn"]["properties"]["object"]["minLength"] == 1
     new = parts["ObjectNew"]["properties"]
     assert new["id"]["minLength"] == 1 and new["class"]["minLength"] == 1
-    assert new["x"]["maximum"] == 1e4 and new["x"]["minimum"] == -1e4
+    xmin, ymin, xmax, ymax = load_scene(bundled_scene_path("example-small-house")).bounds()
+    assert (new["x"]["minimum"], new["x"]["maximum"]) == (xmin, xmax)
+    assert (new["y"]["minimum"], new["y"]["maximum"]) == (ymin, ymax)
     speaker = parts["ResolveIn"]["properties"]["speaker"]["anyOf"][0]
-    assert speaker["minLength"] == 1 and speaker["pattern"] == r"\S"
+    assert speaker["enum"] == ["taro", "hanako", "jiro"]
+    words = parts["AnswerIn"]["properties"]["answer"]["anyOf"][0]["enum"]
+    assert words == ["taro", "hanako", "jiro", "shared"]
+    assert parts["AnswerIn"]["anyOf"] == [{"required": ["text"]}, {"required": ["answer"]}]
+    assert parts["ResolveIn"]["properties"]["text"]["pattern"] == r"\S"

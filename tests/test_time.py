@@ -439,7 +439,7 @@ def test_api_edits(tmp_path):
         ("delete", "/api/objects/clock-1", None, 404, "unknown object"),
         ("patch", "/api/objects/cup-1", {"x": 0, "y": 0, "area": "attic"}, 422, "attic"),
         ("patch", "/api/objects/cup-1", {"x": "here", "y": 0}, 422, "x"),
-        ("post", "/api/objects/cup-1/owner", {"owner": "bob"}, 422, "not an owner"),
+        ("post", "/api/objects/cup-1/owner", {"owner": "bob"}, 422, "'bob' is not one of"),
         ("post", "/api/objects/cup-1/owner", {"owner": "taro", "responder": "bob"}, 422,
          "responder"),
         ("post", "/api/objects", {**BAG, "id": "bag-3", "color": "pink"}, 422, "color"),

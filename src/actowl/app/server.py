@@ -1,3 +1,6 @@
+# The request bodies are made per store (api_models: the scene's owners, areas and bounds
+# are in the schema), so mypy sees their classes as variables, not types.
+# mypy: disable-error-code="valid-type,attr-defined,typeddict-item"
 """The HTTP API and the map page over a store (``actowl serve``).
 
 Endpoints (JSON; errors are ``{"error": message}`` with the status):
@@ -31,10 +34,9 @@ body), 401 a missing or wrong token, 503 the store is busy.
 With a token every request must carry it, as ``Authorization: Bearer T`` or ``?token=T``.
 """
 
-from __future__ import annotations
-
 import hmac
 import html
+import re
 import socket
 import threading
 import time
@@ -43,14 +45,23 @@ from contextlib import contextmanager
 from datetime import datetime
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any
+from types import SimpleNamespace
+from typing import Annotated, Any, Literal
 from urllib.parse import quote
 
 from fastapi import FastAPI, Header, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    WithJsonSchema,
+    model_validator,
+)
 from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.routing import Match
 
 from actowl.app.mapplot import owner_colors
 from actowl.app.resolve import DEFAULT_THRESHOLD, clarify, resolve_instruction
@@ -64,7 +75,7 @@ from actowl.app.store import (
     StoreUnavailable,
     ownership_json,
 )
-from actowl.scenes.scene import MAX_COORDINATE, SceneError
+from actowl.scenes.scene import COLORS, SHAPES, SIZES, Scene, SceneError
 
 SEEN_AT = "When it happened (ISO 8601; default: now). The age limit counts from it."
 
@@ -81,16 +92,6 @@ class ApiError(Exception):
 #: Longest id, name or class the API takes, and longest text.
 MAX_NAME = 200
 NOT_BLANK = r"\S"
-Coordinate = Annotated[
-    float,
-    Field(
-        strict=True,
-        allow_inf_nan=False,
-        ge=-MAX_COORDINATE,
-        le=MAX_COORDINATE,
-        description="Metres; a number on the map (see the scene's areas and furniture).",
-    ),
-]
 Name = Annotated[str, Field(min_length=1, max_length=MAX_NAME, pattern=NOT_BLANK)]
 Words = Annotated[str, Field(min_length=1, max_length=MAX_TEXT, pattern=NOT_BLANK)]
 
@@ -101,62 +102,118 @@ class ErrorOut(BaseModel):
     error: str = Field(..., description="What is wrong, in one line.")
 
 
-class AnswerIn(BaseModel):
-    """An answer: free text with the responder, or a structured owner name / ``shared``."""
-
-    object: Name = Field(..., description="The object the answer is about.")
-    text: Words | None = Field(None, description='The answer in words, e.g. "it\'s mine".')
-    responder: Name | None = Field(None, description="Who answered (an owner).")
-    answer: Name | None = Field(None, description="Structured: an owner's name or 'shared'.")
+_RFC3339 = re.compile(r"\d{4}-\d{2}-\d{2}[Tt ]\d{2}:\d{2}:\d{2}(\.\d+)?([Zz]|[+-]\d{2}:\d{2})")
 
 
-class ObjectIn(BaseModel):
-    object: Name
+def _rfc3339(value: Any) -> Any:
+    if not isinstance(value, str) or not _RFC3339.fullmatch(value):
+        raise ValueError("must be an RFC 3339 time, e.g. 2025-03-01T09:30:00Z")
+    return value
 
 
-class ObjectNew(BaseModel):
-    """A new object, in the scene-file form."""
-
-    model_config = ConfigDict(populate_by_name=True)
-
-    id: Name
-    class_: Name = Field(..., alias="class", description="Its class, e.g. Cup.")
-    x: Coordinate
-    y: Coordinate
-    color: Name | None = None
-    size: Name | None = None
-    shape: Name | None = None
-    area: Name | None = None
-    seen_at: datetime | None = Field(None, description=SEEN_AT)
+#: When something happened: RFC 3339 text only (no bare numbers, no date without a time).
+SeenAt = Annotated[
+    datetime,
+    BeforeValidator(_rfc3339),
+    WithJsonSchema({"type": "string", "format": "date-time", "description": SEEN_AT}),
+]
 
 
-class ObjectMove(BaseModel):
-    """Where an object is now."""
-
-    x: Coordinate
-    y: Coordinate
-    area: Name | None = Field(None, description="Its area now (None: found from the boxes).")
-    seen_at: datetime | None = Field(None, description=SEEN_AT)
+def _one_of(*names: str) -> Any:
+    """``Literal[names]``, or None (only null allowed) for no names."""
+    return Literal[tuple(names)] if names else None
 
 
-class OwnerChange(BaseModel):
-    """\"This is now Jiro's\"."""
+def api_models(scene: Scene) -> SimpleNamespace:
+    """The request bodies for a store's scene: the schema names its owners, answer words,
+    areas and the map's bounds, so it declares exactly what the server accepts."""
+    xmin, ymin, xmax, ymax = scene.bounds()
+    where = "Metres, on the map (the scene's areas and furniture, with a margin)."
+    X = Annotated[
+        float, Field(strict=True, allow_inf_nan=False, ge=xmin, le=xmax, description=where)
+    ]
+    Y = Annotated[
+        float, Field(strict=True, allow_inf_nan=False, ge=ymin, le=ymax, description=where)
+    ]
+    Owner = _one_of(*scene.owners)
+    Word = _one_of(*scene.answer_words)
+    AreaName = _one_of(*(a.name for a in scene.areas))
+    Color, Size, Shape = _one_of(*COLORS), _one_of(*SIZES), _one_of(*SHAPES)
+    either = {
+        "anyOf": [
+            {"required": ["text"], "properties": {"text": {"type": "string"}}},
+            {"required": ["answer"], "properties": {"answer": {"type": "string"}}},
+        ]
+    }
 
-    owner: Name = Field(..., description="An owner's name, 'shared' or a group label.")
-    responder: Name | None = Field(None, description="Who says so (an owner).")
-    text: str = Field("", max_length=MAX_TEXT, description="What was said, for the log.")
-    seen_at: datetime | None = Field(None, description=SEEN_AT)
+    class AnswerIn(BaseModel):
+        """An answer: free text with the responder, or a structured owner name / ``shared``."""
 
+        model_config = ConfigDict(json_schema_extra=either)
 
-class ResolveIn(BaseModel):
-    """An instruction, and answers to earlier clarification questions (in order)."""
+        object: Name = Field(..., description="The object the answer is about.")
+        text: Words | None = Field(None, description='The answer in words, e.g. "it\'s mine".')
+        responder: Owner | None = Field(None, description="Who answered (an owner).")
+        answer: Word | None = Field(None, description="Structured: an owner's name or 'shared'.")
 
-    text: Words = Field(..., description='The instruction, e.g. "bring me my cup".')
-    speaker: Name | None = Field(None, description="Who gives it (an owner).")
-    answers: list[Words] = Field(
-        default_factory=list, max_length=20, description="Clarification answers."
+        @model_validator(mode="after")
+        def _text_or_answer(self) -> Any:
+            if self.text is None and self.answer is None:
+                raise ValueError("give 'text' (with 'responder') or 'answer'")
+            return self
+
+    class ObjectIn(BaseModel):
+        object: Name
+
+    class ObjectNew(BaseModel):
+        """A new object, in the scene-file form."""
+
+        model_config = ConfigDict(populate_by_name=True)
+
+        id: Name
+        class_: Name = Field(..., alias="class", description="Its class, e.g. Cup.")
+        x: X
+        y: Y
+        color: Color | None = None
+        size: Size | None = None
+        shape: Shape | None = None
+        area: AreaName | None = None
+        seen_at: SeenAt | None = None
+
+    class ObjectMove(BaseModel):
+        """Where an object is now."""
+
+        x: X
+        y: Y
+        area: AreaName | None = Field(None, description="Its area now (None: from the boxes).")
+        seen_at: SeenAt | None = None
+
+    class OwnerChange(BaseModel):
+        """\"This is now Jiro's\"."""
+
+        owner: Word = Field(..., description="An owner's name, 'shared' or a group label.")
+        responder: Owner | None = Field(None, description="Who says so (an owner).")
+        text: str = Field("", max_length=MAX_TEXT, description="What was said, for the log.")
+        seen_at: SeenAt | None = None
+
+    class ResolveIn(BaseModel):
+        """An instruction, and answers to earlier clarification questions (in order)."""
+
+        text: Words = Field(..., description='The instruction, e.g. "bring me my cup".')
+        speaker: Owner | None = Field(None, description="Who gives it (an owner).")
+        answers: list[Words] = Field(
+            default_factory=list, max_length=20, description="Clarification answers."
+        )
+        confidence: float = Field(DEFAULT_THRESHOLD, gt=0.0, le=1.0, strict=True)
+
+    return SimpleNamespace(
+        AnswerIn=AnswerIn,
+        ObjectIn=ObjectIn,
+        ObjectNew=ObjectNew,
+        ObjectMove=ObjectMove,
+        OwnerChange=OwnerChange,
+        ResolveIn=ResolveIn,
     )
-    confidence: float = Field(DEFAULT_THRESHOLD, gt=0.0, le=1.0, strict=True)
 
 
 def _static(name: str) -> str:
@@ -235,6 +292,9 @@ def create_app(
     except StoreUnavailable:
         store = Store.open(path, readonly=True)
     session = Session(store, backend, confidence)
+    models = api_models(store.base_scene)
+    AnswerIn, ObjectIn, ObjectNew = models.AnswerIn, models.ObjectIn, models.ObjectNew
+    ObjectMove, OwnerChange, ResolveIn = models.ObjectMove, models.OwnerChange, models.ResolveIn
     app = FastAPI(
         title="actowl",
         version="1",
@@ -255,12 +315,27 @@ def create_app(
         problems = []
         for err in exc.errors():
             where = ".".join(str(p) for p in err.get("loc", ()) if p != "body") or "body"
-            problems.append(f"{where}: {err.get('msg', 'invalid')}")
+            given = err.get("input")
+            if err.get("type") == "literal_error":
+                expected = str(err.get("ctx", {}).get("expected", "")).replace("'", "")
+                problems.append(f"{where}: {given!r} is not one of {expected}"[:300])
+                continue
+            shown = f" {given!r}"[:60] if isinstance(given, str | int | float) else ""
+            problems.append(f"{where}:{shown} {err.get('msg', 'invalid')}".replace("\n", " "))
         return JSONResponse({"error": "; ".join(problems)}, status_code=422)
 
     @app.exception_handler(StarletteHTTPException)
     def _http_error(request: Request, exc: StarletteHTTPException) -> JSONResponse:
-        return JSONResponse({"error": str(exc.detail)}, status_code=exc.status_code)
+        headers = dict(exc.headers or {})
+        if exc.status_code == 405:  # every method of the path, not only the first route's
+            methods: set[str] = set()
+            for route in app.router.routes:
+                if route.matches(request.scope)[0] != Match.NONE:
+                    methods |= set(getattr(route, "methods", None) or ())
+            headers["Allow"] = ", ".join(sorted(methods))
+        return JSONResponse(
+            {"error": str(exc.detail)}, status_code=exc.status_code, headers=headers
+        )
 
     @app.middleware("http")
     async def _guard(request: Request, call_next: Any) -> Response:
@@ -573,11 +648,13 @@ def create_app(
         return edit(run)
 
     @app.delete("/api/objects/{object_id}", summary="Remove an object", responses=_errors(404, 422))
-    def delete_object(object_id: str, seen_at: datetime | None = None) -> dict[str, Any]:
+    def delete_object(object_id: str, seen_at: SeenAt | None = None) -> dict[str, Any]:
         """It is gone: out of the questions, the ownership table and resolve."""
 
         def run() -> Any:
             check_object(object_id)
+            if len(session.scene.objects) == 1:
+                raise ApiError(409, "the last object cannot be removed (a scene needs one)")
             return session.remove_object(object_id, seen_at)
 
         return edit(run)
