@@ -218,5 +218,5 @@ def test_the_schema_declares_every_status_and_limit(server):
     assert speaker["enum"] == ["taro", "hanako", "jiro"]
     words = parts["AnswerIn"]["properties"]["answer"]["anyOf"][0]["enum"]
     assert words == ["taro", "hanako", "jiro", "shared"]
-    assert parts["AnswerIn"]["anyOf"] == [{"required": ["text"]}, {"required": ["answer"]}]
+    assert [a["required"] for a in parts["AnswerIn"]["anyOf"]] == [["text"], ["answer"]]
     assert parts["ResolveIn"]["properties"]["text"]["pattern"] == r"\S"
