@@ -131,6 +131,7 @@ class Session:
         self.confidence = float(confidence)
         self.clock = clock or (lambda: datetime.now(UTC))
         self._write = threading.Lock()
+        self._asking = threading.Lock()
         self._live: LiveState = store.live(self.clock())
         self._pending: tuple[LiveState, Pending] | None = None
 
@@ -226,27 +227,29 @@ class Session:
     def question(self) -> Pending | None:
         """The next question, or None when :meth:`status` says the session is finished.
 
-        Phrased by the language backend outside any lock; kept until the state changes.
+        Phrased by the language backend outside the write lock (writes and reads go on);
+        worked out once per state: concurrent callers wait for it and share it.
         """
         self.sync()
-        live = self._live
-        pending = self._pending
-        if pending is not None and pending[0] is live:
-            return pending[1]
-        if self.status().done:
-            return None
-        q = live.learner.ask()
-        if q is None:
-            return None
-        stale = self.stale().get(q.object_id)
-        if stale is not None:
-            text = reask_text(live.scene, q.object_id, stale)
-        else:
-            context = SceneContext(live.scene, self.known_owners())
-            text = self.backend.question(q.object_id, context)
-        made = Pending(q.object_id, text, q.utility, q.tied)
-        self._pending = (live, made)
-        return made
+        with self._asking:  # one thread works out the question of a state; the others reuse it
+            live = self._live
+            pending = self._pending
+            if pending is not None and pending[0] is live:
+                return pending[1]
+            if self.status().done:
+                return None
+            q = live.learner.ask()
+            if q is None:
+                return None
+            stale = self.stale().get(q.object_id)
+            if stale is not None:
+                text = reask_text(live.scene, q.object_id, stale)
+            else:
+                context = SceneContext(live.scene, self.known_owners())
+                text = self.backend.question(q.object_id, context)
+            made = Pending(q.object_id, text, q.utility, q.tied)
+            self._pending = (live, made)
+            return made
 
     def _question_text(self, object_id: str) -> str:
         pending = self._pending

@@ -28,7 +28,8 @@ next; an event that rewrites the past (an undo, an edit of the scene, an owner c
 supersedes earlier answers, answers that aged) is one rebuild from the log. Where the settings
 make the replay path-independent (:func:`replay_is_path_free`) that rebuild sets the answers
 and updates the model once, not once per answer. The live learner is pickled with its log
-position as a snapshot in the same transaction as each event, under a key of the code, the
+position as a snapshot in the same transaction as every :data:`SNAPSHOT_EVERY`-th event and
+each event that needed a rebuild, under a key of the code, the
 configuration, the seed and the scene (:func:`snapshot_key`); a snapshot with another key, a
 damaged one, or one that does not match the log is ignored and the learner rebuilt.
 
@@ -85,6 +86,9 @@ from actowl.scenes.scene import (
 SCHEMA_VERSION = 3
 #: The oldest schema a read-only command reads without upgrading the file.
 READABLE_SCHEMA = 2
+#: The learner snapshot is written with every this many events (and after each rebuild from
+#: the log), so opening a store applies at most this many answers after it, one update each.
+SNAPSHOT_EVERY = 25
 #: Upper limits of a store's settings and of what an event may carry.
 MAX_PARTICLES = 5000
 MAX_TEXT = 2000
@@ -512,6 +516,8 @@ class Store:
         check_store_config(self.config)
         self.created = meta.get("created", "")
         self._live: LiveState | None = None
+        snap = self._read("SELECT seq FROM snapshot") if "snapshot" in self._tables() else []
+        self._snapshot_seq = int(snap[0][0]) if snap else 0
 
     # -- opening -----------------------------------------------------------------------
     @classmethod
@@ -610,6 +616,14 @@ class Store:
         return store
 
     def close(self) -> None:
+        """Close the file, first saving the live learner when it is ahead of the snapshot."""
+        live = self._live
+        if live is not None and not self.readonly and live.seq > self._snapshot_seq:
+            try:
+                with _transaction(self._db, self.path):
+                    self._write_snapshot(live)
+            except (StoreError, sqlite3.Error):
+                pass  # best effort: the next open rebuilds or catches up from an older one
         self._db.close()
 
     def __enter__(self) -> Store:
@@ -715,7 +729,8 @@ class Store:
                         "INSERT INTO idempotency (key, seq, request, reply) VALUES (?, ?, ?, ?)",
                         (key, event.seq, request, json.dumps(dict(reply(event)))),
                     )
-                self._write_snapshot(new)
+                if new.rebuilds > live.rebuilds or new.seq - self._snapshot_seq >= SNAPSHOT_EVERY:
+                    self._write_snapshot(new)
             except sqlite3.Error as exc:
                 raise _db_error(self.path, exc) from None
         self._live = new
@@ -1000,7 +1015,7 @@ class Store:
         try:
             with _transaction(self._db, self.path):
                 self._write_snapshot(self.live())
-        except StoreError:
+        except (StoreError, sqlite3.Error):
             return False
         return True
 
