@@ -27,9 +27,15 @@ GET      /docs               an offline endpoint list made from the schema
 FastAPI's own ``/docs`` and ``/redoc`` pages load their scripts from a CDN, so they are
 turned off; ``/docs`` here is a self-contained page generated from ``/openapi.json``.
 
-Status codes: 404 unknown object, 409 an object id already in use (or nothing to undo), 422
-a bad answer or edit (an owner not in the scene, an unknown responder or area, a malformed
-body), 401 a missing or wrong token, 503 the store is busy.
+Status codes (each declared in the schema where it can occur): 400 no Host header, 401 a
+missing or wrong token, 404 unknown object, 409 an object id already in use, nothing to undo,
+the last object, or an Idempotency-Key reused for another body, 421 a Host this server does
+not answer to, 422 a bad answer or edit (an owner not in the scene, an unknown responder or
+area, a position off the map, a malformed body), 503 the store is busy, read-only or damaged.
+
+Reads serve the last applied state without waiting for a lock; writes go one at a time
+through the session (see :mod:`actowl.app.session`). The request models are made per store
+(:func:`api_models`), so the schema names the scene's owners, areas and map bounds.
 
 With a token every request must carry it, as ``Authorization: Bearer T`` or ``?token=T``.
 """
