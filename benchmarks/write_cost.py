@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from actowl.app.store import Store, StoreConfig, rebuild_learner, valid_log
+from actowl.engine.settings import Settings
 from actowl.scenes.generate import generate_scene
 from actowl.scenes.scene import scene_from_data
 
@@ -44,7 +45,9 @@ def main() -> None:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         db = Path(tmp) / "home.sqlite"
-        store = Store.create(db, scene, StoreConfig(particles=args.particles), seed=args.seed)
+        store = Store.create(
+            db, scene, StoreConfig(settings=Settings(particles=args.particles)), seed=args.seed
+        )
         n = 0
 
         def answer() -> None:

@@ -22,6 +22,7 @@ from hypothesis import strategies as st
 
 from actowl.app.store import Store, StoreConfig, StoreError, check_store
 from actowl.engine.learner import Learner, LearnerConfig
+from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import (
     MAX_COORDINATE,
@@ -175,7 +176,7 @@ def test_the_issues_scene_mutations_are_refused():
 # ------------------------------------------------------------------------------------------
 def _export() -> dict[str, Any]:
     with tempfile.TemporaryDirectory() as tmp:
-        with Store.create(Path(tmp) / "s.sqlite", BASE, StoreConfig(particles=10, priors=PRIORS),
+        with Store.create(Path(tmp) / "s.sqlite", BASE, StoreConfig(settings=Settings(particles=10), priors=PRIORS),
                           seed=0) as st_:  # fmt: skip
             for oid, who in (("cup-1", "hanako"), ("cup-2", "jiro"), ("book-1", "taro")):
                 st_.record_answer(oid, text=who, responder="taro", owner=who, confidence=0.9,
@@ -229,7 +230,9 @@ def api(tmp_path_factory):
     from actowl.app.server import create_app
 
     db = tmp_path_factory.mktemp("api") / "h.sqlite"
-    Store.create(db, BASE, StoreConfig(particles=10, priors=PRIORS), seed=0).close()
+    Store.create(
+        db, BASE, StoreConfig(settings=Settings(particles=10), priors=PRIORS), seed=0
+    ).close()
     client = TestClient(create_app(db, allowed_hosts=["testserver"]), raise_server_exceptions=False)
     yield client, db
     client.app.state.store.close()

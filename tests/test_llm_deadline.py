@@ -27,6 +27,7 @@ from typer.testing import CliRunner
 
 from actowl.app.store import Store, StoreConfig
 from actowl.cli.main import app
+from actowl.engine.settings import Settings
 from actowl.language.base import SceneContext
 from actowl.language.openai_backend import OpenAIBackend, check_question
 
@@ -164,7 +165,9 @@ def test_serve_answers_while_a_question_waits_and_stops_on_sigterm(tmp_path, exa
     hang = SlowServer("hang")
     hang.thread.start()
     db = tmp_path / "h.sqlite"
-    Store.create(db, example_scene, StoreConfig(particles=20, priors=PRIORS)).close()
+    Store.create(
+        db, example_scene, StoreConfig(settings=Settings(particles=20), priors=PRIORS)
+    ).close()
     port = _free_port()
     env = {**os.environ, "ACTOWL_LLM_BASE_URL": hang.url, "ACTOWL_LLM_API_KEY": "x"}
     log = (tmp_path / "serve.log").open("w")

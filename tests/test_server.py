@@ -11,6 +11,7 @@ import pytest
 
 from actowl.app.server import create_app, running
 from actowl.app.store import Store, StoreConfig
+from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import load_scene
 
@@ -21,7 +22,7 @@ TOKEN = "s3cret"
 def server(tmp_path):
     scene = load_scene(bundled_scene_path("example-small-house"))
     db = tmp_path / "home.sqlite"
-    Store.create(db, scene, StoreConfig(particles=40, priors={"Clock": 0.1, "Potted Plant": 0.1}),
+    Store.create(db, scene, StoreConfig(settings=Settings(particles=40), priors={"Clock": 0.1, "Potted Plant": 0.1}),
                  seed=0).close()  # fmt: skip
     app = create_app(db, token=TOKEN)
     with running(app, timeout=10) as url:
@@ -148,7 +149,7 @@ def test_host_header_allow_list(server):
 def test_an_added_host_is_answered(tmp_path):
     scene = load_scene(bundled_scene_path("example-small-house"))
     db = tmp_path / "h.sqlite"
-    Store.create(db, scene, StoreConfig(particles=20)).close()
+    Store.create(db, scene, StoreConfig(settings=Settings(particles=20))).close()
     app = create_app(db, allowed_hosts=["robot.lan"])
     with running(app, timeout=10) as url:
         assert httpx.get(url + "/api/scene", headers={"Host": "robot.lan:8000"}).status_code == 200
@@ -160,7 +161,7 @@ def test_an_added_host_is_answered(tmp_path):
 def test_blank_or_spaced_tokens_are_refused(tmp_path, token):
     scene = load_scene(bundled_scene_path("example-small-house"))
     db = tmp_path / "h.sqlite"
-    Store.create(db, scene, StoreConfig(particles=20)).close()
+    Store.create(db, scene, StoreConfig(settings=Settings(particles=20))).close()
     with pytest.raises(ValueError, match="token"):
         create_app(db, token=token)
     actowl = str(Path(sys.executable).parent / "actowl")

@@ -22,11 +22,13 @@ from actowl.app.store import (
     Store,
     StoreConfig,
     StoreUnavailable,
+    dump_learner,
     rebuild_learner,
     replay_is_path_free,
     safe_unpickle,
     valid_log,
 )
+from actowl.engine.settings import Settings
 from actowl.language.registry import get_backend
 from actowl.scenes.scene import SceneError
 
@@ -102,7 +104,7 @@ def run_step(session: Session, step: tuple) -> None:
 @pytest.mark.parametrize("name", sorted(SETTINGS))
 def test_the_live_learner_is_a_fresh_replay_after_every_event(tmp_path, example_scene, name):
     db = tmp_path / "h.sqlite"
-    config = StoreConfig(particles=20, priors=PRIORS, **SETTINGS[name])
+    config = StoreConfig(settings=Settings(particles=20, **SETTINGS[name]), priors=PRIORS)
     Store.create(db, example_scene, config, seed=4).close()
     store = Store.open(db)
     session = Session(store, get_backend("rules"))
@@ -117,7 +119,9 @@ def test_the_live_learner_is_a_fresh_replay_after_every_event(tmp_path, example_
 
 def test_answers_are_one_tell_and_past_changing_events_one_rebuild(tmp_path, example_scene):
     db = tmp_path / "h.sqlite"
-    with Store.create(db, example_scene, StoreConfig(particles=20, priors=PRIORS), seed=1) as st:
+    with Store.create(
+        db, example_scene, StoreConfig(settings=Settings(particles=20), priors=PRIORS), seed=1
+    ) as st:
         start = st.live().rebuilds
         for oid, owner in (("cup-1", "hanako"), ("cup-2", "jiro"), ("ball-1", "jiro")):
             st.record_answer(oid, text=owner, responder=None, owner=owner, confidence=1.0,
@@ -135,7 +139,9 @@ def test_the_one_update_rebuild_is_the_full_replay(tmp_path, example_scene):
     """Where the settings allow it, the rebuild updates the model once, and that changes
     nothing."""
     db = tmp_path / "h.sqlite"
-    Store.create(db, example_scene, StoreConfig(particles=25, priors=PRIORS), seed=2).close()
+    Store.create(
+        db, example_scene, StoreConfig(settings=Settings(particles=25), priors=PRIORS), seed=2
+    ).close()
     store = Store.open(db)
     session = Session(store, get_backend("rules"))
     for step in SCRIPT:
@@ -179,7 +185,9 @@ def test_path_dependent_settings_are_not_shortened(example_scene):
 
 def test_a_snapshot_with_another_key_or_damaged_is_ignored(tmp_path, example_scene):
     db = tmp_path / "h.sqlite"
-    with Store.create(db, example_scene, StoreConfig(particles=20, priors=PRIORS), seed=1) as st:
+    with Store.create(
+        db, example_scene, StoreConfig(settings=Settings(particles=20), priors=PRIORS), seed=1
+    ) as st:
         st.record_answer("cup-1", text="x", responder=None, owner="hanako", confidence=1.0,
                          effect="tell")  # fmt: skip
     raw = sqlite3.connect(db)
@@ -209,7 +217,7 @@ def test_the_snapshot_loader_accepts_nothing_but_a_learner(tmp_path, example_sce
     from actowl.engine.learner import Learner, LearnerConfig
 
     learner = Learner(example_scene, LearnerConfig(particles=5), 0)
-    back = safe_unpickle(pickle.dumps(learner))
+    back = safe_unpickle(dump_learner(learner))
     assert back is not None
     assert np.array_equal(back.owner_probabilities(), learner.owner_probabilities())
 
@@ -218,7 +226,7 @@ def test_a_snapshot_that_does_not_match_the_log_is_rebuilt(tmp_path, example_sce
     """An age limit makes the answers in effect depend on the clock: a snapshot taken while
     an answer was in effect is not used once it has aged."""
     db = tmp_path / "h.sqlite"
-    cfg = StoreConfig(particles=20, priors=PRIORS, max_age_days=10)
+    cfg = StoreConfig(settings=Settings(particles=20), priors=PRIORS, max_age_days=10)
     now = datetime.now(UTC)
     with Store.create(db, example_scene, cfg, seed=1) as st:
         st.record_answer("cup-1", text="x", responder=None, owner="hanako", confidence=1.0,
@@ -234,7 +242,9 @@ def test_a_snapshot_that_does_not_match_the_log_is_rebuilt(tmp_path, example_sce
 
 def test_a_write_is_applied_and_committed_or_neither(tmp_path, example_scene, monkeypatch):
     db = tmp_path / "h.sqlite"
-    st = Store.create(db, example_scene, StoreConfig(particles=20, priors=PRIORS), seed=1)
+    st = Store.create(
+        db, example_scene, StoreConfig(settings=Settings(particles=20), priors=PRIORS), seed=1
+    )
     st.record_answer("cup-1", text="x", responder=None, owner="hanako", confidence=1.0,
                      effect="tell")  # fmt: skip
     before = st.live()
@@ -261,7 +271,9 @@ def test_a_write_is_applied_and_committed_or_neither(tmp_path, example_scene, mo
 
 def test_another_process_appending_is_applied_on_the_next_read(tmp_path, example_scene):
     db = tmp_path / "h.sqlite"
-    Store.create(db, example_scene, StoreConfig(particles=20, priors=PRIORS), seed=1).close()
+    Store.create(
+        db, example_scene, StoreConfig(settings=Settings(particles=20), priors=PRIORS), seed=1
+    ).close()
     a, b = Store.open(db), Store.open(db)
     sa = Session(a, get_backend("rules"))
     b.record_answer("cup-1", text="x", responder=None, owner="hanako", confidence=1.0,
@@ -276,7 +288,9 @@ def test_another_process_appending_is_applied_on_the_next_read(tmp_path, example
 
 def test_live_state_is_never_changed_in_place(tmp_path, example_scene):
     db = tmp_path / "h.sqlite"
-    with Store.create(db, example_scene, StoreConfig(particles=20, priors=PRIORS), seed=1) as st:
+    with Store.create(
+        db, example_scene, StoreConfig(settings=Settings(particles=20), priors=PRIORS), seed=1
+    ) as st:
         first = st.live()
         probs = first.learner.owner_probabilities().copy()
         st.record_answer("cup-1", text="x", responder=None, owner="hanako", confidence=1.0,
@@ -288,7 +302,9 @@ def test_live_state_is_never_changed_in_place(tmp_path, example_scene):
 
 def test_idempotency_key_stores_an_answer_once_across_a_restart(tmp_path, example_scene):
     db = tmp_path / "h.sqlite"
-    Store.create(db, example_scene, StoreConfig(particles=20, priors=PRIORS), seed=1).close()
+    Store.create(
+        db, example_scene, StoreConfig(settings=Settings(particles=20), priors=PRIORS), seed=1
+    ).close()
     with Store.open(db) as st:
         s = Session(st, get_backend("rules"))
         first = s.answer("cup-1", "it's mine", "hanako", idempotency_key="k-1")

@@ -23,6 +23,7 @@ from actowl.app.store import (
     check_store,
 )
 from actowl.cli.main import app
+from actowl.engine.settings import Settings
 
 PRIORS = {"Clock": 0.1, "Potted Plant": 0.1}
 ACTOWL = str(Path(sys.executable).parent / "actowl")
@@ -47,7 +48,9 @@ def one_line_error(r: subprocess.CompletedProcess[str]) -> str:
 
 
 def make_store(path: Path, scene, answers: int = 3) -> None:
-    with Store.create(path, scene, StoreConfig(particles=20, priors=PRIORS), seed=0) as st:
+    with Store.create(
+        path, scene, StoreConfig(settings=Settings(particles=20), priors=PRIORS), seed=0
+    ) as st:
         for oid, who in [("cup-1", "hanako"), ("cup-2", "jiro"), ("book-1", "taro")][:answers]:
             st.record_answer(oid, text=who, responder=None, owner=who, confidence=1.0,
                              effect="tell")  # fmt: skip
@@ -245,7 +248,7 @@ def _breakages() -> list[tuple[str, object]]:
         ("bad seen_at", event(0, seen_at="yesterday")),
         ("events not a list", lambda d: d.update(events={"0": {}})),
         ("seed as text", lambda d: d.update(seed="0")),
-        ("particles far too many", lambda d: d["config"].update(particles=10**9)),
+        ("particles far too many", lambda d: d["config"]["settings"].update(particles=10**9)),
         ("scene owner reserved", lambda d: d["scene"].update(owners=["taro", "unknown"])),
         ("object id not text", event(1, object=["cup-2"])),
     ]

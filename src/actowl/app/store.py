@@ -55,6 +55,7 @@ function that brings a file from it to the next, starting from an empty file (ve
 from __future__ import annotations
 
 import copy
+import copyreg
 import hashlib
 import io
 import json
@@ -69,8 +70,11 @@ from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime, timedelta
 from functools import cache
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
+from actowl.engine.learner import REBUILD_MAX_OBJECTS, Learner
+from actowl.engine.settings import Settings
 from actowl.scenes.scene import (
     MAX_COORDINATE,
     SHARED,
@@ -89,8 +93,7 @@ READABLE_SCHEMA = 2
 #: The learner snapshot is written with every this many events (and after each rebuild from
 #: the log), so opening a store applies at most this many answers after it, one update each.
 SNAPSHOT_EVERY = 25
-#: Upper limits of a store's settings and of what an event may carry.
-MAX_PARTICLES = 5000
+#: The longest text an event may carry (an answer, a question, an owner change).
 MAX_TEXT = 2000
 #: Export format name and version (``actowl export``).
 EXPORT_FORMAT = "actowl-store"
@@ -137,14 +140,12 @@ class StoreUnavailable(StoreError):
 
 @dataclass(frozen=True)
 class StoreConfig:
-    """How the learner of a store is built.
+    """How the learner of a store is built, and how answers go stale.
 
     Attributes
     ----------
-    particles : int
-        R of the particle filter.
-    selector : str
-        Question selector (see :class:`~actowl.engine.learner.LearnerConfig`).
+    settings : Settings
+        The learner's settings, kept whole (:class:`~actowl.engine.settings.Settings`).
     preclassify : bool
         Apply the shared/owned pre-classification (the ``actowl`` method).
     priors : mapping of class -> P(owned)
@@ -159,26 +160,15 @@ class StoreConfig:
         Metres, see ``forget_moved``.
     max_age_days : float or None
         Answers seen longer ago than this are stale (None: answers do not age).
-    reliability, sharedness, weights, elimination, calibration
-        The learner's settings of the same names (:class:`~actowl.engine.learner.LearnerConfig`):
-        how far answers are believed, how the pre-classification is used, whether the
-        modality weights are learned (``"auto"``) or the paper's (None), the strength of the
-        owner-elimination prior (None: off) and the read-out's calibration.
     """
 
-    particles: int = 100
-    selector: str = "paper-ig"
+    settings: Settings = field(default_factory=Settings)
     preclassify: bool = True
     priors: Mapping[str, float] = field(default_factory=dict)
     backend: str = "rules"
     forget_moved: bool = True
     move_distance: float = MOVE_DISTANCE
     max_age_days: float | None = None
-    reliability: str = "trust"
-    sharedness: str = "hard"
-    weights: str | None = None
-    elimination: float | None = None
-    calibration: str = "none"
 
     def __post_init__(self) -> None:
         if not self.move_distance >= 0.0:
@@ -187,28 +177,28 @@ class StoreConfig:
             raise StoreError("max age must be > 0 days")
 
     def to_json(self) -> dict[str, Any]:
+        """The stored form: the policy, and the learner's settings whole under ``settings``."""
         return {
-            "particles": self.particles,
-            "selector": self.selector,
+            "settings": self.settings.to_json(),
             "preclassify": self.preclassify,
             "priors": dict(self.priors),
             "backend": self.backend,
             "forget_moved": self.forget_moved,
             "move_distance": self.move_distance,
             "max_age_days": self.max_age_days,
-            "reliability": self.reliability,
-            "sharedness": self.sharedness,
-            "weights": self.weights,
-            "elimination": self.elimination,
-            "calibration": self.calibration,
         }
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> StoreConfig:
+        """The inverse of :meth:`to_json`; a store written before the settings were kept whole
+        gives its flat keys (the rest take their defaults)."""
         try:
+            if "settings" in data:
+                settings = Settings.from_json(data["settings"])
+            else:
+                settings = Settings.from_json({k: data[k] for k in LEGACY_SETTINGS if k in data})
             return cls(
-                particles=int(data.get("particles", 100)),
-                selector=str(data.get("selector", "paper-ig")),
+                settings=settings,
                 preclassify=bool(data.get("preclassify", True)),
                 priors={str(k): float(v) for k, v in dict(data.get("priors", {})).items()},
                 backend=str(data.get("backend", "rules")),
@@ -217,16 +207,15 @@ class StoreConfig:
                 max_age_days=(
                     None if data.get("max_age_days") is None else float(data["max_age_days"])
                 ),
-                reliability=str(data.get("reliability", "trust")),
-                sharedness=str(data.get("sharedness", "hard")),
-                weights=None if data.get("weights") is None else str(data["weights"]),
-                elimination=(
-                    None if data.get("elimination") is None else float(data["elimination"])
-                ),
-                calibration=str(data.get("calibration", "none")),
             )
         except (TypeError, ValueError, AttributeError) as exc:
             raise StoreError(f"store configuration is malformed ({exc})") from None
+
+
+#: Learner settings that stores written before the settings were kept whole had as flat keys.
+LEGACY_SETTINGS = (
+    "particles", "selector", "reliability", "sharedness", "weights", "elimination", "calibration"
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -959,7 +948,7 @@ class Store:
         ``now`` (default: the clock) matters only with an age limit (``max_age_days``).
         """
         if events is None:
-            return copy.deepcopy(self.live(now).learner)
+            return copy.copy(self.live(now).learner)
         kept, _ = valid_log(self.base_scene, events)
         return rebuild_learner(self.base_scene, self.config, self.seed, kept, now=self._now(now))
 
@@ -982,7 +971,7 @@ class Store:
         if "snapshot" not in self._tables():
             return
         try:
-            data = pickle.dumps(live.learner, protocol=pickle.HIGHEST_PROTOCOL)
+            data = dump_learner(live.learner)
         except Exception:  # a learner that cannot be pickled is simply rebuilt next time
             self._db.execute("DELETE FROM snapshot")
             return
@@ -1067,6 +1056,15 @@ class Store:
                 )
                 if created:
                     store._db.execute("UPDATE meta SET value = ? WHERE key = 'created'", (created,))
+            try:  # the learner must build from it: settings the scene cannot take are refused
+                store.live()
+            except StoreError:
+                raise
+            except Exception as exc:
+                raise StoreError(
+                    f"store export: its settings and scene give no learner "
+                    f"({type(exc).__name__}: {exc})".splitlines()[0][:300]
+                ) from None
             store.close()
         except BaseException:
             store.close()
@@ -1081,9 +1079,8 @@ class IdempotencyConflict(StoreError):
 
 
 def check_store_config(config: StoreConfig) -> None:
-    """The limits every store's settings must keep (particles, priors, distances)."""
-    if isinstance(config.particles, bool) or not 1 <= int(config.particles) <= MAX_PARTICLES:
-        raise StoreError(f"particles must be between 1 and {MAX_PARTICLES}")
+    """The limits a store's policy must keep (priors, distances); the learner's settings
+    keep their own (:class:`~actowl.engine.settings.Settings`)."""
     for cls_, p in dict(config.priors).items():
         try:
             value = check_number(p, limit=1.0)
@@ -1095,10 +1092,6 @@ def check_store_config(config: StoreConfig) -> None:
         raise StoreError(f"move distance must be at most {MAX_COORDINATE:g} metres")
     if config.max_age_days is not None and not math.isfinite(config.max_age_days):
         raise StoreError("max age must be a finite number of days")
-    try:
-        learner_config(config)
-    except ValueError as exc:
-        raise StoreError(f"store settings: {exc}") from None
 
 
 #: The JSON type each known setting of a store must have in an export (others are left to
@@ -1163,7 +1156,12 @@ def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
     except SceneError as exc:
         raise StoreError(f"store export: scene: {exc.problems[0]}") from None
     check_settings_data(data["config"])
-    config = StoreConfig.from_json(data["config"])
+    try:
+        config = StoreConfig.from_json(data["config"])
+    except StoreError:
+        raise
+    except Exception as exc:  # e.g. a 30-digit integer setting: OverflowError
+        raise StoreError(f"store export: config: {type(exc).__name__}: {exc}"[:300]) from None
     check_store_config(config)
     events: list[Event] = []
     last = 0
@@ -1173,7 +1171,7 @@ def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
         if not isinstance(item, Mapping) or item.get("kind") not in EVENT_KINDS:
             raise StoreError(f"{where}: not an event (a mapping with a known 'kind')")
         seq = item.get("seq", last + 1)
-        if isinstance(seq, bool) or not isinstance(seq, int) or seq <= last:
+        if isinstance(seq, bool) or not isinstance(seq, int) or not last < seq < 2**62:
             raise StoreError(f"{where}: 'seq' must be a whole number that increases")
         last = seq
         skip = ("seq", "kind", "object", "time", "seen_at")
@@ -1462,21 +1460,6 @@ def apply_edits(scene: Scene, events: Iterable[Event]) -> Scene:
     return scene_from_data({**data, "objects": objects})
 
 
-def learner_config(config: StoreConfig) -> Any:
-    """The learner's configuration a store's settings describe (raises ValueError)."""
-    from actowl.engine.learner import LearnerConfig
-
-    return LearnerConfig(
-        particles=config.particles,
-        selector=config.selector,
-        reliability=config.reliability,
-        sharedness=config.sharedness,
-        weights=config.weights,
-        elimination=config.elimination,
-        calibration=config.calibration,
-    )
-
-
 def rebuild_learner(
     scene: Scene,
     config: StoreConfig,
@@ -1495,10 +1478,8 @@ def rebuild_learner(
     path-independent (:func:`replay_is_path_free`) the model is updated once at the end
     rather than after every answer: the same learner, for a fraction of the work.
     """
-    from actowl.engine.learner import Learner
-
     current = apply_edits(scene, events)
-    learner = Learner(current, learner_config(config), seed)
+    learner = Learner(current, config.settings, seed)
     states = [s for s in answer_states(scene, events, config, now) if s.status == IN_EFFECT]
     with _one_update(learner) if replay_is_path_free(learner) else _nothing():
         if config.preclassify:
@@ -1826,7 +1807,7 @@ class LiveState:
         learner, rebuilds = self.learner, self.rebuilds
         if simple and states[: len(old)] == old and all(s.status == IN_EFFECT for s in fresh):
             if fresh:
-                learner = copy.deepcopy(self.learner)
+                learner = copy.copy(self.learner)  # tell rebinds, never mutates
                 for s in fresh:
                     _replay_one(learner, s)
         else:
@@ -1889,7 +1870,25 @@ def snapshot_key(store: Store) -> str:
     return h.hexdigest()
 
 
+def _proxy(items: dict[Any, Any]) -> Any:
+    """A read-only mapping again (the learner's record keeps its mappings read-only)."""
+    return MappingProxyType(items)
+
+
+def dump_learner(learner: Any) -> bytes:
+    """The learner pickled, read-only mappings included (:func:`safe_unpickle` reads it)."""
+    buf = io.BytesIO()
+    pickler = pickle.Pickler(buf, protocol=pickle.HIGHEST_PROTOCOL)
+    pickler.dispatch_table = {
+        **copyreg.dispatch_table,
+        MappingProxyType: lambda m: (_proxy, (dict(m),)),
+    }
+    pickler.dump(learner)
+    return buf.getvalue()
+
+
 _NUMPY_GLOBALS = {
+    ("actowl.app.store", "_proxy"),
     ("numpy", "dtype"),
     ("numpy", "ndarray"),
     ("numpy._core.numeric", "_frombuffer"),
@@ -1903,7 +1902,8 @@ _NUMPY_GLOBALS = {
 
 
 class _LearnerUnpickler(pickle.Unpickler):
-    """Resolves only the learner's own classes and numpy's array builders, nothing else."""
+    """Resolves only the learner's own classes, numpy's array builders and the read-only
+    mapping of :func:`dump_learner`, nothing else."""
 
     def find_class(self, module: str, name: str) -> Any:
         if (module, name) in _NUMPY_GLOBALS:
@@ -1918,8 +1918,6 @@ class _LearnerUnpickler(pickle.Unpickler):
 
 def safe_unpickle(data: bytes) -> Any:
     """The learner pickled in ``data``, or None for anything else (never raises)."""
-    from actowl.engine.learner import Learner
-
     try:
         learner = _LearnerUnpickler(io.BytesIO(data)).load()
     except Exception:
@@ -1935,8 +1933,6 @@ def replay_is_path_free(learner: Any) -> bool:
     learned, the read-out is not calibrated (no record of earlier predictions) and each
     update rebuilds the particles (no incremental update that starts from the last state).
     """
-    from actowl.engine.learner import REBUILD_MAX_OBJECTS
-
     cfg = learner.config
     update = getattr(cfg, "update", "auto")
     rebuilds = update == "rebuild" or (
