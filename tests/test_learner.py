@@ -106,6 +106,8 @@ def test_latent_areas_and_ablations_run(example_scene):
     data = example_scene.to_dict()
     for obj in data["objects"]:
         obj.pop("area")
+    for item in data.get("furniture", []):  # no areas: nothing may name one
+        item.pop("area", None)
     data.pop("areas")
     data["model"] = {"concepts": 4}
     scene = load_scene(data)
@@ -302,6 +304,8 @@ def test_observed_use_pulls_an_object_to_its_users_concept(example_scene):
     data = example_scene.to_dict()
     for obj in data["objects"]:
         obj.pop("area", None)
+    for item in data.get("furniture", []):  # no areas: nothing may name one
+        item.pop("area", None)
     data.pop("areas")
     data["model"] = {"concepts": 4}
     data["objects"].append(
