@@ -18,5 +18,6 @@ for _ in $(seq 1 150); do
     kill -0 "$server" 2>/dev/null || { cat "$work/serve.log"; exit 1; }
     sleep 0.2
 done
+cd "$work"  # its cache goes with the temporary folder
 timeout 240 schemathesis run "http://127.0.0.1:$port/openapi.json" \
     --max-examples "${ACTOWL_SCHEMATHESIS_EXAMPLES:-40}" --seed 1 --request-timeout 30 --workers 1
