@@ -18,6 +18,12 @@ Scene edits (an object added, moved or removed, "this is now Jiro's") go through
 too. An object whose answers went stale (it moved to another area, or too far; or they aged)
 is a candidate again, and its question says why: "The red cup moved to the kitchen since
 Taro said it was Taro's. Whose is it now?"
+
+An answer that names the owner through a relation nobody has told the robot ("It's my dad's"
+in a scene without relations) is logged as not understood and opens a
+:class:`Clarification`: "Who is your dad: taro, hanako or jiro?". :meth:`Session.clarify`
+reads the reply, logs the relation (a ``relation_set`` event of the store) and reads the
+waiting answer again; every later answer of that person uses the relation too.
 """
 
 from __future__ import annotations
@@ -25,7 +31,7 @@ from __future__ import annotations
 import json
 import threading
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import UTC, datetime
 from typing import Any
 
@@ -38,6 +44,7 @@ from actowl.app.store import (
     IdempotencyConflict,
     LiveState,
     Store,
+    logged_relations,
 )
 from actowl.language.base import UNKNOWN, SceneContext
 from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
@@ -70,6 +77,56 @@ class Pending:
 
 
 @dataclass(frozen=True)
+class Clarification:
+    """A question to ask before an answer can be read: "Who is your dad: taro or jiro?".
+
+    Attributes
+    ----------
+    object_id : str
+        The object the waiting answer is about.
+    text : str
+        The question.
+    relation : str
+        The relation word as said (``"dad"``).
+    relative_to : str
+        Whose relation it is (an owner).
+    responder : str or None
+        Who gave the waiting answer.
+    answer_text : str
+        The waiting answer, read again once the relation is known.
+    candidates : tuple of str
+        The owners the reply may name.
+    """
+
+    object_id: str
+    text: str
+    relation: str
+    relative_to: str
+    responder: str | None
+    answer_text: str
+    candidates: tuple[str, ...]
+    seen_at: str | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "object": self.object_id,
+            "question": self.text,
+            "relation": self.relation,
+            "relative_to": self.relative_to,
+            "candidates": list(self.candidates),
+        }
+
+
+def clarification_text(
+    relation: str, relative_to: str, responder: str | None, names: list[str]
+) -> str:
+    """ "Who is your dad: taro, hanako or jiro?" ("Who is Jiro's sister: ...?" for another)."""
+    whose = "your" if relative_to == responder else f"{relative_to[:1].upper()}{relative_to[1:]}'s"
+    listed = names[0] if len(names) == 1 else ", ".join(names[:-1]) + f" or {names[-1]}"
+    return f"Who is {whose} {relation}: {listed}?"
+
+
+@dataclass(frozen=True)
 class Outcome:
     """What an answer did.
 
@@ -83,6 +140,9 @@ class Outcome:
     confidence : float
     reason : str
     event : Event
+    clarification : Clarification or None
+        Set when the answer named someone through a relation nobody has told the robot:
+        the question to ask (:meth:`Session.clarify` reads its reply).
     replayed : bool
         The answer was stored before under the same idempotency key (nothing was added).
     """
@@ -92,6 +152,7 @@ class Outcome:
     confidence: float
     reason: str
     event: Event
+    clarification: Clarification | None = None
     replayed: bool = False
 
 
@@ -135,6 +196,7 @@ class Session:
         self._asking = threading.Lock()
         self._live: LiveState = store.live(self.clock())
         self._pending: tuple[LiveState, Pending] | None = None
+        self._clarification: Clarification | None = None
 
     # -- state -------------------------------------------------------------------------
     def sync(self) -> bool:
@@ -195,6 +257,17 @@ class Session:
     def problems(self) -> list[str]:
         """Events of the log left out of the replay, and why (see :func:`~actowl.app.store.valid_log`)."""
         return list(self._live.problems)
+
+    @property
+    def relations(self) -> dict[str, dict[str, str]]:
+        """The scene's relations with those told since (:meth:`clarify`)."""
+        live = self._live
+        return logged_relations(live.scene, live.kept)
+
+    @property
+    def clarification(self) -> Clarification | None:
+        """The question to ask before the last answer can be read, if any."""
+        return self._clarification
 
     def known_owners(self) -> dict[str, str]:
         """Answers so far and the pre-classified shared objects (for question wording)."""
@@ -312,10 +385,13 @@ class Session:
         if replay is not None:
             return replay
         question = self._question_text(object_id)
-        groups = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
+        groups: dict[str, Any] = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
+        if scene.aliases:
+            groups["aliases"] = scene.aliases
         result = self.backend.understand(
-            question, text, who, scene.owners, scene.relations, **groups
+            question, text, who, scene.owners, self.relations, **groups
         )
+        self._clarification = None
         if result.owner == UNKNOWN:
             effect = "skip" if result.reason in DONT_KNOW_REASONS else "none"
         else:
@@ -334,7 +410,46 @@ class Session:
                 idempotency=_key(idempotency_key, request),
             )
         )
-        return _outcome(event, replayed)
+        clarification = None
+        if result.owner == UNKNOWN and result.relation and result.relative_to in scene.owners:
+            names = [o for o in scene.owners if o != result.relative_to]
+            clarification = Clarification(
+                object_id,
+                clarification_text(result.relation, result.relative_to, who, names),
+                result.relation,
+                result.relative_to,
+                who,
+                text,
+                tuple(names),
+                event.seen,
+            )
+            self._clarification = clarification
+        return replace(_outcome(event, replayed), clarification=clarification)
+
+    def clarify(self, text: str) -> Outcome | None:
+        """Read the reply to :attr:`clarification`; None when it names none of the candidates.
+
+        A reply naming one candidate ("Taro", "it's taro", an alias) logs the relation for
+        the person it is relative to and reads the waiting answer again with it (that
+        answer's :class:`Outcome` is returned). Otherwise nothing is logged and the
+        clarification stays open.
+
+        Raises
+        ------
+        ValueError
+            When no clarification is open.
+        """
+        c = self._clarification
+        if c is None:
+            raise ValueError("no clarification is open: there is nothing to answer")
+        scene = self.scene
+        extra: dict[str, Any] = {"aliases": scene.aliases} if scene.aliases else {}
+        got = self.backend.understand(c.text, text, None, list(c.candidates), {}, **extra)
+        if got.owner not in c.candidates:
+            return None
+        self._commit(lambda: self.store.record_relation(c.relative_to, c.relation, got.owner))
+        self._clarification = None
+        return self.answer(c.object_id, c.answer_text, c.responder, seen_at=c.seen_at)
 
     def answer_structured(
         self,
@@ -372,6 +487,7 @@ class Session:
 
     def skip(self, object_id: str) -> Event:
         """Skip the object without an answer (logged; it is not asked again)."""
+        self._clarification = None
         self.scene.index_of(object_id)
         question = self._question_text(object_id)
         return self._commit(lambda: self.store.record_skip(object_id, question))[0]
@@ -455,7 +571,7 @@ def _outcome(event: Event, replayed: bool = False) -> Outcome:
         float(d["confidence"]),
         str(d.get("reason", "")),
         event,
-        replayed,
+        replayed=replayed,
     )
 
 

@@ -8,10 +8,10 @@ concepts, components) and works in log space.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import gammaln
 
 Array = np.ndarray
 
@@ -49,9 +49,60 @@ class Hyperparameters:
     m0: tuple[float, float] | None = None
 
 
+# -- Gamma-function ratios ------------------------------------------------------------------
+def log_rising(x: Array | float, m: Array | float) -> Array:
+    """log Γ(x + m) − log Γ(x) = Σ_{j<m} log(x + j), the log rising factorial, for integer m ≥ 0.
+
+    Every Gamma ratio of the collapsed predictives (Pólya, Student-t in 2-D) is of this kind:
+    a count added to a count. A sum of m logs (m is a token or sighting count, a few at most)
+    instead of a log-Gamma, which keeps scipy off the path. Broadcasts.
+    """
+    x = np.asarray(x, dtype=float)
+    if np.ndim(m) == 0:
+        k = float(m)
+        if k < 0 or k != math.floor(k):
+            raise ValueError("log_rising needs whole, non-negative increments")
+        if k <= _PRODUCT_TERMS:
+            # one increment for every entry (the filter's hot path): the log of a short product
+            if k == 0:
+                return np.zeros(x.shape)
+            acc = x
+            for j in range(1, int(k)):
+                acc = acc * (x + j)
+            return np.log(acc)
+    m = np.asarray(m, dtype=float)
+    if np.any(m < 0) or np.any(m != np.floor(m)):
+        raise ValueError("log_rising needs whole, non-negative increments")
+    out = np.zeros(np.broadcast_shapes(x.shape, m.shape))
+    for j in range(int(m.max(initial=0.0))):
+        out = out + np.where(j < m, np.log(x + j), 0.0)
+    return out
+
+
+#: Up to this many factors, a rising factorial is one product and one log (no overflow: the
+#: counts it multiplies are at most the number of objects).
+_PRODUCT_TERMS = 8
+
+
+def log_factorial(m: Array | float) -> Array:
+    """log m! = :func:`log_rising` (1, m) for whole m ≥ 0."""
+    if np.ndim(m) == 0:
+        k = float(m)
+        if k < 0 or k != math.floor(k):
+            raise ValueError("log_factorial needs a whole, non-negative number")
+        return np.asarray(math.lgamma(k + 1.0))
+    return log_rising(1.0, m)
+
+
 # -- concept and component priors -------------------------------------------------------
-def log_concept_prior(n_l: Array, n_total: Array | float, gamma: float) -> Array:
+def log_concept_prior(
+    n_l: Array, n_total: Array | float, gamma: float, n_concepts: int | None = None
+) -> Array:
     """log p(C_n = l | C_{-n}) = log (n_l + γ/L) / (N_{-n} + γ) — weak-limit Dirichlet.
+
+    The paper's Eqs. (1) and (7), π ~ Dir(γ) and C_n ~ Cat(π), with π integrated out
+    (METHOD.md, "Generative model"). The one place this prior is written: the filter's
+    sequential table, the leave-one-out conditionals and the weight learning call it.
 
     Parameters
     ----------
@@ -59,20 +110,32 @@ def log_concept_prior(n_l: Array, n_total: Array | float, gamma: float) -> Array
         Objects per concept, excluding n.
     n_total : array broadcastable to (...) or float
         N_{-n}, the number of other assigned objects.
+    n_concepts : int, optional
+        L, when ``n_l`` holds only some of the concepts (default: its last axis).
     """
-    L = n_l.shape[-1]
+    L = n_l.shape[-1] if n_concepts is None else n_concepts
     return np.log(n_l + gamma / L) - np.log(np.asarray(n_total, dtype=float) + gamma)[..., None]
 
 
-def log_component_given_concept(n_lk: Array, n_l: Array, lam: float) -> Array:
-    """log p(i_n = k | C_n = l) = log (n_lk + λ/K) / (n_l + λ) — truncated DP (weak limit).
+def log_component_given_concept(
+    n_lk: Array, n_l: Array, lam: float, n_components: int | None = None
+) -> Array:
+    """log p(i_n = k | C_n = l) = log (n_lk + λ/K) / (n_l + λ) — truncated DP (weak limit): φ.
+
+    The paper's Eqs. (4) and (8), φ_l ~ DP(λ) and i_n ~ Cat(φ_{C_n}), with φ integrated out
+    (METHOD.md, "Generative model"). The one place the φ term is written: the filter's table
+    (latent or fixed i_n) and the leave-one-out conditionals call it.
 
     Parameters
     ----------
-    n_lk : array of shape (..., L, K)
+    n_lk : array of shape (..., L, K')
+        Objects per concept and component, for every component (K' = K) or for a selection
+        of them (K' = 1 for a fixed i_n).
     n_l : array of shape (..., L)
+    n_components : int, optional
+        K, when ``n_lk`` holds only some of the components (default: K' = K).
     """
-    K = n_lk.shape[-1]
+    K = n_lk.shape[-1] if n_components is None else n_components
     return np.log(n_lk + lam / K) - np.log(n_l + lam)[..., None]
 
 
@@ -138,9 +201,13 @@ def student_t_logpdf(x: Array, loc: Array, scale: Array, dof: Array) -> Array:
         maha = np.sum(diff * sol, axis=-1)
         logdet = np.linalg.slogdet(scale)[1]
     dof = np.asarray(dof, dtype=float)
+    if d % 2 == 0:
+        log_gamma_ratio = log_rising(dof / 2.0, d // 2)  # Γ((ν + d)/2) / Γ(ν/2)
+    else:
+        lgamma = np.vectorize(math.lgamma, otypes=[float])
+        log_gamma_ratio = lgamma((dof + d) / 2.0) - lgamma(dof / 2.0)
     return (
-        gammaln((dof + d) / 2.0)
-        - gammaln(dof / 2.0)
+        log_gamma_ratio
         - 0.5 * d * np.log(dof * np.pi)
         - 0.5 * logdet
         - 0.5 * (dof + d) * np.log1p(maha / dof)
@@ -178,11 +245,10 @@ def dirmult_log_predictive(o: Array, counts: Array, alpha: float) -> Array:
     m = o.sum(axis=-1)
     big_a = counts.sum(axis=-1) + alpha * counts.shape[-1]
     return (
-        gammaln(m + 1.0)
-        - gammaln(o + 1.0).sum(axis=-1)
-        + gammaln(big_a)
-        - gammaln(big_a + m)
-        + (gammaln(alpha + counts + o) - gammaln(alpha + counts)).sum(axis=-1)
+        log_factorial(m)
+        - log_factorial(o).sum(axis=-1)
+        - log_rising(big_a, m)
+        + log_rising(alpha + counts, o).sum(axis=-1)
     )
 
 
@@ -208,11 +274,21 @@ def multihot_log_predictive(
     """
     big_a = token_total + alpha * n_dims
     m = np.asarray(n_tokens, dtype=float)
-    return (
-        gammaln(m + 1.0)
-        + np.log(alpha + active_counts).sum(axis=-1)
-        - (gammaln(big_a + m) - gammaln(big_a))
-    )
+    return log_factorial(m) + np.log(alpha + active_counts).sum(axis=-1) - log_rising(big_a, m)
+
+
+def block_log_predictive(
+    count: Array, block_total: Array, alpha: float, block_size: Array | float
+) -> Array:
+    """log p(o_b = d | counts) = log (α + n_d) / (T_b + α S_b) for one block of o_n.
+
+    With per-block weights each attribute block b (class, colour, size, shape) is its own
+    Dirichlet-multinomial over its S_b dimensions and an object has at most one active
+    dimension d in it; n_d counts that dimension and T_b the whole block (docs/method.md,
+    "Learned weights"). The one place it is written: the filter's table and the
+    leave-one-out conditionals call it. Arrays broadcast.
+    """
+    return np.log(alpha + count) - np.log(block_total + alpha * np.asarray(block_size))
 
 
 # -- answers: Dirichlet-categorical -------------------------------------------------------
@@ -229,3 +305,38 @@ def categorical_log_predictive(counts: Array, beta: float) -> Array:
     """
     W = counts.shape[-1]
     return np.log(counts + beta) - np.log(counts.sum(axis=-1, keepdims=True) + W * beta)
+
+
+# -- observed use: Dirichlet-categorical sequence -----------------------------------------
+#: Dirichlet parameter per user of the observed-use modality.
+USE_CONCENTRATION = 1.0
+
+
+def sighting_log_predictive(c: Array, n_lu: Array) -> Array:
+    """log p(the sightings c of one object | sightings n_lu already in each concept).
+
+    The Pólya probability of the sequence of sightings: a Dirichlet-categorical over the U
+    users with parameter a = USE_CONCENTRATION, integrated out (docs/method.md, "Observed
+    use"; not in the paper),
+
+        log p(c | n) = Σ_u [log Γ(a + n_u + c_u) − log Γ(a + n_u)]
+                       − log Γ(aU + Σ n + Σ c) + log Γ(aU + Σ n)
+
+    (sightings are whole counts, so each ratio is a :func:`log_rising`).
+
+    The one place it is written: the filter's table and the leave-one-out conditionals call it.
+
+    Parameters
+    ----------
+    c : array of shape (..., U)
+        The object's sightings per user (broadcasts against ``n_lu``).
+    n_lu : array of shape (..., L, U)
+
+    Returns
+    -------
+    array of shape (..., L)
+    """
+    a = USE_CONCENTRATION
+    total = n_lu.sum(axis=-1)
+    k = c.sum(axis=-1)
+    return log_rising(a + n_lu, c).sum(axis=-1) - log_rising(a * n_lu.shape[-1] + total, k)
