@@ -77,6 +77,47 @@ def task_progress(console: Any) -> Any:
     )
 
 
+class ProgressLines:
+    """A progress line on any stream (a log, a pipe, CI): ``k/n trials, elapsed, left``.
+
+    Written when the share done crosses the next tenth, and at most every ``every`` seconds
+    otherwise; off when the rich progress bar is shown instead (a terminal).
+    """
+
+    def __init__(self, stream: Any, enabled: bool, every: float = 30.0):
+        self.stream, self.enabled, self.every = stream, enabled, every
+        self.total = self.done = 0
+        self.t0 = self.last = 0.0
+
+    def start(self, total: int) -> None:
+        import time
+
+        self.total, self.done = total, 0
+        self.t0 = self.last = time.perf_counter()
+        if self.enabled:
+            self.stream.write(f"actowl: {total} trials to run\n")
+            self.stream.flush()
+
+    def advance(self, what: str) -> None:
+        import time
+
+        self.done += 1
+        if not self.enabled or not self.total:
+            return
+        now = time.perf_counter()
+        tenth = self.done * 10 // self.total > (self.done - 1) * 10 // self.total
+        if not tenth and now - self.last < self.every:
+            return
+        self.last = now
+        elapsed = now - self.t0
+        left = elapsed / self.done * (self.total - self.done)
+        self.stream.write(
+            f"actowl: {self.done}/{self.total} trials ({what}), {elapsed:.0f} s elapsed, "
+            f"about {left:.0f} s left\n"
+        )
+        self.stream.flush()
+
+
 def check_run_options(
     *,
     workers: int,
@@ -178,15 +219,17 @@ def register(app: typer.Typer) -> None:
             settings=settings,
         )
         progress = task_progress(err)
+        lines = ProgressLines(sys.stderr, enabled=not err.is_terminal)
         state: dict[str, Any] = {}
 
         def on_start(n: int) -> None:
             state["task"] = progress.add_task("trials", total=n)
+            lines.start(n)
 
         def on_done(rec: dict[str, Any]) -> None:
-            progress.update(
-                state["task"], advance=1, description=f"{rec['experiment']} {rec['variant']}"
-            )
+            what = f"{rec['experiment']} {rec['variant']}"
+            progress.update(state["task"], advance=1, description=what)
+            lines.advance(what)
 
         try:
             with progress:

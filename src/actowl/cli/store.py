@@ -10,7 +10,7 @@ import ipaddress
 import json
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from functools import wraps
 from pathlib import Path
 from typing import Any
@@ -143,14 +143,34 @@ def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
     return live.scene, {o["id"]: o["probabilities"] for o in data["objects"]}
 
 
-def ownership_table(scene: Scene, beliefs: dict[str, Any], title: str) -> Table:
+def ownership_table(
+    scene: Scene, beliefs: Mapping[str, Any], title: str, confidence: float = 0.9
+) -> Table:
+    """Every object: its most probable owner when that is likely, "not sure yet" otherwise,
+    P(owned by someone), and the smallest set of owners holding 90 %."""
+    from actowl.app.status import belief_words, owner_set, p_owned
+
     table = Table(title=title)
-    for col in ("object", "class", "colour", "owner", "confidence"):
-        table.add_column(col, justify="right" if col == "confidence" else "left")
+    for col in ("object", "class", "colour", "belief", "P(owned)", "owners (90 %)"):
+        table.add_column(col, justify="right" if col == "P(owned)" else "left")
     for obj in scene.objects:
-        b = beliefs[obj.id]
-        table.add_row(obj.id, obj.class_, obj.color or "", b.owner, f"{b.confidence:.2f}")
+        probs = _probabilities(beliefs[obj.id])
+        words = belief_words(probs)
+        sure = max(probs.values()) >= confidence
+        table.add_row(
+            obj.id,
+            obj.class_,
+            obj.color or "",
+            f"[bold]{words}[/bold]" if sure else words,
+            f"{p_owned(probs):.2f}",
+            ", ".join(owner_set(probs)),
+        )
     return table
+
+
+def _probabilities(belief: Any) -> dict[str, float]:
+    """The owner probabilities of a :class:`~actowl.engine.learner.Belief` or of a mapping."""
+    return dict(belief.probabilities if hasattr(belief, "probabilities") else belief)
 
 
 # ------------------------------------------------------------------------------------------
@@ -168,7 +188,7 @@ class LineReader:
                 return input(prompt)
             except EOFError:
                 return None
-        out.print(prompt, end="")
+        out.print(prompt, end="", markup=False, highlight=False)
         line = sys.stdin.readline()
         if not line:
             out.print()
@@ -178,49 +198,134 @@ class LineReader:
         return text
 
 
-def _ask_responder(scene: Scene, reader: LineReader) -> str | None:
-    owners = ", ".join(scene.owners)
+def ask_responder(owners: Sequence[str], reader: LineReader) -> str | None:
+    """ "Who is answering?" until an owner is named; None at end of input.
+
+    Without a terminal a name that is not an owner is refused (exit 2).
+    """
+    listed = ", ".join(owners)
     while True:
-        line = reader.read(f"Who is answering? ({owners}): ")
+        line = reader.read(f"Who is answering? ({listed}): ")
         if line is None:
             return None
         name = line.strip()
-        for owner in scene.owners:
+        for owner in owners:
             if owner.lower() == name.lower():
                 return owner
         if not reader.interactive:
-            raise _usage(f"responder {name!r} is not one of {owners}")
-        out.print(f"Please give one of: {owners}")
+            raise _usage(f"responder {name!r} is not one of {listed}")
+        out.print(f"Please give one of: {listed}")
 
 
-def _understood(outcome: Any, responder: str | None) -> str:
-    if outcome.effect == "skip":
-        return "Understood: you don't know. Skipping this object."
-    if outcome.effect == "none":
+HELP_TEXT = (
+    'Answer in your own words ("it\'s mine", "Taro\'s", "we all use it", "no idea"), or type:\n'
+    "  skip   don't ask about this object now\n"
+    "  undo   take back the last answer or skip\n"
+    '  table  every object: its owner when likely, "not sure yet" otherwise\n'
+    "  help   this list\n"
+    "  stop   end the session (every answer is saved; run the same command to resume)"
+)
+
+
+def left_to_ask(session: Any) -> list[str]:
+    """Candidates whose owner is still below the session's confidence ([] when it is done)."""
+    if session.status().done:
+        return []
+    beliefs = session.ownership()
+    pseudo = set(session.learner.pseudo_shared)
+    return [
+        o
+        for o in session.learner.candidates()
+        if o not in pseudo and beliefs[o].confidence < session.confidence
+    ]
+
+
+def banner(session: Any, responder: str) -> str:
+    """Who is answering, how many objects are left, and the commands."""
+    scene = session.scene
+    left = len(left_to_ask(session))
+    shared = len(session.learner.pseudo_shared)
+    note = f" ({shared} look shared to everyone and are not asked about)" if shared else ""
+    return (
+        f"Answering as {responder}. {left} of {len(scene.objects)} objects are left to ask "
+        f"about{note}.\nAnswer in your own words, or type skip, undo, table, help or stop."
+    )
+
+
+def changes_line(
+    scene: Scene,
+    before: Mapping[str, Any],
+    after: Mapping[str, Any],
+    limit: int = 3,
+    min_change: float = 0.1,
+) -> str:
+    """What an answer changed, in one line: the objects whose verdict changed (an owner became
+    likely, or stopped being) or whose top probability moved by ``min_change`` or more, the
+    largest changes first."""
+    from actowl.app.status import belief_words, ranked, verdict
+
+    changed: list[tuple[float, str, str]] = []
+    for obj in scene.objects:
+        if obj.id not in before or obj.id not in after:
+            continue
+        old, new = _probabilities(before[obj.id]), _probabilities(after[obj.id])
+        label, p = ranked(new)[0]
+        delta = abs(p - old.get(label, 0.0))
+        if verdict(old) != verdict(new) or delta >= min_change:
+            changed.append((delta, obj.id, belief_words(new)))
+    if not changed:
+        return "Nothing else changed much."
+    changed.sort(key=lambda c: (-c[0], c[1]))
+    shown = "; ".join(f"{oid} {words}" for _, oid, words in changed[:limit])
+    more = f"; {len(changed) - limit} more (type table)" if len(changed) > limit else ""
+    return f"Changed: {shown}{more}."
+
+
+def _owner_words(owner: str, responder: str | None) -> str:
+    if owner == SHARED:
+        return "shared by everyone"
+    if owner == responder:
+        return f"{owner}'s (yours)"
+    return f"{owner}'s"
+
+
+def _not_understood(outcome: Any, scene: Scene, responder: str | None) -> str:
+    """Why an answer taught nothing, without the language layer's internal reasons."""
+    import re
+
+    owners = list(scene.owners)
+    listed = ", ".join(owners[:-1]) + f" or {owners[-1]}" if len(owners) > 1 else owners[0]
+    relation = re.search(r"relation '([^']+)'", outcome.reason or "")
+    if relation is not None:
+        who = f"your {relation.group(1)}" if responder else f"the {relation.group(1)}"
         return (
-            "Sorry, I did not understand that "
-            f"({outcome.reason}). Name the owner, or say skip, undo or stop."
+            f"Sorry, I don't know who {who} is. Who owns it: {listed}, or is it shared? "
+            "(Or skip, undo, stop.)"
         )
-    who = "shared" if outcome.owner == SHARED else f"{outcome.owner}'s"
-    if outcome.owner == responder:
-        who += " (yours)"
-    return f"Understood: {who}, confidence {outcome.confidence:.2f}."
+    return (
+        f"Sorry, I did not understand that. Who owns it: {listed}, or is it shared? "
+        "(Or skip, undo, help, stop.)"
+    )
 
 
 def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
-    """The interactive loop; returns why it stopped (``done``, ``stop`` or ``eof``)."""
+    """The interactive loop; returns why it stopped (``done``, ``stop`` or ``eof``).
+
+    Starts with a banner; after each answer one line says what was understood and one line
+    what changed (``table`` prints every object).
+    """
     from actowl.app.session import Pending
 
-    scene = session.scene
     if responder is None:
-        responder = _ask_responder(scene, reader)
+        responder = ask_responder(session.scene.owners, reader)
         if responder is None:
             out.print("No answers given; stopping.")
             return "eof"
+    out.print(banner(session, responder), highlight=False, soft_wrap=True)
     while True:
         q: Pending | None = session.question()
         if q is None:
-            out.print(session.status().message + " Done.")
+            out.print(session.status().message + " Done.", highlight=False, soft_wrap=True)
             return "done"
         out.print(f"[bold]{q.object_id}[/bold]: {q.text}", highlight=False, soft_wrap=True)
         line = reader.read("> ")
@@ -233,27 +338,58 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
         if cmd in STOP_WORDS:
             out.print("Stopped. Every answer so far is saved; run the same command to resume.")
             return "stop"
+        if cmd == "help":
+            out.print(HELP_TEXT, markup=False, highlight=False)
+            continue
+        if cmd == "table":
+            out.print(ownership_table(session.scene, session.ownership(), "Ownership",
+                                      session.confidence))  # fmt: skip
+            continue
+        before = session.ownership()
         if cmd == "skip":
             session.skip(q.object_id)
-            out.print(f"Skipped {q.object_id}.")
+            out.print(f"Skipped {q.object_id}. {_left_words(session)}", highlight=False)
             continue
         if cmd == "undo":
             event = session.undo()
             if event is None:
                 out.print("Nothing to undo.")
             else:
-                out.print(f"Undid the last answer (about {event.object_id}).")
-                out.print(ownership_table(session.scene, session.ownership(), "Ownership"))
+                out.print(f"Undid the last answer (about {event.object_id}).", highlight=False)
+                _print_changes(session, before)
             continue
         outcome = session.answer(q.object_id, line, responder)
-        while outcome.clarification is not None:  # "Who is your dad: taro, hanako or jiro?"
+        while getattr(outcome, "clarification", None) is not None:
+            # "Who is your dad: taro, hanako or jiro?" (recorded as a relation for next time)
             reply = reader.read(outcome.clarification.text + " ")
-            if reply is None or reply.strip().lower() in (*STOP_WORDS, "skip"):
+            if reply is None:
+                out.print("End of input; stopping. Every answer so far is saved.")
+                return "eof"
+            if reply.strip().lower() in STOP_WORDS:
+                out.print("Stopped. Every answer so far is saved; run the same command to resume.")
+                return "stop"
+            if reply.strip().lower() == "skip":
                 break
             outcome = session.clarify(reply) or outcome
-        out.print(_understood(outcome, responder), highlight=False, soft_wrap=True)
-        if outcome.effect == "tell":
-            out.print(ownership_table(session.scene, session.ownership(), "Ownership"))
+        if outcome.effect == "skip":
+            out.print("Understood: you don't know. Skipping this object.")
+        elif outcome.effect == "none":
+            out.print(_not_understood(outcome, session.scene, responder), highlight=False,
+                      soft_wrap=True)  # fmt: skip
+        else:
+            words = _owner_words(outcome.owner, responder)
+            out.print(f"Understood: {q.object_id} is {words}.", highlight=False, soft_wrap=True)
+            _print_changes(session, before)
+
+
+def _left_words(session: Any) -> str:
+    left = len(left_to_ask(session))
+    return f"{left} object{'s' if left != 1 else ''} left to ask about."
+
+
+def _print_changes(session: Any, before: Mapping[str, Any]) -> None:
+    line = changes_line(session.scene, before, session.ownership())
+    out.print(f"{line} {_left_words(session)}", highlight=False, soft_wrap=True)
 
 
 # ------------------------------------------------------------------------------------------
@@ -298,7 +434,23 @@ def register(app: typer.Typer) -> None:
             raise _usage("--confidence must be greater than 0")
         if max_age_days is not None and max_age_days < 0:
             raise _usage("--max-age-days must be >= 0 (0 turns the age limit off)")
+        from actowl.app.status import answers_in_effect
+
         lang = language_backend(backend, llm_timeout)
+        reader = LineReader(sys.stdin.isatty())
+        responder: str | None = None
+        if not Path(db).exists():
+            # A new store: who answers is asked before the file is made, so that a session
+            # that ends there (end of input, a name that is no owner) leaves nothing behind.
+            if scene is None:
+                raise _usage(f"{db} does not exist yet: give the scene file to start it")
+            owners = resolve_scene(scene).owners
+            responder = _owner_named(as_, owners) if as_ is not None else None
+            if responder is None:
+                responder = ask_responder(owners, reader)
+                if responder is None:
+                    out.print(f"No answers given; stopping ({db} was not created).")
+                    return
         store = open_store(
             db, scene, seed=seed, backend=lang, settings=settings, settings_given=settings_given
         )
@@ -306,15 +458,71 @@ def register(app: typer.Typer) -> None:
             if max_age_days is not None:
                 store.set_policy(max_age_days=max_age_days or None)
             session = Session(store, lang, confidence)
-            responder = None
-            if as_ is not None:
+            if responder is None and as_ is not None:
                 responder = session._responder(as_)
-            answered = len([e for e in store.events() if e.kind == "answer"])
-            if answered:
-                out.print(f"Resuming {db}: {answered} answer(s) so far.", soft_wrap=True)
-            run_ask(session, responder, LineReader(sys.stdin.isatty()))
+            in_effect = answers_in_effect(session.answer_states)
+            if store.events():
+                out.print(
+                    f"Resuming {db}: {in_effect} answer{'s' if in_effect != 1 else ''} in effect.",
+                    soft_wrap=True,
+                    highlight=False,
+                )
+            run_ask(session, responder, reader)
         finally:
             store.close()
+
+    @app.command()
+    @_errors
+    def status(
+        db: str = typer.Option(..., "--db", help="The store."),
+        confidence: float = typer.Option(
+            0.9, min=0.0, max=1.0, help="An owner at least this probable counts as known."
+        ),
+        as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    ) -> None:
+        """What a store believes now: who owns what, how sure, what is left to ask, and for
+        each object the smallest set of owners holding 90 %."""
+        from actowl.app.session import Session
+        from actowl.app.status import answered_objects, answers_in_effect, store_status
+
+        if confidence <= 0.0:
+            raise _usage("--confidence must be greater than 0")
+        store = open_store(db, None, create=False)
+        try:
+            session = Session(store, _backend("rules"), confidence)
+            scene = session.scene
+            beliefs = session.ownership()
+            answered = answered_objects(session.answer_states)
+            left = left_to_ask(session)
+            data = store_status(
+                scene,
+                {o: _probabilities(b) for o, b in beliefs.items()},
+                answered=answered,
+                left_to_ask=left,
+                confidence=confidence,
+                answers=answers_in_effect(session.answer_states),
+            )
+        finally:
+            store.close()
+        data["store"] = db
+        if as_json:
+            print_json(data)
+            return
+        sure = data["objects_sure"]
+        n = len(data["objects"])
+        out.print(
+            f"{db}: {scene.name}, {data['answers_in_effect']} answer(s) in effect; "
+            f"{sure} of {n} objects known with probability ≥ {confidence:g}.",
+            highlight=False,
+            soft_wrap=True,
+        )
+        out.print(ownership_table(scene, beliefs, "Ownership", confidence))
+        if left:
+            out.print(
+                f"Left to ask ({len(left)}): {', '.join(left)}", highlight=False, soft_wrap=True
+            )
+        else:
+            out.print("Nothing is left to ask.", highlight=False)
 
     @app.command()
     @_errors
@@ -333,6 +541,8 @@ def register(app: typer.Typer) -> None:
         """Which object an instruction means, its probability and the runner-up."""
         from actowl.app.resolve import clarify, resolve_instruction
 
+        if not instruction.strip():
+            raise _usage('the instruction is empty: say what to fetch, e.g. "bring me my cup"')
         scene, beliefs = stored_beliefs(db)
         if speaker is not None and speaker not in scene.owners:
             raise _usage(f"--speaker: {speaker!r} is not one of {', '.join(scene.owners)}")
@@ -346,11 +556,22 @@ def register(app: typer.Typer) -> None:
             return
         if result.object is not None:
             obj = scene.object(result.object)
-            out.print(f"{result.object} ({obj.class_}), probability {result.probability:.3f}")
+            owner = (
+                ""
+                if result.owner_probability is None
+                else f"; {result.reference.owner}'s with probability {result.owner_probability:.3f}"
+            )
+            out.print(
+                f"{result.object} ({obj.class_}): share among the candidates "
+                f"{result.probability:.3f}{owner}",
+                highlight=False,
+                soft_wrap=True,
+            )
         if result.alternatives:
             label = "runner-up" if result.object is not None else "candidates"
             items = ", ".join(f"{c.object_id} {c.probability:.3f}" for c in result.alternatives)
-            out.print(f"{label}: {items}")
+            out.print(f"{label} (share among the candidates): {items}", highlight=False,
+                      soft_wrap=True)  # fmt: skip
         if result.clarification is not None:
             out.print(f"clarification: {result.clarification}")
 
@@ -501,12 +722,20 @@ def register(app: typer.Typer) -> None:
 
         scene, beliefs = stored_beliefs(db)
         if highlight is not None:
-            scene.index_of(highlight)
+            known_object(scene, highlight, "--highlight")
         try:
             plot_map(scene, beliefs, out_, highlight=highlight)
         except OSError as exc:
             raise _usage(f"{out_}: cannot write ({exc.strerror or exc})") from None
         sys.stderr.write(f"actowl: wrote {out_}\n")
+
+
+def _owner_named(name: str, owners: Sequence[str]) -> str:
+    """The owner ``name`` stands for (case-insensitive); refused when it is none of them."""
+    for owner in owners:
+        if owner.lower() == name.strip().lower():
+            return owner
+    raise _usage(f"--as: {name!r} is not one of {', '.join(owners)}")
 
 
 def _at(value: str | None) -> Any:
@@ -515,9 +744,39 @@ def _at(value: str | None) -> Any:
     return None if value is None else parse_time(value)
 
 
+def known_object(scene: Scene, object_id: str, where: str) -> str:
+    """``object_id`` when the scene has it; refused naming ``where`` (the option or command)
+    and the nearest ids otherwise."""
+    from actowl.cli.common import did_you_mean
+
+    if object_id in scene.object_ids:
+        return object_id
+    hint = did_you_mean(object_id, list(scene.object_ids))
+    raise _usage(f"{where}: unknown object {object_id!r}" + (f" ({hint})" if hint else ""))
+
+
+def check_position(scene: Scene, x: float, y: float, area: str | None, where: str) -> None:
+    """Refuse a position outside every area of a scene that has areas, or outside the area
+    it is said to be in."""
+    if not scene.areas:
+        return
+    if area is not None:
+        named = {a.name: a for a in scene.areas}
+        if area in named and not named[area].contains(x, y):
+            box = ", ".join(f"{v:g}" for v in named[area].box)
+            raise _usage(f"{where}: ({x:g}, {y:g}) is not inside the area {area} (box {box})")
+        return
+    if not any(a.contains(x, y) for a in scene.areas):
+        names = ", ".join(a.name for a in scene.areas)
+        raise _usage(
+            f"{where}: ({x:g}, {y:g}) is outside every area of the scene ({names}); "
+            "give a point inside one of them"
+        )
+
+
 def _stale_note(session: Any, object_id: str) -> str:
     st = session.stale().get(object_id)
-    if st is None:
+    if st is None or st.word in (None, "unknown"):
         return ""
     return f" Its earlier answers are stale ({st.status}: {st.why}); it will be asked again."
 
@@ -568,6 +827,7 @@ def register_edit(app: typer.Typer) -> None:
                 obj[key] = value
         session = session_for(db, language_backend(backend, llm_timeout))
         try:
+            check_position(session.scene, x, y, area, "edit add")
             event = session.add_object(obj, _at(at))
             report(session, event, as_json, f"added {object_id} ({class_}).")
         finally:
@@ -587,6 +847,8 @@ def register_edit(app: typer.Typer) -> None:
         """An object moved. A move to another area (or far) makes its answers stale."""
         session = session_for(db)
         try:
+            known_object(session.scene, object_id, "edit move")
+            check_position(session.scene, x, y, area, "edit move")
             event = session.move_object(object_id, x, y, area, _at(at))
             where = f" to {area}" if area else ""
             note = _stale_note(session, object_id)
@@ -605,6 +867,7 @@ def register_edit(app: typer.Typer) -> None:
         """An object is gone: out of the questions, the ownership table and resolve."""
         session = session_for(db)
         try:
+            known_object(session.scene, object_id, "edit remove")
             event = session.remove_object(object_id, _at(at))
             report(session, event, as_json, f"removed {object_id}.")
         finally:
@@ -626,6 +889,7 @@ def register_edit(app: typer.Typer) -> None:
             word = word[:-2]
         session = session_for(db)
         try:
+            known_object(session.scene, object_id, "edit owner")
             event = session.change_owner(object_id, word, by, owner, _at(at))
             report(session, event, as_json, f"{object_id} is now {event.data['owner']}'s.")
         finally:
@@ -643,6 +907,7 @@ def register_edit(app: typer.Typer) -> None:
         """Someone was seen using an object: weak evidence, never stronger than an answer."""
         session = session_for(db)
         try:
+            known_object(session.scene, object_id, "edit seen")
             session.sync()
             event = session.store.record_use(object_id, user, seen_at=_at(at))
             session.sync()
