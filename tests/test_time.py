@@ -349,7 +349,7 @@ def test_opens_a_version_1_file_and_gives_old_events_their_commit_time(tmp_path)
     db.commit()
     db.close()
     with Store.open(p) as st:
-        assert st.schema_version == 2
+        assert st.schema_version == SCHEMA_VERSION
         assert [e.seen_at for e in st.events()] == ["2025-01-01T00:00:01Z", "2025-01-01T00:00:02Z"]
         assert st.config.forget_moved and st.config.max_age_days is None
         assert st.learner().answers == {}  # the v1 move now makes the answer stale
@@ -425,7 +425,7 @@ def test_api_edits(tmp_path):
         db, load_scene(SCENE), StoreConfig(settings=Settings(particles=20), priors=PRIORS)
     ) as st:
         tell(st, "cup-1", "hanako")
-    client = TestClient(create_app(db))
+    client = TestClient(create_app(db, allowed_hosts=["testserver"]))
     r = client.patch("/api/objects/cup-1", json={"x": 6.0, "y": 0.0, "area": "kitchen",
                                                   "seen_at": "2025-03-04T09:00:00Z"})  # fmt: skip
     assert r.status_code == 200, r.text
@@ -448,7 +448,7 @@ def test_api_edits(tmp_path):
         ("delete", "/api/objects/clock-1", None, 404, "unknown object"),
         ("patch", "/api/objects/cup-1", {"x": 0, "y": 0, "area": "attic"}, 422, "attic"),
         ("patch", "/api/objects/cup-1", {"x": "here", "y": 0}, 422, "x"),
-        ("post", "/api/objects/cup-1/owner", {"owner": "bob"}, 422, "not an owner"),
+        ("post", "/api/objects/cup-1/owner", {"owner": "bob"}, 422, "'bob' is not one of"),
         ("post", "/api/objects/cup-1/owner", {"owner": "taro", "responder": "bob"}, 422,
          "responder"),
         ("post", "/api/objects", {**BAG, "id": "bag-3", "color": "pink"}, 422, "color"),

@@ -1,3 +1,6 @@
+# The request bodies are made per store (api_models: the scene's owners, areas and bounds
+# are in the schema), so mypy sees their classes as variables, not types.
+# mypy: disable-error-code="valid-type,attr-defined,typeddict-item"
 """The HTTP API and the map page over a store (``actowl serve``).
 
 Endpoints (JSON; errors are ``{"error": message}`` with the status):
@@ -24,39 +27,61 @@ GET      /docs               an offline endpoint list made from the schema
 FastAPI's own ``/docs`` and ``/redoc`` pages load their scripts from a CDN, so they are
 turned off; ``/docs`` here is a self-contained page generated from ``/openapi.json``.
 
-Status codes: 404 unknown object, 409 an object id already in use (or nothing to undo), 422
-a bad answer or edit (an owner not in the scene, an unknown responder or area, a malformed
-body), 401 a missing or wrong token, 503 the store is busy.
+Status codes (each declared in the schema where it can occur): 400 no Host header, 401 a
+missing or wrong token, 404 unknown object, 409 an object id already in use, nothing to undo,
+the last object, or an Idempotency-Key reused for another body, 421 a Host this server does
+not answer to, 422 a bad answer or edit (an owner not in the scene, an unknown responder or
+area, a position off the map, a malformed body), 503 the store is busy, read-only or damaged.
+
+Reads serve the last applied state without waiting for a lock; writes go one at a time
+through the session (see :mod:`actowl.app.session`). The request models are made per store
+(:func:`api_models`), so the schema names the scene's owners, areas and map bounds.
 
 With a token every request must carry it, as ``Authorization: Bearer T`` or ``?token=T``.
 """
 
-from __future__ import annotations
-
 import hmac
 import html
+import re
 import socket
 import threading
 import time
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from datetime import datetime
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from types import SimpleNamespace
+from typing import Annotated, Any, Literal
 from urllib.parse import quote
 
-from fastapi import FastAPI, Request
+from fastapi import FastAPI, Header, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    WithJsonSchema,
+    model_validator,
+)
 from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.routing import Match
 
 from actowl.app.mapplot import label_layout, map_svg, owner_colors
 from actowl.app.resolve import DEFAULT_THRESHOLD, clarify, resolve_instruction
 from actowl.app.session import DEFAULT_CONFIDENCE, Session
-from actowl.app.store import Store, StoreBusy, StoreError, ownership_json
-from actowl.scenes.scene import SceneError
+from actowl.app.store import (
+    MAX_TEXT,
+    IdempotencyConflict,
+    Store,
+    StoreBusy,
+    StoreError,
+    StoreUnavailable,
+    ownership_json,
+)
+from actowl.scenes.scene import COLORS, SHAPES, SIZES, Scene, SceneError
 
 SEEN_AT = "When it happened (ISO 8601; default: now). The age limit counts from it."
 
@@ -70,60 +95,131 @@ class ApiError(Exception):
         self.message = message
 
 
-class AnswerIn(BaseModel):
-    """An answer: free text with the responder, or a structured owner name / ``shared``."""
-
-    object: str = Field(..., description="The object the answer is about.")
-    text: str | None = Field(None, description='The answer in words, e.g. "it\'s mine".')
-    responder: str | None = Field(None, description="Who answered (an owner).")
-    answer: str | None = Field(None, description="Structured: an owner's name or 'shared'.")
+#: Longest id, name or class the API takes, and longest text.
+MAX_NAME = 200
+NOT_BLANK = r"\S"
+Name = Annotated[str, Field(min_length=1, max_length=MAX_NAME, pattern=NOT_BLANK)]
+Words = Annotated[str, Field(min_length=1, max_length=MAX_TEXT, pattern=NOT_BLANK)]
 
 
-class ObjectIn(BaseModel):
-    object: str
+class ErrorOut(BaseModel):
+    """Every error reply."""
+
+    error: str = Field(..., description="What is wrong, in one line.")
 
 
-class ObjectNew(BaseModel):
-    """A new object, in the scene-file form."""
-
-    model_config = ConfigDict(populate_by_name=True)
-
-    id: str
-    class_: str = Field(..., alias="class", description="Its class, e.g. Cup.")
-    x: float
-    y: float
-    color: str | None = None
-    size: str | None = None
-    shape: str | None = None
-    area: str | None = None
-    seen_at: datetime | None = Field(None, description=SEEN_AT)
+_RFC3339 = re.compile(r"\d{4}-\d{2}-\d{2}[Tt ]\d{2}:\d{2}:\d{2}(\.\d+)?([Zz]|[+-]\d{2}:\d{2})")
 
 
-class ObjectMove(BaseModel):
-    """Where an object is now."""
-
-    x: float
-    y: float
-    area: str | None = Field(None, description="Its area now (None: found from the boxes).")
-    seen_at: datetime | None = Field(None, description=SEEN_AT)
+def _rfc3339(value: Any) -> Any:
+    if not isinstance(value, str) or not _RFC3339.fullmatch(value):
+        raise ValueError("must be an RFC 3339 time, e.g. 2025-03-01T09:30:00Z")
+    return value
 
 
-class OwnerChange(BaseModel):
-    """\"This is now Jiro's\"."""
+#: When something happened: RFC 3339 text only (no bare numbers, no date without a time).
+SeenAt = Annotated[
+    datetime,
+    BeforeValidator(_rfc3339),
+    WithJsonSchema({"type": "string", "format": "date-time", "description": SEEN_AT}),
+]
 
-    owner: str = Field(..., description="An owner's name, 'shared' or a group label.")
-    responder: str | None = Field(None, description="Who says so (an owner).")
-    text: str = Field("", description="What was said, for the log.")
-    seen_at: datetime | None = Field(None, description=SEEN_AT)
+
+def _one_of(*names: str) -> Any:
+    """``Literal[names]``, or None (only null allowed) for no names."""
+    return Literal[tuple(names)] if names else None
 
 
-class ResolveIn(BaseModel):
-    """An instruction, and answers to earlier clarification questions (in order)."""
+def api_models(scene: Scene) -> SimpleNamespace:
+    """The request bodies for a store's scene: the schema names its owners, answer words,
+    areas and the map's bounds, so it declares exactly what the server accepts."""
+    xmin, ymin, xmax, ymax = scene.bounds()
+    where = "Metres, on the map (the scene's areas and furniture, with a margin)."
+    X = Annotated[
+        float, Field(strict=True, allow_inf_nan=False, ge=xmin, le=xmax, description=where)
+    ]
+    Y = Annotated[
+        float, Field(strict=True, allow_inf_nan=False, ge=ymin, le=ymax, description=where)
+    ]
+    Owner = _one_of(*scene.owners)
+    Word = _one_of(*scene.answer_words)
+    AreaName = _one_of(*(a.name for a in scene.areas))
+    Color, Size, Shape = _one_of(*COLORS), _one_of(*SIZES), _one_of(*SHAPES)
+    either = {
+        "anyOf": [
+            {"required": ["text"], "properties": {"text": {"type": "string"}}},
+            {"required": ["answer"], "properties": {"answer": {"type": "string"}}},
+        ]
+    }
 
-    text: str = Field(..., description='The instruction, e.g. "bring me my cup".')
-    speaker: str | None = Field(None, description="Who gives it (an owner).")
-    answers: list[str] = Field(default_factory=list, description="Clarification answers.")
-    confidence: float = Field(DEFAULT_THRESHOLD, gt=0.0, le=1.0)
+    class AnswerIn(BaseModel):
+        """An answer: free text with the responder, or a structured owner name / ``shared``."""
+
+        model_config = ConfigDict(json_schema_extra=either)
+
+        object: Name = Field(..., description="The object the answer is about.")
+        text: Words | None = Field(None, description='The answer in words, e.g. "it\'s mine".')
+        responder: Owner | None = Field(None, description="Who answered (an owner).")
+        answer: Word | None = Field(None, description="Structured: an owner's name or 'shared'.")
+
+        @model_validator(mode="after")
+        def _text_or_answer(self) -> Any:
+            if self.text is None and self.answer is None:
+                raise ValueError("give 'text' (with 'responder') or 'answer'")
+            return self
+
+    class ObjectIn(BaseModel):
+        object: Name
+
+    class ObjectNew(BaseModel):
+        """A new object, in the scene-file form."""
+
+        model_config = ConfigDict(populate_by_name=True)
+
+        id: Name
+        class_: Name = Field(..., alias="class", description="Its class, e.g. Cup.")
+        x: X
+        y: Y
+        color: Color | None = None
+        size: Size | None = None
+        shape: Shape | None = None
+        area: AreaName | None = None
+        seen_at: SeenAt | None = None
+
+    class ObjectMove(BaseModel):
+        """Where an object is now."""
+
+        x: X
+        y: Y
+        area: AreaName | None = Field(None, description="Its area now (None: from the boxes).")
+        seen_at: SeenAt | None = None
+
+    class OwnerChange(BaseModel):
+        """\"This is now Jiro's\"."""
+
+        owner: Word = Field(..., description="An owner's name, 'shared' or a group label.")
+        responder: Owner | None = Field(None, description="Who says so (an owner).")
+        text: str = Field("", max_length=MAX_TEXT, description="What was said, for the log.")
+        seen_at: SeenAt | None = None
+
+    class ResolveIn(BaseModel):
+        """An instruction, and answers to earlier clarification questions (in order)."""
+
+        text: Words = Field(..., description='The instruction, e.g. "bring me my cup".')
+        speaker: Owner | None = Field(None, description="Who gives it (an owner).")
+        answers: list[Words] = Field(
+            default_factory=list, max_length=20, description="Clarification answers."
+        )
+        confidence: float = Field(DEFAULT_THRESHOLD, gt=0.0, le=1.0, strict=True)
+
+    return SimpleNamespace(
+        AnswerIn=AnswerIn,
+        ObjectIn=ObjectIn,
+        ObjectNew=ObjectNew,
+        ObjectMove=ObjectMove,
+        OwnerChange=OwnerChange,
+        ResolveIn=ResolveIn,
+    )
 
 
 def first_paint(page: str, state: Mapping[str, Any]) -> str:
@@ -168,32 +264,81 @@ def _static(name: str) -> str:
     return resources.files("actowl.app").joinpath("static", name).read_text("utf-8")
 
 
+#: Host names every server answers to (loopback); ``allowed_hosts`` adds more.
+LOOPBACK_HOSTS = ("localhost", "127.0.0.1", "::1")
+
+
+def host_name(header: str) -> str:
+    """The host part of a ``Host`` header, lower case, without the port or IPv6 brackets."""
+    h = header.strip().lower()
+    if h.startswith("["):
+        return h[1 : h.index("]")] if "]" in h else h
+    if h.count(":") == 1:
+        return h.rsplit(":", 1)[0]
+    return h
+
+
+def check_token(token: str | None) -> str | None:
+    """The token, or None; a blank one, or one with spaces around it, is refused."""
+    if token is None:
+        return None
+    if not token.strip() or token != token.strip() or any(c.isspace() for c in token):
+        raise ValueError("the token must not be blank or contain spaces")
+    return token
+
+
+def _errors(*codes: int) -> dict[int | str, dict[str, Any]]:
+    text = {
+        400: "No Host header",
+        401: "Missing or wrong token",
+        404: "Unknown object",
+        409: "A conflict: the id is in use, nothing to undo, or an Idempotency-Key reused",
+        421: "The Host header is not one this server answers to",
+        422: "A bad body or value",
+        503: "The store is busy, read-only or damaged",
+    }
+    return {c: {"model": ErrorOut, "description": text[c]} for c in (400, 401, 421, 503, *codes)}
+
+
 def create_app(
     db: str | Path,
     *,
     token: str | None = None,
     backend: Any = None,
     confidence: float = DEFAULT_CONFIDENCE,
+    allowed_hosts: Sequence[str] = (),
 ) -> FastAPI:
     """The FastAPI application serving the store at ``db``.
 
     Parameters
     ----------
     db : path of an existing store
+        Opened read-only when the file cannot be written (writes then answer 503).
     token : str, optional
-        When given, every request must carry it.
+        When given, every request must carry it (a blank token is refused).
     backend : language backend, optional
         Default: ``rules``.
     confidence : float
         The session's stopping threshold.
+    allowed_hosts : host names
+        Answered to besides the loopback names (:data:`LOOPBACK_HOSTS`); any other ``Host``
+        header gets 421 (a defence against DNS rebinding).
     """
+    token = check_token(token)
+    hosts = {h.strip().lower().strip("[]") for h in (*LOOPBACK_HOSTS, *allowed_hosts) if h.strip()}
     if backend is None:
         from actowl.language.registry import get_backend
 
         backend = get_backend("rules")
-    store = Store.open(db)
+    path = Path(db)
+    try:
+        store = Store.open(path)
+    except StoreUnavailable:
+        store = Store.open(path, readonly=True)
     session = Session(store, backend, confidence)
-    lock = threading.Lock()
+    models = api_models(store.base_scene)
+    AnswerIn, ObjectIn, ObjectNew = models.AnswerIn, models.ObjectIn, models.ObjectNew
+    ObjectMove, OwnerChange, ResolveIn = models.ObjectMove, models.OwnerChange, models.ResolveIn
     app = FastAPI(
         title="actowl",
         version="1",
@@ -204,7 +349,7 @@ def create_app(
     app.state.store = store
     app.state.session = session
 
-    # -- errors and the token ----------------------------------------------------------
+    # -- errors, the Host header and the token -----------------------------------------
     @app.exception_handler(ApiError)
     def _api_error(request: Request, exc: ApiError) -> JSONResponse:
         return JSONResponse({"error": exc.message}, status_code=exc.status)
@@ -214,40 +359,79 @@ def create_app(
         problems = []
         for err in exc.errors():
             where = ".".join(str(p) for p in err.get("loc", ()) if p != "body") or "body"
-            problems.append(f"{where}: {err.get('msg', 'invalid')}")
+            given = err.get("input")
+            if err.get("type") == "literal_error":
+                expected = str(err.get("ctx", {}).get("expected", "")).replace("'", "")
+                problems.append(f"{where}: {given!r} is not one of {expected}"[:300])
+                continue
+            shown = f" {given!r}"[:60] if isinstance(given, str | int | float) else ""
+            problems.append(f"{where}:{shown} {err.get('msg', 'invalid')}".replace("\n", " "))
         return JSONResponse({"error": "; ".join(problems)}, status_code=422)
 
     @app.exception_handler(StarletteHTTPException)
     def _http_error(request: Request, exc: StarletteHTTPException) -> JSONResponse:
-        return JSONResponse({"error": str(exc.detail)}, status_code=exc.status_code)
+        headers = dict(exc.headers or {})
+        if exc.status_code == 405:  # every method of the path, not only the first route's
+            methods: set[str] = set()
+            for route in app.router.routes:
+                if route.matches(request.scope)[0] != Match.NONE:
+                    methods |= set(getattr(route, "methods", None) or ())
+            headers["Allow"] = ", ".join(sorted(methods))
+        return JSONResponse(
+            {"error": str(exc.detail)}, status_code=exc.status_code, headers=headers
+        )
 
     @app.middleware("http")
-    async def _auth(request: Request, call_next: Any) -> Response:
+    async def _guard(request: Request, call_next: Any) -> Response:
+        header = request.headers.get("host")
+        if not header:
+            return JSONResponse({"error": "a Host header is required"}, status_code=400)
+        if host_name(header) not in hosts:
+            return JSONResponse(
+                {"error": f"this server does not answer to host {host_name(header)!r} "
+                          "(actowl serve --allowed-host adds one)"},
+                status_code=421,
+            )  # fmt: skip
         if token:
             given = request.query_params.get("token", "")
-            header = request.headers.get("authorization", "")
-            if header.lower().startswith("bearer "):
-                given = header[7:].strip()
+            auth = request.headers.get("authorization", "")
+            if auth.lower().startswith("bearer "):
+                given = auth[7:].strip()
             if not hmac.compare_digest(given.encode(), token.encode()):
                 return JSONResponse(
                     {"error": "missing or wrong token (Authorization: Bearer T, or ?token=T)"},
                     status_code=401,
                     headers={"WWW-Authenticate": "Bearer"},
                 )
-        return await call_next(request)
+        try:
+            return await call_next(request)
+        except Exception as exc:  # a bug must still answer JSON, and say what failed
+            return JSONResponse(
+                {"error": f"internal error: {type(exc).__name__}: {exc}".splitlines()[0]},
+                status_code=500,
+            )
 
-    def locked(func: Any) -> Any:
+    def guarded(func: Callable[[], Any], *, edit: bool = False) -> Any:
+        """Run ``func`` with the store's errors as replies (reads: no lock, no wait)."""
+        try:
+            return func()
+        except StoreBusy as exc:
+            raise ApiError(503, str(exc)) from None
+        except StoreUnavailable as exc:
+            raise ApiError(503, str(exc)) from None
+        except IdempotencyConflict as exc:
+            raise ApiError(409, str(exc)) from None
+        except SceneError as exc:
+            raise ApiError(422, "; ".join(exc.problems)) from None
+        except StoreError as exc:
+            raise ApiError(422 if edit else 503, str(exc)) from None
+
+    def read(func: Callable[[], Any]) -> Any:
         def run() -> Any:
-            with lock:
-                try:
-                    session.sync()
-                    return func()
-                except StoreBusy as exc:
-                    raise ApiError(503, str(exc)) from None
-                except StoreError as exc:
-                    raise ApiError(500, str(exc)) from None
+            session.sync()
+            return func()
 
-        return run()
+        return guarded(run)
 
     def check_object(object_id: str) -> None:
         if object_id not in session.scene.object_ids:
@@ -259,8 +443,9 @@ def create_app(
             raise ApiError(422, f"{field}: {who!r} is not an owner ({owners})")
 
     def ownership_data() -> dict[str, Any]:
-        data = ownership_json(session.learner)
-        data["scene"] = session.scene.name
+        live = session.live
+        data = ownership_json(live.learner)
+        data["scene"] = live.scene.name
         return data
 
     def question_data() -> dict[str, Any]:
@@ -285,7 +470,7 @@ def create_app(
     # -- the page ----------------------------------------------------------------------
     @app.get("/", response_class=HTMLResponse, include_in_schema=False)
     def page() -> HTMLResponse:
-        text = first_paint(_static("index.html"), locked(page_state))
+        text = first_paint(_static("index.html"), read(page_state))
         if token:  # the page's own asset requests carry the token too
             q = "?token=" + quote(token, safe="")
             text = text.replace('static/style.css"', f'static/style.css{q}"')
@@ -327,22 +512,44 @@ def create_app(
         return HTMLResponse(body)
 
     # -- the API -----------------------------------------------------------------------
-    @app.get("/api/scene", summary="The current scene and the owners' colours")
+    @app.get("/api/scene", summary="The current scene and the owners' colours", responses=_errors())
     def get_scene() -> dict[str, Any]:
         """The scene (in the scene-file form, with logged edits applied) and map colours."""
-        return locked(lambda: {**session.scene.to_dict(), "colors": owner_colors(session.scene)})
 
-    @app.get("/api/question", summary="The next question")
+        def run() -> dict[str, Any]:
+            scene = session.scene
+            return {**scene.to_dict(), "colors": owner_colors(scene)}
+
+        return read(run)
+
+    @app.get("/api/question", summary="The next question", responses=_errors())
     def get_question() -> dict[str, Any]:
-        """The best next question in natural language, or ``done: true`` and why."""
-        return locked(question_data)
+        """The best next question in natural language, or ``done: true`` and why.
 
-    @app.post("/api/answer", summary="Post an answer")
-    def post_answer(body: AnswerIn) -> dict[str, Any]:
+        Phrasing it may wait for the language backend (within its deadline); every other
+        endpoint answers meanwhile."""
+        return read(question_data)
+
+    @app.post("/api/answer", summary="Post an answer", responses=_errors(404, 409, 422))
+    def post_answer(
+        body: AnswerIn,
+        idempotency_key: Annotated[
+            str | None,
+            Header(
+                alias="Idempotency-Key",
+                min_length=1,
+                max_length=MAX_NAME,
+                pattern=r"^[\x21-\x7e]+$",
+                description="Give the same key when retrying: the answer is stored once.",
+            ),
+        ] = None,
+    ) -> dict[str, Any]:
         """Free text (``text`` + ``responder``) or structured (``answer``: owner or shared).
 
         The reply says what the answer was understood as (``effect``: tell, skip for "I don't
-        know", none when not understood) and the updated ownership.
+        know", none when not understood) and the updated ownership. With an
+        ``Idempotency-Key`` header a retried request is stored once (``replayed: true`` on
+        the retries); the same key with another body is refused with 409.
         """
 
         def run() -> dict[str, Any]:
@@ -350,13 +557,19 @@ def create_app(
             check_person(body.responder, "responder")
             if body.answer is not None:
                 try:
-                    outcome = session.answer_structured(body.object, body.answer, body.responder)
-                except SceneError:
+                    outcome = session.answer_structured(
+                        body.object, body.answer, body.responder, idempotency_key=idempotency_key
+                    )
+                except SceneError as exc:
+                    if "answer:" not in exc.problems[0]:
+                        raise
                     raise ApiError(
                         422, f"answer: {body.answer!r} is not an owner of this scene (nor 'shared')"
                     ) from None
             elif body.text is not None and body.text.strip():
-                outcome = session.answer(body.object, body.text, body.responder)
+                outcome = session.answer(
+                    body.object, body.text, body.responder, idempotency_key=idempotency_key
+                )
             else:
                 raise ApiError(422, "give 'text' (with 'responder') or 'answer'")
             return {
@@ -366,13 +579,14 @@ def create_app(
                 "confidence": round(outcome.confidence, 6),
                 "reason": outcome.reason,
                 "seq": outcome.event.seq,
+                "replayed": outcome.replayed,
                 "ownership": ownership_data()["objects"],
                 "question": question_data(),
             }
 
-        return locked(run)
+        return guarded(run)
 
-    @app.post("/api/skip", summary="Skip an object")
+    @app.post("/api/skip", summary="Skip an object", responses=_errors(404, 422))
     def post_skip(body: ObjectIn) -> dict[str, Any]:
         """Mark the object as asked without an answer; it is not asked again."""
 
@@ -381,9 +595,9 @@ def create_app(
             event = session.skip(body.object)
             return {"seq": event.seq, "question": question_data()}
 
-        return locked(run)
+        return guarded(run)
 
-    @app.post("/api/undo", summary="Undo the last answer")
+    @app.post("/api/undo", summary="Undo the last answer", responses=_errors(409))
     def post_undo() -> dict[str, Any]:
         """Undo the last answer or skip (logged as an undo event)."""
 
@@ -394,22 +608,23 @@ def create_app(
             return {"seq": event.seq, "undid": event.data["undoes"], "object": event.object_id,
                     "question": question_data()}  # fmt: skip
 
-        return locked(run)
+        return guarded(run)
 
-    @app.get("/api/ownership", summary="The ownership table")
+    @app.get("/api/ownership", summary="The ownership table", responses=_errors())
     def get_ownership() -> dict[str, Any]:
         """Every object's owner probabilities (as ``actowl ownership --json``)."""
-        return locked(ownership_data)
+        return read(ownership_data)
 
-    @app.post("/api/resolve", summary="Resolve an instruction")
+    @app.post("/api/resolve", summary="Resolve an instruction", responses=_errors(422))
     def post_resolve(body: ResolveIn) -> dict[str, Any]:
         """The object an instruction means, its probability, the alternatives, or the
         clarification question to ask instead."""
 
         def run() -> dict[str, Any]:
             check_person(body.speaker, "speaker")
-            scene = session.scene
-            beliefs = session.ownership()
+            live = session.live
+            scene = live.scene
+            beliefs = live.learner.ownership()
             result = resolve_instruction(
                 scene, beliefs, body.speaker, body.text, threshold=body.confidence
             )
@@ -421,14 +636,19 @@ def create_app(
                 )
             return {**result.to_json(), "options": list(result.options)}
 
-        return locked(run)
+        return read(run)
 
-    @app.get("/api/log", summary="The answer log")
+    @app.get("/api/log", summary="The answer log", responses=_errors())
     def get_log() -> dict[str, Any]:
-        """Every event of the log, oldest first."""
-        return locked(lambda: {"events": [e.to_json() for e in session.events]})
+        """Every event of the log, oldest first (and the events left out of the replay)."""
 
-    @app.get("/api/answers", summary="Which answers are in effect")
+        def run() -> dict[str, Any]:
+            live = session.live
+            return {"events": [e.to_json() for e in live.events], "problems": list(live.problems)}
+
+        return read(run)
+
+    @app.get("/api/answers", summary="Which answers are in effect", responses=_errors())
     def get_answers() -> dict[str, Any]:
         """Every answer, skip and owner change with its status: in-effect, undone,
         superseded, moved, aged or removed (and why, for moved and aged)."""
@@ -441,7 +661,7 @@ def create_app(
             ]  # fmt: skip
             return {"answers": rows, "stale": sorted(session.stale())}
 
-        return locked(run)
+        return read(run)
 
     # -- scene edits -------------------------------------------------------------------
     def edit_reply(event: Any) -> dict[str, Any]:
@@ -455,19 +675,9 @@ def create_app(
         }
 
     def edit(func: Callable[[], Any]) -> dict[str, Any]:
-        def run() -> dict[str, Any]:
-            try:
-                return edit_reply(func())
-            except SceneError as exc:
-                raise ApiError(422, "; ".join(exc.problems)) from None
-            except StoreBusy:
-                raise
-            except StoreError as exc:
-                raise ApiError(422, str(exc)) from None
+        return guarded(lambda: edit_reply(func()), edit=True)
 
-        return locked(run)
-
-    @app.post("/api/objects", summary="Add an object", status_code=201)
+    @app.post("/api/objects", summary="Add an object", status_code=201, responses=_errors(409, 422))
     def post_object(body: ObjectNew) -> dict[str, Any]:
         """A new object appeared (scene-file form); it becomes a candidate for questions."""
         obj = body.model_dump(by_alias=True, exclude_none=True, exclude={"seen_at"})
@@ -479,10 +689,11 @@ def create_app(
 
         return edit(run)
 
-    @app.patch("/api/objects/{object_id}", summary="Move an object")
+    @app.patch("/api/objects/{object_id}", summary="Move an object", responses=_errors(404, 422))
     def patch_object(object_id: str, body: ObjectMove) -> dict[str, Any]:
         """It moved. A move to another area, or further than the store's move distance,
-        makes its answers stale and it is asked about again."""
+        makes its answers stale and it is asked about again. The position must be on the
+        map (inside the scene's areas and furniture, with a margin)."""
 
         def run() -> Any:
             check_object(object_id)
@@ -490,17 +701,23 @@ def create_app(
 
         return edit(run)
 
-    @app.delete("/api/objects/{object_id}", summary="Remove an object")
-    def delete_object(object_id: str, seen_at: datetime | None = None) -> dict[str, Any]:
+    @app.delete("/api/objects/{object_id}", summary="Remove an object", responses=_errors(404, 422))
+    def delete_object(object_id: str, seen_at: SeenAt | None = None) -> dict[str, Any]:
         """It is gone: out of the questions, the ownership table and resolve."""
 
         def run() -> Any:
             check_object(object_id)
+            if len(session.scene.objects) == 1:
+                raise ApiError(409, "the last object cannot be removed (a scene needs one)")
             return session.remove_object(object_id, seen_at)
 
         return edit(run)
 
-    @app.post("/api/objects/{object_id}/owner", summary="Change an object's owner")
+    @app.post(
+        "/api/objects/{object_id}/owner",
+        summary="Change an object's owner",
+        responses=_errors(404, 422),
+    )
     def post_owner(object_id: str, body: OwnerChange) -> dict[str, Any]:
         """\"This is now Jiro's\": a new answer that supersedes every earlier one."""
 

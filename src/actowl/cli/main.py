@@ -24,8 +24,8 @@ from actowl.cli.common import (
     resolve_scene,
     user_errors,
 )
-from actowl.cli.common import backend as _backend
 from actowl.cli.options import learner_options
+from actowl.cli.store import LLM_TIMEOUT_HELP, language_backend
 from actowl.engine.settings import Settings
 from actowl.scenes.scene import Scene, SceneError, load_scene
 
@@ -72,6 +72,7 @@ def simulate(
         0.0, min=0.0, max=1.0, help="Simulated user: rate of answers in Japanese."
     ),
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object on stdout."),
     settings: Settings = None,  # type: ignore[assignment]
 ) -> None:
@@ -83,7 +84,7 @@ def simulate(
 
     choice(method, METHODS, "--method")
     sc = resolve_scene(scene)
-    lang = _backend(backend)
+    lang = language_backend(backend, llm_timeout)
     config = settings
     ablation = settings.ablation
     user = UserModel(
@@ -206,6 +207,7 @@ def ownership(
         help="Apply the shared/owned pre-classification (as the actowl method).",
     ),
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """What the model believes about every object's owner, given some answers."""
@@ -213,7 +215,7 @@ def ownership(
     from actowl.experiments.simulation import class_priors
 
     sc = resolve_scene(scene)
-    lang = _backend(backend)
+    lang = language_backend(backend, llm_timeout)
     items = load_answers(answers, sc, lang) if answers else []
     learner = Learner(sc, LearnerConfig(particles=particles), seed)
     if preclassify:
@@ -264,11 +266,12 @@ def interpret(
         False, "--batch", help='Read JSON lines {"text": ..., "responder": ...} from stdin.'
     ),
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
+    llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
     as_json: bool = typer.Option(False, "--json"),
 ) -> None:
     """How an answer is understood: an owner, shared, or unknown."""
     sc = resolve_scene(scene)
-    lang = _backend(backend)
+    lang = language_backend(backend, llm_timeout)
 
     def check_responder(who: Any, where: str) -> str | None:
         if who is None:
