@@ -221,3 +221,29 @@ def test_the_schema_declares_every_status_and_limit(server):
     assert words == ["taro", "hanako", "jiro", "shared"]
     assert [a["required"] for a in parts["AnswerIn"]["anyOf"]] == [["text"], ["answer"]]
     assert parts["ResolveIn"]["properties"]["text"]["pattern"] == r"\S"
+
+
+def test_an_undeclared_relation_becomes_a_question_over_http(tmp_path):
+    data = load_scene(bundled_scene_path("example-small-house")).to_dict()
+    data.pop("relations", None)  # nobody's relations are known, as in a generated scene
+    db = tmp_path / "norel.sqlite"
+    Store.create(db, load_scene(data), StoreConfig(settings=Settings(particles=30)), 0).close()
+    app = create_app(db)
+    with running(app, timeout=10) as url, httpx.Client(base_url=url, timeout=10) as client:
+        assert client.post("/api/clarify", json={"text": "taro"}).status_code == 409
+        r = client.post("/api/answer", json={"object": "cup-1", "text": "it's my dad's",
+                                             "responder": "hanako"}).json()  # fmt: skip
+        assert (r["effect"], r["owner"]) == ("none", "unknown")
+        assert r["clarification"] == {"object": "cup-1", "candidates": ["taro", "jiro"],
+                                      "question": "Who is your dad: taro or jiro?"}  # fmt: skip
+        bad = client.post("/api/clarify", json={"text": "no idea"})
+        assert bad.status_code == 422 and "taro, jiro" in bad.json()["error"]
+        ok = client.post("/api/clarify", json={"text": "Taro"}).json()
+        assert (ok["object"], ok["effect"], ok["owner"], ok["clarification"]) == (
+            "cup-1", "tell", "taro", None)  # fmt: skip
+        later = client.post("/api/answer", json={"object": "book-1", "text": "my dad's",
+                                                 "responder": "hanako"}).json()  # fmt: skip
+        assert (later["owner"], later["clarification"]) == ("taro", None)
+        schema = client.get("/openapi.json").json()
+        assert set(schema["paths"]["/api/clarify"]["post"]["responses"]) >= {"409", "422"}
+    app.state.store.close()

@@ -9,6 +9,7 @@ Endpoints (JSON; errors are ``{"error": message}`` with the status):
 GET      /api/scene          the current scene, and the colour of every owner
 GET      /api/question       the next question, or ``done`` with the reason
 POST     /api/answer         ``{object, text, responder}`` or ``{object, answer}``
+POST     /api/clarify        ``{text}``: the reply to the question an answer raised
 POST     /api/skip           ``{object}``
 POST     /api/undo           undo the last answer or skip
 GET      /api/ownership      every object's owner probabilities
@@ -212,7 +213,13 @@ def api_models(scene: Scene) -> SimpleNamespace:
         )
         confidence: float = Field(DEFAULT_THRESHOLD, gt=0.0, le=1.0, strict=True)
 
+    class ClarifyIn(BaseModel):
+        """The reply to the open clarification question ("Who is your dad: ...?")."""
+
+        text: Words = Field(..., description='The reply, e.g. "taro" or "it\'s Taro".')
+
     return SimpleNamespace(
+        ClarifyIn=ClarifyIn,
         AnswerIn=AnswerIn,
         ObjectIn=ObjectIn,
         ObjectNew=ObjectNew,
@@ -339,6 +346,7 @@ def create_app(
     models = api_models(store.base_scene)
     AnswerIn, ObjectIn, ObjectNew = models.AnswerIn, models.ObjectIn, models.ObjectNew
     ObjectMove, OwnerChange, ResolveIn = models.ObjectMove, models.OwnerChange, models.ResolveIn
+    ClarifyIn = models.ClarifyIn
     app = FastAPI(
         title="actowl",
         version="1",
@@ -572,17 +580,50 @@ def create_app(
                 )
             else:
                 raise ApiError(422, "give 'text' (with 'responder') or 'answer'")
-            return {
-                "object": body.object,
-                "effect": outcome.effect,
-                "owner": outcome.owner,
-                "confidence": round(outcome.confidence, 6),
-                "reason": outcome.reason,
-                "seq": outcome.event.seq,
-                "replayed": outcome.replayed,
-                "ownership": ownership_data()["objects"],
-                "question": question_data(),
-            }
+            return answer_reply(body.object, outcome)
+
+        return guarded(run)
+
+    def clarification_data() -> dict[str, Any] | None:
+        c = session.clarification
+        if c is None:
+            return None
+        return {"object": c.object_id, "question": c.text, "candidates": list(c.candidates)}
+
+    def answer_reply(object_id: str, outcome: Any) -> dict[str, Any]:
+        return {
+            "object": object_id,
+            "effect": outcome.effect,
+            "owner": outcome.owner,
+            "confidence": round(outcome.confidence, 6),
+            "reason": outcome.reason,
+            "seq": outcome.event.seq,
+            "replayed": outcome.replayed,
+            "ownership": ownership_data()["objects"],
+            "question": question_data(),
+            "clarification": clarification_data(),
+        }
+
+    @app.post(
+        "/api/clarify", summary="Answer the clarification question", responses=_errors(409, 422)
+    )
+    def post_clarify(body: ClarifyIn) -> dict[str, Any]:
+        """Reply to the question an answer raised ("Who is your dad: taro or jiro?").
+
+        The reply is stored as that person's relation (used for every later answer) and the
+        waiting answer is read again with it; the reply is that answer's, as for
+        ``/api/answer``. 409 when no clarification is open, 422 when the reply names none of
+        the candidates (the question stays open).
+        """
+
+        def run() -> dict[str, Any]:
+            c = session.clarification
+            if c is None:
+                raise ApiError(409, "no clarification is open: there is nothing to answer")
+            outcome = session.clarify(body.text)
+            if outcome is None:
+                raise ApiError(422, f"the reply names none of {', '.join(c.candidates)}: {c.text}")
+            return answer_reply(c.object_id, outcome)
 
         return guarded(run)
 

@@ -185,18 +185,24 @@ async function init() {
   }
 }
 
+let clarifying = null;  // the question an answer raised ("Who is your dad: ...?"), awaiting a reply
 document.getElementById("answer-form").addEventListener("submit", async (ev) => {
   ev.preventDefault();
   const input = document.getElementById("answer-text");
   const q = state.question;
   if (!q || q.done || !input.value.trim()) return;
   try {
-    const r = await api("api/answer", { object: q.object, text: input.value, responder: document.getElementById("responder").value });
+    const r = clarifying
+      ? await api("api/clarify", { text: input.value })
+      : await api("api/answer", { object: q.object, text: input.value, responder: document.getElementById("responder").value });
     const said = { tell: `understood: ${r.owner} (confidence ${r.confidence.toFixed(2)})`, skip: "understood: you don't know — skipped", none: `not understood (${r.reason}); please try again` };
-    document.getElementById("understood").textContent = `${q.object}: ${said[r.effect]}`;
+    clarifying = r.clarification;
+    document.getElementById("understood").textContent = clarifying
+      ? clarifying.question
+      : `${r.object}: ${said[r.effect]}`;
     input.value = "";
     await refresh();
-    setStatus("answer saved");
+    setStatus(clarifying ? "please answer the question above" : "answer saved");
   } catch (err) { setStatus(err.message, true); }
 });
 
