@@ -51,7 +51,7 @@ def register(app: Any) -> None:
 
         from actowl.cli.experiment import check_run_options, task_progress
         from actowl.experiments.benchmark_report import write_outputs
-        from actowl.experiments.harness import connect_dask
+        from actowl.experiments.harness import dask_client
 
         particles = settings.particles
         n_workers = cpu_count() if workers is None else workers
@@ -82,10 +82,6 @@ def register(app: Any) -> None:
                 parts += [flag, str(value)]
         if not timing:
             parts.append("--no-timing")
-        client: Any = None
-        cluster: Any = None
-        if backend == "dask":
-            client, cluster = connect_dask(scheduler, n_workers)
         progress = task_progress(err)
         state: dict[str, Any] = {}
 
@@ -103,27 +99,21 @@ def register(app: Any) -> None:
                     sys.stderr.write(f"actowl: benchmark: {done}/{total} tasks\n")
                     sys.stderr.flush()
 
-        try:
-            with progress:
-                doc = run_benchmark(
-                    quick=quick,
-                    seed=seed,
-                    variants=names,
-                    trials=trials,
-                    particles=particles,
-                    tau=tau,
-                    workers=n_workers,
-                    backend=backend,
-                    scheduler=scheduler,
-                    client=client,
-                    on_start=on_start,
-                    on_done=on_done,
-                )
-        finally:
-            if client is not None:
-                client.close()
-            if cluster is not None:
-                cluster.close()
+        with dask_client(backend, scheduler, n_workers) as client, progress:
+            doc = run_benchmark(
+                quick=quick,
+                seed=seed,
+                variants=names,
+                trials=trials,
+                particles=particles,
+                tau=tau,
+                workers=n_workers,
+                backend=backend,
+                scheduler=scheduler,
+                client=client,
+                on_start=on_start,
+                on_done=on_done,
+            )
         written = write_outputs(doc, out, command=shlex.join(parts), timing=timing)
         report = written["report"]
         if not doc["complete"]:

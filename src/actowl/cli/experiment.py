@@ -180,7 +180,7 @@ def register(app: typer.Typer) -> None:
         ablations; IG-min and Random are selectors themselves, LLM-only builds no learner).
         """
         from actowl.experiments.harness import (
-            connect_dask,
+            dask_client,
             parse_experiments,
             parse_variants,
             run_experiments,
@@ -200,10 +200,6 @@ def register(app: typer.Typer) -> None:
         )
         if max_questions is not None and max_questions < 0:
             fail("--max-questions must be at least 0")
-        client: Any = None
-        cluster: Any = None
-        if backend == "dask":
-            client, cluster = connect_dask(scheduler, workers)
         command = _command_line(
             names,
             trials=trials,
@@ -231,28 +227,22 @@ def register(app: typer.Typer) -> None:
             progress.update(state["task"], advance=1, description=what)
             lines.advance(what)
 
-        try:
-            with progress:
-                doc = run_experiments(
-                    keys,
-                    seed=seed,
-                    trials=trials,
-                    variants=variants,
-                    particles=particles,
-                    max_questions=max_questions,
-                    settings=settings,
-                    workers=workers,
-                    backend=backend,
-                    scheduler=scheduler,
-                    client=client,
-                    on_start=on_start,
-                    on_done=on_done,
-                )
-        finally:
-            if client is not None:
-                client.close()
-            if cluster is not None:
-                cluster.close()
+        with dask_client(backend, scheduler, workers) as client, progress:
+            doc = run_experiments(
+                keys,
+                seed=seed,
+                trials=trials,
+                variants=variants,
+                particles=particles,
+                max_questions=max_questions,
+                settings=settings,
+                workers=workers,
+                backend=backend,
+                scheduler=scheduler,
+                client=client,
+                on_start=on_start,
+                on_done=on_done,
+            )
         if backend == "dask" and "execution" in doc:
             doc["execution"]["backend"] = "dask"
         written = write_outputs(doc, out, command=command, timing=timing, json_limit=JSON_LIMIT)

@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from actowl.engine.settings import Settings
-from actowl.experiments.harness import execution_record
+from actowl.experiments.harness import execution_record, parse_names
 
 FORMAT = "actowl-benchmark/1"
 #: Owner-accuracy thresholds of the questions-to-threshold columns.
@@ -302,20 +302,10 @@ def parse_variants(value: str | Sequence[str] | None) -> list[str]:
         For an unknown or unavailable name, or when the paper's variant is left out (every
         comparison is against it).
     """
-    if value is None:
+    names = parse_names(value, list(VARIANTS), "--variants", "variant", BenchmarkError)
+    if names is None:
         return available_variants()
-    items = value.split(",") if isinstance(value, str) else [p for v in value for p in v.split(",")]
-    out = []
-    for item in (i.strip() for i in items):
-        if not item:
-            continue
-        if item not in VARIANTS:
-            raise BenchmarkError(
-                f"--variants: unknown variant {item!r} (expected some of {', '.join(VARIANTS)})"
-            )
-        out.append(item)
-    if not out:
-        raise BenchmarkError("--variants: name at least one variant")
+    out = names
     if PAPER not in out:
         raise BenchmarkError(f"--variants: include {PAPER!r} (every comparison is against it)")
     return list(dict.fromkeys(out))

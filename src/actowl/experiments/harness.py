@@ -28,6 +28,7 @@ import os
 import platform
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -243,21 +244,8 @@ def parse_experiments(names: Sequence[str]) -> list[str]:
 
 def parse_variants(value: str | Sequence[str] | None) -> list[str]:
     """A comma-separated list (or sequence) of variant names; None → all variants."""
-    if value is None:
-        return list(VARIANTS)
-    items = value.split(",") if isinstance(value, str) else [p for v in value for p in v.split(",")]
-    out = []
-    for item in (i.strip() for i in items):
-        if not item:
-            continue
-        if item not in VARIANTS:
-            raise ExperimentError(
-                f"--methods: unknown method {item!r} (expected some of {', '.join(VARIANTS)})"
-            )
-        out.append(item)
-    if not out:
-        raise ExperimentError("--methods: name at least one method")
-    return list(dict.fromkeys(out))
+    names = parse_names(value, list(VARIANTS), "--methods", "method", ExperimentError)
+    return list(VARIANTS) if names is None else names
 
 
 def make_tasks(
@@ -357,6 +345,45 @@ def connect_dask(scheduler: str | None, workers: int) -> tuple[Any, Any]:
         n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
     )
     return Client(cluster, set_as_default=False), cluster
+
+
+@contextmanager
+def dask_client(backend: str, scheduler: str | None, workers: int) -> Iterator[Any]:
+    """The Dask client a run uses (None for ``loky``), closed with its cluster at the end."""
+    if backend != "dask":
+        yield None
+        return
+    client, cluster = connect_dask(scheduler, workers)
+    try:
+        yield client
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def parse_names(
+    value: str | Sequence[str] | None,
+    known: Sequence[str],
+    option: str,
+    what: str,
+    error: type[ValueError],
+) -> list[str] | None:
+    """A comma-separated list (or sequence) of names from ``known``, in order, once each;
+    None when ``value`` is None. Unknown or no names raise ``error`` naming ``option``."""
+    if value is None:
+        return None
+    items = value.split(",") if isinstance(value, str) else [p for v in value for p in v.split(",")]
+    out = []
+    for item in (i.strip() for i in items):
+        if not item:
+            continue
+        if item not in known:
+            raise error(f"{option}: unknown {what} {item!r} (expected some of {', '.join(known)})")
+        out.append(item)
+    if not out:
+        raise error(f"{option}: name at least one {what}")
+    return list(dict.fromkeys(out))
 
 
 def _dask(
