@@ -229,7 +229,7 @@ def test_every_learner_command_offers_the_same_options():
     rules = {option_name(f.name): f.metadata["rule"] for f in dataclasses.fields(Settings)}
     offered = {option_name(n) for n, r in ((f.name, f.metadata["rule"])
                for f in dataclasses.fields(Settings)) if r.cli}  # fmt: skip
-    for command, missing in (("simulate", set()), ("ask", set()), ("serve", set()),
+    for command, missing in (("simulate", set()), ("ownership", set()), ("ask", set()), ("serve", set()),
                              ("experiment", {"--ablation"})):  # fmt: skip
         params = {o: p for p in group.commands[command].params for o in p.opts}
         assert "--preset" in params, command

@@ -196,10 +196,10 @@ def load_answers(path: str, scene: Scene, backend: Any) -> list[tuple[str, str]]
 
 @app.command()
 @user_errors
+@learner_options()
 def ownership(
     scene: str = typer.Argument(..., help="Scene file or bundled scene name."),
     answers: str | None = typer.Option(None, help="YAML/JSON list of answers."),
-    particles: int = typer.Option(100, min=1),
     seed: int = typer.Option(0),
     preclassify: bool = typer.Option(
         True,
@@ -209,15 +209,16 @@ def ownership(
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
     llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
     as_json: bool = typer.Option(False, "--json"),
+    settings: Settings = None,  # type: ignore[assignment]
 ) -> None:
     """What the model believes about every object's owner, given some answers."""
-    from actowl.engine.learner import Learner, LearnerConfig
+    from actowl.engine.learner import Learner
     from actowl.experiments.simulation import class_priors
 
     sc = resolve_scene(scene)
     lang = language_backend(backend, llm_timeout)
     items = load_answers(answers, sc, lang) if answers else []
-    learner = Learner(sc, LearnerConfig(particles=particles), seed)
+    learner = Learner(sc, settings, seed)
     if preclassify:
         learner.preclassify(class_priors(sc, lang))
     for oid, word in items:
