@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import re
 import subprocess
 import sys
@@ -96,3 +97,22 @@ def test_ask_pipe_asks_who_the_relation_is(tmp_path, scene):
     assert re.search(r"Understood: \S+ is taro's\.", res.stdout)
     with Store.open(db) as st:
         assert [e.kind for e in st.events()] == ["answer", RELATION_SET, "answer"]
+
+
+def test_resolve_reads_a_relation_told_in_a_clarification(tmp_path, scene):
+    store = make(tmp_path, scene)
+    session = Session(store, RulesBackend())
+    assert session.answer("cup-1", "It's my dad's", "hanako").clarification is not None
+    assert session.clarify("taro") is not None
+    db = store.path
+    store.close()
+    r = subprocess.run([ACTOWL, "resolve", "--db", str(db), "--speaker", "hanako",
+                        "bring me my dad's cup", "--json"],
+                       capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    # without the told relation resolve cannot say whose "my dad's" is (it has no candidates);
+    # with it, the cups are weighed by how likely each is taro's
+    best = out["alternatives"][0]
+    assert best["object"] == "cup-1" and best["owner_probability"] > 0.9, out
+    assert "my dad's" not in (out["clarification"] or ""), out

@@ -81,6 +81,7 @@ from actowl.app.store import (
     StoreError,
     StoreUnavailable,
     ownership_json,
+    with_logged_relations,
 )
 from actowl.scenes.scene import COLORS, SHAPES, SIZES, Scene, SceneError
 
@@ -664,7 +665,7 @@ def create_app(
         def run() -> dict[str, Any]:
             check_person(body.speaker, "speaker")
             live = session.live
-            scene = live.scene
+            scene = with_logged_relations(live.scene, live.kept)
             beliefs = live.learner.ownership()
             result = resolve_instruction(
                 scene, beliefs, body.speaker, body.text, threshold=body.confidence

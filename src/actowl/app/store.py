@@ -1273,6 +1273,15 @@ def logged_relations(scene: Scene, events: Iterable[Event]) -> dict[str, dict[st
     return out
 
 
+def with_logged_relations(scene: Scene, events: Iterable[Event]) -> Scene:
+    """The scene with the relations people told since (``relation_set`` events) added, so an
+    instruction ("bring me my dad's mug") reads them as an answer does."""
+    relations = logged_relations(scene, events)
+    if relations == scene.relations:
+        return scene
+    return scene_from_data({**scene.to_dict(), "relations": relations})
+
+
 def undone_seqs(events: Iterable[Event]) -> set[int]:
     return {int(e.data["undoes"]) for e in events if e.kind == UNDO}
 

@@ -136,11 +136,12 @@ def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
 def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
     """The current scene and ownership beliefs (the live learner: the snapshot and the
     events after it)."""
-    from actowl.app.store import ownership_json
+    from actowl.app.store import ownership_json, with_logged_relations
 
     live = store.live()
     data = ownership_json(live.learner)
-    return live.scene, {o["id"]: o["probabilities"] for o in data["objects"]}
+    scene = with_logged_relations(live.scene, live.kept)
+    return scene, {o["id"]: o["probabilities"] for o in data["objects"]}
 
 
 def ownership_table(
