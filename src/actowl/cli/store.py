@@ -10,7 +10,8 @@ import ipaddress
 import json
 import os
 import sys
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from functools import wraps
 from pathlib import Path
 from typing import Any
@@ -798,6 +799,16 @@ def register_edit(app: typer.Typer) -> None:
         lang = _backend(backend) if isinstance(backend, str) else backend
         return Session(store, lang)
 
+    @contextmanager
+    def editing(db: str, object_id: str, command: str) -> Iterator[Any]:
+        """The session of an edit of a known object; the store is closed afterwards."""
+        session = session_for(db)
+        try:
+            known_object(session.scene, object_id, command)
+            yield session
+        finally:
+            session.store.close()
+
     def report(session: Any, event: Any, as_json: bool, message: str) -> None:
         if as_json:
             print_json(event.to_json())
@@ -846,16 +857,12 @@ def register_edit(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print the logged event."),
     ) -> None:
         """An object moved. A move to another area (or far) makes its answers stale."""
-        session = session_for(db)
-        try:
-            known_object(session.scene, object_id, "edit move")
+        with editing(db, object_id, "edit move") as session:
             check_position(session.scene, x, y, area, "edit move")
             event = session.move_object(object_id, x, y, area, _at(at))
             where = f" to {area}" if area else ""
             note = _stale_note(session, object_id)
             report(session, event, as_json, f"moved {object_id}{where} ({x:g}, {y:g}).{note}")
-        finally:
-            session.store.close()
 
     @edit.command("remove")
     @_errors
@@ -866,13 +873,9 @@ def register_edit(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print the logged event."),
     ) -> None:
         """An object is gone: out of the questions, the ownership table and resolve."""
-        session = session_for(db)
-        try:
-            known_object(session.scene, object_id, "edit remove")
+        with editing(db, object_id, "edit remove") as session:
             event = session.remove_object(object_id, _at(at))
             report(session, event, as_json, f"removed {object_id}.")
-        finally:
-            session.store.close()
 
     @edit.command("owner")
     @_errors
@@ -888,13 +891,9 @@ def register_edit(app: typer.Typer) -> None:
         word = owner.strip()
         if word.lower().endswith("'s"):
             word = word[:-2]
-        session = session_for(db)
-        try:
-            known_object(session.scene, object_id, "edit owner")
+        with editing(db, object_id, "edit owner") as session:
             event = session.change_owner(object_id, word, by, owner, _at(at))
             report(session, event, as_json, f"{object_id} is now {event.data['owner']}'s.")
-        finally:
-            session.store.close()
 
     @edit.command("seen")
     @_errors
@@ -906,15 +905,11 @@ def register_edit(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print the logged event."),
     ) -> None:
         """Someone was seen using an object: weak evidence, never stronger than an answer."""
-        session = session_for(db)
-        try:
-            known_object(session.scene, object_id, "edit seen")
+        with editing(db, object_id, "edit seen") as session:
             session.sync()
             event = session.store.record_use(object_id, user, seen_at=_at(at))
             session.sync()
             report(session, event, as_json, f"{user} was seen using {object_id}.")
-        finally:
-            session.store.close()
 
     @edit.command("policy")
     @_errors
