@@ -14,9 +14,10 @@ from __future__ import annotations
 
 import argparse
 import glob
-import sys
+import importlib.util
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from _table import emit
@@ -26,8 +27,18 @@ from actowl.language.rules import RulesBackend
 from actowl.scenes.scene import load_scene
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-from test_language_rules import corpus_misses  # noqa: E402
+
+
+def _corpus_misses() -> Any:
+    """The test suite's corpus scorer (tests/test_language_rules.py), loaded from its file, so
+    the script counts a case right exactly when the test does."""
+    spec = importlib.util.spec_from_file_location(
+        "corpus_scoring", ROOT / "tests" / "test_language_rules.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.corpus_misses
 
 
 def main() -> None:
@@ -36,6 +47,7 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args()
     rules = RulesBackend(embeddings="off")
+    corpus_misses = _corpus_misses()
     lines = ["| corpus | right | accuracy |", "|---|---|---|"]
     for name in ("answer_corpus", "answer_corpus_people", "answer_corpus_heldout"):
         wrong, n = corpus_misses(rules, ROOT / "tests" / "data" / f"{name}.yaml")
