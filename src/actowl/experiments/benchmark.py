@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from actowl.engine.settings import Settings
-from actowl.experiments.harness import execution_record, parse_names
+from actowl.experiments.harness import parse_names
 
 FORMAT = "actowl-benchmark/1"
 #: Owner-accuracy thresholds of the questions-to-threshold columns.
@@ -875,7 +875,7 @@ def run_benchmark(
     the ``timing`` and ``execution`` keys is identical for the same seed whatever the backend
     or the number of workers.
     """
-    from actowl.experiments.harness import execute
+    from actowl.experiments.harness import timed_execute
 
     if trials is not None and trials < 1:
         raise BenchmarkError("--trials must be at least 1")
@@ -888,8 +888,7 @@ def run_benchmark(
     tasks = make_tasks(specs, names, seed=seed, trials=trials, particles=particles, tau=tau)
     if on_start is not None:
         on_start(len(tasks))
-    t0 = time.perf_counter()
-    records, interrupted = execute(
+    records, interrupted, execution = timed_execute(
         tasks,
         workers=workers,
         backend=backend,
@@ -899,7 +898,6 @@ def run_benchmark(
         run=run_benchmark_task,
         cost=task_cost,
     )
-    total = time.perf_counter() - t0
     return build_document(
         specs,
         names,
@@ -915,15 +913,7 @@ def run_benchmark(
             "tau": tau,
         },
         interrupted=interrupted,
-        execution=execution_record(
-            backend=backend,
-            workers=workers,
-            scheduler=scheduler,
-            seconds=total,
-            tasks=len(tasks),
-            finished=len(records),
-            interrupted=interrupted,
-        ),
+        execution=execution,
     )
 
 

@@ -753,20 +753,8 @@ def run_experiments(
     )
     if on_start is not None:
         on_start(len(tasks))
-    t0, c0 = time.perf_counter(), time.process_time()
-    records, interrupted = execute(
+    records, interrupted, execution = timed_execute(
         tasks, workers=workers, backend=backend, scheduler=scheduler, client=client, on_done=on_done
-    )
-    total = time.perf_counter() - t0
-    execution = execution_record(
-        backend=backend,
-        workers=workers,
-        scheduler=scheduler,
-        seconds=total,
-        tasks=len(tasks),
-        finished=len(records),
-        interrupted=interrupted,
-        cpu_seconds=cpu_seconds(records, time.process_time() - c0),
     )
     return build_document(
         experiments,
@@ -779,6 +767,29 @@ def run_experiments(
         interrupted=interrupted,
         execution=execution,
     )
+
+
+def timed_execute(
+    tasks: Sequence[Any], **options: Any
+) -> tuple[list[dict[str, Any]], bool, dict[str, Any]]:
+    """:func:`execute` the tasks and time it: (records, interrupted, the ``execution`` block).
+
+    ``options`` are :func:`execute`'s; the run commands of ``experiment`` and ``benchmark``
+    both go through here, so both report wall and CPU time the same way.
+    """
+    t0, c0 = time.perf_counter(), time.process_time()
+    records, interrupted = execute(tasks, **options)
+    execution = execution_record(
+        backend=options.get("backend", "loky"),
+        workers=options.get("workers", 1),
+        scheduler=options.get("scheduler"),
+        seconds=time.perf_counter() - t0,
+        tasks=len(tasks),
+        finished=len(records),
+        interrupted=interrupted,
+        cpu_seconds=cpu_seconds(records, time.process_time() - c0),
+    )
+    return records, interrupted, execution
 
 
 def cpu_seconds(records: Sequence[Mapping[str, Any]], own: float) -> float:
