@@ -1,10 +1,13 @@
 """Start-up cost of the command line and the library, and which heavy packages each path loads.
 
-Every command runs in a fresh process ``--repeat`` times; the script prints the median wall
-time and the median CPU time (user + system of the child, which a busy machine inflates less
-than the wall time), and the heavy packages each path imported.
+Every command runs in a fresh process, the commands taking turns ``--repeat`` times (so that a
+change of the machine's load touches them alike); the script prints the median wall time and
+the median CPU time (user + system of the child, which a busy machine inflates less than the
+wall time) against the target of issue #14 (``import actowl`` ≤ 0.2 s, ``actowl --help`` ≤
+0.3 s; every other ``--help`` is held to the same 0.3 s), then the heavy packages each path
+imported.
 
-    python benchmarks/bench_startup.py [--repeat 9]
+    python benchmarks/bench_startup.py [--repeat 15]
 """
 
 from __future__ import annotations
@@ -17,19 +20,46 @@ import statistics
 import subprocess
 import sys
 import time
+from pathlib import Path
 
-HEAVY = ("numpy", "scipy", "sklearn", "matplotlib", "pydantic", "fastapi", "openai", "joblib")
+HEAVY = (
+    "numpy",
+    "scipy",
+    "sklearn",
+    "matplotlib",
+    "pydantic",
+    "fastapi",
+    "openai",
+    "joblib",
+    "yaml",
+    "rapidfuzz",
+)
+#: The ``actowl`` console script beside this Python (as installed by pip), else ``-m``.
+_SCRIPT = Path(sys.executable).with_name("actowl")
+ACTOWL = [str(_SCRIPT)] if _SCRIPT.exists() else [sys.executable, "-m", "actowl.cli"]
 
-CASES = {
-    "import actowl": [sys.executable, "-c", "import actowl"],
-    "actowl --help": [sys.executable, "-m", "actowl.cli", "--help"],
-    "actowl simulate --help": [sys.executable, "-m", "actowl.cli", "simulate", "--help"],
+#: name -> (command, target seconds)
+CASES: dict[str, tuple[list[str], float]] = {
+    "import actowl": ([sys.executable, "-c", "import actowl"], 0.2),
+    "actowl --help": ([*ACTOWL, "--help"], 0.3),
+    "actowl simulate --help": ([*ACTOWL, "simulate", "--help"], 0.3),
+    "actowl experiment --help": ([*ACTOWL, "experiment", "--help"], 0.3),
+    "actowl benchmark --help": ([*ACTOWL, "benchmark", "--help"], 0.3),
+    "actowl ask --help": ([*ACTOWL, "ask", "--help"], 0.3),
+    "actowl edit add --help": ([*ACTOWL, "edit", "add", "--help"], 0.3),
 }
 
 #: Which heavy packages a path loads: each snippet prints the top-level packages it imported.
+_RUN = (
+    "import contextlib, io\nimport actowl.cli.main\nfrom actowl.cli.common import run_app\n"
+    "with contextlib.redirect_stdout(io.StringIO()):\n    run_app({args!r})"
+)
 PROBES = {
     "import actowl": "import actowl",
-    "CLI (--help)": "import actowl.cli.main",
+    "import actowl.cli.main": "import actowl.cli.main",
+    "actowl --help": _RUN.format(args=["--help"]),
+    "actowl simulate --help": _RUN.format(args=["simulate", "--help"]),
+    "actowl benchmark --help": _RUN.format(args=["benchmark", "--help"]),
     "simulate (library)": "import actowl.experiments.simulation",
     "learner": "import actowl.engine.learner",
 }
@@ -52,21 +82,31 @@ def loaded(snippet: str) -> list[str]:
         f"print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({HEAVY!r}))))"
     )
     out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
-    return list(json.loads(out.stdout))
+    return list(json.loads(out.stdout.splitlines()[-1]))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=9)
+    parser.add_argument("--repeat", type=int, default=15)
     args = parser.parse_args()
-    env_note = f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f}"
+    load_before = os.getloadavg()[0]
+    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in CASES}
+    for cmd, _ in CASES.values():  # warm the file cache and the .pyc files
+        run_once(cmd)
+    for _ in range(args.repeat):
+        for name, (cmd, _) in CASES.items():
+            runs[name].append(run_once(cmd))
+    env_note = (
+        f"{os.cpu_count()} CPUs, load average {load_before:.2f} before, "
+        f"{os.getloadavg()[0]:.2f} after"
+    )
     print(f"# start-up, median of {args.repeat} runs ({env_note})")
-    print(f"{'command':28s} {'wall s':>8s} {'CPU s':>8s}")
-    for name, cmd in CASES.items():
-        runs = [run_once(cmd) for _ in range(args.repeat)]
-        wall = statistics.median(w for w, _ in runs)
-        cpu = statistics.median(c for _, c in runs)
-        print(f"{name:28s} {wall:8.3f} {cpu:8.3f}")
+    print(f"{'command':28s} {'wall s':>8s} {'CPU s':>8s} {'target':>7s}  within (wall, CPU)")
+    for name, (_, target) in CASES.items():
+        wall = statistics.median(w for w, _ in runs[name])
+        cpu = statistics.median(c for _, c in runs[name])
+        verdict = ", ".join("yes" if t <= target else "NO" for t in (wall, cpu))
+        print(f"{name:28s} {wall:8.3f} {cpu:8.3f} {target:7.2f}  {verdict}")
     print("\n# heavy packages loaded")
     for name, snippet in PROBES.items():
         print(f"{name:28s} {', '.join(loaded(snippet)) or '-'}")

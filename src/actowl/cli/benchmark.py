@@ -8,8 +8,7 @@ from typing import Any
 from actowl.cli.common import err, fail, user_errors
 from actowl.cli.options import learner_options
 from actowl.engine.settings import Settings
-from actowl.experiments.benchmark import TAU, VARIANTS, parse_variants, run_benchmark
-from actowl.experiments.harness import cpu_count
+from actowl.experiments.variants import TAU, VARIANTS
 
 
 # -- the command ----------------------------------------------------------------------------
@@ -50,8 +49,9 @@ def register(app: Any) -> None:
         import sys
 
         from actowl.cli.experiment import check_run_options, task_progress
+        from actowl.experiments.benchmark import parse_variants, run_benchmark
         from actowl.experiments.benchmark_report import write_outputs
-        from actowl.experiments.harness import dask_client
+        from actowl.experiments.harness import cpu_count, dask_client
 
         particles = settings.particles
         n_workers = cpu_count() if workers is None else workers

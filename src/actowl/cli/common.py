@@ -12,12 +12,13 @@ import sys
 from collections.abc import Callable
 from functools import wraps
 from pathlib import Path
-from typing import Any, NoReturn, TypeVar
+from typing import TYPE_CHECKING, Any, NoReturn, TypeVar
 
 import typer
 from rich.console import Console
 
-from actowl.scenes.scene import Scene, SceneError, load_scene
+if TYPE_CHECKING:
+    from actowl.scenes.scene import Scene
 
 app = typer.Typer(
     add_completion=False,
@@ -49,11 +50,13 @@ def user_errors(func: F) -> F:
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
             return func(*args, **kwargs)
-        except SceneError as exc:
-            fail(exc.problems)
         except UsageProblem as exc:
             fail(str(exc))
         except (ValueError, FileNotFoundError) as exc:
+            from actowl.scenes.scene import SceneError  # one kind of ValueError
+
+            if isinstance(exc, SceneError):
+                fail(exc.problems)
             fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
         except KeyboardInterrupt:
             fail("interrupted", code=130)
@@ -78,6 +81,7 @@ def resolve_scene(path: str) -> Scene:
     A name that is neither is refused with the nearest bundled names as suggestions.
     """
     from actowl.scenes.bundled import bundled_scene_path, bundled_scenes
+    from actowl.scenes.scene import load_scene
 
     p = Path(path)
     if not p.exists():

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 
@@ -27,7 +27,9 @@ from actowl.cli.common import (
 from actowl.cli.options import learner_options
 from actowl.cli.store import LLM_TIMEOUT_HELP, language_backend
 from actowl.engine.settings import Settings
-from actowl.scenes.scene import Scene, SceneError, load_scene
+
+if TYPE_CHECKING:
+    from actowl.scenes.scene import Scene
 
 
 # -- simulate -------------------------------------------------------------------------------
@@ -146,7 +148,7 @@ def simulate(
 # -- ownership ------------------------------------------------------------------------------
 def load_answers(path: str, scene: Scene, backend: Any) -> list[tuple[str, str]]:
     """Read an answers file (docs/interface.md §3): structured or free-text items, validated."""
-    from actowl.scenes.scene import normalise_owner, read_data_file
+    from actowl.scenes.scene import SceneError, normalise_owner, read_data_file
 
     data = read_data_file(path)
     if data is None:
@@ -372,6 +374,7 @@ def generate(
 def scenes() -> None:
     """List the bundled scenes."""
     from actowl.scenes.bundled import bundled_scenes
+    from actowl.scenes.scene import load_scene
 
     for name, path in bundled_scenes().items():
         sc = load_scene(path)

@@ -32,9 +32,22 @@ F = TypeVar("F", bound=Callable[..., Any])
 _PREFIX = "setting__"
 
 
+def _listed(rule: Rule) -> tuple[str, ...] | None:
+    """The values ``--help`` lists for a setting.
+
+    A list read at run time (the selectors: installed plugins add theirs) is shown as the
+    values known without reading it, then "a plugin's name": reading the plugins means
+    reading every installed package's metadata, which would slow every ``--help``. A name
+    that is none of them is refused with the whole list (:meth:`Rule.check`).
+    """
+    if callable(rule.choices):
+        return (*rule.known, "a plugin's name")
+    return rule.allowed()
+
+
 def _option(name: str, rule: Rule, default: Any) -> inspect.Parameter:
     shown = "" if default is None else f" [default: {default}]"
-    allowed = rule.allowed()
+    allowed = _listed(rule)
     what = f"{rule.help}" + (f" ({' | '.join(allowed)})" if allowed and len(allowed) > 1 else "")
     annotation: Any = {int: int | None, float: float | None, bool: bool | None}.get(
         rule.kind, str | None

@@ -14,13 +14,11 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from functools import wraps
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 from rich.console import Console
-from rich.table import Table
 
-from actowl.app.store import Store, StoreConfig, StoreError
 from actowl.cli.common import (
     UsageProblem,
     fail,
@@ -31,7 +29,12 @@ from actowl.cli.common import (
 from actowl.cli.common import backend as _backend
 from actowl.cli.options import learner_options
 from actowl.engine.settings import PRESETS, Settings, option_name
-from actowl.scenes.scene import SHARED, Scene
+
+if TYPE_CHECKING:
+    from rich.table import Table
+
+    from actowl.app.store import Store
+    from actowl.scenes.scene import Scene
 
 out = Console()
 #: The settings of a store that ``ask`` or ``serve`` starts (the benchmark's best).
@@ -65,8 +68,12 @@ def _errors(func: Callable[..., Any]) -> Callable[..., Any]:
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
             return func(*args, **kwargs)
-        except StoreError as exc:
-            fail(str(exc))
+        except ValueError as exc:
+            from actowl.app.store import StoreError  # one kind of ValueError
+
+            if isinstance(exc, StoreError):
+                fail(str(exc))
+            raise
 
     return user_errors(wrapper)
 
@@ -86,6 +93,8 @@ def open_store(
     When the store exists, a given scene must be the stored one and a given seed the stored
     seed, and no learner option may be given (a store keeps the settings it was made with).
     """
+    from actowl.app.store import Store, StoreConfig
+
     path = Path(db)
     if path.exists():
         store = Store.open(path)
@@ -127,6 +136,8 @@ def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
     """:func:`current_beliefs` of an existing store, opened read-only and closed again."""
     if not Path(db).exists():
         raise _usage(f"{db}: no such store")
+    from actowl.app.store import Store
+
     store = Store.open(db, readonly=True)
     try:
         return current_beliefs(store)
@@ -150,6 +161,8 @@ def ownership_table(
 ) -> Table:
     """Every object: its most probable owner when that is likely, "not sure yet" otherwise,
     P(owned by someone), and the smallest set of owners holding 90 %."""
+    from rich.table import Table
+
     from actowl.app.status import belief_words, owner_set, p_owned
 
     table = Table(title=title)
@@ -284,6 +297,8 @@ def changes_line(
 
 
 def _owner_words(owner: str, responder: str | None) -> str:
+    from actowl.scenes.scene import SHARED
+
     if owner == SHARED:
         return "shared by everyone"
     if owner == responder:
@@ -707,6 +722,8 @@ def register(app: typer.Typer) -> None:
             raise _usage(f"{file}: no such file") from None
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
             raise _usage(f"{file}: not a JSON store export ({exc})") from None
+        from actowl.app.store import Store
+
         store = Store.import_data(db, data, force=force)
         n = store.last_seq()
         store.close()

@@ -11,9 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from actowl.core.spec import ABLATIONS
 from actowl.scenes.scene import COLORS, SHAPES, SIZES, Scene, SceneError
-
-ABLATIONS = ("color-only", "position-only", "attribute-only")
 
 
 @dataclass(frozen=True)

@@ -9,44 +9,13 @@ concepts, components) and works in log space.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
+# defined without numpy (the settings read it); the model's modules take it from here too
+from actowl.core.spec import Hyperparameters as Hyperparameters
+
 Array = np.ndarray
-
-
-@dataclass(frozen=True)
-class Hyperparameters:
-    """Hyperparameters h = {α, β, γ, λ, m0, κ0, V0, ν0} (paper §Exp. 1; docs/method.md).
-
-    Attributes
-    ----------
-    gamma : float
-        Concentration of the weak-limit Dirichlet prior over concepts C_n (paper: 5).
-    lam : float
-        Concentration of the truncated DP over position components per concept (λ; the
-        paper gives no value, docs/method.md fixes 1).
-    alpha : float
-        Dirichlet parameter per attribute dimension (paper: 1).
-    beta : float
-        Dirichlet parameter per answer word (paper: 0.01).
-    kappa0, nu0 : float
-        NIW prior strength and degrees of freedom (paper: 1 and 5).
-    v0 : float
-        NIW prior scale matrix V0 = v0 · I (paper: diag(0.1, 0.1)).
-    m0 : tuple of float or None
-        NIW prior mean; None means the mean position of the scene (docs/method.md).
-    """
-
-    gamma: float = 5.0
-    lam: float = 1.0
-    alpha: float = 1.0
-    beta: float = 0.01
-    kappa0: float = 1.0
-    nu0: float = 5.0
-    v0: float = 0.1
-    m0: tuple[float, float] | None = None
 
 
 # -- Gamma-function ratios ------------------------------------------------------------------

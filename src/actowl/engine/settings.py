@@ -23,10 +23,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
-from actowl.core.features import ABLATIONS
-from actowl.core.model import Hyperparameters
-from actowl.policies.calibration import CALIBRATIONS, DEVIATION_PRIOR, check_prior
-from actowl.policies.selection import SELECTORS as BUILTIN_SELECTORS
+# numpy-free modules: the settings (and the command line's --help) load no arrays
+from actowl.core.spec import ABLATIONS, Hyperparameters
+from actowl.policies.spec import CALIBRATIONS, DEVIATION_PRIOR, check_prior
+from actowl.policies.spec import SELECTORS as BUILTIN_SELECTORS
 
 #: Modality weights a scene or the settings may give, and the per-block attribute weights.
 MODALITIES = ("position", "attribute", "answer", "use")

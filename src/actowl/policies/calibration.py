@@ -33,18 +33,12 @@ from __future__ import annotations
 
 import numpy as np
 
-CALIBRATIONS = ("none", "deviation")
-#: Prior mean and strength (in answers) of ε: one object in ten departs from the pattern,
-#: worth ten answers — weak enough that a session of a dozen answers can move it.
-DEVIATION_PRIOR = (0.1, 10.0)
+# the names and the prior are defined without numpy (the settings and --help read them)
+from actowl.policies.spec import CALIBRATIONS as CALIBRATIONS
+from actowl.policies.spec import DEVIATION_PRIOR as DEVIATION_PRIOR
+from actowl.policies.spec import check_prior as check_prior
+
 _TINY = 1e-300
-
-
-def check_prior(prior: tuple[float, float]) -> None:
-    """Raise ValueError unless ``prior`` is (mean in (0, 1), strength > 0)."""
-    mean, strength = prior
-    if not 0.0 < mean < 1.0 or strength <= 0.0:
-        raise ValueError("the deviation prior needs a mean in (0, 1) and a positive strength")
 
 
 def deviation_rate(

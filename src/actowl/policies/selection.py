@@ -38,19 +38,12 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
+# defined without numpy (the settings and --help read it)
+from actowl.policies.spec import SELECTORS as SELECTORS
+
 if TYPE_CHECKING:
     from importlib.metadata import EntryPoint
 
-#: The built-in selectors, in the order :func:`available_selectors` lists them.
-SELECTORS = (
-    "paper-ig",
-    "exact-ig",
-    "ig-min",
-    "random",
-    "lookahead",
-    "expected-accuracy",
-    "hybrid",
-)
 #: The look-ahead selectors and the criterion of :func:`lookahead_gain` each uses.
 LOOKAHEADS = {"lookahead": "entropy", "expected-accuracy": "accuracy"}
 #: The entry-point group through which installed packages add selectors.
