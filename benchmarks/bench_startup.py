@@ -5,7 +5,9 @@ change of the machine's load touches them alike); the script prints the median w
 the median CPU time (user + system of the child, which a busy machine inflates less than the
 wall time) against the target of issue #14 (``import actowl`` ≤ 0.2 s, ``actowl --help`` ≤
 0.3 s; every other ``--help`` is held to the same 0.3 s), then the heavy packages each path
-imported.
+imported. The children may write bytecode caches (``PYTHONDONTWRITEBYTECODE`` is dropped from
+their environment, as after a normal install), so that the source is not compiled again in
+every run.
 
     python benchmarks/bench_startup.py [--repeat 15]
 """
@@ -65,11 +67,15 @@ PROBES = {
 }
 
 
+#: The children's environment: this one, bytecode caches allowed.
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def run_once(cmd: list[str]) -> tuple[float, float]:
     """Wall and CPU seconds of one run of ``cmd``."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=ENV)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -81,7 +87,9 @@ def loaded(snippet: str) -> list[str]:
         f"{snippet}\nimport sys, json\n"
         f"print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({HEAVY!r}))))"
     )
-    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-c", code], check=True, capture_output=True, text=True, env=ENV
+    )
     return list(json.loads(out.stdout.splitlines()[-1]))
 
 

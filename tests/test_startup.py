@@ -36,9 +36,7 @@ def heavy_loaded(code: str, heavy: tuple[str, ...] = HEAVY) -> list[str]:
         f"{code}\nimport json, sys\n"
         f"print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({heavy!r}))))"
     )
-    res = subprocess.run(
-        [sys.executable, "-c", probe], capture_output=True, text=True, timeout=120
-    )
+    res = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     return list(json.loads(res.stdout.splitlines()[-1]))
 
