@@ -4,10 +4,13 @@ Every command runs in a fresh process, the commands taking turns ``--repeat`` ti
 change of the machine's load touches them alike); the script prints the median wall time and
 the median CPU time (user + system of the child, which a busy machine inflates less than the
 wall time) against the target of issue #14 (``import actowl`` ≤ 0.2 s, ``actowl --help`` ≤
-0.3 s; every other ``--help`` is held to the same 0.3 s), then the heavy packages each path
-imported. The children may write bytecode caches (``PYTHONDONTWRITEBYTECODE`` is dropped from
-their environment, as after a normal install), so that the source is not compiled again in
-every run.
+0.3 s; every other ``--help`` is held to the same 0.3 s), the same medians of what the command
+line is built on (Python itself, typer, typer's rich help, the pydantic adapter typer builds
+for a subcommand's parameters), then the heavy packages each path imported.
+
+The children may write bytecode caches (``PYTHONDONTWRITEBYTECODE`` is dropped from their
+environment, as after a normal install), so that the source is not compiled in every run.
+``TYPER_USE_RICH=0`` in the environment times click's plain help instead of typer's rich one.
 
     python benchmarks/bench_startup.py [--repeat 15]
 """
@@ -49,6 +52,18 @@ CASES: dict[str, tuple[list[str], float]] = {
     "actowl benchmark --help": ([*ACTOWL, "benchmark", "--help"], 0.3),
     "actowl ask --help": ([*ACTOWL, "ask", "--help"], 0.3),
     "actowl edit add --help": ([*ACTOWL, "edit", "add", "--help"], 0.3),
+}
+
+#: What the command line is built on, timed alike: the floor under the figures above.
+FLOOR: dict[str, list[str]] = {
+    "python -c pass": [sys.executable, "-c", "pass"],
+    "import typer": [sys.executable, "-c", "import typer"],
+    "import typer.rich_utils": [sys.executable, "-c", "import typer.rich_utils"],
+    "pydantic TypeAdapter(bool)": [
+        sys.executable,
+        "-c",
+        "from pydantic import TypeAdapter; TypeAdapter(bool)",
+    ],
 }
 
 #: Which heavy packages a path loads: each snippet prints the top-level packages it imported.
@@ -98,11 +113,12 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=15)
     args = parser.parse_args()
     load_before = os.getloadavg()[0]
-    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in CASES}
-    for cmd, _ in CASES.values():  # warm the file cache and the .pyc files
+    commands = {name: cmd for name, (cmd, _) in CASES.items()} | FLOOR
+    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
+    for cmd in commands.values():  # warm the file cache and the .pyc files
         run_once(cmd)
     for _ in range(args.repeat):
-        for name, (cmd, _) in CASES.items():
+        for name, cmd in commands.items():
             runs[name].append(run_once(cmd))
     env_note = (
         f"{os.cpu_count()} CPUs, load average {load_before:.2f} before, "
@@ -115,6 +131,11 @@ def main() -> None:
         cpu = statistics.median(c for _, c in runs[name])
         verdict = ", ".join("yes" if t <= target else "NO" for t in (wall, cpu))
         print(f"{name:28s} {wall:8.3f} {cpu:8.3f} {target:7.2f}  {verdict}")
+    print("\n# what the command line is built on (typer's rich help; typer's pydantic coercion)")
+    for name in FLOOR:
+        wall = statistics.median(w for w, _ in runs[name])
+        cpu = statistics.median(c for _, c in runs[name])
+        print(f"{name:28s} {wall:8.3f} {cpu:8.3f}")
     print("\n# heavy packages loaded")
     for name, snippet in PROBES.items():
         print(f"{name:28s} {', '.join(loaded(snippet)) or '-'}")
