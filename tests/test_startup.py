@@ -25,9 +25,6 @@ HEAVY = (
     "yaml",
     "rapidfuzz",
 )
-#: typer (>= 0.20) coerces a command's parameter values through pydantic, so a subcommand's
-#: ``--help`` loads pydantic through typer itself; the rest stay out.
-HEAVY_BUT_TYPER = tuple(p for p in HEAVY if p != "pydantic")
 
 
 def heavy_loaded(code: str, heavy: tuple[str, ...] = HEAVY) -> list[str]:
@@ -69,7 +66,7 @@ def test_top_level_help_loads_nothing_heavy():
     assert heavy_loaded(code) == []
 
 
-def test_every_subcommand_help_loads_nothing_heavy_but_typers_own():
+def test_every_subcommand_help_loads_nothing_heavy():
     """``--help`` of every command and every ``edit`` subcommand, in one interpreter."""
     code = """
 import contextlib, io
@@ -89,7 +86,7 @@ for path in paths:
         assert run_app([*path, "--help"]) == 0, path
     assert "Usage:" in buf.getvalue() and "--help" in buf.getvalue(), path
 """
-    assert heavy_loaded(code, HEAVY_BUT_TYPER) == []
+    assert heavy_loaded(code) == []
 
 
 def test_the_names_have_one_definition():

@@ -16,11 +16,30 @@ from typing import TYPE_CHECKING, Any, NoReturn, TypeVar
 
 import typer
 from rich.console import Console
+from typer.core import TyperGroup
 
 if TYPE_CHECKING:
     from actowl.scenes.scene import Scene
 
+
+class Group(TyperGroup):
+    """typer's command group, whose own ``--help`` flag is False when it is not given.
+
+    typer (>= 0.20) passes every parameter's value through a pydantic adapter unless it is
+    already a bool. A group's ``--help`` that is not given would be None and make typer build
+    one, loading pydantic (≈ 0.15 CPU-s) for ``actowl simulate --help``; a flag not given is
+    False, and then nothing is built.
+    """
+
+    def get_help_option(self, ctx: Any) -> Any:
+        option = super().get_help_option(ctx)
+        if option is not None:
+            option.default = False
+        return option
+
+
 app = typer.Typer(
+    cls=Group,
     add_completion=False,
     no_args_is_help=True,
     help="Learn who owns which object by asking few, well-chosen questions.",

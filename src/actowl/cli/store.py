@@ -20,6 +20,7 @@ import typer
 from rich.console import Console
 
 from actowl.cli.common import (
+    Group,
     UsageProblem,
     fail,
     print_json,
@@ -803,6 +804,7 @@ def _stale_note(session: Any, object_id: str) -> str:
 def register_edit(app: typer.Typer) -> None:
     """``actowl edit add|move|remove|owner|policy``: scene edits and ownership changes."""
     edit = typer.Typer(
+        cls=Group,
         help="Change the stored scene: objects added, moved or removed, and new owners.",
         no_args_is_help=True,
     )
