@@ -6,7 +6,8 @@ the median CPU time (user + system of the child, which a busy machine inflates l
 wall time) against the target of issue #14 (``import actowl`` ≤ 0.2 s, ``actowl --help`` ≤
 0.3 s; every other ``--help`` is held to the same 0.3 s), the same medians of what the command
 line is built on (Python itself, typer, typer's rich help, the pydantic adapter typer builds
-for a subcommand's parameters), then the heavy packages each path imported.
+for a subcommand's parameters) and of reading the installed selector plugins, then the heavy
+packages each path imported.
 
 The children may write bytecode caches (``PYTHONDONTWRITEBYTECODE`` is dropped from their
 environment, as after a normal install), so that the source is not compiled in every run.
@@ -63,6 +64,11 @@ FLOOR: dict[str, list[str]] = {
         sys.executable,
         "-c",
         "from pydantic import TypeAdapter; TypeAdapter(bool)",
+    ],
+    "read the installed plugins": [
+        sys.executable,
+        "-c",
+        "from importlib import metadata; metadata.entry_points(group='actowl.selectors')",
     ],
 }
 
@@ -131,7 +137,7 @@ def main() -> None:
         cpu = statistics.median(c for _, c in runs[name])
         verdict = ", ".join("yes" if t <= target else "NO" for t in (wall, cpu))
         print(f"{name:28s} {wall:8.3f} {cpu:8.3f} {target:7.2f}  {verdict}")
-    print("\n# what the command line is built on (typer's rich help; typer's pydantic coercion)")
+    print("\n# what the command line is built on, and reading the installed plugins")
     for name in FLOOR:
         wall = statistics.median(w for w, _ in runs[name])
         cpu = statistics.median(c for _, c in runs[name])

@@ -27,8 +27,8 @@ class Group(TyperGroup):
 
     typer (>= 0.20) passes every parameter's value through a pydantic adapter unless it is
     already a bool. A group's ``--help`` that is not given would be None and make typer build
-    one, loading pydantic (≈ 0.15 CPU-s) for ``actowl simulate --help``; a flag not given is
-    False, and then nothing is built.
+    one, loading pydantic for ``actowl simulate --help`` (benchmarks/bench_startup.py times
+    it); a flag not given is False, and then nothing is built.
     """
 
     def get_help_option(self, ctx: Any) -> Any:
