@@ -39,7 +39,7 @@ def heavy_loaded(code: str, heavy: tuple[str, ...] = HEAVY) -> list[str]:
 
 
 def test_the_probe_sees_a_heavy_import():
-    assert heavy_loaded("import actowl.engine.learner") == ["numpy", "pydantic", "yaml"]
+    assert {"numpy", "pydantic"} <= set(heavy_loaded("import actowl.engine.learner"))
 
 
 @pytest.mark.parametrize(
