@@ -16,7 +16,7 @@ operation is vectorised over particles.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -293,19 +293,37 @@ class StepInfo:
     ess : float
         Effective sample size after the weight update, before resampling.
     resampled : bool
-    log_evidence : float
-        log Σ_r ω_r exp(Δ_r): the increment of the log marginal likelihood estimate.
+    increment : array of shape (R,)
+        Δ_r, the log-weight increment of every particle.
+    prior : array of shape (R,)
+        ω_r, the normalised weights before the step.
     """
 
     ess: float
     resampled: bool
-    log_evidence: float
+    increment: np.ndarray = field(repr=False)
+    prior: np.ndarray = field(repr=False)
+
+    @property
+    def log_evidence(self) -> float:
+        """log Σ_r ω_r exp(Δ_r): the increment of the log marginal likelihood estimate.
+
+        Computed when asked for: UPDATE-MODEL does not read it, so the rebuild does not pay
+        for it at every step.
+        """
+        with np.errstate(divide="ignore"):
+            return float(logsumexp(self.increment, b=self.prior))
 
 
 # -- weights ------------------------------------------------------------------------------
 def normalised_weights(log_w: np.ndarray) -> np.ndarray:
     """Normalise log-weights; an all −∞ (or NaN) vector is an error, not NaN."""
-    total = logsumexp(log_w)
+    # logsumexp(log_w) with its arithmetic, without its generality (a per-step cost)
+    top = log_w.max()
+    if not np.isfinite(top):
+        top = 0.0
+    mass = np.exp(log_w - top).sum()
+    total = np.log(mass) + top if mass > 0.0 else -np.inf
     if not np.isfinite(total):
         raise FilterError(
             "every particle weight vanished (all log-weights are -inf or NaN): the observations "
@@ -399,60 +417,115 @@ def object_table(spec: ModelSpec, state: ParticleState, obs: Observations, n: in
 
 
 def _table(
-    spec: ModelSpec, state: ParticleState, obs: Observations, n: int
+    spec: ModelSpec,
+    state: ParticleState,
+    obs: Observations,
+    n: int,
+    n_assigned: int | None = None,
+    log_px: float | None = None,
 ) -> tuple[np.ndarray, int | None]:
-    """T for object n, compact: shape (R, L, 1) with the fixed component, or (R, L, K)."""
+    """T for object n, compact: shape (R, L, 1) with the fixed component, or (R, L, K).
+
+    Parameters
+    ----------
+    n_assigned : int, optional
+        Objects in the statistics (default: ``state.n_assigned``).
+    log_px : float, optional
+        log p(x_n | component), unweighted, when it is the same in every particle (see
+        :func:`_shared_position_terms`); computed from the statistics otherwise.
+    """
     h = spec.hyper
     k_fixed = int(obs.fixed_area[n]) if spec.use_position else -1
-    table = log_concept_prior(state.n_l, float(state.n_assigned), h.gamma)[:, :, None]
+    n_prev = float(state.n_assigned if n_assigned is None else n_assigned)
+    table = log_concept_prior(state.n_l, n_prev, h.gamma)[:, :, None]
     if spec.use_position and k_fixed >= 0:
         k = k_fixed
-        table = table + spec.w_phi * log_component_given_concept(
+        phi = log_component_given_concept(
             state.n_lk[:, :, k : k + 1], state.n_l, h.lam, spec.n_components
         )
+        table += phi if spec.w_phi == 1.0 else spec.w_phi * phi
         if spec.w_position != 0.0:
-            log_px = niw_log_predictive(
-                obs.positions[n],
-                state.n_k[:, k],
-                state.sx[:, k],
-                state.sxx[:, k],
-                spec.m0,
-                h.kappa0,
-                spec.v0,
-                h.nu0,
-            )
-            table = table + spec.w_position * log_px[:, None, None]
+            if log_px is None:
+                px = niw_log_predictive(
+                    obs.positions[n],
+                    state.n_k[:, k],
+                    state.sx[:, k],
+                    state.sxx[:, k],
+                    spec.m0,
+                    h.kappa0,
+                    spec.v0,
+                    h.nu0,
+                )[:, None, None]
+            else:
+                px = log_px
+            table += px if spec.w_position == 1.0 else spec.w_position * px
     elif spec.use_position:
         table = table + spec.w_phi * log_component_given_concept(state.n_lk, state.n_l, h.lam)
         if spec.w_position != 0.0:
-            log_px = niw_log_predictive(
+            px = niw_log_predictive(
                 obs.positions[n], state.n_k, state.sx, state.sxx, spec.m0, h.kappa0, spec.v0, h.nu0
             )
-            table = table + spec.w_position * log_px[:, None, :]
+            table += spec.w_position * px[:, None, :]
     else:
-        table = np.broadcast_to(table, table.shape[:2] + (spec.n_components,))
+        table = np.broadcast_to(table, table.shape[:2] + (spec.n_components,)).copy()
+    # the remaining terms do not depend on the component: (R, L), broadcast over it
     if spec.blockwise and obs.n_tokens[n] > 0:
-        table = table + _block_attribute_term(spec, state, obs, n)[:, :, None]
+        table += _block_attribute_term(spec, state, obs, n)[:, :, None]
     elif spec.n_dims and spec.w_attribute != 0.0 and obs.n_tokens[n] > 0:
         active = obs.active[n]
         log_po = multihot_log_predictive(
             state.n_ld[:, :, active], state.tok_l, obs.n_tokens[n], spec.n_dims, h.alpha
         )
-        table = table + spec.w_attribute * log_po[:, :, None]
+        table += spec.w_attribute * log_po[:, :, None]
     w = obs.answers[n]
     if w != NO_ANSWER and obs.answer_weight[n] != 0.0:
         if obs.evidence is None:
-            log_pw = categorical_log_predictive(state.n_lw, h.beta)[:, :, w]
+            log_pw = categorical_log_predictive(state.n_lw, h.beta, word=int(w))
         else:
             p_z = np.exp(categorical_log_predictive(state.n_lw, h.beta))  # (R, L, W)
             with np.errstate(divide="ignore"):
                 log_pw = np.log(p_z @ obs.evidence[n])
-        table = table + obs.answer_weight[n] * log_pw[:, :, None]
+        table += obs.answer_weight[n] * log_pw[:, :, None]
     if obs.sightings is not None and spec.w_use != 0.0 and obs.sightings[n].any():
-        table = (
-            table + spec.w_use * sighting_log_predictive(obs.sightings[n], state.n_lu)[:, :, None]
-        )
-    return np.asarray(table), (k_fixed if k_fixed >= 0 else None)
+        table += spec.w_use * sighting_log_predictive(obs.sightings[n], state.n_lu)[:, :, None]
+    return table, (k_fixed if k_fixed >= 0 else None)
+
+
+def _shared_position_terms(
+    spec: ModelSpec, obs: Observations, order: Sequence[int]
+) -> dict[int, float]:
+    """log p(x_n | k_n) of the leading objects of ``order`` whose component k_n is fixed.
+
+    Until the first object with a latent component, every particle holds the same objects in
+    every component, so this term is the same in every particle: it is computed here for all
+    of them at once. The statistics are running sums in processing order, starting from zero —
+    the additions the step-by-step statistics make — so the numbers are the same as the
+    per-step ones.
+    """
+    if not spec.use_position or spec.w_position == 0.0:
+        return {}
+    lead = []
+    for n in order:
+        if obs.fixed_area[n] < 0:
+            break
+        lead.append(n)
+    if not lead:
+        return {}
+    objs = np.asarray(lead, dtype=int)
+    areas = obs.fixed_area[objs]
+    x = obs.positions[objs]
+    count = np.zeros(len(objs))
+    sx = np.zeros((len(objs), 2))
+    sxx = np.zeros((len(objs), 2, 2))
+    for k in np.unique(areas):
+        sel = np.flatnonzero(areas == k)
+        xs = np.concatenate([np.zeros((1, 2)), x[sel[:-1]]])
+        count[sel] = np.arange(sel.size)
+        sx[sel] = np.cumsum(xs, axis=0)
+        sxx[sel] = np.cumsum(xs[:, :, None] * xs[:, None, :], axis=0)
+    h = spec.hyper
+    log_px = niw_log_predictive(x, count, sx, sxx, spec.m0, h.kappa0, spec.v0, h.nu0)
+    return dict(zip(lead, log_px.tolist(), strict=True))
 
 
 def block_totals(spec: ModelSpec, n_ld: np.ndarray) -> np.ndarray:
@@ -482,27 +555,38 @@ def _move(
     s: ParticleState,
     obs: Observations,
     n: int,
-    rows: np.ndarray,
     l: np.ndarray,
-    k: np.ndarray,
+    k: np.ndarray | int,
     sign: float,
 ) -> None:
-    """Add (sign=+1) or remove (sign=−1) object n at (l, k) in particles ``rows``, in place."""
-    s.n_l[rows, l] += sign
-    s.n_lk[rows, l, k] += sign
-    if spec.n_dims and obs.n_tokens[n] > 0:
-        act = obs.active[n, : obs.n_tokens[n]]
-        s.n_ld[rows[:, None], l[:, None], act[None, :]] += sign
-        s.tok_l[rows, l] += sign * obs.n_tokens[n]
+    """Add (sign=+1) or remove (sign=−1) object n, in place, in every particle r: at concept
+    l[r] and component k[r] (or the one fixed component k).
+
+    The count arrays are updated through flat indices into their C-ordered memory (every
+    state this module moves is its own copy: init_state, copy, take).
+    """
+    R, L = s.n_l.shape
+    fl = np.arange(0, R * L, L) + l  # flat (r, l[r])
+    s.n_l.reshape(-1)[fl] += sign
+    s.n_lk.reshape(-1)[fl * s.n_lk.shape[2] + k] += sign
+    m = int(obs.n_tokens[n])
+    if spec.n_dims and m > 0:
+        act = obs.active[n, :m]
+        s.n_ld.reshape(-1)[(fl * s.n_ld.shape[2])[:, None] + act[None, :]] += sign
+        s.tok_l.reshape(-1)[fl] += sign * m
     if obs.answers[n] != NO_ANSWER:
         if obs.evidence is None:
-            s.n_lw[rows, l, obs.answers[n]] += sign * obs.count(n)
+            W = s.n_lw.shape[2]
+            s.n_lw.reshape(-1)[fl * W + obs.answers[n]] += sign * obs.count(n)
         else:
-            s.n_lw[rows, l, :] += sign * obs.count_vectors(np.array([n]), s.n_lw.shape[2])[0]
+            s.n_lw[np.arange(R), l, :] += (
+                sign * obs.count_vectors(np.array([n]), s.n_lw.shape[2])[0]
+            )
     if obs.sightings is not None and obs.sightings[n].any():
-        s.n_lu[rows, l, :] += sign * obs.sightings[n]
+        s.n_lu[np.arange(R), l, :] += sign * obs.sightings[n]
     if spec.use_position:
         x = obs.positions[n]
+        rows: slice | np.ndarray = slice(None) if np.ndim(k) == 0 else np.arange(R)
         s.n_k[rows, k] += sign
         s.sx[rows, k] += sign * x
         s.sxx[rows, k] += sign * np.outer(x, x)
@@ -510,17 +594,20 @@ def _move(
 
 def _sample_cells(
     rng: np.random.Generator, table: np.ndarray, k_fixed: int | None = None
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sample one (l, k) cell per particle from softmax(table); also return logsumexp."""
+) -> tuple[np.ndarray, np.ndarray | int, np.ndarray]:
+    """Sample one (l, k) cell per particle from softmax(table); also return logsumexp.
+
+    With a fixed component, k is that component (an int).
+    """
     R, L, K = table.shape
     flat = table.reshape(R, L * K)
     lse = logsumexp(flat, axis=1)
     prob = np.exp(flat - lse[:, None])
     cdf = np.cumsum(prob, axis=1)
-    u = np.asarray(rng.random(R))[:, None] * cdf[:, -1:]
+    u = rng.random(R)[:, None] * cdf[:, -1:]
     cell = np.minimum((cdf < u).sum(axis=1), L * K - 1)
     if k_fixed is not None:
-        return cell, np.full(R, k_fixed), lse
+        return cell, k_fixed, lse
     return cell // K, cell % K, lse
 
 
@@ -533,35 +620,46 @@ def _step_inplace(
     resample: bool = True,
 ) -> tuple[ParticleState, StepInfo]:
     table, k_fixed = _table(spec, s, obs, n)
+    prior = normalised_weights(s.log_w)
+    s, info, _ = _advance(rng, spec, s, obs, n, table, k_fixed, prior, resample)
+    return replace(s, n_assigned=s.n_assigned + 1), info
+
+
+def _advance(
+    rng: np.random.Generator,
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    n: int,
+    table: np.ndarray,
+    k_fixed: int | None,
+    prior: np.ndarray,
+    resample: bool = True,
+) -> tuple[ParticleState, StepInfo, np.ndarray]:
+    """The sequential step of object n, given its table and the normalised weights ``prior``.
+
+    Samples (C_n, i_n), adds object n, updates the weights and the joint, then resamples when
+    ESS < R/2. Returns the state (``n_assigned`` not yet advanced), the step's diagnostics and
+    the normalised weights after it (the next step's ``prior``).
+    """
     l, k, lse = _sample_cells(rng, table, k_fixed)
     if not np.any(np.isfinite(lse)):
         raise FilterError(f"every particle gives object #{n} zero probability; cannot go on")
-    prev = normalised_weights(s.log_w)
-    with np.errstate(divide="ignore"):
-        log_evidence = float(logsumexp(lse, b=prev))
-    rows = np.arange(s.n_particles)
-    _move(spec, s, obs, n, rows, l, k, +1.0)
-    s.C[rows, n] = l
-    s.I[rows, n] = k
-    s.log_w[:] = s.log_w + lse
+    _move(spec, s, obs, n, l, k, +1.0)
+    s.C[:, n] = l
+    s.I[:, n] = k
+    s.log_w[:] += lse
+    R = s.n_particles
     cell = l if k_fixed is not None else l * table.shape[2] + k
-    s.log_joint[:] = s.log_joint + table.reshape(s.n_particles, -1)[rows, cell]
-    s = replace(s, n_assigned=s.n_assigned + 1)
-    return _maybe_resample(rng, s, log_evidence, resample)
-
-
-def _maybe_resample(
-    rng: np.random.Generator, s: ParticleState, log_evidence: float, resample: bool = True
-) -> tuple[ParticleState, StepInfo]:
-    """Systematic resampling when ESS < R/2; weights then reset to 1/R."""
-    ess = effective_sample_size(s.log_w)
-    resampled = False
-    if resample and ess < s.n_particles / 2.0:
-        idx = systematic_resample(rng, normalised_weights(s.log_w))
-        s = s.take(idx)
+    s.log_joint[:] += table.reshape(-1)[np.arange(0, table.size, table.size // R) + cell]
+    weights = normalised_weights(s.log_w)
+    ess = float(1.0 / np.sum(weights * weights))
+    resampled = resample and ess < R / 2.0
+    if resampled:
+        s = s.take(systematic_resample(rng, weights))
         s.log_w[:] = 0.0
-        resampled = True
-    return s, StepInfo(ess=ess, resampled=resampled, log_evidence=log_evidence)
+        weights = normalised_weights(s.log_w)
+    return s, StepInfo(ess=ess, resampled=resampled, increment=lse, prior=prior), weights
 
 
 def absorb_answer(
@@ -589,7 +687,7 @@ def absorb_answer(
     obs0 = obs.without_answer(n)
     s = state.copy()
     rows = np.arange(s.n_particles)
-    _move(spec, s, obs0, n, rows, s.C[:, n], s.I[:, n], -1.0)
+    _move(spec, s, obs0, n, s.C[:, n], s.I[:, n], -1.0)
     s = replace(s, n_assigned=s.n_assigned - 1)
     t0, k_fixed = _table(spec, s, obs0, n)
     t1, _ = _table(spec, s, obs, n)
@@ -600,15 +698,19 @@ def absorb_answer(
     increment = lse1 - logsumexp(flat0, axis=1)
     new = l if k_fixed is not None else l * K + k
     prev = normalised_weights(s.log_w)
-    with np.errstate(divide="ignore"):
-        log_evidence = float(logsumexp(increment, b=prev))
     s.log_joint[:] = s.log_joint - flat0[rows, old] + flat1[rows, new]
-    _move(spec, s, obs, n, rows, l, k, +1.0)
+    _move(spec, s, obs, n, l, k, +1.0)
     s.C[:, n] = l
     s.I[:, n] = k
     s.log_w[:] = s.log_w + increment
     s = replace(s, n_assigned=s.n_assigned + 1)
-    return _maybe_resample(rng, s, log_evidence)
+    weights = normalised_weights(s.log_w)
+    ess = float(1.0 / np.sum(weights * weights))
+    resampled = ess < s.n_particles / 2.0
+    if resampled:
+        s = s.take(systematic_resample(rng, weights))
+        s.log_w[:] = 0.0
+    return s, StepInfo(ess=ess, resampled=resampled, increment=increment, prior=prev)
 
 
 def step(
@@ -636,11 +738,15 @@ def run(
     they were answered), then the rest, from a seeded stream (docs/method.md explains why).
     """
     s = init_state(spec, n_particles, obs.positions.shape[0])
+    order = [int(n) for n in order]
+    shared = _shared_position_terms(spec, obs, order)
+    prior = normalised_weights(s.log_w)
     infos = []
-    for n in order:
-        s, info = _step_inplace(rng, spec, s, obs, int(n))
+    for t, n in enumerate(order):
+        table, k_fixed = _table(spec, s, obs, n, n_assigned=t, log_px=shared.get(n))
+        s, info, prior = _advance(rng, spec, s, obs, n, table, k_fixed, prior)
         infos.append(info)
-    return s, infos
+    return replace(s, n_assigned=s.n_assigned + len(order)), infos
 
 
 def gibbs_sweep(
@@ -661,7 +767,7 @@ def gibbs_sweep(
     for n in order if order is not None else range(s.C.shape[1]):
         if s.C[0, n] < 0:
             continue
-        _move(spec, s, obs, n, rows, s.C[:, n], s.I[:, n], -1.0)
+        _move(spec, s, obs, n, s.C[:, n], s.I[:, n], -1.0)
         s = replace(s, n_assigned=s.n_assigned - 1)
         table, k_fixed = _table(spec, s, obs, n)
         flat = table.reshape(s.n_particles, -1)
@@ -670,7 +776,7 @@ def gibbs_sweep(
         l, k, _ = _sample_cells(rng, table, k_fixed)
         new = l if k_fixed is not None else l * K + k
         s.log_joint[:] = s.log_joint - flat[rows, old] + flat[rows, new]
-        _move(spec, s, obs, n, rows, l, k, +1.0)
+        _move(spec, s, obs, n, l, k, +1.0)
         s.C[:, n] = l
         s.I[:, n] = k
         s = replace(s, n_assigned=s.n_assigned + 1)

@@ -292,18 +292,22 @@ def block_log_predictive(
 
 
 # -- answers: Dirichlet-categorical -------------------------------------------------------
-def categorical_log_predictive(counts: Array, beta: float) -> Array:
+def categorical_log_predictive(counts: Array, beta: float, word: int | None = None) -> Array:
     """log p(w | counts) for every word: log (n_w + β) / (n + Wβ).
 
     Parameters
     ----------
     counts : array of shape (..., W)
+    word : int, optional
+        Only this word's entry (the same numbers as ``[..., word]`` of the full result).
 
     Returns
     -------
-    array of shape (..., W)
+    array of shape (..., W), or (...) with ``word``
     """
     W = counts.shape[-1]
+    if word is not None:
+        return np.log(counts[..., word] + beta) - np.log(counts.sum(axis=-1) + W * beta)
     return np.log(counts + beta) - np.log(counts.sum(axis=-1, keepdims=True) + W * beta)
 
 
