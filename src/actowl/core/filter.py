@@ -31,6 +31,7 @@ from actowl.core.model import (
     niw_log_predictive,
     sighting_log_predictive,
 )
+from actowl.core.reduce import max_last, sum_last
 
 NO_ANSWER = -1
 
@@ -40,9 +41,19 @@ def logsumexp(
 ) -> np.ndarray:
     """log Σ exp(a) (optionally weighted by b) — a lean version of scipy's for the hot path.
 
-    All −∞ slices give −∞, never NaN.
+    All −∞ slices give −∞, never NaN. Over the last axis, the maximum and the sum are taken
+    slice by slice (:mod:`actowl.core.reduce`: the same numbers, faster for short axes).
     """
     a = np.asarray(a, dtype=float)
+    if axis is not None and a.ndim and axis in (-1, a.ndim - 1):
+        m = max_last(a, keepdims=True)
+        m = np.where(np.isfinite(m), m, 0.0)
+        e = np.exp(a - m)
+        if b is not None:
+            e = e * b
+        with np.errstate(divide="ignore"):
+            out = np.log(sum_last(e)) + m[..., 0]
+        return out[..., None] if keepdims else out
     m = np.max(a, axis=axis, keepdims=True)
     m = np.where(np.isfinite(m), m, 0.0)
     e = np.exp(a - m)
@@ -605,7 +616,9 @@ def _sample_cells(
     prob = np.exp(flat - lse[:, None])
     cdf = np.cumsum(prob, axis=1)
     u = rng.random(R)[:, None] * cdf[:, -1:]
-    cell = np.minimum((cdf < u).sum(axis=1), L * K - 1)
+    # cdf rises along each row and u < cdf[:, -1], so the first cell with u <= cdf is the
+    # number of cells below u (numpy's bool argmin is one fast pass)
+    cell = np.argmin(cdf < u, axis=1)
     if k_fixed is not None:
         return cell, k_fixed, lse
     return cell // K, cell % K, lse

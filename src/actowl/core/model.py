@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from actowl.core.reduce import sum_last
+
 Array = np.ndarray
 
 
@@ -274,7 +276,7 @@ def multihot_log_predictive(
     """
     big_a = token_total + alpha * n_dims
     m = np.asarray(n_tokens, dtype=float)
-    return log_factorial(m) + np.log(alpha + active_counts).sum(axis=-1) - log_rising(big_a, m)
+    return log_factorial(m) + sum_last(np.log(alpha + active_counts)) - log_rising(big_a, m)
 
 
 def block_log_predictive(
@@ -307,7 +309,7 @@ def categorical_log_predictive(counts: Array, beta: float, word: int | None = No
     """
     W = counts.shape[-1]
     if word is not None:
-        return np.log(counts[..., word] + beta) - np.log(counts.sum(axis=-1) + W * beta)
+        return np.log(counts[..., word] + beta) - np.log(sum_last(counts) + W * beta)
     return np.log(counts + beta) - np.log(counts.sum(axis=-1, keepdims=True) + W * beta)
 
 
