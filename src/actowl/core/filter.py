@@ -443,7 +443,7 @@ def _table(
         Objects in the statistics (default: ``state.n_assigned``).
     log_px : float, optional
         log p(x_n | component), unweighted, when it is the same in every particle (see
-        :func:`_shared_position_terms`); computed from the statistics otherwise.
+        :class:`_FixedLead`); computed from the statistics otherwise.
     """
     h = spec.hyper
     k_fixed = int(obs.fixed_area[n]) if spec.use_position else -1
@@ -502,41 +502,66 @@ def _table(
     return table, (k_fixed if k_fixed >= 0 else None)
 
 
-def _shared_position_terms(
-    spec: ModelSpec, obs: Observations, order: Sequence[int]
-) -> dict[int, float]:
-    """log p(x_n | k_n) of the leading objects of ``order`` whose component k_n is fixed.
+@dataclass(frozen=True)
+class _FixedLead:
+    """The leading objects of a processing order whose component is fixed.
 
     Until the first object with a latent component, every particle holds the same objects in
-    every component, so this term is the same in every particle: it is computed here for all
-    of them at once. The statistics are running sums in processing order, starting from zero —
-    the additions the step-by-step statistics make — so the numbers are the same as the
-    per-step ones.
+    every component, so the position statistics and the term log p(x_n | k_n) are the same
+    in every particle: they are computed once for the run instead of at every step. The
+    statistics are running sums in processing order starting from zero — the additions the
+    step-by-step statistics make — so the numbers are the same.
+
+    Attributes
+    ----------
+    size : int
+        How many leading objects.
+    log_px : dict
+        Object → log p(x_n | the earlier objects of its component), unweighted (empty when
+        the position weight is 0).
+    count, sx, sxx : arrays of shape (K,), (K, 2), (K, 2, 2)
+        The statistics of every component after the leading objects.
     """
-    if not spec.use_position or spec.w_position == 0.0:
-        return {}
+
+    size: int
+    log_px: dict[int, float]
+    count: np.ndarray
+    sx: np.ndarray
+    sxx: np.ndarray
+
+    def set_statistics(self, s: ParticleState) -> None:
+        """Write the statistics after the leading objects into every particle of ``s``."""
+        s.n_k[:] = self.count
+        s.sx[:] = self.sx
+        s.sxx[:] = self.sxx
+
+
+def _fixed_lead(spec: ModelSpec, obs: Observations, order: Sequence[int]) -> _FixedLead:
+    K = spec.n_components
     lead = []
-    for n in order:
-        if obs.fixed_area[n] < 0:
-            break
-        lead.append(n)
-    if not lead:
-        return {}
+    if spec.use_position:
+        for n in order:
+            if obs.fixed_area[n] < 0:
+                break
+            lead.append(n)
+    P = len(lead)
     objs = np.asarray(lead, dtype=int)
-    areas = obs.fixed_area[objs]
-    x = obs.positions[objs]
-    count = np.zeros(len(objs))
-    sx = np.zeros((len(objs), 2))
-    sxx = np.zeros((len(objs), 2, 2))
+    areas, x = obs.fixed_area[objs], obs.positions[objs]
+    count, sx, sxx = np.zeros(P), np.zeros((P, 2)), np.zeros((P, 2, 2))
+    total = (np.zeros(K), np.zeros((K, 2)), np.zeros((K, 2, 2)))
     for k in np.unique(areas):
         sel = np.flatnonzero(areas == k)
-        xs = np.concatenate([np.zeros((1, 2)), x[sel[:-1]]])
-        count[sel] = np.arange(sel.size)
-        sx[sel] = np.cumsum(xs, axis=0)
-        sxx[sel] = np.cumsum(xs[:, :, None] * xs[:, None, :], axis=0)
-    h = spec.hyper
-    log_px = niw_log_predictive(x, count, sx, sxx, spec.m0, h.kappa0, spec.v0, h.nu0)
-    return dict(zip(lead, log_px.tolist(), strict=True))
+        xs = np.concatenate([np.zeros((1, 2)), x[sel]])
+        run_x = np.cumsum(xs, axis=0)
+        run_xx = np.cumsum(xs[:, :, None] * xs[:, None, :], axis=0)
+        count[sel], sx[sel], sxx[sel] = np.arange(sel.size), run_x[:-1], run_xx[:-1]
+        total[0][k], total[1][k], total[2][k] = sel.size, run_x[-1], run_xx[-1]
+    log_px: dict[int, float] = {}
+    if P and spec.w_position != 0.0:
+        h = spec.hyper
+        terms = niw_log_predictive(x, count, sx, sxx, spec.m0, h.kappa0, spec.v0, h.nu0)
+        log_px = dict(zip(lead, terms.tolist(), strict=True))
+    return _FixedLead(P, log_px, *total)
 
 
 def block_totals(spec: ModelSpec, n_ld: np.ndarray) -> np.ndarray:
@@ -569,12 +594,14 @@ def _move(
     l: np.ndarray,
     k: np.ndarray | int,
     sign: float,
+    positions: bool = True,
 ) -> None:
     """Add (sign=+1) or remove (sign=−1) object n, in place, in every particle r: at concept
     l[r] and component k[r] (or the one fixed component k).
 
     The count arrays are updated through flat indices into their C-ordered memory (every
-    state this module moves is its own copy: init_state, copy, take).
+    state this module moves is its own copy: init_state, copy, take). ``positions=False``
+    leaves the position statistics alone (a run sets them for its fixed lead at once).
     """
     R, L = s.n_l.shape
     fl = np.arange(0, R * L, L) + l  # flat (r, l[r])
@@ -595,7 +622,7 @@ def _move(
             )
     if obs.sightings is not None and obs.sightings[n].any():
         s.n_lu[np.arange(R), l, :] += sign * obs.sightings[n]
-    if spec.use_position:
+    if spec.use_position and positions:
         x = obs.positions[n]
         rows: slice | np.ndarray = slice(None) if np.ndim(k) == 0 else np.arange(R)
         s.n_k[rows, k] += sign
@@ -648,6 +675,7 @@ def _advance(
     k_fixed: int | None,
     prior: np.ndarray,
     resample: bool = True,
+    positions: bool = True,
 ) -> tuple[ParticleState, StepInfo, np.ndarray]:
     """The sequential step of object n, given its table and the normalised weights ``prior``.
 
@@ -658,7 +686,7 @@ def _advance(
     l, k, lse = _sample_cells(rng, table, k_fixed)
     if not np.any(np.isfinite(lse)):
         raise FilterError(f"every particle gives object #{n} zero probability; cannot go on")
-    _move(spec, s, obs, n, l, k, +1.0)
+    _move(spec, s, obs, n, l, k, +1.0, positions)
     s.C[:, n] = l
     s.I[:, n] = k
     s.log_w[:] += lse
@@ -752,13 +780,19 @@ def run(
     """
     s = init_state(spec, n_particles, obs.positions.shape[0])
     order = [int(n) for n in order]
-    shared = _shared_position_terms(spec, obs, order)
+    lead = _fixed_lead(spec, obs, order)
     prior = normalised_weights(s.log_w)
     infos = []
     for t, n in enumerate(order):
-        table, k_fixed = _table(spec, s, obs, n, n_assigned=t, log_px=shared.get(n))
-        s, info, prior = _advance(rng, spec, s, obs, n, table, k_fixed, prior)
+        if t == lead.size and t > 0:
+            lead.set_statistics(s)
+        table, k_fixed = _table(spec, s, obs, n, n_assigned=t, log_px=lead.log_px.get(n))
+        s, info, prior = _advance(
+            rng, spec, s, obs, n, table, k_fixed, prior, positions=t >= lead.size
+        )
         infos.append(info)
+    if lead.size == len(order) and lead.size > 0:
+        lead.set_statistics(s)
     return replace(s, n_assigned=s.n_assigned + len(order)), infos
 
 
