@@ -8,10 +8,16 @@ time, for:
 - ask() with every built-in selector, without and with the elimination prior (strength 3),
   one UPDATE-MODEL after an answer and the ownership read-out, at Experiment 3's size
   (N=48 objects, R=100 particles, L=K=8, 10 answers so far);
+- tell() of a first answer with the paper's and the recommended settings (hybrid, weights
+  auto, elimination 3, calibration deviation; the median over the next answers), and every
+  relearning step on its own: the weight relearning, the reliability EM and the calibration
+  EM;
 - ask + tell together at N=1000 objects, U=20 owners, R=100 (a generated household).
 
 The header gives the load average and the BLAS thread setting: with more runnable processes
-than cores, wall times grow and multi-threaded BLAS can spend more than it saves.
+than cores, wall times grow and multi-threaded BLAS can spend more than it saves. Targets are
+judged on the median CPU time, the figure a shared machine inflates least (on a quiet one
+wall and CPU agree).
 """
 
 from __future__ import annotations
@@ -23,6 +29,9 @@ import time
 import numpy as np
 
 from actowl.engine.learner import Learner, LearnerConfig
+from actowl.engine.settings import PRESETS
+from actowl.policies.calibration import deviation_rate
+from actowl.policies.relevance import learn_weights
 from actowl.policies.selection import SELECTORS
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.generate import generate_scene
@@ -30,6 +39,7 @@ from actowl.scenes.scene import load_scene
 
 #: Targets from the project's speed issue (median wall ms at N=48, R=100, L=8).
 TARGETS = {"paper-ig": 5.0, "exact-ig": 5.0, "lookahead": 20.0, "expected-accuracy": 20.0}
+TELL_TARGET = 20.0
 
 
 def timed(fn, repeats):
@@ -51,7 +61,7 @@ def report(label, times, target_ms=None):
     verdict = (
         ""
         if target_ms is None
-        else f"  (target <= {target_ms:g} ms: {'met' if med <= target_ms else 'MISSED'})"
+        else f"  (target <= {target_ms:g} ms: {'met' if cmed <= target_ms else 'MISSED'})"
     )
     print(f"{label:<52} wall {med:7.2f} / {p90:7.2f}   cpu {cmed:7.2f} / {cp90:7.2f}{verdict}")
 
@@ -79,8 +89,57 @@ def paper_size(repeats):
                 timed(lambda learner=learner, name=name: learner.ask(name), repeats),
                 TARGETS.get(name),
             )
-    report("UPDATE-MODEL after one answer", timed(plain.update_model, repeats), 20)
+    report("UPDATE-MODEL after one answer", timed(plain.update_model, repeats), TELL_TARGET)
     report("ownership() read-out of every object", timed(plain.ownership, repeats))
+    tells(scene, repeats)
+
+
+def timed_each(calls):
+    """Wall and CPU seconds of each call in ``calls`` (none warm-up: every call is new work)."""
+    wall, cpu = [], []
+    for fn in calls:
+        w0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall.append(time.perf_counter() - w0)
+        cpu.append(time.process_time() - c0)
+    return wall, cpu
+
+
+def tells(scene, repeats):
+    """tell() of first answers, per preset, and the relearning steps on their own."""
+    truth = scene.ground_truth()
+    n_tells = min(repeats, len(scene.object_ids) - 11)
+    for preset in ("paper", "recommended"):
+        learner = Learner(scene, PRESETS[preset], seed=0)
+        for oid in scene.object_ids[:10]:
+            learner.tell(oid, truth[oid])
+        learner.tell(scene.object_ids[10], truth[scene.object_ids[10]])  # warm-up
+        todo = scene.object_ids[11 : 11 + n_tells]
+        calls = [lambda oid=oid, lr=learner: lr.tell(oid, truth[oid]) for oid in todo]
+        report(f"tell() of a first answer, {preset} settings", timed_each(calls), TELL_TARGET)
+    spec, state, obs = learner.spec, learner.state, learner.observations()
+    answered = np.array([scene.index_of(o) for o in learner.answers], dtype=int)
+    start = np.concatenate([[spec.w_position], spec.block_weights])
+    report(
+        f"weight relearning (learn_weights, {answered.size} answers)",
+        timed(lambda: learn_weights(spec, state, obs, answered, start=start), repeats),
+    )
+    doubting = Learner(scene, PRESETS["recommended"].with_changes(reliability="learn"), seed=0)
+    for oid in learner.answers:
+        doubting.tell(oid, truth[oid])
+    d_state, d_obs = doubting.state, doubting.observations()
+    report(
+        f"reliability EM (reliability=learn, {len(learner.answers)} answers)",
+        timed(lambda: doubting._learn_reliability(d_state, d_obs), repeats),
+    )
+    record = learner.prequential
+    top = np.array([p[3] for p in record])
+    right = np.array([p[4] for p in record], dtype=bool)
+    words = len(scene.answer_words)
+    report(
+        f"calibration EM (deviation_rate, {top.size} predictions)",
+        timed(lambda: deviation_rate(top, right, words), repeats),
+    )
 
 
 def large(repeats):

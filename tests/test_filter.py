@@ -213,17 +213,124 @@ def test_weight_update_is_joint_logsumexp():
     assert np.all(state.C[:, 1] == -1), "step must not modify its input state"
 
 
-def test_statistics_match_raw_assignments_after_run():
-    spec, obs, x, o, *_ = tiny_problem(seed=7, N=6, answers=[0, 1, -1, 2, -1, 0])
+@pytest.mark.parametrize(
+    "fixed", [None, [0, 1, 1, 0, 1, 0], [0, 1, -1, 0, -1, 1], [-1, 0, 1, 1, 0, 0]]
+)
+def test_statistics_match_raw_assignments_after_run(fixed):
+    answers = [0, 1, -1, 2, -1, 0]
+    spec, obs, x, o, *_ = tiny_problem(seed=7, N=6, answers=answers, fixed=fixed)
     state, _ = pf.run(np.random.default_rng(3), spec, obs, range(6), 50)
+    assert state.n_assigned == 6
     for r in range(50):
+        if fixed is not None:
+            placed = np.asarray(fixed) >= 0
+            np.testing.assert_array_equal(state.I[r, placed], np.asarray(fixed)[placed])
         for l in range(spec.n_concepts):
             members = np.flatnonzero(state.C[r] == l)
             assert state.n_l[r, l] == members.size
             np.testing.assert_allclose(state.n_ld[r, l, :-1], o[members].sum(0))
+            np.testing.assert_allclose(state.tok_l[r, l], o[members].sum())
+            words = [answers[m] for m in members if answers[m] >= 0]
+            np.testing.assert_allclose(state.n_lw[r, l], np.bincount(words, minlength=3))
+            for k in range(spec.n_components):
+                assert state.n_lk[r, l, k] == np.sum(state.I[r, members] == k)
         for k in range(spec.n_components):
             members = np.flatnonzero(state.I[r] == k)
+            assert state.n_k[r, k] == members.size
             np.testing.assert_allclose(state.sx[r, k], x[members].sum(0), atol=1e-12)
+            np.testing.assert_allclose(state.sxx[r, k], x[members].T @ x[members], atol=1e-12)
+
+
+FIXED_AREAS = {
+    "fixed then latent": [0, 1] * 5 + [-1, 0, -1, 1, -1, -1],
+    "all fixed": [0, 1, 1, 0] * 4,
+    "latent first": [-1] + [0, 1, 1] * 5,
+    "all latent": None,
+}
+
+
+@pytest.mark.parametrize("weights", [{}, {"w_position": 0.4, "w_phi": 2.0}, {"w_position": 0.0}])
+@pytest.mark.parametrize("case", list(FIXED_AREAS))
+def test_run_is_the_step_by_step_filter_bit_for_bit(case, weights):
+    """pf.run (the position terms of the fixed lead computed once, each step's weights
+    normalised once) gives the same bytes as stepping object by object with pf.step."""
+    from dataclasses import replace
+
+    spec, obs, *_ = tiny_problem(
+        seed=21,
+        N=16,
+        L=3,
+        K=2,
+        W=3,
+        D=5,
+        fixed=FIXED_AREAS[case],
+        answers=[0, -1, 1, 2, -1, 0, -1, 1] * 2,
+    )
+    spec = replace(spec, **weights)
+    R = 10  # few particles: some of these runs resample on the way
+    state, infos = pf.run(np.random.default_rng(7), spec, obs, range(16), R)
+    rng = np.random.default_rng(7)
+    ref = pf.init_state(spec, R, 16)
+    ref_infos = []
+    for n in range(16):
+        ref, info = pf.step(rng, spec, ref, obs, n)
+        ref_infos.append(info)
+    if not weights and case in ("fixed then latent", "all latent"):
+        assert any(i.resampled for i in infos)  # the resampling path is compared too
+    for name in ref.__dataclass_fields__:
+        np.testing.assert_array_equal(getattr(state, name), getattr(ref, name), err_msg=name)
+    assert [(i.ess, i.resampled, i.log_evidence) for i in infos] == [
+        (i.ess, i.resampled, i.log_evidence) for i in ref_infos
+    ]
+
+
+def test_log_evidence_is_the_weighted_increment():
+    spec, obs, *_ = tiny_problem(seed=6, answers=[0, -1, 1, -1])
+    state, _ = pf.run(np.random.default_rng(0), spec, obs, range(2), 10)
+    state = replace_log_w(state, np.linspace(-2.0, 0.0, 10))
+    prior = pf.normalised_weights(state.log_w)
+    table = pf.object_table(spec, state, obs, 2)
+    new, info = pf._step_inplace(np.random.default_rng(1), spec, state.copy(), obs, 2, False)
+    increment = logsumexp(table.reshape(10, -1), axis=1)
+    np.testing.assert_allclose(new.log_w - state.log_w, increment)
+    assert info.log_evidence == pytest.approx(float(logsumexp(increment, b=prior)), rel=1e-12)
+    assert info.ess == pytest.approx(1.0 / np.sum(pf.normalised_weights(new.log_w) ** 2))
+
+
+def replace_log_w(state, log_w):
+    from dataclasses import replace
+
+    return replace(state, log_w=np.asarray(log_w, dtype=float))
+
+
+@pytest.mark.filterwarnings("ignore:invalid value encountered")
+def test_sampled_cells_follow_the_table_like_a_plain_loop():
+    """Each particle's cell is the first whose cumulative probability reaches u · total."""
+    rng = np.random.default_rng(0)
+    table = rng.normal(size=(40, 3, 4)) * 3
+    table[5] = -np.inf  # a particle that gives the object zero probability
+    table[6, :, 1:] = -np.inf
+    l, k, lse = pf._sample_cells(np.random.default_rng(9), table)
+    u = np.random.default_rng(9).random(40)
+    for r in range(40):
+        flat = table[r].reshape(-1)
+        top = flat.max()
+        if not np.isfinite(top):
+            assert lse[r] == -np.inf
+            continue
+        assert lse[r] == pytest.approx(top + np.log(np.sum(np.exp(flat - top))), rel=1e-12)
+        p = [float(np.exp(v - lse[r])) for v in flat]
+        acc, cell = 0.0, 0
+        cum = []
+        for v in p:
+            acc += v
+            cum.append(acc)
+        while cum[cell] < u[r] * cum[-1]:
+            cell += 1
+        assert (l[r], k[r]) == divmod(cell, 4)
+    assert np.all(k[6] == 0)
+    fixed_l, fixed_k, _ = pf._sample_cells(np.random.default_rng(9), table[:, :, :1], 2)
+    assert fixed_k == 2 and fixed_l.shape == (40,)
 
 
 def test_all_weights_vanishing_is_a_clear_error():
