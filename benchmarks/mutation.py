@@ -40,6 +40,7 @@ DEFAULT_TESTS = (
     "tests/test_model.py",
     "tests/test_paper_guards.py",
     "tests/test_filter.py",
+    "tests/test_filter_reduce.py",
     "tests/test_readout.py",
     "tests/test_selection.py",
     "tests/test_calibration.py",
@@ -50,6 +51,7 @@ DEFAULT_TESTS = (
 FIRST = {
     "core/model.py": ("tests/test_model.py",),
     "core/filter.py": ("tests/test_filter.py", "tests/test_paper_guards.py"),
+    "core/reduce.py": ("tests/test_filter_reduce.py",),
     "core/predictive.py": ("tests/test_readout.py", "tests/test_selection.py"),
     "policies/selection.py": ("tests/test_selection.py",),
     "policies/calibration.py": ("tests/test_calibration.py",),

@@ -364,8 +364,29 @@ def map_particle(state: ParticleState, rule: str = "joint") -> int:
 
 
 def effective_sample_size(log_w: np.ndarray) -> float:
-    w = normalised_weights(log_w)
-    return float(1.0 / np.sum(w * w))
+    return _ess(normalised_weights(log_w))
+
+
+def _ess(weights: np.ndarray) -> float:
+    """1 / Σ ω_r² of normalised weights."""
+    return float(1.0 / np.sum(weights * weights))
+
+
+def _resampled(
+    rng: np.random.Generator, s: ParticleState, resample: bool = True
+) -> tuple[ParticleState, float, bool, np.ndarray]:
+    """Systematic resampling when ESS < R/2; the weights then reset to 1/R.
+
+    Returns the state, the ESS before resampling, whether it resampled, and the normalised
+    weights of the returned state.
+    """
+    weights = normalised_weights(s.log_w)
+    ess = _ess(weights)
+    if not (resample and ess < s.n_particles / 2.0):
+        return s, ess, False, weights
+    s = s.take(systematic_resample(rng, weights))
+    s.log_w[:] = 0.0
+    return s, ess, True, normalised_weights(s.log_w)
 
 
 def systematic_resample(rng: np.random.Generator, weights: np.ndarray) -> np.ndarray:
@@ -693,13 +714,7 @@ def _advance(
     R = s.n_particles
     cell = l if k_fixed is not None else l * table.shape[2] + k
     s.log_joint[:] += table.reshape(-1)[np.arange(0, table.size, table.size // R) + cell]
-    weights = normalised_weights(s.log_w)
-    ess = float(1.0 / np.sum(weights * weights))
-    resampled = resample and ess < R / 2.0
-    if resampled:
-        s = s.take(systematic_resample(rng, weights))
-        s.log_w[:] = 0.0
-        weights = normalised_weights(s.log_w)
+    s, ess, resampled, weights = _resampled(rng, s, resample)
     return s, StepInfo(ess=ess, resampled=resampled, increment=lse, prior=prior), weights
 
 
@@ -745,12 +760,7 @@ def absorb_answer(
     s.I[:, n] = k
     s.log_w[:] = s.log_w + increment
     s = replace(s, n_assigned=s.n_assigned + 1)
-    weights = normalised_weights(s.log_w)
-    ess = float(1.0 / np.sum(weights * weights))
-    resampled = ess < s.n_particles / 2.0
-    if resampled:
-        s = s.take(systematic_resample(rng, weights))
-        s.log_w[:] = 0.0
+    s, ess, resampled, _ = _resampled(rng, s)
     return s, StepInfo(ess=ess, resampled=resampled, increment=increment, prior=prev)
 
 
