@@ -477,6 +477,7 @@ def _table(
         )
         table += phi if spec.w_phi == 1.0 else spec.w_phi * phi
         if spec.w_position != 0.0:
+            px: np.ndarray | float
             if log_px is None:
                 px = niw_log_predictive(
                     obs.positions[n],
@@ -663,7 +664,7 @@ def _sample_cells(
     lse = logsumexp(flat, axis=1)
     prob = np.exp(flat - lse[:, None])
     cdf = np.cumsum(prob, axis=1)
-    u = rng.random(R)[:, None] * cdf[:, -1:]
+    u = np.asarray(rng.random(R))[:, None] * cdf[:, -1:]
     # cdf rises along each row and u < cdf[:, -1], so the first cell with u <= cdf is the
     # number of cells below u (numpy's bool argmin is one fast pass)
     cell = np.argmin(cdf < u, axis=1)

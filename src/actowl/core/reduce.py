@@ -40,7 +40,8 @@ def max_last(a: np.ndarray, keepdims: bool = False) -> np.ndarray:
     """``a.max(axis=-1)`` — the same numbers, faster for many rows of a few terms."""
     n = a.shape[-1]
     if not 1 < n <= _MAX_TERMS or _rows(a) < _ROWS_PER_TERM * n:
-        return np.maximum.reduce(a, axis=-1, keepdims=keepdims)
+        out = np.maximum.reduce(a, axis=-1)
+        return out[..., None] if keepdims else out
     out = np.maximum(a[..., 0], a[..., 1])
     for j in range(2, n):
         np.maximum(out, a[..., j], out=out)
