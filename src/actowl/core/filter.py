@@ -613,20 +613,21 @@ def _move(
     s: ParticleState,
     obs: Observations,
     n: int,
+    rows: np.ndarray,
     l: np.ndarray,
     k: np.ndarray | int,
     sign: float,
     positions: bool = True,
 ) -> None:
-    """Add (sign=+1) or remove (sign=−1) object n, in place, in every particle r: at concept
-    l[r] and component k[r] (or the one fixed component k).
+    """Add (sign=+1) or remove (sign=−1) object n, in place, in particles ``rows``: at concept
+    l[i] and component k[i] of particle rows[i] (or the one fixed component k).
 
     The count arrays are updated through flat indices into their C-ordered memory (every
     state this module moves is its own copy: init_state, copy, take). ``positions=False``
     leaves the position statistics alone (a run sets them for its fixed lead at once).
     """
-    R, L = s.n_l.shape
-    fl = np.arange(0, R * L, L) + l  # flat (r, l[r])
+    L = s.n_l.shape[1]
+    fl = rows * L + l  # flat (rows[i], l[i])
     s.n_l.reshape(-1)[fl] += sign
     s.n_lk.reshape(-1)[fl * s.n_lk.shape[2] + k] += sign
     m = int(obs.n_tokens[n])
@@ -639,14 +640,11 @@ def _move(
             W = s.n_lw.shape[2]
             s.n_lw.reshape(-1)[fl * W + obs.answers[n]] += sign * obs.count(n)
         else:
-            s.n_lw[np.arange(R), l, :] += (
-                sign * obs.count_vectors(np.array([n]), s.n_lw.shape[2])[0]
-            )
+            s.n_lw[rows, l, :] += sign * obs.count_vectors(np.array([n]), s.n_lw.shape[2])[0]
     if obs.sightings is not None and obs.sightings[n].any():
-        s.n_lu[np.arange(R), l, :] += sign * obs.sightings[n]
+        s.n_lu[rows, l, :] += sign * obs.sightings[n]
     if spec.use_position and positions:
         x = obs.positions[n]
-        rows: slice | np.ndarray = slice(None) if np.ndim(k) == 0 else np.arange(R)
         s.n_k[rows, k] += sign
         s.sx[rows, k] += sign * x
         s.sxx[rows, k] += sign * np.outer(x, x)
@@ -708,7 +706,7 @@ def _advance(
     l, k, lse = _sample_cells(rng, table, k_fixed)
     if not np.any(np.isfinite(lse)):
         raise FilterError(f"every particle gives object #{n} zero probability; cannot go on")
-    _move(spec, s, obs, n, l, k, +1.0, positions)
+    _move(spec, s, obs, n, np.arange(s.n_particles), l, k, +1.0, positions)
     s.C[:, n] = l
     s.I[:, n] = k
     s.log_w[:] += lse
@@ -744,7 +742,7 @@ def absorb_answer(
     obs0 = obs.without_answer(n)
     s = state.copy()
     rows = np.arange(s.n_particles)
-    _move(spec, s, obs0, n, s.C[:, n], s.I[:, n], -1.0)
+    _move(spec, s, obs0, n, rows, s.C[:, n], s.I[:, n], -1.0)
     s = replace(s, n_assigned=s.n_assigned - 1)
     t0, k_fixed = _table(spec, s, obs0, n)
     t1, _ = _table(spec, s, obs, n)
@@ -756,7 +754,7 @@ def absorb_answer(
     new = l if k_fixed is not None else l * K + k
     prev = normalised_weights(s.log_w)
     s.log_joint[:] = s.log_joint - flat0[rows, old] + flat1[rows, new]
-    _move(spec, s, obs, n, l, k, +1.0)
+    _move(spec, s, obs, n, rows, l, k, +1.0)
     s.C[:, n] = l
     s.I[:, n] = k
     s.log_w[:] = s.log_w + increment
@@ -825,7 +823,7 @@ def gibbs_sweep(
     for n in order if order is not None else range(s.C.shape[1]):
         if s.C[0, n] < 0:
             continue
-        _move(spec, s, obs, n, s.C[:, n], s.I[:, n], -1.0)
+        _move(spec, s, obs, n, rows, s.C[:, n], s.I[:, n], -1.0)
         s = replace(s, n_assigned=s.n_assigned - 1)
         table, k_fixed = _table(spec, s, obs, n)
         flat = table.reshape(s.n_particles, -1)
@@ -834,7 +832,7 @@ def gibbs_sweep(
         l, k, _ = _sample_cells(rng, table, k_fixed)
         new = l if k_fixed is not None else l * K + k
         s.log_joint[:] = s.log_joint - flat[rows, old] + flat[rows, new]
-        _move(spec, s, obs, n, l, k, +1.0)
+        _move(spec, s, obs, n, rows, l, k, +1.0)
         s.C[:, n] = l
         s.I[:, n] = k
         s = replace(s, n_assigned=s.n_assigned + 1)
