@@ -25,7 +25,7 @@ from actowl.experiments.benchmark import (
     VARIANTS,
 )
 from actowl.experiments.harness import strip_timing
-from actowl.experiments.report import NOTES_BEGIN, NOTES_END, _dumps, _read_notes
+from actowl.experiments.report import NOTES_BEGIN, NOTES_END, _dumps, _read_notes, header_lines
 
 DPI = 100
 CSV_FIELDS = (
@@ -343,34 +343,17 @@ def render_report(
     summary = doc["summary"]
     variants = [v for v in cfg["variants"] if v in summary["overall"]]
     best = summary["best"]
-    ex = doc.get("execution")
-    lines = ["# Benchmark: fewer questions than the paper?", ""]
-    lines += [
-        "Regenerate this report (and every file beside it) with:",
-        "",
-        "```",
-        command,
-        "```",
-        "",
-    ]
-    lines += [
-        "- suite: " + suite_text(doc)[0],
-        f"- variants: {', '.join(cfg['variants'])}; master seed {cfg['seed']} (every variant "
+    details = [
+        "suite: " + suite_text(doc)[0],
+        f"variants: {', '.join(cfg['variants'])}; master seed {cfg['seed']} (every variant "
         f"gets the same trial seeds); particles {cfg['particles']}; τ = {cfg['tau']:g}",
-        "- versions: " + ", ".join(f"{k} {v}" for k, v in doc["versions"].items()),
     ]
     if cfg.get("unavailable"):
-        lines.append(
-            "- not run (this engine lacks them): "
+        details.append(
+            "not run (this engine lacks them): "
             + "; ".join(f"{v}: {why}" for v, why in cfg["unavailable"].items())
         )
-    if ex is not None:
-        lines.append(
-            f"- wall time: **{ex['total_seconds']:.1f} s** for {ex['tasks']} tasks (backend "
-            f"{ex['backend']}, {ex['workers']} worker(s), {ex['processor_count']} CPU(s))"
-        )
-    else:
-        lines.append("- wall time: not recorded (`--no-timing`)")
+    lines = header_lines("Benchmark: fewer questions than the paper?", command, details, doc)
     if not doc["complete"]:
         lines.append(
             f"- **incomplete run**: {doc['finished']} of {doc['expected']} tasks finished; the "

@@ -343,6 +343,31 @@ def _ms(x: float | None) -> str:
     return "–" if x is None else f"{1000 * x:.2f}"
 
 
+def header_lines(
+    title: str, command: str, details: Sequence[str], doc: Mapping[str, Any]
+) -> list[str]:
+    """The head of a run's report: title, the command that regenerates it, what was run
+    (``details``, one bullet each), the versions and how long it took (wall and CPU time).
+
+    Shared by the reproduction's report and the benchmark's.
+    """
+    lines = [f"# {title}", "", "Regenerate this report (and every file beside it) with:", ""]
+    lines += ["```", command, "```", ""]
+    lines += [f"- {d}" for d in details]
+    lines.append("- versions: " + ", ".join(f"{k} {v}" for k, v in doc["versions"].items()))
+    ex = doc.get("execution")
+    if ex is None:
+        lines.append("- wall time: not recorded (`--no-timing`)")
+        return lines
+    cpu = ex.get("cpu_seconds")
+    cpu_text = "" if cpu is None else f", {cpu:.1f} CPU-s"
+    lines.append(
+        f"- wall time: **{ex['total_seconds']:.1f} s**{cpu_text} for {ex['tasks']} tasks "
+        f"(backend {ex['backend']}, {ex['workers']} worker(s), {ex['processor_count']} CPU(s))"
+    )
+    return lines
+
+
 def render_report(
     doc: Mapping[str, Any],
     figures: Mapping[str, Mapping[str, Path]],
@@ -353,30 +378,19 @@ def render_report(
     files: Sequence[str] = (),
 ) -> str:
     cfg = doc["config"]
-    ex = doc.get("execution")
-    lines = ["# Reproduction of the paper's experiments", ""]
-    lines += [
-        "Regenerate this report (and every file beside it) with:",
-        "",
-        "```",
+    lines = header_lines(
+        "Reproduction of the paper's experiments",
         command,
-        "```",
-        "",
-        f"- experiments: {', '.join(cfg['experiments'])}; trials: "
-        + ", ".join(f"{k} {n}" for k, n in cfg["trials"].items())
-        + f"; master seed {cfg['seed']} (every method gets the same trial seeds); particles "
-        f"{cfg['particles']}; max questions {cfg['max_questions'] or 'none (until no candidate is left)'}",
-        f"- methods: {', '.join(cfg['methods'])}",
-        "- versions: " + ", ".join(f"{k} {v}" for k, v in doc["versions"].items()),
-    ]
-    if ex is not None:
-        lines.append(
-            f"- wall time: **{ex['total_seconds']:.1f} s** in total for {ex['tasks']} tasks "
-            f"(backend {ex['backend']}, {ex['workers']} worker(s), {ex['processor_count']} "
-            f"CPU(s))"
-        )
-    else:
-        lines.append("- wall time: not recorded (`--no-timing`)")
+        [
+            f"experiments: {', '.join(cfg['experiments'])}; trials: "
+            + ", ".join(f"{k} {n}" for k, n in cfg["trials"].items())
+            + f"; master seed {cfg['seed']} (every method gets the same trial seeds); particles "
+            f"{cfg['particles']}; max questions "
+            f"{cfg['max_questions'] or 'none (until no candidate is left)'}",
+            f"methods: {', '.join(cfg['methods'])}",
+        ],
+        doc,
+    )
     if not doc["complete"]:
         fin = sum(e["finished"] for e in doc["experiments"].values())
         exp_total = sum(e["expected"] for e in doc["experiments"].values())
