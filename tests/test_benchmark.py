@@ -294,13 +294,9 @@ def test_deterministic_across_workers(quick_doc):
 
 def test_stop_matches_run_trial_confidence():
     """The stop read off a full run is where run_trial(confidence=τ) stops."""
-    import inspect
-
     from actowl.experiments.benchmark import _priors, _scene
     from actowl.experiments.simulation import run_trial
 
-    if "confidence" not in inspect.signature(run_trial).parameters:
-        pytest.skip("run_trial has no confidence stop")
     spec = suite(quick=True)[1]
     for variant in [v for v in (PAPER, "soft") if v in available_variants()]:
         rec = run_benchmark_task(BenchTask(spec, variant, 0, 77, particles=16))

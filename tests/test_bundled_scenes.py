@@ -238,8 +238,7 @@ def test_example_scene_still_loads() -> None:
 
 def commonsense_p_owned() -> dict:
     path = resources.files("actowl") / "language" / "commonsense.json"
-    if not path.is_file():
-        pytest.skip("no offline commonsense table")
+    assert path.is_file(), "the offline commonsense table is package data"
     return json.loads(path.read_text())["classes"]
 
 

@@ -82,7 +82,8 @@ def test_loky_two_workers_matches_serial(serial_doc):
 
 
 def test_dask_local_cluster_matches_serial(serial_doc):
-    distributed = pytest.importorskip("dask.distributed")
+    from dask import distributed
+
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None
     ) as cluster:

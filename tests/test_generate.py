@@ -270,8 +270,7 @@ def test_class_lists_agree_with_the_offline_commonsense() -> None:
     from importlib import resources
 
     path = resources.files("actowl") / "language" / "commonsense.json"
-    if not path.is_file():
-        pytest.skip("no offline commonsense table")
+    assert path.is_file(), "the offline commonsense table is package data"
     table = json.loads(path.read_text())["classes"]
     for kind in KINDS:
         assert all(table[c][kind] >= 0.5 for c in OWNED_CLASSES[kind])

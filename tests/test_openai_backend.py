@@ -533,7 +533,8 @@ def test_nothing_is_sent_by_default(
 
 
 def test_default_fallback_is_rules(server: ScriptedServer) -> None:
-    rules = pytest.importorskip("actowl.language.rules")
+    from actowl.language import rules
+
     server.script = [("status", 500)]
     backend = OpenAIBackend(base_url=server.base_url, max_retries=0)
     assert isinstance(backend.fallback, rules.RulesBackend)
