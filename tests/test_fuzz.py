@@ -288,3 +288,20 @@ def test_the_api_fuzzing_left_a_healthy_store(api):
     _, db = api
     report = check_store(db)
     assert report["healthy"] and report["left_out"] == [], report
+
+
+def test_object_count_is_capped_before_anything_is_built() -> None:
+    """A building of MAX_OBJECTS loads; one object more is one SceneError naming the limit."""
+    from actowl.scenes.scene import MAX_OBJECTS
+
+    data = copy.deepcopy(BASE_DATA)
+    first = data["objects"][0]
+    data["objects"] = [{**first, "id": f"o-{i}"} for i in range(MAX_OBJECTS)]
+    assert len(scene_from_data(data).objects) == MAX_OBJECTS
+    data["objects"].append({**first, "id": "one-more"})
+    with pytest.raises(SceneError) as err:
+        scene_from_data(data)
+    assert (
+        str(err.value)
+        == f"objects: Tuple should have at most {MAX_OBJECTS} items after validation, not {MAX_OBJECTS + 1}"
+    )

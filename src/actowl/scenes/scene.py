@@ -31,7 +31,10 @@ MAX_COORDINATE = 1.0e4
 MAP_MARGIN = 10.0
 #: Upper limits on what a scene may ask the model to hold (the work grows with each).
 MAX_OWNERS = 64
-MAX_OBJECTS = 2000
+#: Twice the building size the engine is measured at (10 000 objects, docs/method.md): the
+#: read-out and the answer predictive hold (R, N, L) arrays, ~1 GiB at R = 100 and 20 000
+#: objects, within a 2 GiB budget; beyond that a scene is refused before any is allocated.
+MAX_OBJECTS = 20_000
 MAX_AREAS = 256
 MAX_FURNITURE = 2000
 MAX_CONCEPTS = 128
