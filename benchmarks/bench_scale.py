@@ -35,6 +35,26 @@ OWNERS = 50
 DEFAULT_OUT = Path("docs/results/speed/scale.jsonl")
 
 
+def generated_scene(n: int, owners: int):
+    """A generated household of ``n`` objects, validated.
+
+    Scenes hold at most ``MAX_OBJECTS`` objects (the limit of a scene file); a building
+    beyond it is validated a part of at most that many objects at a time, each part with the
+    whole map, and then holds every object.
+    """
+    from actowl.scenes.generate import generate_scene
+    from actowl.scenes.scene import MAX_OBJECTS, load_scene
+
+    data = generate_scene("household", owners=owners, objects=n, seed=0)
+    objects = data["objects"]
+    parts = [
+        load_scene({**data, "objects": objects[i : i + MAX_OBJECTS]})
+        for i in range(0, len(objects), MAX_OBJECTS)
+    ]
+    whole = tuple(o for part in parts for o in part.objects)
+    return parts[0] if len(parts) == 1 else parts[0].model_copy(update={"objects": whole})
+
+
 def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: str = "") -> dict:
     """One point, in this process (a bundled scene instead of a generated one if named)."""
     import numpy as np
@@ -44,7 +64,6 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     from actowl.experiments.simulation import class_priors
     from actowl.policies.calibration import deviation_rate
     from actowl.policies.relevance import learn_weights
-    from actowl.scenes.generate import generate_scene
     from actowl.scenes.scene import load_scene
 
     if scene_name:
@@ -53,7 +72,7 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         scene = load_scene(bundled_scene_path(scene_name))
         n, owners = len(scene.objects), len(scene.owners)
     else:
-        scene = load_scene(generate_scene("household", owners=owners, objects=n, seed=0))
+        scene = generated_scene(n, owners)
     if preset == "recommended":
         config = LearnerConfig(
             particles=r,

@@ -183,6 +183,11 @@ def test_read_out_and_predictives_match_loops(elimination):
                 loo[r, a] += q_without[r, a, l] * (pw_rest[l] if answered else pw_full[l])
     marg /= marg.sum(axis=1, keepdims=True)
     np.testing.assert_allclose(owner_marginals(spec, state, obs), marg, rtol=1e-10)
+    # the read-out of some objects only: each row is that object's, in the order asked
+    for a in idx:
+        np.testing.assert_allclose(owner_marginals(spec, state, obs, [a])[0], marg[a], rtol=1e-10)
+    some = np.array([9, 0, 6, 3, 12])  # answered (0, 3, 6) and unanswered, not sorted
+    np.testing.assert_allclose(owner_marginals(spec, state, obs, some), marg[some], rtol=1e-10)
     np.testing.assert_allclose(answer_predictive(spec, state, obs, idx), pred, rtol=1e-10)
     np.testing.assert_allclose(loo_answer_predictive(spec, state, obs, idx), loo, rtol=1e-10)
 

@@ -611,26 +611,29 @@ def loo_answer_predictive(
     return out
 
 
-def owner_marginals(spec: ModelSpec, state: ParticleState, obs: Observations) -> np.ndarray:
-    """P(owner_n = w) = Σ_r ω_r Σ_l p(C_n = l | r) p(w | l, r) for every object, shape (N, W).
+def owner_marginals(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray | None = None
+) -> np.ndarray:
+    """P(owner_n = w) = Σ_r ω_r Σ_l p(C_n = l | r) p(w | l, r), shape (A, W).
 
-    For an answered object, p(w | l) counts its own answer at l whichever l it takes.
-    Streams over chunks of objects: no (R, N, L) array is held.
+    For the objects ``idx`` (default every object, A = N); each row is computed from that
+    object alone, so the rows of a subset are those of the whole read-out. For an answered
+    object, p(w | l) counts its own answer at l whichever l it takes. Streams over chunks of
+    objects: no (R, A, L) array is held.
     """
-    N = obs.positions.shape[0]
-    idx = np.arange(N)
+    idx = np.arange(obs.positions.shape[0]) if idx is None else np.asarray(idx, dtype=int)
     weights = state.weights()
     pw = word_given_concept(spec, state)  # (R, L, W)
-    out = np.empty((N, spec.n_words))
-    answered = np.flatnonzero(obs.answers != NO_ANSWER)
+    out = np.empty((idx.size, spec.n_words))
+    answered = np.flatnonzero(obs.answers[idx] != NO_ANSWER)
     q_answered = np.empty((state.n_particles, answered.size, spec.n_concepts))
-    slot = np.full(N, -1)
+    slot = np.full(idx.size, -1)
     slot[answered] = np.arange(answered.size)
     for part, q in concept_posterior_chunks(spec, state, obs, idx, with_answer=True):
         out[part] = np.einsum("r,raw->aw", weights, q @ pw)
         mine = slot[part] >= 0
         q_answered[:, slot[part][mine]] = q[:, mine]
     if answered.size:
-        mix = own_answer_mix(spec, state, obs, answered, q_answered, add_back=True)
+        mix = own_answer_mix(spec, state, obs, idx[answered], q_answered, add_back=True)
         out[answered] = np.einsum("r,raw->aw", weights, mix)
     return out / out.sum(axis=1, keepdims=True)

@@ -586,7 +586,9 @@ class Learner:
         fresh = n not in rec.answers and n not in rec.pseudo
         w = self._words.index(word)
         if self.config.calibration != "none" and n not in rec.history:
-            row = self._model_probabilities()[n]
+            # the read-out of object n alone, whether or not every object's is cached, so
+            # that the record does not depend on what was read before
+            row = owner_marginals(self.spec, self.state, self._obs, np.array([n]))[0]
             top = int(np.argmax(row))
             p = st.Prediction(n, w, float(row[w]), float(row[top]), top == w)
             rec = replace(rec, predictions=(*rec.predictions, p))
