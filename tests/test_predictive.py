@@ -29,7 +29,19 @@ from actowl.core.predictive import (
 H = Hyperparameters()
 
 
-def problem(seed=0, *, blockwise=True, sightings=True, elimination=0.0, N=14, L=3, K=3, U=3):
+def problem(
+    seed=0,
+    *,
+    blockwise=True,
+    sightings=True,
+    elimination=0.0,
+    N=14,
+    L=3,
+    K=3,
+    U=3,
+    fixed_share=0.6,
+    use_position=True,
+):
     """A small scene: four attribute blocks, fixed and latent areas, answers, sightings."""
     rng = np.random.default_rng(seed)
     sizes = (4, 3, 2, 2)  # class, colour, size, shape
@@ -47,7 +59,7 @@ def problem(seed=0, *, blockwise=True, sightings=True, elimination=0.0, N=14, L=
     W = U + 1
     # five objects say word 0 (a group larger than L), two more say 1 and 2, the rest unknown
     answers = np.array([0, 0, 0, 0, 0, 1, 2] + [-1] * (N - 7))
-    fixed = np.where(rng.random(N) < 0.6, rng.integers(0, K, N), -1)
+    fixed = np.where(rng.random(N) < fixed_share, rng.integers(0, K, N), -1)
     spec = pf.ModelSpec(
         n_concepts=L,
         n_components=K,
@@ -61,6 +73,7 @@ def problem(seed=0, *, blockwise=True, sightings=True, elimination=0.0, N=14, L=
         w_answer=2.0,
         w_use=1.0,
         n_users=U,
+        use_position=use_position,
         elimination=elimination,
         block_of_dim=block_of_dim if blockwise else None,
         block_weights=np.array([1.0, 3.0, 0.3, 0.0]) if blockwise else None,
@@ -101,6 +114,9 @@ CASES = [
     dict(blockwise=False, sightings=True),
     dict(blockwise=True, sightings=False, elimination=3.0),
     dict(blockwise=False, sightings=False, elimination=3.0),
+    # every area known: the conditionals are read from the per-area and per-vector tables
+    dict(blockwise=True, sightings=True, fixed_share=1.0),
+    dict(blockwise=True, sightings=False, fixed_share=1.0, use_position=False, elimination=3.0),
 ]
 
 
@@ -133,6 +149,49 @@ def test_chunks_give_the_same_answer(case, monkeypatch):
     )
     for x, y in zip(whole, one_by_one, strict=True):
         np.testing.assert_allclose(x, y, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    "case",
+    [
+        dict(fixed_share=1.0),
+        dict(fixed_share=1.0, sightings=False, elimination=3.0),
+        dict(use_position=False, blockwise=True),
+        dict(fixed_share=1.0, blockwise=True, L=5, K=2),
+    ],
+)
+def test_area_and_vector_tables_give_the_numbers_of_the_per_object_terms(case, monkeypatch):
+    # 60 objects over few areas and attribute vectors, so that rows are shared
+    spec, obs, state = problem(seed=4, N=60, **case)
+    idx = np.arange(obs.positions.shape[0])
+    base = predictive.signature_logits(spec, state, obs, idx, predictive.state_tables(spec, state))
+    assert base is not None
+    assert base.by_vector is not None and base.by_vector.shape[1] < idx.size
+
+    def outputs():
+        return [
+            predictive.concept_logits(spec, state, obs, idx, with_answer=True),
+            predictive.concept_logits(spec, state, obs, idx[::-1], with_answer=False),
+            answer_predictive(spec, state, obs, idx),
+            owner_marginals(spec, state, obs),
+        ]
+
+    fast = outputs()
+    monkeypatch.setattr(predictive, "signature_logits", lambda *args: None)
+    for x, y in zip(fast, outputs(), strict=True):
+        np.testing.assert_array_equal(x, y)
+
+
+def test_area_and_vector_tables_only_where_every_term_is_per_area_or_vector():
+    for case, expected in [
+        (dict(fixed_share=1.0), True),
+        (dict(fixed_share=0.6), False),  # a latent area: the position term is per object
+        (dict(fixed_share=1.0, blockwise=False), False),  # the plain attribute model
+    ]:
+        spec, obs, state = problem(**case)
+        idx = np.arange(obs.positions.shape[0])
+        tables = predictive.state_tables(spec, state)
+        assert (predictive.signature_logits(spec, state, obs, idx, tables) is not None) == expected
 
 
 def test_weighted_block_term_is_the_weighted_sum_of_block_terms():

@@ -119,12 +119,17 @@ def concept_logit_chunks(
     if np.any(state.C[:, idx] < 0):
         raise ValueError("concept_logits needs objects the filter has processed")
     tables = state_tables(spec, state)
+    base = signature_logits(spec, state, obs, idx, tables)
     start = 0
     for part in _chunks(idx, _per_object(spec, state, obs)):
-        yield (
-            slice(start, start + part.size),
-            _concept_logits_chunk(spec, state, obs, part, with_answer, tables),
-        )
+        where = slice(start, start + part.size)
+        if base is None:
+            logits = _concept_logits_chunk(spec, state, obs, part, with_answer, tables)
+        else:
+            logits = _concept_logits_from_signatures(
+                spec, state, obs, part, with_answer, tables, base, where
+            )
+        yield where, logits
         start += part.size
 
 
@@ -180,6 +185,103 @@ def leave_one_out(
     return c_a, _own(full, c_a, own)
 
 
+@dataclass(frozen=True)
+class SignatureLogits:
+    """The terms of the conditional that depend on an object only through its area or its
+    attribute vector.
+
+    With fixed areas (or no positions) and per-block attributes, the prior and the position
+    term φ over the full counts depend on object a only through its area, and the weighted
+    attribute blocks only through its attribute vector: each is summed once per area and per
+    attribute vector that occurs, in the order :func:`_concept_logits_chunk` adds them, so
+    that each object's row is two gathers and one sum, corrected at l = C_a — the same
+    numbers, fewer passes over (R, A, L).
+
+    Attributes
+    ----------
+    by_area : (R, K', L)           prior + ω_p φ of each area (one row without positions)
+    area : (A,) int                the row of ``by_area`` of each object of ``idx``
+    by_vector : (R, V, L) or None  Σ_b w_b (block term) of each attribute vector
+    vector : (A,) int or None      the row of ``by_vector`` of each object
+    """
+
+    by_area: np.ndarray
+    area: np.ndarray
+    by_vector: np.ndarray | None
+    vector: np.ndarray | None
+
+
+def signature_logits(
+    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, tables: StateTables
+) -> SignatureLogits | None:
+    """The :class:`SignatureLogits` of objects ``idx``, or None where they do not apply.
+
+    None with latent areas among ``idx`` or with the plain (not per-block) attribute model,
+    whose terms are not per area or attribute vector.
+    """
+    if spec.use_position and np.any(obs.fixed_area[idx] < 0):
+        return None
+    if spec.block_weights is None and spec.n_dims and spec.w_attribute != 0.0:
+        return None
+    if spec.use_position:
+        assert tables.phi is not None
+        areas, area = np.unique(obs.fixed_area[idx], return_inverse=True)
+        by_area = tables.prior[:, None, :] + spec.w_phi * tables.phi[:, areas, :]
+    else:
+        area = np.zeros(idx.size, dtype=int)
+        by_area = tables.prior[:, None, :]
+    by_vector = vector = None
+    if spec.block_weights is not None:
+        assert tables.block_dim is not None
+        vectors, vector = np.unique(_block_dims(spec, obs, idx), axis=0, return_inverse=True)
+        by_vector = np.zeros((s.n_particles, vectors.shape[0], spec.n_concepts))
+        for b, w in enumerate(spec.block_weights):
+            if w != 0.0:
+                by_vector += w * np.take(tables.block_dim, vectors[:, b], axis=1)
+        vector = vector.reshape(-1)
+    return SignatureLogits(
+        by_area=by_area, area=area.reshape(-1), by_vector=by_vector, vector=vector
+    )
+
+
+def _concept_logits_from_signatures(
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    with_answer: bool,
+    tables: StateTables,
+    base: SignatureLogits,
+    where: slice,
+) -> np.ndarray:
+    """:func:`_concept_logits_chunk` from the per-area and per-vector tables: the same numbers."""
+    c_a = s.C[:, idx]
+    logits = np.take(base.by_area, base.area[where], axis=1)  # (R, A, L), full counts
+    if base.by_vector is not None:
+        assert base.vector is not None
+        logits += np.take(base.by_vector, base.vector[where], axis=1)
+    own_n = np.take_along_axis(s.n_l, c_a, axis=1) - 1.0
+    own = log_concept_prior(
+        own_n[:, :, None], s.n_assigned - 1.0, spec.hyper.gamma, spec.n_concepts
+    )[:, :, 0]
+    if spec.use_position:
+        own = own + spec.w_phi * _own_phi(spec, s, obs.fixed_area[idx], c_a)
+    if spec.block_weights is not None:
+        dims = _block_dims(spec, obs, idx)
+        own = own + _own_block_terms(spec, s, dims, c_a, tables) @ spec.block_weights
+    _own(logits, c_a, own)
+    return _later_terms(spec, s, obs, idx, c_a, with_answer, logits)
+
+
+def _own_phi(spec: ModelSpec, s: ParticleState, k0: np.ndarray, c_a: np.ndarray) -> np.ndarray:
+    """log p(i_a = k0 | C_a) with a taken out of its own concept, (R, A), for fixed areas k0."""
+    own_lk = s.n_lk[np.arange(s.n_particles)[:, None], c_a, k0[None, :]] - 1.0
+    own_l = np.take_along_axis(s.n_l, c_a, axis=1) - 1.0
+    return log_component_given_concept(own_lk[..., None], own_l, spec.hyper.lam, spec.n_components)[
+        ..., 0
+    ]
+
+
 def _concept_logits_chunk(
     spec: ModelSpec,
     s: ParticleState,
@@ -197,7 +299,19 @@ def _concept_logits_chunk(
         logits = logits + weighted_block_term(spec, s, obs, idx, c_a, tables)
     elif spec.n_dims and spec.w_attribute != 0.0:
         logits = logits + spec.w_attribute * _attribute_term(spec, s, obs, idx, c_a)
+    return _later_terms(spec, s, obs, idx, c_a, with_answer, logits)
 
+
+def _later_terms(
+    spec: ModelSpec,
+    s: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    c_a: np.ndarray,
+    with_answer: bool,
+    logits: np.ndarray,
+) -> np.ndarray:
+    """``logits`` with the sightings and (``with_answer``) the answer terms added."""
     if obs.sightings is not None and spec.w_use != 0.0:
         logits = logits + spec.w_use * _sighting_term(spec, s, obs, idx, c_a)
 
