@@ -279,3 +279,12 @@ def test_elimination_word_probabilities_match_a_loop(seed):
         np.testing.assert_allclose(
             got[t], word_probabilities_loop(counts[t], H.beta, 2.5), rtol=1e-14
         )
+
+
+def test_softmax_in_place_gives_the_numbers_of_exp_minus_logsumexp():
+    logits = np.random.default_rng(5).normal(scale=30.0, size=(4, 6, 5))
+    logits[0, 1, 2] = -np.inf  # one concept impossible
+    expected = np.exp(logits - pf.logsumexp(logits, axis=2, keepdims=True))
+    got = predictive._softmax_in_place(logits.copy())
+    np.testing.assert_array_equal(got, expected)
+    np.testing.assert_allclose(got.sum(axis=2), 1.0, rtol=1e-12)

@@ -86,6 +86,19 @@ def test_exact_ig_equals_brute_force(problem):
     np.testing.assert_allclose(exact_ig(pred, w), brute_force_ig(pred, w), rtol=1e-9, atol=1e-12)
 
 
+def test_exact_ig_in_blocks_of_candidates_gives_the_same_numbers(problem, monkeypatch):
+    from actowl.policies import selection
+
+    spec, obs, state = problem
+    pred = answer_predictive(spec, state, obs, np.array([2, 4, 5, 6, 0]))
+    w = state.weights()
+    whole = exact_ig(pred, w)
+    for block in (1, 2 * pred.shape[0] * pred.shape[2]):  # one candidate, then two, per block
+        monkeypatch.setattr(selection, "_IG_BLOCK_ELEMENTS", block)
+        np.testing.assert_array_equal(exact_ig(pred, w), whole)
+        np.testing.assert_allclose(exact_ig(pred, w), brute_force_ig(pred, w), rtol=1e-9)
+
+
 def test_paper_ig_converges_to_exact_as_one_over_sqrt_j(problem):
     spec, obs, state = problem
     pred = answer_predictive(spec, state, obs, np.array([2, 4, 5, 6]))

@@ -545,7 +545,22 @@ def concept_posterior_chunks(
 ) -> Iterator[tuple[slice, np.ndarray]]:
     """:func:`concept_posterior` a chunk of objects at a time: (positions in ``idx``, q)."""
     for part, logits in concept_logit_chunks(spec, state, obs, idx, with_answer=with_answer):
-        yield part, np.exp(logits - logsumexp(logits, axis=2, keepdims=True))
+        yield part, _softmax_in_place(logits)
+
+
+def _softmax_in_place(logits: np.ndarray) -> np.ndarray:
+    """exp(logits − logsumexp(logits)) over the last axis, written into ``logits``.
+
+    :func:`actowl.core.filter.logsumexp` step by step (the same numbers) with one temporary.
+    """
+    m = np.max(logits, axis=2, keepdims=True)
+    m = np.where(np.isfinite(m), m, 0.0)
+    e = np.subtract(logits, m)
+    np.exp(e, out=e)
+    with np.errstate(divide="ignore"):
+        lse = np.log(np.sum(e, axis=2, keepdims=True)) + m
+    logits -= lse
+    return np.exp(logits, out=logits)
 
 
 def concept_posterior(

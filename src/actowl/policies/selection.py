@@ -56,6 +56,8 @@ LOOKAHEADS = {"lookahead": "entropy", "expected-accuracy": "accuracy"}
 #: The entry-point group through which installed packages add selectors.
 ENTRY_POINT_GROUP = "actowl.selectors"
 TIE_TOLERANCE = 1e-9
+#: Elements of the (R, block, W) temporary of :func:`exact_ig` (1.3 million: 10 MB).
+_IG_BLOCK_ELEMENTS = 1_300_000
 _TINY = 1e-300
 
 
@@ -189,9 +191,26 @@ def exact_ig(pred: np.ndarray, weights: np.ndarray) -> np.ndarray:
     -------
     array of shape (A,)
     """
-    mix = np.einsum("r,raw->aw", weights, pred)
-    ratio = np.log(np.maximum(pred, _TINY)) - np.log(np.maximum(mix, _TINY))[None]
-    ig = np.einsum("r,raw->a", weights, pred * ratio)
+    return _exact_ig(pred, weights, np.einsum("r,raw->aw", weights, pred))
+
+
+def _exact_ig(pred: np.ndarray, weights: np.ndarray, mix: np.ndarray) -> np.ndarray:
+    """:func:`exact_ig` given p̄ = ``mix`` (A, W), a block of candidates at a time.
+
+    Each candidate's IG is computed from its own column alone, so the blocks give the
+    numbers of one pass; the temporary of a block stays in cache instead of a second
+    (R, A, W) array.
+    """
+    R, A, W = pred.shape
+    size = max(1, _IG_BLOCK_ELEMENTS // max(1, R * W))
+    ig = np.empty(A)
+    for lo in range(0, A, size):
+        p = pred[:, lo : lo + size]
+        terms = np.maximum(p, _TINY)
+        np.log(terms, out=terms)
+        terms -= np.log(np.maximum(mix[lo : lo + size], _TINY))[None]
+        terms *= p
+        ig[lo : lo + size] = np.einsum("r,raw->a", weights, terms)
     return np.maximum(ig, 0.0)
 
 
@@ -217,7 +236,7 @@ def hybrid_utility(pred: np.ndarray, weights: np.ndarray, ig_weight: float = 1.0
     array of shape (A,)
     """
     mix = np.einsum("r,raw->aw", weights, pred)
-    ig = exact_ig(pred, weights)
+    ig = _exact_ig(pred, weights, mix)
     if ig_weight != 1.0:
         ig = ig_weight * ig
     return ig + (1.0 - mix.max(axis=1))
