@@ -6,7 +6,10 @@ elimination 3, calibration deviation) or the paper's, the language's shared/owne
 pre-classification, then ``--steps`` questions answered by the ground truth. Printed per
 point: the median ask and tell (ms), the relearning steps timed on their own after each
 answer — the weight learning (``learn_weights``), the calibration EM (``deviation_rate``) and
-the read-out (``owner_marginals``) — and the peak resident memory of the process (MiB).
+the read-out of every object (``owner_marginals``) — how many of the answers moved the learned
+weights (above 200 objects each of those tells rebuilds the particles from every observation,
+an otherwise incremental update), and the peak
+resident memory of the process (MiB).
 
     python benchmarks/bench_scale.py                          # the N sweep and the R sweep
     python benchmarks/bench_scale.py --n 10000 --r 100        # one point
@@ -98,10 +101,14 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         times[key].append((time.perf_counter() - w, time.process_time() - c))
         return out
 
+    moved = 0
     for _ in range(steps):
         q = timed("ask", learner.ask)
         assert q is not None
+        before = learner.spec
         timed("tell", learner.tell, q.object_id, truth[q.object_id])
+        # the weights moved: on the incremental path tell then rebuilds from every observation
+        moved += learner.spec is not before
         spec, state, obs = learner.spec, learner.state, learner.observations()
         answered = np.array([scene.index_of(o) for o in learner.answers], dtype=int)
         if spec.block_weights is not None:
@@ -131,6 +138,7 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         "owners": owners,
         "steps": steps,
         "build_s": round(build, 2),
+        "weights_moved": moved,
     }
     for key in times:
         row[f"{key}_ms"] = ms(key, 0)
@@ -217,7 +225,7 @@ def main() -> None:
     print("inflates least); weights, EM and read-out are timed on their own after each answer")
     print(
         f"{'preset':12s} {'N':>6s} {'R':>5s} {'ask':>13s} {'tell':>13s} {'weights':>13s} "
-        f"{'EM':>11s} {'read-out':>13s} {'peak MiB':>9s} {'load':>5s}"
+        f"{'EM':>11s} {'read-out':>13s} {'moved':>7s} {'peak MiB':>9s} {'load':>5s}"
     )
     rows = []
     sweep = not (args.n or args.scene)
@@ -235,7 +243,7 @@ def main() -> None:
         print(
             f"{row['preset']:12s} {n:6d} {r:5d} {pair('ask')} {pair('tell')} "
             f"{pair('relearn_weights')} {pair('calibration_em')[2:]} {pair('owner_marginals')} "
-            f"{row['peak_mib']:9.1f} {row['load']:5.2f}",
+            f"{row['weights_moved']:3d}/{row['steps']:<3d} {row['peak_mib']:9.1f} {row['load']:5.2f}",
             flush=True,
         )
 
