@@ -288,3 +288,13 @@ def test_softmax_in_place_gives_the_numbers_of_exp_minus_logsumexp():
     got = predictive._softmax_in_place(logits.copy())
     np.testing.assert_array_equal(got, expected)
     np.testing.assert_allclose(got.sum(axis=2), 1.0, rtol=1e-12)
+
+
+def test_predictive_of_unanswered_objects_alone_is_their_rows_of_a_mixed_call():
+    spec, obs, state = problem(fixed_share=1.0)
+    idx = np.arange(obs.positions.shape[0])
+    unanswered = np.flatnonzero(obs.answers < 0)  # written in place, no answered object
+    np.testing.assert_array_equal(
+        answer_predictive(spec, state, obs, unanswered),
+        answer_predictive(spec, state, obs, idx)[:, unanswered],
+    )

@@ -706,7 +706,10 @@ def answer_predictive(
     if plain.size:
         pw = word_given_concept(spec, state)
         for part, q in concept_posterior_chunks(spec, state, obs, idx[plain], with_answer=False):
-            out[:, plain[part]] = q @ pw
+            if plain.size == idx.size:  # no answer among idx: written in place
+                np.matmul(q, pw, out=out[:, part])
+            else:
+                out[:, plain[part]] = q @ pw
     hinted = np.flatnonzero(has)
     if hinted.size:
         sub = idx[hinted]
