@@ -101,14 +101,14 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         times[key].append((time.perf_counter() - w, time.process_time() - c))
         return out
 
-    moved = 0
+    moved: list[bool] = []
     for _ in range(steps):
         q = timed("ask", learner.ask)
         assert q is not None
         before = learner.spec
         timed("tell", learner.tell, q.object_id, truth[q.object_id])
         # the weights moved: on the incremental path tell then rebuilds from every observation
-        moved += learner.spec is not before
+        moved.append(learner.spec is not before)
         spec, state, obs = learner.spec, learner.state, learner.observations()
         answered = np.array([scene.index_of(o) for o in learner.answers], dtype=int)
         if spec.block_weights is not None:
@@ -138,11 +138,14 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         "owners": owners,
         "steps": steps,
         "build_s": round(build, 2),
-        "weights_moved": moved,
+        "weights_moved": sum(moved),
+        "weights_moved_each": moved,
     }
     for key in times:
         row[f"{key}_ms"] = ms(key, 0)
         row[f"{key}_cpu_ms"] = ms(key, 1)
+    # every tell: the ones that moved the weights rebuilt, the others did not
+    row["tell_each_cpu_ms"] = [round(1000 * t[1], 1) for t in times["tell"]]
     return {
         **row,
         "peak_mib": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
