@@ -175,11 +175,14 @@ def plot(rows: list[dict], path: Path) -> None:
         xs = [x[key] for x in sweep]
         ax = axes[0, col]
         for name, label in (
-            ("ask_ms", "ask"),
-            ("tell_ms", "tell"),
-            ("relearn_weights_ms", "weight relearning"),
+            ("ask_cpu_ms", "ask"),
+            ("tell_cpu_ms", "tell"),
+            ("relearn_weights_cpu_ms", "weight relearning"),
+            ("owner_marginals_cpu_ms", "read-out of every object"),
         ):
             ax.plot(xs, [x[name] for x in sweep], marker="o", label=label)
+        if key == "n":
+            ax.axhline(1000, color="grey", linestyle=":", label="1 s (ask + tell target)")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_ylabel("median CPU time per call (ms)")
