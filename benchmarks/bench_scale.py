@@ -8,11 +8,10 @@ point: the median ask and tell (ms), the relearning steps timed on their own aft
 answer — the weight learning (``learn_weights``), the calibration EM (``deviation_rate``) and
 the read-out of every object (``owner_marginals``) — how many of the answers moved the learned
 weights (above 200 objects each of those tells rebuilds the particles from every observation,
-an otherwise incremental update), and the peak
-resident memory of the process (MiB).
+an otherwise incremental update), and the peak resident memory of the process (MiB).
 
     python benchmarks/bench_scale.py                          # the N sweep and the R sweep
-    python benchmarks/bench_scale.py --n 10000 --r 100        # one point
+    python benchmarks/bench_scale.py --n 10000 --r 100        # one point (--json: its row)
     python benchmarks/bench_scale.py --plot docs/results/speed/scale.png
 
 The plot needs the JSON lines the sweep writes (``--out``, default
@@ -62,11 +61,12 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     """One point, in this process (a bundled scene instead of a generated one if named)."""
     import numpy as np
 
-    from actowl.core.predictive import owner_marginals
+    from actowl.core.predictive import answer_predictive, owner_marginals
     from actowl.engine.learner import Learner, LearnerConfig
     from actowl.experiments.simulation import class_priors
     from actowl.policies.calibration import deviation_rate
     from actowl.policies.relevance import learn_weights
+    from actowl.policies.selection import hybrid_utility
     from actowl.scenes.scene import load_scene
 
     if scene_name:
@@ -92,7 +92,16 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     build = time.perf_counter() - t0
     truth = scene.ground_truth()
     times: dict[str, list[tuple[float, float]]] = {
-        k: [] for k in ("ask", "tell", "relearn_weights", "calibration_em", "owner_marginals")
+        k: []
+        for k in (
+            "ask",
+            "predictive",
+            "selector",
+            "tell",
+            "relearn_weights",
+            "calibration_em",
+            "owner_marginals",
+        )
     }
 
     def timed(key, fn, *a, **kw):
@@ -105,6 +114,16 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     for _ in range(steps):
         q = timed("ask", learner.ask)
         assert q is not None
+        # then ask's two parts on their own, in the same state: the answer predictive of
+        # every candidate, and the selector's utilities (hybrid: exact IG plus the chance
+        # the current guess is wrong)
+        idx = np.array([scene.index_of(o) for o in learner.candidates()], dtype=int)
+        pred = timed(
+            "predictive", answer_predictive, learner.spec, learner.state, learner._obs, idx
+        )
+        if config.selector == "hybrid":
+            timed("selector", hybrid_utility, pred, learner.state.weights())
+        del pred
         before = learner.spec
         timed("tell", learner.tell, q.object_id, truth[q.object_id])
         # the weights moved: on the incremental path tell then rebuilds from every observation
@@ -212,6 +231,7 @@ def main() -> None:
     parser.add_argument("--scene", default="", help="A bundled scene instead of a generated one.")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     parser.add_argument("--plot", type=Path, help="Draw the PNG from --out and stop.")
+    parser.add_argument("--json", action="store_true", help="Print each point's JSON row too.")
     args = parser.parse_args()
     if args.one:
         n, r, owners, steps, preset, scene = args.one.split(",")
@@ -252,6 +272,8 @@ def main() -> None:
             f"{row['weights_moved']:3d}/{row['steps']:<3d} {row['peak_mib']:9.1f} {row['load']:5.2f}",
             flush=True,
         )
+        if args.json:
+            print(json.dumps(row), flush=True)
 
 
 if __name__ == "__main__":
