@@ -4,8 +4,9 @@ Each point runs in a fresh process: a generated household (``actowl generate --o
 --objects N``), the learner with the recommended settings (hybrid selector, weights auto,
 elimination 3, calibration deviation) or the paper's, the language's shared/owned
 pre-classification, then ``--steps`` questions answered by the ground truth. Printed per
-point: the median ask and tell (ms), the relearning steps timed on their own after each
-answer — the weight learning (``learn_weights``), the calibration EM (``deviation_rate``) and
+point: the median ask and tell (ms), the hybrid selector's utilities timed on their own after
+each ask (the rest of ask is the candidates' answer predictive), the relearning steps timed
+on their own after each answer — the weight learning (``learn_weights``), the calibration EM (``deviation_rate``) and
 the read-out of every object (``owner_marginals``) — how many of the answers moved the learned
 weights (above 200 objects each of those tells rebuilds the particles from every observation,
 an otherwise incremental update), and the peak resident memory of the process (MiB).
@@ -95,7 +96,6 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         k: []
         for k in (
             "ask",
-            "predictive",
             "selector",
             "tell",
             "relearn_weights",
@@ -114,16 +114,13 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     for _ in range(steps):
         q = timed("ask", learner.ask)
         assert q is not None
-        # then ask's two parts on their own, in the same state: the answer predictive of
-        # every candidate, and the selector's utilities (hybrid: exact IG plus the chance
-        # the current guess is wrong)
-        idx = np.array([scene.index_of(o) for o in learner.candidates()], dtype=int)
-        pred = timed(
-            "predictive", answer_predictive, learner.spec, learner.state, learner._obs, idx
-        )
+        # then the selector's utilities on their own, in the same state (hybrid: exact IG
+        # plus the chance the current guess is wrong); the rest of ask is the predictive
         if config.selector == "hybrid":
+            idx = np.array([scene.index_of(o) for o in learner.candidates()], dtype=int)
+            pred = answer_predictive(learner.spec, learner.state, learner._obs, idx)
             timed("selector", hybrid_utility, pred, learner.state.weights())
-        del pred
+            del pred
         before = learner.spec
         timed("tell", learner.tell, q.object_id, truth[q.object_id])
         # the weights moved: on the incremental path tell then rebuilds from every observation
