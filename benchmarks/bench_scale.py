@@ -4,12 +4,15 @@ Each point runs in a fresh process: a generated household (``actowl generate --o
 --objects N``), the learner with the recommended settings (hybrid selector, weights auto,
 elimination 3, calibration deviation) or the paper's, the language's shared/owned
 pre-classification, then ``--steps`` questions answered by the ground truth. Printed per
-point: the median ask and tell (ms), the relearning steps timed on their own after each
-answer — the weight learning (``learn_weights``), the calibration EM (``deviation_rate``) and
-the read-out (``owner_marginals``) — and the peak resident memory of the process (MiB).
+point: the median ask and tell (ms), the hybrid selector's utilities timed on their own after
+each ask (the rest of ask is the candidates' answer predictive), the relearning steps timed
+on their own after each answer — the weight learning (``learn_weights``), the calibration EM (``deviation_rate``) and
+the read-out of every object (``owner_marginals``) — how many of the answers moved the learned
+weights (above 200 objects each of those tells rebuilds the particles from every observation,
+an otherwise incremental update), and the peak resident memory of the process (MiB).
 
     python benchmarks/bench_scale.py                          # the N sweep and the R sweep
-    python benchmarks/bench_scale.py --n 10000 --r 100        # one point
+    python benchmarks/bench_scale.py --n 10000 --r 100        # one point (--json: its row)
     python benchmarks/bench_scale.py --plot docs/results/speed/scale.png
 
 The plot needs the JSON lines the sweep writes (``--out``, default
@@ -35,16 +38,36 @@ OWNERS = 50
 DEFAULT_OUT = Path("docs/results/speed/scale.jsonl")
 
 
+def generated_scene(n: int, owners: int):
+    """A generated household of ``n`` objects, validated.
+
+    Scenes hold at most ``MAX_OBJECTS`` objects (the limit of a scene file); a building
+    beyond it is validated a part of at most that many objects at a time, each part with the
+    whole map, and then holds every object.
+    """
+    from actowl.scenes.generate import generate_scene
+    from actowl.scenes.scene import MAX_OBJECTS, load_scene
+
+    data = generate_scene("household", owners=owners, objects=n, seed=0)
+    objects = data["objects"]
+    parts = [
+        load_scene({**data, "objects": objects[i : i + MAX_OBJECTS]})
+        for i in range(0, len(objects), MAX_OBJECTS)
+    ]
+    whole = tuple(o for part in parts for o in part.objects)
+    return parts[0] if len(parts) == 1 else parts[0].model_copy(update={"objects": whole})
+
+
 def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: str = "") -> dict:
     """One point, in this process (a bundled scene instead of a generated one if named)."""
     import numpy as np
 
-    from actowl.core.predictive import owner_marginals
+    from actowl.core.predictive import answer_predictive, owner_marginals
     from actowl.engine.learner import Learner, LearnerConfig
     from actowl.experiments.simulation import class_priors
     from actowl.policies.calibration import deviation_rate
     from actowl.policies.relevance import learn_weights
-    from actowl.scenes.generate import generate_scene
+    from actowl.policies.selection import hybrid_utility
     from actowl.scenes.scene import load_scene
 
     if scene_name:
@@ -53,7 +76,7 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         scene = load_scene(bundled_scene_path(scene_name))
         n, owners = len(scene.objects), len(scene.owners)
     else:
-        scene = load_scene(generate_scene("household", owners=owners, objects=n, seed=0))
+        scene = generated_scene(n, owners)
     if preset == "recommended":
         config = LearnerConfig(
             particles=r,
@@ -70,7 +93,15 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     build = time.perf_counter() - t0
     truth = scene.ground_truth()
     times: dict[str, list[tuple[float, float]]] = {
-        k: [] for k in ("ask", "tell", "relearn_weights", "calibration_em", "owner_marginals")
+        k: []
+        for k in (
+            "ask",
+            "selector",
+            "tell",
+            "relearn_weights",
+            "calibration_em",
+            "owner_marginals",
+        )
     }
 
     def timed(key, fn, *a, **kw):
@@ -79,10 +110,21 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         times[key].append((time.perf_counter() - w, time.process_time() - c))
         return out
 
+    moved: list[bool] = []
     for _ in range(steps):
         q = timed("ask", learner.ask)
         assert q is not None
+        # then the selector's utilities on their own, in the same state (hybrid: exact IG
+        # plus the chance the current guess is wrong); the rest of ask is the predictive
+        if config.selector == "hybrid":
+            idx = np.array([scene.index_of(o) for o in learner.candidates()], dtype=int)
+            pred = answer_predictive(learner.spec, learner.state, learner._obs, idx)
+            timed("selector", hybrid_utility, pred, learner.state.weights())
+            del pred
+        before = learner.spec
         timed("tell", learner.tell, q.object_id, truth[q.object_id])
+        # the weights moved: on the incremental path tell then rebuilds from every observation
+        moved.append(learner.spec is not before)
         spec, state, obs = learner.spec, learner.state, learner.observations()
         answered = np.array([scene.index_of(o) for o in learner.answers], dtype=int)
         if spec.block_weights is not None:
@@ -112,10 +154,14 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         "owners": owners,
         "steps": steps,
         "build_s": round(build, 2),
+        "weights_moved": sum(moved),
+        "weights_moved_each": moved,
     }
     for key in times:
         row[f"{key}_ms"] = ms(key, 0)
         row[f"{key}_cpu_ms"] = ms(key, 1)
+    # every tell: the ones that moved the weights rebuilt, the others did not
+    row["tell_each_cpu_ms"] = [round(1000 * t[1], 1) for t in times["tell"]]
     return {
         **row,
         "peak_mib": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
@@ -145,11 +191,14 @@ def plot(rows: list[dict], path: Path) -> None:
         xs = [x[key] for x in sweep]
         ax = axes[0, col]
         for name, label in (
-            ("ask_ms", "ask"),
-            ("tell_ms", "tell"),
-            ("relearn_weights_ms", "weight relearning"),
+            ("ask_cpu_ms", "ask"),
+            ("tell_cpu_ms", "tell"),
+            ("relearn_weights_cpu_ms", "weight relearning"),
+            ("owner_marginals_cpu_ms", "read-out of every object"),
         ):
             ax.plot(xs, [x[name] for x in sweep], marker="o", label=label)
+        if key == "n":
+            ax.axhline(1000, color="grey", linestyle=":", label="1 s (ask + tell target)")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_ylabel("median CPU time per call (ms)")
@@ -179,6 +228,7 @@ def main() -> None:
     parser.add_argument("--scene", default="", help="A bundled scene instead of a generated one.")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     parser.add_argument("--plot", type=Path, help="Draw the PNG from --out and stop.")
+    parser.add_argument("--json", action="store_true", help="Print each point's JSON row too.")
     args = parser.parse_args()
     if args.one:
         n, r, owners, steps, preset, scene = args.one.split(",")
@@ -198,7 +248,7 @@ def main() -> None:
     print("inflates least); weights, EM and read-out are timed on their own after each answer")
     print(
         f"{'preset':12s} {'N':>6s} {'R':>5s} {'ask':>13s} {'tell':>13s} {'weights':>13s} "
-        f"{'EM':>11s} {'read-out':>13s} {'peak MiB':>9s} {'load':>5s}"
+        f"{'EM':>11s} {'read-out':>13s} {'moved':>7s} {'peak MiB':>9s} {'load':>5s}"
     )
     rows = []
     sweep = not (args.n or args.scene)
@@ -216,9 +266,11 @@ def main() -> None:
         print(
             f"{row['preset']:12s} {n:6d} {r:5d} {pair('ask')} {pair('tell')} "
             f"{pair('relearn_weights')} {pair('calibration_em')[2:]} {pair('owner_marginals')} "
-            f"{row['peak_mib']:9.1f} {row['load']:5.2f}",
+            f"{row['weights_moved']:3d}/{row['steps']:<3d} {row['peak_mib']:9.1f} {row['load']:5.2f}",
             flush=True,
         )
+        if args.json:
+            print(json.dumps(row), flush=True)
 
 
 if __name__ == "__main__":
