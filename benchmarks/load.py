@@ -1,7 +1,8 @@
 """Load on ``actowl serve``: N concurrent clients for T seconds against a 60-object home.
 
 Starts the server itself on 127.0.0.1 (a free port, a fresh store of a generated household
-with 60 objects and 4 owners, the offline rules backend), runs ``--clients`` threads for
+with 60 objects and 4 owners, the offline rules backend, the learner settings of
+``--preset``: by default ``recommended``, what ``actowl serve`` gives a new store), runs ``--clients`` threads for
 ``--seconds``, then stops the server with SIGTERM. Each client repeats one request chosen at
 random, then waits ``--think`` seconds on average (uniform in [0, 2 × think]; 0: no wait):
 
@@ -17,6 +18,7 @@ answer events without a key), and how long the server took to stop.
 
     python benchmarks/load.py                        # 50 clients, 60 s, think 1 s
     python benchmarks/load.py --clients 50 --seconds 60 --think 0
+    python benchmarks/load.py --preset paper
 
 Loopback only; bounded: at most 200 clients and 600 s.
 """
@@ -42,6 +44,7 @@ import httpx
 import numpy as np
 
 from actowl.app.store import Store, StoreConfig
+from actowl.engine.settings import PRESETS
 from actowl.scenes.generate import generate_scene
 from actowl.scenes.scene import scene_from_data
 
@@ -123,6 +126,12 @@ def main() -> None:
     parser.add_argument("--think", type=float, default=1.0, help="Mean wait between requests.")
     parser.add_argument("--objects", type=int, default=60)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--preset",
+        choices=sorted(PRESETS),
+        default="recommended",
+        help="The store's learner settings (default: serve's for a new store).",
+    )
     args = parser.parse_args()
     if not (1 <= args.clients <= 200 and 1 <= args.seconds <= 600 and 0 <= args.think <= 60):
         parser.error("--clients in 1..200, --seconds in 1..600, --think in 0..60")
@@ -131,7 +140,8 @@ def main() -> None:
     )
     with tempfile.TemporaryDirectory() as tmp:
         db = Path(tmp) / "home.sqlite"
-        Store.create(db, scene, StoreConfig(), seed=args.seed).close()
+        config = StoreConfig(settings=PRESETS[args.preset])
+        Store.create(db, scene, config, seed=args.seed).close()
         port = free_port()
         url = f"http://127.0.0.1:{port}"
         actowl = str(Path(sys.executable).parent / "actowl")
@@ -183,7 +193,7 @@ def main() -> None:
     duplicated = len(answer_seqs) - len(set(keys.values()))
     five = sum(n for s, n in tally.statuses.items() if s.startswith("5"))
     print(f"{args.clients} clients, {args.seconds:g} s, think {args.think:g} s, "
-          f"{args.objects}-object home, client timeout {TIMEOUT:g} s, loopback")  # fmt: skip
+          f"{args.objects}-object home, preset {args.preset}, client timeout {TIMEOUT:g} s, loopback")  # fmt: skip
     print(f"requests: {len(tally.latencies)} in {elapsed:.1f} s "
           f"({len(tally.latencies) / elapsed:.1f}/s)")  # fmt: skip
     print("status counts: " + json.dumps(dict(sorted(tally.statuses.items()))))

@@ -1365,6 +1365,9 @@ def answer_states(
       afresh);
     * with ``config.max_age_days`` and ``now``: it was seen longer ago than that (``aged``).
 
+    Computed by one walk over the log (:class:`AnswerTracker`, which an open store carries
+    forward one event at a time).
+
     Parameters
     ----------
     scene : Scene
@@ -1376,23 +1379,65 @@ def answer_states(
     now : datetime, optional
         The clock for the age rule (ignored without ``max_age_days``).
     """
-    cfg = config or StoreConfig()
-    evs = list(events)
-    undone = undone_seqs(evs)
-    where: dict[str, tuple[float, float, str | None]] = {
-        o.id: (o.x, o.y, area_at(scene, o.x, o.y, o.area)) for o in scene.objects
-    }
-    states: list[AnswerState] = []
-    live: dict[str, list[int]] = {}  # object -> indexes into states still in effect
-    anchor: dict[str, tuple[float, float, str | None]] = {}  # where it was when last answered
+    return AnswerTracker.walk(scene, events, config).states(now)
 
-    def close(oid: str, status: str, why: str = "") -> None:
-        for j in live.pop(oid, []):
-            states[j] = replace(states[j], status=status, why=why)
-        anchor.pop(oid, None)
 
-    for e in evs:
-        oid = e.object_id
+class AnswerTracker:
+    """:func:`answer_states` kept up to date one event at a time.
+
+    It holds where every object is, which answers are in effect (per object) and where each
+    object was when last answered, so that a new answer, skip, owner change or edit is
+    applied in time independent of the length of the log: a new answer is appended; an
+    owner change, a move that makes answers stale or a removal closes the object's answers
+    in effect. Only an undo rewrites the past (the undone answer never counted: it did not
+    supersede, anchor or get closed), so :meth:`add` refuses it and the caller walks the
+    log again (:meth:`walk`). The age rule is applied on reading (:meth:`states`), as it
+    depends on the clock. :meth:`add` changes this tracker; :meth:`copy` first to keep one.
+    """
+
+    def __init__(self, scene: Scene, config: StoreConfig | None = None):
+        self.scene = scene
+        self.config = config or StoreConfig()
+        self.where: dict[str, tuple[float, float, str | None]] = {
+            o.id: (o.x, o.y, area_at(scene, o.x, o.y, o.area)) for o in scene.objects
+        }
+        self._states: list[AnswerState] = []
+        self.live: dict[str, list[int]] = {}  # object -> indexes into states still in effect
+        self.anchor: dict[str, tuple[float, float, str | None]] = {}  # where when last answered
+
+    @classmethod
+    def walk(
+        cls, scene: Scene, events: Iterable[Event], config: StoreConfig | None = None
+    ) -> AnswerTracker:
+        """The tracker after the whole log (undos included)."""
+        evs = list(events)
+        tracker = cls(scene, config)
+        undone = undone_seqs(evs)
+        for e in evs:
+            tracker._step(e, e.seq in undone)
+        return tracker
+
+    def copy(self) -> AnswerTracker:
+        other = copy.copy(self)
+        other.where = dict(self.where)
+        other._states = list(self._states)
+        other.live = {k: list(v) for k, v in self.live.items()}
+        other.anchor = dict(self.anchor)
+        return other
+
+    def add(self, e: Event) -> None:
+        """Apply the log's next event (not an undo: that one needs :meth:`walk`)."""
+        if e.kind == UNDO:
+            raise ValueError("an undo rewrites earlier answers: walk the log again")
+        self._step(e, False)
+
+    def _close(self, oid: str, status: str, why: str = "") -> None:
+        for j in self.live.pop(oid, []):
+            self._states[j] = replace(self._states[j], status=status, why=why)
+        self.anchor.pop(oid, None)
+
+    def _step(self, e: Event, undone: bool) -> None:
+        oid, where, states = e.object_id, self.where, self._states
         if _answer_like(e) and oid is not None:
             if e.kind == OWNER_CHANGED:
                 word: str | None = str(e.data["owner"])
@@ -1400,48 +1445,45 @@ def answer_states(
                 word = None
             else:
                 word = str(e.data["owner"])
-            state = AnswerState(
-                e.seq,
-                oid,
-                word,
-                e.data.get("responder"),
-                IN_EFFECT,
-                replace_old=e.kind == OWNER_CHANGED,
-                seen_at=e.seen,
-            )
-            if e.seq in undone:
-                states.append(replace(state, status=UNDONE))
-                continue
-            if oid not in where:
-                states.append(replace(state, status=REMOVED))
-                continue
+            status = UNDONE if undone else (REMOVED if oid not in where else IN_EFFECT)
+            states.append(
+                AnswerState(e.seq, oid, word, e.data.get("responder"), status,
+                            replace_old=e.kind == OWNER_CHANGED, seen_at=e.seen)
+            )  # fmt: skip
+            if status != IN_EFFECT:
+                return
             if e.kind == OWNER_CHANGED:
-                close(oid, SUPERSEDED)
-            states.append(state)
-            live.setdefault(oid, []).append(len(states) - 1)
-            anchor[oid] = where[oid]
+                self._close(oid, SUPERSEDED)
+            self.live.setdefault(oid, []).append(len(states) - 1)
+            self.anchor[oid] = where[oid]
         elif e.kind == OBJECT_ADDED and oid is not None:
             o = e.data["object"]
             x, y = float(o["x"]), float(o["y"])
-            where[oid] = (x, y, area_at(scene, x, y, o.get("area")))
+            where[oid] = (x, y, area_at(self.scene, x, y, o.get("area")))
         elif e.kind == OBJECT_MOVED and oid in where:
             x, y = float(e.data["x"]), float(e.data["y"])
-            where[oid] = (x, y, area_at(scene, x, y, e.data.get("area")))
-            if cfg.forget_moved and oid in anchor:
-                why = moved_since(anchor[oid], where[oid], cfg.move_distance)
+            where[oid] = (x, y, area_at(self.scene, x, y, e.data.get("area")))
+            if self.config.forget_moved and oid in self.anchor:
+                why = moved_since(self.anchor[oid], where[oid], self.config.move_distance)
                 if why:
-                    close(oid, MOVED, why)
+                    self._close(oid, MOVED, why)
         elif e.kind == OBJECT_REMOVED and oid in where:
-            close(oid, REMOVED)
+            self._close(oid, REMOVED)
             del where[oid]
-    if cfg.max_age_days is not None and now is not None:
-        limit = timedelta(days=cfg.max_age_days)
-        for js in live.values():
-            for j in js:
-                age = now - parse_time(states[j].seen_at)
-                if age > limit:
-                    states[j] = replace(states[j], status=AGED, why=f"{age.days} days")
-    return states
+
+    def states(self, now: datetime | None = None) -> list[AnswerState]:
+        """Every answer's state, in log order; with an age limit and ``now``, answers in
+        effect seen longer ago than the limit are ``aged`` (the tracker itself is unchanged)."""
+        out = list(self._states)
+        cfg = self.config
+        if cfg.max_age_days is not None and now is not None:
+            limit = timedelta(days=cfg.max_age_days)
+            for js in self.live.values():
+                for j in js:
+                    age = now - parse_time(out[j].seen_at)
+                    if age > limit:
+                        out[j] = replace(out[j], status=AGED, why=f"{age.days} days")
+        return out
 
 
 def moved_since(
@@ -1516,6 +1558,7 @@ def rebuild_learner(
     events: list[Event],
     *,
     now: datetime | None = None,
+    states: Sequence[AnswerState] | None = None,
 ) -> Any:
     """A :class:`~actowl.engine.learner.Learner` in the state the log describes.
 
@@ -1526,10 +1569,13 @@ def rebuild_learner(
     ``events`` must be ones :func:`valid_log` accepts. When the settings make the result
     path-independent (:func:`replay_is_path_free`) the model is updated once at the end
     rather than after every answer: the same learner, for a fraction of the work.
+    ``states`` are :func:`answer_states` of ``events`` at ``now`` when the caller has them.
     """
     current = apply_edits(scene, events)
     learner = Learner(current, config.settings, seed)
-    states = [s for s in answer_states(scene, events, config, now) if s.status == IN_EFFECT]
+    if states is None:
+        states = answer_states(scene, events, config, now)
+    states = [s for s in states if s.status == IN_EFFECT]
     with _one_update(learner) if replay_is_path_free(learner) else _nothing():
         if config.preclassify:
             priors = dict(config.priors)
@@ -1769,6 +1815,10 @@ class LiveState:
         The clock the states were computed at (only with an age limit).
     rebuilds : int
         How many times the learner was rebuilt from the log since the store was opened.
+    source : str
+        ``snapshot`` or ``rebuilt``: how the store's first state was made.
+    tracker : AnswerTracker
+        The answers' states after ``kept``, carried to the next event (:meth:`advance`).
     """
 
     seq: int
@@ -1781,6 +1831,7 @@ class LiveState:
     now: datetime | None = None
     rebuilds: int = 0
     source: str = "rebuilt"
+    tracker: AnswerTracker | None = None
 
     @property
     def scene(self) -> Scene:
@@ -1797,11 +1848,14 @@ class LiveState:
         check = LogCheck(store.base_scene)
         for e in kept:
             check.apply(e)
-        states = answer_states(store.base_scene, kept, store.config, now)
-        learner = rebuild_learner(store.base_scene, store.config, store.seed, kept, now=now)
+        tracker = AnswerTracker.walk(store.base_scene, kept, store.config)
+        states = tracker.states(now)
+        learner = rebuild_learner(
+            store.base_scene, store.config, store.seed, kept, now=now, states=states
+        )
         seq = events[-1].seq if events else 0
         return cls(seq, tuple(events), tuple(kept), tuple(problems), tuple(states), learner,
-                   check, now, 1)  # fmt: skip
+                   check, now, 1, tracker=tracker)  # fmt: skip
 
     @classmethod
     def load(cls, store: Store, now: datetime | None) -> LiveState:
@@ -1822,14 +1876,15 @@ class LiveState:
             ):
                 prefix = [e for e in events if e.seq <= seq]
                 kept, problems = valid_log(store.base_scene, prefix)
-                st = answer_states(store.base_scene, kept, store.config, now)
+                tracker = AnswerTracker.walk(store.base_scene, kept, store.config)
+                st = tracker.states(now)
                 learner = safe_unpickle(data)
                 if learner is not None and json.dumps([[s.seq, s.status] for s in st]) == states:
                     check = LogCheck(store.base_scene)
                     for e in kept:
                         check.apply(e)
                     live = cls(seq, tuple(prefix), tuple(kept), tuple(problems), tuple(st),
-                               learner, check, now, 0, "snapshot")  # fmt: skip
+                               learner, check, now, 0, "snapshot", tracker)  # fmt: skip
                     return live.advance([e for e in events if e.seq > seq], store, now)
         return cls.build(store, events, now)
 
@@ -1858,32 +1913,46 @@ class LiveState:
             check.apply(e)
             kept.append(e)
         added = kept[len(self.kept) :]
-        states = answer_states(store.base_scene, kept, store.config, now)
-        old = list(self.states)
+        if any(e.kind == UNDO for e in added):  # it rewrites the past: walk the log again
+            tracker = AnswerTracker.walk(store.base_scene, kept, store.config)
+        else:
+            tracker = self._tracker(store).copy()
+            for e in added:
+                tracker.add(e)
+        states = tuple(tracker.states(now))
+        old = self.states
         simple = all(e.kind in (ANSWER, SKIP, OWNER_CHANGED) for e in added)
         fresh = states[len(old) :]
         learner, rebuilds = self.learner, self.rebuilds
+        # the earlier answers' states are mostly the very same objects: a quick comparison
         if simple and states[: len(old)] == old and all(s.status == IN_EFFECT for s in fresh):
             if fresh:
                 learner = copy.copy(self.learner)  # tell rebinds, never mutates
                 for s in fresh:
                     _replay_one(learner, s)
         else:
-            learner = rebuild_learner(store.base_scene, store.config, store.seed, kept, now=now)
+            learner = rebuild_learner(
+                store.base_scene, store.config, store.seed, kept, now=now, states=states
+            )
             rebuilds += 1
         events = (*self.events, *new)
-        return LiveState(new[-1].seq, events, tuple(kept), tuple(problems), tuple(states),
-                         learner, check, now, rebuilds, self.source)  # fmt: skip
+        return LiveState(new[-1].seq, events, tuple(kept), tuple(problems), states,
+                         learner, check, now, rebuilds, self.source, tracker)  # fmt: skip
+
+    def _tracker(self, store: Store) -> AnswerTracker:
+        if self.tracker is not None:
+            return self.tracker
+        return AnswerTracker.walk(store.base_scene, self.kept, store.config)
 
     def at(self, store: Store, now: datetime | None) -> LiveState:
         """The same log at another clock: rebuilt only if an answer aged in between."""
         if store.config.max_age_days is None or now == self.now:
             return self
-        states = answer_states(store.base_scene, self.kept, store.config, now)
-        if states == list(self.states):
+        states = self._tracker(store).states(now)
+        if tuple(states) == self.states:
             return replace(self, now=now)
         learner = rebuild_learner(
-            store.base_scene, store.config, store.seed, list(self.kept), now=now
+            store.base_scene, store.config, store.seed, list(self.kept), now=now, states=states
         )
         return replace(self, states=tuple(states), learner=learner, now=now,
                        rebuilds=self.rebuilds + 1)  # fmt: skip
