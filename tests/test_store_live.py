@@ -40,7 +40,7 @@ SETTINGS = {
     "auto-calibrated": {"weights": "auto", "calibration": "deviation", "selector": "hybrid"},
     "soft-elimination": {"sharedness": "soft", "elimination": 3.0},
 }
-#: A day of a household: answers, a skip, an undo, a nudge, a move to another room, an owner
+#: A day of a household: answers, a skip, an undo, a relation told, a nudge, a move to another room, an owner
 #: change, an object added and one removed, and more answers after each.
 SCRIPT = [
     ("answer", "cup-1", "hanako"),
@@ -49,6 +49,7 @@ SCRIPT = [
     ("answer", "ball-1", "jiro"),
     ("undo",),
     ("answer", "laptop-1", "taro"),
+    ("relation", "hanako", "dad", "taro"),
     ("move", "cup-1", 1.2, -0.6, None),
     ("answer", "glasses-1", "taro"),
     ("move", "cup-2", 6.0, 0.0, "kitchen"),
@@ -99,6 +100,9 @@ def run_step(session: Session, step: tuple) -> None:
         session.add_object(step[1])
     elif kind == "remove":
         session.remove_object(step[1])
+    elif kind == "relation":
+        session.store.record_relation(*step[1:])
+        session.sync()
 
 
 @pytest.mark.parametrize("name", sorted(SETTINGS))
@@ -129,6 +133,9 @@ def test_answers_are_one_tell_and_past_changing_events_one_rebuild(tmp_path, exa
         assert st.live().rebuilds == start  # each answer was one tell on a copy
         st.record_skip("book-1")
         assert st.live().rebuilds == start
+        before = st.live().learner
+        st.record_relation("hanako", "dad", "taro")  # how answers are read, not the learner
+        assert st.live().rebuilds == start and st.live().learner is before
         st.move_object("cup-1", 6.0, 0.0, "kitchen")  # the answer about cup-1 goes stale
         assert st.live().rebuilds == start + 1
         st.record_undo()

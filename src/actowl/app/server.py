@@ -35,12 +35,18 @@ not answer to, 422 a bad answer or edit (an owner not in the scene, an unknown r
 area, a position off the map, a malformed body), 503 the store is busy, read-only or damaged.
 
 Reads serve the last applied state without waiting for a lock; writes go one at a time
-through the session (see :mod:`actowl.app.session`). The request models are made per store
-(:func:`api_models`), so the schema names the scene's owners, areas and map bounds.
+through the session (see :mod:`actowl.app.session`). Each read-out of a state (the ownership
+table, the next question, the answers, the scene, the log) is worked out once, by the first
+request that needs it, and kept as the JSON text of the reply (:class:`Readouts`): a read of
+a state already worked out is answered from that text on the event loop, without a worker
+thread, so reads never queue behind writes waiting for their turn. The request models are
+made per store (:func:`api_models`), so the schema names the scene's owners, areas and map
+bounds.
 
 With a token every request must carry it, as ``Authorization: Bearer T`` or ``?token=T``.
 """
 
+import asyncio
 import hmac
 import html
 import re
@@ -57,6 +63,7 @@ from typing import Annotated, Any, Literal
 from urllib.parse import quote
 
 from fastapi import FastAPI, Header, Request
+from fastapi.concurrency import run_in_threadpool
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import HTMLResponse, JSONResponse, Response
 from pydantic import (
@@ -64,15 +71,18 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
+    TypeAdapter,
     WithJsonSchema,
     model_validator,
 )
+from starlette.datastructures import Headers, QueryParams
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.routing import Match
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from actowl.app.mapplot import label_layout, map_svg, owner_colors
 from actowl.app.resolve import DEFAULT_THRESHOLD, clarify, resolve_instruction
-from actowl.app.session import DEFAULT_CONFIDENCE, Session
+from actowl.app.session import DEFAULT_CONFIDENCE, Session, stale_of
 from actowl.app.store import (
     MAX_TEXT,
     IdempotencyConflict,
@@ -308,6 +318,134 @@ def _errors(*codes: int) -> dict[int | str, dict[str, Any]]:
     return {c: {"model": ErrorOut, "description": text[c]} for c in (400, 401, 421, 503, *codes)}
 
 
+_REPLY: TypeAdapter[dict[str, Any]] = TypeAdapter(dict[str, Any])
+
+
+def json_bytes(data: dict[str, Any]) -> bytes:
+    """The reply's JSON text, as FastAPI renders a ``dict`` reply (the same serialiser)."""
+    return _REPLY.dump_json(data)
+
+
+class JSONText(Response):
+    """A reply whose JSON text is already made (:func:`json_bytes`)."""
+
+    media_type = "application/json"
+
+
+class Readouts:
+    """The read-outs of the applied states, each worked out once.
+
+    :meth:`get` returns the read-out ``kind`` of ``state`` (any object that stands for one
+    applied state: the session's :class:`~actowl.app.store.LiveState`): the first caller
+    computes it, callers at the same time wait for that computation and share it, later
+    callers get the kept value. :meth:`peek` returns it only when it is already there. The
+    last :data:`KEEP` states are kept (a reader still on the previous state does not evict
+    the current one).
+    """
+
+    KEEP = 2
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._states: dict[int, tuple[Any, dict[str, Any], dict[str, threading.Lock]]] = {}
+
+    def _entry(self, state: Any) -> tuple[Any, dict[str, Any], dict[str, threading.Lock]]:
+        entry = self._states.get(id(state))
+        if entry is None or entry[0] is not state:
+            entry = (state, {}, {})
+            self._states[id(state)] = entry
+            while len(self._states) > self.KEEP:
+                del self._states[next(iter(self._states))]
+        return entry
+
+    def peek(self, state: Any, kind: str) -> Any:
+        entry = self._states.get(id(state))
+        if entry is None or entry[0] is not state:
+            return None
+        return entry[1].get(kind)
+
+    def get(self, state: Any, kind: str, compute: Callable[[], Any]) -> Any:
+        with self._lock:
+            _, done, busy = self._entry(state)
+            if kind in done:
+                return done[kind]
+            lock = busy.setdefault(kind, threading.Lock())
+        with lock:
+            with self._lock:
+                if kind in done:
+                    return done[kind]
+            value = compute()
+            with self._lock:
+                done[kind] = value
+            return value
+
+
+class HostAndToken:
+    """ASGI middleware: the ``Host`` allow-list, the token, and a JSON 500 for a bug.
+
+    A plain ASGI layer (not Starlette's ``BaseHTTPMiddleware``, which costs a task group and
+    a stream per request)."""
+
+    def __init__(self, app: ASGIApp, hosts: set[str], token: str | None):
+        self.app = app
+        self.hosts = hosts
+        self.token = token
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        refusal = self._refusal(scope)
+        if refusal is not None:
+            await refusal(scope, receive, send)
+            return
+        started = False
+
+        async def sending(message: Message) -> None:
+            nonlocal started
+            if message["type"] == "http.response.start":
+                started = True
+            await send(message)
+
+        try:
+            await self.app(scope, receive, sending)
+        except asyncio.CancelledError:  # the server stops (SIGTERM) under a waiting request
+            return
+        except Exception as exc:  # a bug must still answer JSON, and say what failed
+            if started:
+                raise
+            reply = JSONResponse(
+                {"error": f"internal error: {type(exc).__name__}: {exc}".splitlines()[0]},
+                status_code=500,
+            )
+            await reply(scope, receive, send)
+
+    def _refusal(self, scope: Scope) -> Response | None:
+        headers = Headers(scope=scope)
+        header = headers.get("host")
+        if not header:
+            return JSONResponse({"error": "a Host header is required"}, status_code=400)
+        if host_name(header) not in self.hosts:
+            return JSONResponse(
+                {"error": f"this server does not answer to host {host_name(header)!r} "
+                          "(actowl serve --allowed-host adds one)"},
+                status_code=421,
+            )  # fmt: skip
+        token = self.token
+        if token:
+            given = QueryParams(scope.get("query_string", b"")).get("token", "")
+            auth = headers.get("authorization", "")
+            if auth.lower().startswith("bearer "):
+                given = auth[7:].strip()
+            if not hmac.compare_digest(given.encode(), token.encode()):
+                return JSONResponse(
+                    {"error": "missing or wrong token (Authorization: Bearer T, or ?token=T)"},
+                    status_code=401,
+                    headers={"WWW-Authenticate": "Bearer"},
+                )
+        return None
+
+
 def create_app(
     db: str | Path,
     *,
@@ -390,35 +528,7 @@ def create_app(
             {"error": str(exc.detail)}, status_code=exc.status_code, headers=headers
         )
 
-    @app.middleware("http")
-    async def _guard(request: Request, call_next: Any) -> Response:
-        header = request.headers.get("host")
-        if not header:
-            return JSONResponse({"error": "a Host header is required"}, status_code=400)
-        if host_name(header) not in hosts:
-            return JSONResponse(
-                {"error": f"this server does not answer to host {host_name(header)!r} "
-                          "(actowl serve --allowed-host adds one)"},
-                status_code=421,
-            )  # fmt: skip
-        if token:
-            given = request.query_params.get("token", "")
-            auth = request.headers.get("authorization", "")
-            if auth.lower().startswith("bearer "):
-                given = auth[7:].strip()
-            if not hmac.compare_digest(given.encode(), token.encode()):
-                return JSONResponse(
-                    {"error": "missing or wrong token (Authorization: Bearer T, or ?token=T)"},
-                    status_code=401,
-                    headers={"WWW-Authenticate": "Bearer"},
-                )
-        try:
-            return await call_next(request)
-        except Exception as exc:  # a bug must still answer JSON, and say what failed
-            return JSONResponse(
-                {"error": f"internal error: {type(exc).__name__}: {exc}".splitlines()[0]},
-                status_code=500,
-            )
+    app.add_middleware(HostAndToken, hosts=hosts, token=token)
 
     def guarded(func: Callable[[], Any], *, edit: bool = False) -> Any:
         """Run ``func`` with the store's errors as replies (reads: no lock, no wait)."""
@@ -442,6 +552,33 @@ def create_app(
 
         return guarded(run)
 
+    readouts = Readouts()
+
+    def readout(kind: str, compute: Callable[[Any], Any]) -> Any:
+        """Read-out ``kind`` of the state served now (worked out once per state)."""
+        live = session.live
+        return readouts.get(live, kind, lambda: compute(live))
+
+    async def served(kind: str, compute: Callable[[Any], Any]) -> Response:
+        """The JSON reply of read-out ``kind``: from the kept text when the state served now
+        has it (on the event loop), else worked out in a worker thread."""
+        live = session.current()
+        if live is not None:
+            text = readouts.peek(live, kind + ".json")
+            if text is not None:
+                return JSONText(text)
+
+        def work() -> Response:
+            def run() -> Any:
+                session.sync()
+                return JSONText(
+                    readout(kind + ".json", lambda _: json_bytes(readout(kind, compute)))
+                )
+
+            return guarded(run)
+
+        return await run_in_threadpool(work)
+
     def check_object(object_id: str) -> None:
         if object_id not in session.scene.object_ids:
             raise ApiError(404, f"unknown object {object_id!r}")
@@ -451,13 +588,15 @@ def create_app(
             owners = ", ".join(session.scene.owners)
             raise ApiError(422, f"{field}: {who!r} is not an owner ({owners})")
 
-    def ownership_data() -> dict[str, Any]:
-        live = session.live
+    def ownership_of(live: Any) -> dict[str, Any]:
         data = ownership_json(live.learner)
         data["scene"] = live.scene.name
         return data
 
-    def question_data() -> dict[str, Any]:
+    def ownership_data() -> dict[str, Any]:
+        return readout("ownership", ownership_of)  # type: ignore[no-any-return]
+
+    def question_of(live: Any) -> dict[str, Any]:
         q = session.question()
         status = session.status()
         if q is None:
@@ -465,6 +604,9 @@ def create_app(
                     "message": status.message}  # fmt: skip
         return {"object": q.object_id, "text": q.text, "utility": round(q.utility, 6),
                 "tied": q.tied, "done": False, "reason": None, "message": status.message}  # fmt: skip
+
+    def question_data() -> dict[str, Any]:
+        return readout("question", question_of)  # type: ignore[no-any-return]
 
     def page_state() -> dict[str, Any]:
         """What the page shows first, computed here so that its first paint shows it."""
@@ -521,25 +663,39 @@ def create_app(
         return HTMLResponse(body)
 
     # -- the API -----------------------------------------------------------------------
-    @app.get("/api/scene", summary="The current scene and the owners' colours", responses=_errors())
-    def get_scene() -> dict[str, Any]:
+    def scene_of(live: Any) -> dict[str, Any]:
+        scene = live.scene
+        return {**scene.to_dict(), "colors": owner_colors(scene)}
+
+    @app.get(
+        "/api/scene",
+        summary="The current scene and the owners' colours",
+        responses=_errors(),
+        response_model=dict[str, Any],
+    )
+    async def get_scene() -> Response:
         """The scene (in the scene-file form, with logged edits applied) and map colours."""
+        return await served("scene", scene_of)
 
-        def run() -> dict[str, Any]:
-            scene = session.scene
-            return {**scene.to_dict(), "colors": owner_colors(scene)}
-
-        return read(run)
-
-    @app.get("/api/question", summary="The next question", responses=_errors())
-    def get_question() -> dict[str, Any]:
+    @app.get(
+        "/api/question",
+        summary="The next question",
+        responses=_errors(),
+        response_model=dict[str, Any],
+    )
+    async def get_question() -> Response:
         """The best next question in natural language, or ``done: true`` and why.
 
         Phrasing it may wait for the language backend (within its deadline); every other
         endpoint answers meanwhile."""
-        return read(question_data)
+        return await served("question", question_of)
 
-    @app.post("/api/answer", summary="Post an answer", responses=_errors(404, 409, 422))
+    @app.post(
+        "/api/answer",
+        summary="Post an answer",
+        responses=_errors(404, 409, 422),
+        response_model=dict[str, Any],
+    )
     def post_answer(
         body: AnswerIn,
         idempotency_key: Annotated[
@@ -552,7 +708,7 @@ def create_app(
                 description="Give the same key when retrying: the answer is stored once.",
             ),
         ] = None,
-    ) -> dict[str, Any]:
+    ) -> Response:
         """Free text (``text`` + ``responder``) or structured (``answer``: owner or shared).
 
         The reply says what the answer was understood as (``effect``: tell, skip for "I don't
@@ -561,7 +717,7 @@ def create_app(
         the retries); the same key with another body is refused with 409.
         """
 
-        def run() -> dict[str, Any]:
+        def run() -> Response:
             check_object(body.object)
             check_person(body.responder, "responder")
             if body.answer is not None:
@@ -581,7 +737,7 @@ def create_app(
                 )
             else:
                 raise ApiError(422, "give 'text' (with 'responder') or 'answer'")
-            return answer_reply(body.object, outcome)
+            return JSONText(json_bytes(answer_reply(body.object, outcome)))
 
         return guarded(run)
 
@@ -652,10 +808,15 @@ def create_app(
 
         return guarded(run)
 
-    @app.get("/api/ownership", summary="The ownership table", responses=_errors())
-    def get_ownership() -> dict[str, Any]:
+    @app.get(
+        "/api/ownership",
+        summary="The ownership table",
+        responses=_errors(),
+        response_model=dict[str, Any],
+    )
+    async def get_ownership() -> Response:
         """Every object's owner probabilities (as ``actowl ownership --json``)."""
-        return read(ownership_data)
+        return await served("ownership", ownership_of)
 
     @app.post("/api/resolve", summary="Resolve an instruction", responses=_errors(422))
     def post_resolve(body: ResolveIn) -> dict[str, Any]:
@@ -664,9 +825,10 @@ def create_app(
 
         def run() -> dict[str, Any]:
             check_person(body.speaker, "speaker")
-            live = session.live
-            scene = with_logged_relations(live.scene, live.kept)
-            beliefs = live.learner.ownership()
+            scene, beliefs = readout(
+                "resolve", lambda live: (with_logged_relations(live.scene, live.kept),
+                                         live.learner.ownership())
+            )  # fmt: skip
             result = resolve_instruction(
                 scene, beliefs, body.speaker, body.text, threshold=body.confidence
             )
@@ -680,30 +842,34 @@ def create_app(
 
         return read(run)
 
-    @app.get("/api/log", summary="The answer log", responses=_errors())
-    def get_log() -> dict[str, Any]:
+    def log_of(live: Any) -> dict[str, Any]:
+        return {"events": [e.to_json() for e in live.events], "problems": list(live.problems)}
+
+    @app.get(
+        "/api/log", summary="The answer log", responses=_errors(), response_model=dict[str, Any]
+    )
+    async def get_log() -> Response:
         """Every event of the log, oldest first (and the events left out of the replay)."""
+        return await served("log", log_of)
 
-        def run() -> dict[str, Any]:
-            live = session.live
-            return {"events": [e.to_json() for e in live.events], "problems": list(live.problems)}
+    def answers_of(live: Any) -> dict[str, Any]:
+        rows = [
+            {"seq": a.seq, "object": a.object_id, "owner": a.word, "responder": a.responder,
+             "status": a.status, "why": a.why, "seen_at": a.seen_at}
+            for a in live.states
+        ]  # fmt: skip
+        return {"answers": rows, "stale": sorted(stale_of(live))}
 
-        return read(run)
-
-    @app.get("/api/answers", summary="Which answers are in effect", responses=_errors())
-    def get_answers() -> dict[str, Any]:
+    @app.get(
+        "/api/answers",
+        summary="Which answers are in effect",
+        responses=_errors(),
+        response_model=dict[str, Any],
+    )
+    async def get_answers() -> Response:
         """Every answer, skip and owner change with its status: in-effect, undone,
         superseded, moved, aged or removed (and why, for moved and aged)."""
-
-        def run() -> dict[str, Any]:
-            rows = [
-                {"seq": a.seq, "object": a.object_id, "owner": a.word, "responder": a.responder,
-                 "status": a.status, "why": a.why, "seen_at": a.seen_at}
-                for a in session.answer_states
-            ]  # fmt: skip
-            return {"answers": rows, "stale": sorted(session.stale())}
-
-        return read(run)
+        return await served("answers", answers_of)
 
     # -- scene edits -------------------------------------------------------------------
     def edit_reply(event: Any) -> dict[str, Any]:

@@ -44,6 +44,7 @@ from actowl.app.store import (
     IdempotencyConflict,
     LiveState,
     Store,
+    StoreError,
     logged_relations,
 )
 from actowl.language.base import UNKNOWN, SceneContext
@@ -217,6 +218,24 @@ class Session:
         """The state every read serves (replaced whole by each write)."""
         return self._live
 
+    def current(self) -> LiveState | None:
+        """The state to serve now when that needs no work, else None (then :meth:`sync`).
+
+        While a write is under way: the last applied state (as :meth:`sync` gives). Else the
+        live state when the file holds no event after it and answers cannot age (no age
+        limit); a read of the file's last position is the only work, and never waits."""
+        if not self._write.acquire(blocking=False):
+            return self._live
+        try:
+            if self.store.config.max_age_days is not None:
+                return None
+            live = self._live
+            return live if self.store.last_seq() == live.seq else None
+        except StoreError:
+            return None  # sync() says what is wrong
+        finally:
+            self._write.release()
+
     @property
     def _learner(self) -> Any:
         return self._live.learner
@@ -228,18 +247,7 @@ class Session:
 
     def stale(self) -> dict[str, AnswerState]:
         """Objects with no answer in effect whose latest answer went stale (moved or aged)."""
-        live = self._live
-        ids = set(live.scene.object_ids)
-        latest: dict[str, AnswerState] = {}
-        current: set[str] = set()
-        for st in live.states:
-            if st.object_id not in ids:
-                continue
-            if st.status == IN_EFFECT:
-                current.add(st.object_id)
-            elif st.status in (MOVED, AGED):
-                latest[st.object_id] = st
-        return {o: st for o, st in latest.items() if o not in current}
+        return stale_of(self._live)
 
     @property
     def learner(self) -> Any:
@@ -555,6 +563,22 @@ class Session:
             if owner.lower() == responder.strip().lower():
                 return owner
         raise SceneError([f"responder: {responder!r} is not in owners"])
+
+
+def stale_of(live: LiveState) -> dict[str, AnswerState]:
+    """Objects of ``live``'s scene with no answer in effect whose latest answer went stale
+    (moved or aged), with that answer."""
+    ids = set(live.scene.object_ids)
+    latest: dict[str, AnswerState] = {}
+    current: set[str] = set()
+    for st in live.states:
+        if st.object_id not in ids:
+            continue
+        if st.status == IN_EFFECT:
+            current.add(st.object_id)
+        elif st.status in (MOVED, AGED):
+            latest[st.object_id] = st
+    return {o: st for o, st in latest.items() if o not in current}
 
 
 def _key(key: str | None, request: str) -> Any:

@@ -1921,7 +1921,8 @@ class LiveState:
                 tracker.add(e)
         states = tuple(tracker.states(now))
         old = self.states
-        simple = all(e.kind in (ANSWER, SKIP, OWNER_CHANGED) for e in added)
+        # a relation told ("my dad is Taro") changes how answers are read, not the learner
+        simple = all(e.kind in (ANSWER, SKIP, OWNER_CHANGED, RELATION_SET) for e in added)
         fresh = states[len(old) :]
         learner, rebuilds = self.learner, self.rebuilds
         # the earlier answers' states are mostly the very same objects: a quick comparison
