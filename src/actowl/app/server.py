@@ -594,7 +594,7 @@ def create_app(
         return data
 
     def ownership_data() -> dict[str, Any]:
-        return readout("ownership", ownership_of)  # type: ignore[no-any-return]
+        return readout("ownership", ownership_of)
 
     def question_of(live: Any) -> dict[str, Any]:
         q = session.question()
@@ -606,7 +606,7 @@ def create_app(
                 "tied": q.tied, "done": False, "reason": None, "message": status.message}  # fmt: skip
 
     def question_data() -> dict[str, Any]:
-        return readout("question", question_of)  # type: ignore[no-any-return]
+        return readout("question", question_of)
 
     def page_state() -> dict[str, Any]:
         """What the page shows first, computed here so that its first paint shows it."""
