@@ -329,3 +329,97 @@ def test_idempotency_key_stores_an_answer_once_across_a_restart(tmp_path, exampl
         rows = st._db.execute("SELECT key, seq, reply FROM idempotency").fetchall()
         assert [(k, q) for k, q, _ in rows] == [("k-1", 1)]
         assert json.loads(rows[0][2])["owner"] == "hanako"
+
+
+@pytest.mark.parametrize("name", sorted(SETTINGS))
+def test_a_batch_of_answers_is_one_update_live_and_in_every_replay(tmp_path, example_scene, name):
+    db = tmp_path / "h.sqlite"
+    config = StoreConfig(settings=Settings(particles=20, **SETTINGS[name]), priors=PRIORS)
+    Store.create(db, example_scene, config, seed=4).close()
+    store = Store.open(db)
+    store.record_answer("cup-1", text="x", responder=None, owner="hanako", confidence=1.0,
+                        effect="tell")  # fmt: skip
+    items = [
+        store_mod.answer_event(oid, text="x", responder=None, owner=who, confidence=1.0,
+                               effect="tell", idempotency=(key, oid + who, lambda e: {}))
+        for oid, who, key in (("cup-2", "jiro", "a"), ("ball-1", "jiro", "b"),
+                              ("laptop-1", "taro", "c"), ("ball-1", "jiro", "b"))
+    ]  # fmt: skip
+    items.insert(2, store_mod.answer_event("nope", text="x", responder=None, owner="taro",
+                                           confidence=1.0, effect="tell"))  # fmt: skip
+    updates = []
+    original = store.live().learner.__class__.update_model
+
+    def counted(learner):
+        updates.append(1)
+        return original(learner)
+
+    store.live().learner.__class__.update_model = counted
+    try:
+        results = store.append_many(items)
+    finally:
+        store.live().learner.__class__.update_model = original
+    events = [r for r in results if isinstance(r, store_mod.Event)]
+    assert isinstance(results[2], SceneError)  # refused alone; the others are committed
+    assert [e.seq for e in events] == [2, 3, 4, 3]  # the key given twice: one event
+    assert [e.data.get("batch") for e in store.events()] == [None, 2, 2, 2]
+    assert len(updates) == 1  # one model update for the three answers
+    same(store.live().learner, full_replay(store))
+    store.record_answer("cup-3", text="x", responder=None, owner="taro", confidence=1.0,
+                        effect="tell")  # fmt: skip
+    assert "batch" not in store.events()[-1].data  # one answer alone: no batch
+    same(store.live().learner, full_replay(store))
+    store.move_object("cup-1", 6.0, 0.0, "kitchen")  # a rebuild from the log, batch and all
+    same(store.live().learner, full_replay(store))
+    store.close()
+    with Store.open(db) as again:
+        same(again.live().learner, full_replay(again))
+        exported = again.export()
+    assert [e.get("batch") for e in exported["events"][:4]] == [None, 2, 2, 2]
+    with Store.import_data(tmp_path / "copy.sqlite", exported) as copy:
+        same(copy.live().learner, full_replay(copy))
+
+
+def test_an_import_with_a_bad_batch_mark_is_refused(tmp_path, example_scene):
+    with Store.create(tmp_path / "h.sqlite", example_scene, StoreConfig(priors=PRIORS)) as st:
+        st.record_answer("cup-1", text="x", responder=None, owner="hanako", confidence=1.0,
+                         effect="tell")  # fmt: skip
+        data = st.export()
+    for bad in (0, 5, "1", True, 1.0):
+        data["events"][0]["batch"] = bad
+        with pytest.raises(store_mod.StoreError, match="batch"):
+            Store.import_data(tmp_path / f"bad-{bad!r}.sqlite", data)
+
+
+def test_answers_at_the_same_time_are_committed_in_batches_once_each(tmp_path, example_scene):
+    """Threads answering together: every answer stored once (retries with the same key
+    included), some in batches, and the live learner is the replay of the log."""
+    import threading
+
+    db = tmp_path / "h.sqlite"
+    config = StoreConfig(settings=Settings(particles=20, **SETTINGS["auto-calibrated"]),
+                         priors=PRIORS)  # fmt: skip
+    Store.create(db, example_scene, config, seed=2).close()
+    store = Store.open(db)
+    session = Session(store, get_backend("rules"))
+    ids = [o.id for o in example_scene.objects]
+    owners = list(example_scene.owners)
+    outcomes = []
+
+    def client(j: int) -> None:
+        for n in range(4):
+            oid, who = ids[(j * 4 + n) % len(ids)], owners[(j + n) % len(owners)]
+            for _ in range(2):  # a retry with the same key
+                outcomes.append(session.answer_structured(oid, who, idempotency_key=f"{j}-{n}"))
+
+    threads = [threading.Thread(target=client, args=(j,)) for j in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    answers = [e for e in store.events() if e.kind == "answer"]
+    assert len(answers) == 32 and len(outcomes) == 64
+    assert sum(o.replayed for o in outcomes) == 32
+    assert any("batch" in e.data for e in answers)  # some were committed together
+    same(session.learner, full_replay(store))
+    store.close()

@@ -6,8 +6,13 @@ the log), phrases the next question with the language backend, understands free-
 logs each answer in its own transaction and says when to stop.
 
 Threads: one write at a time (a lock held only while the event is checked, applied to a copy
-and committed; never during a language-backend call). Reads never wait: they serve the last
-applied state, which a write replaces whole once it has committed.
+and committed; never during a language-backend call). Answers that arrive while another write
+holds the lock wait for it together and are then committed by one of them as one batch: one
+model update for all of them (:meth:`~actowl.app.store.Store.append_many`, which marks the
+batch in the log so that every replay does the same), so the work per answer falls as the
+answers come faster. One answer at a time (``actowl ask``, one client) is never batched.
+Reads never wait: they serve the last applied state, which a write replaces whole once it
+has committed.
 
 Stopping rule: the learner's one stop rule (:meth:`actowl.engine.learner.Learner.stop_reason`),
 the same that ``simulate`` and ``benchmark`` apply: the session is finished when no candidate
@@ -40,11 +45,13 @@ from actowl.app.store import (
     IN_EFFECT,
     MOVED,
     AnswerState,
+    Append,
     Event,
     IdempotencyConflict,
     LiveState,
     Store,
     StoreError,
+    answer_event,
     logged_relations,
 )
 from actowl.language.base import UNKNOWN, SceneContext
@@ -194,6 +201,8 @@ class Session:
         self.confidence = float(confidence)
         self.clock = clock or (lambda: datetime.now(UTC))
         self._write = threading.Lock()
+        self._waiting: list[_Ticket] = []  # answers waiting for the write lock
+        self._waiting_lock = threading.Lock()
         self._asking = threading.Lock()
         self._live: LiveState = store.live(self.clock())
         self._pending: tuple[LiveState, Pending] | None = None
@@ -348,6 +357,43 @@ class Session:
             self._live = self.store.live(self.clock())
         return event, event.seq <= before.seq
 
+    def _commit_answer(self, item: Append) -> tuple[Event, bool]:
+        """Commit an answer, batched with the answers waiting at the same time.
+
+        The answer joins the waiting list, then waits for the write lock; whoever gets it
+        first commits every waiting answer in one batch (one model update), and the others
+        find theirs done. A batch the store cannot apply is committed one answer at a time,
+        so each answer gets its own result (an answer the rules refuse fails alone)."""
+        ticket = _Ticket(item)
+        with self._waiting_lock:
+            self._waiting.append(ticket)
+        with self._write:
+            if not ticket.done:
+                with self._waiting_lock:
+                    batch, self._waiting = self._waiting, []
+                before = self.store.live(self.clock()).seq
+                try:
+                    results = self.store.append_many([t.item for t in batch])
+                except Exception as exc:
+                    if len(batch) == 1:
+                        results = [exc]
+                    else:
+                        results = [self._one(t.item) for t in batch]
+                self._live = self.store.live(self.clock())
+                for t, r in zip(batch, results, strict=True):
+                    t.result, t.done = r, True
+                    t.replayed = isinstance(r, Event) and r.seq <= before
+        if isinstance(ticket.result, Exception):
+            raise ticket.result
+        assert isinstance(ticket.result, Event)
+        return ticket.result, ticket.replayed
+
+    def _one(self, item: Append) -> Event | Exception:
+        try:
+            return self.store.append_many([item])[0]
+        except Exception as exc:  # handed to the answer's own caller, which raises it
+            return exc
+
     def _replayed(self, key: str | None, request: str) -> Outcome | None:
         """The outcome stored under ``key`` for this request (None: a new key)."""
         if key is None:
@@ -404,8 +450,8 @@ class Session:
             effect = "skip" if result.reason in DONT_KNOW_REASONS else "none"
         else:
             effect = "tell"
-        event, replayed = self._commit(
-            lambda: self.store.record_answer(
+        event, replayed = self._commit_answer(
+            answer_event(
                 object_id,
                 text=text,
                 responder=who,
@@ -477,8 +523,8 @@ class Session:
         replay = self._replayed(idempotency_key, request)
         if replay is not None:
             return replay
-        event, replayed = self._commit(
-            lambda: self.store.record_answer(
+        event, replayed = self._commit_answer(
+            answer_event(
                 object_id,
                 text=owner,
                 responder=who,
@@ -563,6 +609,16 @@ class Session:
             if owner.lower() == responder.strip().lower():
                 return owner
         raise SceneError([f"responder: {responder!r} is not in owners"])
+
+
+@dataclass
+class _Ticket:
+    """An answer waiting to be committed, and then its result."""
+
+    item: Append
+    done: bool = False
+    result: Event | Exception | None = None
+    replayed: bool = False
 
 
 def stale_of(live: LiveState) -> dict[str, AnswerState]:

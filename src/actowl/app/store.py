@@ -479,6 +479,51 @@ def _writable(path: Path) -> bool:
 # ------------------------------------------------------------------------------------------
 # The store
 # ------------------------------------------------------------------------------------------
+#: The event kinds :meth:`Store.append_many` commits together as one batch.
+BATCHED = (ANSWER,)
+
+
+@dataclass(frozen=True)
+class Append:
+    """One event to append (:meth:`Store.append_many`): its kind, object, data, when it
+    happened (None: now) and the idempotency (key, request, reply) or None."""
+
+    kind: str
+    object_id: str | None
+    data: Mapping[str, Any]
+    seen_at: str | datetime | None = None
+    idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None
+
+
+def answer_event(
+    object_id: str,
+    *,
+    text: str,
+    responder: str | None,
+    owner: str,
+    confidence: float,
+    effect: str,
+    question: str = "",
+    reason: str = "",
+    seen_at: str | datetime | None = None,
+    idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None,
+) -> Append:
+    """An answer to append (:meth:`Store.record_answer`, :meth:`Store.append_many`).
+    ``effect`` says what it does to the learner (:data:`EFFECTS`)."""
+    if effect not in EFFECTS:
+        raise ValueError(f"unknown effect {effect!r}")
+    data = {
+        "text": text,
+        "responder": responder,
+        "owner": owner,
+        "confidence": round(float(confidence), 6),
+        "effect": effect,
+        "question": question,
+        "reason": reason,
+    }
+    return Append(ANSWER, object_id, data, seen_at, idempotency)
+
+
 class Store:
     """An open store. Use :meth:`create` or :meth:`open`, and :meth:`close` (or ``with``).
 
@@ -614,6 +659,7 @@ class Store:
             try:
                 with _transaction(self._db, self.path):
                     self._write_snapshot(live)
+                self._snapshot_seq = live.seq
             except (StoreError, sqlite3.Error):
                 pass  # best effort: the next open rebuilds or catches up from an older one
         self._db.close()
@@ -686,47 +732,120 @@ class Store:
         StoreUnavailable
             For a read-only or damaged store.
         """
-        if kind not in EVENT_KINDS:
-            raise ValueError(f"unknown event kind {kind!r}")
+        (result,) = self.append_many([Append(kind, object_id, data, seen_at, idempotency)])
+        if isinstance(result, Exception):
+            raise result
+        return result
+
+    def append_many(self, items: Sequence[Append]) -> list[Event | Exception]:
+        """Check, apply and commit several answers as one batch; one result per item.
+
+        Each item is checked as :meth:`append` checks one (an item refused, or whose
+        idempotency key is used for another request, gets its exception and is left out;
+        one whose key is stored already gets the stored event, as does a second item with
+        the key of an earlier one). The rest are applied to a copy of the live learner as
+        **one model update** and committed in one transaction, each event marked with the
+        batch (``batch``: the seq of its first event) so that every replay of the log
+        updates the model once for them too. A batch of one is an :meth:`append` (no mark).
+        Only answers are batched (:data:`BATCHED`).
+
+        Raises
+        ------
+        StoreError
+            When the batch cannot be applied or committed (nothing is): the caller may
+            retry the items one at a time.
+        """
         if self.readonly:
             raise StoreUnavailable(f"{self.path}: opened read-only; nothing was changed")
+        if len(items) > 1 and any(it.kind not in BATCHED for it in items):
+            raise ValueError(f"only {', '.join(BATCHED)} events are batched")
+        for it in items:
+            if it.kind not in EVENT_KINDS:
+                raise ValueError(f"unknown event kind {it.kind!r}")
         when = _now()
-        seen = when if seen_at is None else format_time(parse_time(seen_at))
-        payload = json.loads(json.dumps(dict(data), ensure_ascii=False))
         now = self._clock()
+        results: list[Event | Exception | int | None] = [None] * len(items)
         with _transaction(self._db, self.path):
             live = self.live(now)
-            if idempotency is not None:
-                done = self._idempotent(idempotency[0], idempotency[1])
-                if done is not None:
-                    return done
-            event = Event(live.seq + 1, kind, object_id, payload, when, seen)
-            new = live.advance([event], self, now, strict=True)
+            check = live.check.copy()
+            taken: dict[str, tuple[int, str]] = {}
+            accepted: list[tuple[int, Event]] = []
+            for i, it in enumerate(items):
+                if it.idempotency is not None:
+                    key, request, _ = it.idempotency
+                    if key in taken:
+                        j, first = taken[key]
+                        results[i] = (
+                            -j - 1
+                            if first == request  # the event item j makes, replayed
+                            else IdempotencyConflict(
+                                f"Idempotency-Key {key!r} was used for another request"
+                            )
+                        )
+                        continue
+                    try:
+                        done = self._idempotent(key, request)
+                    except IdempotencyConflict as exc:
+                        results[i] = exc
+                        continue
+                    if done is not None:
+                        results[i] = done
+                        continue
+                seen = when if it.seen_at is None else format_time(parse_time(it.seen_at))
+                payload = json.loads(json.dumps(dict(it.data), ensure_ascii=False))
+                event = Event(live.seq + len(accepted) + 1, it.kind, it.object_id, payload,
+                              when, seen)  # fmt: skip
+                why = check.problem(event)
+                if why is not None:
+                    results[i] = SceneError([why])
+                    continue
+                check.apply(event)
+                accepted.append((i, event))
+                if it.idempotency is not None:
+                    taken[it.idempotency[0]] = (i, it.idempotency[1])
+            if len(accepted) > 1:
+                first_seq = accepted[0][1].seq
+                accepted = [(i, replace(e, data={**e.data, "batch": first_seq}))
+                            for i, e in accepted]  # fmt: skip
+            events = [e for _, e in accepted]
+            new = live.advance(events, self, now, strict=True) if events else live
+            snapshot = False
             try:
-                self._db.execute(
-                    "INSERT INTO events (seq, kind, object_id, data, time, seen_at)"
-                    " VALUES (?, ?, ?, ?, ?, ?)",
-                    (
-                        event.seq,
-                        kind,
-                        object_id,
-                        json.dumps(payload, ensure_ascii=False),
-                        when,
-                        seen,
-                    ),
-                )
-                if idempotency is not None:
-                    key, request, reply = idempotency
+                for i, event in accepted:
                     self._db.execute(
-                        "INSERT INTO idempotency (key, seq, request, reply) VALUES (?, ?, ?, ?)",
-                        (key, event.seq, request, json.dumps(dict(reply(event)))),
-                    )
-                if new.rebuilds > live.rebuilds or new.seq - self._snapshot_seq >= SNAPSHOT_EVERY:
+                        "INSERT INTO events (seq, kind, object_id, data, time, seen_at)"
+                        " VALUES (?, ?, ?, ?, ?, ?)",
+                        (event.seq, event.kind, event.object_id,
+                         json.dumps(event.data, ensure_ascii=False), event.time, event.seen),
+                    )  # fmt: skip
+                    idem = items[i].idempotency
+                    if idem is not None:
+                        key, request, reply = idem
+                        self._db.execute(
+                            "INSERT INTO idempotency (key, seq, request, reply)"
+                            " VALUES (?, ?, ?, ?)",
+                            (key, event.seq, request, json.dumps(dict(reply(event)))),
+                        )
+                    results[i] = event
+                snapshot = bool(events) and (
+                    new.rebuilds > live.rebuilds or new.seq - self._snapshot_seq >= SNAPSHOT_EVERY
+                )
+                if snapshot:
                     self._write_snapshot(new)
             except sqlite3.Error as exc:
                 raise _db_error(self.path, exc) from None
         self._live = new
-        return event
+        if snapshot:
+            self._snapshot_seq = new.seq
+        out: list[Event | Exception] = []
+        for r in results:
+            if isinstance(r, int):  # the same key twice in the batch: the first one's event
+                made = results[-r - 1]
+                assert isinstance(made, Event)
+                r = replace(made, data={**made.data, "__replayed__": True})
+            assert r is not None
+            out.append(r)
+        return out
 
     def _idempotent(self, key: str, request: str) -> Event | None:
         row = self._read("SELECT seq, request FROM idempotency WHERE key = ?", (key,))
@@ -764,23 +883,11 @@ class Store:
         idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None,
     ) -> Event:
         """Log an answer. ``effect`` says what it does to the learner (:data:`EFFECTS`)."""
-        if effect not in EFFECTS:
-            raise ValueError(f"unknown effect {effect!r}")
-        return self.append(
-            ANSWER,
-            object_id,
-            {
-                "text": text,
-                "responder": responder,
-                "owner": owner,
-                "confidence": round(float(confidence), 6),
-                "effect": effect,
-                "question": question,
-                "reason": reason,
-            },
-            seen_at,
-            idempotency=idempotency,
-        )
+        item = answer_event(object_id, text=text, responder=responder, owner=owner,
+                            confidence=confidence, effect=effect, question=question,
+                            reason=reason, seen_at=seen_at, idempotency=idempotency)  # fmt: skip
+        return self.append(item.kind, item.object_id, item.data, item.seen_at,
+                           idempotency=item.idempotency)  # fmt: skip
 
     def record_skip(
         self, object_id: str, question: str = "", seen_at: str | datetime | None = None
@@ -1033,8 +1140,10 @@ class Store:
         if self.readonly:
             return False
         try:
+            live = self.live()
             with _transaction(self._db, self.path):
-                self._write_snapshot(self.live())
+                self._write_snapshot(live)
+            self._snapshot_seq = live.seq
         except (StoreError, sqlite3.Error):
             return False
         return True
@@ -1319,6 +1428,9 @@ class AnswerState:
     seen_at : str
     why : str
         For ``moved``: where to ("the kitchen", or "2.3 m"); for ``aged``: the age in days.
+    batch : int or None
+        The batch it was committed in (:meth:`Store.append_many`): answers of one batch
+        are replayed with one model update.
     """
 
     seq: int
@@ -1329,6 +1441,7 @@ class AnswerState:
     replace_old: bool = False
     seen_at: str = ""
     why: str = ""
+    batch: int | None = None
 
 
 def area_at(scene: Scene, x: float, y: float, area: str | None = None) -> str | None:
@@ -1448,7 +1561,8 @@ class AnswerTracker:
             status = UNDONE if undone else (REMOVED if oid not in where else IN_EFFECT)
             states.append(
                 AnswerState(e.seq, oid, word, e.data.get("responder"), status,
-                            replace_old=e.kind == OWNER_CHANGED, seen_at=e.seen)
+                            replace_old=e.kind == OWNER_CHANGED, seen_at=e.seen,
+                            batch=e.data.get("batch") if e.kind == ANSWER else None)
             )  # fmt: skip
             if status != IN_EFFECT:
                 return
@@ -1576,16 +1690,33 @@ def rebuild_learner(
     if states is None:
         states = answer_states(scene, events, config, now)
     states = [s for s in states if s.status == IN_EFFECT]
-    with _one_update(learner) if replay_is_path_free(learner) else _nothing():
+    path_free = replay_is_path_free(learner)
+    with _one_update(learner) if path_free else _nothing():
         if config.preclassify:
             priors = dict(config.priors)
             for e in events:
                 if e.kind == OBJECT_ADDED and "p_owned" in e.data:
                     priors.setdefault(str(e.data["object"].get("class")), float(e.data["p_owned"]))
             learner.preclassify(priors)
-        for s in states:
-            _replay_one(learner, s)
+        replay(learner, states, once=path_free)
     return learner
+
+
+def replay(learner: Any, states: Sequence[AnswerState], *, once: bool = False) -> None:
+    """Tell (or skip) ``states`` in order; the answers of one batch (consecutive states with
+    the same :attr:`AnswerState.batch`) with one model update, as they were committed.
+    ``once``: the caller updates the model once at the end anyway (:class:`_one_update`)."""
+    j = 0
+    while j < len(states):
+        k = j + 1
+        batch = states[j].batch
+        if batch is not None:
+            while k < len(states) and states[k].batch == batch:
+                k += 1
+        with _one_update(learner) if k - j > 1 and not once else _nothing():
+            for s in states[j:k]:
+                _replay_one(learner, s)
+        j = k
 
 
 class _nothing:
@@ -1705,6 +1836,11 @@ class LogCheck:
                 raise StoreError("answer: 'owner' must be text")
             if effect == "tell":
                 self._word(owner)
+            batch = d.get("batch")
+            if batch is not None and (
+                isinstance(batch, bool) or not isinstance(batch, int) or not 1 <= batch <= e.seq
+            ):
+                raise StoreError("answer: 'batch' must be the seq of its batch's first answer")
         elif e.kind == SKIP:
             question = d.get("question", "")
             if not isinstance(question, str) or len(question) > MAX_TEXT:
@@ -1929,8 +2065,7 @@ class LiveState:
         if simple and states[: len(old)] == old and all(s.status == IN_EFFECT for s in fresh):
             if fresh:
                 learner = copy.copy(self.learner)  # tell rebinds, never mutates
-                for s in fresh:
-                    _replay_one(learner, s)
+                replay(learner, fresh)
         else:
             learner = rebuild_learner(
                 store.base_scene, store.config, store.seed, kept, now=now, states=states
