@@ -14,7 +14,8 @@ random, then waits ``--think`` seconds on average (uniform in [0, 2 × think]; 0
 Every request has a 10 s client timeout. Printed: requests, status counts, timeouts, p50 and
 p99 latency, answers acknowledged (a 200 reply), and from the store file afterwards: answers
 lost (acknowledged but not in the log) and duplicated (one key stored more than once, or
-answer events without a key), and how long the server took to stop.
+answer events without a key), how many model updates the stored answers took (answers
+committed together as one batch share one), and how long the server took to stop.
 
     python benchmarks/load.py                        # 50 clients, 60 s, think 1 s
     python benchmarks/load.py --clients 50 --seconds 60 --think 0
@@ -185,7 +186,9 @@ def main() -> None:
             stop_seconds = time.monotonic() - t0
         raw = sqlite3.connect(db)
         keys = dict(raw.execute("SELECT key, seq FROM idempotency").fetchall())
-        answer_seqs = [s for (s,) in raw.execute("SELECT seq FROM events WHERE kind = 'answer'")]
+        answer_rows = raw.execute("SELECT seq, data FROM events WHERE kind = 'answer'").fetchall()
+        answer_seqs = [s for s, _ in answer_rows]
+        updates = len({json.loads(d).get("batch", s) for s, d in answer_rows})
         raw.close()
     lat = np.array(tally.latencies) if tally.latencies else np.zeros(1)
     acknowledged = set(tally.acknowledged)
@@ -206,6 +209,7 @@ def main() -> None:
               f"p99 {np.percentile(v, 99):.3f} s")  # fmt: skip
     print(f"answers acknowledged: {len(acknowledged)}; stored: {len(answer_seqs)}; "
           f"lost: {lost}; duplicated: {duplicated}")  # fmt: skip
+    print(f"answers stored in {updates} model updates (answers arriving together are one batch)")
     print(f"server stopped {stop_seconds:.2f} s after SIGTERM; load average at the end "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")  # fmt: skip
 

@@ -398,15 +398,14 @@ class Session:
         """The outcome stored under ``key`` for this request (None: a new key)."""
         if key is None:
             return None
-        with self._write:
-            found = self.store.replay_of(key)
-            if found is None:
-                return None
-            if found["request"] != request:
-                raise IdempotencyConflict(
-                    f"Idempotency-Key {key!r} was used for another request (event {found['seq']})"
-                )
-            (event,) = [e for e in self.store.events(found["seq"] - 1) if e.seq == found["seq"]]
+        found = self.store.committed_replay(key)  # never waits for a write under way
+        if found is None:
+            return None
+        stored, event = found
+        if stored != request:
+            raise IdempotencyConflict(
+                f"Idempotency-Key {key!r} was used for another request (event {event.seq})"
+            )
         return _outcome(event, replayed=True)
 
     def answer(

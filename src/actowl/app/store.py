@@ -64,6 +64,7 @@ import os
 import pickle
 import platform
 import sqlite3
+import threading
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -553,6 +554,8 @@ class Store:
         check_store_config(self.config)
         self.created = meta.get("created", "")
         self._live: LiveState | None = None
+        self._reader: sqlite3.Connection | None = None  # committed_replay's own connection
+        self._reader_lock = threading.Lock()
         snap = self._read("SELECT seq FROM snapshot") if "snapshot" in self._tables() else []
         self._snapshot_seq = int(snap[0][0]) if snap else 0
 
@@ -662,6 +665,8 @@ class Store:
                 self._snapshot_seq = live.seq
             except (StoreError, sqlite3.Error):
                 pass  # best effort: the next open rebuilds or catches up from an older one
+        if self._reader is not None and self._reader is not self._db:
+            self._reader.close()
         self._db.close()
 
     def __enter__(self) -> Store:
@@ -858,6 +863,35 @@ class Store:
         seq = int(row[0][0])
         (event,) = [e for e in self.events(seq - 1) if e.seq == seq]
         return replace(event, data={**event.data, "__replayed__": True})
+
+    def committed_replay(self, key: str) -> tuple[str, Event] | None:
+        """(request, event) of an idempotency key as committed, or None for a new key.
+
+        Read on a connection of its own, so it never waits for a write under way and never
+        sees one half done (a write's transaction is on the store's connection)."""
+        if "idempotency" not in self._tables():
+            return None
+        with self._reader_lock:
+            if self._reader is None:
+                self._reader = self._db if self.readonly else _connect(self.path, readonly=True)
+            try:
+                row = self._reader.execute(
+                    "SELECT i.request, e.seq, e.kind, e.object_id, e.data, e.time, e.seen_at"
+                    " FROM idempotency i JOIN events e ON e.seq = i.seq WHERE i.key = ?",
+                    (key,),
+                ).fetchall()
+            except sqlite3.Error as exc:
+                raise _db_error(self.path, exc) from None
+        if not row:
+            return None
+        request, seq, kind, oid, data, when, seen = row[0]
+        try:
+            payload = json.loads(data)
+        except (TypeError, ValueError):
+            payload = None
+        if not isinstance(payload, dict):
+            raise StoreError(f"{self.path}: event {seq} is damaged")
+        return str(request), Event(int(seq), str(kind), oid, payload, str(when), str(seen or when))
 
     def replay_of(self, key: str) -> dict[str, Any] | None:
         """The stored reply of an idempotency key (None when the key is new)."""
