@@ -246,8 +246,13 @@ def class_terms(scene: Scene) -> dict[str, tuple[str, ...]]:
 
     A phrase that is a scene class's own name (or its plural) names only that class; the
     commonsense table's synonyms and :data:`CLASS_WORDS` count only for phrases no class is
-    called.
+    called. Worked out once per set of classes (every instruction to a scene reads them).
     """
+    return dict(_class_terms(tuple(scene.classes)))
+
+
+@lru_cache(maxsize=64)
+def _class_terms(classes: tuple[str, ...]) -> dict[str, tuple[str, ...]]:
     table = _table()
     direct: dict[str, set[str]] = {}
     indirect: dict[str, set[str]] = {}
@@ -259,7 +264,7 @@ def class_terms(scene: Scene) -> dict[str, tuple[str, ...]]:
             for plural in _plurals(key):
                 into.setdefault(plural, set()).add(cls)
 
-    for cls in scene.classes:
+    for cls in classes:
         add(direct, cls, cls)
         for part in cls.split("/"):
             add(direct, part, cls)
