@@ -9,7 +9,7 @@ from pathlib import Path
 import httpx
 import pytest
 
-from actowl.app.server import create_app, running
+from actowl.app.server import Readouts, create_app, running
 from actowl.app.store import Store, StoreConfig
 from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path
@@ -247,3 +247,42 @@ def test_an_undeclared_relation_becomes_a_question_over_http(tmp_path):
         schema = client.get("/openapi.json").json()
         assert set(schema["paths"]["/api/clarify"]["post"]["responses"]) >= {"409", "422"}
     app.state.store.close()
+
+
+def test_each_read_out_of_a_state_is_worked_out_once() -> None:
+    """Callers at the same time wait for one computation and share it; a new state is
+    worked out afresh; the last two states are kept."""
+    import threading
+    import time as _time
+
+    class State:
+        def __init__(self, seq: int):
+            self.seq = seq
+
+    readouts = Readouts()
+    calls: list[int] = []
+
+    def compute(state: State) -> str:
+        calls.append(state.seq)
+        _time.sleep(0.05)  # long enough for the others to arrive while it runs
+        return f"text of {state.seq}"
+
+    first = State(1)
+    got: list[str] = []
+    threads = [
+        threading.Thread(
+            target=lambda: got.append(readouts.get(first, "k", lambda: compute(first)))
+        )
+        for _ in range(8)
+    ]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert got == ["text of 1"] * 8 and calls == [1]
+    assert readouts.peek(first, "k") == "text of 1" and readouts.peek(first, "other") is None
+    second, third = State(2), State(3)
+    assert readouts.get(second, "k", lambda: compute(second)) == "text of 2"
+    assert readouts.peek(first, "k") == "text of 1"  # the previous state is still kept
+    readouts.get(third, "k", lambda: compute(third))
+    assert readouts.peek(first, "k") is None and calls == [1, 2, 3]
