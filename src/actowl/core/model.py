@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from actowl.core.reduce import sum_last
+
 Array = np.ndarray
 
 
@@ -274,7 +276,7 @@ def multihot_log_predictive(
     """
     big_a = token_total + alpha * n_dims
     m = np.asarray(n_tokens, dtype=float)
-    return log_factorial(m) + np.log(alpha + active_counts).sum(axis=-1) - log_rising(big_a, m)
+    return log_factorial(m) + sum_last(np.log(alpha + active_counts)) - log_rising(big_a, m)
 
 
 def block_log_predictive(
@@ -292,18 +294,22 @@ def block_log_predictive(
 
 
 # -- answers: Dirichlet-categorical -------------------------------------------------------
-def categorical_log_predictive(counts: Array, beta: float) -> Array:
+def categorical_log_predictive(counts: Array, beta: float, word: int | None = None) -> Array:
     """log p(w | counts) for every word: log (n_w + β) / (n + Wβ).
 
     Parameters
     ----------
     counts : array of shape (..., W)
+    word : int, optional
+        Only this word's entry (the same numbers as ``[..., word]`` of the full result).
 
     Returns
     -------
-    array of shape (..., W)
+    array of shape (..., W), or (...) with ``word``
     """
     W = counts.shape[-1]
+    if word is not None:
+        return np.log(counts[..., word] + beta) - np.log(sum_last(counts) + W * beta)
     return np.log(counts + beta) - np.log(counts.sum(axis=-1, keepdims=True) + W * beta)
 
 
