@@ -144,7 +144,7 @@ def main() -> None:
     print(f"{args.objects}-object home, preset {args.preset}, {args.particles} particles, "
           f"{n} timed writes per size ({args.rounds} interleaved rounds of {args.writes}); "
           "CPU seconds of this process")  # fmt: skip
-    print(f"{'events':>7} {'per write':>10} {'model':>8} {'store':>8} {'open':>7} {'from':>9} "
+    print(f"{'events':>7} {'per write':>10} {'model':>8} {'rest':>8} {'open':>7} {'from':>9} "
           f"{'rebuild':>8} {'edit':>8} {'in effect':>10}")  # fmt: skip
     for size, med, mod, rest, open_cpu, source, rebuild_cpu, edit_cpu, in_effect in rows:
         print(f"{size:>7} {med:>10.4f} {mod:>8.4f} {rest:>8.4f} {open_cpu:>7.3f} {source:>9} "
@@ -154,7 +154,7 @@ def main() -> None:
     verdict = "met" if ratio <= TARGET else "NOT met"
     print(
         f"CPU per write at {last[0]} events / at {first[0]} events: {ratio:.2f} (median; "
-        f"target ≤ {TARGET:g}: {verdict}); the store's own part: {last[3] / first[3]:.2f}"
+        f"target ≤ {TARGET:g}: {verdict}); the rest: {last[3] / first[3]:.2f}"
     )
     print(f"load average at the end {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
 
