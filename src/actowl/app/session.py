@@ -6,8 +6,13 @@ the log), phrases the next question with the language backend, understands free-
 logs each answer in its own transaction and says when to stop.
 
 Threads: one write at a time (a lock held only while the event is checked, applied to a copy
-and committed; never during a language-backend call). Reads never wait: they serve the last
-applied state, which a write replaces whole once it has committed.
+and committed; never during a language-backend call). Answers that arrive while another write
+holds the lock wait for it together and are then committed by one of them as one batch: one
+model update for all of them (:meth:`~actowl.app.store.Store.append_many`, which marks the
+batch in the log so that every replay does the same), so the work per answer falls as the
+answers come faster. One answer at a time (``actowl ask``, one client) is never batched.
+Reads never wait: they serve the last applied state, which a write replaces whole once it
+has committed.
 
 Stopping rule: the learner's one stop rule (:meth:`actowl.engine.learner.Learner.stop_reason`),
 the same that ``simulate`` and ``benchmark`` apply: the session is finished when no candidate
@@ -40,10 +45,13 @@ from actowl.app.store import (
     IN_EFFECT,
     MOVED,
     AnswerState,
+    Append,
     Event,
     IdempotencyConflict,
     LiveState,
     Store,
+    StoreError,
+    answer_event,
     logged_relations,
 )
 from actowl.language.base import UNKNOWN, SceneContext
@@ -193,6 +201,8 @@ class Session:
         self.confidence = float(confidence)
         self.clock = clock or (lambda: datetime.now(UTC))
         self._write = threading.Lock()
+        self._waiting: list[_Ticket] = []  # answers waiting for the write lock
+        self._waiting_lock = threading.Lock()
         self._asking = threading.Lock()
         self._live: LiveState = store.live(self.clock())
         self._pending: tuple[LiveState, Pending] | None = None
@@ -217,6 +227,24 @@ class Session:
         """The state every read serves (replaced whole by each write)."""
         return self._live
 
+    def current(self) -> LiveState | None:
+        """The state to serve now when that needs no work, else None (then :meth:`sync`).
+
+        While a write is under way: the last applied state (as :meth:`sync` gives). Else the
+        live state when the file holds no event after it and answers cannot age (no age
+        limit); a read of the file's last position is the only work, and never waits."""
+        if not self._write.acquire(blocking=False):
+            return self._live
+        try:
+            if self.store.config.max_age_days is not None:
+                return None
+            live = self._live
+            return live if self.store.last_seq() == live.seq else None
+        except StoreError:
+            return None  # sync() says what is wrong
+        finally:
+            self._write.release()
+
     @property
     def _learner(self) -> Any:
         return self._live.learner
@@ -228,18 +256,7 @@ class Session:
 
     def stale(self) -> dict[str, AnswerState]:
         """Objects with no answer in effect whose latest answer went stale (moved or aged)."""
-        live = self._live
-        ids = set(live.scene.object_ids)
-        latest: dict[str, AnswerState] = {}
-        current: set[str] = set()
-        for st in live.states:
-            if st.object_id not in ids:
-                continue
-            if st.status == IN_EFFECT:
-                current.add(st.object_id)
-            elif st.status in (MOVED, AGED):
-                latest[st.object_id] = st
-        return {o: st for o, st in latest.items() if o not in current}
+        return stale_of(self._live)
 
     @property
     def learner(self) -> Any:
@@ -340,19 +357,55 @@ class Session:
             self._live = self.store.live(self.clock())
         return event, event.seq <= before.seq
 
+    def _commit_answer(self, item: Append) -> tuple[Event, bool]:
+        """Commit an answer, batched with the answers waiting at the same time.
+
+        The answer joins the waiting list, then waits for the write lock; whoever gets it
+        first commits every waiting answer in one batch (one model update), and the others
+        find theirs done. A batch the store cannot apply is committed one answer at a time,
+        so each answer gets its own result (an answer the rules refuse fails alone)."""
+        ticket = _Ticket(item)
+        with self._waiting_lock:
+            self._waiting.append(ticket)
+        with self._write:
+            if not ticket.done:
+                with self._waiting_lock:
+                    batch, self._waiting = self._waiting, []
+                before = self.store.live(self.clock()).seq
+                try:
+                    results = self.store.append_many([t.item for t in batch])
+                except Exception as exc:
+                    if len(batch) == 1:
+                        results = [exc]
+                    else:
+                        results = [self._one(t.item) for t in batch]
+                self._live = self.store.live(self.clock())
+                for t, r in zip(batch, results, strict=True):
+                    t.result, t.done = r, True
+                    t.replayed = isinstance(r, Event) and r.seq <= before
+        if isinstance(ticket.result, Exception):
+            raise ticket.result
+        assert isinstance(ticket.result, Event)
+        return ticket.result, ticket.replayed
+
+    def _one(self, item: Append) -> Event | Exception:
+        try:
+            return self.store.append_many([item])[0]
+        except Exception as exc:  # handed to the answer's own caller, which raises it
+            return exc
+
     def _replayed(self, key: str | None, request: str) -> Outcome | None:
         """The outcome stored under ``key`` for this request (None: a new key)."""
         if key is None:
             return None
-        with self._write:
-            found = self.store.replay_of(key)
-            if found is None:
-                return None
-            if found["request"] != request:
-                raise IdempotencyConflict(
-                    f"Idempotency-Key {key!r} was used for another request (event {found['seq']})"
-                )
-            (event,) = [e for e in self.store.events(found["seq"] - 1) if e.seq == found["seq"]]
+        found = self.store.committed_replay(key)  # never waits for a write under way
+        if found is None:
+            return None
+        stored, event = found
+        if stored != request:
+            raise IdempotencyConflict(
+                f"Idempotency-Key {key!r} was used for another request (event {event.seq})"
+            )
         return _outcome(event, replayed=True)
 
     def answer(
@@ -396,8 +449,8 @@ class Session:
             effect = "skip" if result.reason in DONT_KNOW_REASONS else "none"
         else:
             effect = "tell"
-        event, replayed = self._commit(
-            lambda: self.store.record_answer(
+        event, replayed = self._commit_answer(
+            answer_event(
                 object_id,
                 text=text,
                 responder=who,
@@ -469,8 +522,8 @@ class Session:
         replay = self._replayed(idempotency_key, request)
         if replay is not None:
             return replay
-        event, replayed = self._commit(
-            lambda: self.store.record_answer(
+        event, replayed = self._commit_answer(
+            answer_event(
                 object_id,
                 text=owner,
                 responder=who,
@@ -555,6 +608,32 @@ class Session:
             if owner.lower() == responder.strip().lower():
                 return owner
         raise SceneError([f"responder: {responder!r} is not in owners"])
+
+
+@dataclass
+class _Ticket:
+    """An answer waiting to be committed, and then its result."""
+
+    item: Append
+    done: bool = False
+    result: Event | Exception | None = None
+    replayed: bool = False
+
+
+def stale_of(live: LiveState) -> dict[str, AnswerState]:
+    """Objects of ``live``'s scene with no answer in effect whose latest answer went stale
+    (moved or aged), with that answer."""
+    ids = set(live.scene.object_ids)
+    latest: dict[str, AnswerState] = {}
+    current: set[str] = set()
+    for st in live.states:
+        if st.object_id not in ids:
+            continue
+        if st.status == IN_EFFECT:
+            current.add(st.object_id)
+        elif st.status in (MOVED, AGED):
+            latest[st.object_id] = st
+    return {o: st for o, st in latest.items() if o not in current}
 
 
 def _key(key: str | None, request: str) -> Any:

@@ -64,6 +64,7 @@ import os
 import pickle
 import platform
 import sqlite3
+import threading
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
@@ -479,6 +480,51 @@ def _writable(path: Path) -> bool:
 # ------------------------------------------------------------------------------------------
 # The store
 # ------------------------------------------------------------------------------------------
+#: The event kinds :meth:`Store.append_many` commits together as one batch.
+BATCHED = (ANSWER,)
+
+
+@dataclass(frozen=True)
+class Append:
+    """One event to append (:meth:`Store.append_many`): its kind, object, data, when it
+    happened (None: now) and the idempotency (key, request, reply) or None."""
+
+    kind: str
+    object_id: str | None
+    data: Mapping[str, Any]
+    seen_at: str | datetime | None = None
+    idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None
+
+
+def answer_event(
+    object_id: str,
+    *,
+    text: str,
+    responder: str | None,
+    owner: str,
+    confidence: float,
+    effect: str,
+    question: str = "",
+    reason: str = "",
+    seen_at: str | datetime | None = None,
+    idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None,
+) -> Append:
+    """An answer to append (:meth:`Store.record_answer`, :meth:`Store.append_many`).
+    ``effect`` says what it does to the learner (:data:`EFFECTS`)."""
+    if effect not in EFFECTS:
+        raise ValueError(f"unknown effect {effect!r}")
+    data = {
+        "text": text,
+        "responder": responder,
+        "owner": owner,
+        "confidence": round(float(confidence), 6),
+        "effect": effect,
+        "question": question,
+        "reason": reason,
+    }
+    return Append(ANSWER, object_id, data, seen_at, idempotency)
+
+
 class Store:
     """An open store. Use :meth:`create` or :meth:`open`, and :meth:`close` (or ``with``).
 
@@ -508,6 +554,8 @@ class Store:
         check_store_config(self.config)
         self.created = meta.get("created", "")
         self._live: LiveState | None = None
+        self._reader: sqlite3.Connection | None = None  # committed_replay's own connection
+        self._reader_lock = threading.Lock()
         snap = self._read("SELECT seq FROM snapshot") if "snapshot" in self._tables() else []
         self._snapshot_seq = int(snap[0][0]) if snap else 0
 
@@ -614,8 +662,11 @@ class Store:
             try:
                 with _transaction(self._db, self.path):
                     self._write_snapshot(live)
+                self._snapshot_seq = live.seq
             except (StoreError, sqlite3.Error):
                 pass  # best effort: the next open rebuilds or catches up from an older one
+        if self._reader is not None and self._reader is not self._db:
+            self._reader.close()
         self._db.close()
 
     def __enter__(self) -> Store:
@@ -686,47 +737,120 @@ class Store:
         StoreUnavailable
             For a read-only or damaged store.
         """
-        if kind not in EVENT_KINDS:
-            raise ValueError(f"unknown event kind {kind!r}")
+        (result,) = self.append_many([Append(kind, object_id, data, seen_at, idempotency)])
+        if isinstance(result, Exception):
+            raise result
+        return result
+
+    def append_many(self, items: Sequence[Append]) -> list[Event | Exception]:
+        """Check, apply and commit several answers as one batch; one result per item.
+
+        Each item is checked as :meth:`append` checks one (an item refused, or whose
+        idempotency key is used for another request, gets its exception and is left out;
+        one whose key is stored already gets the stored event, as does a second item with
+        the key of an earlier one). The rest are applied to a copy of the live learner as
+        **one model update** and committed in one transaction, each event marked with the
+        batch (``batch``: the seq of its first event) so that every replay of the log
+        updates the model once for them too. A batch of one is an :meth:`append` (no mark).
+        Only answers are batched (:data:`BATCHED`).
+
+        Raises
+        ------
+        StoreError
+            When the batch cannot be applied or committed (nothing is): the caller may
+            retry the items one at a time.
+        """
         if self.readonly:
             raise StoreUnavailable(f"{self.path}: opened read-only; nothing was changed")
+        if len(items) > 1 and any(it.kind not in BATCHED for it in items):
+            raise ValueError(f"only {', '.join(BATCHED)} events are batched")
+        for it in items:
+            if it.kind not in EVENT_KINDS:
+                raise ValueError(f"unknown event kind {it.kind!r}")
         when = _now()
-        seen = when if seen_at is None else format_time(parse_time(seen_at))
-        payload = json.loads(json.dumps(dict(data), ensure_ascii=False))
         now = self._clock()
+        results: list[Event | Exception | int | None] = [None] * len(items)
         with _transaction(self._db, self.path):
             live = self.live(now)
-            if idempotency is not None:
-                done = self._idempotent(idempotency[0], idempotency[1])
-                if done is not None:
-                    return done
-            event = Event(live.seq + 1, kind, object_id, payload, when, seen)
-            new = live.advance([event], self, now, strict=True)
+            check = live.check.copy()
+            taken: dict[str, tuple[int, str]] = {}
+            accepted: list[tuple[int, Event]] = []
+            for i, it in enumerate(items):
+                if it.idempotency is not None:
+                    key, request, _ = it.idempotency
+                    if key in taken:
+                        j, first = taken[key]
+                        results[i] = (
+                            -j - 1
+                            if first == request  # the event item j makes, replayed
+                            else IdempotencyConflict(
+                                f"Idempotency-Key {key!r} was used for another request"
+                            )
+                        )
+                        continue
+                    try:
+                        done = self._idempotent(key, request)
+                    except IdempotencyConflict as exc:
+                        results[i] = exc
+                        continue
+                    if done is not None:
+                        results[i] = done
+                        continue
+                seen = when if it.seen_at is None else format_time(parse_time(it.seen_at))
+                payload = json.loads(json.dumps(dict(it.data), ensure_ascii=False))
+                event = Event(live.seq + len(accepted) + 1, it.kind, it.object_id, payload,
+                              when, seen)  # fmt: skip
+                why = check.problem(event)
+                if why is not None:
+                    results[i] = SceneError([why])
+                    continue
+                check.apply(event)
+                accepted.append((i, event))
+                if it.idempotency is not None:
+                    taken[it.idempotency[0]] = (i, it.idempotency[1])
+            if len(accepted) > 1:
+                first_seq = accepted[0][1].seq
+                accepted = [(i, replace(e, data={**e.data, "batch": first_seq}))
+                            for i, e in accepted]  # fmt: skip
+            events = [e for _, e in accepted]
+            new = live.advance(events, self, now, strict=True) if events else live
+            snapshot = False
             try:
-                self._db.execute(
-                    "INSERT INTO events (seq, kind, object_id, data, time, seen_at)"
-                    " VALUES (?, ?, ?, ?, ?, ?)",
-                    (
-                        event.seq,
-                        kind,
-                        object_id,
-                        json.dumps(payload, ensure_ascii=False),
-                        when,
-                        seen,
-                    ),
-                )
-                if idempotency is not None:
-                    key, request, reply = idempotency
+                for i, event in accepted:
                     self._db.execute(
-                        "INSERT INTO idempotency (key, seq, request, reply) VALUES (?, ?, ?, ?)",
-                        (key, event.seq, request, json.dumps(dict(reply(event)))),
-                    )
-                if new.rebuilds > live.rebuilds or new.seq - self._snapshot_seq >= SNAPSHOT_EVERY:
+                        "INSERT INTO events (seq, kind, object_id, data, time, seen_at)"
+                        " VALUES (?, ?, ?, ?, ?, ?)",
+                        (event.seq, event.kind, event.object_id,
+                         json.dumps(event.data, ensure_ascii=False), event.time, event.seen),
+                    )  # fmt: skip
+                    idem = items[i].idempotency
+                    if idem is not None:
+                        key, request, reply = idem
+                        self._db.execute(
+                            "INSERT INTO idempotency (key, seq, request, reply)"
+                            " VALUES (?, ?, ?, ?)",
+                            (key, event.seq, request, json.dumps(dict(reply(event)))),
+                        )
+                    results[i] = event
+                snapshot = bool(events) and (
+                    new.rebuilds > live.rebuilds or new.seq - self._snapshot_seq >= SNAPSHOT_EVERY
+                )
+                if snapshot:
                     self._write_snapshot(new)
             except sqlite3.Error as exc:
                 raise _db_error(self.path, exc) from None
         self._live = new
-        return event
+        if snapshot:
+            self._snapshot_seq = new.seq
+        out: list[Event | Exception] = []
+        for r in results:
+            if isinstance(r, int):  # the same key twice in the batch: the first one's event
+                made = results[-r - 1]
+                assert isinstance(made, Event)
+                r = replace(made, data={**made.data, "__replayed__": True})
+            assert r is not None
+            out.append(r)
+        return out
 
     def _idempotent(self, key: str, request: str) -> Event | None:
         row = self._read("SELECT seq, request FROM idempotency WHERE key = ?", (key,))
@@ -739,6 +863,35 @@ class Store:
         seq = int(row[0][0])
         (event,) = [e for e in self.events(seq - 1) if e.seq == seq]
         return replace(event, data={**event.data, "__replayed__": True})
+
+    def committed_replay(self, key: str) -> tuple[str, Event] | None:
+        """(request, event) of an idempotency key as committed, or None for a new key.
+
+        Read on a connection of its own, so it never waits for a write under way and never
+        sees one half done (a write's transaction is on the store's connection)."""
+        if "idempotency" not in self._tables():
+            return None
+        with self._reader_lock:
+            if self._reader is None:
+                self._reader = self._db if self.readonly else _connect(self.path, readonly=True)
+            try:
+                row = self._reader.execute(
+                    "SELECT i.request, e.seq, e.kind, e.object_id, e.data, e.time, e.seen_at"
+                    " FROM idempotency i JOIN events e ON e.seq = i.seq WHERE i.key = ?",
+                    (key,),
+                ).fetchall()
+            except sqlite3.Error as exc:
+                raise _db_error(self.path, exc) from None
+        if not row:
+            return None
+        request, seq, kind, oid, data, when, seen = row[0]
+        try:
+            payload = json.loads(data)
+        except (TypeError, ValueError):
+            payload = None
+        if not isinstance(payload, dict):
+            raise StoreError(f"{self.path}: event {seq} is damaged")
+        return str(request), Event(int(seq), str(kind), oid, payload, str(when), str(seen or when))
 
     def replay_of(self, key: str) -> dict[str, Any] | None:
         """The stored reply of an idempotency key (None when the key is new)."""
@@ -764,23 +917,11 @@ class Store:
         idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None,
     ) -> Event:
         """Log an answer. ``effect`` says what it does to the learner (:data:`EFFECTS`)."""
-        if effect not in EFFECTS:
-            raise ValueError(f"unknown effect {effect!r}")
-        return self.append(
-            ANSWER,
-            object_id,
-            {
-                "text": text,
-                "responder": responder,
-                "owner": owner,
-                "confidence": round(float(confidence), 6),
-                "effect": effect,
-                "question": question,
-                "reason": reason,
-            },
-            seen_at,
-            idempotency=idempotency,
-        )
+        item = answer_event(object_id, text=text, responder=responder, owner=owner,
+                            confidence=confidence, effect=effect, question=question,
+                            reason=reason, seen_at=seen_at, idempotency=idempotency)  # fmt: skip
+        return self.append(item.kind, item.object_id, item.data, item.seen_at,
+                           idempotency=item.idempotency)  # fmt: skip
 
     def record_skip(
         self, object_id: str, question: str = "", seen_at: str | datetime | None = None
@@ -1033,8 +1174,10 @@ class Store:
         if self.readonly:
             return False
         try:
+            live = self.live()
             with _transaction(self._db, self.path):
-                self._write_snapshot(self.live())
+                self._write_snapshot(live)
+            self._snapshot_seq = live.seq
         except (StoreError, sqlite3.Error):
             return False
         return True
@@ -1319,6 +1462,9 @@ class AnswerState:
     seen_at : str
     why : str
         For ``moved``: where to ("the kitchen", or "2.3 m"); for ``aged``: the age in days.
+    batch : int or None
+        The batch it was committed in (:meth:`Store.append_many`): answers of one batch
+        are replayed with one model update.
     """
 
     seq: int
@@ -1329,6 +1475,7 @@ class AnswerState:
     replace_old: bool = False
     seen_at: str = ""
     why: str = ""
+    batch: int | None = None
 
 
 def area_at(scene: Scene, x: float, y: float, area: str | None = None) -> str | None:
@@ -1365,6 +1512,9 @@ def answer_states(
       afresh);
     * with ``config.max_age_days`` and ``now``: it was seen longer ago than that (``aged``).
 
+    Computed by one walk over the log (:class:`AnswerTracker`, which an open store carries
+    forward one event at a time).
+
     Parameters
     ----------
     scene : Scene
@@ -1376,23 +1526,65 @@ def answer_states(
     now : datetime, optional
         The clock for the age rule (ignored without ``max_age_days``).
     """
-    cfg = config or StoreConfig()
-    evs = list(events)
-    undone = undone_seqs(evs)
-    where: dict[str, tuple[float, float, str | None]] = {
-        o.id: (o.x, o.y, area_at(scene, o.x, o.y, o.area)) for o in scene.objects
-    }
-    states: list[AnswerState] = []
-    live: dict[str, list[int]] = {}  # object -> indexes into states still in effect
-    anchor: dict[str, tuple[float, float, str | None]] = {}  # where it was when last answered
+    return AnswerTracker.walk(scene, events, config).states(now)
 
-    def close(oid: str, status: str, why: str = "") -> None:
-        for j in live.pop(oid, []):
-            states[j] = replace(states[j], status=status, why=why)
-        anchor.pop(oid, None)
 
-    for e in evs:
-        oid = e.object_id
+class AnswerTracker:
+    """:func:`answer_states` kept up to date one event at a time.
+
+    It holds where every object is, which answers are in effect (per object) and where each
+    object was when last answered, so that a new answer, skip, owner change or edit is
+    applied in time independent of the length of the log: a new answer is appended; an
+    owner change, a move that makes answers stale or a removal closes the object's answers
+    in effect. Only an undo rewrites the past (the undone answer never counted: it did not
+    supersede, anchor or get closed), so :meth:`add` refuses it and the caller walks the
+    log again (:meth:`walk`). The age rule is applied on reading (:meth:`states`), as it
+    depends on the clock. :meth:`add` changes this tracker; :meth:`copy` first to keep one.
+    """
+
+    def __init__(self, scene: Scene, config: StoreConfig | None = None):
+        self.scene = scene
+        self.config = config or StoreConfig()
+        self.where: dict[str, tuple[float, float, str | None]] = {
+            o.id: (o.x, o.y, area_at(scene, o.x, o.y, o.area)) for o in scene.objects
+        }
+        self._states: list[AnswerState] = []
+        self.live: dict[str, list[int]] = {}  # object -> indexes into states still in effect
+        self.anchor: dict[str, tuple[float, float, str | None]] = {}  # where when last answered
+
+    @classmethod
+    def walk(
+        cls, scene: Scene, events: Iterable[Event], config: StoreConfig | None = None
+    ) -> AnswerTracker:
+        """The tracker after the whole log (undos included)."""
+        evs = list(events)
+        tracker = cls(scene, config)
+        undone = undone_seqs(evs)
+        for e in evs:
+            tracker._step(e, e.seq in undone)
+        return tracker
+
+    def copy(self) -> AnswerTracker:
+        other = copy.copy(self)
+        other.where = dict(self.where)
+        other._states = list(self._states)
+        other.live = {k: list(v) for k, v in self.live.items()}
+        other.anchor = dict(self.anchor)
+        return other
+
+    def add(self, e: Event) -> None:
+        """Apply the log's next event (not an undo: that one needs :meth:`walk`)."""
+        if e.kind == UNDO:
+            raise ValueError("an undo rewrites earlier answers: walk the log again")
+        self._step(e, False)
+
+    def _close(self, oid: str, status: str, why: str = "") -> None:
+        for j in self.live.pop(oid, []):
+            self._states[j] = replace(self._states[j], status=status, why=why)
+        self.anchor.pop(oid, None)
+
+    def _step(self, e: Event, undone: bool) -> None:
+        oid, where, states = e.object_id, self.where, self._states
         if _answer_like(e) and oid is not None:
             if e.kind == OWNER_CHANGED:
                 word: str | None = str(e.data["owner"])
@@ -1400,48 +1592,46 @@ def answer_states(
                 word = None
             else:
                 word = str(e.data["owner"])
-            state = AnswerState(
-                e.seq,
-                oid,
-                word,
-                e.data.get("responder"),
-                IN_EFFECT,
-                replace_old=e.kind == OWNER_CHANGED,
-                seen_at=e.seen,
-            )
-            if e.seq in undone:
-                states.append(replace(state, status=UNDONE))
-                continue
-            if oid not in where:
-                states.append(replace(state, status=REMOVED))
-                continue
+            status = UNDONE if undone else (REMOVED if oid not in where else IN_EFFECT)
+            states.append(
+                AnswerState(e.seq, oid, word, e.data.get("responder"), status,
+                            replace_old=e.kind == OWNER_CHANGED, seen_at=e.seen,
+                            batch=e.data.get("batch") if e.kind == ANSWER else None)
+            )  # fmt: skip
+            if status != IN_EFFECT:
+                return
             if e.kind == OWNER_CHANGED:
-                close(oid, SUPERSEDED)
-            states.append(state)
-            live.setdefault(oid, []).append(len(states) - 1)
-            anchor[oid] = where[oid]
+                self._close(oid, SUPERSEDED)
+            self.live.setdefault(oid, []).append(len(states) - 1)
+            self.anchor[oid] = where[oid]
         elif e.kind == OBJECT_ADDED and oid is not None:
             o = e.data["object"]
             x, y = float(o["x"]), float(o["y"])
-            where[oid] = (x, y, area_at(scene, x, y, o.get("area")))
+            where[oid] = (x, y, area_at(self.scene, x, y, o.get("area")))
         elif e.kind == OBJECT_MOVED and oid in where:
             x, y = float(e.data["x"]), float(e.data["y"])
-            where[oid] = (x, y, area_at(scene, x, y, e.data.get("area")))
-            if cfg.forget_moved and oid in anchor:
-                why = moved_since(anchor[oid], where[oid], cfg.move_distance)
+            where[oid] = (x, y, area_at(self.scene, x, y, e.data.get("area")))
+            if self.config.forget_moved and oid in self.anchor:
+                why = moved_since(self.anchor[oid], where[oid], self.config.move_distance)
                 if why:
-                    close(oid, MOVED, why)
+                    self._close(oid, MOVED, why)
         elif e.kind == OBJECT_REMOVED and oid in where:
-            close(oid, REMOVED)
+            self._close(oid, REMOVED)
             del where[oid]
-    if cfg.max_age_days is not None and now is not None:
-        limit = timedelta(days=cfg.max_age_days)
-        for js in live.values():
-            for j in js:
-                age = now - parse_time(states[j].seen_at)
-                if age > limit:
-                    states[j] = replace(states[j], status=AGED, why=f"{age.days} days")
-    return states
+
+    def states(self, now: datetime | None = None) -> list[AnswerState]:
+        """Every answer's state, in log order; with an age limit and ``now``, answers in
+        effect seen longer ago than the limit are ``aged`` (the tracker itself is unchanged)."""
+        out = list(self._states)
+        cfg = self.config
+        if cfg.max_age_days is not None and now is not None:
+            limit = timedelta(days=cfg.max_age_days)
+            for js in self.live.values():
+                for j in js:
+                    age = now - parse_time(out[j].seen_at)
+                    if age > limit:
+                        out[j] = replace(out[j], status=AGED, why=f"{age.days} days")
+        return out
 
 
 def moved_since(
@@ -1516,6 +1706,7 @@ def rebuild_learner(
     events: list[Event],
     *,
     now: datetime | None = None,
+    states: Sequence[AnswerState] | None = None,
 ) -> Any:
     """A :class:`~actowl.engine.learner.Learner` in the state the log describes.
 
@@ -1526,20 +1717,40 @@ def rebuild_learner(
     ``events`` must be ones :func:`valid_log` accepts. When the settings make the result
     path-independent (:func:`replay_is_path_free`) the model is updated once at the end
     rather than after every answer: the same learner, for a fraction of the work.
+    ``states`` are :func:`answer_states` of ``events`` at ``now`` when the caller has them.
     """
     current = apply_edits(scene, events)
     learner = Learner(current, config.settings, seed)
-    states = [s for s in answer_states(scene, events, config, now) if s.status == IN_EFFECT]
-    with _one_update(learner) if replay_is_path_free(learner) else _nothing():
+    if states is None:
+        states = answer_states(scene, events, config, now)
+    states = [s for s in states if s.status == IN_EFFECT]
+    path_free = replay_is_path_free(learner)
+    with _one_update(learner) if path_free else _nothing():
         if config.preclassify:
             priors = dict(config.priors)
             for e in events:
                 if e.kind == OBJECT_ADDED and "p_owned" in e.data:
                     priors.setdefault(str(e.data["object"].get("class")), float(e.data["p_owned"]))
             learner.preclassify(priors)
-        for s in states:
-            _replay_one(learner, s)
+        replay(learner, states, once=path_free)
     return learner
+
+
+def replay(learner: Any, states: Sequence[AnswerState], *, once: bool = False) -> None:
+    """Tell (or skip) ``states`` in order; the answers of one batch (consecutive states with
+    the same :attr:`AnswerState.batch`) with one model update, as they were committed.
+    ``once``: the caller updates the model once at the end anyway (:class:`_one_update`)."""
+    j = 0
+    while j < len(states):
+        k = j + 1
+        batch = states[j].batch
+        if batch is not None:
+            while k < len(states) and states[k].batch == batch:
+                k += 1
+        with _one_update(learner) if k - j > 1 and not once else _nothing():
+            for s in states[j:k]:
+                _replay_one(learner, s)
+        j = k
 
 
 class _nothing:
@@ -1659,6 +1870,11 @@ class LogCheck:
                 raise StoreError("answer: 'owner' must be text")
             if effect == "tell":
                 self._word(owner)
+            batch = d.get("batch")
+            if batch is not None and (
+                isinstance(batch, bool) or not isinstance(batch, int) or not 1 <= batch <= e.seq
+            ):
+                raise StoreError("answer: 'batch' must be the seq of its batch's first answer")
         elif e.kind == SKIP:
             question = d.get("question", "")
             if not isinstance(question, str) or len(question) > MAX_TEXT:
@@ -1769,6 +1985,10 @@ class LiveState:
         The clock the states were computed at (only with an age limit).
     rebuilds : int
         How many times the learner was rebuilt from the log since the store was opened.
+    source : str
+        ``snapshot`` or ``rebuilt``: how the store's first state was made.
+    tracker : AnswerTracker
+        The answers' states after ``kept``, carried to the next event (:meth:`advance`).
     """
 
     seq: int
@@ -1781,6 +2001,7 @@ class LiveState:
     now: datetime | None = None
     rebuilds: int = 0
     source: str = "rebuilt"
+    tracker: AnswerTracker | None = None
 
     @property
     def scene(self) -> Scene:
@@ -1797,11 +2018,14 @@ class LiveState:
         check = LogCheck(store.base_scene)
         for e in kept:
             check.apply(e)
-        states = answer_states(store.base_scene, kept, store.config, now)
-        learner = rebuild_learner(store.base_scene, store.config, store.seed, kept, now=now)
+        tracker = AnswerTracker.walk(store.base_scene, kept, store.config)
+        states = tracker.states(now)
+        learner = rebuild_learner(
+            store.base_scene, store.config, store.seed, kept, now=now, states=states
+        )
         seq = events[-1].seq if events else 0
         return cls(seq, tuple(events), tuple(kept), tuple(problems), tuple(states), learner,
-                   check, now, 1)  # fmt: skip
+                   check, now, 1, tracker=tracker)  # fmt: skip
 
     @classmethod
     def load(cls, store: Store, now: datetime | None) -> LiveState:
@@ -1822,14 +2046,15 @@ class LiveState:
             ):
                 prefix = [e for e in events if e.seq <= seq]
                 kept, problems = valid_log(store.base_scene, prefix)
-                st = answer_states(store.base_scene, kept, store.config, now)
+                tracker = AnswerTracker.walk(store.base_scene, kept, store.config)
+                st = tracker.states(now)
                 learner = safe_unpickle(data)
                 if learner is not None and json.dumps([[s.seq, s.status] for s in st]) == states:
                     check = LogCheck(store.base_scene)
                     for e in kept:
                         check.apply(e)
                     live = cls(seq, tuple(prefix), tuple(kept), tuple(problems), tuple(st),
-                               learner, check, now, 0, "snapshot")  # fmt: skip
+                               learner, check, now, 0, "snapshot", tracker)  # fmt: skip
                     return live.advance([e for e in events if e.seq > seq], store, now)
         return cls.build(store, events, now)
 
@@ -1858,32 +2083,46 @@ class LiveState:
             check.apply(e)
             kept.append(e)
         added = kept[len(self.kept) :]
-        states = answer_states(store.base_scene, kept, store.config, now)
-        old = list(self.states)
-        simple = all(e.kind in (ANSWER, SKIP, OWNER_CHANGED) for e in added)
+        if any(e.kind == UNDO for e in added):  # it rewrites the past: walk the log again
+            tracker = AnswerTracker.walk(store.base_scene, kept, store.config)
+        else:
+            tracker = self._tracker(store).copy()
+            for e in added:
+                tracker.add(e)
+        states = tuple(tracker.states(now))
+        old = self.states
+        # a relation told ("my dad is Taro") changes how answers are read, not the learner
+        simple = all(e.kind in (ANSWER, SKIP, OWNER_CHANGED, RELATION_SET) for e in added)
         fresh = states[len(old) :]
         learner, rebuilds = self.learner, self.rebuilds
+        # the earlier answers' states are mostly the very same objects: a quick comparison
         if simple and states[: len(old)] == old and all(s.status == IN_EFFECT for s in fresh):
             if fresh:
                 learner = copy.copy(self.learner)  # tell rebinds, never mutates
-                for s in fresh:
-                    _replay_one(learner, s)
+                replay(learner, fresh)
         else:
-            learner = rebuild_learner(store.base_scene, store.config, store.seed, kept, now=now)
+            learner = rebuild_learner(
+                store.base_scene, store.config, store.seed, kept, now=now, states=states
+            )
             rebuilds += 1
         events = (*self.events, *new)
-        return LiveState(new[-1].seq, events, tuple(kept), tuple(problems), tuple(states),
-                         learner, check, now, rebuilds, self.source)  # fmt: skip
+        return LiveState(new[-1].seq, events, tuple(kept), tuple(problems), states,
+                         learner, check, now, rebuilds, self.source, tracker)  # fmt: skip
+
+    def _tracker(self, store: Store) -> AnswerTracker:
+        if self.tracker is not None:
+            return self.tracker
+        return AnswerTracker.walk(store.base_scene, self.kept, store.config)
 
     def at(self, store: Store, now: datetime | None) -> LiveState:
         """The same log at another clock: rebuilt only if an answer aged in between."""
         if store.config.max_age_days is None or now == self.now:
             return self
-        states = answer_states(store.base_scene, self.kept, store.config, now)
-        if states == list(self.states):
+        states = self._tracker(store).states(now)
+        if tuple(states) == self.states:
             return replace(self, now=now)
         learner = rebuild_learner(
-            store.base_scene, store.config, store.seed, list(self.kept), now=now
+            store.base_scene, store.config, store.seed, list(self.kept), now=now, states=states
         )
         return replace(self, states=tuple(states), learner=learner, now=now,
                        rebuilds=self.rebuilds + 1)  # fmt: skip
