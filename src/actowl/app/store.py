@@ -87,8 +87,8 @@ from actowl.scenes.scene import (
 )
 
 #: The schema version this code writes (2: events have ``seen_at``; ``owner_changed``;
-#: 3: the learner snapshot and the idempotency keys).
-SCHEMA_VERSION = 3
+#: 3: the learner snapshot and the idempotency keys; 4: answers may carry a ``batch`` mark).
+SCHEMA_VERSION = 4
 #: The oldest schema a read-only command reads without upgrading the file.
 READABLE_SCHEMA = 2
 #: The learner snapshot is written with every this many events (and after each rebuild from
@@ -305,11 +305,19 @@ def _migrate_2_to_3(db: sqlite3.Connection) -> None:
     )
 
 
+def _migrate_3_to_4(db: sqlite3.Connection) -> None:
+    """Version 4: answers committed together carry ``batch`` (the seq of the batch's first
+    answer) and are replayed with one model update. No table changes; the version is raised
+    so that an older actowl, which would replay a batch one answer at a time and reach other
+    numbers, refuses the file instead."""
+
+
 #: version -> function bringing a file from that version to version + 1 (inside a transaction).
 MIGRATIONS: dict[int, Callable[[sqlite3.Connection], None]] = {
     0: _migrate_0_to_1,
     1: _migrate_1_to_2,
     2: _migrate_2_to_3,
+    3: _migrate_3_to_4,
 }
 
 
