@@ -116,3 +116,13 @@ def test_selector_help_lists_the_built_ins_and_plugins_without_reading_them():
     assert res.exit_code == 0
     text = " ".join(res.output.replace("│", " ").split())  # the panel's lines joined
     assert f"question selector ({' | '.join(SELECTORS)} | a plugin's name)" in text
+
+
+@pytest.mark.parametrize("module", ["actowl", "actowl.cli"])
+def test_python_dash_m_runs_the_command(module):
+    """``python -m actowl`` and ``python -m actowl.cli`` are the ``actowl`` command."""
+    res = subprocess.run(
+        [sys.executable, "-m", module, "scenes"], capture_output=True, text=True, timeout=120
+    )
+    assert res.returncode == 0, res.stderr
+    assert "exp3-laboratory" in res.stdout
