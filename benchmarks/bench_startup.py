@@ -19,7 +19,7 @@ environment, as after a normal install), so that the source is not compiled in e
 from __future__ import annotations
 
 import argparse
-import json
+import importlib.util
 import os
 import resource
 import statistics
@@ -28,18 +28,21 @@ import sys
 import time
 from pathlib import Path
 
-HEAVY = (
-    "numpy",
-    "scipy",
-    "sklearn",
-    "matplotlib",
-    "pydantic",
-    "fastapi",
-    "openai",
-    "joblib",
-    "yaml",
-    "rapidfuzz",
-)
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _startup_probe():
+    """The test suite's probe of heavy imports (tests/test_startup.py), loaded from its file,
+    so the script reports a package as loaded exactly when the test does."""
+    spec = importlib.util.spec_from_file_location(
+        "startup_probe", ROOT / "tests" / "test_startup.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.heavy_loaded
+
+
 #: The ``actowl`` console script beside this Python (as installed by pip), else ``-m``.
 _SCRIPT = Path(sys.executable).with_name("actowl")
 ACTOWL = [str(_SCRIPT)] if _SCRIPT.exists() else [sys.executable, "-m", "actowl.cli"]
@@ -103,17 +106,6 @@ def run_once(cmd: list[str]) -> tuple[float, float]:
     return wall, cpu
 
 
-def loaded(snippet: str) -> list[str]:
-    code = (
-        f"{snippet}\nimport sys, json\n"
-        f"print(json.dumps(sorted({{m.split('.')[0] for m in sys.modules}} & set({HEAVY!r}))))"
-    )
-    out = subprocess.run(
-        [sys.executable, "-c", code], check=True, capture_output=True, text=True, env=ENV
-    )
-    return list(json.loads(out.stdout.splitlines()[-1]))
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=15)
@@ -143,8 +135,9 @@ def main() -> None:
         cpu = statistics.median(c for _, c in runs[name])
         print(f"{name:28s} {wall:8.3f} {cpu:8.3f}")
     print("\n# heavy packages loaded")
+    heavy_loaded = _startup_probe()
     for name, snippet in PROBES.items():
-        print(f"{name:28s} {', '.join(loaded(snippet)) or '-'}")
+        print(f"{name:28s} {', '.join(heavy_loaded(snippet)) or '-'}")
 
 
 if __name__ == "__main__":
