@@ -39,23 +39,11 @@ DEFAULT_OUT = Path("docs/results/speed/scale.jsonl")
 
 
 def generated_scene(n: int, owners: int):
-    """A generated household of ``n`` objects, validated.
-
-    Scenes hold at most ``MAX_OBJECTS`` objects (the limit of a scene file); a building
-    beyond it is validated a part of at most that many objects at a time, each part with the
-    whole map, and then holds every object.
-    """
+    """A generated household of ``n`` objects, loaded (and validated) as any scene is."""
     from actowl.scenes.generate import generate_scene
-    from actowl.scenes.scene import MAX_OBJECTS, load_scene
+    from actowl.scenes.scene import load_scene
 
-    data = generate_scene("household", owners=owners, objects=n, seed=0)
-    objects = data["objects"]
-    parts = [
-        load_scene({**data, "objects": objects[i : i + MAX_OBJECTS]})
-        for i in range(0, len(objects), MAX_OBJECTS)
-    ]
-    whole = tuple(o for part in parts for o in part.objects)
-    return parts[0] if len(parts) == 1 else parts[0].model_copy(update={"objects": whole})
+    return load_scene(generate_scene("household", owners=owners, objects=n, seed=0))
 
 
 def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: str = "") -> dict:
