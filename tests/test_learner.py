@@ -383,3 +383,42 @@ def test_seen_by_an_unknown_person_is_refused(example_scene):
     data["objects"][0]["seen"] = ["saburo"]
     with pytest.raises(SceneError, match=r"objects\[cup-1\]\.seen"):
         load_scene(data)
+
+
+def test_relearn_due_at_powers_of_two_only():
+    from actowl.engine.learner import relearn_due
+
+    due = [a for a in range(0, 70) if relearn_due(a)]
+    assert due == [1, 2, 4, 8, 16, 32, 64]
+
+
+@pytest.mark.parametrize(
+    ("update", "refits"),
+    [("incremental", [2, 4, 8]), ("rebuild", [2, 3, 4, 5, 6, 7, 8, 9])],
+)
+def test_weights_are_refitted_on_a_schedule_only_on_the_incremental_path(
+    update, refits, monkeypatch
+):
+    # the incremental path re-fits the weights when the answers reach a power of two (a
+    # change then costs a rebuild); a rebuilding update re-fits after every answer
+    import actowl.policies.relevance as relevance
+    from actowl.scenes.bundled import bundled_scene_path
+
+    scene = load_scene(bundled_scene_path("exp2-small-house"))
+    truth = scene.ground_truth()
+    calls = []
+    learn = relevance.learn_weights
+
+    def counted(spec, state, obs, answered, **kw):
+        calls.append(len(answered))
+        return learn(spec, state, obs, answered, **kw)
+
+    monkeypatch.setattr(relevance, "learn_weights", counted)
+    learner = Learner(scene, LearnerConfig(weights="auto", update=update), seed=1)
+    owners = {}
+    for oid, owner in truth.items():  # one answer per owner first: two owners from answer 2 on
+        owners.setdefault(owner, oid)
+    order = list(owners.values()) + [o for o in truth if o not in owners.values()]
+    for oid in order[:9]:
+        learner.tell(oid, truth[oid])
+    assert calls == refits

@@ -298,3 +298,85 @@ def test_predictive_of_unanswered_objects_alone_is_their_rows_of_a_mixed_call():
         answer_predictive(spec, state, obs, unanswered),
         answer_predictive(spec, state, obs, idx)[:, unanswered],
     )
+
+
+def household_learner(objects=120, owners=4):
+    """A generated household (fixed areas, many objects of a kind) after its pre-classification."""
+    from actowl.engine.learner import Learner
+    from actowl.engine.settings import PRESETS
+    from actowl.experiments.simulation import class_priors
+    from actowl.scenes.generate import generate_scene
+    from actowl.scenes.scene import load_scene
+
+    scene = load_scene(generate_scene("household", owners=owners, objects=objects, seed=0))
+    learner = Learner(scene, PRESETS["recommended"], seed=0)
+    learner.preclassify(class_priors(scene))
+    return learner
+
+
+def test_alike_objects_are_alike_in_area_attributes_and_every_particle():
+    learner = household_learner()
+    spec, state, obs = learner.spec, learner.state, learner.current_observations
+    idx = np.array([learner.scene.index_of(o) for o in learner.candidates()])
+    reps, kind = predictive.distinct_objects(spec, state, obs, idx)
+    assert 1 < reps.size < idx.size  # some candidates are alike, not all
+    assert list(reps) == sorted(reps, key=list(idx).index)  # the first of each kind, in order
+    assert np.array_equal(reps[kind[np.searchsorted(idx, reps)]], reps)
+    for g in range(reps.size):
+        members = idx[kind == g]
+        rep = reps[g]
+        for a in members:
+            assert obs.fixed_area[a] == obs.fixed_area[rep]
+            assert np.array_equal(obs.active[a], obs.active[rep])
+            assert np.array_equal(state.C[:, a], state.C[:, rep])
+        # and objects of different kinds differ in one of them
+    keys = {(obs.fixed_area[a], tuple(obs.active[a]), tuple(state.C[:, a])) for a in reps}
+    assert len(keys) == reps.size
+
+
+def test_the_predictive_of_alike_objects_is_each_objects_own(monkeypatch):
+    learner = household_learner()
+    spec, state, obs = learner.spec, learner.state, learner.current_observations
+    N = obs.positions.shape[0]
+    candidates = np.array([learner.scene.index_of(o) for o in learner.candidates()])
+    # the candidates alone, and every object (pseudo-answered ones among them), shuffled
+    for idx in (candidates, np.random.default_rng(0).permutation(N)):
+        got = answer_predictive(spec, state, obs, idx)
+        for j, a in enumerate(idx):  # one object at a time: no kinds to share
+            np.testing.assert_allclose(
+                got[:, j], answer_predictive(spec, state, obs, [a])[:, 0], rtol=1e-12, atol=1e-15
+            )
+        monkeypatch.setattr(predictive, "distinct_objects", lambda *args: None)
+        np.testing.assert_allclose(
+            got, answer_predictive(spec, state, obs, idx), rtol=1e-12, atol=1e-15
+        )
+        monkeypatch.undo()
+
+
+def test_objects_are_alike_only_where_their_conditionals_read_nothing_else():
+    learner = household_learner()
+    spec, state, obs = learner.spec, learner.state, learner.current_observations
+    idx = np.array([learner.scene.index_of(o) for o in learner.candidates()])
+    reps, kind = predictive.distinct_objects(spec, state, obs, idx)
+    g = int(np.argmax(np.bincount(kind)))  # a kind of several objects
+    a, b = idx[kind == g][:2]
+    # someone was seen using a: a and b are alike no more (when sightings count)
+    seen = np.zeros((obs.positions.shape[0], len(learner.scene.owners)))
+    seen[a, 0] = 1.0
+    watched = replace(obs, sightings=seen)
+    reps2, kind2 = predictive.distinct_objects(replace(spec, w_use=1.0), state, watched, idx)
+    pos = {o: j for j, o in enumerate(idx)}
+    assert kind2[pos[a]] != kind2[pos[b]] and reps2.size == reps.size + 1
+    assert predictive.distinct_objects(replace(spec, w_use=0.0), state, watched, idx)[0].size == (
+        reps.size
+    )
+    # an answered object, a latent area, or a single object: no kinds
+    answered = np.flatnonzero(obs.answers >= 0)
+    assert predictive.distinct_objects(spec, state, obs, np.r_[idx, answered[:1]]) is None
+    latent = replace(
+        obs, fixed_area=np.where(np.arange(obs.fixed_area.size) == a, -1, obs.fixed_area)
+    )
+    assert predictive.distinct_objects(spec, state, latent, idx) is None
+    assert predictive.distinct_objects(spec, state, obs, idx[:1]) is None
+    # every object of its own kind: None, the predictive is computed object by object
+    assert predictive.distinct_objects(spec, state, obs, reps) is None

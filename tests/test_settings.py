@@ -162,7 +162,8 @@ def test_auto_weights_are_learned_on_the_incremental_path_too():
     for update in ("rebuild", "incremental"):
         learner = Learner(scene, Settings(weights="auto", update=update), seed=1)
         assert learner.learned_weights["position"] == 1.0
-        for oid in list(truth)[:6]:
+        # 8 answers: the incremental path re-fits when the answers reach a power of two
+        for oid in list(truth)[:8]:
             learner.tell(oid, truth[oid])
         learned[update] = learner.learned_weights
     assert learned["rebuild"]["position"] != 1.0  # this scene's answers move the weights

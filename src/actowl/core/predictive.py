@@ -687,6 +687,51 @@ def _shared_answer_mix(
     return out.reshape(R, A, -1)
 
 
+def distinct_objects(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """Objects of ``idx`` without an answer whose conditionals are the same in every particle.
+
+    With a fixed area (or no positions), the conditional of an unanswered object a,
+    p(C_a = l | Z^r without a, x_a, o_a), reads a only through its area, its attribute
+    tokens, its sightings and its concept C_a in each particle — the position likelihood of a
+    fixed area drops out. Objects alike in all of these are one object to every particle, so
+    their conditionals and answer predictives are computed once: a building with thousands
+    of candidates holds a few thousand distinct ones (many objects of a kind in one room, the
+    same concept in every particle).
+
+    Returns
+    -------
+    (reps, inverse) or None
+        ``idx[inverse]`` and ``reps[inverse]`` are alike object by object (``reps`` the first
+        of each kind, in the order of ``idx``); None when no two are alike, or when an object
+        has an answer or a latent area (its conditional reads more of it).
+    """
+    idx = np.asarray(idx, dtype=int)
+    if idx.size < 2 or np.any(obs.answers[idx] != NO_ANSWER):
+        return None
+    if spec.use_position and np.any(obs.fixed_area[idx] < 0):
+        return None
+    cols = [
+        obs.fixed_area[idx, None].astype(np.int64),
+        obs.active[idx].astype(np.int64),
+        obs.n_tokens[idx, None].astype(np.int64),
+        state.C[:, idx].T.astype(np.int64),
+    ]
+    if obs.sightings is not None and spec.w_use != 0.0:
+        cols.append(np.ascontiguousarray(obs.sightings[idx], dtype=np.float64).view(np.int64))
+    rows = np.ascontiguousarray(np.concatenate(cols, axis=1))
+    keys = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).reshape(-1)
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    if first.size == idx.size:
+        return None
+    # representatives in the order of idx: kind g is the object first[g]
+    order = np.argsort(first, kind="stable")
+    rank = np.empty_like(order)
+    rank[order] = np.arange(order.size)
+    return idx[first[order]], rank[inverse.reshape(-1)]
+
+
 def answer_predictive(
     spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
 ) -> np.ndarray:
@@ -705,11 +750,22 @@ def answer_predictive(
     plain = np.flatnonzero(~has)
     if plain.size:
         pw = word_given_concept(spec, state)
-        for part, q in concept_posterior_chunks(spec, state, obs, idx[plain], with_answer=False):
-            if plain.size == idx.size:  # no answer among idx: written in place
-                np.matmul(q, pw, out=out[:, part])
-            else:
-                out[:, plain[part]] = q @ pw
+        alike = distinct_objects(spec, state, obs, idx[plain])
+        if alike is not None:  # each kind of object once, copied to every object of its kind
+            reps, kind = alike
+            by_kind = np.argsort(kind, kind="stable")  # positions in plain, kind by kind
+            ends = np.cumsum(np.bincount(kind, minlength=reps.size))
+            for part, q in concept_posterior_chunks(spec, state, obs, reps, with_answer=False):
+                these = by_kind[(ends[part.start - 1] if part.start else 0) : ends[part.stop - 1]]
+                out[:, plain[these]] = np.take(q @ pw, kind[these] - part.start, axis=1)
+        else:
+            for part, q in concept_posterior_chunks(
+                spec, state, obs, idx[plain], with_answer=False
+            ):
+                if plain.size == idx.size:  # no answer among idx: written in place
+                    np.matmul(q, pw, out=out[:, part])
+                else:
+                    out[:, plain[part]] = q @ pw
     hinted = np.flatnonzero(has)
     if hinted.size:
         sub = idx[hinted]

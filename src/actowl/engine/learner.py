@@ -39,6 +39,21 @@ from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
 #: Beyond this many objects ``update="auto"`` is incremental (docs/method.md).
 REBUILD_MAX_OBJECTS = 200
+
+
+def relearn_due(n_answers: int) -> bool:
+    """Whether the incremental update re-fits the learned weights after this many answers.
+
+    On the incremental path an answer costs O(R·L·K) but a change of the weights a rebuild
+    from every object, O(N·R·L·K). The weights are re-fitted when the number of answers is a
+    power of two — each time the answers they rest on have doubled — so that a session of A
+    answers rebuilds for the weights at most log₂ A times, and between two fits the BIC
+    price ½·log A of a move rises by the same ½·log 2. Rebuilding updates (every answer up
+    to 200 objects) re-fit after every answer.
+    """
+    return n_answers > 0 and n_answers & (n_answers - 1) == 0
+
+
 #: The learner's settings under their former name.
 LearnerConfig = Settings
 __all__ = [
@@ -300,7 +315,8 @@ class Learner:
         rng = generator(self.seed, Stream.ABSORB, len(self.record.answers))
         obs = self.observations()
         state, _ = pf.absorb_answer(rng, self.spec, self.state, obs, n)
-        if self.config.weights == "auto" and self._relearn(state, obs):
+        due = relearn_due(len(self.record.answers))
+        if self.config.weights == "auto" and due and self._relearn(state, obs):
             state, _ = self._rebuild(obs)
         self._set(state, obs)
 
