@@ -353,6 +353,27 @@ def test_the_predictive_of_alike_objects_is_each_objects_own(monkeypatch):
         monkeypatch.undo()
 
 
+def test_the_read_out_of_alike_objects_is_each_objects_own(monkeypatch):
+    learner = household_learner()
+    truth = learner.scene.ground_truth()
+    for oid in learner.candidates()[:3]:  # answered objects among them too
+        learner.tell(oid, truth[oid])
+    spec, state, obs = learner.spec, learner.state, learner.current_observations
+    N = obs.positions.shape[0]
+    everyone = owner_marginals(spec, state, obs)
+    assert predictive.distinct_objects(spec, state, obs, np.flatnonzero(obs.answers < 0))
+    for a in range(N):  # one object at a time: no kinds to share
+        np.testing.assert_allclose(
+            everyone[a], owner_marginals(spec, state, obs, [a])[0], rtol=1e-12, atol=1e-15
+        )
+    some = np.random.default_rng(1).permutation(N)[: N // 2]
+    np.testing.assert_allclose(
+        owner_marginals(spec, state, obs, some), everyone[some], rtol=1e-12, atol=1e-15
+    )
+    monkeypatch.setattr(predictive, "distinct_objects", lambda *args: None)
+    np.testing.assert_allclose(owner_marginals(spec, state, obs), everyone, rtol=1e-12, atol=1e-15)
+
+
 def test_objects_are_alike_only_where_their_conditionals_read_nothing_else():
     learner = household_learner()
     spec, state, obs = learner.spec, learner.state, learner.current_observations

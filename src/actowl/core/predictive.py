@@ -814,6 +814,19 @@ def owner_marginals(
     pw = word_given_concept(spec, state)  # (R, L, W)
     out = np.empty((idx.size, spec.n_words))
     answered = np.flatnonzero(obs.answers[idx] != NO_ANSWER)
+    unanswered = np.flatnonzero(obs.answers[idx] == NO_ANSWER)
+    alike = distinct_objects(spec, state, obs, idx[unanswered])
+    if alike is not None:  # each kind of unanswered object once (distinct_objects)
+        reps, kind = alike
+        rows = np.empty((reps.size, spec.n_words))
+        for part, q in concept_posterior_chunks(spec, state, obs, reps, with_answer=True):
+            rows[part] = np.einsum("r,raw->aw", weights, q @ pw)
+        out[unanswered] = rows[kind]
+        if answered.size:
+            q = concept_posterior(spec, state, obs, idx[answered], with_answer=True)
+            mix = own_answer_mix(spec, state, obs, idx[answered], q, add_back=True)
+            out[answered] = np.einsum("r,raw->aw", weights, mix)
+        return out / out.sum(axis=1, keepdims=True)
     q_answered = np.empty((state.n_particles, answered.size, spec.n_concepts))
     slot = np.full(idx.size, -1)
     slot[answered] = np.arange(answered.size)
