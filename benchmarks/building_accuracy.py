@@ -7,9 +7,11 @@ Two arms, paired on the same households and seeds, both with the recommended set
 - ``every-answer``: the weights (``weights="auto"``) re-fitted after every answer on the
   incremental path too, and each object's answer predictive computed on its own (the code
   before);
-- ``as-is``: the code as it is — on the incremental path the weights are re-fitted when the
-  number of answers is a power of two (``learner.relearn_due``), and objects alike in every
-  particle share one predictive (``predictive.distinct_objects``).
+- ``kinds-only``: the weights re-fitted after every answer, alike objects sharing one
+  predictive (the two changes apart);
+- ``as-is``: the code as it is — on the incremental path the weights are re-fitted after an
+  answer naming an owner another answer names (``learner.relearn_due``), and objects alike
+  in every particle share one predictive (``predictive.distinct_objects``).
 
 Printed per arm: the owner accuracy after each K of ``--at`` (mean ± standard error over
 the households), how many answers moved the weights, and the CPU seconds of a trial; then the
@@ -35,15 +37,16 @@ from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
 from actowl.scenes.generate import generate_scene
 from actowl.scenes.scene import load_scene
 
-ARMS = ("every-answer", "as-is")
+ARMS = ("every-answer", "kinds-only", "as-is")
 
 
 @contextmanager
 def arm(name: str):
     """The code of one arm (``every-answer`` puts back the former rules for the block)."""
     due, distinct = learner_module.relearn_due, predictive.distinct_objects
+    if name in ("every-answer", "kinds-only"):
+        learner_module.relearn_due = lambda answers, n: True
     if name == "every-answer":
-        learner_module.relearn_due = lambda n_answers: True
         predictive.distinct_objects = lambda *args: None
     try:
         yield
@@ -104,13 +107,18 @@ def main() -> None:
     parser.add_argument("--households", type=int, default=8, help="Generated households (seeds).")
     parser.add_argument("--questions", type=int, default=40)
     parser.add_argument("--at", default="10,20,40", help="K: accuracy after K questions.")
+    parser.add_argument("--first", type=int, default=0, help="The first household's seed.")
+    parser.add_argument("--arms", default=",".join(ARMS), help=f"Some of {', '.join(ARMS)}.")
     parser.add_argument("--json", action="store_true", help="Print every trial's JSON too.")
     args = parser.parse_args()
     at = [int(k) for k in args.at.split(",")]
-    seeds = trial_seeds(0, args.households)
-    rows: dict[str, list[dict]] = {a: [] for a in ARMS}
-    for h, seed in enumerate(seeds):
-        for name in ARMS:
+    arms = args.arms.split(",")
+    if not set(arms) <= set(ARMS):
+        parser.error(f"--arms: each of {', '.join(ARMS)}")
+    seeds = trial_seeds(0, args.first + args.households)[args.first :]
+    rows: dict[str, list[dict]] = {a: [] for a in arms}
+    for h, seed in enumerate(seeds, start=args.first):
+        for name in arms:
             with arm(name):
                 row = trial(args.objects, args.owners, h, seed, args.questions, at)
             rows[name].append(row)
@@ -125,7 +133,7 @@ def main() -> None:
         + " ".join(f"{'acc@' + str(k):>15}" for k in at)
         + f" {'weights moved':>14} {'CPU s/trial':>12}"
     )
-    for name in ARMS:
+    for name in arms:
         cells = [mean_se([r["accuracy"][k] for r in rows[name]]) for k in at]
         moves = mean_se([r["moves"] for r in rows[name]])
         cpu = statistics.fmean(r["cpu_s"] for r in rows[name])
@@ -134,20 +142,14 @@ def main() -> None:
             + " ".join(f"{m:7.3f} ± {se:5.3f}" for m, se in cells)
             + f" {moves[0]:8.1f} ± {moves[1]:3.1f} {cpu:12.1f}"
         )
-    diffs = [
-        mean_se(
-            [
-                b["accuracy"][k] - a["accuracy"][k]
-                for a, b in zip(rows["every-answer"], rows["as-is"], strict=True)
-            ]
-        )
-        for k in at
-    ]
-    print(f"{'difference':<14} " + " ".join(f"{m:+7.3f} ± {se:5.3f}" for m, se in diffs))
-    same = sum(
-        a["asked"] == b["asked"] for a, b in zip(rows["every-answer"], rows["as-is"], strict=True)
-    )
-    print(f"households where both arms asked the same questions: {same} of {args.households}")
+    if "every-answer" not in rows:
+        return
+    for name in (a for a in arms if a != "every-answer"):
+        pairs = list(zip(rows["every-answer"], rows[name], strict=True))
+        diffs = [mean_se([b["accuracy"][k] - a["accuracy"][k] for a, b in pairs]) for k in at]
+        print(f"{name + ' − every':<14} " + " ".join(f"{m:+7.3f} ± {se:5.3f}" for m, se in diffs))
+        same = sum(a["asked"] == b["asked"] for a, b in pairs)
+        print(f"  households where {name} asked every-answer's questions: {same} of {len(pairs)}")
 
 
 if __name__ == "__main__":

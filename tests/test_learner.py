@@ -385,22 +385,24 @@ def test_seen_by_an_unknown_person_is_refused(example_scene):
         load_scene(data)
 
 
-def test_relearn_due_at_powers_of_two_only():
+def test_relearn_due_after_an_answer_naming_an_owner_named_before():
     from actowl.engine.learner import relearn_due
 
-    due = [a for a in range(0, 70) if relearn_due(a)]
-    assert due == [1, 2, 4, 8, 16, 32, 64]
+    answers = {4: 0, 7: 1, 2: 0, 9: 2}  # object -> word, in answer order
+    assert relearn_due(answers, 2) and relearn_due(answers, 4)  # word 0 twice
+    assert not relearn_due(answers, 7) and not relearn_due(answers, 9)  # named once
+    assert not relearn_due({3: 1}, 3)
 
 
 @pytest.mark.parametrize(
     ("update", "refits"),
-    [("incremental", [2, 4, 8]), ("rebuild", [2, 3, 4, 5, 6, 7, 8, 9])],
+    [("incremental", [3, 5, 7, 8, 9]), ("rebuild", [2, 3, 4, 5, 6, 7, 8, 9])],
 )
-def test_weights_are_refitted_on_a_schedule_only_on_the_incremental_path(
+def test_weights_are_refitted_after_repeated_owners_only_on_the_incremental_path(
     update, refits, monkeypatch
 ):
-    # the incremental path re-fits the weights when the answers reach a power of two (a
-    # change then costs a rebuild); a rebuilding update re-fits after every answer
+    # the incremental path re-fits the weights after an answer naming an owner named before
+    # (a change then costs a rebuild); a rebuilding update re-fits after every answer
     import actowl.policies.relevance as relevance
     from actowl.scenes.bundled import bundled_scene_path
 
@@ -415,10 +417,12 @@ def test_weights_are_refitted_on_a_schedule_only_on_the_incremental_path(
 
     monkeypatch.setattr(relevance, "learn_weights", counted)
     learner = Learner(scene, LearnerConfig(weights="auto", update=update), seed=1)
-    owners = {}
-    for oid, owner in truth.items():  # one answer per owner first: two owners from answer 2 on
-        owners.setdefault(owner, oid)
-    order = list(owners.values()) + [o for o in truth if o not in owners.values()]
-    for oid in order[:9]:
+    by_owner = {}
+    for oid, owner in truth.items():
+        by_owner.setdefault(owner, []).append(oid)
+    # answers 3, 5, 7, 8 and 9 name an owner an earlier answer named
+    plan = ["hanako", "jiro", "hanako", "taro", "jiro", "shared", "taro", "hanako", "shared"]
+    for owner in plan:
+        oid = by_owner[owner].pop(0)
         learner.tell(oid, truth[oid])
     assert calls == refits

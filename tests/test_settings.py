@@ -162,7 +162,7 @@ def test_auto_weights_are_learned_on_the_incremental_path_too():
     for update in ("rebuild", "incremental"):
         learner = Learner(scene, Settings(weights="auto", update=update), seed=1)
         assert learner.learned_weights["position"] == 1.0
-        # 8 answers: the incremental path re-fits when the answers reach a power of two
+        # 8 answers: the 6th names a new owner (no re-fit when incremental), the 7th repeats one
         for oid in list(truth)[:8]:
             learner.tell(oid, truth[oid])
         learned[update] = learner.learned_weights

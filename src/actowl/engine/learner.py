@@ -41,17 +41,19 @@ from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 REBUILD_MAX_OBJECTS = 200
 
 
-def relearn_due(n_answers: int) -> bool:
-    """Whether the incremental update re-fits the learned weights after this many answers.
+def relearn_due(answers: Mapping[int, int], n: int) -> bool:
+    """Whether the incremental update re-fits the learned weights after the answer about ``n``.
 
     On the incremental path an answer costs O(R·L·K) but a change of the weights a rebuild
-    from every object, O(N·R·L·K). The weights are re-fitted when the number of answers is a
-    power of two — each time the answers they rest on have doubled — so that a session of A
-    answers rebuilds for the weights at most log₂ A times, and between two fits the BIC
-    price ½·log A of a move rises by the same ½·log 2. Rebuilding updates (every answer up
-    to 200 objects) re-fit after every answer.
+    from every object, O(N·R·L·K). The weights are re-fitted after an answer that names an
+    owner (or ``shared``) another answer already names: the leave-one-out score that chooses
+    them learns which features group an owner's objects from answers whose owner has other
+    answers; an answer naming a new owner is predicted near-uniformly over the owners
+    nobody has named yet whatever the weights, and leaves them to the next repeat. Rebuilding
+    updates (every answer up to 200 objects) re-fit after every answer.
     """
-    return n_answers > 0 and n_answers & (n_answers - 1) == 0
+    word = answers[n]
+    return any(w == word for m, w in answers.items() if m != n)
 
 
 #: The learner's settings under their former name.
@@ -315,7 +317,7 @@ class Learner:
         rng = generator(self.seed, Stream.ABSORB, len(self.record.answers))
         obs = self.observations()
         state, _ = pf.absorb_answer(rng, self.spec, self.state, obs, n)
-        due = relearn_due(len(self.record.answers))
+        due = relearn_due(self.record.answers, n)
         if self.config.weights == "auto" and due and self._relearn(state, obs):
             state, _ = self._rebuild(obs)
         self._set(state, obs)
