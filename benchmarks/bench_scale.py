@@ -9,7 +9,9 @@ each ask (the rest of ask is the candidates' answer predictive), the relearning 
 on their own after each answer — the weight learning (``learn_weights``), the calibration EM (``deviation_rate``) and
 the read-out of every object (``owner_marginals``) — how many of the answers moved the learned
 weights (above 200 objects each of those tells rebuilds the particles from every observation,
-an otherwise incremental update), and the peak resident memory of the process (MiB).
+an otherwise incremental update), and the peak resident memory of the process (MiB). The
+JSON row also holds every ask's and tell's CPU ms and, per ask, the candidates and the kinds
+of alike candidates whose predictive is computed once (``predictive.distinct_objects``).
 
     python benchmarks/bench_scale.py                          # the N sweep and the R sweep
     python benchmarks/bench_scale.py --n 10000 --r 100        # one point (--json: its row)
@@ -50,7 +52,7 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     """One point, in this process (a bundled scene instead of a generated one if named)."""
     import numpy as np
 
-    from actowl.core.predictive import answer_predictive, owner_marginals
+    from actowl.core.predictive import answer_predictive, distinct_objects, owner_marginals
     from actowl.engine.learner import Learner, LearnerConfig
     from actowl.experiments.simulation import class_priors
     from actowl.policies.calibration import deviation_rate
@@ -99,7 +101,12 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         return out
 
     moved: list[bool] = []
+    kinds_seen: tuple[list[int], list[int]] = ([], [])
     for _ in range(steps):
+        idx = np.array([scene.index_of(o) for o in learner.candidates()], dtype=int)
+        alike = distinct_objects(learner.spec, learner.state, learner.current_observations, idx)
+        kinds_seen[0].append(int(idx.size))
+        kinds_seen[1].append(int(idx.size if alike is None else alike[0].size))
         q = timed("ask", learner.ask)
         assert q is not None
         # then the selector's utilities on their own, in the same state (hybrid: exact IG
@@ -150,6 +157,10 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         row[f"{key}_cpu_ms"] = ms(key, 1)
     # every tell: the ones that moved the weights rebuilt, the others did not
     row["tell_each_cpu_ms"] = [round(1000 * t[1], 1) for t in times["tell"]]
+    row["ask_each_cpu_ms"] = [round(1000 * t[1], 1) for t in times["ask"]]
+    # candidates, and how many kinds of alike candidates the predictive computed, per ask
+    row["candidates_each"] = kinds_seen[0]
+    row["kinds_each"] = kinds_seen[1]
     return {
         **row,
         "peak_mib": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
