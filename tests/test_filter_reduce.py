@@ -11,7 +11,10 @@ from actowl.core.reduce import max_last, sum_last
 
 pytestmark = pytest.mark.filterwarnings("ignore:invalid value encountered")
 
-SHAPES = [(100, 2), (100, 3), (100, 8, 4), (800, 7), (100, 8, 8), (40, 12, 9), (3, 4), (5, 1)]
+SHAPES = [
+    (100, 2), (100, 3), (100, 8, 4), (800, 7), (100, 8, 8), (40, 12, 9), (3, 4), (5, 1),
+    (300, 16), (200, 5, 17), (100, 51), (60, 128), (30, 40, 129), (2000, 8), (100, 23), (3, 8),
+]  # fmt: skip
 
 
 def awkward(shape, seed=0):

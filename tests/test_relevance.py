@@ -193,3 +193,71 @@ def test_explicit_block_weights_and_bad_names():
         Learner(scene, LearnerConfig(weights={"colour": 1.0}), seed=0)
     with pytest.raises(ValueError, match="auto"):
         LearnerConfig(weights="learned")
+
+
+def plain_coordinate_ascent(spec, state, obs, answered, start, sweeps=3):
+    """learn_weights as the method reads: one score per move, the moves in grid order."""
+    terms = loo_score_terms(spec, state, obs, answered)
+    pw = state.weights()
+    current = np.asarray(start, dtype=float).copy()
+    best = score(current, terms, pw)
+    price = 0.5 * np.log(answered.size)
+    for _ in range(sweeps):
+        moved = False
+        for j in range(current.size):
+            for value in GRID:
+                if value == current[j]:
+                    continue
+                trial = current.copy()
+                trial[j] = value
+                s = score(trial, terms, pw)
+                if s > best + price:
+                    best, current, moved = s, trial, True
+        if not moved:
+            break
+    return current, best
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_learn_weights_takes_the_moves_of_a_plain_coordinate_ascent(seed):
+    """The moves of a coordinate scored together give the weights of one score per move."""
+    rng = np.random.default_rng(seed)
+    scene = look_alike_scene() if seed % 2 else misleading_class_scene()
+    learner = Learner(scene, LearnerConfig(weights="auto"), seed=seed)
+    ids = list(scene.object_ids)
+    rng.shuffle(ids)
+    for oid in ids[:7]:  # some wrong answers, so that the weights have something to weigh
+        learner.tell(oid, scene.object(oid).owner if rng.random() < 0.8 else scene.owners[0])
+    spec, state, obs = learner.spec, learner.state, learner.observations()
+    answered = np.array([scene.index_of(o) for o in learner.answers])
+    moved = 0
+    for start in ([1.0] * 5, rng.choice(GRID, size=5), [0.0, 3.0, 0.1, 1.0, 0.3]):
+        got, got_score = learn_weights(spec, state, obs, answered, start=np.array(start))
+        want, want_score = plain_coordinate_ascent(spec, state, obs, answered, start)
+        np.testing.assert_array_equal(got, want)
+        assert got_score == pytest.approx(want_score, rel=1e-12, abs=1e-12)
+        moved += not np.array_equal(got, start)
+    assert moved  # the comparison covers accepted moves, not only a stay
+
+
+def test_each_move_scores_as_the_whole_vector():
+    """The score of a move, from the other coordinates' logits summed once, is the score of
+    the whole weight vector."""
+    from actowl.policies.relevance import _features, _scores_along
+
+    scene = misleading_class_scene()
+    learner = Learner(scene, LearnerConfig(weights="auto", particles=30), seed=2)
+    for oid in ("ann-0", "bob-0", "ann-1", "bob-2"):
+        learner.tell(oid, scene.object(oid).owner)
+    spec, state, obs = learner.spec, learner.state, learner.observations()
+    idx = np.array([scene.index_of(o) for o in learner.answers])
+    terms = loo_score_terms(spec, state, obs, idx)
+    pw = state.weights()
+    weights = np.array([0.3, 1.0, 0.0, 3.0, 0.1])
+    values = np.array(GRID)
+    for j in range(weights.size):
+        got = _scores_along(weights, j, values, terms, _features(terms), pw)
+        for v, s in zip(values, got, strict=True):
+            trial = weights.copy()
+            trial[j] = v
+            assert s == pytest.approx(reference_score(scene, learner, idx, trial), rel=1e-10)

@@ -28,6 +28,7 @@ from actowl.core.predictive import (
     position_term,
     state_tables,
 )
+from actowl.core.reduce import max_last, sum_last
 
 GRID = (0.0, 0.1, 0.3, 1.0, 3.0)
 
@@ -56,20 +57,54 @@ def loo_score_terms(
     return base, t_pos, t_blocks, log_answer
 
 
+def _features(
+    terms: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+) -> np.ndarray:
+    """The terms each weight multiplies, [T_pos, T_1..T_B], shape (1 + B, R, A, L)."""
+    _, t_pos, t_blocks, _ = terms
+    return np.concatenate([t_pos[None], np.moveaxis(t_blocks, -1, 0)])
+
+
+def _scores_along(
+    weights: np.ndarray,
+    j: int,
+    values: np.ndarray,
+    terms: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    features: np.ndarray,
+    particle_weights: np.ndarray,
+) -> np.ndarray:
+    """The score of ``weights`` with coordinate j set to each of ``values``, shape (V,).
+
+    With the logits λ_l = log p(C_a = l) + Σ_i w_i T_i[l], each answered object's term is
+    log Σ_r ω_r Σ_l e^λ_l p(w_a | l) / Σ_l e^λ_l: the logits other than coordinate j's are
+    summed once, and every value costs one exponential per (particle, object, concept).
+    """
+    base, _, _, log_answer = terms
+    rest = base.copy()
+    for i, w in enumerate(weights):
+        if i != j and w != 0.0:
+            rest += w * features[i]
+    logits = rest + np.asarray(values, dtype=float)[:, None, None, None] * features[j]
+    top = max_last(logits, keepdims=True)
+    logits -= np.where(np.isfinite(top), top, 0.0)  # a row of −∞ only stays −∞, never NaN
+    np.exp(logits, out=logits)
+    total = sum_last(logits)  # (V, R, A)
+    logits *= np.exp(log_answer)
+    with np.errstate(divide="ignore"):
+        per_particle = np.log(sum_last(logits) / total)
+    log_pw = np.log(np.maximum(particle_weights, 1e-300))[:, None]
+    return logsumexp(per_particle + log_pw, axis=1).sum(axis=1)
+
+
 def score(
     weights: np.ndarray,
     terms: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
     particle_weights: np.ndarray,
 ) -> float:
     """The leave-one-out log predictive of the answers for weights [w_pos, w_1..w_B]."""
-    base, t_pos, t_blocks, log_answer = terms
-    logits = base + weights[0] * t_pos + np.einsum("ralb,b->ral", t_blocks, weights[1:])
-    logq = logits - logsumexp(logits, axis=2, keepdims=True)
-    per_particle = logsumexp(logq + log_answer, axis=2)  # (R, A)
-    per_object = logsumexp(
-        per_particle + np.log(np.maximum(particle_weights, 1e-300))[:, None], axis=0
-    )
-    return float(per_object.sum())
+    weights = np.asarray(weights, dtype=float)
+    features = _features(terms)
+    return float(_scores_along(weights, 0, weights[:1], terms, features, particle_weights)[0])
 
 
 def learn_weights(
@@ -83,6 +118,9 @@ def learn_weights(
     sweeps: int = 3,
 ) -> tuple[np.ndarray, float]:
     """Coordinate ascent on :func:`score`.
+
+    The moves of one coordinate are scored together (:func:`_scores_along`) and then taken in
+    grid order, each accepted when it gains the price over the best so far.
 
     Parameters
     ----------
@@ -108,22 +146,23 @@ def learn_weights(
     if answered.size < 2:
         return current, float("nan")
     terms = loo_score_terms(spec, state, obs, answered)
+    features = _features(terms)
     pw = state.weights()
-    best = score(current, terms, pw)
+    best = float(_scores_along(current, 0, current[:1], terms, features, pw)[0])
     price = 0.5 * np.log(answered.size)
     for _ in range(sweeps):
         moved = False
         for j in range(current.size):
             if j == 0 and not spec.use_position:
                 continue
-            for value in grid:
-                if value == current[j]:
-                    continue
-                trial = current.copy()
-                trial[j] = value
-                s = score(trial, terms, pw)
+            # a move back to where the coordinate started cannot gain: the best only grows
+            moves = [v for v in grid if v != current[j]]
+            found = _scores_along(current, j, np.array(moves), terms, features, pw)
+            for value, s in zip(moves, found, strict=True):
                 if s > best + price:
-                    best, current, moved = s, trial, True
+                    current = current.copy()
+                    current[j] = value
+                    best, moved = float(s), True
         if not moved:
             break
     return current, best
