@@ -279,7 +279,7 @@ def categorical_log_predictive(counts: Array, beta: float, word: int | None = No
     W = counts.shape[-1]
     if word is not None:
         return np.log(counts[..., word] + beta) - np.log(sum_last(counts) + W * beta)
-    return np.log(counts + beta) - np.log(counts.sum(axis=-1, keepdims=True) + W * beta)
+    return np.log(counts + beta) - np.log(sum_last(counts)[..., None] + W * beta)
 
 
 # -- observed use: Dirichlet-categorical sequence -----------------------------------------

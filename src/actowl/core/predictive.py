@@ -36,6 +36,7 @@ from actowl.core.model import (
     niw_log_predictive,
     sighting_log_predictive,
 )
+from actowl.core.reduce import max_last, sum_last
 
 #: Elements of the largest temporary array a chunk of objects may build: the conditionals are
 #: computed a chunk of objects at a time, so memory stays flat in N (docs/method.md, "Speed").
@@ -444,10 +445,10 @@ def answer_log_likelihood(
         w_a = obs.answers[idx]
         own = one_l * obs.counts(idx)[None, :, None]
         n_w = np.moveaxis(s.n_lw[:, :, w_a], 1, 2) - own  # (R, A, L)
-        tot = s.n_lw.sum(axis=2)[:, None, :] - own
+        tot = sum_last(s.n_lw)[:, None, :] - own
         return np.log(n_w + h.beta) - np.log(tot + W * h.beta)
     counts = _own_answer_counts(spec, s, obs, idx)  # (R, A, L, W)
-    p_z = (counts + h.beta) / (counts.sum(axis=3, keepdims=True) + W * h.beta)
+    p_z = (counts + h.beta) / (sum_last(counts)[..., None] + W * h.beta)
     with np.errstate(divide="ignore"):
         return np.log(np.einsum("ralw,aw->ral", p_z, obs.likelihood(idx, W)))
 
@@ -468,7 +469,7 @@ def _attribute_term(
     log_c = np.log(h.alpha + s.n_ld)  # (R, L, D + 1); the padding column gives log 1 = 0
     # objects often share an attribute vector: gather once per distinct vector
     uniq, inv = np.unique(active, axis=0, return_inverse=True)
-    act_sum = np.moveaxis(log_c[:, :, uniq].sum(axis=3)[:, :, inv.reshape(-1)], 1, 2)  # (R, A, L)
+    act_sum = np.moveaxis(sum_last(log_c[:, :, uniq])[:, :, inv.reshape(-1)], 1, 2)  # (R, A, L)
     big_a = s.tok_l + h.alpha * D  # (R, L)
     # Γ(A + m) − Γ(A) for the few distinct token counts m
     m_values, m_inv = np.unique(n_tok, return_inverse=True)
@@ -482,7 +483,7 @@ def _attribute_term(
     own_a = big_a[rows, c_a] - n_tok[None, :]  # (R, A)
     own = (
         log_factorial(n_tok)[None, :]
-        + np.log(h.alpha + own_counts).sum(axis=2)
+        + sum_last(np.log(h.alpha + own_counts))
         - log_rising(own_a, n_tok[None, :])
     )
     out = _own(out, c_a, own)
@@ -553,12 +554,12 @@ def _softmax_in_place(logits: np.ndarray) -> np.ndarray:
 
     :func:`actowl.core.filter.logsumexp` step by step (the same numbers) with one temporary.
     """
-    m = np.max(logits, axis=2, keepdims=True)
+    m = max_last(logits, keepdims=True)
     m = np.where(np.isfinite(m), m, 0.0)
     e = np.subtract(logits, m)
     np.exp(e, out=e)
     with np.errstate(divide="ignore"):
-        lse = np.log(np.sum(e, axis=2, keepdims=True)) + m
+        lse = np.log(sum_last(e)[..., None]) + m
     logits -= lse
     return np.exp(logits, out=logits)
 
@@ -586,7 +587,7 @@ def word_probabilities(spec: ModelSpec, counts: np.ndarray) -> np.ndarray:
     """
     beta = spec.hyper.beta
     if spec.elimination <= 0.0:
-        return (counts + beta) / (counts.sum(axis=-1, keepdims=True) + counts.shape[-1] * beta)
+        return (counts + beta) / (sum_last(counts)[..., None] + counts.shape[-1] * beta)
     W = counts.shape[-1]
     top = np.argmax(counts, axis=-1)  # (..., L)
     has = np.take_along_axis(counts, top[..., None], axis=-1)[..., 0] > 0
@@ -595,7 +596,7 @@ def word_probabilities(spec: ModelSpec, counts: np.ndarray) -> np.ndarray:
     claimed = claim.sum(axis=-2, keepdims=True, dtype=np.int16)  # (..., 1, W)
     by_other = claimed > claim
     b = np.where(by_other, beta * np.exp(-spec.elimination), beta)
-    return (counts + b) / (counts.sum(axis=-1, keepdims=True) + b.sum(axis=-1, keepdims=True))
+    return (counts + b) / (sum_last(counts)[..., None] + sum_last(b)[..., None])
 
 
 def word_given_concept(spec: ModelSpec, state: ParticleState) -> np.ndarray:
@@ -660,7 +661,8 @@ def _shared_answer_mix(
     """:func:`own_answer_mix` for objects that all gave the answer counts ``own`` (W,).
 
     The word table of object a in particle r depends only on the pair (r, C_a): it is built
-    once per pair that occurs, and each pair is one matrix product over its objects.
+    once per pair that occurs, and each pair is one matrix product over its objects (the
+    pairs of as many objects stacked into one call).
 
     Parameters
     ----------
@@ -681,9 +683,16 @@ def _shared_answer_mix(
     keys = slot.reshape(-1)[order]
     flat_q = q.reshape(R * A, L)[order]
     cuts = np.flatnonzero(np.diff(keys)) + 1
-    out = np.empty((R * A, table.shape[2]))
-    for start, end in zip(np.r_[0, cuts], np.r_[cuts, keys.size], strict=True):
-        out[order[start:end]] = flat_q[start:end] @ table[keys[start]]
+    starts, sizes = np.r_[0, cuts], np.diff(np.r_[0, cuts, keys.size])
+    W = table.shape[2]
+    out = np.empty((R * A, W))
+    # the pairs with the same number of objects go through one stacked product: each is the
+    # matrix product it would be alone (the same shapes, so the same numbers)
+    for size in np.unique(sizes):
+        group = np.flatnonzero(sizes == size)
+        at = (starts[group][:, None] + np.arange(size)).reshape(-1)
+        stacked = flat_q[at].reshape(group.size, size, L) @ table[keys[starts[group]]]
+        out[order[at]] = stacked.reshape(-1, W)
     return out.reshape(R, A, -1)
 
 

@@ -33,7 +33,12 @@ def _rows(a: np.ndarray) -> int:
 def sum_last(a: np.ndarray) -> np.ndarray:
     """``a.sum(axis=-1)`` — the same numbers, faster for many rows of a few terms."""
     n = a.shape[-1]
-    if not 1 < n < _PAIRWISE_MAX or _rows(a) < _ROWS_PER_TERM * n or a.strides[-1] != a.itemsize:
+    if (
+        not 1 < n < _PAIRWISE_MAX
+        or _rows(a) < _ROWS_PER_TERM * n
+        or a.strides[-1] != a.itemsize
+        or a.dtype.kind != "f"
+    ):
         return np.add.reduce(a, axis=-1)
     if n < _SEQUENTIAL:
         out = a[..., 0] + 0.0  # numpy's sum starts from +0.0 (a sum of -0.0 is 0.0)

@@ -38,6 +38,8 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from actowl.core.reduce import max_last, sum_last
+
 # defined without numpy (the settings and --help read it)
 from actowl.policies.spec import SELECTORS as SELECTORS
 
@@ -232,7 +234,7 @@ def hybrid_utility(pred: np.ndarray, weights: np.ndarray, ig_weight: float = 1.0
     ig = _exact_ig(pred, weights, mix)
     if ig_weight != 1.0:
         ig = ig_weight * ig
-    return ig + (1.0 - mix.max(axis=1))
+    return ig + (1.0 - max_last(mix))
 
 
 def paper_ig(
@@ -269,7 +271,8 @@ def paper_ig(
         draws += cdf[:, :, w : w + 1] < u
     log_p = np.log(np.maximum(pred, _TINY)).ravel()[draws + W * np.arange(R * A).reshape(R, A, 1)]
     log_mix = np.log(np.maximum(mix, _TINY)).ravel()[draws + W * np.arange(A).reshape(1, A, 1)]
-    return np.einsum("r,ra->a", weights, (log_p - log_mix).mean(axis=2))
+    # the mean over the J draws as numpy takes it: their sum, divided by J
+    return np.einsum("r,ra->a", weights, sum_last(log_p - log_mix) / n_samples)
 
 
 def rand_argmax(
