@@ -591,7 +591,10 @@ def block_totals(spec: ModelSpec, n_ld: np.ndarray) -> np.ndarray:
     assert spec.block_of_dim is not None
     n_blocks = int(spec.block_of_dim.max()) + 1 if spec.block_of_dim.size else 0
     onehot = (spec.block_of_dim[:, None] == np.arange(n_blocks)).astype(float)  # (D, B)
-    return n_ld[..., : spec.n_dims] @ onehot
+    # the counts are whole numbers, so the sums are exact in any order: one product over
+    # every (particle, concept) row instead of one per particle
+    counts = n_ld[..., : spec.n_dims]
+    return (counts.reshape(-1, spec.n_dims) @ onehot).reshape(counts.shape[:-1] + (n_blocks,))
 
 
 def _block_attribute_term(

@@ -59,10 +59,11 @@ def loo_score_terms(
 
 def _features(
     terms: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
-) -> np.ndarray:
-    """The terms each weight multiplies, [T_pos, T_1..T_B], shape (1 + B, R, A, L)."""
-    _, t_pos, t_blocks, _ = terms
-    return np.concatenate([t_pos[None], np.moveaxis(t_blocks, -1, 0)])
+) -> tuple[np.ndarray, np.ndarray]:
+    """The terms each weight multiplies, [T_pos, T_1..T_B], shape (1 + B, R, A, L), and the
+    answers' likelihoods p(w_a | l) without their own count, shape (R, A, L)."""
+    _, t_pos, t_blocks, log_answer = terms
+    return np.concatenate([t_pos[None], np.moveaxis(t_blocks, -1, 0)]), np.exp(log_answer)
 
 
 def _scores_along(
@@ -70,7 +71,7 @@ def _scores_along(
     j: int,
     values: np.ndarray,
     terms: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
-    features: np.ndarray,
+    features: tuple[np.ndarray, np.ndarray],
     particle_weights: np.ndarray,
 ) -> np.ndarray:
     """The score of ``weights`` with coordinate j set to each of ``values``, shape (V,).
@@ -79,17 +80,18 @@ def _scores_along(
     log Σ_r ω_r Σ_l e^λ_l p(w_a | l) / Σ_l e^λ_l: the logits other than coordinate j's are
     summed once, and every value costs one exponential per (particle, object, concept).
     """
-    base, _, _, log_answer = terms
+    base = terms[0]
+    terms_of, likelihood = features
     rest = base.copy()
     for i, w in enumerate(weights):
         if i != j and w != 0.0:
-            rest += w * features[i]
-    logits = rest + np.asarray(values, dtype=float)[:, None, None, None] * features[j]
+            rest += w * terms_of[i]
+    logits = rest + np.asarray(values, dtype=float)[:, None, None, None] * terms_of[j]
     top = max_last(logits, keepdims=True)
     logits -= np.where(np.isfinite(top), top, 0.0)  # a row of −∞ only stays −∞, never NaN
     np.exp(logits, out=logits)
     total = sum_last(logits)  # (V, R, A)
-    logits *= np.exp(log_answer)
+    logits *= likelihood
     with np.errstate(divide="ignore"):
         per_particle = np.log(sum_last(logits) / total)
     log_pw = np.log(np.maximum(particle_weights, 1e-300))[:, None]
