@@ -46,14 +46,20 @@ DEFAULT_TESTS = (
     "tests/test_calibration.py",
     "tests/test_learner.py",
     "tests/test_relevance.py",
+    "tests/test_predictive.py",
 )
 #: Tests closest to each file run first.
 FIRST = {
     "core/model.py": ("tests/test_model.py",),
     "core/filter.py": ("tests/test_filter.py", "tests/test_paper_guards.py"),
     "core/reduce.py": ("tests/test_filter_reduce.py",),
-    "core/predictive.py": ("tests/test_readout.py", "tests/test_selection.py"),
+    "core/predictive.py": (
+        "tests/test_readout.py",
+        "tests/test_selection.py",
+        "tests/test_predictive.py",
+    ),
     "policies/selection.py": ("tests/test_selection.py",),
+    "policies/relevance.py": ("tests/test_relevance.py",),
     "policies/calibration.py": ("tests/test_calibration.py",),
     "engine/learner.py": ("tests/test_paper_guards.py", "tests/test_learner.py"),
     "engine/settings.py": ("tests/test_paper_guards.py",),

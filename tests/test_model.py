@@ -119,10 +119,10 @@ def test_log_rising_is_a_ratio_of_gamma_functions(m):
     x = np.array([0.3, 1.0, 7.5, 123.0, 4.0e4])
     np.testing.assert_allclose(log_rising(x, m), gammaln(x + m) - gammaln(x), rtol=1e-9, atol=1e-9)
     # an increment per entry
-    ms = np.array([0, 1, 3, 9, 2])
-    np.testing.assert_allclose(
-        log_rising(x, ms), gammaln(x + ms) - gammaln(x), rtol=1e-9, atol=1e-9
-    )
+    for ms in (np.array([0, 1, 3, 9, 2]), np.array([2, 3, 5, 2, 4])):  # some terms every entry has
+        np.testing.assert_allclose(
+            log_rising(x, ms), gammaln(x + ms) - gammaln(x), rtol=1e-9, atol=1e-9
+        )
 
 
 def test_log_factorial_and_refusals():

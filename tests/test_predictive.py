@@ -298,3 +298,18 @@ def test_predictive_of_unanswered_objects_alone_is_their_rows_of_a_mixed_call():
         answer_predictive(spec, state, obs, unanswered),
         answer_predictive(spec, state, obs, idx)[:, unanswered],
     )
+
+
+@pytest.mark.parametrize("bound,width", [(30, 4), (3, 1), (1000, 7), (2**20, 4)])
+def test_distinct_rows_are_numpys_unique_rows(bound, width):
+    """The rows read as numbers give numpy's distinct rows and the same inverse (the last case
+    does not fit in 62 bits and goes to numpy itself)."""
+    rng = np.random.default_rng(bound)
+    rows = rng.integers(0, bound + 1, size=(200, width))
+    rows[100:] = rows[:100]  # repeats
+    rows[:, -1] = np.where(rng.random(200) < 0.5, bound, rows[:, -1])  # the padding value
+    got, got_inv = predictive._distinct_rows(rows, bound)
+    want = np.unique(rows, axis=0)
+    assert {tuple(r) for r in got} == {tuple(r) for r in want} and len(got) == len(want)
+    np.testing.assert_array_equal(got[got_inv], rows)
+    assert np.unique(got_inv).size == len(want)

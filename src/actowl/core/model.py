@@ -45,8 +45,9 @@ def log_rising(x: Array | float, m: Array | float) -> Array:
     if np.any(m < 0) or np.any(m != np.floor(m)):
         raise ValueError("log_rising needs whole, non-negative increments")
     out = np.zeros(np.broadcast_shapes(x.shape, m.shape))
+    every = int(m.min()) if m.size else 0  # terms every entry has
     for j in range(int(m.max(initial=0.0))):
-        out = out + np.where(j < m, np.log(x + j), 0.0)
+        out = out + (np.log(x + j) if j < every else np.where(j < m, np.log(x + j), 0.0))
     return out
 
 

@@ -157,9 +157,27 @@ def concept_logits(
     return out
 
 
+def _distinct_rows(rows: np.ndarray, bound: int) -> tuple[np.ndarray, np.ndarray]:
+    """``np.unique(rows, axis=0, return_inverse=True)`` for rows of whole numbers in
+    [0, bound]: each row read as one number in base bound + 1 (one sort of numbers instead of
+    one of rows), when that number fits in 62 bits."""
+    width = rows.shape[1]
+    if rows.shape[0] == 0 or width == 0 or (bound + 1) ** width >= 2**62:
+        uniq, inv = np.unique(rows, axis=0, return_inverse=True)
+        return uniq, inv.reshape(-1)
+    key = rows.astype(np.int64) @ (np.int64(bound + 1) ** np.arange(width, dtype=np.int64))
+    _, first, inv = np.unique(key, return_index=True, return_inverse=True)
+    return rows[first], inv.reshape(-1)
+
+
 def _own(table: np.ndarray, c_a: np.ndarray, own: np.ndarray) -> np.ndarray:
     """``table`` (R, A, L) with the entry at l = C_a replaced by ``own`` (R, A), in place."""
-    np.put_along_axis(table, c_a[:, :, None], own[:, :, None], axis=2)
+    if not table.flags.c_contiguous:
+        np.put_along_axis(table, c_a[:, :, None], own[:, :, None], axis=2)
+        return table
+    R, A, L = table.shape
+    at = (np.arange(R * A).reshape(R, A) * L + c_a).reshape(-1)
+    table.reshape(-1)[at] = np.broadcast_to(own, (R, A)).reshape(-1)
     return table
 
 
@@ -468,8 +486,8 @@ def _attribute_term(
     valid = (active < D).astype(float)
     log_c = np.log(h.alpha + s.n_ld)  # (R, L, D + 1); the padding column gives log 1 = 0
     # objects often share an attribute vector: gather once per distinct vector
-    uniq, inv = np.unique(active, axis=0, return_inverse=True)
-    act_sum = np.moveaxis(sum_last(log_c[:, :, uniq])[:, :, inv.reshape(-1)], 1, 2)  # (R, A, L)
+    uniq, inv = _distinct_rows(active, D)
+    act_sum = np.moveaxis(sum_last(log_c[:, :, uniq])[:, :, inv], 1, 2)  # (R, A, L)
     big_a = s.tok_l + h.alpha * D  # (R, L)
     # Γ(A + m) − Γ(A) for the few distinct token counts m
     m_values, m_inv = np.unique(n_tok, return_inverse=True)
@@ -477,9 +495,8 @@ def _attribute_term(
     out = log_factorial(n_tok)[None, :, None] + act_sum - gam[:, m_inv.reshape(-1), :]
     # correction at the object's own concept
     rows = np.arange(s.n_particles)[:, None]
-    own_counts = (
-        s.n_ld[rows[:, :, None], c_a[:, :, None], active[None, :, :]] - valid[None]
-    )  # (R, A, M)
+    flat = (rows * s.n_ld.shape[1] + c_a) * s.n_ld.shape[2]  # (R, A): row (r, C_a) of n_ld
+    own_counts = s.n_ld.reshape(-1)[flat[:, :, None] + active[None]] - valid[None]  # (R, A, M)
     own_a = big_a[rows, c_a] - n_tok[None, :]  # (R, A)
     own = (
         log_factorial(n_tok)[None, :]

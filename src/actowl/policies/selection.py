@@ -266,9 +266,10 @@ def paper_ig(
     cdf = np.cumsum(pred, axis=2)
     u = rng.random((R, A, n_samples)) * cdf[:, :, -1:]
     # the draw is how many cdf values lie below u; u ≤ cdf[W-1] never counts the last one
-    draws = np.zeros((R, A, n_samples), dtype=np.intp)
+    draws = np.zeros((R, A, n_samples), dtype=np.min_scalar_type(W))  # a word index fits
+    below = np.empty((R, A, n_samples), dtype=bool)
     for w in range(W - 1):
-        draws += cdf[:, :, w : w + 1] < u
+        draws += np.less(cdf[:, :, w : w + 1], u, out=below)
     log_p = np.log(np.maximum(pred, _TINY)).ravel()[draws + W * np.arange(R * A).reshape(R, A, 1)]
     log_mix = np.log(np.maximum(mix, _TINY)).ravel()[draws + W * np.arange(A).reshape(1, A, 1)]
     # the mean over the J draws as numpy takes it: their sum, divided by J
