@@ -308,6 +308,9 @@ def test_distinct_rows_are_numpys_unique_rows(bound, width):
     rows = rng.integers(0, bound + 1, size=(200, width))
     rows[100:] = rows[:100]  # repeats
     rows[:, -1] = np.where(rng.random(200) < 0.5, bound, rows[:, -1])  # the padding value
+    if width > 1:  # rows that one digit too few would carry into each other
+        rows[0], rows[1] = 0, 0
+        rows[0, 0], rows[1, 1] = bound, 1
     got, got_inv = predictive._distinct_rows(rows, bound)
     want = np.unique(rows, axis=0)
     assert {tuple(r) for r in got} == {tuple(r) for r in want} and len(got) == len(want)

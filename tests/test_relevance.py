@@ -263,10 +263,12 @@ def test_each_move_scores_as_the_whole_vector():
             assert s == pytest.approx(reference_score(scene, learner, idx, trial), rel=1e-10)
 
 
+@pytest.mark.parametrize("coordinate", [0, 1, 4])
 @pytest.mark.parametrize("share,moves", [(0.9, False), (1.1, True)])
-def test_a_move_must_gain_the_bic_price(monkeypatch, share, moves):
+def test_a_move_must_gain_the_bic_price(monkeypatch, share, moves, coordinate):
     """A move is taken only when it gains more than ½·log(A) nats: here the one better value
-    of the first block weight gains ``share`` times that price."""
+    of one weight (position, the first block, the last block) gains ``share`` times that
+    price."""
     from actowl.policies import relevance
 
     scene = misleading_class_scene()
@@ -279,13 +281,16 @@ def test_a_move_must_gain_the_bic_price(monkeypatch, share, moves):
     def fake_scores(weights, j, values, terms, features, pw):
         trial = np.repeat(np.asarray(weights, dtype=float)[None], len(values), axis=0)
         trial[:, j] = values
-        return np.where(trial[:, 1] == 0.3, share * price, 0.0)  # w_class = 0.3 gains
+        return np.where(trial[:, coordinate] == 0.3, share * price, 0.0)
 
     monkeypatch.setattr(relevance, "_scores_along", fake_scores)
     spec = learner.spec
+    assert spec.use_position
     got, best = learn_weights(
         spec, learner.state, learner.observations(), answered, start=np.ones(5)
     )
-    want = np.array([1.0, 0.3, 1.0, 1.0, 1.0]) if moves else np.ones(5)
+    want = np.ones(5)
+    if moves:
+        want[coordinate] = 0.3
     np.testing.assert_array_equal(got, want)
     assert best == pytest.approx(share * price if moves else 0.0)
