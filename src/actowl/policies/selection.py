@@ -94,6 +94,10 @@ class LookaheadModel:
         counts of shape (..., L, W) → p(u | l) of the same shape (the read-out's table).
     local : bool
         True when ``word_probs`` computes each row from that row's counts alone.
+    elimination : (float, float), optional
+        (β, s) when ``word_probs`` is the elimination prior's table of strength s > 0
+        (:func:`actowl.core.predictive.word_probabilities`): the look-ahead then sums over
+        particles instead of (particle, concept) pairs (:func:`lookahead_gain`).
     """
 
     q_all: np.ndarray
@@ -101,6 +105,7 @@ class LookaheadModel:
     concepts: np.ndarray
     word_probs: Callable[[np.ndarray], np.ndarray]
     local: bool
+    elimination: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -395,6 +400,7 @@ class Lookahead(UtilitySelector):
             m.word_probs,
             criterion=self.criterion,
             local=m.local,
+            elimination=m.elimination,
         )
 
 
@@ -589,6 +595,7 @@ def lookahead_gain(
     *,
     criterion: str = "entropy",
     local: bool = False,
+    elimination: tuple[float, float] | None = None,
     chunk: int | None = None,
     object_block: int | None = None,
 ) -> np.ndarray:
@@ -631,6 +638,12 @@ def lookahead_gain(
     local : bool
         True when ``word_probs`` computes each concept's row from that row's counts alone
         (no elimination prior): only the row of a's concept changes, which is cheaper.
+    elimination : (float, float), optional
+        (β, s) when ``word_probs`` is the elimination prior's table of strength s > 0. An
+        answer then changes the rows of the other concepts only through the claims, by
+        rules few enough to sum over particles rather than (particle, concept) pairs
+        (:func:`_lookahead_with_claims`). Without it (and without ``local``) the table
+        is recomputed with ``word_probs`` for every (particle, concept, answer).
     chunk : int, optional
         Candidates per vectorised block (default: as many as fit in about 16 M numbers).
     object_block : int, optional
@@ -656,6 +669,23 @@ def lookahead_gain(
     pw = word_probs(counts)  # (R, L, W)
     base = np.einsum("rml,rlu->rmu", q_all, pw)  # (R, N, W)
     now = score(np.einsum("r,rmu->mu", weights, base))
+    if elimination is not None:
+        if local:
+            raise ValueError(
+                "local and elimination exclude each other: with elimination an "
+                "answer changes the rows of other concepts"
+            )
+        if elimination[1] <= 0.0:
+            raise ValueError(
+                f"the elimination strength must be positive, not {elimination[1]!r} "
+                "(without elimination the table is local)"
+            )
+        mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
+        w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
+        return _lookahead_with_claims(
+            w_new, mix, q_all, counts, pw, base, c_cand, cand_index, word_probs, elimination,
+            score, float(now), chunk, object_block,
+        )  # fmt: skip
     if not local:
         mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
         w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
@@ -741,6 +771,167 @@ def _lookahead_by_concept(
             for w in range(W):
                 part = M[w] @ Y[:, w].reshape(K, W * mb)
                 after[:, w] = part.reshape(a_n, W, mb).transpose(0, 2, 1)
+            own = cand_index[sl] - m0
+            here = np.flatnonzero((own >= 0) & (own < mb))
+            after[here[:, None], np.arange(W)[None, :], own[here][:, None]] = eye[0]
+            expected[sl] += score(after)
+    return np.einsum("aw,aw->a", mix, expected) - now
+
+
+@dataclass(frozen=True)
+class ClaimEvents:
+    """How one more answer w about an object of concept c changes the elimination table.
+
+    Arrays over (particle r, concept c, answer w) unless noted. With the elimination prior
+    (:func:`actowl.core.predictive.word_probabilities`) each concept with an answer claims
+    its most frequent word (the first on ties), and a word that a concept other than l
+    claims gets β_lw = β·e^(−s) instead of β in row l. After the answer, row c is
+    (n_c + e_w + β_c) / (Z_c + 1): its own β_c depends only on the other rows' claims,
+    which do not move. The other rows change only if c's claim moves to w:
+
+    - ``shared``: nobody claimed w: every other row l loses d = β(1 − e^(−s)) at w,
+      p'_l − p_l = κ_l (p_l − e_w) with κ_l = d / (Z_l − d);
+    - ``single``: one concept j claimed w: row j alone changes so;
+    - ``released``: c's old claim was held by at most one other concept, whose rows then
+      gain back β at that word (rare): these triples get their table from ``word_probs``.
+
+    Attributes
+    ----------
+    Z : (R, L)         the table's denominators n_l + Σ_u β_lu now
+    kappa : (R, L)     κ_l
+    shared, single, released : (R, L, W) of bool
+    claimer : (R, W)   the concept claiming each word, where exactly one does
+    """
+
+    Z: np.ndarray
+    kappa: np.ndarray
+    shared: np.ndarray
+    single: np.ndarray
+    released: np.ndarray
+    claimer: np.ndarray
+
+
+def claim_events(counts: np.ndarray, beta: float, strength: float) -> ClaimEvents:
+    """The :class:`ClaimEvents` of answer counts of shape (R, L, W)."""
+    W = counts.shape[-1]
+    words = np.arange(W)
+    top = np.argmax(counts, axis=-1)  # (R, L)
+    has = np.take_along_axis(counts, top[..., None], axis=-1)[..., 0] > 0
+    claim = (top[..., None] == words) & has[..., None]  # (R, L, W)
+    claimed = claim.sum(axis=1)  # (R, W)
+    b = np.where(claimed[:, None, :] > claim, beta * np.exp(-strength), beta)
+    Z = counts.sum(axis=-1) + b.sum(axis=-1)
+    d = -beta * np.expm1(-strength)
+    # c's claim after one more answer w, and whether it moves (to w)
+    after = np.argmax(counts[:, :, None, :] + np.eye(W), axis=-1)  # (R, L, W)
+    moves = (after == words) & ~(has[..., None] & (top[..., None] == words))
+    held = np.take_along_axis(claimed, top, axis=1)  # claimers of c's current claim
+    return ClaimEvents(
+        Z=Z,
+        kappa=d / (Z - d),
+        shared=moves & (claimed[:, None, :] == 0),
+        single=moves & (claimed[:, None, :] == 1),
+        released=moves & (has & (held <= 2))[..., None],
+        claimer=np.argmax(claim, axis=1),
+    )
+
+
+def _lookahead_with_claims(
+    w_new: np.ndarray,
+    mix: np.ndarray,
+    q_all: np.ndarray,
+    counts: np.ndarray,
+    pw: np.ndarray,
+    base: np.ndarray,
+    c_cand: np.ndarray,
+    cand_index: np.ndarray,
+    word_probs: Callable[[np.ndarray], np.ndarray],
+    elimination: tuple[float, float],
+    score: Callable[[np.ndarray], np.ndarray],
+    now: float,
+    chunk: int | None,
+    object_block: int | None,
+) -> np.ndarray:
+    """:func:`lookahead_gain` with the elimination table, as sums over particles.
+
+    With Y_r = Σ_l q[r, ·, l] ⊗ p'_r(· | l) the marginal after answer w about a is
+    P' = Σ_r ω'_r Y_r, and by :class:`ClaimEvents` Y_r is, with c = C_a^r,
+
+        base_r + q_c ⊗ s (e_w − p_c)                       s = 1/(Z_c + 1) [+ κ_c if shared]
+               [+ Σ_l κ_l q_l ⊗ p_l − (Σ_l κ_l q_l) ⊗ e_w  if shared]
+               [+ κ_j q_j ⊗ (p_j − e_w)                    if single, j = the claimer of w]
+
+    (the shared sum runs over every row, and row c's share comes back in s). Each term is
+    a product over the R particles — the base and shared sums one matrix product, the
+    q_c and q_j terms one per candidate or per answer — instead of over the K (particle,
+    concept) pairs. Released triples are summed from their full table
+    (``word_probs``), over the pairs that have one.
+    """
+    R, A, W = w_new.shape
+    N, L = q_all.shape[1], q_all.shape[2]
+    eye = np.eye(W)
+    ev = claim_events(counts, *elimination)
+    rows = np.arange(R)[:, None]
+    released = ev.released[rows, c_cand]  # (R, A, W)
+    w_main = np.where(released, 0.0, w_new)
+    w_shared = w_main * ev.shared[rows, c_cand]
+    w_single = w_main * ev.single[rows, c_cand]
+    coef_c = w_main * (1.0 / (ev.Z + 1.0)[..., None] + ev.shared * ev.kappa[..., None])[rows, c_cand]
+    p_c = pw[rows, c_cand]  # (R, A, W)
+    j = ev.claimer  # (R, W)
+    v_single = ev.kappa[rows, j][..., None] * (pw[rows, j] - eye)  # (R, W, U)
+    kq = q_all * ev.kappa[:, None, :]  # (R, N, L)
+    # released triples: their full tables and the candidates that read them
+    used = np.zeros((R, L), dtype=bool)
+    used[rows, c_cand] = True
+    r_t, c_t, w_t = np.nonzero(ev.released & used[..., None])
+    if r_t.size:
+        new = counts[r_t].copy()
+        new[np.arange(r_t.size), c_t, w_t] += 1.0
+        table = word_probs(new)  # (T, L, W)
+        t_of, a_of = np.nonzero(c_cand[r_t] == c_t[:, None])
+        m_res = np.zeros((A, W, r_t.size))
+        m_res[a_of, w_t[t_of], t_of] = w_new[r_t[t_of], a_of, w_t[t_of]]
+    if object_block is None:
+        object_block = max(1, int(4_000_000 // max(1, 3 * R * W)))
+    if chunk is None:
+        chunk = max(1, int(4_000_000 // max(1, W * W * min(N, object_block) + 2 * R * W * W)))
+    any_single = bool(w_single.any())
+    expected = np.zeros((A, W))  # Σ_m score of P'_m(· | a, w)
+    for m0 in range(0, N, object_block):
+        mb = min(N, m0 + object_block) - m0
+        blk = slice(m0, m0 + mb)
+        # [base_r; Σ_l κ_l q_l ⊗ p_l] and Σ_l κ_l q_l over the block
+        stack = np.concatenate([base[:, blk], np.matmul(kq[:, blk], pw)]).reshape(2 * R, mb * W)
+        g = kq[:, blk].sum(axis=2)  # (R, mb)
+        q_t = q_all[:, blk].transpose(0, 2, 1)  # (R, L, mb)
+        q_j = q_t[rows, j].transpose(1, 2, 0) if any_single else None  # (W, mb, R)
+        y_res = np.matmul(q_all[r_t, blk], table).reshape(r_t.size, mb * W) if r_t.size else None
+        for start in range(0, A, chunk):
+            a_n = min(A, start + chunk) - start
+            sl = slice(start, start + a_n)
+            lhs = np.concatenate([w_main[:, sl], w_shared[:, sl]]).transpose(1, 2, 0)
+            after = (lhs.reshape(a_n * W, 2 * R) @ stack).reshape(a_n, W, mb, W)
+            # − e_w Σ_r ω' [shared] Σ_l κ_l q_l
+            lost = (w_shared[:, sl].transpose(1, 2, 0).reshape(a_n * W, R) @ g).reshape(a_n, W, mb)
+            for w in range(W):
+                after[:, w, :, w] -= lost[:, w]
+            # q_c ⊗ s (e_w − p_c), one product per candidate
+            x = coef_c[:, sl, :, None] * (eye - p_c[:, sl, None, :])  # (R, a, W, U)
+            g_c = q_t[rows, c_cand[:, sl]].transpose(1, 2, 0)  # (a, mb, R)
+            own_row = g_c @ x.transpose(1, 0, 2, 3).reshape(a_n, R, W * W)
+            after += own_row.reshape(a_n, mb, W, W).transpose(0, 2, 1, 3)
+            if q_j is not None:
+                # κ_j q_j ⊗ (p_j − e_w), one product per answer
+                v = (
+                    w_single[:, sl].transpose(2, 0, 1)[..., None]
+                    * v_single.transpose(1, 0, 2)[:, :, None, :]
+                )  # (W, R, a, U)
+                part = q_j @ v.reshape(W, R, a_n * W)  # (W, mb, a·U)
+                after += part.reshape(W, mb, a_n, W).transpose(2, 0, 1, 3)
+            if y_res is not None:
+                flat = after.reshape(a_n * W, mb * W)
+                flat += m_res[sl].reshape(a_n * W, r_t.size) @ y_res
             own = cand_index[sl] - m0
             here = np.flatnonzero((own >= 0) & (own < mb))
             after[here[:, None], np.arange(W)[None, :], own[here][:, None]] = eye[0]
