@@ -874,12 +874,21 @@ def _lookahead_with_claims(
     rows = np.arange(R)[:, None]
     released = ev.released[rows, c_cand]  # (R, A, W)
     w_main = np.where(released, 0.0, w_new)
-    w_shared = w_main * ev.shared[rows, c_cand]
-    w_single = w_main * ev.single[rows, c_cand]
-    coef_c = w_main * (1.0 / (ev.Z + 1.0)[..., None] + ev.shared * ev.kappa[..., None])[rows, c_cand]
-    p_c = pw[rows, c_cand]  # (R, A, W)
     j = ev.claimer  # (R, W)
-    v_single = ev.kappa[rows, j][..., None] * (pw[rows, j] - eye)  # (R, W, U)
+    # the weights of each term, answers first: (W, A, R)
+    w_shared = (w_main * ev.shared[rows, c_cand]).transpose(2, 1, 0)
+    w_single = (w_main * ev.single[rows, c_cand]).transpose(2, 1, 0) * ev.kappa[rows, j].T[:, None]
+    has_shared, has_single = bool(w_shared.any()), bool(w_single.any())
+    lhs = w_main.transpose(2, 1, 0)
+    if has_shared:
+        lhs = np.concatenate([lhs, w_shared], axis=2)
+    # row c's term q_c ⊗ s (e_w − p_c), candidates first: (A, R, W, U)
+    s_c = (1.0 / (ev.Z + 1.0))[..., None] + ev.shared * ev.kappa[..., None]
+    coef_c = (w_main * s_c[rows, c_cand]).transpose(1, 0, 2)
+    x_c = np.multiply(coef_c[..., None], pw[rows, c_cand].transpose(1, 0, 2)[:, :, None, :])
+    np.negative(x_c, out=x_c)
+    x_c.reshape(A, R, W * W)[:, :, :: W + 1] += coef_c
+    p_j = pw[rows, j].transpose(1, 0, 2)  # (W, R, U): the claimer's row
     kq = q_all * ev.kappa[:, None, :]  # (R, N, L)
     # released triples: their full tables and the candidates that read them
     used = np.zeros((R, L), dtype=bool)
@@ -890,50 +899,46 @@ def _lookahead_with_claims(
         new[np.arange(r_t.size), c_t, w_t] += 1.0
         table = word_probs(new)  # (T, L, W)
         t_of, a_of = np.nonzero(c_cand[r_t] == c_t[:, None])
-        m_res = np.zeros((A, W, r_t.size))
-        m_res[a_of, w_t[t_of], t_of] = w_new[r_t[t_of], a_of, w_t[t_of]]
+        m_res = np.zeros((W, A, r_t.size))
+        m_res[w_t[t_of], a_of, t_of] = w_new[r_t[t_of], a_of, w_t[t_of]]
     if object_block is None:
-        object_block = max(1, int(4_000_000 // max(1, 3 * R * W)))
+        object_block = max(1, int(4_000_000 // max(1, 2 * R * W * W)))
     if chunk is None:
-        chunk = max(1, int(4_000_000 // max(1, W * W * min(N, object_block) + 2 * R * W * W)))
-    any_single = bool(w_single.any())
-    expected = np.zeros((A, W))  # Σ_m score of P'_m(· | a, w)
+        chunk = max(1, int(4_000_000 // max(1, W * W * (min(N, object_block) + R))))
+    expected = np.zeros((W, A))  # Σ_m score of P'_m(· | a, w)
     for m0 in range(0, N, object_block):
         mb = min(N, m0 + object_block) - m0
         blk = slice(m0, m0 + mb)
-        # [base_r; Σ_l κ_l q_l ⊗ p_l] and Σ_l κ_l q_l over the block
-        stack = np.concatenate([base[:, blk], np.matmul(kq[:, blk], pw)]).reshape(2 * R, mb * W)
-        g = kq[:, blk].sum(axis=2)  # (R, mb)
         q_t = q_all[:, blk].transpose(0, 2, 1)  # (R, L, mb)
-        q_j = q_t[rows, j].transpose(1, 2, 0) if any_single else None  # (W, mb, R)
+        # [base_r; Σ_l κ_l q_l ⊗ p_l], and Σ_l κ_l q_l, which the shared term takes at u = w
+        stack = base[:, blk]
+        if has_shared:
+            stack = np.concatenate([stack, np.matmul(kq[:, blk], pw)])
+        stack = stack.reshape(-1, mb * W)
+        g = kq[:, blk].sum(axis=2)  # (R, mb)
+        if has_single:
+            q_j = q_t[rows, j].transpose(1, 0, 2)  # (W, R, mb)
+            x_j = np.multiply(q_j[..., None], p_j[:, :, None, :]).reshape(W, R, mb * W)
         y_res = np.matmul(q_all[r_t, blk], table).reshape(r_t.size, mb * W) if r_t.size else None
         for start in range(0, A, chunk):
             a_n = min(A, start + chunk) - start
             sl = slice(start, start + a_n)
-            lhs = np.concatenate([w_main[:, sl], w_shared[:, sl]]).transpose(1, 2, 0)
-            after = (lhs.reshape(a_n * W, 2 * R) @ stack).reshape(a_n, W, mb, W)
-            # − e_w Σ_r ω' [shared] Σ_l κ_l q_l
-            lost = (w_shared[:, sl].transpose(1, 2, 0).reshape(a_n * W, R) @ g).reshape(a_n, W, mb)
-            for w in range(W):
-                after[:, w, :, w] -= lost[:, w]
-            # q_c ⊗ s (e_w − p_c), one product per candidate
-            x = coef_c[:, sl, :, None] * (eye - p_c[:, sl, None, :])  # (R, a, W, U)
-            g_c = q_t[rows, c_cand[:, sl]].transpose(1, 2, 0)  # (a, mb, R)
-            own_row = g_c @ x.transpose(1, 0, 2, 3).reshape(a_n, R, W * W)
-            after += own_row.reshape(a_n, mb, W, W).transpose(0, 2, 1, 3)
-            if q_j is not None:
-                # κ_j q_j ⊗ (p_j − e_w), one product per answer
-                v = (
-                    w_single[:, sl].transpose(2, 0, 1)[..., None]
-                    * v_single.transpose(1, 0, 2)[:, :, None, :]
-                )  # (W, R, a, U)
-                part = q_j @ v.reshape(W, R, a_n * W)  # (W, mb, a·U)
-                after += part.reshape(W, mb, a_n, W).transpose(2, 0, 1, 3)
+            after = np.matmul(lhs[:, sl], stack)  # (W, a, mb·U)
+            lost = np.matmul(w_shared[:, sl], g)  # (W, a, mb)
+            if has_single:  # κ_j q_j ⊗ (p_j − e_w)
+                after += np.matmul(w_single[:, sl], x_j)
+                lost += np.matmul(w_single[:, sl], q_j)
             if y_res is not None:
-                flat = after.reshape(a_n * W, mb * W)
-                flat += m_res[sl].reshape(a_n * W, r_t.size) @ y_res
+                flat = after.reshape(W * a_n, mb * W)
+                flat += m_res[:, sl].reshape(W * a_n, r_t.size) @ y_res
+            after = after.reshape(W, a_n, mb, W)
+            for w in range(W):
+                after[w, :, :, w] -= lost[w]
+            g_c = q_t[rows, c_cand[:, sl]].transpose(1, 2, 0)  # (a, mb, R)
+            own_row = g_c @ x_c[sl].reshape(a_n, R, W * W)  # (a, mb, W·U)
+            after += own_row.reshape(a_n, mb, W, W).transpose(2, 0, 1, 3)
             own = cand_index[sl] - m0
             here = np.flatnonzero((own >= 0) & (own < mb))
-            after[here[:, None], np.arange(W)[None, :], own[here][:, None]] = eye[0]
-            expected[sl] += score(after)
-    return np.einsum("aw,aw->a", mix, expected) - now
+            after[:, here, own[here]] = eye[0]  # the asked object becomes certain
+            expected[:, sl] += score(after)
+    return np.einsum("aw,wa->a", mix, expected) - now
