@@ -555,6 +555,7 @@ class Learner:
             concepts=s.C[:, idx],
             word_probs=lambda counts: word_probabilities(spec, counts),
             local=spec.elimination <= 0.0,
+            elimination=(spec.hyper.beta, spec.elimination) if spec.elimination > 0.0 else None,
         )
 
     def tell(

@@ -1,0 +1,158 @@
+"""The look-ahead with the elimination prior: the sums over particles against the table itself.
+
+:func:`lookahead_gain` with ``elimination=(beta, s)`` describes how one more answer changes
+the elimination table by a few rules (:class:`ClaimEvents`) instead of recomputing it. Here
+those rules are checked against :func:`word_probabilities` on random counts with ties, and
+the whole gain against a plain loop and against the path that recomputes every table.
+"""
+
+from dataclasses import replace
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from actowl.core.predictive import word_probabilities
+from actowl.policies.selection import claim_events, lookahead_gain
+from test_selection import brute_force_lookahead
+
+BETA, STRENGTH = 0.4, 2.0
+SPEC = SimpleNamespace(hyper=SimpleNamespace(beta=BETA), elimination=STRENGTH)
+
+
+def table(counts):
+    return word_probabilities(SPEC, counts)
+
+
+def random_counts(rng, R, L, W):
+    """Small integer counts: many ties, empty concepts and words claimed 0, 1, 2, 3 times."""
+    counts = rng.integers(0, 3, size=(R, L, W)).astype(float)
+    counts *= rng.random((R, L, 1)) < 0.6  # about 40 % of the concepts without an answer
+    return counts
+
+
+def random_problem(seed, R=6, L=4, W=4, N=7, A=5):
+    rng = np.random.default_rng(seed)
+    counts = random_counts(rng, R, L, W)
+    q_all = rng.dirichlet(np.ones(L) * 0.7, size=(R, N))
+    cand = rng.choice(N, size=A, replace=False)
+    c_cand = rng.integers(0, L, size=(R, A))
+    pred = rng.dirichlet(np.ones(W), size=(R, A))
+    weights = rng.dirichlet(np.ones(R))
+    return weights, pred, q_all, counts, c_cand, cand, table
+
+
+def test_claim_events_describe_the_table_after_one_more_answer():
+    """Every (particle, concept, answer) of random counts, against word_probabilities."""
+    rng = np.random.default_rng(0)
+    counts = random_counts(rng, 40, 4, 4)
+    R, L, W = counts.shape
+    ev = claim_events(counts, BETA, STRENGTH)
+    now = table(counts)
+    seen = {"shared": 0, "single": 0, "released": 0, "none": 0}
+    for r in range(R):
+        for c in range(L):
+            for w in range(W):
+                new = counts[r].copy()
+                new[c, w] += 1.0
+                after = table(new)
+                e_w = np.eye(W)[w]
+                # row c: its own prior does not move, the answer adds one count
+                np.testing.assert_allclose(
+                    after[c], now[r, c] + (e_w - now[r, c]) / (ev.Z[r, c] + 1.0), rtol=1e-13
+                )
+                if ev.released[r, c, w]:
+                    seen["released"] += 1
+                    continue  # summed from its full table
+                expected = now[r].copy()
+                if ev.shared[r, c, w]:
+                    seen["shared"] += 1
+                    changed = [l for l in range(L) if l != c]
+                elif ev.single[r, c, w]:
+                    seen["single"] += 1
+                    changed = [ev.claimer[r, w]]
+                    assert changed[0] != c
+                else:
+                    seen["none"] += 1
+                    changed = []
+                for l in changed:
+                    expected[l] = now[r, l] + ev.kappa[r, l] * (now[r, l] - e_w)
+                expected[c] = after[c]
+                np.testing.assert_allclose(after, expected, rtol=1e-13, atol=1e-15)
+    assert min(seen.values()) >= 20, seen  # every rule is exercised
+
+
+@pytest.mark.parametrize("criterion", ["entropy", "accuracy"])
+@pytest.mark.parametrize("seed", range(6))
+def test_claim_path_equals_a_plain_loop_and_the_table_path(criterion, seed):
+    args = random_problem(seed)
+    weights, pred, q_all, counts, c_cand, cand, _ = args
+    fast = lookahead_gain(*args, criterion=criterion, elimination=(BETA, STRENGTH))
+    np.testing.assert_allclose(
+        fast, brute_force_lookahead(*args, criterion), rtol=1e-10, atol=1e-12
+    )
+    np.testing.assert_allclose(
+        fast, lookahead_gain(*args, criterion=criterion), rtol=1e-12, atol=1e-13
+    )
+
+
+def test_the_random_problems_exercise_every_rule():
+    """The problems above contain candidates whose answers take each rule (no branch idle)."""
+    kinds = np.zeros(3, dtype=int)
+    for seed in range(6):
+        _, _, _, counts, c_cand, *_ = random_problem(seed)
+        ev = claim_events(counts, BETA, STRENGTH)
+        rows = np.arange(counts.shape[0])[:, None]
+        for k, flags in enumerate((ev.shared, ev.single, ev.released)):
+            kinds[k] += int(flags[rows, c_cand].sum())
+    assert np.all(kinds > 0), kinds
+
+
+def test_claim_path_in_blocks_equals_one_block():
+    args = random_problem(3, N=9, A=6)
+    whole = lookahead_gain(*args, elimination=(BETA, STRENGTH))
+    for block, chunk in ((1, 1), (4, 2), (2, 5)):
+        np.testing.assert_allclose(
+            lookahead_gain(*args, elimination=(BETA, STRENGTH), object_block=block, chunk=chunk),
+            whole,
+            rtol=1e-12,
+            atol=1e-13,
+        )
+
+
+def test_claim_path_refuses_what_it_cannot_describe():
+    args = random_problem(0)
+    with pytest.raises(ValueError, match="local and elimination"):
+        lookahead_gain(*args, local=True, elimination=(BETA, STRENGTH))
+    with pytest.raises(ValueError, match="must be positive"):
+        lookahead_gain(*args, elimination=(BETA, 0.0))
+
+
+def test_learner_takes_the_claim_path_with_the_same_utilities(example_scene):
+    """ask() with elimination: the model carries (β, s), and the gain is the table path's."""
+    from actowl.engine.learner import Learner, LearnerConfig
+
+    learner = Learner(
+        example_scene, LearnerConfig(selector="lookahead", elimination=3.0, particles=30), seed=0
+    )
+    truth = example_scene.ground_truth()
+    for oid in example_scene.object_ids[:3]:
+        learner.tell(oid, truth[oid])
+    idx = np.array([learner._index_of(o) for o in learner.candidates()])
+    model = learner._lookahead(idx)
+    assert model.elimination == (learner.spec.hyper.beta, 3.0)
+    from actowl.core.predictive import answer_predictive
+
+    pred = answer_predictive(learner.spec, learner.state, learner._obs, idx)
+    common = (learner.state.weights(), pred, model.q_all, model.counts, model.concepts, idx)
+    for criterion in ("entropy", "accuracy"):
+        np.testing.assert_allclose(
+            lookahead_gain(
+                *common, model.word_probs, criterion=criterion, elimination=model.elimination
+            ),
+            lookahead_gain(*common, model.word_probs, criterion=criterion),
+            rtol=1e-11,
+            atol=1e-12,
+        )
+    plain = replace(learner.config, elimination=None)
+    assert Learner(example_scene, plain, seed=0)._lookahead(idx).elimination is None
