@@ -86,7 +86,6 @@ def test_claim_events_describe_the_table_after_one_more_answer():
 @pytest.mark.parametrize("seed", range(6))
 def test_claim_path_equals_a_plain_loop_and_the_table_path(criterion, seed):
     args = random_problem(seed)
-    weights, pred, q_all, counts, c_cand, cand, _ = args
     fast = lookahead_gain(*args, criterion=criterion, elimination=(BETA, STRENGTH))
     np.testing.assert_allclose(
         fast, brute_force_lookahead(*args, criterion), rtol=1e-10, atol=1e-12
