@@ -882,12 +882,13 @@ def _lookahead_with_claims(
     lhs = w_main.transpose(2, 1, 0)
     if has_shared:
         lhs = np.concatenate([lhs, w_shared], axis=2)
-    # row c's term q_c ⊗ s (e_w − p_c), candidates first: (A, R, W, U)
+    # row c's term q_c ⊗ s (e_w − p_c), candidates first: −s p_c as (A, R, W, U); s e_w
+    # joins the other terms at u = w
     s_c = (1.0 / (ev.Z + 1.0))[..., None] + ev.shared * ev.kappa[..., None]
-    coef_c = (w_main * s_c[rows, c_cand]).transpose(1, 0, 2)
-    x_c = np.multiply(coef_c[..., None], pw[rows, c_cand].transpose(1, 0, 2)[:, :, None, :])
-    np.negative(x_c, out=x_c)
-    x_c.reshape(A, R, W * W)[:, :, :: W + 1] += coef_c
+    coef_c = (w_main * s_c[rows, c_cand]).transpose(1, 2, 0)  # (A, W, R)
+    x_c = np.multiply(
+        -coef_c.transpose(0, 2, 1)[..., None], pw[rows, c_cand].transpose(1, 0, 2)[:, :, None, :]
+    )
     p_j = pw[rows, j].transpose(1, 0, 2)  # (W, R, U): the claimer's row
     kq = q_all * ev.kappa[:, None, :]  # (R, N, L)
     # released triples: their full tables and the candidates that read them
@@ -932,10 +933,11 @@ def _lookahead_with_claims(
                 flat = after.reshape(W * a_n, mb * W)
                 flat += m_res[:, sl].reshape(W * a_n, r_t.size) @ y_res
             after = after.reshape(W, a_n, mb, W)
+            g_c = q_t[rows, c_cand[:, sl]].transpose(1, 0, 2)  # (a, R, mb)
+            lost -= np.matmul(coef_c[sl], g_c).transpose(1, 0, 2)
             for w in range(W):
                 after[w, :, :, w] -= lost[w]
-            g_c = q_t[rows, c_cand[:, sl]].transpose(1, 2, 0)  # (a, mb, R)
-            own_row = g_c @ x_c[sl].reshape(a_n, R, W * W)  # (a, mb, W·U)
+            own_row = g_c.transpose(0, 2, 1) @ x_c[sl].reshape(a_n, R, W * W)  # (a, mb, W·U)
             after += own_row.reshape(a_n, mb, W, W).transpose(2, 0, 1, 3)
             own = cand_index[sl] - m0
             here = np.flatnonzero((own >= 0) & (own < mb))
