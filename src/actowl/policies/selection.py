@@ -581,7 +581,10 @@ def select(
 
 
 def _entropy(p: np.ndarray, axis: int = -1) -> np.ndarray:
-    return -np.sum(p * np.log(np.maximum(p, _TINY)), axis=axis)
+    terms = np.maximum(p, _TINY)  # −Σ p log p with one temporary
+    np.log(terms, out=terms)
+    terms *= p
+    return -np.sum(terms, axis=axis)
 
 
 def lookahead_gain(
@@ -667,8 +670,6 @@ def lookahead_gain(
         return P.max(axis=-1).sum(axis=-1)
 
     pw = word_probs(counts)  # (R, L, W)
-    base = np.einsum("rml,rlu->rmu", q_all, pw)  # (R, N, W)
-    now = score(np.einsum("r,rmu->mu", weights, base))
     if elimination is not None:
         if local:
             raise ValueError(
@@ -680,12 +681,16 @@ def lookahead_gain(
                 f"the elimination strength must be positive, not {elimination[1]!r} "
                 "(without elimination the table is local)"
             )
+        base = np.matmul(q_all, pw)  # (R, N, W)
+        now = score(np.einsum("r,rmu->mu", weights, base))
         mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
         w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
         return _lookahead_with_claims(
             w_new, mix, q_all, counts, pw, base, c_cand, cand_index, word_probs, elimination,
             score, float(now), chunk, object_block,
         )  # fmt: skip
+    base = np.einsum("rml,rlu->rmu", q_all, pw)  # (R, N, W)
+    now = score(np.einsum("r,rmu->mu", weights, base))
     if not local:
         mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
         w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
@@ -912,9 +917,10 @@ def _lookahead_with_claims(
         blk = slice(m0, m0 + mb)
         q_t = q_all[:, blk].transpose(0, 2, 1)  # (R, L, mb)
         # [base_r; Σ_l κ_l q_l ⊗ p_l], and Σ_l κ_l q_l, which the shared term takes at u = w
-        stack = base[:, blk]
+        stack = np.empty((2 * R if has_shared else R, mb, W))
+        stack[:R] = base[:, blk]
         if has_shared:
-            stack = np.concatenate([stack, np.matmul(kq[:, blk], pw)])
+            np.matmul(kq[:, blk], pw, out=stack[R:])
         stack = stack.reshape(-1, mb * W)
         g = kq[:, blk].sum(axis=2)  # (R, mb)
         if has_single:
