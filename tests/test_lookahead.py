@@ -107,10 +107,17 @@ def test_the_random_problems_exercise_every_rule():
     assert np.all(kinds > 0), kinds
 
 
-def test_claim_path_in_blocks_equals_one_block():
+def test_claim_path_in_blocks_equals_one_block(monkeypatch):
+    from actowl.policies import selection
+
     args = random_problem(3, N=9, A=6)
+    counts, c_cand = args[3], args[4]
+    released = claim_events(counts, BETA, STRENGTH).released
+    assert released[np.arange(counts.shape[0])[:, None], c_cand].sum() >= 3  # several triples
     whole = lookahead_gain(*args, elimination=(BETA, STRENGTH))
-    for block, chunk in ((1, 1), (4, 2), (2, 5)):
+    np.testing.assert_allclose(whole, lookahead_gain(*args), rtol=1e-12, atol=1e-13)
+    monkeypatch.setattr(selection, "_RELEASED_BATCH_ELEMENTS", 1)  # one released triple a batch
+    for block, chunk in ((1, 1), (4, 2), (2, 5), (None, None)):
         np.testing.assert_allclose(
             lookahead_gain(*args, elimination=(BETA, STRENGTH), object_block=block, chunk=chunk),
             whole,

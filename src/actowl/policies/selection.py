@@ -52,6 +52,8 @@ TIE_TOLERANCE = 1e-9
 #: Elements of the (R, block, W) temporary of :func:`exact_ig` (1.3 million: 10 MB).
 _IG_BLOCK_ELEMENTS = 1_300_000
 _TINY = 1e-300
+#: Elements of the temporaries of one batch of released triples (:func:`_add_released`).
+_RELEASED_BATCH_ELEMENTS = 4_000_000
 
 
 class SelectorError(ValueError):
@@ -891,22 +893,13 @@ def _lookahead_with_claims(
     # joins the other terms at u = w
     s_c = (1.0 / (ev.Z + 1.0))[..., None] + ev.shared * ev.kappa[..., None]
     coef_c = (w_main * s_c[rows, c_cand]).transpose(1, 2, 0)  # (A, W, R)
-    x_c = np.multiply(
-        -coef_c.transpose(0, 2, 1)[..., None], pw[rows, c_cand].transpose(1, 0, 2)[:, :, None, :]
-    )
+    p_c = pw[rows, c_cand].transpose(1, 0, 2)  # (A, R, U)
     p_j = pw[rows, j].transpose(1, 0, 2)  # (W, R, U): the claimer's row
     kq = q_all * ev.kappa[:, None, :]  # (R, N, L)
-    # released triples: their full tables and the candidates that read them
+    # released triples (r, c, w) that a candidate reads: summed from their full table
     used = np.zeros((R, L), dtype=bool)
     used[rows, c_cand] = True
-    r_t, c_t, w_t = np.nonzero(ev.released & used[..., None])
-    if r_t.size:
-        new = counts[r_t].copy()
-        new[np.arange(r_t.size), c_t, w_t] += 1.0
-        table = word_probs(new)  # (T, L, W)
-        t_of, a_of = np.nonzero(c_cand[r_t] == c_t[:, None])
-        m_res = np.zeros((W, A, r_t.size))
-        m_res[w_t[t_of], a_of, t_of] = w_new[r_t[t_of], a_of, w_t[t_of]]
+    triples = np.nonzero(ev.released & used[..., None])
     if object_block is None:
         object_block = max(1, int(4_000_000 // max(1, 2 * R * W * W)))
     if chunk is None:
@@ -926,7 +919,6 @@ def _lookahead_with_claims(
         if has_single:
             q_j = q_t[rows, j].transpose(1, 0, 2)  # (W, R, mb)
             x_j = np.multiply(q_j[..., None], p_j[:, :, None, :]).reshape(W, R, mb * W)
-        y_res = np.matmul(q_all[r_t, blk], table).reshape(r_t.size, mb * W) if r_t.size else None
         for start in range(0, A, chunk):
             a_n = min(A, start + chunk) - start
             sl = slice(start, start + a_n)
@@ -935,18 +927,56 @@ def _lookahead_with_claims(
             if has_single:  # κ_j q_j ⊗ (p_j − e_w)
                 after += np.matmul(w_single[:, sl], x_j)
                 lost += np.matmul(w_single[:, sl], q_j)
-            if y_res is not None:
-                flat = after.reshape(W * a_n, mb * W)
-                flat += m_res[:, sl].reshape(W * a_n, r_t.size) @ y_res
             after = after.reshape(W, a_n, mb, W)
+            if triples[0].size:
+                _add_released(after, triples, sl, c_cand, w_new, counts, q_all[:, blk], word_probs)
             g_c = q_t[rows, c_cand[:, sl]].transpose(1, 0, 2)  # (a, R, mb)
             lost -= np.matmul(coef_c[sl], g_c).transpose(1, 0, 2)
             for w in range(W):
                 after[w, :, :, w] -= lost[w]
-            own_row = g_c.transpose(0, 2, 1) @ x_c[sl].reshape(a_n, R, W * W)  # (a, mb, W·U)
+            x_c = np.multiply(-coef_c[sl].transpose(0, 2, 1)[..., None], p_c[sl, :, None, :])
+            own_row = g_c.transpose(0, 2, 1) @ x_c.reshape(a_n, R, W * W)  # (a, mb, W·U)
             after += own_row.reshape(a_n, mb, W, W).transpose(2, 0, 1, 3)
             own = cand_index[sl] - m0
             here = np.flatnonzero((own >= 0) & (own < mb))
             after[:, here, own[here]] = eye[0]  # the asked object becomes certain
             expected[:, sl] += score(after)
     return np.einsum("aw,wa->a", mix, expected) - now
+
+
+def _add_released(
+    after: np.ndarray,
+    triples: tuple[np.ndarray, ...],
+    sl: slice,
+    c_cand: np.ndarray,
+    w_new: np.ndarray,
+    counts: np.ndarray,
+    q_block: np.ndarray,
+    word_probs: Callable[[np.ndarray], np.ndarray],
+) -> None:
+    """Add Σ ω'_r Y_r over the released triples that candidates ``sl`` read to ``after``.
+
+    ``after`` has shape (W, a, m, U) for the candidates ``sl`` and the objects of ``q_block``
+    (R, m, L); Y_r = Σ_l q[r, ·, l] ⊗ p'(· | l) from the table ``word_probs`` gives after the
+    answer. Batches of triples keep the temporaries bounded.
+    """
+    W, a_n, mb, _ = after.shape
+    L = counts.shape[1]
+    r_t, c_t, w_t = triples
+    t_of, a_of = np.nonzero(c_cand[:, sl][r_t] == c_t[:, None])  # (triple, candidate) pairs
+    if not t_of.size:
+        return
+    flat = after.reshape(W * a_n, mb * W)
+    batch = max(1, int(_RELEASED_BATCH_ELEMENTS // max(1, W * a_n + L * W + mb * W)))
+    for b0 in range(0, r_t.size, batch):
+        tb = np.arange(b0, min(r_t.size, b0 + batch))
+        pick = (t_of >= b0) & (t_of < b0 + tb.size)
+        if not pick.any():
+            continue
+        new = counts[r_t[tb]].copy()
+        new[np.arange(tb.size), c_t[tb], w_t[tb]] += 1.0
+        y = np.matmul(q_block[r_t[tb]], word_probs(new)).reshape(tb.size, mb * W)
+        t, a = t_of[pick], a_of[pick]
+        m = np.zeros((W, a_n, tb.size))
+        m[w_t[t], a, t - b0] = w_new[r_t[t], sl.start + a, w_t[t]]
+        flat += m.reshape(W * a_n, tb.size) @ y
