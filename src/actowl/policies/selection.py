@@ -922,7 +922,7 @@ def _lookahead_with_claims(
         for start in range(0, A, chunk):
             a_n = min(A, start + chunk) - start
             sl = slice(start, start + a_n)
-            after = np.matmul(lhs[:, sl], stack)  # (W, a, mb·U)
+            after = (lhs[:, sl].reshape(W * a_n, -1) @ stack).reshape(W, a_n, mb * W)
             lost = np.matmul(w_shared[:, sl], g)  # (W, a, mb)
             if has_single:  # κ_j q_j ⊗ (p_j − e_w)
                 after += np.matmul(w_single[:, sl], x_j)
