@@ -922,12 +922,12 @@ def _lookahead_with_claims(
         for start in range(0, A, chunk):
             a_n = min(A, start + chunk) - start
             sl = slice(start, start + a_n)
-            after = (lhs[:, sl].reshape(W * a_n, -1) @ stack).reshape(W, a_n, mb * W)
+            flat = (lhs[:, sl].reshape(W * a_n, -1) @ stack).reshape(W, a_n, mb * W)
             lost = np.matmul(w_shared[:, sl], g)  # (W, a, mb)
             if has_single:  # κ_j q_j ⊗ (p_j − e_w)
-                after += np.matmul(w_single[:, sl], x_j)
+                flat += np.matmul(w_single[:, sl], x_j)
                 lost += np.matmul(w_single[:, sl], q_j)
-            after = after.reshape(W, a_n, mb, W)
+            after = flat.reshape(W, a_n, mb, W)
             if triples[0].size:
                 _add_released(after, triples, sl, c_cand, w_new, counts, q_all[:, blk], word_probs)
             g_c = q_t[rows, c_cand[:, sl]].transpose(1, 0, 2)  # (a, R, mb)
