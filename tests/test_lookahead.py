@@ -13,11 +13,18 @@ import numpy as np
 import pytest
 
 from actowl.core.predictive import word_probabilities
+from actowl.policies import selection
 from actowl.policies.selection import claim_events, lookahead_gain
 from test_selection import brute_force_lookahead
 
 BETA, STRENGTH = 0.4, 2.0
 SPEC = SimpleNamespace(hyper=SimpleNamespace(beta=BETA), elimination=STRENGTH)
+
+
+@pytest.fixture
+def claim_path(monkeypatch):
+    """Take the claim path whatever it costs (lookahead_gain picks the cheaper path)."""
+    monkeypatch.setattr(selection, "_claims_pay_off", lambda *args: True)
 
 
 def table(counts):
@@ -84,7 +91,7 @@ def test_claim_events_describe_the_table_after_one_more_answer():
 
 @pytest.mark.parametrize("criterion", ["entropy", "accuracy"])
 @pytest.mark.parametrize("seed", range(6))
-def test_claim_path_equals_a_plain_loop_and_the_table_path(criterion, seed):
+def test_claim_path_equals_a_plain_loop_and_the_table_path(criterion, seed, claim_path):
     args = random_problem(seed)
     fast = lookahead_gain(*args, criterion=criterion, elimination=(BETA, STRENGTH))
     np.testing.assert_allclose(
@@ -107,9 +114,7 @@ def test_the_random_problems_exercise_every_rule():
     assert np.all(kinds > 0), kinds
 
 
-def test_claim_path_in_blocks_equals_one_block(monkeypatch):
-    from actowl.policies import selection
-
+def test_claim_path_in_blocks_equals_one_block(monkeypatch, claim_path):
     args = random_problem(3, N=9, A=6)
     counts, c_cand = args[3], args[4]
     released = claim_events(counts, BETA, STRENGTH).released
@@ -134,7 +139,7 @@ def test_claim_path_refuses_what_it_cannot_describe():
         lookahead_gain(*args, elimination=(BETA, 0.0))
 
 
-def test_learner_takes_the_claim_path_with_the_same_utilities(example_scene):
+def test_learner_takes_the_claim_path_with_the_same_utilities(example_scene, claim_path):
     """ask() with elimination: the model carries (β, s), and the gain is the table path's."""
     from actowl.engine.learner import Learner, LearnerConfig
 
@@ -162,3 +167,26 @@ def test_learner_takes_the_claim_path_with_the_same_utilities(example_scene):
         )
     plain = replace(learner.config, elimination=None)
     assert Learner(example_scene, plain, seed=0)._lookahead(idx).elimination is None
+
+
+def test_the_cheaper_path_is_taken():
+    """Claims when K pairs outnumber the particle terms; tables when released triples abound."""
+    R, L, W, A = 10, 8, 8, 20
+    rng = np.random.default_rng(0)
+    c_cand = rng.integers(0, L, size=(R, A))
+    # no answer yet: every answer is a first claim (shared), nothing is released
+    fresh = claim_events(np.zeros((R, L, W)), BETA, STRENGTH)
+    assert not fresh.released.any()
+    assert selection._claims_pay_off(fresh, c_cand)
+    # every concept holds its own word with one answer: answers before it tie and release it
+    held = np.zeros((R, L, W))
+    held[:, np.arange(L), np.arange(L)] = 1.0
+    lonely = claim_events(held, BETA, STRENGTH)
+    assert lonely.released.sum() == R * L * (L - 1) // 2
+    assert not selection._claims_pay_off(lonely, c_cand)
+    # both paths give the gain of the plain loop
+    args = random_problem(1)
+    expected = brute_force_lookahead(*args, "entropy")
+    np.testing.assert_allclose(
+        lookahead_gain(*args, elimination=(BETA, STRENGTH)), expected, rtol=1e-10, atol=1e-12
+    )

@@ -683,14 +683,16 @@ def lookahead_gain(
                 f"the elimination strength must be positive, not {elimination[1]!r} "
                 "(without elimination the table is local)"
             )
-        base = np.matmul(q_all, pw)  # (R, N, W)
-        now = score(np.einsum("r,rmu->mu", weights, base))
-        mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
-        w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
-        return _lookahead_with_claims(
-            w_new, mix, q_all, counts, pw, base, c_cand, cand_index, word_probs, elimination,
-            score, float(now), chunk, object_block,
-        )  # fmt: skip
+        events = claim_events(counts, *elimination)
+        if _claims_pay_off(events, c_cand):
+            base = np.matmul(q_all, pw)  # (R, N, W)
+            now = score(np.einsum("r,rmu->mu", weights, base))
+            mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
+            w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
+            return _lookahead_with_claims(
+                w_new, mix, q_all, counts, pw, base, c_cand, cand_index, word_probs, events,
+                score, float(now), chunk, object_block,
+            )  # fmt: skip
     base = np.einsum("rml,rlu->rmu", q_all, pw)  # (R, N, W)
     now = score(np.einsum("r,rmu->mu", weights, base))
     if not local:
@@ -843,6 +845,27 @@ def claim_events(counts: np.ndarray, beta: float, strength: float) -> ClaimEvent
     )
 
 
+def _claims_pay_off(ev: ClaimEvents, c_cand: np.ndarray) -> bool:
+    """Whether :func:`_lookahead_with_claims` takes fewer multiply-adds than the table path.
+
+    Per object, answer and candidate, the claim path sums over the R particles once for the
+    base, row c's term and, where they occur, the shared and single terms, plus once per
+    released triple; the table path sums over the K (particle, concept) pairs the
+    candidates sit in, after building each pair's Y (K·W·W·L per object). Both give the
+    same numbers up to rounding, so the choice only moves time: many released triples
+    (concepts with one answer, whose word an answer ties and takes) favour the tables.
+    """
+    R, A = c_cand.shape
+    L = ev.shared.shape[1]
+    rows = np.arange(R)[:, None]
+    used = np.zeros((R, L), dtype=bool)
+    used[rows, c_cand] = True
+    terms = 2 + int(ev.shared[rows, c_cand].any()) + int(ev.single[rows, c_cand].any())
+    released = int(np.count_nonzero(ev.released & used[..., None]))
+    pairs = int(np.count_nonzero(used))
+    return A * (terms * R + released) <= pairs * (A + L)
+
+
 def _lookahead_with_claims(
     w_new: np.ndarray,
     mix: np.ndarray,
@@ -853,7 +876,7 @@ def _lookahead_with_claims(
     c_cand: np.ndarray,
     cand_index: np.ndarray,
     word_probs: Callable[[np.ndarray], np.ndarray],
-    elimination: tuple[float, float],
+    ev: ClaimEvents,
     score: Callable[[np.ndarray], np.ndarray],
     now: float,
     chunk: int | None,
@@ -877,7 +900,6 @@ def _lookahead_with_claims(
     R, A, W = w_new.shape
     N, L = q_all.shape[1], q_all.shape[2]
     eye = np.eye(W)
-    ev = claim_events(counts, *elimination)
     rows = np.arange(R)[:, None]
     released = ev.released[rows, c_cand]  # (R, A, W)
     w_main = np.where(released, 0.0, w_new)
