@@ -52,39 +52,43 @@ def random_problem(seed, R=6, L=4, W=4, N=7, A=5):
 def test_claim_events_describe_the_table_after_one_more_answer():
     """Every (particle, concept, answer) of random counts, against word_probabilities."""
     rng = np.random.default_rng(0)
-    counts = random_counts(rng, 40, 4, 4)
+    counts = random_counts(rng, 60, 4, 4)
     R, L, W = counts.shape
     ev = claim_events(counts, BETA, STRENGTH)
     now = table(counts)
-    seen = {"shared": 0, "single": 0, "released": 0, "none": 0}
+    seen = dict.fromkeys(["bulk_w", "single_w", "bulk_t", "single_t", "both", "none"], 0)
     for r in range(R):
         for c in range(L):
+            t = ev.top[r, c]
             for w in range(W):
                 new = counts[r].copy()
                 new[c, w] += 1.0
                 after = table(new)
-                e_w = np.eye(W)[w]
-                # row c: its own prior does not move, the answer adds one count
-                np.testing.assert_allclose(
-                    after[c], now[r, c] + (e_w - now[r, c]) / (ev.Z[r, c] + 1.0), rtol=1e-13
-                )
-                if ev.released[r, c, w]:
-                    seen["released"] += 1
-                    continue  # summed from its full table
+                e_w, e_t = np.eye(W)[w], np.eye(W)[t]
                 expected = now[r].copy()
-                if ev.shared[r, c, w]:
-                    seen["shared"] += 1
-                    changed = [l for l in range(L) if l != c]
-                elif ev.single[r, c, w]:
-                    seen["single"] += 1
-                    changed = [ev.claimer[r, w]]
-                    assert changed[0] != c
-                else:
+                # row c: its own prior does not move, the answer adds one count
+                expected[c] = now[r, c] + (e_w - now[r, c]) / (ev.Z[r, c] + 1.0)
+                kinds = [k for k in seen if k in ("bulk_w", "single_w", "bulk_t", "single_t")
+                         and getattr(ev, k)[r, c, w]]  # fmt: skip
+                assert len(kinds) <= 2 and not {"bulk_w", "single_w"} <= set(kinds)
+                for k in kinds:
+                    seen[k] += 1
+                seen["both" if len(kinds) == 2 else "none" if not kinds else kinds[0]] += 0
+                if len(kinds) == 2:
+                    seen["both"] += 1
+                if not kinds:
                     seen["none"] += 1
-                    changed = []
-                for l in changed:
-                    expected[l] = now[r, l] + ev.kappa[r, l] * (now[r, l] - e_w)
-                expected[c] = after[c]
+                for l in range(L):
+                    if l == c:
+                        continue
+                    s_w = ev.bulk_w[r, c, w] or (ev.single_w[r, c, w] and l == ev.claimer_w[r, w])
+                    s_t = ev.bulk_t[r, c, w] or (ev.single_t[r, c, w] and l == ev.claimer_t[r, c])
+                    if s_w and s_t:
+                        expected[l] = now[r, l] + ev.kappa_zero[r, l] * (e_t - e_w)
+                    elif s_w:
+                        expected[l] = now[r, l] + ev.kappa_minus[r, l] * (now[r, l] - e_w)
+                    elif s_t:
+                        expected[l] = now[r, l] + ev.kappa_plus[r, l] * (e_t - now[r, l])
                 np.testing.assert_allclose(after, expected, rtol=1e-13, atol=1e-15)
     assert min(seen.values()) >= 20, seen  # every rule is exercised
 
@@ -104,25 +108,22 @@ def test_claim_path_equals_a_plain_loop_and_the_table_path(criterion, seed, clai
 
 def test_the_random_problems_exercise_every_rule():
     """The problems above contain candidates whose answers take each rule (no branch idle)."""
-    kinds = np.zeros(3, dtype=int)
+    kinds = np.zeros(6, dtype=int)
     for seed in range(6):
         _, _, _, counts, c_cand, *_ = random_problem(seed)
         ev = claim_events(counts, BETA, STRENGTH)
-        rows = np.arange(counts.shape[0])[:, None]
-        for k, flags in enumerate((ev.shared, ev.single, ev.released)):
-            kinds[k] += int(flags[rows, c_cand].sum())
+        at = (np.arange(counts.shape[0])[:, None], c_cand)
+        bw, bt, sw, st = ev.bulk_w[at], ev.bulk_t[at], ev.single_w[at], ev.single_t[at]
+        for k, flags in enumerate((bw & ~bt, bt & ~bw, bw & bt, sw & bt, sw & ~bt, st)):
+            kinds[k] += int(flags.sum())
     assert np.all(kinds > 0), kinds
 
 
-def test_claim_path_in_blocks_equals_one_block(monkeypatch, claim_path):
+def test_claim_path_in_blocks_equals_one_block(claim_path):
     args = random_problem(3, N=9, A=6)
-    counts, c_cand = args[3], args[4]
-    released = claim_events(counts, BETA, STRENGTH).released
-    assert released[np.arange(counts.shape[0])[:, None], c_cand].sum() >= 3  # several triples
     whole = lookahead_gain(*args, elimination=(BETA, STRENGTH))
     np.testing.assert_allclose(whole, lookahead_gain(*args), rtol=1e-12, atol=1e-13)
-    monkeypatch.setattr(selection, "_RELEASED_BATCH_ELEMENTS", 1)  # one released triple a batch
-    for block, chunk in ((1, 1), (4, 2), (2, 5), (None, None)):
+    for block, chunk in ((1, 1), (4, 2), (2, 5)):
         np.testing.assert_allclose(
             lookahead_gain(*args, elimination=(BETA, STRENGTH), object_block=block, chunk=chunk),
             whole,
@@ -170,21 +171,13 @@ def test_learner_takes_the_claim_path_with_the_same_utilities(example_scene, cla
 
 
 def test_the_cheaper_path_is_taken():
-    """Claims when K pairs outnumber the particle terms; tables when released triples abound."""
+    """Claims when the K pairs outnumber the particle terms, tables when particles use few
+    concepts; either way the gain of the plain loop."""
     R, L, W, A = 10, 8, 8, 20
     rng = np.random.default_rng(0)
-    c_cand = rng.integers(0, L, size=(R, A))
-    # no answer yet: every answer is a first claim (shared), nothing is released
-    fresh = claim_events(np.zeros((R, L, W)), BETA, STRENGTH)
-    assert not fresh.released.any()
-    assert selection._claims_pay_off(fresh, c_cand)
-    # every concept holds its own word with one answer: answers before it tie and release it
-    held = np.zeros((R, L, W))
-    held[:, np.arange(L), np.arange(L)] = 1.0
-    lonely = claim_events(held, BETA, STRENGTH)
-    assert lonely.released.sum() == R * L * (L - 1) // 2
-    assert not selection._claims_pay_off(lonely, c_cand)
-    # both paths give the gain of the plain loop
+    fresh = claim_events(np.zeros((R, L, W)), BETA, STRENGTH)  # every answer a first claim
+    assert selection._claims_pay_off(fresh, rng.integers(0, L, size=(R, A)))
+    assert not selection._claims_pay_off(fresh, np.zeros((R, A), dtype=int))  # K = R
     args = random_problem(1)
     expected = brute_force_lookahead(*args, "entropy")
     np.testing.assert_allclose(

@@ -52,8 +52,6 @@ TIE_TOLERANCE = 1e-9
 #: Elements of the (R, block, W) temporary of :func:`exact_ig` (1.3 million: 10 MB).
 _IG_BLOCK_ELEMENTS = 1_300_000
 _TINY = 1e-300
-#: Elements of the temporaries of one batch of released triples (:func:`_add_released`).
-_RELEASED_BATCH_ELEMENTS = 4_000_000
 
 
 class SelectorError(ValueError):
@@ -690,8 +688,8 @@ def lookahead_gain(
             mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
             w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
             return _lookahead_with_claims(
-                w_new, mix, q_all, counts, pw, base, c_cand, cand_index, word_probs, events,
-                score, float(now), chunk, object_block,
+                w_new, mix, q_all, pw, base, c_cand, cand_index, events, score, float(now),
+                chunk, object_block,
             )  # fmt: skip
     base = np.einsum("rml,rlu->rmu", q_all, pw)  # (R, N, W)
     now = score(np.einsum("r,rmu->mu", weights, base))
@@ -796,33 +794,44 @@ class ClaimEvents:
     its most frequent word (the first on ties), and a word that a concept other than l
     claims gets β_lw = β·e^(−s) instead of β in row l. After the answer, row c is
     (n_c + e_w + β_c) / (Z_c + 1): its own β_c depends only on the other rows' claims,
-    which do not move. The other rows change only if c's claim moves to w:
+    which do not move. The other rows change only if c's claim moves from t (if any) to w;
+    with d = β(1 − e^(−s)), a row l ≠ c loses d at w if nobody but l claimed w (σ_w = 1)
+    and gains d at t if nobody but c and l claimed t (σ_t = 1):
 
-    - ``shared``: nobody claimed w: every other row l loses d = β(1 − e^(−s)) at w,
-      p'_l − p_l = κ_l (p_l − e_w) with κ_l = d / (Z_l − d);
-    - ``single``: one concept j claimed w: row j alone changes so;
-    - ``released``: c's old claim was held by at most one other concept, whose rows then
-      gain back β at that word (rare): these triples get their table from ``word_probs``.
+        σ = (1, 0): p'_l − p_l = κ⁻_l (p_l − e_w),   κ⁻ = d / (Z_l − d)
+        σ = (0, 1): p'_l − p_l = κ⁺_l (e_t − p_l),   κ⁺ = d / (Z_l + d)
+        σ = (1, 1): p'_l − p_l = κ⁰_l (e_t − e_w),   κ⁰ = d / Z_l
+
+    σ_w = 1 for every row l ≠ c when nobody claimed w (``bulk_w``), for its claimer alone
+    when one concept did (``single_w``); σ_t = 1 for every row l ≠ c when c alone claimed t
+    (``bulk_t``), for the other claimer alone when two did (``single_t``).
 
     Attributes
     ----------
-    Z : (R, L)         the table's denominators n_l + Σ_u β_lu now
-    kappa : (R, L)     κ_l
-    shared, single, released : (R, L, W) of bool
-    claimer : (R, W)   the concept claiming each word, where exactly one does
+    Z : (R, L)                  the table's denominators n_l + Σ_u β_lu now
+    kappa_minus, kappa_plus, kappa_zero : (R, L)
+    top : (R, L)                each concept's claim t (0 where it has no answer)
+    bulk_w, single_w, bulk_t, single_t : (R, L, W) of bool
+    claimer_w : (R, W)          the concept claiming each word, where exactly one does
+    claimer_t : (R, L)          the other concept claiming c's word, where exactly one does
     """
 
     Z: np.ndarray
-    kappa: np.ndarray
-    shared: np.ndarray
-    single: np.ndarray
-    released: np.ndarray
-    claimer: np.ndarray
+    kappa_minus: np.ndarray
+    kappa_plus: np.ndarray
+    kappa_zero: np.ndarray
+    top: np.ndarray
+    bulk_w: np.ndarray
+    single_w: np.ndarray
+    bulk_t: np.ndarray
+    single_t: np.ndarray
+    claimer_w: np.ndarray
+    claimer_t: np.ndarray
 
 
 def claim_events(counts: np.ndarray, beta: float, strength: float) -> ClaimEvents:
     """The :class:`ClaimEvents` of answer counts of shape (R, L, W)."""
-    W = counts.shape[-1]
+    L, W = counts.shape[1], counts.shape[2]
     words = np.arange(W)
     top = np.argmax(counts, axis=-1)  # (R, L)
     has = np.take_along_axis(counts, top[..., None], axis=-1)[..., 0] > 0
@@ -834,48 +843,56 @@ def claim_events(counts: np.ndarray, beta: float, strength: float) -> ClaimEvent
     # c's claim after one more answer w, and whether it moves (to w)
     after = np.argmax(counts[:, :, None, :] + np.eye(W), axis=-1)  # (R, L, W)
     moves = (after == words) & ~(has[..., None] & (top[..., None] == words))
-    held = np.take_along_axis(claimed, top, axis=1)  # claimers of c's current claim
+    held = np.take_along_axis(claimed, top, axis=1)  # claimers of c's claim, c included
+    # the other claimer of c's claim: claim[r, l', top[r, c]] for l' ≠ c
+    others = np.take_along_axis(claim, np.broadcast_to(top[:, None, :], (len(top), L, L)), 2)
+    others = others & ~np.eye(L, dtype=bool)[None]  # (R, l', c)
+    on_t = moves & has[..., None]
     return ClaimEvents(
         Z=Z,
-        kappa=d / (Z - d),
-        shared=moves & (claimed[:, None, :] == 0),
-        single=moves & (claimed[:, None, :] == 1),
-        released=moves & (has & (held <= 2))[..., None],
-        claimer=np.argmax(claim, axis=1),
+        kappa_minus=d / (Z - d),
+        kappa_plus=d / (Z + d),
+        kappa_zero=d / Z,
+        top=top,
+        bulk_w=moves & (claimed[:, None, :] == 0),
+        single_w=moves & (claimed[:, None, :] == 1),
+        bulk_t=on_t & (held == 1)[..., None],
+        single_t=on_t & (held == 2)[..., None],
+        claimer_w=np.argmax(claim, axis=1),
+        claimer_t=np.argmax(others, axis=1),
     )
 
 
 def _claims_pay_off(ev: ClaimEvents, c_cand: np.ndarray) -> bool:
     """Whether :func:`_lookahead_with_claims` takes fewer multiply-adds than the table path.
 
-    Per object, answer and candidate, the claim path sums over the R particles once for the
-    base, row c's term and, where they occur, the shared and single terms, plus once per
-    released triple; the table path sums over the K (particle, concept) pairs the
-    candidates sit in, after building each pair's Y (K·W·W·L per object). Both give the
-    same numbers up to rounding, so the choice only moves time: many released triples
-    (concepts with one answer, whose word an answer ties and takes) favour the tables.
+    Per object, answer and candidate, the claim path sums over the R particles once for
+    each term that occurs (the base, row c's, the bulk and single terms); the table path
+    sums over the K (particle, concept) pairs the candidates sit in, after building each
+    pair's Y (K·W·W·L per object). Both give the same numbers up to rounding, so the
+    choice only moves time: particles that use few concepts favour the tables.
     """
     R, A = c_cand.shape
-    L = ev.shared.shape[1]
+    L = ev.Z.shape[1]
     rows = np.arange(R)[:, None]
     used = np.zeros((R, L), dtype=bool)
     used[rows, c_cand] = True
-    terms = 2 + int(ev.shared[rows, c_cand].any()) + int(ev.single[rows, c_cand].any())
-    released = int(np.count_nonzero(ev.released & used[..., None]))
+    bw, bt = ev.bulk_w[rows, c_cand], ev.bulk_t[rows, c_cand]
+    sw, st = ev.single_w[rows, c_cand], ev.single_t[rows, c_cand]
+    terms = 2 + int((bw & ~bt).any()) + int((bt & ~bw).any()) + int(sw.any()) + int(st.any())
+    terms += int(bt.any())  # the e_t terms
     pairs = int(np.count_nonzero(used))
-    return A * (terms * R + released) <= pairs * (A + L)
+    return A * terms * R <= pairs * (A + L)
 
 
 def _lookahead_with_claims(
     w_new: np.ndarray,
     mix: np.ndarray,
     q_all: np.ndarray,
-    counts: np.ndarray,
     pw: np.ndarray,
     base: np.ndarray,
     c_cand: np.ndarray,
     cand_index: np.ndarray,
-    word_probs: Callable[[np.ndarray], np.ndarray],
     ev: ClaimEvents,
     score: Callable[[np.ndarray], np.ndarray],
     now: float,
@@ -885,120 +902,135 @@ def _lookahead_with_claims(
     """:func:`lookahead_gain` with the elimination table, as sums over particles.
 
     With Y_r = Σ_l q[r, ·, l] ⊗ p'_r(· | l) the marginal after answer w about a is
-    P' = Σ_r ω'_r Y_r, and by :class:`ClaimEvents` Y_r is, with c = C_a^r,
+    P' = Σ_r ω'_r Y_r. By :class:`ClaimEvents`, Y_r − base_r is, with c = C_a^r, a sum
+    over the rows of one "bulk" class (every row, of the σ every row l ∉ {c, j} shares),
 
-        base_r + q_c ⊗ s (e_w − p_c)                       s = 1/(Z_c + 1) [+ κ_c if shared]
-               [+ Σ_l κ_l q_l ⊗ p_l − (Σ_l κ_l q_l) ⊗ e_w  if shared]
-               [+ κ_j q_j ⊗ (p_j − e_w)                    if single, j = the claimer of w]
+        σ = (1, 0): Σ_l κ⁻_l q_l ⊗ p_l − (Σ_l κ⁻_l q_l) ⊗ e_w
+        σ = (0, 1): (Σ_l κ⁺_l q_l) ⊗ e_t − Σ_l κ⁺_l q_l ⊗ p_l
+        σ = (1, 1): (Σ_l κ⁰_l q_l) ⊗ (e_t − e_w)
 
-    (the shared sum runs over every row, and row c's share comes back in s). Each term is
-    a product over the R particles — the base and shared sums one matrix product, the
-    q_c and q_j terms one per candidate or per answer — instead of over the K (particle,
-    concept) pairs. Released triples are summed from their full table
-    (``word_probs``), over the pairs that have one.
+    plus rank-1 terms q_l ⊗ (α p_l + β e_t + γ e_w) for row c (its own change, minus its
+    share of the bulk) and for the single claimers j of w and of t (their change minus
+    the bulk's). The bulk sums are per particle, so each term is one product over the R
+    particles — the base and bulk p-sums one matrix product, q_c and q_(j of t) one per
+    candidate, q_(j of w) one per answer — instead of over K (particle, concept) pairs.
     """
     R, A, W = w_new.shape
-    N, L = q_all.shape[1], q_all.shape[2]
+    N = q_all.shape[1]
     eye = np.eye(W)
     rows = np.arange(R)[:, None]
-    released = ev.released[rows, c_cand]  # (R, A, W)
-    w_main = np.where(released, 0.0, w_new)
-    j = ev.claimer  # (R, W)
-    # the weights of each term, answers first: (W, A, R)
-    w_shared = (w_main * ev.shared[rows, c_cand]).transpose(2, 1, 0)
-    w_single = (w_main * ev.single[rows, c_cand]).transpose(2, 1, 0) * ev.kappa[rows, j].T[:, None]
-    has_shared, has_single = bool(w_shared.any()), bool(w_single.any())
-    lhs = w_main.transpose(2, 1, 0)
-    if has_shared:
-        lhs = np.concatenate([lhs, w_shared], axis=2)
-    # row c's term q_c ⊗ s (e_w − p_c), candidates first: −s p_c as (A, R, W, U); s e_w
-    # joins the other terms at u = w
-    s_c = (1.0 / (ev.Z + 1.0))[..., None] + ev.shared * ev.kappa[..., None]
-    coef_c = (w_main * s_c[rows, c_cand]).transpose(1, 2, 0)  # (A, W, R)
-    p_c = pw[rows, c_cand].transpose(1, 0, 2)  # (A, R, U)
-    p_j = pw[rows, j].transpose(1, 0, 2)  # (W, R, U): the claimer's row
-    kq = q_all * ev.kappa[:, None, :]  # (R, N, L)
-    # released triples (r, c, w) that a candidate reads: summed from their full table
-    used = np.zeros((R, L), dtype=bool)
-    used[rows, c_cand] = True
-    triples = np.nonzero(ev.released & used[..., None])
+    at = (rows, c_cand)  # (particle, candidate's concept): every event array read as (R, A, W)
+    bw, bt = ev.bulk_w[at], ev.bulk_t[at]
+    sw, st = ev.single_w[at], ev.single_t[at]
+    b10, b01, b11 = bw & ~bt, bt & ~bw, bw & bt
+    km, kp, k0 = ev.kappa_minus, ev.kappa_plus, ev.kappa_zero
+    t_a = ev.top[at]  # (R, A): c's claim, where e_t goes
+
+    def answers_first(x: np.ndarray) -> np.ndarray:  # (R, A, W) → (W, A, R)
+        return x.transpose(2, 1, 0)
+
+    # the stacked products: [base; Σ κ⁻ q ⊗ p; Σ κ⁺ q ⊗ p] with their weights
+    kinds: list[tuple[np.ndarray, np.ndarray]] = []
+    if b10.any():
+        kinds.append((w_new * b10, km))
+    if b01.any():
+        kinds.append((-w_new * b01, kp))
+    lhs = np.concatenate([answers_first(w) for w in [w_new] + [w for w, _ in kinds]], axis=2)
+    # the bulk's sums that go to e_w (diagonal) and e_t
+    g_w = [(w_new * b10, km), (w_new * b11, k0)]
+    g_t = [(w_new * b01, kp), (w_new * b11, k0)]
+    g_w = [(answers_first(w), k) for w, k in g_w if w.any()]
+    g_t = [(w, k) for w, k in g_t if w.any()]
+    # row c: s (e_w − p_c) minus its bulk share; coefficients (R, A, W) of p_c, e_t, e_w
+    s = (1.0 / (ev.Z + 1.0))[at][..., None]
+    km_c, kp_c, k0_c = km[at][..., None], kp[at][..., None], k0[at][..., None]
+    alpha_c = w_new * (-s - b10 * km_c + b01 * kp_c)
+    beta_c = -w_new * (b01 * kp_c + b11 * k0_c)
+    gamma_c = w_new * (s + b10 * km_c + b11 * k0_c)
+    # the single claimer j of w (bulk (0, σ_t)) and of t (bulk (σ_w, 0))
+    j_w = ev.claimer_w  # (R, W)
+    j_t = ev.claimer_t[at]  # (R, A)
+    has_sw, has_st = bool(sw.any()), bool(st.any())
+    if has_sw:
+        km_j, kp_j, k0_j = (k[rows, j_w][:, None, :] for k in (km, kp, k0))  # (R, 1, W)
+        alpha_jw = answers_first(w_new * sw * np.where(bt, kp_j, km_j))
+        beta_jw = w_new * sw * bt * (k0_j - kp_j)
+        gamma_jw = answers_first(w_new * sw * -np.where(bt, k0_j, km_j))
+        p_jw = pw[rows, j_w].transpose(1, 0, 2)  # (W, R, U)
+    if has_st:
+        km_t, kp_t, k0_t = (k[rows, j_t][..., None] for k in (km, kp, k0))  # (R, A, 1)
+        alpha_c2 = w_new * st * -np.where(bw, km_t, kp_t)
+        beta_c2 = w_new * st * np.where(bw, k0_t, kp_t)
+        gamma_c2 = w_new * st * np.where(bw, km_t - k0_t, 0.0)
+    # per candidate: columns [q_c | q_(j of t)], vectors α p + β e_t
+    cols = [(c_cand, alpha_c, beta_c, gamma_c)]
+    if has_st:
+        cols.append((j_t, alpha_c2, beta_c2, gamma_c2))
+    cand_p = [pw[rows, c].transpose(1, 0, 2) for c, *_ in cols]  # (A, R, U) each
     if object_block is None:
-        object_block = max(1, int(4_000_000 // max(1, 2 * R * W * W)))
+        object_block = max(1, int(4_000_000 // max(1, 3 * R * W * W)))
     if chunk is None:
-        chunk = max(1, int(4_000_000 // max(1, W * W * (min(N, object_block) + R))))
+        chunk = max(1, int(4_000_000 // max(1, W * W * (min(N, object_block) + 2 * R))))
     expected = np.zeros((W, A))  # Σ_m score of P'_m(· | a, w)
     for m0 in range(0, N, object_block):
         mb = min(N, m0 + object_block) - m0
         blk = slice(m0, m0 + mb)
-        q_t = q_all[:, blk].transpose(0, 2, 1)  # (R, L, mb)
-        # [base_r; Σ_l κ_l q_l ⊗ p_l], and Σ_l κ_l q_l, which the shared term takes at u = w
-        stack = np.empty((2 * R if has_shared else R, mb, W))
+        q_b = q_all[:, blk]
+        q_t = q_b.transpose(0, 2, 1)  # (R, L, mb)
+        stack = np.empty(((1 + len(kinds)) * R, mb, W))
         stack[:R] = base[:, blk]
-        if has_shared:
-            np.matmul(kq[:, blk], pw, out=stack[R:])
+        for i, (_, k) in enumerate(kinds, start=1):
+            np.matmul(q_b * k[:, None, :], pw, out=stack[i * R : (i + 1) * R])
         stack = stack.reshape(-1, mb * W)
-        g = kq[:, blk].sum(axis=2)  # (R, mb)
-        if has_single:
-            q_j = q_t[rows, j].transpose(1, 0, 2)  # (W, R, mb)
-            x_j = np.multiply(q_j[..., None], p_j[:, :, None, :]).reshape(W, R, mb * W)
+        if has_sw:
+            q_jw = q_t[rows, j_w].transpose(1, 0, 2)  # (W, R, mb)
+            x_jw = np.multiply(q_jw[..., None], p_jw[:, :, None, :]).reshape(W, R, mb * W)
         for start in range(0, A, chunk):
             a_n = min(A, start + chunk) - start
             sl = slice(start, start + a_n)
             flat = (lhs[:, sl].reshape(W * a_n, -1) @ stack).reshape(W, a_n, mb * W)
-            lost = np.matmul(w_shared[:, sl], g)  # (W, a, mb)
-            if has_single:  # κ_j q_j ⊗ (p_j − e_w)
-                flat += np.matmul(w_single[:, sl], x_j)
-                lost += np.matmul(w_single[:, sl], q_j)
+            lost = np.zeros((W, a_n, mb))  # what is taken at u = w
+            for w_k, k in g_w:  # Σ_r ω' Σ_l κ_l q_l
+                lost += np.matmul(w_k[:, sl], (q_b @ k[..., None])[..., 0])
+            if has_sw:  # q_(j of w) ⊗ (α p_j + γ e_w), one product per answer
+                flat += np.matmul(alpha_jw[:, sl], x_jw)
+                lost -= np.matmul(gamma_jw[:, sl], q_jw)
             after = flat.reshape(W, a_n, mb, W)
-            if triples[0].size:
-                _add_released(after, triples, sl, c_cand, w_new, counts, q_all[:, blk], word_probs)
-            g_c = q_t[rows, c_cand[:, sl]].transpose(1, 0, 2)  # (a, R, mb)
-            lost -= np.matmul(coef_c[sl], g_c).transpose(1, 0, 2)
+            # e_t terms whose column is a particle's: the bulk's Σ κ q, and q_(j of w)
+            for w_k, k in g_t:
+                onto = np.zeros((R, a_n, W, W))  # the weight at u = t, per answer w
+                t_idx = np.broadcast_to(t_a[:, sl, None, None], (R, a_n, W, 1))
+                np.put_along_axis(onto, t_idx, w_k[:, sl, :, None], axis=3)
+                part = (q_b @ k[..., None])[..., 0].T @ onto.reshape(R, a_n * W * W)
+                after += part.reshape(mb, a_n, W, W).transpose(2, 1, 0, 3)
+            if has_sw and beta_jw.any():
+                for w in range(W):
+                    onto = np.zeros((R, a_n, W))
+                    np.put_along_axis(onto, t_a[:, sl, None], beta_jw[:, sl, w, None], axis=2)
+                    part = q_jw[w].T @ onto.reshape(R, a_n * W)  # (mb, a·U)
+                    after[w] += part.reshape(mb, a_n, W).transpose(1, 0, 2)
+            # per candidate: q_c and q_(j of t) ⊗ (α p + β e_t), γ e_w at u = w
+            g_cols, x_cols = [], []
+            for (c, alpha, beta_, gamma), p_c in zip(cols, cand_p, strict=True):
+                g_c = q_t[rows, c[:, sl]].transpose(1, 0, 2)  # (a, R, mb)
+                lost -= np.matmul(gamma[:, sl].transpose(1, 2, 0), g_c).transpose(1, 0, 2)
+                x = np.multiply(alpha[:, sl].transpose(1, 0, 2)[..., None], p_c[sl, :, None, :])
+                if beta_.any():
+                    t_idx = np.broadcast_to(t_a[:, sl].T[:, :, None, None], (a_n, R, W, 1))
+                    cur = np.take_along_axis(x, t_idx, axis=3)
+                    np.put_along_axis(
+                        x, t_idx, cur + beta_[:, sl].transpose(1, 0, 2)[..., None], axis=3
+                    )
+                g_cols.append(g_c)
+                x_cols.append(x.reshape(a_n, R, W * W))
+            g_all = np.concatenate(g_cols, axis=1) if len(g_cols) > 1 else g_cols[0]
+            x_all = np.concatenate(x_cols, axis=1) if len(x_cols) > 1 else x_cols[0]
+            own_row = g_all.transpose(0, 2, 1) @ x_all  # (a, mb, W·U)
+            after += own_row.reshape(a_n, mb, W, W).transpose(2, 0, 1, 3)
             for w in range(W):
                 after[w, :, :, w] -= lost[w]
-            x_c = np.multiply(-coef_c[sl].transpose(0, 2, 1)[..., None], p_c[sl, :, None, :])
-            own_row = g_c.transpose(0, 2, 1) @ x_c.reshape(a_n, R, W * W)  # (a, mb, W·U)
-            after += own_row.reshape(a_n, mb, W, W).transpose(2, 0, 1, 3)
             own = cand_index[sl] - m0
             here = np.flatnonzero((own >= 0) & (own < mb))
             after[:, here, own[here]] = eye[0]  # the asked object becomes certain
             expected[:, sl] += score(after)
     return np.einsum("aw,wa->a", mix, expected) - now
-
-
-def _add_released(
-    after: np.ndarray,
-    triples: tuple[np.ndarray, ...],
-    sl: slice,
-    c_cand: np.ndarray,
-    w_new: np.ndarray,
-    counts: np.ndarray,
-    q_block: np.ndarray,
-    word_probs: Callable[[np.ndarray], np.ndarray],
-) -> None:
-    """Add Σ ω'_r Y_r over the released triples that candidates ``sl`` read to ``after``.
-
-    ``after`` has shape (W, a, m, U) for the candidates ``sl`` and the objects of ``q_block``
-    (R, m, L); Y_r = Σ_l q[r, ·, l] ⊗ p'(· | l) from the table ``word_probs`` gives after the
-    answer. Batches of triples keep the temporaries bounded.
-    """
-    W, a_n, mb, _ = after.shape
-    L = counts.shape[1]
-    r_t, c_t, w_t = triples
-    t_of, a_of = np.nonzero(c_cand[:, sl][r_t] == c_t[:, None])  # (triple, candidate) pairs
-    if not t_of.size:
-        return
-    flat = after.reshape(W * a_n, mb * W)
-    batch = max(1, int(_RELEASED_BATCH_ELEMENTS // max(1, W * a_n + L * W + mb * W)))
-    for b0 in range(0, r_t.size, batch):
-        tb = np.arange(b0, min(r_t.size, b0 + batch))
-        pick = (t_of >= b0) & (t_of < b0 + tb.size)
-        if not pick.any():
-            continue
-        new = counts[r_t[tb]].copy()
-        new[np.arange(tb.size), c_t[tb], w_t[tb]] += 1.0
-        y = np.matmul(q_block[r_t[tb]], word_probs(new)).reshape(tb.size, mb * W)
-        t, a = t_of[pick], a_of[pick]
-        m = np.zeros((W, a_n, tb.size))
-        m[w_t[t], a, t - b0] = w_new[r_t[t], sl.start + a, w_t[t]]
-        flat += m.reshape(W * a_n, tb.size) @ y
