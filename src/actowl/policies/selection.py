@@ -885,6 +885,11 @@ def _claims_pay_off(ev: ClaimEvents, c_cand: np.ndarray) -> bool:
     return A * terms * R <= pairs * (A + L)
 
 
+def _answers_first(x: np.ndarray) -> np.ndarray:
+    """(R, A, W) → (W, A, R): the layout of the look-ahead's weights in its products."""
+    return x.transpose(2, 1, 0)
+
+
 def _lookahead_with_claims(
     w_new: np.ndarray,
     mix: np.ndarray,
@@ -926,20 +931,17 @@ def _lookahead_with_claims(
     km, kp, k0 = ev.kappa_minus, ev.kappa_plus, ev.kappa_zero
     t_a = ev.top[at]  # (R, A): c's claim, where e_t goes
 
-    def answers_first(x: np.ndarray) -> np.ndarray:  # (R, A, W) → (W, A, R)
-        return x.transpose(2, 1, 0)
-
     # the stacked products: [base; Σ κ⁻ q ⊗ p; Σ κ⁺ q ⊗ p] with their weights
     kinds: list[tuple[np.ndarray, np.ndarray]] = []
     if b10.any():
         kinds.append((w_new * b10, km))
     if b01.any():
         kinds.append((-w_new * b01, kp))
-    lhs = np.concatenate([answers_first(w) for w in [w_new] + [w for w, _ in kinds]], axis=2)
+    lhs = np.concatenate([_answers_first(w) for w in [w_new] + [w for w, _ in kinds]], axis=2)
     # the bulk's sums that go to e_w (diagonal) and e_t
     g_w = [(w_new * b10, km), (w_new * b11, k0)]
     g_t = [(w_new * b01, kp), (w_new * b11, k0)]
-    g_w = [(answers_first(w), k) for w, k in g_w if w.any()]
+    g_w = [(_answers_first(w), k) for w, k in g_w if w.any()]
     g_t = [(w, k) for w, k in g_t if w.any()]
     # row c: s (e_w − p_c) minus its bulk share; coefficients (R, A, W) of p_c, e_t, e_w
     s = (1.0 / (ev.Z + 1.0))[at][..., None]
@@ -953,9 +955,9 @@ def _lookahead_with_claims(
     has_sw, has_st = bool(sw.any()), bool(st.any())
     if has_sw:
         km_j, kp_j, k0_j = (k[rows, j_w][:, None, :] for k in (km, kp, k0))  # (R, 1, W)
-        alpha_jw = answers_first(w_new * sw * np.where(bt, kp_j, km_j))
+        alpha_jw = _answers_first(w_new * sw * np.where(bt, kp_j, km_j))
         beta_jw = w_new * sw * bt * (k0_j - kp_j)
-        gamma_jw = answers_first(w_new * sw * -np.where(bt, k0_j, km_j))
+        gamma_jw = _answers_first(w_new * sw * -np.where(bt, k0_j, km_j))
         p_jw = pw[rows, j_w].transpose(1, 0, 2)  # (W, R, U)
     if has_st:
         km_t, kp_t, k0_t = (k[rows, j_t][..., None] for k in (km, kp, k0))  # (R, A, 1)
