@@ -645,8 +645,9 @@ def lookahead_gain(
         (β, s) when ``word_probs`` is the elimination prior's table of strength s > 0. An
         answer then changes the rows of the other concepts only through the claims, by
         rules few enough to sum over particles rather than (particle, concept) pairs
-        (:func:`_lookahead_with_claims`). Without it (and without ``local``) the table
-        is recomputed with ``word_probs`` for every (particle, concept, answer).
+        (:func:`_lookahead_with_claims`), which is taken when it needs fewer multiply-adds
+        (:func:`_claims_pay_off`). Otherwise (and without ``local``) the table is
+        recomputed with ``word_probs`` for every (particle, concept, answer).
     chunk : int, optional
         Candidates per vectorised block (default: as many as fit in about 16 M numbers).
     object_block : int, optional
