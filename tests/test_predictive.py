@@ -401,3 +401,21 @@ def test_objects_are_alike_only_where_their_conditionals_read_nothing_else():
     assert predictive.distinct_objects(spec, state, obs, idx[:1]) is None
     # every object of its own kind: None, the predictive is computed object by object
     assert predictive.distinct_objects(spec, state, obs, reps) is None
+
+
+@pytest.mark.parametrize("bound,width", [(30, 4), (3, 1), (1000, 7), (2**20, 4)])
+def test_distinct_rows_are_numpys_unique_rows(bound, width):
+    """The rows read as numbers give numpy's distinct rows and the same inverse (the last case
+    does not fit in 62 bits and goes to numpy itself)."""
+    rng = np.random.default_rng(bound)
+    rows = rng.integers(0, bound + 1, size=(200, width))
+    rows[100:] = rows[:100]  # repeats
+    rows[:, -1] = np.where(rng.random(200) < 0.5, bound, rows[:, -1])  # the padding value
+    if width > 1:  # rows that one digit too few would carry into each other
+        rows[0], rows[1] = 0, 0
+        rows[0, 0], rows[1, 1] = bound, 1
+    got, got_inv = predictive._distinct_rows(rows, bound)
+    want = np.unique(rows, axis=0)
+    assert {tuple(r) for r in got} == {tuple(r) for r in want} and len(got) == len(want)
+    np.testing.assert_array_equal(got[got_inv], rows)
+    assert np.unique(got_inv).size == len(want)

@@ -38,6 +38,8 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from actowl.core.reduce import max_last, sum_last
+
 # defined without numpy (the settings and --help read it)
 from actowl.policies.spec import SELECTORS as SELECTORS
 
@@ -94,6 +96,10 @@ class LookaheadModel:
         counts of shape (..., L, W) → p(u | l) of the same shape (the read-out's table).
     local : bool
         True when ``word_probs`` computes each row from that row's counts alone.
+    elimination : (float, float), optional
+        (β, s) when ``word_probs`` is the elimination prior's table of strength s > 0
+        (:func:`actowl.core.predictive.word_probabilities`): the look-ahead then sums over
+        particles instead of (particle, concept) pairs (:func:`lookahead_gain`).
     """
 
     q_all: np.ndarray
@@ -101,6 +107,7 @@ class LookaheadModel:
     concepts: np.ndarray
     word_probs: Callable[[np.ndarray], np.ndarray]
     local: bool
+    elimination: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -232,7 +239,7 @@ def hybrid_utility(pred: np.ndarray, weights: np.ndarray, ig_weight: float = 1.0
     ig = _exact_ig(pred, weights, mix)
     if ig_weight != 1.0:
         ig = ig_weight * ig
-    return ig + (1.0 - mix.max(axis=1))
+    return ig + (1.0 - max_last(mix))
 
 
 def paper_ig(
@@ -264,12 +271,14 @@ def paper_ig(
     cdf = np.cumsum(pred, axis=2)
     u = rng.random((R, A, n_samples)) * cdf[:, :, -1:]
     # the draw is how many cdf values lie below u; u ≤ cdf[W-1] never counts the last one
-    draws = np.zeros((R, A, n_samples), dtype=np.intp)
+    draws = np.zeros((R, A, n_samples), dtype=np.min_scalar_type(W))  # a word index fits
+    below = np.empty((R, A, n_samples), dtype=bool)
     for w in range(W - 1):
-        draws += cdf[:, :, w : w + 1] < u
+        draws += np.less(cdf[:, :, w : w + 1], u, out=below)
     log_p = np.log(np.maximum(pred, _TINY)).ravel()[draws + W * np.arange(R * A).reshape(R, A, 1)]
     log_mix = np.log(np.maximum(mix, _TINY)).ravel()[draws + W * np.arange(A).reshape(1, A, 1)]
-    return np.einsum("r,ra->a", weights, (log_p - log_mix).mean(axis=2))
+    # the mean over the J draws as numpy takes it: their sum, divided by J
+    return np.einsum("r,ra->a", weights, sum_last(log_p - log_mix) / n_samples)
 
 
 def rand_argmax(
@@ -395,6 +404,7 @@ class Lookahead(UtilitySelector):
             m.word_probs,
             criterion=self.criterion,
             local=m.local,
+            elimination=m.elimination,
         )
 
 
@@ -575,7 +585,10 @@ def select(
 
 
 def _entropy(p: np.ndarray, axis: int = -1) -> np.ndarray:
-    return -np.sum(p * np.log(np.maximum(p, _TINY)), axis=axis)
+    terms = np.maximum(p, _TINY)  # −Σ p log p with one temporary
+    np.log(terms, out=terms)
+    terms *= p
+    return -np.sum(terms, axis=axis)
 
 
 def lookahead_gain(
@@ -589,6 +602,7 @@ def lookahead_gain(
     *,
     criterion: str = "entropy",
     local: bool = False,
+    elimination: tuple[float, float] | None = None,
     chunk: int | None = None,
     object_block: int | None = None,
 ) -> np.ndarray:
@@ -631,6 +645,13 @@ def lookahead_gain(
     local : bool
         True when ``word_probs`` computes each concept's row from that row's counts alone
         (no elimination prior): only the row of a's concept changes, which is cheaper.
+    elimination : (float, float), optional
+        (β, s) when ``word_probs`` is the elimination prior's table of strength s > 0. An
+        answer then changes the rows of the other concepts only through the claims, by
+        rules few enough to sum over particles rather than (particle, concept) pairs
+        (:func:`_lookahead_with_claims`), which is taken when it needs fewer multiply-adds
+        (:func:`_claims_pay_off`). Otherwise (and without ``local``) the table is
+        recomputed with ``word_probs`` for every (particle, concept, answer).
     chunk : int, optional
         Candidates per vectorised block (default: as many as fit in about 16 M numbers).
     object_block : int, optional
@@ -654,6 +675,27 @@ def lookahead_gain(
         return P.max(axis=-1).sum(axis=-1)
 
     pw = word_probs(counts)  # (R, L, W)
+    if elimination is not None:
+        if local:
+            raise ValueError(
+                "local and elimination exclude each other: with elimination an "
+                "answer changes the rows of other concepts"
+            )
+        if elimination[1] <= 0.0:
+            raise ValueError(
+                f"the elimination strength must be positive, not {elimination[1]!r} "
+                "(without elimination the table is local)"
+            )
+        events = claim_events(counts, *elimination)
+        if _claims_pay_off(events, c_cand):
+            base = np.matmul(q_all, pw)  # (R, N, W)
+            now = score(np.einsum("r,rmu->mu", weights, base))
+            mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
+            w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
+            return _lookahead_with_claims(
+                w_new, mix, q_all, pw, base, c_cand, cand_index, events, score, float(now),
+                chunk, object_block,
+            )  # fmt: skip
     base = np.einsum("rml,rlu->rmu", q_all, pw)  # (R, N, W)
     now = score(np.einsum("r,rmu->mu", weights, base))
     if not local:
@@ -746,3 +788,256 @@ def _lookahead_by_concept(
             after[here[:, None], np.arange(W)[None, :], own[here][:, None]] = eye[0]
             expected[sl] += score(after)
     return np.einsum("aw,aw->a", mix, expected) - now
+
+
+@dataclass(frozen=True)
+class ClaimEvents:
+    """How one more answer w about an object of concept c changes the elimination table.
+
+    Arrays over (particle r, concept c, answer w) unless noted. With the elimination prior
+    (:func:`actowl.core.predictive.word_probabilities`) each concept with an answer claims
+    its most frequent word (the first on ties), and a word that a concept other than l
+    claims gets β_lw = β·e^(−s) instead of β in row l. After the answer, row c is
+    (n_c + e_w + β_c) / (Z_c + 1): its own β_c depends only on the other rows' claims,
+    which do not move. The other rows change only if c's claim moves from t (if any) to w;
+    with d = β(1 − e^(−s)), a row l ≠ c loses d at w if nobody but l claimed w (σ_w = 1)
+    and gains d at t if nobody but c and l claimed t (σ_t = 1):
+
+        σ = (1, 0): p'_l − p_l = κ⁻_l (p_l − e_w),   κ⁻ = d / (Z_l − d)
+        σ = (0, 1): p'_l − p_l = κ⁺_l (e_t − p_l),   κ⁺ = d / (Z_l + d)
+        σ = (1, 1): p'_l − p_l = κ⁰_l (e_t − e_w),   κ⁰ = d / Z_l
+
+    σ_w = 1 for every row l ≠ c when nobody claimed w (``bulk_w``), for its claimer alone
+    when one concept did (``single_w``); σ_t = 1 for every row l ≠ c when c alone claimed t
+    (``bulk_t``), for the other claimer alone when two did (``single_t``).
+
+    Attributes
+    ----------
+    Z : (R, L)                  the table's denominators n_l + Σ_u β_lu now
+    kappa_minus, kappa_plus, kappa_zero : (R, L)
+    top : (R, L)                each concept's claim t (0 where it has no answer)
+    bulk_w, single_w, bulk_t, single_t : (R, L, W) of bool
+    claimer_w : (R, W)          the concept claiming each word, where exactly one does
+    claimer_t : (R, L)          the other concept claiming c's word, where exactly one does
+    """
+
+    Z: np.ndarray
+    kappa_minus: np.ndarray
+    kappa_plus: np.ndarray
+    kappa_zero: np.ndarray
+    top: np.ndarray
+    bulk_w: np.ndarray
+    single_w: np.ndarray
+    bulk_t: np.ndarray
+    single_t: np.ndarray
+    claimer_w: np.ndarray
+    claimer_t: np.ndarray
+
+
+def claim_events(counts: np.ndarray, beta: float, strength: float) -> ClaimEvents:
+    """The :class:`ClaimEvents` of answer counts of shape (R, L, W)."""
+    L, W = counts.shape[1], counts.shape[2]
+    words = np.arange(W)
+    top = np.argmax(counts, axis=-1)  # (R, L)
+    has = np.take_along_axis(counts, top[..., None], axis=-1)[..., 0] > 0
+    claim = (top[..., None] == words) & has[..., None]  # (R, L, W)
+    claimed = claim.sum(axis=1)  # (R, W)
+    b = np.where(claimed[:, None, :] > claim, beta * np.exp(-strength), beta)
+    Z = counts.sum(axis=-1) + b.sum(axis=-1)
+    d = -beta * np.expm1(-strength)
+    # c's claim after one more answer w, and whether it moves (to w)
+    after = np.argmax(counts[:, :, None, :] + np.eye(W), axis=-1)  # (R, L, W)
+    moves = (after == words) & ~(has[..., None] & (top[..., None] == words))
+    held = np.take_along_axis(claimed, top, axis=1)  # claimers of c's claim, c included
+    # the other claimer of c's claim: claim[r, l', top[r, c]] for l' ≠ c
+    others = np.take_along_axis(claim, np.broadcast_to(top[:, None, :], (len(top), L, L)), 2)
+    others = others & ~np.eye(L, dtype=bool)[None]  # (R, l', c)
+    on_t = moves & has[..., None]
+    return ClaimEvents(
+        Z=Z,
+        kappa_minus=d / (Z - d),
+        kappa_plus=d / (Z + d),
+        kappa_zero=d / Z,
+        top=top,
+        bulk_w=moves & (claimed[:, None, :] == 0),
+        single_w=moves & (claimed[:, None, :] == 1),
+        bulk_t=on_t & (held == 1)[..., None],
+        single_t=on_t & (held == 2)[..., None],
+        claimer_w=np.argmax(claim, axis=1),
+        claimer_t=np.argmax(others, axis=1),
+    )
+
+
+def _claims_pay_off(ev: ClaimEvents, c_cand: np.ndarray) -> bool:
+    """Whether :func:`_lookahead_with_claims` takes fewer multiply-adds than the table path.
+
+    Per object, answer and candidate, the claim path sums over the R particles once for
+    each term that occurs (the base, row c's, the bulk and single terms); the table path
+    sums over the K (particle, concept) pairs the candidates sit in, after building each
+    pair's Y (K·W·W·L per object). Both give the same numbers up to rounding, so the
+    choice only moves time: particles that use few concepts favour the tables.
+    """
+    R, A = c_cand.shape
+    L = ev.Z.shape[1]
+    rows = np.arange(R)[:, None]
+    used = np.zeros((R, L), dtype=bool)
+    used[rows, c_cand] = True
+    bw, bt = ev.bulk_w[rows, c_cand], ev.bulk_t[rows, c_cand]
+    sw, st = ev.single_w[rows, c_cand], ev.single_t[rows, c_cand]
+    terms = 2 + int((bw & ~bt).any()) + int((bt & ~bw).any()) + int(sw.any()) + int(st.any())
+    terms += int(bt.any())  # the e_t terms
+    pairs = int(np.count_nonzero(used))
+    return A * terms * R <= pairs * (A + L)
+
+
+def _answers_first(x: np.ndarray) -> np.ndarray:
+    """(R, A, W) → (W, A, R): the layout of the look-ahead's weights in its products."""
+    return x.transpose(2, 1, 0)
+
+
+def _lookahead_with_claims(
+    w_new: np.ndarray,
+    mix: np.ndarray,
+    q_all: np.ndarray,
+    pw: np.ndarray,
+    base: np.ndarray,
+    c_cand: np.ndarray,
+    cand_index: np.ndarray,
+    ev: ClaimEvents,
+    score: Callable[[np.ndarray], np.ndarray],
+    now: float,
+    chunk: int | None,
+    object_block: int | None,
+) -> np.ndarray:
+    """:func:`lookahead_gain` with the elimination table, as sums over particles.
+
+    With Y_r = Σ_l q[r, ·, l] ⊗ p'_r(· | l) the marginal after answer w about a is
+    P' = Σ_r ω'_r Y_r. By :class:`ClaimEvents`, Y_r − base_r is, with c = C_a^r, a sum
+    over the rows of one "bulk" class (every row, of the σ every row l ∉ {c, j} shares),
+
+        σ = (1, 0): Σ_l κ⁻_l q_l ⊗ p_l − (Σ_l κ⁻_l q_l) ⊗ e_w
+        σ = (0, 1): (Σ_l κ⁺_l q_l) ⊗ e_t − Σ_l κ⁺_l q_l ⊗ p_l
+        σ = (1, 1): (Σ_l κ⁰_l q_l) ⊗ (e_t − e_w)
+
+    plus rank-1 terms q_l ⊗ (α p_l + β e_t + γ e_w) for row c (its own change, minus its
+    share of the bulk) and for the single claimers j of w and of t (their change minus
+    the bulk's). The bulk sums are per particle, so each term is one product over the R
+    particles — the base and bulk p-sums one matrix product, q_c and q_(j of t) one per
+    candidate, q_(j of w) one per answer — instead of over K (particle, concept) pairs.
+    """
+    R, A, W = w_new.shape
+    N = q_all.shape[1]
+    eye = np.eye(W)
+    rows = np.arange(R)[:, None]
+    at = (rows, c_cand)  # (particle, candidate's concept): every event array read as (R, A, W)
+    bw, bt = ev.bulk_w[at], ev.bulk_t[at]
+    sw, st = ev.single_w[at], ev.single_t[at]
+    b10, b01, b11 = bw & ~bt, bt & ~bw, bw & bt
+    km, kp, k0 = ev.kappa_minus, ev.kappa_plus, ev.kappa_zero
+    t_a = ev.top[at]  # (R, A): c's claim, where e_t goes
+
+    # the stacked products: [base; Σ κ⁻ q ⊗ p; Σ κ⁺ q ⊗ p] with their weights
+    kinds: list[tuple[np.ndarray, np.ndarray]] = []
+    if b10.any():
+        kinds.append((w_new * b10, km))
+    if b01.any():
+        kinds.append((-w_new * b01, kp))
+    lhs = np.concatenate([_answers_first(w) for w in [w_new] + [w for w, _ in kinds]], axis=2)
+    # the bulk's sums that go to e_w (diagonal) and e_t
+    g_w = [(w_new * b10, km), (w_new * b11, k0)]
+    g_t = [(w_new * b01, kp), (w_new * b11, k0)]
+    g_w = [(_answers_first(w), k) for w, k in g_w if w.any()]
+    g_t = [(w, k) for w, k in g_t if w.any()]
+    # row c: s (e_w − p_c) minus its bulk share; coefficients (R, A, W) of p_c, e_t, e_w
+    s = (1.0 / (ev.Z + 1.0))[at][..., None]
+    km_c, kp_c, k0_c = km[at][..., None], kp[at][..., None], k0[at][..., None]
+    alpha_c = w_new * (-s - b10 * km_c + b01 * kp_c)
+    beta_c = -w_new * (b01 * kp_c + b11 * k0_c)
+    gamma_c = w_new * (s + b10 * km_c + b11 * k0_c)
+    # the single claimer j of w (bulk (0, σ_t)) and of t (bulk (σ_w, 0))
+    j_w = ev.claimer_w  # (R, W)
+    j_t = ev.claimer_t[at]  # (R, A)
+    has_sw, has_st = bool(sw.any()), bool(st.any())
+    if has_sw:
+        km_j, kp_j, k0_j = (k[rows, j_w][:, None, :] for k in (km, kp, k0))  # (R, 1, W)
+        alpha_jw = _answers_first(w_new * sw * np.where(bt, kp_j, km_j))
+        beta_jw = w_new * sw * bt * (k0_j - kp_j)
+        gamma_jw = _answers_first(w_new * sw * -np.where(bt, k0_j, km_j))
+        p_jw = pw[rows, j_w].transpose(1, 0, 2)  # (W, R, U)
+    if has_st:
+        km_t, kp_t, k0_t = (k[rows, j_t][..., None] for k in (km, kp, k0))  # (R, A, 1)
+        alpha_c2 = w_new * st * -np.where(bw, km_t, kp_t)
+        beta_c2 = w_new * st * np.where(bw, k0_t, kp_t)
+        gamma_c2 = w_new * st * np.where(bw, km_t - k0_t, 0.0)
+    # per candidate: columns [q_c | q_(j of t)], vectors α p + β e_t
+    cols = [(c_cand, alpha_c, beta_c, gamma_c)]
+    if has_st:
+        cols.append((j_t, alpha_c2, beta_c2, gamma_c2))
+    cand_p = [pw[rows, c].transpose(1, 0, 2) for c, *_ in cols]  # (A, R, U) each
+    if object_block is None:
+        object_block = max(1, int(4_000_000 // max(1, 3 * R * W * W)))
+    if chunk is None:
+        chunk = max(1, int(4_000_000 // max(1, W * W * (min(N, object_block) + 2 * R))))
+    expected = np.zeros((W, A))  # Σ_m score of P'_m(· | a, w)
+    for m0 in range(0, N, object_block):
+        mb = min(N, m0 + object_block) - m0
+        blk = slice(m0, m0 + mb)
+        q_b = q_all[:, blk]
+        q_t = q_b.transpose(0, 2, 1)  # (R, L, mb)
+        stack = np.empty(((1 + len(kinds)) * R, mb, W))
+        stack[:R] = base[:, blk]
+        for i, (_, k) in enumerate(kinds, start=1):
+            np.matmul(q_b * k[:, None, :], pw, out=stack[i * R : (i + 1) * R])
+        stack = stack.reshape(-1, mb * W)
+        if has_sw:
+            q_jw = q_t[rows, j_w].transpose(1, 0, 2)  # (W, R, mb)
+            x_jw = np.multiply(q_jw[..., None], p_jw[:, :, None, :]).reshape(W, R, mb * W)
+        for start in range(0, A, chunk):
+            a_n = min(A, start + chunk) - start
+            sl = slice(start, start + a_n)
+            flat = (lhs[:, sl].reshape(W * a_n, -1) @ stack).reshape(W, a_n, mb * W)
+            lost = np.zeros((W, a_n, mb))  # what is taken at u = w
+            for w_k, k in g_w:  # Σ_r ω' Σ_l κ_l q_l
+                lost += np.matmul(w_k[:, sl], (q_b @ k[..., None])[..., 0])
+            if has_sw:  # q_(j of w) ⊗ (α p_j + γ e_w), one product per answer
+                flat += np.matmul(alpha_jw[:, sl], x_jw)
+                lost -= np.matmul(gamma_jw[:, sl], q_jw)
+            after = flat.reshape(W, a_n, mb, W)
+            # e_t terms whose column is a particle's: the bulk's Σ κ q, and q_(j of w)
+            for w_k, k in g_t:
+                onto = np.zeros((R, a_n, W, W))  # the weight at u = t, per answer w
+                t_idx = np.broadcast_to(t_a[:, sl, None, None], (R, a_n, W, 1))
+                np.put_along_axis(onto, t_idx, w_k[:, sl, :, None], axis=3)
+                part = (q_b @ k[..., None])[..., 0].T @ onto.reshape(R, a_n * W * W)
+                after += part.reshape(mb, a_n, W, W).transpose(2, 1, 0, 3)
+            if has_sw and beta_jw.any():
+                for w in range(W):
+                    onto = np.zeros((R, a_n, W))
+                    np.put_along_axis(onto, t_a[:, sl, None], beta_jw[:, sl, w, None], axis=2)
+                    part = q_jw[w].T @ onto.reshape(R, a_n * W)  # (mb, a·U)
+                    after[w] += part.reshape(mb, a_n, W).transpose(1, 0, 2)
+            # per candidate: q_c and q_(j of t) ⊗ (α p + β e_t), γ e_w at u = w
+            g_cols, x_cols = [], []
+            for (c, alpha, beta_, gamma), p_c in zip(cols, cand_p, strict=True):
+                g_c = q_t[rows, c[:, sl]].transpose(1, 0, 2)  # (a, R, mb)
+                lost -= np.matmul(gamma[:, sl].transpose(1, 2, 0), g_c).transpose(1, 0, 2)
+                x = np.multiply(alpha[:, sl].transpose(1, 0, 2)[..., None], p_c[sl, :, None, :])
+                if beta_.any():
+                    t_idx = np.broadcast_to(t_a[:, sl].T[:, :, None, None], (a_n, R, W, 1))
+                    cur = np.take_along_axis(x, t_idx, axis=3)
+                    np.put_along_axis(
+                        x, t_idx, cur + beta_[:, sl].transpose(1, 0, 2)[..., None], axis=3
+                    )
+                g_cols.append(g_c)
+                x_cols.append(x.reshape(a_n, R, W * W))
+            g_all = np.concatenate(g_cols, axis=1) if len(g_cols) > 1 else g_cols[0]
+            x_all = np.concatenate(x_cols, axis=1) if len(x_cols) > 1 else x_cols[0]
+            own_row = g_all.transpose(0, 2, 1) @ x_all  # (a, mb, W·U)
+            after += own_row.reshape(a_n, mb, W, W).transpose(2, 0, 1, 3)
+            for w in range(W):
+                after[w, :, :, w] -= lost[w]
+            own = cand_index[sl] - m0
+            here = np.flatnonzero((own >= 0) & (own < mb))
+            after[:, here, own[here]] = eye[0]  # the asked object becomes certain
+            expected[:, sl] += score(after)
+    return np.einsum("aw,wa->a", mix, expected) - now
