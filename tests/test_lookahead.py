@@ -183,3 +183,32 @@ def test_the_cheaper_path_is_taken():
     np.testing.assert_allclose(
         lookahead_gain(*args, elimination=(BETA, STRENGTH)), expected, rtol=1e-10, atol=1e-12
     )
+
+
+@pytest.mark.parametrize("elimination", [None, 3.0])
+def test_the_look_ahead_reads_the_candidates_posterior_the_predictive_kept(elimination):
+    """Learner.ask keeps the candidates' concept posterior for a look-ahead selector: the
+    rows it reuses are the ones the look-ahead would compute, bit for bit (a candidate with a
+    soft pre-classification among them)."""
+    from actowl.core.predictive import answer_predictive, concept_posterior
+    from actowl.engine.learner import Learner, LearnerConfig
+    from actowl.scenes.bundled import bundled_scene_path
+    from actowl.scenes.scene import load_scene
+
+    scene = load_scene(bundled_scene_path("exp3-laboratory"))
+    truth = scene.ground_truth()
+    learner = Learner(scene, LearnerConfig(elimination=elimination, selector="lookahead"), seed=2)
+    learner.add_shared_pseudo_answers([scene.object_ids[-1]], fraction=0.5, ask=True)
+    for oid in scene.object_ids[:6]:
+        learner.tell(oid, truth[oid])
+    idx = np.array([scene.index_of(o) for o in learner.candidates()])
+    assert np.any(learner._obs.answers[idx] >= 0)  # a pre-classified candidate
+    spec, state, obs = learner.spec, learner.state, learner._obs
+    kept = np.full((state.n_particles, idx.size, spec.n_concepts), np.nan)
+    pred = answer_predictive(spec, state, obs, idx, posterior=kept)
+    np.testing.assert_array_equal(pred, answer_predictive(spec, state, obs, idx))
+    np.testing.assert_array_equal(kept, concept_posterior(spec, state, obs, idx, with_answer=True))
+    reused, fresh = learner._lookahead(idx, kept), learner._lookahead(idx)
+    np.testing.assert_array_equal(reused.q_all, fresh.q_all)
+    q = learner.ask()
+    assert q is not None and q.object_id in learner.candidates()

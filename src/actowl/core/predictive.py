@@ -714,7 +714,12 @@ def _shared_answer_mix(
 
 
 def answer_predictive(
-    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
+    spec: ModelSpec,
+    state: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    *,
+    posterior: np.ndarray | None = None,
 ) -> np.ndarray:
     """p_r(w_a = w): what a person would answer about each object a, shape (R, A, W).
 
@@ -724,6 +729,10 @@ def answer_predictive(
     known: the conditional includes it, and p(w | l) is computed without its own count.
     Uses the untempered p(w | l): the modality weight shapes the posterior over concepts,
     but the predictive of a single answer is a distribution over words.
+
+    ``posterior``, an (R, A, L) array, receives the concept posterior of the objects (with
+    their answers: :func:`concept_posterior` with ``with_answer=True``), for a caller that
+    reads it too.
     """
     idx = np.asarray(idx, dtype=int)
     has = obs.answers[idx] != NO_ANSWER
@@ -732,6 +741,8 @@ def answer_predictive(
     if plain.size:
         pw = word_given_concept(spec, state)
         for part, q in concept_posterior_chunks(spec, state, obs, idx[plain], with_answer=False):
+            if posterior is not None:  # no answer: the same with it
+                posterior[:, plain[part]] = q
             if plain.size == idx.size:  # no answer among idx: written in place
                 np.matmul(q, pw, out=out[:, part])
             else:
@@ -740,6 +751,8 @@ def answer_predictive(
     if hinted.size:
         sub = idx[hinted]
         q = concept_posterior(spec, state, obs, sub, with_answer=True)
+        if posterior is not None:
+            posterior[:, hinted] = q
         out[:, hinted] = own_answer_mix(spec, state, obs, sub, q, add_back=False)
     return out
 

@@ -33,7 +33,7 @@ from actowl.engine import state as st
 from actowl.engine.settings import BLOCKS, Settings
 from actowl.policies.answers import AnswerModel
 from actowl.policies.calibration import calibrate, deviation_rate
-from actowl.policies.selection import LookaheadModel, SelectionContext, choose
+from actowl.policies.selection import LOOKAHEADS, LookaheadModel, SelectionContext, choose
 from actowl.policies.sharedness import Sharedness, soft_fraction
 from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
@@ -524,14 +524,18 @@ class Learner:
             return None
         idx = np.array([self._index_of(o) for o in ids], dtype=int)
         rng = generator(self.seed, Stream.SELECT, self._n_questions, len(self._answers))
+        name = selector or self.config.selector
+        # the built-in look-ahead selectors read the candidates' concept posterior again
+        shape = (self.state.n_particles, idx.size, self.spec.n_concepts)
+        q_cand = np.empty(shape) if name in LOOKAHEADS else None
         context = SelectionContext(
             candidates=idx,
-            pred=answer_predictive(self.spec, self.state, self._obs, idx),
+            pred=answer_predictive(self.spec, self.state, self._obs, idx, posterior=q_cand),
             weights=self.state.weights(),
             n_samples=self.config.pseudo_answers,
-            model=lambda: self._lookahead(idx),
+            model=lambda: self._lookahead(idx, q_cand),
         )
-        choice = choose(rng, selector or self.config.selector, context)
+        choice = choose(rng, name, context)
         by_id = dict(zip(ids, (float(u) for u in choice.utilities), strict=True))
         chosen = ids[choice.index]
         avoid = tuple(dict.fromkeys(w for _, w in self._history.get(self._index[chosen], []) if w))
@@ -541,16 +545,27 @@ class Learner:
         n = self._index.get(object_id)
         return self.scene.index_of(object_id) if n is None else n
 
-    def _lookahead(self, idx: np.ndarray) -> LookaheadModel:
-        """What the look-ahead selectors read beyond the answer predictive (built on demand)."""
+    def _lookahead(self, idx: np.ndarray, q_cand: np.ndarray | None = None) -> LookaheadModel:
+        """What the look-ahead selectors read beyond the answer predictive (built on demand).
+
+        ``q_cand``: the candidates' concept posterior, when the predictive kept it; each
+        object's row is its own, so only the other objects' rows are computed.
+        """
         from actowl.core.predictive import concept_posterior, word_probabilities
 
         s = self.state
         spec = self.spec
+        every = np.arange(len(self._ids))
+        if q_cand is None:
+            q_all = concept_posterior(spec, s, self._obs, every, with_answer=True)
+        else:
+            q_all = np.empty((s.n_particles, every.size, spec.n_concepts))
+            q_all[:, idx] = q_cand
+            rest = np.setdiff1d(every, idx)
+            if rest.size:
+                q_all[:, rest] = concept_posterior(spec, s, self._obs, rest, with_answer=True)
         return LookaheadModel(
-            q_all=concept_posterior(
-                spec, s, self._obs, np.arange(len(self._ids)), with_answer=True
-            ),
+            q_all=q_all,
             counts=s.n_lw,
             concepts=s.C[:, idx],
             word_probs=lambda counts: word_probabilities(spec, counts),
