@@ -341,7 +341,11 @@ def test_the_predictive_of_alike_objects_is_each_objects_own(monkeypatch):
     candidates = np.array([learner.scene.index_of(o) for o in learner.candidates()])
     # the candidates alone, and every object (pseudo-answered ones among them), shuffled
     for idx in (candidates, np.random.default_rng(0).permutation(N)):
-        got = answer_predictive(spec, state, obs, idx)
+        kept = np.full((state.n_particles, idx.size, spec.n_concepts), np.nan)
+        got = answer_predictive(spec, state, obs, idx, posterior=kept)
+        np.testing.assert_allclose(
+            kept, concept_posterior(spec, state, obs, idx, with_answer=True), rtol=1e-12, atol=1e-15
+        )
         for j, a in enumerate(idx):  # one object at a time: no kinds to share
             np.testing.assert_allclose(
                 got[:, j], answer_predictive(spec, state, obs, [a])[:, 0], rtol=1e-12, atol=1e-15
