@@ -94,10 +94,14 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         )
     }
 
+    kernel: dict[str, list[float]] = {k: [] for k in times}
+
     def timed(key, fn, *a, **kw):
         w, c = time.perf_counter(), time.process_time()
+        k = resource.getrusage(resource.RUSAGE_SELF).ru_stime
         out = fn(*a, **kw)
         times[key].append((time.perf_counter() - w, time.process_time() - c))
+        kernel[key].append(resource.getrusage(resource.RUSAGE_SELF).ru_stime - k)
         return out
 
     moved: list[bool] = []
@@ -158,6 +162,8 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     # every tell: the ones that moved the weights rebuilt, the others did not
     row["tell_each_cpu_ms"] = [round(1000 * t[1], 1) for t in times["tell"]]
     row["ask_each_cpu_ms"] = [round(1000 * t[1], 1) for t in times["ask"]]
+    # the part of each ask's CPU time spent in the kernel (page faults of fresh arrays)
+    row["ask_each_kernel_ms"] = [round(1000 * t, 1) for t in kernel["ask"]]
     # candidates, and how many kinds of alike candidates the predictive computed, per ask
     row["candidates_each"] = kinds_seen[0]
     row["kinds_each"] = kinds_seen[1]
