@@ -42,6 +42,13 @@ TARGETS = {"paper-ig": 5.0, "exact-ig": 5.0, "lookahead": 20.0, "expected-accura
 TELL_TARGET = 20.0
 
 
+def load_header():
+    """The load average and the BLAS thread setting, the first line of a speed report."""
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    threads = os.environ.get("OPENBLAS_NUM_THREADS", "unset (OpenBLAS default)")
+    return f"load average {load} on {os.cpu_count()} cores; OPENBLAS_NUM_THREADS={threads}"
+
+
 def timed(fn, repeats):
     """Wall and CPU seconds of ``repeats`` calls (after one warm-up call)."""
     fn()
@@ -163,9 +170,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=30)
     args = parser.parse_args()
-    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
-    threads = os.environ.get("OPENBLAS_NUM_THREADS", "unset (OpenBLAS default)")
-    print(f"load average {load} on {os.cpu_count()} cores; OPENBLAS_NUM_THREADS={threads}")
+    print(load_header())
     paper_size(args.repeats)
     large(max(3, args.repeats // 5))
 

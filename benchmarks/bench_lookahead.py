@@ -19,38 +19,27 @@ per-pair ratio.
 from __future__ import annotations
 
 import argparse
-import os
 import time
 from dataclasses import replace
 
 import numpy as np
+from bench_engine import learner_with_answers, load_header
 
-from actowl.engine.learner import Learner, LearnerConfig
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import load_scene
-
-
-def learner_with_answers(scene, answers=10):
-    truth = scene.ground_truth()
-    learner = Learner(scene, LearnerConfig(selector="exact-ig", elimination=3.0), seed=0)
-    for oid in scene.object_ids[:answers]:
-        learner.tell(oid, truth[oid])
-    return learner
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=40)
     args = parser.parse_args()
-    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
-    threads = os.environ.get("OPENBLAS_NUM_THREADS", "unset")
-    print(f"load average {load} on {os.cpu_count()} cores; OPENBLAS_NUM_THREADS={threads}")
+    print(load_header())
     scene = load_scene(bundled_scene_path("exp3-laboratory"))
-    learner = learner_with_answers(scene)
+    learner = learner_with_answers(scene, 3.0)
     claims = learner._lookahead
 
-    def tables(idx):
-        return replace(claims(idx), elimination=None)
+    def tables(idx, q_cand=None):
+        return replace(claims(idx, q_cand), elimination=None)
 
     print("N=48, R=100, L=8, elimination 3, 10 answers; CPU ms per ask(): median (p10)")
     for name in ("lookahead", "expected-accuracy"):
