@@ -426,3 +426,46 @@ def test_weights_are_refitted_after_repeated_owners_only_on_the_incremental_path
         oid = by_owner[owner].pop(0)
         learner.tell(oid, truth[oid])
     assert calls == refits
+
+
+def test_a_large_predictive_is_written_into_kept_memory(monkeypatch):
+    """Above KEEP_PREDICTIVE numbers the candidates' predictive reuses the learner's memory
+    from question to question; the questions and their utilities are the same bytes."""
+    from actowl.engine import learner as learner_module
+    from actowl.scenes.bundled import bundled_scene_path
+
+    scene = load_scene(bundled_scene_path("exp3-laboratory"))
+    truth = scene.ground_truth()
+
+    def session(keep):
+        monkeypatch.setattr(learner_module, "KEEP_PREDICTIVE", keep)
+        learner = Learner(scene, LearnerConfig(selector="hybrid", elimination=3.0), seed=4)
+        asked, memory = [], []
+        for _ in range(5):
+            q = learner.ask()
+            asked.append((q.object_id, q.utility, sorted(q.utilities.items())))
+            memory.append(learner._predictive_memory)
+            learner.tell(q.object_id, truth[q.object_id])
+        return asked, memory
+
+    fresh, none = session(10**12)
+    kept, memory = session(1)
+    assert kept == fresh
+    assert all(m is None for m in none)
+    assert memory[0] is not None and all(m is memory[0] for m in memory)  # one allocation
+
+
+def test_answer_predictive_into_given_memory():
+    from actowl.core.predictive import answer_predictive
+    from actowl.scenes.bundled import bundled_scene_path
+
+    scene = load_scene(bundled_scene_path("exp1-small-house"))
+    learner = Learner(scene, LearnerConfig(), seed=0)
+    spec, state, obs = learner.spec, learner.state, learner.observations()
+    idx = np.arange(len(scene.objects))
+    want = answer_predictive(spec, state, obs, idx)
+    out = np.full(want.shape, np.nan)
+    assert answer_predictive(spec, state, obs, idx, out=out) is out
+    np.testing.assert_array_equal(out, want)
+    with pytest.raises(ValueError, match="shape"):
+        answer_predictive(spec, state, obs, idx, out=np.empty(want.shape[::-1]))

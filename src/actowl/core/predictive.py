@@ -765,6 +765,7 @@ def answer_predictive(
     idx: np.ndarray,
     *,
     posterior: np.ndarray | None = None,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """p_r(w_a = w): what a person would answer about each object a, shape (R, A, W).
 
@@ -777,11 +778,16 @@ def answer_predictive(
 
     ``posterior``, an (R, A, L) array, receives the concept posterior of the objects (with
     their answers: :func:`concept_posterior` with ``with_answer=True``), for a caller that
-    reads it too.
+    reads it too. ``out``, a C-ordered (R, A, W) array, receives the result (memory the
+    caller keeps between calls).
     """
     idx = np.asarray(idx, dtype=int)
     has = obs.answers[idx] != NO_ANSWER
-    out = np.empty((state.n_particles, idx.size, spec.n_words))
+    shape = (state.n_particles, idx.size, spec.n_words)
+    if out is None:
+        out = np.empty(shape)
+    elif out.shape != shape or not out.flags.c_contiguous:
+        raise ValueError(f"answer_predictive: out must be a C-ordered array of shape {shape}")
     plain = np.flatnonzero(~has)
     if plain.size:
         pw = word_given_concept(spec, state)

@@ -39,6 +39,11 @@ from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
 #: Beyond this many objects ``update="auto"`` is incremental (docs/method.md).
 REBUILD_MAX_OBJECTS = 200
+#: From this many numbers (64 MB) the candidates' answer predictive is written into memory the
+#: learner keeps between questions. An array that large is mapped afresh by the allocator at
+#: every ask, and the kernel's page faults on it cost up to as much as its arithmetic
+#: (docs/method.md, "Distance to the arithmetic floor"); smaller ones reuse freed memory.
+KEEP_PREDICTIVE = 8_000_000
 
 
 def relearn_due(answers: Mapping[int, int], n: int) -> bool:
@@ -201,6 +206,7 @@ class Learner:
         self._obs: pf.Observations
         self._loo_cache: np.ndarray | None = None
         self._probs_cache: np.ndarray | None = None
+        self._predictive_memory: np.ndarray | None = None
         self.update_model()
 
     @property
@@ -548,7 +554,9 @@ class Learner:
         q_cand = np.empty(shape) if name in LOOKAHEADS else None
         context = SelectionContext(
             candidates=idx,
-            pred=answer_predictive(self.spec, self.state, self._obs, idx, posterior=q_cand),
+            pred=answer_predictive(
+                self.spec, self.state, self._obs, idx, posterior=q_cand, out=self._kept(idx.size)
+            ),
             weights=self.state.weights(),
             n_samples=self.config.pseudo_answers,
             model=lambda: self._lookahead(idx, q_cand),
@@ -558,6 +566,18 @@ class Learner:
         chosen = ids[choice.index]
         avoid = tuple(dict.fromkeys(w for _, w in self._history.get(self._index[chosen], []) if w))
         return Question(chosen, float(choice.utilities[choice.index]), by_id, choice.tied, avoid)
+
+    def _kept(self, n_candidates: int) -> np.ndarray | None:
+        """Memory for the candidates' answer predictive, kept between questions when it is
+        large (:data:`KEEP_PREDICTIVE`); None for a fresh array."""
+        shape = (self.state.n_particles, n_candidates, self.spec.n_words)
+        size = shape[0] * shape[1] * shape[2]
+        if size < KEEP_PREDICTIVE:
+            self._predictive_memory = None
+            return None
+        if self._predictive_memory is None or self._predictive_memory.size < size:
+            self._predictive_memory = np.empty(size)
+        return self._predictive_memory[:size].reshape(shape)
 
     def _index_of(self, object_id: str) -> int:
         n = self._index.get(object_id)

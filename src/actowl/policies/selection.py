@@ -119,7 +119,9 @@ class SelectionContext:
     candidates : (A,) of int
         The candidates' object indices (0..N-1).
     pred : (R, A, W)
-        The answer predictive p_r(w_a = w) of every particle and candidate.
+        The answer predictive p_r(w_a = w) of every particle and candidate. For a large one
+        the learner reuses its memory at the next question: a selector that keeps it past
+        its call keeps a copy.
     weights : (R,)
         Normalised particle weights ω_r.
     n_samples : int
