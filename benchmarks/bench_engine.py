@@ -4,7 +4,8 @@ Run:  python benchmarks/bench_engine.py [--repeats 30]
       (on a shared machine: OPENBLAS_NUM_THREADS=1 python benchmarks/bench_engine.py)
 
 Prints medians and 90th percentiles in milliseconds, of wall time and of this process's CPU
-time, for:
+time, and the medians of the kernel's share of that CPU time (``sys``) and of the minor page
+faults per call (memory the allocator mapped afresh), for:
 - ask() with every built-in selector, without and with the elimination prior (strength 3),
   one UPDATE-MODEL after an answer and the ownership read-out, at Experiment 3's size
   (N=48 objects, R=100 particles, L=K=8, 10 answers so far);
@@ -24,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import time
 
 import numpy as np
@@ -49,20 +51,30 @@ def load_header():
     return f"load average {load} on {os.cpu_count()} cores; OPENBLAS_NUM_THREADS={threads}"
 
 
-def timed(fn, repeats):
-    """Wall and CPU seconds of ``repeats`` calls (after one warm-up call)."""
-    fn()
-    wall, cpu = [], []
-    for _ in range(repeats):
+def timed_each(calls):
+    """Wall seconds, CPU seconds, the kernel's share of the CPU seconds and the minor page
+    faults of each call in ``calls`` (no warm-up: every call is new work)."""
+    wall, cpu, kernel, faults = [], [], [], []
+    for fn in calls:
+        r0 = resource.getrusage(resource.RUSAGE_SELF)
         w0, c0 = time.perf_counter(), time.process_time()
         fn()
         wall.append(time.perf_counter() - w0)
         cpu.append(time.process_time() - c0)
-    return wall, cpu
+        r1 = resource.getrusage(resource.RUSAGE_SELF)
+        kernel.append(r1.ru_stime - r0.ru_stime)
+        faults.append(r1.ru_minflt - r0.ru_minflt)
+    return wall, cpu, kernel, faults
+
+
+def timed(fn, repeats):
+    """:func:`timed_each` of ``repeats`` calls of ``fn`` (after one warm-up call)."""
+    fn()
+    return timed_each([fn] * repeats)
 
 
 def report(label, times, target_ms=None):
-    wall, cpu = times
+    wall, cpu, kernel, faults = times
     med, p90 = (float(np.percentile(wall, q)) * 1e3 for q in (50, 90))
     cmed, cp90 = (float(np.percentile(cpu, q)) * 1e3 for q in (50, 90))
     verdict = (
@@ -70,7 +82,11 @@ def report(label, times, target_ms=None):
         if target_ms is None
         else f"  (target <= {target_ms:g} ms: {'met' if cmed <= target_ms else 'MISSED'})"
     )
-    print(f"{label:<52} wall {med:7.2f} / {p90:7.2f}   cpu {cmed:7.2f} / {cp90:7.2f}{verdict}")
+    sys_ms, flt = float(np.median(kernel)) * 1e3, float(np.median(faults))
+    print(
+        f"{label:<52} wall {med:7.2f} / {p90:7.2f}   cpu {cmed:7.2f} / {cp90:7.2f}"
+        f"   sys {sys_ms:6.2f}  faults {flt:6.0f}{verdict}"
+    )
 
 
 def learner_with_answers(scene, elimination, answers=10):
@@ -99,17 +115,6 @@ def paper_size(repeats):
     report("UPDATE-MODEL after one answer", timed(plain.update_model, repeats), TELL_TARGET)
     report("ownership() read-out of every object", timed(plain.ownership, repeats))
     tells(scene, repeats)
-
-
-def timed_each(calls):
-    """Wall and CPU seconds of each call in ``calls`` (none warm-up: every call is new work)."""
-    wall, cpu = [], []
-    for fn in calls:
-        w0, c0 = time.perf_counter(), time.process_time()
-        fn()
-        wall.append(time.perf_counter() - w0)
-        cpu.append(time.process_time() - c0)
-    return wall, cpu
 
 
 def tells(scene, repeats):

@@ -532,10 +532,7 @@ def position_term(
         k0 = fixed[f]
         c_f = c_a[:, f]
         table = tab.phi[:, k0, :]  # (R, F, L), full counts
-        own_lk = s.n_lk[np.arange(R)[:, None], c_f, k0[None, :]] - 1.0  # i_a = k0 everywhere
-        own_l = np.take_along_axis(s.n_l, c_f, axis=1) - 1.0
-        own = log_component_given_concept(own_lk[..., None], own_l, h.lam, K)[..., 0]
-        out[:, f] = spec.w_phi * _own(table, c_f, own)
+        out[:, f] = spec.w_phi * _own(table, c_f, _own_phi(spec, s, k0, c_f))
     z = np.flatnonzero(fixed < 0)
     if z.size:
         sub = idx[z]
