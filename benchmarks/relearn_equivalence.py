@@ -15,17 +15,23 @@ weights, the largest score difference and both CPU times.
 from __future__ import annotations
 
 import argparse
+import importlib.util
+import sys
 import time
+from functools import cache
+from pathlib import Path
 
 import numpy as np
 
-from actowl.core.filter import NO_ANSWER, logsumexp
+from actowl.core.filter import logsumexp
 from actowl.engine.learner import Learner
 from actowl.engine.settings import PRESETS
-from actowl.policies.relevance import GRID, learn_weights, loo_score_terms
+from actowl.policies.relevance import GRID, learn_weights
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.generate import generate_scene
 from actowl.scenes.scene import load_scene
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def former_score(weights, terms, particle_weights):
@@ -40,32 +46,23 @@ def former_score(weights, terms, particle_weights):
     return float(per_object.sum())
 
 
-def former_learn_weights(spec, state, obs, answered, start, sweeps=3):
+@cache
+def _plain_coordinate_ascent():
+    """The test suite's coordinate ascent with one score per move (tests/test_relevance.py),
+    loaded from its file, so the script and the test run the same loop."""
+    sys.path.insert(0, str(ROOT / "tests"))  # the test module imports its reference helpers
+    spec = importlib.util.spec_from_file_location(
+        "relevance_tests", ROOT / "tests" / "test_relevance.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.plain_coordinate_ascent
+
+
+def former_learn_weights(spec, state, obs, answered, start):
     """Coordinate ascent as it ran before: one former score per move, in grid order."""
-    answered = answered[obs.answers[answered] != NO_ANSWER]
-    current = np.asarray(start, dtype=float).copy()
-    if answered.size < 2:
-        return current, float("nan")
-    terms = loo_score_terms(spec, state, obs, answered)
-    pw = state.weights()
-    best = former_score(current, terms, pw)
-    price = 0.5 * np.log(answered.size)
-    for _ in range(sweeps):
-        moved = False
-        for j in range(current.size):
-            if j == 0 and not spec.use_position:
-                continue
-            for value in GRID:
-                if value == current[j]:
-                    continue
-                trial = current.copy()
-                trial[j] = value
-                s = former_score(trial, terms, pw)
-                if s > best + price:
-                    best, current, moved = s, trial, True
-        if not moved:
-            break
-    return current, best
+    return _plain_coordinate_ascent()(spec, state, obs, answered, start, score=former_score)
 
 
 def main() -> None:

@@ -195,8 +195,9 @@ def test_explicit_block_weights_and_bad_names():
         LearnerConfig(weights="learned")
 
 
-def plain_coordinate_ascent(spec, state, obs, answered, start, sweeps=3):
-    """learn_weights as the method reads: one score per move, the moves in grid order."""
+def plain_coordinate_ascent(spec, state, obs, answered, start, sweeps=3, score=score):
+    """learn_weights as the method reads: one score per move, the moves in grid order
+    (``score``: the formula to use; benchmarks/relearn_equivalence.py passes the former one)."""
     terms = loo_score_terms(spec, state, obs, answered)
     pw = state.weights()
     current = np.asarray(start, dtype=float).copy()
