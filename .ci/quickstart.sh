@@ -44,7 +44,7 @@ for command in "${lines[@]}"; do
     echo "== quickstart: $command"
     case "$command" in
         "actowl serve "*)
-            eval "$command" &
+            eval "exec $command" &  # exec: the job is the server itself, so kill stops it
             server=$!
             trap 'kill "$server" 2>/dev/null || true' EXIT
             wait_for_server "http://127.0.0.1:8000"
