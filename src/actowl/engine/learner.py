@@ -30,6 +30,7 @@ from actowl.core.features import Features, build_features
 from actowl.core.predictive import answer_predictive, owner_marginals
 from actowl.core.streams import Stream, generator
 from actowl.engine import state as st
+from actowl.engine.heap import keep_freed_memory
 from actowl.engine.settings import BLOCKS, Settings
 from actowl.policies.answers import AnswerModel
 from actowl.policies.calibration import calibrate, deviation_rate
@@ -42,7 +43,8 @@ REBUILD_MAX_OBJECTS = 200
 #: From this many numbers (64 MB) the candidates' answer predictive is written into memory the
 #: learner keeps between questions. An array that large is mapped afresh by the allocator at
 #: every ask, and the kernel's page faults on it cost up to as much as its arithmetic
-#: (docs/method.md, "Distance to the arithmetic floor"); smaller ones reuse freed memory.
+#: (docs/method.md, "Distance to the arithmetic floor"); smaller ones reuse freed memory
+#: (:mod:`actowl.engine.heap` keeps blocks up to 32 MiB in the heap).
 KEEP_PREDICTIVE = 8_000_000
 
 
@@ -177,6 +179,7 @@ class Learner:
     """
 
     def __init__(self, scene: Scene, config: Settings | None = None, seed: int = 0):
+        keep_freed_memory()  # once per process: work arrays stay mapped between questions
         self.scene = scene
         self.config = config or Settings()
         self.seed = int(seed)
