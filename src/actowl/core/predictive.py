@@ -589,6 +589,21 @@ def concept_posterior(
     return out
 
 
+def concept_claims(counts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The word each concept claims under the elimination prior, from counts (..., L, W).
+
+    A concept with an answer claims its most frequent word, the first on ties; one without
+    claims nothing. Returns ``top`` (..., L), the most frequent word (0 without answers),
+    ``has`` (..., L), whether the concept has an answer, and ``claim`` (..., L, W), whether
+    it claims each word. :func:`word_probabilities` and the look-ahead's
+    :func:`~actowl.policies.selection.claim_events` both read the claims from here.
+    """
+    top = np.argmax(counts, axis=-1)
+    has = np.take_along_axis(counts, top[..., None], axis=-1)[..., 0] > 0
+    claim = (top[..., None] == np.arange(counts.shape[-1])) & has[..., None]
+    return top, has, claim
+
+
 def word_probabilities(spec: ModelSpec, counts: np.ndarray) -> np.ndarray:
     """p(w | l) = (n_lw + β_lw) / (n_l + Σ_w β_lw) from answer counts of shape (..., L, W).
 
@@ -602,10 +617,7 @@ def word_probabilities(spec: ModelSpec, counts: np.ndarray) -> np.ndarray:
     beta = spec.hyper.beta
     if spec.elimination <= 0.0:
         return (counts + beta) / (sum_last(counts)[..., None] + counts.shape[-1] * beta)
-    W = counts.shape[-1]
-    top = np.argmax(counts, axis=-1)  # (..., L)
-    has = np.take_along_axis(counts, top[..., None], axis=-1)[..., 0] > 0
-    claim = (top[..., None] == np.arange(W)) & has[..., None]  # (..., L, W)
+    _, _, claim = concept_claims(counts)
     # how many concepts claim each word, and whether one other than l does
     claimed = claim.sum(axis=-2, keepdims=True, dtype=np.int16)  # (..., 1, W)
     by_other = claimed > claim

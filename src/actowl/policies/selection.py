@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from actowl.core.predictive import concept_claims
 from actowl.core.reduce import max_last, sum_last
 
 # defined without numpy (the settings and --help read it)
@@ -840,9 +841,7 @@ def claim_events(counts: np.ndarray, beta: float, strength: float) -> ClaimEvent
     """The :class:`ClaimEvents` of answer counts of shape (R, L, W)."""
     L, W = counts.shape[1], counts.shape[2]
     words = np.arange(W)
-    top = np.argmax(counts, axis=-1)  # (R, L)
-    has = np.take_along_axis(counts, top[..., None], axis=-1)[..., 0] > 0
-    claim = (top[..., None] == words) & has[..., None]  # (R, L, W)
+    top, has, claim = concept_claims(counts)  # (R, L), (R, L), (R, L, W)
     claimed = claim.sum(axis=1)  # (R, W)
     b = np.where(claimed[:, None, :] > claim, beta * np.exp(-strength), beta)
     Z = counts.sum(axis=-1) + b.sum(axis=-1)
