@@ -5,10 +5,11 @@ Each point runs in a fresh process: a generated household (``actowl generate --o
 elimination 3, calibration deviation) or the paper's, the language's shared/owned
 pre-classification, then ``--steps`` questions answered by the ground truth. Printed per
 point: the median ask and tell (ms), the hybrid selector's utilities timed on their own after
-each ask (the rest of ask is the candidates' answer predictive), the relearning steps timed
-on their own after each answer — the weight learning (``learn_weights``), the calibration EM (``deviation_rate``) and
-the read-out of every object (``owner_marginals``) — how many of the answers moved the learned
-weights (above 200 objects each of those tells rebuilds the particles from every observation,
+each ask, on the rows ask gives it (the rest of ask is the candidates' answer predictive), the
+relearning steps timed on their own after each answer — the weight learning
+(``learn_weights``), the calibration EM (``deviation_rate``) and the read-out of every object
+(``owner_marginals``) — how many of the answers moved the learned weights (above 200 objects
+each of those tells rebuilds the particles from every observation,
 an otherwise incremental update), and the peak resident memory of the process (MiB). The
 JSON row also holds every ask's and tell's CPU ms and, per ask, the candidates and the kinds
 of alike candidates whose predictive is computed once (``predictive.distinct_objects``).
@@ -52,12 +53,17 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     """One point, in this process (a bundled scene instead of a generated one if named)."""
     import numpy as np
 
-    from actowl.core.predictive import answer_predictive, distinct_objects, owner_marginals
+    from actowl.core.predictive import (
+        answer_predictive,
+        answer_predictive_by_kind,
+        distinct_objects,
+        owner_marginals,
+    )
     from actowl.engine.learner import Learner, LearnerConfig
     from actowl.experiments.simulation import class_priors
     from actowl.policies.calibration import deviation_rate
     from actowl.policies.relevance import learn_weights
-    from actowl.policies.selection import hybrid_utility
+    from actowl.policies.selection import SelectionContext, get_selector
     from actowl.scenes.scene import load_scene
 
     if scene_name:
@@ -113,13 +119,17 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         kinds_seen[1].append(int(idx.size if alike is None else alike[0].size))
         q = timed("ask", learner.ask)
         assert q is not None
-        # then the selector's utilities on their own, in the same state (hybrid: exact IG
-        # plus the chance the current guess is wrong); the rest of ask is the predictive
+        # then the selector's utilities on their own, in the same state and on the rows ask
+        # gives it (hybrid: exact IG plus the chance the current guess is wrong, one row per
+        # kind of alike candidates); the rest of ask is the predictive
         if config.selector == "hybrid":
             idx = np.array([scene.index_of(o) for o in learner.candidates()], dtype=int)
-            pred = answer_predictive(learner.spec, learner.state, learner._obs, idx)
-            timed("selector", hybrid_utility, pred, learner.state.weights())
-            del pred
+            spec, state, obs = learner.spec, learner.state, learner._obs
+            by_kind = answer_predictive_by_kind(spec, state, obs, idx)
+            pred, kinds = by_kind or (answer_predictive(spec, state, obs, idx), None)
+            context = SelectionContext(idx, pred, state.weights(), kinds=kinds)
+            timed("selector", get_selector("hybrid").utilities, None, context)
+            del pred, by_kind, context
         before = learner.spec
         timed("tell", learner.tell, q.object_id, truth[q.object_id])
         # the weights moved: on the incremental path tell then rebuilds from every observation

@@ -423,3 +423,40 @@ def test_distinct_rows_are_numpys_unique_rows(bound, width):
     assert {tuple(r) for r in got} == {tuple(r) for r in want} and len(got) == len(want)
     np.testing.assert_array_equal(got[got_inv], rows)
     assert np.unique(got_inv).size == len(want)
+
+
+def test_the_predictive_by_kind_is_the_predictive_row_for_row():
+    learner = household_learner()
+    truth = learner.scene.ground_truth()
+    for oid in learner.candidates()[:2]:
+        learner.tell(oid, truth[oid])
+    spec, state, obs = learner.spec, learner.state, learner.current_observations
+    N = obs.positions.shape[0]
+    candidates = np.array([learner.scene.index_of(o) for o in learner.candidates()])
+    # the candidates, and every object shuffled (the answered ones among them)
+    for idx in (candidates, np.random.default_rng(2).permutation(N)):
+        got = predictive.answer_predictive_by_kind(spec, state, obs, idx)
+        assert got is not None
+        pred, kind = got
+        assert kind.shape == idx.shape and pred.shape[1] == kind.max() + 1 < idx.size
+        np.testing.assert_array_equal(pred[:, kind], answer_predictive(spec, state, obs, idx))
+        # objects with an answer are kinds of their own
+        answered = np.flatnonzero(obs.answers[idx] != pf.NO_ANSWER)
+        assert (answered.size == 0) if idx is candidates else (answered.size >= 2)
+        assert np.unique(kind[answered]).size == answered.size
+        assert not np.isin(kind[answered], np.delete(kind, answered)).any()
+
+
+def test_no_predictive_by_kind_without_alike_objects():
+    from actowl.engine.learner import Learner
+    from actowl.scenes.bundled import bundled_scene_path
+    from actowl.scenes.scene import load_scene
+
+    learner = Learner(load_scene(bundled_scene_path("exp3-laboratory")), seed=0)
+    spec, state, obs = learner.spec, learner.state, learner.current_observations
+    idx = np.array([learner.scene.index_of(o) for o in learner.candidates()])
+    assert predictive.answer_predictive_by_kind(spec, state, obs, idx) is None  # all differ
+    household = household_learner()
+    first = household.scene.index_of(household.candidates()[0])
+    spec, state, obs = household.spec, household.state, household.current_observations
+    assert predictive.answer_predictive_by_kind(spec, state, obs, [first]) is None

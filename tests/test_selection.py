@@ -392,3 +392,106 @@ def test_concept_posterior_with_observed_use_matches_loop(problem):
         np.testing.assert_allclose(
             q[:, a], np.exp(t - logsumexp(t, axis=1, keepdims=True)), rtol=1e-9
         )
+
+
+# -- contexts with one predictive row per kind of alike candidates ---------------------------
+def kinds_context():
+    """A context with kinds, random rows, and the same context with a row per candidate."""
+    from actowl.policies.selection import SelectionContext
+
+    rng = np.random.default_rng(5)
+    R, G, W = 7, 5, 4
+    rows = rng.dirichlet(np.ones(W), size=(R, G))
+    kinds = np.array([3, 0, 0, 4, 1, 3, 2, 0, 4])
+    weights = rng.dirichlet(np.ones(R))
+    by_kind = SelectionContext(np.arange(kinds.size) + 10, rows, weights, kinds=kinds)
+    return by_kind, SelectionContext(by_kind.candidates, rows[:, kinds], weights)
+
+
+@pytest.mark.parametrize(
+    "name", ["exact-ig", "ig-min", "hybrid", "paper-ig", "random", "lookahead-free"]
+)
+def test_a_context_by_kind_chooses_as_its_expanded_context(name, monkeypatch):
+    from actowl.policies import selection
+
+    by_kind, full = kinds_context()
+    if name == "lookahead-free":  # a selector without by_kind reads one row per candidate
+        seen = []
+
+        class Reader:
+            def query(self, rng, context, return_utilities=False):
+                seen.append(context.pred)
+                u = selection.exact_ig(context.pred, context.weights)
+                return (int(np.argmax(u)), u) if return_utilities else int(np.argmax(u))
+
+        monkeypatch.setattr(selection, "_registered", {})
+        selection.register_selector(name, Reader())
+    got = selection.choose(np.random.default_rng(1), name, by_kind)
+    want = selection.choose(np.random.default_rng(1), name, full)
+    assert (got.index, got.tied) == (want.index, want.tied)
+    np.testing.assert_array_equal(got.utilities, want.utilities)
+    assert got.utilities.shape == (by_kind.n_candidates,) == (9,)
+    if name == "lookahead-free":
+        np.testing.assert_array_equal(seen[0], full.pred)
+    if name in ("exact-ig", "hybrid"):  # alike candidates tie
+        assert got.tied == np.count_nonzero(by_kind.kinds == by_kind.kinds[got.index])
+
+
+def test_a_context_by_kind_refuses_kinds_outside_its_rows():
+    from actowl.policies.selection import SelectionContext
+
+    by_kind, _ = kinds_context()
+    for bad in ([0, 1, 5], [0, -1, 2], [0.0, 1.0, 2.0], [[0, 1]]):
+        with pytest.raises(ValueError, match=r"kinds must be one integer in 0\.\.4"):
+            SelectionContext(np.arange(3), by_kind.pred, by_kind.weights, kinds=np.array(bad))
+    with pytest.raises(ValueError, match="9 candidates in pred but 3 indices"):
+        SelectionContext(np.arange(3), by_kind.pred, by_kind.weights, kinds=by_kind.kinds)
+
+
+def test_ask_by_kind_asks_what_one_row_per_candidate_asks(monkeypatch):
+    """A generated household (alike objects): the same question and utilities either way."""
+    from actowl.engine import learner as learner_module
+    from test_predictive import household_learner
+
+    taken = []
+
+    def spy(*args):
+        got = by_kind(*args)
+        taken.append(got is not None)
+        return got
+
+    by_kind = learner_module.answer_predictive_by_kind
+    monkeypatch.setattr(learner_module, "answer_predictive_by_kind", spy)
+    for selector in ("hybrid", "exact-ig"):
+        learner = household_learner()
+        truth = learner.scene.ground_truth()
+        for _ in range(3):
+            q = learner.ask(selector)
+            with monkeypatch.context() as m:
+                m.setattr(learner_module, "answer_predictive_by_kind", lambda *a: None)
+                full = learner.ask(selector)
+            assert (q.object_id, q.tied, q.utility) == (full.object_id, full.tied, full.utility)
+            assert q.utilities == full.utilities
+            learner.tell(q.object_id, truth[q.object_id])
+    assert taken == [True] * 6  # the questions by kind, not the ones with the path removed
+
+
+def test_a_plugin_declaring_by_kind_reads_rows_by_kind(monkeypatch):
+    from actowl.policies import selection
+
+    by_kind, full = kinds_context()
+    seen = []
+
+    class ByKind:
+        by_kind = True
+
+        def query(self, rng, context, return_utilities=False):
+            seen.append(context.pred.shape)
+            u = context.per_candidate(selection.exact_ig(context.pred, context.weights))
+            return (int(np.argmax(u)), u) if return_utilities else int(np.argmax(u))
+
+    monkeypatch.setattr(selection, "_registered", {})
+    selection.register_selector("by-kind", ByKind())
+    got = selection.choose(np.random.default_rng(1), "by-kind", by_kind)
+    assert seen == [by_kind.pred.shape] and selection.reads_kinds("by-kind")
+    np.testing.assert_array_equal(got.utilities, selection.exact_ig(full.pred, full.weights))

@@ -830,6 +830,45 @@ def answer_predictive(
     return out
 
 
+def answer_predictive_by_kind(
+    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """:func:`answer_predictive` with one row per kind of alike objects, or None.
+
+    Objects without an answer that are alike to every particle (:func:`distinct_objects`)
+    have the same predictive row; each kind's row is computed once and not copied, and an
+    object with a (pseudo-)answer is a kind of its own. ``pred[:, kind]`` is
+    :func:`answer_predictive` of ``idx``, row for row: the same products of the same
+    numbers.
+
+    Returns
+    -------
+    (pred, kind) or None
+        ``pred`` of shape (R, G, W), one row per kind; ``kind`` (A,) the kind of each object
+        of ``idx``. None when no two objects of ``idx`` are alike.
+    """
+    idx = np.asarray(idx, dtype=int)
+    has = obs.answers[idx] != NO_ANSWER
+    plain, hinted = np.flatnonzero(~has), np.flatnonzero(has)
+    alike = distinct_objects(spec, state, obs, idx[plain])
+    if alike is None:
+        return None
+    reps, plain_kind = alike
+    G = reps.size
+    pred = np.empty((state.n_particles, G + hinted.size, spec.n_words))
+    pw = word_given_concept(spec, state)
+    for part, q in concept_posterior_chunks(spec, state, obs, reps, with_answer=False):
+        np.matmul(q, pw, out=pred[:, part])
+    if hinted.size:
+        sub = idx[hinted]
+        q = concept_posterior(spec, state, obs, sub, with_answer=True)
+        pred[:, G:] = own_answer_mix(spec, state, obs, sub, q, add_back=False)
+    kind = np.empty(idx.size, dtype=np.intp)
+    kind[plain] = plain_kind
+    kind[hinted] = G + np.arange(hinted.size)
+    return pred, kind
+
+
 def loo_answer_predictive(
     spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
 ) -> np.ndarray:

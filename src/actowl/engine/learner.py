@@ -27,14 +27,24 @@ import numpy as np
 
 from actowl.core import filter as pf
 from actowl.core.features import Features, build_features
-from actowl.core.predictive import answer_predictive, owner_marginals
+from actowl.core.predictive import (
+    answer_predictive,
+    answer_predictive_by_kind,
+    owner_marginals,
+)
 from actowl.core.streams import Stream, generator
 from actowl.engine import state as st
 from actowl.engine.heap import keep_freed_memory
 from actowl.engine.settings import BLOCKS, Settings
 from actowl.policies.answers import AnswerModel
 from actowl.policies.calibration import calibrate, deviation_rate
-from actowl.policies.selection import LOOKAHEADS, LookaheadModel, SelectionContext, choose
+from actowl.policies.selection import (
+    LOOKAHEADS,
+    LookaheadModel,
+    SelectionContext,
+    choose,
+    reads_kinds,
+)
 from actowl.policies.sharedness import Sharedness, soft_fraction
 from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 
@@ -552,17 +562,30 @@ class Learner:
         idx = np.array([self._index_of(o) for o in ids], dtype=int)
         rng = generator(self.seed, Stream.SELECT, self._n_questions, len(self._answers))
         name = selector or self.config.selector
+        # a selector that scores each row alone reads one predictive row per kind of alike
+        # candidates (a building's thousands of objects: a few thousand kinds)
+        by_kind = (
+            answer_predictive_by_kind(self.spec, self.state, self._obs, idx)
+            if reads_kinds(name)
+            else None
+        )
         # the built-in look-ahead selectors read the candidates' concept posterior again
         shape = (self.state.n_particles, idx.size, self.spec.n_concepts)
         q_cand = np.empty(shape) if name in LOOKAHEADS else None
+        if by_kind is None:
+            pred = answer_predictive(
+                self.spec, self.state, self._obs, idx, posterior=q_cand, out=self._kept(idx.size)
+            )
+            kinds = None
+        else:
+            pred, kinds = by_kind
         context = SelectionContext(
             candidates=idx,
-            pred=answer_predictive(
-                self.spec, self.state, self._obs, idx, posterior=q_cand, out=self._kept(idx.size)
-            ),
+            pred=pred,
             weights=self.state.weights(),
             n_samples=self.config.pseudo_answers,
             model=lambda: self._lookahead(idx, q_cand),
+            kinds=kinds,
         )
         choice = choose(rng, name, context)
         by_id = dict(zip(ids, (float(u) for u in choice.utilities), strict=True))

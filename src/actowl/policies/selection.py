@@ -17,7 +17,9 @@ installed package that declares an entry point in the group ``actowl.selectors``
 
 (an object with a ``query`` method, or a class whose no-argument instance is one). Entry
 points are read the first time a name is not a built-in or the list of names is asked for,
-and a plugin is imported only when it is used.
+and a plugin is imported only when it is used. A selector reads one predictive row per
+candidate unless it declares ``by_kind = True``: then it may be given one row per kind of
+alike candidates (:attr:`SelectionContext.kinds`), as exact IG and hybrid are.
 
 Information gain is a mutual information between the particle identity Z and the answer W_a,
 in nats:
@@ -32,7 +34,7 @@ information that does not grow with J and converges to the exact value.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
@@ -130,6 +132,12 @@ class SelectionContext:
     model : callable, optional
         Builds the :class:`LookaheadModel`; called once, the first time
         :attr:`lookahead` is read, so that selectors that do not need it never pay for it.
+    kinds : (A,) of int, optional
+        Candidates of one kind are alike to every particle, so their predictive rows are the
+        same (:func:`actowl.core.predictive.answer_predictive_by_kind`); ``pred`` then holds
+        one row per kind, shape (R, G, W), and candidate a's row is ``pred[:, kinds[a]]``.
+        Only selectors whose ``by_kind`` is true read such a context; :func:`choose` gives
+        every other selector :meth:`expanded`, one row per candidate.
     """
 
     candidates: np.ndarray
@@ -137,13 +145,22 @@ class SelectionContext:
     weights: np.ndarray
     n_samples: int = 10
     model: Callable[[], LookaheadModel] | None = field(default=None, repr=False, compare=False)
+    kinds: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if self.pred.ndim != 3:
             raise ValueError(f"pred must have shape (R, A, W), not {self.pred.shape}")
-        R, A, _ = self.pred.shape
+        R, rows, _ = self.pred.shape
+        A = rows if self.kinds is None else int(np.size(self.kinds))
         if A == 0:
             raise ValueError("no candidates to choose from")
+        if self.kinds is not None and (
+            np.shape(self.kinds) != (A,)
+            or not np.issubdtype(np.asarray(self.kinds).dtype, np.integer)
+            or int(np.min(self.kinds)) < 0
+            or int(np.max(self.kinds)) >= rows
+        ):
+            raise ValueError(f"kinds must be one integer in 0..{rows - 1} per candidate")
         if np.shape(self.candidates) != (A,):
             raise ValueError(f"{A} candidates in pred but {np.size(self.candidates)} indices")
         if np.shape(self.weights) != (R,):
@@ -153,7 +170,17 @@ class SelectionContext:
 
     @property
     def n_candidates(self) -> int:
-        return int(self.pred.shape[1])
+        return int(self.pred.shape[1] if self.kinds is None else np.size(self.kinds))
+
+    def expanded(self) -> SelectionContext:
+        """This context with one predictive row per candidate (itself without ``kinds``)."""
+        if self.kinds is None:
+            return self
+        return replace(self, pred=np.take(self.pred, self.kinds, axis=1), kinds=None)
+
+    def per_candidate(self, values: np.ndarray) -> np.ndarray:
+        """Values computed on ``pred``'s rows (A or G of them), one per candidate."""
+        return values if self.kinds is None else values[self.kinds]
 
     @cached_property
     def lookahead(self) -> LookaheadModel:
@@ -317,9 +344,13 @@ class UtilitySelector:
     """A selector that scores every candidate and takes the best (ties: seeded).
 
     Subclasses implement :meth:`utilities`; ``maximise = False`` takes the lowest instead.
+    ``by_kind = True`` says that :meth:`utilities` reads a context with ``kinds`` (scores
+    each row of ``pred`` from that row alone and maps them with
+    :meth:`SelectionContext.per_candidate`).
     """
 
     maximise = True
+    by_kind = False
 
     def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
         raise NotImplementedError
@@ -342,8 +373,10 @@ class PaperIG(UtilitySelector):
 class ExactIG(UtilitySelector):
     """``exact-ig``: a* = argmax_a IG_a, the IG enumerated over the answers (:func:`exact_ig`)."""
 
+    by_kind = True
+
     def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
-        return exact_ig(context.pred, context.weights)
+        return context.per_candidate(exact_ig(context.pred, context.weights))
 
 
 class IGMin(ExactIG):
@@ -375,8 +408,10 @@ class Hybrid(UtilitySelector):
     def __init__(self, ig_weight: float = 1.0):
         self.ig_weight = float(ig_weight)
 
+    by_kind = True
+
     def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
-        return hybrid_utility(context.pred, context.weights, self.ig_weight)
+        return context.per_candidate(hybrid_utility(context.pred, context.weights, self.ig_weight))
 
 
 class Lookahead(UtilitySelector):
@@ -474,6 +509,7 @@ class _Plugin:
     def __init__(self, name: str, selector: Selector):
         self.name = name
         self.selector = selector
+        self.by_kind = getattr(selector, "by_kind", False) is True
 
     def query(
         self, rng: np.random.Generator, context: SelectionContext, return_utilities: bool = False
@@ -562,9 +598,18 @@ def _checked(name: str, result: Any, n_candidates: int) -> tuple[int, np.ndarray
     return int(index), utilities
 
 
+def reads_kinds(selector: str | Selector) -> bool:
+    """Whether the selector (or the one called so) reads a context with ``kinds``."""
+    if isinstance(selector, str):
+        selector = get_selector(selector)
+    return getattr(selector, "by_kind", False) is True
+
+
 def choose(rng: np.random.Generator, name: str, context: SelectionContext) -> Selection:
     """Apply the selector called ``name``: the chosen candidate, every utility, the tie count."""
     selector = get_selector(name)
+    if not reads_kinds(selector):
+        context = context.expanded()
     result = selector.query(rng, context, return_utilities=True)
     if name in _BUILTINS:
         index, utilities = result
@@ -693,8 +738,7 @@ def lookahead_gain(
         if _claims_pay_off(events, c_cand):
             base = np.matmul(q_all, pw)  # (R, N, W)
             now = score(np.einsum("r,rmu->mu", weights, base))
-            mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
-            w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
+            mix, w_new = _weights_after_answers(weights, pred)
             return _lookahead_with_claims(
                 w_new, mix, q_all, pw, base, c_cand, cand_index, events, score, float(now),
                 chunk, object_block,
@@ -702,8 +746,7 @@ def lookahead_gain(
     base = np.einsum("rml,rlu->rmu", q_all, pw)  # (R, N, W)
     now = score(np.einsum("r,rmu->mu", weights, base))
     if not local:
-        mix = np.einsum("r,raw->aw", weights, pred)  # (A, W)
-        w_new = weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]  # (R, A, W)
+        mix, w_new = _weights_after_answers(weights, pred)
         return _lookahead_by_concept(
             w_new, mix, q_all, counts, c_cand, cand_index, word_probs, score, float(now), chunk,
             object_block,
@@ -731,6 +774,13 @@ def lookahead_gain(
         after[np.arange(a_n), :, own] = eye[0]  # the asked object becomes certain
         out[sl] = np.einsum("aw,aw->a", mix, score(after)) - now
     return out
+
+
+def _weights_after_answers(weights: np.ndarray, pred: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """p̄(w_a = w) of shape (A, W), and the particle weights after each candidate's answer,
+    ω'_r = ω_r p_r(w) / p̄(w), of shape (R, A, W)."""
+    mix = np.einsum("r,raw->aw", weights, pred)
+    return mix, weights[:, None, None] * pred / np.maximum(mix, _TINY)[None]
 
 
 def _lookahead_by_concept(
