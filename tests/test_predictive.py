@@ -350,7 +350,7 @@ def test_the_predictive_of_alike_objects_is_each_objects_own(monkeypatch):
             np.testing.assert_allclose(
                 got[:, j], answer_predictive(spec, state, obs, [a])[:, 0], rtol=1e-12, atol=1e-15
             )
-        monkeypatch.setattr(predictive, "distinct_objects", lambda *args: None)
+        monkeypatch.setattr(predictive, "distinct_objects", lambda *args, **kwargs: None)
         np.testing.assert_allclose(
             got, answer_predictive(spec, state, obs, idx), rtol=1e-12, atol=1e-15
         )
@@ -374,7 +374,7 @@ def test_the_read_out_of_alike_objects_is_each_objects_own(monkeypatch):
     np.testing.assert_allclose(
         owner_marginals(spec, state, obs, some), everyone[some], rtol=1e-12, atol=1e-15
     )
-    monkeypatch.setattr(predictive, "distinct_objects", lambda *args: None)
+    monkeypatch.setattr(predictive, "distinct_objects", lambda *args, **kwargs: None)
     np.testing.assert_allclose(owner_marginals(spec, state, obs), everyone, rtol=1e-12, atol=1e-15)
 
 
@@ -460,3 +460,71 @@ def test_no_predictive_by_kind_without_alike_objects():
     first = household.scene.index_of(household.candidates()[0])
     spec, state, obs = household.spec, household.state, household.current_observations
     assert predictive.answer_predictive_by_kind(spec, state, obs, [first]) is None
+
+
+def test_answered_objects_are_alike_only_with_the_same_answer():
+    learner = household_learner()
+    truth = learner.scene.ground_truth()
+    for oid in learner.candidates()[:4]:
+        learner.tell(oid, truth[oid])
+    spec, state, obs = learner.spec, learner.state, learner.current_observations
+    answered = np.flatnonzero(obs.answers != pf.NO_ANSWER)
+    reps, kind = predictive.distinct_objects(spec, state, obs, answered, answered=True)
+    assert 1 < reps.size < answered.size
+    for g in range(reps.size):
+        for a in answered[kind == g]:
+            rep = reps[g]
+            assert obs.answers[a] == obs.answers[rep]
+            assert obs.answer_weight[a] == obs.answer_weight[rep]
+            assert obs.count(a) == obs.count(rep)
+            assert np.array_equal(state.C[:, a], state.C[:, rep])
+            assert np.array_equal(obs.active[a], obs.active[rep])
+    # unanswered objects among them, or answered ones without the flag: no kinds
+    mixed = np.concatenate([answered, np.flatnonzero(obs.answers == pf.NO_ANSWER)[:3]])
+    assert predictive.distinct_objects(spec, state, obs, mixed, answered=True) is None
+    assert predictive.distinct_objects(spec, state, obs, answered) is None
+    # a different weight of one member's answer makes it a kind of its own
+    g = int(np.argmax(np.bincount(kind)))
+    a = answered[kind == g][1]
+    weight = obs.answer_weight.copy()
+    weight[a] *= 0.5
+    heavier = replace(obs, answer_weight=weight)
+    reps2, _ = predictive.distinct_objects(spec, state, heavier, answered, answered=True)
+    assert reps2.size == reps.size + 1 and a in reps2
+    words = obs.answers.copy()
+    words[a] = (words[a] + 1) % spec.n_words  # another owner
+    other = replace(obs, answers=words)
+    reps4, _ = predictive.distinct_objects(spec, state, other, answered, answered=True)
+    assert reps4.size == reps.size + 1 and a in reps4
+    evidence = obs.likelihood(np.arange(obs.answers.size), spec.n_words)
+    assert (
+        predictive.distinct_objects(
+            spec, state, replace(obs, evidence=evidence), answered, answered=True
+        )[0].size
+        == reps.size
+    )  # the same evidence as without it
+    evidence[a] = 0.5 * evidence[a] + 0.5 / spec.n_words  # an answer that may be wrong
+    doubted = replace(obs, evidence=evidence)
+    reps5, _ = predictive.distinct_objects(spec, state, doubted, answered, answered=True)
+    assert reps5.size == reps.size + 1 and a in reps5
+    count = np.where(obs.answers != pf.NO_ANSWER, 1.0, 0.0)
+    count[a] = 0.5
+    softer = replace(obs, answer_count=count)
+    reps3, _ = predictive.distinct_objects(spec, state, softer, answered, answered=True)
+    assert reps3.size == reps.size + 1 and a in reps3
+
+
+def test_the_read_out_of_alike_answered_objects_is_the_read_out(monkeypatch):
+    learner = household_learner()
+    truth = learner.scene.ground_truth()
+    for oid in learner.candidates()[:5]:
+        learner.tell(oid, truth[oid])
+    spec, state, obs = learner.spec, learner.state, learner.current_observations
+    got = owner_marginals(spec, state, obs)
+    alike = predictive.distinct_objects
+    monkeypatch.setattr(
+        predictive,
+        "distinct_objects",
+        lambda *args, answered=False: None if answered else alike(*args),
+    )
+    np.testing.assert_array_equal(got, owner_marginals(spec, state, obs))

@@ -723,9 +723,14 @@ def _shared_answer_mix(
 
 
 def distinct_objects(
-    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
+    spec: ModelSpec,
+    state: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    *,
+    answered: bool = False,
 ) -> tuple[np.ndarray, np.ndarray] | None:
-    """Objects of ``idx`` without an answer whose conditionals are the same in every particle.
+    """Objects of ``idx`` whose conditionals are the same in every particle.
 
     With a fixed area (or no positions), the conditional of an unanswered object a,
     p(C_a = l | Z^r without a, x_a, o_a), reads a only through its area, its attribute
@@ -733,17 +738,22 @@ def distinct_objects(
     fixed area drops out. Objects alike in all of these are one object to every particle, so
     their conditionals and answer predictives are computed once: a building with thousands
     of candidates holds a few thousand distinct ones (many objects of a kind in one room, the
-    same concept in every particle).
+    same concept in every particle). With ``answered`` every object of ``idx`` has an answer
+    (a building's pre-classified shared objects: one pseudo-answer per class), and its
+    conditional with the answer and its own-answer mix read it through its answer word, the
+    answer's weight and count, and its evidence row too: objects alike in all of these as
+    well are alike.
 
     Returns
     -------
     (reps, inverse) or None
         ``idx[inverse]`` and ``reps[inverse]`` are alike object by object (``reps`` the first
-        of each kind, in the order of ``idx``); None when no two are alike, or when an object
-        has an answer or a latent area (its conditional reads more of it).
+        of each kind, in the order of ``idx``); None when no two are alike, when an object
+        has a latent area (its conditional reads more of it), or when an object has an answer
+        (without ``answered``) or none (with it).
     """
     idx = np.asarray(idx, dtype=int)
-    if idx.size < 2 or np.any(obs.answers[idx] != NO_ANSWER):
+    if idx.size < 2 or np.any((obs.answers[idx] != NO_ANSWER) != answered):
         return None
     if spec.use_position and np.any(obs.fixed_area[idx] < 0):
         return None
@@ -755,6 +765,15 @@ def distinct_objects(
     ]
     if obs.sightings is not None and spec.w_use != 0.0:
         cols.append(np.ascontiguousarray(obs.sightings[idx], dtype=np.float64).view(np.int64))
+    if answered:  # floats by their bits: alike means the same numbers
+        cols.append(obs.answers[idx, None].astype(np.int64))
+        cols.append(np.ascontiguousarray(obs.answer_weight[idx, None], np.float64).view(np.int64))
+        if obs.answer_count is not None:
+            cols.append(
+                np.ascontiguousarray(obs.answer_count[idx, None], np.float64).view(np.int64)
+            )
+        if obs.evidence is not None:
+            cols.append(np.ascontiguousarray(obs.evidence[idx], np.float64).view(np.int64))
     rows = np.ascontiguousarray(np.concatenate(cols, axis=1))
     keys = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).reshape(-1)
     _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
@@ -918,9 +937,13 @@ def owner_marginals(
             rows[part] = np.einsum("r,raw->aw", weights, q @ pw)
         out[unanswered] = rows[kind]
         if answered.size:
-            q = concept_posterior(spec, state, obs, idx[answered], with_answer=True)
-            mix = own_answer_mix(spec, state, obs, idx[answered], q, add_back=True)
-            out[answered] = np.einsum("r,raw->aw", weights, mix)
+            sub = idx[answered]
+            # each kind of answered object once too
+            alike = distinct_objects(spec, state, obs, sub, answered=True)
+            reps, kind = (sub, np.arange(sub.size)) if alike is None else alike
+            q = concept_posterior(spec, state, obs, reps, with_answer=True)
+            mix = own_answer_mix(spec, state, obs, reps, q, add_back=True)
+            out[answered] = np.einsum("r,raw->aw", weights, mix)[kind]
         return out / out.sum(axis=1, keepdims=True)
     q_answered = np.empty((state.n_particles, answered.size, spec.n_concepts))
     slot = np.full(idx.size, -1)
