@@ -469,3 +469,43 @@ def test_answer_predictive_into_given_memory():
     np.testing.assert_array_equal(out, want)
     with pytest.raises(ValueError, match="shape"):
         answer_predictive(spec, state, obs, idx, out=np.empty(want.shape[::-1]))
+
+
+def test_the_predictive_by_kind_is_written_into_kept_memory(monkeypatch):
+    """Rows by kind (a household with alike candidates) reuse the kept memory too."""
+    from actowl.core import predictive
+    from actowl.engine import learner as learner_module
+    from test_predictive import household_learner
+
+    written = []
+    by_kind = predictive.answer_predictive_by_kind
+
+    def spy(*args, memory=None):
+        got = by_kind(*args, memory=memory)
+        written.append(memory is not None and np.shares_memory(got[0], memory))
+        return got
+
+    monkeypatch.setattr(learner_module, "answer_predictive_by_kind", spy)
+
+    def session(keep):
+        monkeypatch.setattr(learner_module, "KEEP_PREDICTIVE", keep)
+        learner = household_learner()
+        truth = learner.scene.ground_truth()
+        asked, memory = [], []
+        for _ in range(4):
+            q = learner.ask("hybrid")
+            asked.append((q.object_id, q.utility, q.tied, sorted(q.utilities.items())))
+            memory.append(learner._predictive_memory)
+            learner.tell(q.object_id, truth[q.object_id])
+        return asked, memory
+
+    fresh, _ = session(10**12)
+    assert written == [False] * 4
+    kept, memory = session(1)
+    assert kept == fresh and written[4:] == [True] * 4
+    assert memory[0] is not None and all(m is memory[0] for m in memory)
+    bad = np.empty(3)  # too small: a fresh array
+    learner = household_learner()
+    idx = np.array([learner.scene.index_of(o) for o in learner.candidates()])
+    pred, _ = by_kind(learner.spec, learner.state, learner.current_observations, idx, memory=bad)
+    assert not np.shares_memory(pred, bad)

@@ -455,8 +455,8 @@ def test_ask_by_kind_asks_what_one_row_per_candidate_asks(monkeypatch):
 
     taken = []
 
-    def spy(*args):
-        got = by_kind(*args)
+    def spy(*args, **kwargs):
+        got = by_kind(*args, **kwargs)
         taken.append(got is not None)
         return got
 
@@ -468,7 +468,7 @@ def test_ask_by_kind_asks_what_one_row_per_candidate_asks(monkeypatch):
         for _ in range(3):
             q = learner.ask(selector)
             with monkeypatch.context() as m:
-                m.setattr(learner_module, "answer_predictive_by_kind", lambda *a: None)
+                m.setattr(learner_module, "answer_predictive_by_kind", lambda *a, **k: None)
                 full = learner.ask(selector)
             assert (q.object_id, q.tied, q.utility) == (full.object_id, full.tied, full.utility)
             assert q.utilities == full.utilities

@@ -850,7 +850,12 @@ def answer_predictive(
 
 
 def answer_predictive_by_kind(
-    spec: ModelSpec, state: ParticleState, obs: Observations, idx: np.ndarray
+    spec: ModelSpec,
+    state: ParticleState,
+    obs: Observations,
+    idx: np.ndarray,
+    *,
+    memory: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """:func:`answer_predictive` with one row per kind of alike objects, or None.
 
@@ -858,7 +863,8 @@ def answer_predictive_by_kind(
     have the same predictive row; each kind's row is computed once and not copied, and an
     object with a (pseudo-)answer is a kind of its own. ``pred[:, kind]`` is
     :func:`answer_predictive` of ``idx``, row for row: the same products of the same
-    numbers.
+    numbers. ``memory``, a flat float array the caller keeps between calls, receives
+    ``pred`` in its first R·G·W numbers when it holds that many.
 
     Returns
     -------
@@ -874,7 +880,12 @@ def answer_predictive_by_kind(
         return None
     reps, plain_kind = alike
     G = reps.size
-    pred = np.empty((state.n_particles, G + hinted.size, spec.n_words))
+    shape = (state.n_particles, G + hinted.size, spec.n_words)
+    size = shape[0] * shape[1] * shape[2]
+    if memory is not None and memory.ndim == 1 and memory.size >= size:
+        pred = memory[:size].reshape(shape)
+    else:
+        pred = np.empty(shape)
     pw = word_given_concept(spec, state)
     for part, q in concept_posterior_chunks(spec, state, obs, reps, with_answer=False):
         np.matmul(q, pw, out=pred[:, part])

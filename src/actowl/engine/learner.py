@@ -565,7 +565,9 @@ class Learner:
         # a selector that scores each row alone reads one predictive row per kind of alike
         # candidates (a building's thousands of objects: a few thousand kinds)
         by_kind = (
-            answer_predictive_by_kind(self.spec, self.state, self._obs, idx)
+            answer_predictive_by_kind(
+                self.spec, self.state, self._obs, idx, memory=self._kept_memory(idx.size)
+            )
             if reads_kinds(name)
             else None
         )
@@ -593,17 +595,25 @@ class Learner:
         avoid = tuple(dict.fromkeys(w for _, w in self._history.get(self._index[chosen], []) if w))
         return Question(chosen, float(choice.utilities[choice.index]), by_id, choice.tied, avoid)
 
-    def _kept(self, n_candidates: int) -> np.ndarray | None:
-        """Memory for the candidates' answer predictive, kept between questions when it is
-        large (:data:`KEEP_PREDICTIVE`); None for a fresh array."""
-        shape = (self.state.n_particles, n_candidates, self.spec.n_words)
-        size = shape[0] * shape[1] * shape[2]
+    def _kept_memory(self, n_candidates: int) -> np.ndarray | None:
+        """Flat memory for the candidates' answer predictive (one row per candidate or per
+        kind), kept between questions when it is large (:data:`KEEP_PREDICTIVE`); None for a
+        fresh array."""
+        size = self.state.n_particles * n_candidates * self.spec.n_words
         if size < KEEP_PREDICTIVE:
             self._predictive_memory = None
             return None
         if self._predictive_memory is None or self._predictive_memory.size < size:
             self._predictive_memory = np.empty(size)
-        return self._predictive_memory[:size].reshape(shape)
+        return self._predictive_memory
+
+    def _kept(self, n_candidates: int) -> np.ndarray | None:
+        """:meth:`_kept_memory` as the (R, A, W) array of the candidates' predictive."""
+        memory = self._kept_memory(n_candidates)
+        if memory is None:
+            return None
+        R, W = self.state.n_particles, self.spec.n_words
+        return memory[: R * n_candidates * W].reshape(R, n_candidates, W)
 
     def _index_of(self, object_id: str) -> int:
         n = self._index.get(object_id)
