@@ -300,8 +300,9 @@ def test_predictive_of_unanswered_objects_alone_is_their_rows_of_a_mixed_call():
     )
 
 
-def household_learner(objects=120, owners=4):
-    """A generated household (fixed areas, many objects of a kind) after its pre-classification."""
+def household_learner(objects=120, owners=4, answers=0):
+    """A generated household (fixed areas, many objects of a kind) after its pre-classification,
+    told the true owners of its first ``answers`` candidates."""
     from actowl.engine.learner import Learner
     from actowl.engine.settings import PRESETS
     from actowl.experiments.simulation import class_priors
@@ -311,6 +312,9 @@ def household_learner(objects=120, owners=4):
     scene = load_scene(generate_scene("household", owners=owners, objects=objects, seed=0))
     learner = Learner(scene, PRESETS["recommended"], seed=0)
     learner.preclassify(class_priors(scene))
+    truth = scene.ground_truth()
+    for oid in learner.candidates()[:answers]:
+        learner.tell(oid, truth[oid])
     return learner
 
 
@@ -358,10 +362,7 @@ def test_the_predictive_of_alike_objects_is_each_objects_own(monkeypatch):
 
 
 def test_the_read_out_of_alike_objects_is_each_objects_own(monkeypatch):
-    learner = household_learner()
-    truth = learner.scene.ground_truth()
-    for oid in learner.candidates()[:3]:  # answered objects among them too
-        learner.tell(oid, truth[oid])
+    learner = household_learner(answers=3)  # answered objects among them too
     spec, state, obs = learner.spec, learner.state, learner.current_observations
     N = obs.positions.shape[0]
     everyone = owner_marginals(spec, state, obs)
@@ -426,10 +427,7 @@ def test_distinct_rows_are_numpys_unique_rows(bound, width):
 
 
 def test_the_predictive_by_kind_is_the_predictive_row_for_row():
-    learner = household_learner()
-    truth = learner.scene.ground_truth()
-    for oid in learner.candidates()[:2]:
-        learner.tell(oid, truth[oid])
+    learner = household_learner(answers=2)
     spec, state, obs = learner.spec, learner.state, learner.current_observations
     N = obs.positions.shape[0]
     candidates = np.array([learner.scene.index_of(o) for o in learner.candidates()])
@@ -463,10 +461,7 @@ def test_no_predictive_by_kind_without_alike_objects():
 
 
 def test_answered_objects_are_alike_only_with_the_same_answer():
-    learner = household_learner()
-    truth = learner.scene.ground_truth()
-    for oid in learner.candidates()[:4]:
-        learner.tell(oid, truth[oid])
+    learner = household_learner(answers=4)
     spec, state, obs = learner.spec, learner.state, learner.current_observations
     answered = np.flatnonzero(obs.answers != pf.NO_ANSWER)
     reps, kind = predictive.distinct_objects(spec, state, obs, answered, answered=True)
@@ -515,10 +510,7 @@ def test_answered_objects_are_alike_only_with_the_same_answer():
 
 
 def test_the_read_out_of_alike_answered_objects_is_the_read_out(monkeypatch):
-    learner = household_learner()
-    truth = learner.scene.ground_truth()
-    for oid in learner.candidates()[:5]:
-        learner.tell(oid, truth[oid])
+    learner = household_learner(answers=5)
     spec, state, obs = learner.spec, learner.state, learner.current_observations
     got = owner_marginals(spec, state, obs)
     alike = predictive.distinct_objects
