@@ -300,9 +300,10 @@ def test_predictive_of_unanswered_objects_alone_is_their_rows_of_a_mixed_call():
     )
 
 
-def household_learner(objects=120, owners=4, answers=0):
+def household_learner(objects=120, owners=4, answers=0, **settings):
     """A generated household (fixed areas, many objects of a kind) after its pre-classification,
-    told the true owners of its first ``answers`` candidates."""
+    told the true owners of its first ``answers`` candidates (recommended settings, with
+    ``settings`` changed)."""
     from actowl.engine.learner import Learner
     from actowl.engine.settings import PRESETS
     from actowl.experiments.simulation import class_priors
@@ -310,7 +311,7 @@ def household_learner(objects=120, owners=4, answers=0):
     from actowl.scenes.scene import load_scene
 
     scene = load_scene(generate_scene("household", owners=owners, objects=objects, seed=0))
-    learner = Learner(scene, PRESETS["recommended"], seed=0)
+    learner = Learner(scene, PRESETS["recommended"].with_changes(**settings), seed=0)
     learner.preclassify(class_priors(scene))
     truth = scene.ground_truth()
     for oid in learner.candidates()[:answers]:
@@ -438,11 +439,12 @@ def test_the_predictive_by_kind_is_the_predictive_row_for_row():
         pred, kind = got
         assert kind.shape == idx.shape and pred.shape[1] == kind.max() + 1 < idx.size
         np.testing.assert_array_equal(pred[:, kind], answer_predictive(spec, state, obs, idx))
-        # objects with an answer are kinds of their own
+        # objects with an answer share rows only with objects of the same answer
         answered = np.flatnonzero(obs.answers[idx] != pf.NO_ANSWER)
         assert (answered.size == 0) if idx is candidates else (answered.size >= 2)
-        assert np.unique(kind[answered]).size == answered.size
         assert not np.isin(kind[answered], np.delete(kind, answered)).any()
+        for g in np.unique(kind[answered]):
+            assert np.unique(obs.answers[idx[kind == g]]).size == 1
 
 
 def test_no_predictive_by_kind_without_alike_objects():
@@ -520,3 +522,22 @@ def test_the_read_out_of_alike_answered_objects_is_the_read_out(monkeypatch):
         lambda *args, answered=False: None if answered else alike(*args),
     )
     np.testing.assert_array_equal(got, owner_marginals(spec, state, obs))
+
+
+def test_soft_pseudo_answered_candidates_are_kinds_by_their_answer():
+    """With soft pre-classification the pseudo-answered objects stay candidates."""
+    learner = household_learner(answers=2, sharedness="soft")
+    spec, state, obs = learner.spec, learner.state, learner.current_observations
+    idx = np.array([learner.scene.index_of(o) for o in learner.candidates()])
+    hinted = np.flatnonzero(obs.answers[idx] != pf.NO_ANSWER)
+    assert hinted.size > 2
+    pred, kind = predictive.answer_predictive_by_kind(spec, state, obs, idx)
+    np.testing.assert_array_equal(pred[:, kind], answer_predictive(spec, state, obs, idx))
+    assert 1 < np.unique(kind[hinted]).size < hinted.size  # alike pseudo-answers share rows
+    # plain candidates all different, pseudo-answered ones alike: still rows by kind
+    plain = idx[obs.answers[idx] == pf.NO_ANSWER]
+    one_of_each = plain[np.unique(kind[obs.answers[idx] == pf.NO_ANSWER], return_index=True)[1]]
+    some = np.concatenate([one_of_each, idx[hinted]])
+    pred, kind = predictive.answer_predictive_by_kind(spec, state, obs, some)
+    np.testing.assert_array_equal(pred[:, kind], answer_predictive(spec, state, obs, some))
+    assert np.unique(kind[: one_of_each.size]).size == one_of_each.size

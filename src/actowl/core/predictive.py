@@ -859,9 +859,9 @@ def answer_predictive_by_kind(
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """:func:`answer_predictive` with one row per kind of alike objects, or None.
 
-    Objects without an answer that are alike to every particle (:func:`distinct_objects`)
-    have the same predictive row; each kind's row is computed once and not copied, and an
-    object with a (pseudo-)answer is a kind of its own. ``pred[:, kind]`` is
+    Objects that are alike to every particle (:func:`distinct_objects`: without an answer,
+    or with the same (pseudo-)answer) have the same predictive row; each kind's row is
+    computed once and not copied. ``pred[:, kind]`` is
     :func:`answer_predictive` of ``idx``, row for row: the same products of the same
     numbers. ``memory``, a flat float array the caller keeps between calls, receives
     ``pred`` in its first R·G·W numbers when it holds that many.
@@ -875,27 +875,29 @@ def answer_predictive_by_kind(
     idx = np.asarray(idx, dtype=int)
     has = obs.answers[idx] != NO_ANSWER
     plain, hinted = np.flatnonzero(~has), np.flatnonzero(has)
-    alike = distinct_objects(spec, state, obs, idx[plain])
-    if alike is None:
+    alike_plain = distinct_objects(spec, state, obs, idx[plain])
+    alike_hinted = distinct_objects(spec, state, obs, idx[hinted], answered=True)
+    if alike_plain is None and alike_hinted is None:
         return None
-    reps, plain_kind = alike
+    reps, plain_kind = alike_plain or (idx[plain], np.arange(plain.size))
+    subs, hinted_kind = alike_hinted or (idx[hinted], np.arange(hinted.size))
     G = reps.size
-    shape = (state.n_particles, G + hinted.size, spec.n_words)
+    shape = (state.n_particles, G + subs.size, spec.n_words)
     size = shape[0] * shape[1] * shape[2]
     if memory is not None and memory.ndim == 1 and memory.size >= size:
         pred = memory[:size].reshape(shape)
     else:
         pred = np.empty(shape)
-    pw = word_given_concept(spec, state)
-    for part, q in concept_posterior_chunks(spec, state, obs, reps, with_answer=False):
-        np.matmul(q, pw, out=pred[:, part])
-    if hinted.size:
-        sub = idx[hinted]
-        q = concept_posterior(spec, state, obs, sub, with_answer=True)
-        pred[:, G:] = own_answer_mix(spec, state, obs, sub, q, add_back=False)
+    if G:
+        pw = word_given_concept(spec, state)
+        for part, q in concept_posterior_chunks(spec, state, obs, reps, with_answer=False):
+            np.matmul(q, pw, out=pred[:, part])
+    if subs.size:
+        q = concept_posterior(spec, state, obs, subs, with_answer=True)
+        pred[:, G:] = own_answer_mix(spec, state, obs, subs, q, add_back=False)
     kind = np.empty(idx.size, dtype=np.intp)
     kind[plain] = plain_kind
-    kind[hinted] = G + np.arange(hinted.size)
+    kind[hinted] = G + hinted_kind
     return pred, kind
 
 
