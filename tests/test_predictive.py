@@ -427,7 +427,14 @@ def test_distinct_rows_are_numpys_unique_rows(bound, width):
     assert np.unique(got_inv).size == len(want)
 
 
-def test_the_predictive_by_kind_is_the_predictive_row_for_row():
+def one_row_per_object(monkeypatch, spec, state, obs, idx):
+    """answer_predictive computed object by object in every chunk: no kinds."""
+    with monkeypatch.context() as m:
+        m.setattr(predictive, "distinct_objects", lambda *args, **kwargs: None)
+        return answer_predictive(spec, state, obs, idx)
+
+
+def test_the_predictive_by_kind_is_the_predictive_row_for_row(monkeypatch):
     learner = household_learner(answers=2)
     spec, state, obs = learner.spec, learner.state, learner.current_observations
     N = obs.positions.shape[0]
@@ -438,7 +445,9 @@ def test_the_predictive_by_kind_is_the_predictive_row_for_row():
         assert got is not None
         pred, kind = got
         assert kind.shape == idx.shape and pred.shape[1] == kind.max() + 1 < idx.size
-        np.testing.assert_array_equal(pred[:, kind], answer_predictive(spec, state, obs, idx))
+        want = one_row_per_object(monkeypatch, spec, state, obs, idx)
+        np.testing.assert_array_equal(pred[:, kind], want)  # the same numbers, row for row
+        np.testing.assert_array_equal(answer_predictive(spec, state, obs, idx), want)
         # objects with an answer share rows only with objects of the same answer
         answered = np.flatnonzero(obs.answers[idx] != pf.NO_ANSWER)
         assert (answered.size == 0) if idx is candidates else (answered.size >= 2)
@@ -524,7 +533,7 @@ def test_the_read_out_of_alike_answered_objects_is_the_read_out(monkeypatch):
     np.testing.assert_array_equal(got, owner_marginals(spec, state, obs))
 
 
-def test_soft_pseudo_answered_candidates_are_kinds_by_their_answer():
+def test_soft_pseudo_answered_candidates_are_kinds_by_their_answer(monkeypatch):
     """With soft pre-classification the pseudo-answered objects stay candidates."""
     learner = household_learner(answers=2, sharedness="soft")
     spec, state, obs = learner.spec, learner.state, learner.current_observations
@@ -532,12 +541,15 @@ def test_soft_pseudo_answered_candidates_are_kinds_by_their_answer():
     hinted = np.flatnonzero(obs.answers[idx] != pf.NO_ANSWER)
     assert hinted.size > 2
     pred, kind = predictive.answer_predictive_by_kind(spec, state, obs, idx)
-    np.testing.assert_array_equal(pred[:, kind], answer_predictive(spec, state, obs, idx))
+    want = one_row_per_object(monkeypatch, spec, state, obs, idx)
+    np.testing.assert_array_equal(pred[:, kind], want)
+    np.testing.assert_array_equal(answer_predictive(spec, state, obs, idx), want)
     assert 1 < np.unique(kind[hinted]).size < hinted.size  # alike pseudo-answers share rows
     # plain candidates all different, pseudo-answered ones alike: still rows by kind
     plain = idx[obs.answers[idx] == pf.NO_ANSWER]
     one_of_each = plain[np.unique(kind[obs.answers[idx] == pf.NO_ANSWER], return_index=True)[1]]
     some = np.concatenate([one_of_each, idx[hinted]])
     pred, kind = predictive.answer_predictive_by_kind(spec, state, obs, some)
-    np.testing.assert_array_equal(pred[:, kind], answer_predictive(spec, state, obs, some))
+    want = one_row_per_object(monkeypatch, spec, state, obs, some)
+    np.testing.assert_array_equal(pred[:, kind], want)
     assert np.unique(kind[: one_of_each.size]).size == one_of_each.size

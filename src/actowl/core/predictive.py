@@ -816,29 +816,20 @@ def answer_predictive(
         out = np.empty(shape)
     elif out.shape != shape or not out.flags.c_contiguous:
         raise ValueError(f"answer_predictive: out must be a C-ordered array of shape {shape}")
+    by_kind = answer_predictive_by_kind(spec, state, obs, idx, posterior=posterior)
+    if by_kind is not None:  # each kind of object once, copied to every object of its kind
+        pred, kind = by_kind
+        return np.take(pred, kind, axis=1, out=out)
     plain = np.flatnonzero(~has)
     if plain.size:
         pw = word_given_concept(spec, state)
-        alike = distinct_objects(spec, state, obs, idx[plain])
-        if alike is not None:  # each kind of object once, copied to every object of its kind
-            reps, kind = alike
-            by_kind = np.argsort(kind, kind="stable")  # positions in plain, kind by kind
-            ends = np.cumsum(np.bincount(kind, minlength=reps.size))
-            for part, q in concept_posterior_chunks(spec, state, obs, reps, with_answer=False):
-                these = by_kind[(ends[part.start - 1] if part.start else 0) : ends[part.stop - 1]]
-                if posterior is not None:  # no answer: the same with it
-                    posterior[:, plain[these]] = np.take(q, kind[these] - part.start, axis=1)
-                out[:, plain[these]] = np.take(q @ pw, kind[these] - part.start, axis=1)
-        else:
-            for part, q in concept_posterior_chunks(
-                spec, state, obs, idx[plain], with_answer=False
-            ):
-                if posterior is not None:  # no answer: the same with it
-                    posterior[:, plain[part]] = q
-                if plain.size == idx.size:  # no answer among idx: written in place
-                    np.matmul(q, pw, out=out[:, part])
-                else:
-                    out[:, plain[part]] = q @ pw
+        for part, q in concept_posterior_chunks(spec, state, obs, idx[plain], with_answer=False):
+            if posterior is not None:  # no answer: the same with it
+                posterior[:, plain[part]] = q
+            if plain.size == idx.size:  # no answer among idx: written in place
+                np.matmul(q, pw, out=out[:, part])
+            else:
+                out[:, plain[part]] = q @ pw
     hinted = np.flatnonzero(has)
     if hinted.size:
         sub = idx[hinted]
@@ -856,15 +847,17 @@ def answer_predictive_by_kind(
     idx: np.ndarray,
     *,
     memory: np.ndarray | None = None,
+    posterior: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """:func:`answer_predictive` with one row per kind of alike objects, or None.
 
     Objects that are alike to every particle (:func:`distinct_objects`: without an answer,
     or with the same (pseudo-)answer) have the same predictive row; each kind's row is
-    computed once and not copied. ``pred[:, kind]`` is
-    :func:`answer_predictive` of ``idx``, row for row: the same products of the same
-    numbers. ``memory``, a flat float array the caller keeps between calls, receives
-    ``pred`` in its first R·G·W numbers when it holds that many.
+    computed once and not copied. ``pred[:, kind]`` is :func:`answer_predictive` of
+    ``idx``, which reads it so. ``memory``, a flat float array the caller keeps between
+    calls, receives ``pred`` in its first R·G·W numbers when it holds that many;
+    ``posterior``, an (R, A, L) array, receives the concept posterior of every object of
+    ``idx`` (as in :func:`answer_predictive`).
 
     Returns
     -------
@@ -888,16 +881,23 @@ def answer_predictive_by_kind(
         pred = memory[:size].reshape(shape)
     else:
         pred = np.empty(shape)
+    q_kinds = None if posterior is None else np.empty((*shape[:2], spec.n_concepts))
     if G:
         pw = word_given_concept(spec, state)
         for part, q in concept_posterior_chunks(spec, state, obs, reps, with_answer=False):
+            if q_kinds is not None:  # no answer: the same with it
+                q_kinds[:, part] = q
             np.matmul(q, pw, out=pred[:, part])
     if subs.size:
         q = concept_posterior(spec, state, obs, subs, with_answer=True)
+        if q_kinds is not None:
+            q_kinds[:, G:] = q
         pred[:, G:] = own_answer_mix(spec, state, obs, subs, q, add_back=False)
     kind = np.empty(idx.size, dtype=np.intp)
     kind[plain] = plain_kind
     kind[hinted] = G + hinted_kind
+    if q_kinds is not None:
+        np.take(q_kinds, kind, axis=1, out=posterior)
     return pred, kind
 
 
