@@ -12,7 +12,8 @@ relearning steps timed on their own after each answer — the weight learning
 each of those tells rebuilds the particles from every observation,
 an otherwise incremental update), and the peak resident memory of the process (MiB). The
 JSON row also holds every ask's and tell's CPU ms and, per ask, the candidates and the kinds
-of alike candidates whose predictive is computed once (``predictive.distinct_objects``).
+of alike candidates whose predictive is computed once (``predictive.distinct_objects``), and
+the answered objects (answers and pseudo-answers) and their kinds in the read-out.
 
     python benchmarks/bench_scale.py                          # the N sweep and the R sweep
     python benchmarks/bench_scale.py --n 10000 --r 100        # one point (--json: its row)
@@ -111,12 +112,18 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         return out
 
     moved: list[bool] = []
-    kinds_seen: tuple[list[int], list[int]] = ([], [])
+    kinds_seen: tuple[list[int], list[int], list[int], list[int]] = ([], [], [], [])
     for _ in range(steps):
         idx = np.array([scene.index_of(o) for o in learner.candidates()], dtype=int)
-        alike = distinct_objects(learner.spec, learner.state, learner.current_observations, idx)
+        obs = learner.current_observations
+        alike = distinct_objects(learner.spec, learner.state, obs, idx)
         kinds_seen[0].append(int(idx.size))
         kinds_seen[1].append(int(idx.size if alike is None else alike[0].size))
+        # the answered objects (answers and pseudo-answers) and their kinds in the read-out
+        answered = np.flatnonzero(obs.answers >= 0)
+        alike = distinct_objects(learner.spec, learner.state, obs, answered, answered=True)
+        kinds_seen[2].append(int(answered.size))
+        kinds_seen[3].append(int(answered.size if alike is None else alike[0].size))
         q = timed("ask", learner.ask)
         assert q is not None
         # then the selector's utilities on their own, in the same state and on the rows ask
@@ -177,6 +184,8 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     # candidates, and how many kinds of alike candidates the predictive computed, per ask
     row["candidates_each"] = kinds_seen[0]
     row["kinds_each"] = kinds_seen[1]
+    row["answered_each"] = kinds_seen[2]
+    row["answered_kinds_each"] = kinds_seen[3]
     return {
         **row,
         "peak_mib": round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
