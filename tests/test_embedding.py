@@ -15,10 +15,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from safetensors.numpy import save_file
-from tokenizers import Tokenizer
-from tokenizers.models import WordLevel
-from tokenizers.pre_tokenizers import Whitespace
-from tokenizers.processors import TemplateProcessing
 
 from actowl.language import embedding
 from actowl.language.embedding import ClassPlacer, MiniLM, find_model_dir
@@ -28,16 +24,31 @@ H, HEADS, LAYERS, INTER = 8, 2, 2, 16
 WORDS = ["cup", "mug", "clock", "fridge", "frobnicator", "tiny", "red", "plant", "book"]
 
 
+def tokenizer_json(vocab: dict[str, int]) -> dict:
+    """A ``tokenizer.json`` (the file format every tokenizers version reads, as the model ships
+    it): word-level vocabulary, whitespace split, ``[CLS] $A [SEP]`` around each text."""
+    special = {t: {"id": t, "ids": [vocab[t]], "tokens": [t]} for t in ("[CLS]", "[SEP]")}
+    cls, sep = ({"SpecialToken": {"id": t, "type_id": 0}} for t in ("[CLS]", "[SEP]"))
+    seq = [cls, {"Sequence": {"id": "A", "type_id": 0}}, sep]
+    pair = [
+        *seq,
+        {"Sequence": {"id": "B", "type_id": 1}},
+        {"SpecialToken": {"id": "[SEP]", "type_id": 1}},
+    ]
+    return {
+        "version": "1.0", "truncation": None, "padding": None, "added_tokens": [],
+        "normalizer": None, "pre_tokenizer": {"type": "Whitespace"},
+        "post_processor": {"type": "TemplateProcessing", "single": seq, "pair": pair,
+                           "special_tokens": special},
+        "decoder": None, "model": {"type": "WordLevel", "vocab": vocab, "unk_token": "[UNK]"},
+    }  # fmt: skip
+
+
 @pytest.fixture(scope="module")
 def model_dir(tmp_path_factory) -> Path:
     path = tmp_path_factory.mktemp("tiny-bert")
     vocab = {w: i for i, w in enumerate(["[PAD]", "[UNK]", "[CLS]", "[SEP]", *WORDS])}
-    tok = Tokenizer(WordLevel(vocab, unk_token="[UNK]"))
-    tok.pre_tokenizer = Whitespace()
-    tok.post_processor = TemplateProcessing(
-        single="[CLS] $A [SEP]", special_tokens=[("[CLS]", 2), ("[SEP]", 3)]
-    )
-    tok.save(str(path / "tokenizer.json"))
+    (path / "tokenizer.json").write_text(json.dumps(tokenizer_json(vocab)), encoding="utf-8")
     rng = np.random.default_rng(0)
     w: dict[str, np.ndarray] = {
         "embeddings.word_embeddings.weight": rng.normal(size=(len(vocab), H)),
@@ -131,6 +142,15 @@ def test_numpy_encoder_equals_the_plain_loop(model_dir):
     # batching by length never mixes sequences: each alone gives the same vector
     for text, vec in zip(texts, got):
         np.testing.assert_allclose(m.embed([text])[0], vec, atol=1e-12)
+
+
+def test_tokenizer_truncates_to_the_model_length_without_padding(model_dir):
+    """tokenizers 0.x and 1.x alike: long texts end at MAX_TOKENS ids, short ones are not padded."""
+    m = MiniLM(model_dir)
+    long_ids = m.tokenizer.encode("cup " * (3 * embedding.MAX_TOKENS)).ids
+    assert len(long_ids) == embedding.MAX_TOKENS
+    assert long_ids[0] == 2 and long_ids[-1] == 3
+    assert m.tokenizer.encode("red cup").ids == [2, 4 + WORDS.index("red"), 4, 3]
 
 
 TABLE = {
