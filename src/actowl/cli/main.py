@@ -285,6 +285,11 @@ def interpret(
             )
         return who
 
+    def check_text(answer: str, where: str) -> str:
+        if not answer.strip():
+            raise UsageProblem(f"{where}the answer text is empty: give what was answered")
+        return answer
+
     def one(answer: str, who: str | None, q: str) -> dict[str, Any]:
         groups: dict[str, Any] = {"groups": tuple(sc.group_labels)} if sc.group_labels else {}
         if sc.aliases:
@@ -295,6 +300,7 @@ def interpret(
     if not batch:
         if text is None:
             raise UsageProblem("give the answer text, or --batch to read JSON lines from stdin")
+        check_text(text, "")
         who = check_responder(responder, "--")
         result = one(text, who, question)
         if who is None and result["owner"] == "unknown":
@@ -320,6 +326,7 @@ def interpret(
             raise UsageProblem(f"stdin line {number}: not valid JSON ({exc.msg})") from None
         if not isinstance(item, dict) or not isinstance(item.get("text"), str):
             raise UsageProblem(f'stdin line {number}: expected {{"text": ..., "responder": ...}}')
+        check_text(item["text"], f"stdin line {number}: ")
         who = check_responder(item.get("responder", responder), f"stdin line {number}: ")
         result = one(item["text"], who, str(item.get("question", question)))
         sys.stdout.write(json.dumps(result, ensure_ascii=False) + "\n")
