@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
+import importlib.util
 import json
 import os
+import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -219,3 +223,172 @@ def test_what_a_selector_returns_is_checked(fresh_registry, result, message):
     ctx = selection.SelectionContext(np.arange(3), np.full((2, 3, 2), 0.5), np.full(2, 0.5))
     with pytest.raises(SelectorError, match=message):
         selection.choose(np.random.default_rng(0), "bad", ctx)
+
+
+# -- the example package (examples/selector-plugin) and the how-to (docs/selectors.md) --------
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "selector-plugin"
+SELECTORS_DOC = ROOT / "docs" / "selectors.md"
+EXAMPLE_NAME = "least-confident"
+EXAMPLE_MODULE = "actowl_least_confident"
+
+
+@pytest.fixture(scope="module")
+def example_site(tmp_path_factory) -> Path:
+    """examples/selector-plugin installed by pip into a folder of its own, offline: no index,
+    no build isolation (the build uses the setuptools installed beside pip), no dependencies.
+    The source is copied first, so that the build writes nothing into the checkout."""
+    tmp = tmp_path_factory.mktemp("example-plugin")
+    src = tmp / "src"
+    shutil.copytree(EXAMPLE, src, ignore=shutil.ignore_patterns("build", "*.egg-info"))
+    site = tmp / "site"
+    res = subprocess.run(
+        [sys.executable, "-m", "pip", "install", "--no-index", "--no-build-isolation",
+         "--no-deps", "--no-cache-dir", "--disable-pip-version-check", "--quiet",
+         "--target", str(site), str(src)],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert res.returncode == 0, (
+        "pip could not build the example offline; the build needs setuptools >= 70.1 (or "
+        f"setuptools and wheel) in this environment:\n{res.stdout}\n{res.stderr}"
+    )
+    return site
+
+
+def example_module(site: Path):
+    """The installed example module, loaded from its file (not put in sys.modules)."""
+    spec = importlib.util.spec_from_file_location(
+        f"{EXAMPLE_MODULE}_under_test", site / f"{EXAMPLE_MODULE}.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_example_installs_with_its_entry_point(example_site):
+    assert (example_site / f"{EXAMPLE_MODULE}.py").is_file()
+    (info,) = example_site.glob("actowl_least_confident-*.dist-info")
+    entry_points = (info / "entry_points.txt").read_text().split()
+    assert entry_points == [
+        "[actowl.selectors]",
+        EXAMPLE_NAME,
+        "=",
+        f"{EXAMPLE_MODULE}:LeastConfident",
+    ]
+
+
+def test_the_installed_example_runs_from_the_command_line(example_site, fresh_registry):
+    scene_name = "exp2-small-house"  # large enough for every selector to ask differently
+    res = run_actowl(
+        example_site, "simulate", scene_name, "--selector", EXAMPLE_NAME, "--trials", "1", "--json"
+    )
+    assert res.returncode == 0, res.stderr
+    summary = json.loads(res.stdout)
+    assert summary["scene"] == scene_name and summary["trials"] == 1
+    asked = [step["asked"] for step in summary["steps"]]
+    assert asked[-1] > 0 and asked == sorted(asked)  # questions were asked, one per step
+
+    # the same trial in this process, with the example's class registered under another name:
+    # the command line asked exactly what that class chooses, and that is not what the
+    # default selector (paper-ig) chooses
+    from actowl.engine.settings import Settings
+    from actowl.experiments.simulation import UserModel, simulate
+    from actowl.language.registry import get_backend
+
+    register_selector("least-confident-here", example_module(example_site).LeastConfident)
+    scene = load_scene(bundled_scene_path(scene_name))
+
+    def steps(selector: str) -> list[dict]:
+        got, _ = simulate(
+            scene, "actowl", 1, 0, Settings(selector=selector),
+            user=UserModel(free_text=True), backend=get_backend("rules"),
+        )  # fmt: skip
+        return json.loads(json.dumps(got["steps"]))
+
+    assert summary["steps"] == steps("least-confident-here")
+    assert summary["steps"] != steps("paper-ig")
+
+
+def test_a_store_records_the_plugin_selector_and_needs_it_installed(example_site, tmp_path):
+    db = tmp_path / "home.sqlite"
+    env = {**os.environ, "PYTHONPATH": str(example_site)}
+    ask = subprocess.run(
+        [str(ACTOWL), "ask", "example-small-house", "--db", str(db), "--as", "hanako",
+         "--selector", EXAMPLE_NAME],
+        input="it's mine\nstop\n", capture_output=True, text=True, env=env, timeout=300,
+    )  # fmt: skip
+    assert ask.returncode == 0, ask.stderr
+    assert "Understood:" in ask.stdout  # a question was asked and its answer taken
+    out = tmp_path / "home.json"
+    export = subprocess.run(
+        [str(ACTOWL), "export", "--db", str(db), "--out", str(out)],
+        capture_output=True, text=True, env=env, timeout=300,
+    )  # fmt: skip
+    assert export.returncode == 0, export.stderr
+    saved = json.loads(out.read_text())
+    assert saved["config"]["settings"]["selector"] == EXAMPLE_NAME
+    (event,) = saved["events"]
+    assert event["kind"] == "answer" and event["owner"] == "hanako"
+    # without the package the store cannot be opened: one line naming the selector
+    env.pop("PYTHONPATH")
+    status = subprocess.run(
+        [str(ACTOWL), "status", "--db", str(db)], capture_output=True, text=True, env=env,
+        timeout=300,
+    )  # fmt: skip
+    assert status.returncode == 2
+    assert len(status.stderr.strip().splitlines()) == 1
+    assert f"'{EXAMPLE_NAME}' is not one of" in status.stderr
+
+
+def test_the_example_takes_the_least_confident_candidate_and_breaks_ties_with_rng(example_site):
+    selector = example_module(example_site).LeastConfident()
+    # two particles, four candidates, three answer words; the mixture's top answer has
+    # probability 0.7, 0.5, 1 and 0.4: candidate 3 is the least predictable, 2 the most
+    pred = np.array(
+        [
+            [[0.8, 0.1, 0.1], [0.5, 0.5, 0.0], [1.0, 0.0, 0.0], [0.2, 0.3, 0.5]],
+            [[0.6, 0.2, 0.2], [0.5, 0.5, 0.0], [1.0, 0.0, 0.0], [0.6, 0.1, 0.3]],
+        ]
+    )
+    weights = np.array([0.5, 0.5])
+    ctx = selection.SelectionContext(np.array([10, 11, 12, 13]), pred, weights)
+    index, utilities = selector.query(np.random.default_rng(0), ctx, return_utilities=True)
+    np.testing.assert_allclose(utilities, [0.3, 0.5, 0.0, 0.6])
+    assert index == 3
+    pred[:, 3] = [[0.5, 0.5, 0.0], [0.5, 0.5, 0.0]]  # now tied with candidate 1
+    ctx = selection.SelectionContext(np.array([10, 11, 12, 13]), pred, weights)
+    chosen = {int(selector.query(np.random.default_rng(seed), ctx)) for seed in range(40)}
+    assert chosen == {1, 3}  # both, as the generator draws; never the first by position
+    same = [int(selector.query(np.random.default_rng(7), ctx)) for _ in range(3)]
+    assert len(set(same)) == 1  # the same generator state, the same choice
+    # one row per kind (by_kind = True): the same utilities as one row per candidate
+    kinds = np.array([0, 1, 2, 1])
+    by_kind = selection.SelectionContext(ctx.candidates, pred[:, :3], weights, kinds=kinds)
+    _, u_kind = selector.query(np.random.default_rng(0), by_kind, return_utilities=True)
+    _, u_rows = selector.query(np.random.default_rng(0), by_kind.expanded(), True)
+    np.testing.assert_array_equal(u_kind, u_rows)
+
+
+def documented_names(text: str) -> set[str]:
+    """The names a Markdown text writes as code: `name` (also `name : ...` and `name()`)."""
+    return {m.group(1) for m in re.finditer(r"`([A-Za-z_][A-Za-z0-9_]*)", text)}
+
+
+@pytest.mark.parametrize("cls", [selection.SelectionContext, selection.LookaheadModel])
+def test_every_field_a_selector_reads_is_documented(cls):
+    text = SELECTORS_DOC.read_text(encoding="utf-8")
+    missing = [f.name for f in dataclasses.fields(cls) if f.name not in documented_names(text)]
+    assert not missing, f"docs/selectors.md does not name {cls.__name__}.{missing}"
+    helpers = ("n_candidates", "per_candidate", "expanded", "lookahead")
+    if cls is selection.SelectionContext:
+        assert set(helpers) <= documented_names(text)
+
+
+def test_the_how_to_quotes_the_example_and_the_group():
+    text = SELECTORS_DOC.read_text(encoding="utf-8")
+    pyproject = (EXAMPLE / "pyproject.toml").read_text(encoding="utf-8")
+    line = f'{EXAMPLE_NAME} = "{EXAMPLE_MODULE}:LeastConfident"'
+    assert line in pyproject and line in text
+    assert f'[project.entry-points."{selection.ENTRY_POINT_GROUP}"]' in text
+    assert f"--selector {EXAMPLE_NAME}" in text
