@@ -9,8 +9,11 @@ import json
 import os
 import subprocess
 import sys
+from importlib.metadata import version
 
 import pytest
+
+import actowl
 
 EMPTY = "actowl: error: {where}the answer text is empty: give what was answered\n"
 
@@ -56,3 +59,15 @@ def test_interpret_batch_refuses_an_empty_answer_on_its_line():
     assert res.returncode == 2
     assert res.stderr == EMPTY.format(where="stdin line 2: ")
     assert [json.loads(x)["owner"] for x in res.stdout.splitlines()] == ["taro"]
+
+
+# -- --version ------------------------------------------------------------------------------
+def test_version_prints_the_installed_version():
+    res = actowl_cmd("--version")
+    assert (res.returncode, res.stdout, res.stderr) == (0, f"actowl {version('actowl')}\n", "")
+    assert version("actowl") == actowl.__version__  # one version, in the metadata and the code
+
+
+def test_version_is_in_the_top_level_help(monkeypatch):
+    code, text = run_in_process(["--help"], monkeypatch)
+    assert code == 0 and "--version" in text and "Print the version" in text

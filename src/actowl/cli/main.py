@@ -32,6 +32,38 @@ if TYPE_CHECKING:
     from actowl.scenes.scene import Scene
 
 
+# -- the application's own options ----------------------------------------------------------
+def package_version() -> str:
+    """The installed package's version (its metadata), else the source's ``__version__``."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("actowl")
+    except PackageNotFoundError:  # run from a source tree that is not installed
+        from actowl import __version__
+
+        return __version__
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        sys.stdout.write(f"actowl {package_version()}\n")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(
+        False,
+        "--version",
+        is_eager=True,
+        callback=_print_version,
+        help="Print the version (actowl X.Y.Z) and exit.",
+    ),
+) -> None:
+    pass
+
+
 # -- simulate -------------------------------------------------------------------------------
 @app.command()
 @user_errors
