@@ -255,10 +255,10 @@ def example_site(tmp_path_factory) -> Path:
     return site
 
 
-def example_module(site: Path):
-    """The installed example module, loaded from its file (not put in sys.modules)."""
+def example_module(folder: Path):
+    """The example module in ``folder``, loaded from its file (not put in sys.modules)."""
     spec = importlib.util.spec_from_file_location(
-        f"{EXAMPLE_MODULE}_under_test", site / f"{EXAMPLE_MODULE}.py"
+        f"{EXAMPLE_MODULE}_under_test", folder / f"{EXAMPLE_MODULE}.py"
     )
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
@@ -341,8 +341,8 @@ def test_a_store_records_the_plugin_selector_and_needs_it_installed(example_site
     assert f"'{EXAMPLE_NAME}' is not one of" in status.stderr
 
 
-def test_the_example_takes_the_least_confident_candidate_and_breaks_ties_with_rng(example_site):
-    selector = example_module(example_site).LeastConfident()
+def test_the_example_takes_the_least_confident_candidate_and_breaks_ties_with_rng():
+    selector = example_module(EXAMPLE).LeastConfident()  # the source, no install needed
     # two particles, four candidates, three answer words; the mixture's top answer has
     # probability 0.7, 0.5, 1 and 0.4: candidate 3 is the least predictable, 2 the most
     pred = np.array(
