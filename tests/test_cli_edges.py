@@ -7,10 +7,15 @@ import contextlib
 import io
 import json
 import os
+import re
+import select
+import signal
+import socket
 import subprocess
 import sys
 from importlib.metadata import version
 
+import httpx
 import pytest
 
 import actowl
@@ -40,6 +45,62 @@ def run_in_process(args: list[str], monkeypatch: pytest.MonkeyPatch) -> tuple[in
     with contextlib.redirect_stdout(buf):
         code = run_app(args)
     return code, buf.getvalue()
+
+
+# -- serve: the address ---------------------------------------------------------------------
+def test_serve_on_a_port_in_use_is_one_error_line_and_makes_no_store(tmp_path):
+    db = tmp_path / "home.sqlite"
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        res = actowl_cmd("serve", "--db", str(db), "--scene", "example-small-house",
+                         "--port", str(port), "--particles", "10")  # fmt: skip
+    assert res.returncode == 2, res.stderr
+    lines = res.stderr.splitlines()
+    assert len(lines) == 1, res.stderr
+    assert lines[0].startswith(f"actowl: error: cannot listen on 127.0.0.1:{port}: ")
+    assert "in use" in lines[0] and "--port" in lines[0]
+    assert "serving" not in res.stderr and res.stdout == ""
+    assert not db.exists()  # the address is checked before the store is made
+
+
+def test_serve_on_an_unknown_host_is_one_error_line():
+    res = actowl_cmd("serve", "--db", "never.sqlite", "--host", "no-such-host.invalid",
+                     "--token", "a-long-enough-token-0123456789")  # fmt: skip
+    assert res.returncode == 2, res.stderr
+    lines = res.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(
+        "actowl: error: cannot listen on no-such-host.invalid:8000: "
+    ), res.stderr
+
+
+def test_serve_on_port_0_announces_the_port_it_took_and_answers_there(tmp_path):
+    db = tmp_path / "home.sqlite"
+    args = ["serve", "--db", str(db), "--scene", "example-small-house", "--port", "0",
+            "--particles", "10"]  # fmt: skip
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "actowl", *args],
+        stderr=subprocess.PIPE,
+        stdout=subprocess.DEVNULL,
+        text=True,
+    )
+    try:
+        ready, _, _ = select.select([proc.stderr], [], [], 120)
+        assert ready, "no line from actowl serve"
+        assert proc.stderr is not None
+        line = proc.stderr.readline()
+        served = rf"actowl: serving {re.escape(str(db))} on http://127\.0\.0\.1:(\d+)/\n"
+        found = re.fullmatch(served, line)
+        assert found, line
+        port = int(found.group(1))
+        assert port != 0
+        r = httpx.get(f"http://127.0.0.1:{port}/api/question", timeout=30)
+        assert r.status_code == 200 and r.json()["object"]
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        _, rest = proc.communicate(timeout=60)
+    assert "Traceback" not in rest and "error" not in rest, rest
 
 
 # -- interpret: an empty answer -------------------------------------------------------------

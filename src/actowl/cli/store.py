@@ -6,9 +6,11 @@ They are registered on the ``actowl`` application by :func:`register`.
 
 from __future__ import annotations
 
+import errno
 import ipaddress
 import json
 import os
+import socket
 import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
@@ -634,9 +636,6 @@ def register(app: typer.Typer) -> None:
                 "change the store. Give --token T (or set ACTOWL_TOKEN), or use --host 127.0.0.1"
             )
         lang = language_backend(backend, llm_timeout)
-        open_store(
-            db, scene, seed=seed, backend=lang, settings=settings, settings_given=settings_given
-        ).close()
         try:
             import uvicorn
 
@@ -645,13 +644,29 @@ def register(app: typer.Typer) -> None:
             raise _usage(
                 f"the server needs the 'server' extra (pip install 'actowl[server]'): {exc}"
             ) from None
-        hosts = list(allowed_host or [])
-        if host.strip() not in ("0.0.0.0", "::", ""):
-            hosts.append(host.strip())
-        app_ = create_app(db, token=token, backend=lang, confidence=confidence, allowed_hosts=hosts)
-        sys.stderr.write(f"actowl: serving {db} on http://{host}:{port}/\n")
-        # SIGTERM and Ctrl-C stop it within a second, even with a request waiting on the LLM
-        uvicorn.run(app_, host=host, port=port, log_level="warning", timeout_graceful_shutdown=1)
+        # The address is taken before a store is made or anything announced, and uvicorn
+        # serves on this very socket: a port in use is one error line, with no race.
+        sock = listen_socket(host, port)
+        try:
+            open_store(
+                db, scene, seed=seed, backend=lang, settings=settings, settings_given=settings_given
+            ).close()
+            hosts = list(allowed_host or [])
+            if host.strip() not in ("0.0.0.0", "::", ""):
+                hosts.append(host.strip())
+            app_ = create_app(
+                db, token=token, backend=lang, confidence=confidence, allowed_hosts=hosts
+            )
+            where = address(host, sock.getsockname()[1])  # the port chosen, for --port 0
+            sys.stderr.write(f"actowl: serving {db} on http://{where}/\n")
+            # SIGTERM and Ctrl-C stop it within a second, even with a request waiting on the LLM
+            config = uvicorn.Config(app_, log_level="warning", timeout_graceful_shutdown=1)
+            server = uvicorn.Server(config)
+            server.run(sockets=[sock])
+        finally:
+            sock.close()
+        if not server.started:  # as uvicorn.run: a server that never started exits with 3
+            raise typer.Exit(3)
 
     @app.command()
     @_errors
@@ -964,6 +979,32 @@ def register_edit(app: typer.Typer) -> None:
             f"moves: {moves if cfg.forget_moved else 'keep answers'}; max age: {age}",
             highlight=False,
         )
+
+
+def address(host: str, port: int) -> str:
+    """``host:port``, with an IPv6 address in brackets."""
+    name = host.strip().strip("[]")
+    return f"[{name}]:{port}" if ":" in name else f"{name}:{port}"
+
+
+def listen_socket(host: str, port: int) -> socket.socket:
+    """A TCP socket bound to ``host:port`` for ``actowl serve``, bound as uvicorn binds its own.
+
+    An address that cannot be taken (the port in use, a privileged port, an unknown host) is
+    a :class:`UsageProblem` naming ``host:port`` and the cause.
+    """
+    name = host.strip().strip("[]")
+    sock = socket.socket(socket.AF_INET6 if ":" in name else socket.AF_INET, socket.SOCK_STREAM)
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind((name, port))
+    except OSError as exc:
+        sock.close()
+        cause = exc.strerror or str(exc) or type(exc).__name__
+        if exc.errno == errno.EADDRINUSE:
+            cause += " (another program listens there: stop it, or choose another --port)"
+        raise UsageProblem(f"cannot listen on {address(host, port)}: {cause}") from None
+    return sock
 
 
 def is_loopback(host: str) -> bool:
