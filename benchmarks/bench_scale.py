@@ -13,7 +13,8 @@ each of those tells rebuilds the particles from every observation,
 an otherwise incremental update), and the peak resident memory of the process (MiB). The
 JSON row also holds every ask's and tell's CPU ms and, per ask, the candidates and the kinds
 of alike candidates whose predictive is computed once (``predictive.distinct_objects``), and
-the answered objects (answers and pseudo-answers) and their kinds in the read-out.
+the answered objects (answers and pseudo-answers) and their kinds in the read-out, and the
+seconds the generated scene took to generate and load (``generate_s``).
 
     python benchmarks/bench_scale.py                          # the N sweep and the R sweep
     python benchmarks/bench_scale.py --n 10000 --r 100        # one point (--json: its row)
@@ -67,13 +68,16 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     from actowl.policies.selection import SelectionContext, get_selector
     from actowl.scenes.scene import load_scene
 
+    generate = None
     if scene_name:
         from actowl.scenes.bundled import bundled_scene_path
 
         scene = load_scene(bundled_scene_path(scene_name))
         n, owners = len(scene.objects), len(scene.owners)
     else:
+        t0 = time.perf_counter()
         scene = generated_scene(n, owners)
+        generate = round(time.perf_counter() - t0, 3)
     if preset == "recommended":
         config = LearnerConfig(
             particles=r,
@@ -169,6 +173,7 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         "r": r,
         "owners": owners,
         "steps": steps,
+        "generate_s": generate,
         "build_s": round(build, 2),
         "weights_moved": sum(moved),
         "weights_moved_each": moved,

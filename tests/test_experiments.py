@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -154,8 +155,27 @@ def test_outputs_and_claims(tmp_path, serial_doc):
     lines = (tmp_path / "results.csv").read_text().splitlines()
     assert lines[0].startswith("experiment,scene,method,base_method,ablation,trial,seed,step")
     assert len(lines) == 1 + 8 * 5  # 4 variants x 2 trials x 5 steps
-    for name in ("exp1-ari.png", "exp1-ig.png", "exp1-ablation.png", "exp1-accuracy.png"):
-        assert (tmp_path / "figures" / name).stat().st_size > 1000
+    # each figure decodes as a 6.4 x 3.8 in PNG at 100 dpi and draws the methods it compares
+    # in their colours: the comparisons ActOwL and No-LLM (Random's grey is also the axes'),
+    # the ablations ActOwL and colour-only, and not the other way round
+    from matplotlib import colors, image
+
+    from actowl.experiments.figures import STYLE
+
+    def drawn(pixels, variant):
+        rgb = np.array(colors.to_rgb(STYLE[variant][0]))
+        return int(np.all(np.abs(pixels[..., :3] - rgb) <= 1.5 / 255, axis=-1).sum())
+
+    compared = ("actowl", "no-llm")
+    shown_in = {"ari": compared, "ig": compared, "accuracy": compared}
+    shown_in["ablation"] = ("actowl", "color-only")
+    for kind, shown in shown_in.items():
+        pixels = image.imread(tmp_path / "figures" / f"exp1-{kind}.png")
+        assert pixels.shape == (380, 640, 4), kind
+        for variant in shown:
+            assert drawn(pixels, variant) > 20, (kind, variant)
+        left_out = "no-llm" if kind == "ablation" else "color-only"
+        assert drawn(pixels, left_out) == 0, (kind, left_out)
     report = (tmp_path / "report.md").read_text()
     assert "](figures/exp1-ari.png)" in report
     assert "actowl experiment exp1" in report

@@ -390,6 +390,43 @@ def test_absorbing_an_answer_matches_exact_enumeration(fixed):
         )
 
 
+def test_a_gibbs_sweep_draws_each_object_from_its_exact_conditional():
+    """From R copies of one particle, sweeping one object gives R draws of its (C_n, i_n)
+    from the conditional given the others (the plain-loop table), whichever concept it was
+    in; a full sweep moves every object, those of concept 0 included."""
+    N, L, K = 5, 3, 2
+    spec, obs, *_ = tiny_problem(seed=7, N=N, L=L, K=K, answers=[0, -1, 1, -1, 0])
+    one, _ = pf.run(np.random.default_rng(0), spec, obs, range(N), 1)
+    assert 0 in one.C[0] and one.C[0, 0] == 1  # objects in concept 0, and in another
+    R = 4000
+    copies = one.take(np.zeros(R, dtype=int))
+    for n in range(N):
+        table = loop_table(spec, one, obs, n)[0].reshape(-1)
+        target = np.exp(table - logsumexp(table))
+        swept = pf.gibbs_sweep(np.random.default_rng(n), spec, copies, obs, order=[n])
+        freq = np.bincount(swept.C[:, n] * K + swept.I[:, n], minlength=L * K) / R
+        se = np.sqrt(np.maximum(target, 1.0 / R) / R)
+        assert np.all(np.abs(freq - target) <= 5 * se), (n, freq, target)
+        others = np.arange(N) != n
+        np.testing.assert_array_equal(swept.C[:, others], copies.C[:, others])
+    swept = pf.gibbs_sweep(np.random.default_rng(9), spec, copies, obs)
+    for n in range(N):
+        assert np.mean(swept.C[:, n] != one.C[0, n]) > 0.05, n  # 12 % to 67 % move
+    assert swept.n_assigned == N
+
+
+def test_an_object_is_processed_once():
+    spec, obs, *_ = tiny_problem(seed=2, answers=[0, -1, 1, -1])
+    state, _ = pf.run(np.random.default_rng(0), spec, obs, range(3), 10)
+    before = state.copy()
+    with pytest.raises(pf.FilterError, match="object #1 was already processed"):
+        pf.step(np.random.default_rng(1), spec, state, obs, 1)
+    for name in state.__dataclass_fields__:
+        np.testing.assert_array_equal(getattr(state, name), getattr(before, name), err_msg=name)
+    stepped, _ = pf.step(np.random.default_rng(1), spec, state, obs, 3)  # the one left
+    assert stepped.n_assigned == 4 and np.all(stepped.n_l.sum(axis=1) == 4)
+
+
 def test_absorb_answer_refuses_misuse():
     spec, obs, *_ = tiny_problem(seed=1)
     state, _ = pf.run(np.random.default_rng(0), spec, obs, range(4), 5)

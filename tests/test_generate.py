@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import math
 import re
-import time
 from collections import Counter, defaultdict
 
 import numpy as np
@@ -79,14 +78,12 @@ def test_valid_over_many_seeds_and_knobs(kind: str) -> None:
 
 
 @pytest.mark.parametrize("kind", KINDS)
-def test_thousand_objects_twenty_owners_quickly(kind: str, tmp_path) -> None:
-    start = time.perf_counter()
+def test_thousand_objects_twenty_owners(kind: str, tmp_path) -> None:
+    # how long this takes is measured by benchmarks/bench_scale.py (generate_s), not here
     data = generate_scene(kind, owners=20, objects=1000, seed=5)
     write_scene(data, tmp_path / "big.yaml")
-    elapsed = time.perf_counter() - start
     check_valid(data, kind, 20, 1000)
     assert load_scene(tmp_path / "big.yaml") == load_scene(data)
-    assert elapsed < 3.0
 
 
 @pytest.mark.parametrize("suffix", [".yaml", ".json"])

@@ -295,11 +295,24 @@ def test_set_accuracy_and_jaccard_by_hand():
 
 
 def test_step_records_carry_set_accuracy_and_jaccard():
+    # each step's scores are those of what the learner predicted at that step
     scene = group_house()
-    result = run_trial(scene, "actowl", seed=0, max_questions=9)
-    last = result.steps[-1]
-    assert 0.0 <= last.set_accuracy <= 1.0 and 0.0 <= last.jaccard <= 1.0
-    assert last.jaccard >= last.set_accuracy
+    truth = scene.ground_truth()
+    result = run_trial(scene, "actowl", seed=0, max_questions=9, record_beliefs=True)
+    assert len(result.steps) == 11
+    partial = 0
+    for step in result.steps:
+        predicted = {o: owner for o, owner, _, _ in step.beliefs}
+        assert set(predicted) == set(truth)
+        assert step.set_accuracy == set_accuracy(truth, predicted, scene)
+        assert step.jaccard == mean_jaccard(truth, predicted, scene)
+        # the group here has two members: a group object guessed as one of them, or one
+        # member's object guessed as the group, scores 1/2 in Jaccard and 0 in sets
+        sets = {o: (set(truth[o].split("+")), set(predicted[o].split("+"))) for o in truth}
+        halves = sum(a < b or b < a for a, b in sets.values())
+        partial += halves > 0
+        assert step.jaccard - step.set_accuracy == pytest.approx(0.5 * halves / len(truth))
+    assert partial > 0  # the trial has such steps
     plain = run_trial(load_scene(bundled_scene_path("exp1-small-house")), "actowl", 0)
     for step in plain.steps:  # without groups the set accuracy is the owner accuracy
         assert step.set_accuracy == pytest.approx(step.accuracy)

@@ -70,6 +70,49 @@ def test_the_environment_keeps_its_own_allocator_settings():
     assert tuned["decided"] == "environment"
 
 
-def test_the_first_answer_stands(monkeypatch):
-    monkeypatch.setattr(heap, "_decided", "not glibc")
-    assert heap.keep_freed_memory() == "not glibc"
+class FakeLibc:
+    """Records every mallopt call; answers each with ``ok`` (1: accepted, 0: refused)."""
+
+    def __init__(self, ok: int = 1):
+        self.ok = ok
+        self.calls: list[tuple[int, int]] = []
+
+    def mallopt(self, param: int, value: int) -> int:
+        self.calls.append((param, value))
+        return self.ok
+
+
+@pytest.fixture
+def fake_libc(monkeypatch):
+    import ctypes
+
+    libc = FakeLibc()
+    monkeypatch.setattr(ctypes, "CDLL", lambda name: libc)
+    monkeypatch.setattr(heap, "_decided", None)
+    monkeypatch.setattr(heap, "_glibc", lambda: True)
+    for name in (*heap._ALLOCATOR_VARIABLES, "GLIBC_TUNABLES"):
+        monkeypatch.delenv(name, raising=False)
+    return libc
+
+
+def test_the_first_answer_stands(fake_libc, monkeypatch):
+    # the first call pins both thresholds; later calls change nothing, even when the
+    # environment now configures the allocator
+    assert heap.keep_freed_memory() == "set"
+    assert fake_libc.calls == [(-3, 32 << 20), (-1, 64 << 20)]  # M_MMAP_, M_TRIM_THRESHOLD
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "131072")
+    assert heap.keep_freed_memory() == "set"
+    assert len(fake_libc.calls) == 2
+
+
+def test_an_environment_setting_is_decided_once_and_mallopt_never_called(fake_libc, monkeypatch):
+    monkeypatch.setenv("GLIBC_TUNABLES", "glibc.malloc.mmap_threshold=4096")
+    assert heap.keep_freed_memory() == "environment"
+    monkeypatch.delenv("GLIBC_TUNABLES")
+    assert heap.keep_freed_memory() == "environment" and fake_libc.calls == []
+
+
+def test_a_refused_value_is_reported(fake_libc):
+    fake_libc.ok = 0
+    assert heap.keep_freed_memory() == "refused"
+    assert len(fake_libc.calls) == 2  # both were tried

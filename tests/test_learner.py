@@ -1,5 +1,7 @@
 """The ask/tell learner: determinism, answers, read-out, pre-classification."""
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -130,7 +132,8 @@ def test_one_owner_one_particle():
     assert learner.ask() is not None
 
 
-def test_latent_areas_and_ablations_run(example_scene):
+def latent_area_data(example_scene):
+    """The example scene without its areas (position components latent), four concepts."""
     data = example_scene.to_dict()
     for obj in data["objects"]:
         obj.pop("area")
@@ -138,13 +141,57 @@ def test_latent_areas_and_ablations_run(example_scene):
         item.pop("area", None)
     data.pop("areas")
     data["model"] = {"concepts": 4}
-    scene = load_scene(data)
-    for ablation in (None, "color-only", "position-only", "attribute-only"):
+    return data
+
+
+#: What each ablation leaves the model: the attribute blocks, and whether it sees positions.
+ABLATED = {
+    None: ({"class", "color", "size", "shape"}, True),
+    "color-only": ({"color"}, True),
+    "position-only": (set(), True),
+    "attribute-only": ({"class", "color", "size", "shape"}, False),
+}
+
+
+@pytest.mark.parametrize("ablation", list(ABLATED))
+def test_an_ablation_ignores_exactly_what_it_drops(example_scene, ablation):
+    """With latent areas, each ablation's beliefs do not move when the features it drops are
+    shuffled among the objects, and do move when the ones it keeps are."""
+    data = latent_area_data(example_scene)
+    shuffle = np.random.default_rng(0).permutation(len(data["objects"]))
+    features = {"color": ("color",), "attributes": ("class", "size", "shape"), "x": ("x", "y")}
+
+    def shuffled(keys):
+        out = copy.deepcopy(data)
+        for key in keys:
+            values = [data["objects"][i][key] for i in shuffle]
+            for obj, value in zip(out["objects"], values, strict=True):
+                obj[key] = value
+        return load_scene(out)
+
+    def beliefs(scene):
         learner = Learner(scene, LearnerConfig(ablation=ablation, particles=20), seed=0)
         learner.tell("cup-1", "hanako")
-        q = learner.ask()
-        assert q is not None
-        assert learner.ownership()["cup-1"].owner == "hanako"
+        learner.tell("cup-2", "jiro")
+        return learner, learner.owner_probabilities()
+
+    learner, base = beliefs(load_scene(data))
+    blocks, positions = ABLATED[ablation]
+    assert set(learner.features.blocks) == blocks and learner.spec.use_position is positions
+    assert np.all(learner.current_observations.fixed_area == -1)  # no area is given
+    assert learner.features.n_components == (4 if positions else 1)  # K = L without areas
+    assert learner.ownership()["cup-1"].owner == "hanako"
+    kept = {
+        "color": "color" in blocks,
+        "attributes": blocks >= {"class", "size", "shape"},
+        "x": positions,
+    }
+    for name, keys in features.items():
+        _, moved = beliefs(shuffled(keys))
+        if kept[name]:
+            assert np.abs(moved - base).max() > 0.01, (ablation, name)
+        else:
+            np.testing.assert_allclose(moved, base, rtol=0, atol=1e-12, err_msg=name)
 
 
 def test_rejuvenation_keeps_statistics_consistent(example_scene):
@@ -154,6 +201,39 @@ def test_rejuvenation_keeps_statistics_consistent(example_scene):
     for r in range(s.n_particles):
         assert np.array_equal(np.bincount(s.C[r], minlength=s.n_l.shape[1]), s.n_l[r])
     assert learner.ownership()["cup-1"].owner == "hanako"
+
+
+def assert_word_counts_are_the_answers(learner):
+    """Every particle's answer counts per concept are the sum of its objects' answers."""
+    s, obs = learner.state, learner.current_observations
+    vectors = obs.count_vectors(np.arange(s.C.shape[1]), s.n_lw.shape[2])
+    for r in range(s.n_particles):
+        for c in range(s.n_lw.shape[1]):
+            np.testing.assert_allclose(s.n_lw[r, c], vectors[s.C[r] == c].sum(0), atol=1e-12)
+
+
+@pytest.mark.parametrize("sharedness", ["hard", "soft"])
+def test_an_answer_about_a_pre_classified_object_replaces_its_pseudo_answer(
+    example_scene, sharedness
+):
+    """On the incremental path too (the one above 200 objects): the answer about an object
+    the pre-classification called shared takes the pseudo-answer's place in the counts."""
+    learner = Learner(
+        example_scene, LearnerConfig(update="incremental", sharedness=sharedness), seed=0
+    )
+    assert learner.preclassify({"Clock": 0.1, "Potted Plant": 0.35}) == ["clock-1", "plant-1"]
+    learner.tell("cup-1", "hanako")  # a first answer: absorbed incrementally
+    learner.tell("plant-1", "hanako")  # the language was wrong about the plant
+    assert_word_counts_are_the_answers(learner)
+    words = example_scene.answer_words
+    totals = learner.state.n_lw.sum(axis=1)  # (R, W): every particle counts each answer once
+    clock = learner.current_observations.counts(np.array([example_scene.index_of("clock-1")]))
+    expected = np.zeros(len(words))
+    expected[words.index("hanako")] = 2.0
+    expected[words.index(SHARED)] = clock[0]  # the clock's pseudo-answer only
+    assert clock[0] == (1.0 if sharedness == "hard" else pytest.approx(0.4781648, abs=1e-6))
+    np.testing.assert_allclose(totals, np.broadcast_to(expected, totals.shape), atol=1e-12)
+    assert learner.ownership()["plant-1"].owner == "hanako"
 
 
 @pytest.mark.parametrize("update", ["rebuild", "incremental"])
@@ -281,6 +361,38 @@ def test_reliability_fixed_combines_answers_and_flags_contradictions(example_sce
     assert "cup-1" not in learner.candidates()  # three answers: the re-ask limit (2) is used up
 
 
+def test_a_fixed_reliability_answer_is_right_or_any_word_at_random(example_scene):
+    """L(z) = Π_answers P(answer | owner z), with P from the story: right with probability ρ,
+    else one of the W words uniformly (the right one included); each row scaled to max 1."""
+    rho = 0.9
+    learner = Learner(
+        example_scene, LearnerConfig(reliability="fixed", reliability_value=rho), seed=0
+    )
+    words = example_scene.answer_words
+    W = len(words)
+
+    def story(said, z):
+        right = rho * (said == z)
+        wrong = (1 - rho) * sum(1.0 / W for u in range(W) if u == said)
+        return right + wrong
+
+    def expected(answers):
+        row = np.array([np.prod([story(words.index(a), z) for a in answers]) for z in range(W)])
+        return row / row.max()
+
+    learner.tell("cup-1", "hanako", "hanako")
+    learner.tell("cup-2", "jiro", "jiro")
+    learner.tell("cup-2", "taro", "taro")  # a contradicting second answer
+    evidence = learner.observations().evidence
+    for oid, answers in (("cup-1", ["hanako"]), ("cup-2", ["jiro", "taro"])):
+        np.testing.assert_allclose(evidence[example_scene.index_of(oid)], expected(answers))
+    # with W = 4 words: a lone answer leaves (1 - ρ)/W / (ρ + (1 - ρ)/W) = 1/37 to the others
+    cup = evidence[example_scene.index_of("cup-1")]
+    assert W == 4 and cup[words.index("hanako")] == 1.0
+    np.testing.assert_allclose(np.delete(cup, words.index("hanako")), 1 / 37)
+    assert np.all(evidence[example_scene.index_of("book-1")] == 1.0)  # not answered
+
+
 def test_trust_replaces_and_never_reasks(example_scene):
     learner = Learner(example_scene, seed=0)
     learner.tell("cup-1", "hanako", "hanako")
@@ -370,12 +482,26 @@ def test_observed_use_pulls_an_object_to_its_users_concept(example_scene):
     assert probs[True] > probs[False] + 0.1
 
 
-def test_observe_use_validates_and_updates(example_scene):
+def test_observe_use_counts_the_sightings_and_updates_the_particles(example_scene):
     learner = Learner(example_scene, seed=0)
+    assert learner.observations().sightings is None  # the example records no sighting
+    learner.observe_use("cup-1", "hanako", count=2)
     learner.observe_use("cup-1", "hanako")
-    assert learner.observations().sightings is not None
+    learner.observe_use("book-2", "jiro")
+    expected = np.zeros((len(example_scene.objects), len(example_scene.owners)))
+    hanako, jiro = example_scene.owners.index("hanako"), example_scene.owners.index("jiro")
+    expected[example_scene.index_of("cup-1"), hanako] = 3
+    expected[example_scene.index_of("book-2"), jiro] = 1
+    np.testing.assert_array_equal(learner.observations().sightings, expected)
+    # the particles were computed from them: each concept's sightings are its objects'
+    np.testing.assert_array_equal(learner.current_observations.sightings, expected)
+    s = learner.state
+    for r in range(s.n_particles):
+        for c in range(s.n_lu.shape[1]):
+            np.testing.assert_array_equal(s.n_lu[r, c], expected[s.C[r] == c].sum(0))
     with pytest.raises(SceneError, match="not an owner"):
         learner.observe_use("cup-1", "saburo")
+    np.testing.assert_array_equal(learner.observations().sightings, expected)  # unchanged
 
 
 def test_seen_by_an_unknown_person_is_refused(example_scene):

@@ -3,6 +3,7 @@ the scripted OpenAI-compatible server of test_openai_backend (same validation as
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterator
 
 import pytest
@@ -70,10 +71,14 @@ def test_relation_reply_for_a_listed_relation_is_the_owner(server):
 
 def test_relation_of_a_stranger_falls_back_to_the_rules(server):
     server.script = [("reply", 'answer_output = "relation: dad of yamada"')]
-    got = ask(backend(server), "my dad's", aliases=None)
+    b = backend(server)
+    got = ask(b, "my dad's", aliases=None)
     # the rules read the same answer: jiro's dad, nobody declared
     assert (got.owner, got.relation, got.relative_to) == (UNKNOWN, "dad", "jiro")
-    assert got.reason.startswith("fell back") or "fallback" in got.reason or "rules" in got.reason
+    rules = RulesBackend().understand("Whose mug?", "my dad's", "jiro", OWNERS, {}, ())
+    why = "reply names no single user: 'answer_output = \"relation: dad of yamada\"'"
+    assert got == dataclasses.replace(rules, reason=f"fallback: {why}; {rules.reason}")
+    assert b.stats["fallbacks"] == 1
 
 
 def test_owners_named_together_are_members_never_shared(server):

@@ -137,6 +137,8 @@ def test_hybrid_is_exact_ig_plus_the_chance_the_guess_is_wrong_with_plain_loops(
     np.testing.assert_allclose(hybrid_utility(pred, w), expected, rtol=1e-9)
     s = select(np.random.default_rng(0), "hybrid", pred, w)
     assert s.index == int(np.argmax(expected))
+    # the built-in selector (the recommended preset's) weighs one nat of IG as one object
+    np.testing.assert_allclose(s.utilities, expected, rtol=1e-9)
     from actowl.policies.selection import Hybrid, SelectionContext
 
     ctx = SelectionContext(np.arange(A), pred, w)
@@ -495,3 +497,36 @@ def test_a_plugin_declaring_by_kind_reads_rows_by_kind(monkeypatch):
     got = selection.choose(np.random.default_rng(1), "by-kind", by_kind)
     assert seen == [by_kind.pred.shape] and selection.reads_kinds("by-kind")
     np.testing.assert_array_equal(got.utilities, selection.exact_ig(full.pred, full.weights))
+
+
+@pytest.mark.parametrize("index", [-1, 3, 4])
+def test_a_plugin_choosing_outside_the_candidates_is_refused(index, monkeypatch):
+    from actowl.policies import selection
+
+    class Chooses:
+        def query(self, rng, context, return_utilities=False):
+            return (index, np.zeros(context.n_candidates)) if return_utilities else index
+
+    monkeypatch.setattr(selection, "_registered", {})
+    selection.register_selector("chooses", Chooses())
+    ctx = selection.SelectionContext(np.arange(3), np.full((2, 3, 2), 0.5), np.full(2, 0.5))
+    message = f"selector 'chooses' chose {index}, not a candidate position 0..2"
+    with pytest.raises(selection.SelectorError) as err:
+        selection.choose(np.random.default_rng(0), "chooses", ctx)
+    assert str(err.value) == message
+
+
+def test_a_plugin_may_choose_the_last_candidate(monkeypatch):
+    from actowl.policies import selection
+
+    class Last:
+        def query(self, rng, context, return_utilities=False):
+            u = np.arange(context.n_candidates, dtype=float)
+            return (context.n_candidates - 1, u) if return_utilities else context.n_candidates - 1
+
+    monkeypatch.setattr(selection, "_registered", {})
+    selection.register_selector("last", Last())
+    ctx = selection.SelectionContext(np.arange(3), np.full((2, 3, 2), 0.5), np.full(2, 0.5))
+    got = selection.choose(np.random.default_rng(0), "last", ctx)
+    assert (got.index, got.tied) == (2, 1)
+    np.testing.assert_array_equal(got.utilities, [0.0, 1.0, 2.0])

@@ -3,6 +3,8 @@ and the two bugs its redesign fixed (auto weights on the incremental path; one s
 
 import dataclasses
 import json
+import math
+import pickle
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +15,10 @@ from actowl.app.session import Session
 from actowl.app.store import Store, StoreConfig
 from actowl.engine.learner import Learner
 from actowl.engine.settings import (
+    MAX_CONCEPTS,
+    MAX_PARTICLES,
+    MAX_PSEUDO_ANSWERS,
+    MAX_SWEEPS,
     PRESETS,
     REQUIRES,
     Settings,
@@ -23,6 +29,7 @@ from actowl.engine.settings import (
 from actowl.experiments.benchmark import (
     VARIANTS,
     BenchTask,
+    Variant,
     run_benchmark_task,
     suite,
 )
@@ -87,6 +94,55 @@ def test_a_combination_that_cannot_act_is_refused_naming_both(changes, first, se
     assert text.startswith(first) and second in text
 
 
+def test_every_bound_is_inclusive_the_limit_itself_is_allowed():
+    bounded = [(f.name, f.metadata["rule"]) for f in dataclasses.fields(Settings)]
+    highs = [(n, r) for n, r in bounded if r.high is not None]
+    lows = [(n, r) for n, r in bounded if r.low is not None]
+    assert {n for n, _ in highs} >= {"particles", "pseudo_answers", "reliability_value"}
+    for name, rule in highs:
+        assert rule.check(name, rule.high) is None, name
+        above = rule.high + 1 if rule.kind is int else math.nextafter(rule.high, math.inf)
+        assert (
+            rule.check(name, above)
+            == f"{option_name(name)}: must be <= {rule.high:g}, got {above:g}"
+        )
+    for name, rule in lows:
+        below = rule.low - 1 if rule.kind is int else math.nextafter(rule.low, -math.inf)
+        assert rule.check(name, below) is not None, name
+        assert (rule.check(name, rule.low) is None) is not rule.open_low, name
+    # the largest values, together, are settings
+    top = Settings(
+        particles=MAX_PARTICLES, pseudo_answers=MAX_PSEUDO_ANSWERS, rejuvenation=MAX_SWEEPS,
+        concepts=MAX_CONCEPTS, reliability="fixed", reliability_value=1.0, reask_limit=100,
+    )  # fmt: skip
+    assert (top.particles, top.reliability_value, top.rejuvenation) == (
+        MAX_PARTICLES,
+        1.0,
+        MAX_SWEEPS,
+    )
+
+
+def test_the_settings_keep_a_read_only_copy_of_what_they_are_given():
+    weights = {"position": 2.0, "color": 0.5}
+    prior = [0.2, 5.0]
+    s = Settings(weights=weights, calibration="deviation", deviation_prior=prior)
+    weights["position"] = -1.0  # refused by the rules, had it been given
+    weights["colour"] = 3.0
+    prior[0] = 7.0
+    assert dict(s.weights) == {"position": 2.0, "color": 0.5}
+    assert s.deviation_prior == (0.2, 5.0)
+    with pytest.raises(TypeError):
+        s.weights["position"] = 0.0
+    same = Settings(weights={"color": 0.5, "position": 2.0}, calibration="deviation",
+                    deviation_prior=(0.2, 5.0))  # fmt: skip
+    assert s == same and hash(s) == hash(same)
+    assert len({s, same, Settings(), Settings(), PRESETS["recommended"]}) == 3
+    assert s.weights == {"position": 2.0, "color": 0.5}  # equal to the plain mapping
+    assert s.to_json()["weights"] == {"position": 2.0, "color": 0.5}
+    assert Settings.from_json(json.loads(json.dumps(s.to_json()))) == s
+    assert pickle.loads(pickle.dumps(s)) == s
+
+
 def test_the_combinations_are_allowed_where_they_act():
     Settings(pseudo_answers=3)
     Settings(reliability="fixed", reliability_value=0.8, reask_limit=1)
@@ -136,10 +192,14 @@ def test_a_method_refuses_the_settings_it_cannot_use():
     assert method_settings("ig-min", Settings(weights="auto")).selector == "ig-min"
 
 
-def test_every_benchmark_variant_is_valid_settings():
+def test_every_benchmark_variant_changes_exactly_its_own_settings():
     for name, variant in VARIANTS.items():
-        assert isinstance(variant.settings(16), Settings), name
+        assert variant.settings(16).changed() == {"particles": 16, **dict(variant.config)}, name
+    assert VARIANTS["paper"].settings() == Settings()
     assert VARIANTS["recommended"].settings() == PRESETS["recommended"]
+    # a variant whose combination cannot act is refused where it is defined
+    with pytest.raises(ValueError, match="--pseudo-answers acts only with --selector paper-ig"):
+        Variant("bad", "J with exact IG", (("pseudo_answers", 3), ("selector", "exact-ig")))
 
 
 def test_experiment_tasks_carry_the_settings_to_the_model_based_variants():

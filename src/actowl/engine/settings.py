@@ -19,7 +19,7 @@ and ``experiment``); ``recommended`` is the benchmark's best measured combinatio
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
@@ -115,6 +115,33 @@ def option_name(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
+class FrozenWeights(Mapping[str, float]):
+    """A read-only copy of the modality weights :class:`Settings` was given.
+
+    Equal to any mapping with the same items, and hashable (so that the settings are): the
+    caller's dict may change afterwards without changing the settings or escaping their
+    validation. Plain data inside (a dict), so that it pickles as the settings do.
+    """
+
+    def __init__(self, weights: Mapping[str, float]):
+        self._items = dict(weights)
+
+    def __getitem__(self, key: str) -> float:
+        return self._items[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._items)
+
+    def __len__(self) -> int:
+        return len(self._items)
+
+    def __hash__(self) -> int:
+        return hash(frozenset(self._items.items()))
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}({self._items!r})"
+
+
 def _rule(rule: Rule, default: Any = None, factory: Callable[[], Any] | None = None) -> Any:
     if factory is not None:
         return field(default_factory=factory, metadata={"rule": rule})
@@ -142,7 +169,8 @@ class Settings:
         Modality weights {position, attribute, answer, use} and optionally per-block
         attribute weights {class, color, size, shape}; None takes the scene's, else the
         paper's (1, 1, 5). ``"auto"`` learns position and block weights from the answers
-        (:mod:`actowl.policies.relevance`).
+        (:mod:`actowl.policies.relevance`). A mapping is kept as a read-only copy
+        (:class:`FrozenWeights`), so the settings stay as validated and are hashable.
     pseudo_answer_weight : float or None
         ω of the ``Shared`` pseudo-answers of the pre-classification; None = ω_answer.
     ablation : str or None
@@ -255,6 +283,12 @@ class Settings:
     )
 
     def __post_init__(self) -> None:
+        # a copy of what was given, read-only: the caller's containers may change afterwards
+        if isinstance(self.weights, Mapping):
+            object.__setattr__(self, "weights", FrozenWeights(self.weights))
+        prior = self.deviation_prior
+        if isinstance(prior, Iterable) and not isinstance(prior, tuple | str):
+            object.__setattr__(self, "deviation_prior", tuple(prior))
         problems = []
         for f in fields(self):
             rule: Rule = f.metadata["rule"]
