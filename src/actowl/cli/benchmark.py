@@ -48,7 +48,7 @@ def register(app: Any) -> None:
         import shlex
         import sys
 
-        from actowl.cli.experiment import check_run_options, task_progress
+        from actowl.cli.experiment import Stop, check_run_options, stopping, task_progress
         from actowl.experiments.benchmark import parse_variants, run_benchmark
         from actowl.experiments.benchmark_report import write_outputs
         from actowl.experiments.harness import cpu_count, dask_client
@@ -84,6 +84,7 @@ def register(app: Any) -> None:
             parts.append("--no-timing")
         progress = task_progress(err)
         state: dict[str, Any] = {}
+        stop = Stop()
 
         def on_start(n: int) -> None:
             state["task"] = progress.add_task("benchmark", total=n)
@@ -92,36 +93,39 @@ def register(app: Any) -> None:
             progress.update(
                 state["task"], advance=1, description=f"{rec['scene']} {rec['variant']}"
             )
+            done = int(progress.tasks[0].completed)
+            total = int(progress.tasks[0].total or 1)
             if not err.is_terminal:  # a log: one line per 5 % of the tasks
-                done = int(progress.tasks[0].completed)
-                total = int(progress.tasks[0].total or 1)
                 if done == total or done % max(total // 20, 1) == 0:
                     sys.stderr.write(f"actowl: benchmark: {done}/{total} tasks\n")
                     sys.stderr.flush()
+            if done == total:
+                stop.settle()
 
-        with dask_client(backend, scheduler, n_workers) as client, progress:
-            doc = run_benchmark(
-                quick=quick,
-                seed=seed,
-                variants=names,
-                trials=trials,
-                particles=particles,
-                tau=tau,
-                workers=n_workers,
-                backend=backend,
-                scheduler=scheduler,
-                client=client,
-                on_start=on_start,
-                on_done=on_done,
-            )
-        written = write_outputs(doc, out, command=shlex.join(parts), timing=timing)
+        with stopping(stop):  # SIGINT and SIGTERM alike: the finished tasks are kept
+            with dask_client(backend, scheduler, n_workers) as client, progress:
+                doc = run_benchmark(
+                    quick=quick,
+                    seed=seed,
+                    variants=names,
+                    trials=trials,
+                    particles=particles,
+                    tau=tau,
+                    workers=n_workers,
+                    backend=backend,
+                    scheduler=scheduler,
+                    client=client,
+                    on_start=on_start,
+                    on_done=on_done,
+                )
+            written = write_outputs(doc, out, command=shlex.join(parts), timing=timing)
         report = written["report"]
         if not doc["complete"]:
             sys.stderr.write(
                 f"actowl: interrupted: kept {doc['finished']} of {doc['expected']} finished "
                 f"trials; partial report: {report}\n"
             )
-            raise typer.Exit(130)
+            raise typer.Exit(stop.status)
         secs = doc.get("execution", {}).get("total_seconds")
         took = f" ({secs:.1f} s)" if secs is not None else ""
         sys.stdout.write(f"report: {report}{took}\n")

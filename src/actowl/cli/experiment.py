@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import os
 import shlex
+import signal
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from types import FrameType
 from typing import Any
 
 import typer
@@ -118,6 +123,72 @@ class ProgressLines:
         self.stream.flush()
 
 
+class Stop:
+    """SIGINT and SIGTERM while a run command works: both take the path Ctrl-C takes.
+
+    The first of them raises KeyboardInterrupt in the command's process, wherever it is; the
+    executor (:func:`actowl.experiments.harness.execute`) then stops the run, terminates its
+    worker processes and returns the finished trials, which the command writes, marked
+    incomplete. Later signals are ignored, so that nothing cuts that short. After
+    :meth:`settle` (every trial done) signals are ignored too: the complete results are being
+    written. Worker processes are left to their own handlers (the default actions): a process
+    forked from this one gets the previous handler back and the signal again.
+
+    ``status`` is the exit status of a stopped run, 128 + the signal's number as a shell
+    reports a process a signal ended: 130 for SIGINT (Ctrl-C), 143 for SIGTERM.
+    """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self) -> None:
+        self.signum: int | None = None
+        self.armed = True
+        self._pid = os.getpid()
+        self._previous: dict[int, Any] = {}
+
+    @property
+    def status(self) -> int:
+        return 128 + (self.signum if self.signum is not None else signal.SIGINT)
+
+    def settle(self) -> None:
+        """Every trial is done (call it with the last one): a signal no longer stops anything."""
+        self.armed = False
+
+    def install(self) -> None:
+        self._previous = {s: signal.signal(s, self._handle) for s in self.SIGNALS}
+
+    def restore(self) -> None:
+        for s, handler in self._previous.items():
+            signal.signal(s, handler)
+
+    def _handle(self, signum: int, frame: FrameType | None) -> None:
+        if os.getpid() != self._pid:  # a forked process: as if this handler were not there
+            self.restore()
+            os.kill(os.getpid(), signum)
+            return
+        if self.armed:
+            self.armed = False
+            self.signum = signum
+            raise KeyboardInterrupt
+
+
+@contextmanager
+def stopping(stop: Stop) -> Iterator[Stop]:
+    """``stop``'s handlers for the block (the previous ones back after it).
+
+    A stop that interrupts the block outside the executor's run (while a cluster starts, say)
+    ends the command with ``actowl: error: interrupted`` and :attr:`Stop.status`.
+    """
+    stop.install()
+    try:
+        yield stop
+    except KeyboardInterrupt:
+        stop.armed = False
+        fail("interrupted", code=stop.status)
+    finally:
+        stop.restore()
+
+
 def check_run_options(
     *,
     workers: int,
@@ -217,6 +288,7 @@ def register(app: typer.Typer) -> None:
         progress = task_progress(err)
         lines = ProgressLines(sys.stderr, enabled=not err.is_terminal)
         state: dict[str, Any] = {}
+        stop = Stop()
 
         def on_start(n: int) -> None:
             state["task"] = progress.add_task("trials", total=n)
@@ -226,26 +298,29 @@ def register(app: typer.Typer) -> None:
             what = f"{rec['experiment']} {rec['variant']}"
             progress.update(state["task"], advance=1, description=what)
             lines.advance(what)
+            if lines.done == lines.total:
+                stop.settle()
 
-        with dask_client(backend, scheduler, workers) as client, progress:
-            doc = run_experiments(
-                keys,
-                seed=seed,
-                trials=trials,
-                variants=variants,
-                particles=particles,
-                max_questions=max_questions,
-                settings=settings,
-                workers=workers,
-                backend=backend,
-                scheduler=scheduler,
-                client=client,
-                on_start=on_start,
-                on_done=on_done,
-            )
-        if backend == "dask" and "execution" in doc:
-            doc["execution"]["backend"] = "dask"
-        written = write_outputs(doc, out, command=command, timing=timing, json_limit=JSON_LIMIT)
+        with stopping(stop):
+            with dask_client(backend, scheduler, workers) as client, progress:
+                doc = run_experiments(
+                    keys,
+                    seed=seed,
+                    trials=trials,
+                    variants=variants,
+                    particles=particles,
+                    max_questions=max_questions,
+                    settings=settings,
+                    workers=workers,
+                    backend=backend,
+                    scheduler=scheduler,
+                    client=client,
+                    on_start=on_start,
+                    on_done=on_done,
+                )
+            if backend == "dask" and "execution" in doc:
+                doc["execution"]["backend"] = "dask"
+            written = write_outputs(doc, out, command=command, timing=timing, json_limit=JSON_LIMIT)
         if "json" not in written:
             sys.stderr.write(
                 f"actowl: results.json would exceed {JSON_LIMIT} bytes; wrote results.csv only\n"
@@ -258,7 +333,7 @@ def register(app: typer.Typer) -> None:
                 f"actowl: interrupted: kept {fin} of {total} finished trials; "
                 f"partial report: {report}\n"
             )
-            raise typer.Exit(130)
+            raise typer.Exit(stop.status)
         ex = doc.get("execution", {})
         secs, cpu = ex.get("total_seconds"), ex.get("cpu_seconds")
         took = f" ({secs:.1f} s wall" if secs is not None else ""

@@ -27,6 +27,7 @@ import functools
 import os
 import platform
 import time
+import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass
@@ -413,6 +414,10 @@ def _dask(
                 cluster.close()
 
 
+#: The message of joblib's warning that the tasks running when a run stops were cancelled.
+_CANCELLED = r".* tasks which were still being processed by the workers have been cancelled"
+
+
 def execute(
     tasks: Sequence[Any],
     *,
@@ -431,7 +436,10 @@ def execute(
     let other task kinds (the benchmark's) use the same executors.
 
     Ctrl-C (KeyboardInterrupt) stops the run; the records finished so far are returned with
-    ``interrupted = True``. Order of the returned records is completion order.
+    ``interrupted = True``; ``actowl experiment`` and ``actowl benchmark`` turn SIGTERM into
+    the same KeyboardInterrupt. On that path the tasks still running are abandoned: the loky
+    workers are killed (joblib's abort when its generator is closed or interrupted), Dask's
+    futures cancelled. Order of the returned records is completion order.
     """
     if workers < 1:
         raise ExperimentError("--workers must be at least 1")
@@ -459,7 +467,10 @@ def execute(
         close = getattr(iterator, "close", None)
         if close is not None:
             try:
-                close()
+                with warnings.catch_warnings():
+                    # joblib's advice when a generator is left early; here that is the stop
+                    warnings.filterwarnings("ignore", _CANCELLED, UserWarning)
+                    close()
             except KeyboardInterrupt:  # pragma: no cover - a second Ctrl-C while closing
                 interrupted = True
     return done, interrupted
