@@ -132,3 +132,48 @@ def test_version_prints_the_installed_version():
 def test_version_is_in_the_top_level_help(monkeypatch):
     code, text = run_in_process(["--help"], monkeypatch)
     assert code == 0 and "--version" in text and "Print the version" in text
+
+
+# -- --help: the research options apart, no type tags ---------------------------------------
+def test_ask_help_lists_everyday_options_first_and_research_options_under_their_heading(
+    monkeypatch,
+):
+    code, text = run_in_process(["ask", "--help"], monkeypatch)
+    assert code == 0
+    heading = text.index("Research options")
+    for everyday in ("--db", "--as", "--confidence", "--backend", "--preset"):
+        assert text.index(everyday) < heading, everyday
+    for research in ("--particles", "--selector", "--weights", "--calibration"):
+        assert text.index(research) > heading, research
+    assert not re.search(r"<(str|bool|int|float|path)\b", text), text
+    assert re.search(r"--db +TEXT ", text) and re.search(r"--particles +INTEGER ", text)
+
+
+@pytest.mark.parametrize("command", ["simulate", "ownership", "serve", "experiment", "benchmark"])
+def test_every_command_with_learner_options_puts_them_under_the_heading(command, monkeypatch):
+    code, text = run_in_process([command, "--help"], monkeypatch)
+    assert code == 0
+    assert text.count("Research options") == 1
+    row = re.search(r"--particles +INTEGER ", text)  # the option's row, not a mention
+    assert row is not None and row.start() > text.index("Research options")
+    assert text.index("--help ") < text.index("Research options")
+
+
+def test_no_help_shows_python_type_tags(monkeypatch):
+    """Every command's and ``edit`` subcommand's ``--help``: click's value names, no ``<str>``,
+    and a flag shows no value at all."""
+    import typer
+
+    from actowl.cli.common import app
+
+    group = typer.main.get_command(app)
+    paths = []
+    for name, cmd in group.commands.items():  # type: ignore[attr-defined]
+        subs = getattr(cmd, "commands", None)
+        paths += [[name, sub] for sub in subs] if subs else [[name]]
+    assert len(paths) > 15 and ["edit", "add"] in paths
+    for path in [[], *paths]:
+        code, text = run_in_process([*path, "--help"], monkeypatch)
+        assert code == 0, path
+        assert not re.search(r"<[a-z][a-z \[\]]*>", text), (path, text)
+        assert re.search(r"--help +Show this message", text), path

@@ -8,6 +8,7 @@ status 2, never a traceback. JSON goes to stdout; progress and logs go to stderr
 from __future__ import annotations
 
 import json
+import re
 import sys
 from collections.abc import Callable
 from functools import wraps
@@ -16,7 +17,7 @@ from typing import TYPE_CHECKING, Any, NoReturn, TypeVar
 
 import typer
 from rich.console import Console
-from typer.core import TyperGroup
+from typer.core import TyperArgument, TyperGroup, TyperOption
 
 if TYPE_CHECKING:
     from actowl.scenes.scene import Scene
@@ -36,6 +37,69 @@ class Group(TyperGroup):
         if option is not None:
             option.default = False
         return option
+
+    def get_command(self, ctx: Any, cmd_name: str) -> Any:
+        command = super().get_command(ctx, cmd_name)
+        if command is not None:
+            plain_types(command, ctx)
+        return command
+
+    def format_help(self, ctx: Any, formatter: Any) -> None:
+        plain_types(self, ctx)
+        super().format_help(ctx, formatter)
+
+
+#: How ``--help`` names the kind of value an option takes (typer's own names are Python's).
+_KINDS = {"str": "TEXT", "int": "INTEGER", "float": "FLOAT", "bool": "BOOLEAN", "path": "PATH"}
+
+
+def plain_label(label: str | None) -> str | None:
+    """The kind of value for ``--help`` in click's words: ``<int range>`` → ``INTEGER``.
+
+    typer (>= 0.20) labels every parameter with its Python type in angle brackets (``<str>``,
+    ``<float range>``, ``<list[str]>``); these read as click's ``TEXT``, ``FLOAT``, ``TEXT``
+    (the range itself is printed beside it). Other labels are kept as they are.
+    """
+    found = re.fullmatch(r"<(.*)>(\.\.\.)?", label or "")
+    if label is None or found is None:
+        return label
+    inner = re.sub(r"^list\[(.*)\]$", r"\1", found.group(1))
+    if "|" in inner:  # a choice: the values themselves
+        return f"[{inner}]{found.group(2) or ''}"
+    words = [_KINDS.get(w.lower(), w.upper()) for w in inner.split() if w != "range"]
+    return " ".join(words) + (found.group(2) or "")
+
+
+class _PlainOption(TyperOption):
+    """An option whose ``--help`` names its value as click does, and a flag's not at all."""
+
+    def display_type_rich(self, ctx: Any) -> str | None:
+        if self.is_flag or self.count:
+            return None
+        return plain_label(super().display_type_rich(ctx))
+
+
+class _PlainArgument(TyperArgument):
+    """An argument whose ``--help`` names its value as click does."""
+
+    def display_type_rich(self, ctx: Any) -> str | None:
+        return plain_label(super().display_type_rich(ctx))
+
+
+def plain_types(command: Any, ctx: Any) -> None:
+    """Give ``command``'s parameters (its ``--help`` included) click's value names in help.
+
+    typer builds every parameter itself, so they are re-classed here, once, when a command
+    is looked up or its help printed. typer before 0.20 prints click's names already (its
+    parameters have no ``display_type``), and nothing is changed.
+    """
+    if not hasattr(TyperOption, "display_type"):
+        return
+    for param in command.get_params(ctx):
+        if type(param) is TyperOption:
+            param.__class__ = _PlainOption
+        elif type(param) is TyperArgument:
+            param.__class__ = _PlainArgument
 
 
 app = typer.Typer(

@@ -5,7 +5,8 @@
 command a validated ``settings`` argument. ``simulate``, ``ask``, ``serve``, ``experiment``
 and ``benchmark`` all take their learner options from here, so an option added to the
 settings appears, with the same name, help and checks, on every command that builds a
-learner.
+learner. ``--help`` lists them under their own heading (:data:`RESEARCH_PANEL`), after the
+command's everyday options; ``--preset`` stays with the everyday ones.
 """
 
 from __future__ import annotations
@@ -30,6 +31,8 @@ from actowl.engine.settings import (
 
 F = TypeVar("F", bound=Callable[..., Any])
 _PREFIX = "setting__"
+#: The ``--help`` heading of the learner's options (one per setting): the method's knobs.
+RESEARCH_PANEL = "Research options"
 
 
 def _listed(rule: Rule) -> tuple[str, ...] | None:
@@ -55,7 +58,13 @@ def _option(name: str, rule: Rule, default: Any) -> inspect.Parameter:
     return inspect.Parameter(
         _PREFIX + name,
         inspect.Parameter.KEYWORD_ONLY,
-        default=typer.Option(None, option_name(name), help=what + shown, show_default=False),
+        default=typer.Option(
+            None,
+            option_name(name),
+            help=what + shown,
+            show_default=False,
+            rich_help_panel=RESEARCH_PANEL,
+        ),
         annotation=annotation,
     )
 
