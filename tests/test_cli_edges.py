@@ -19,6 +19,10 @@ import httpx
 import pytest
 
 import actowl
+from actowl.app.server import create_app, running
+from actowl.app.store import Store, StoreConfig
+from actowl.engine.settings import Settings
+from actowl.scenes.scene import load_scene
 
 EMPTY = "actowl: error: {where}the answer text is empty: give what was answered\n"
 
@@ -177,3 +181,37 @@ def test_no_help_shows_python_type_tags(monkeypatch):
         assert code == 0, path
         assert not re.search(r"<[a-z][a-z \[\]]*>", text), (path, text)
         assert re.search(r"--help +Show this message", text), path
+
+
+# -- the server over a scene without areas --------------------------------------------------
+NO_AREAS = """\
+name: no-areas
+environment: household
+owners: [taro, hanako]
+objects:
+  - {id: cup-1, class: Cup, x: 0.5, y: 1.0, color: red, owner: taro}
+  - {id: cup-2, class: Cup, x: 3.0, y: 2.0, color: blue, owner: hanako}
+  - {id: clock-1, class: Clock, x: 1.5, y: 0.0, owner: shared}
+"""
+
+
+def test_the_server_serves_a_scene_that_declares_no_areas(tmp_path):
+    path = tmp_path / "no-areas.yaml"
+    path.write_text(NO_AREAS)
+    scene = load_scene(path)
+    assert not scene.areas
+    db = tmp_path / "home.sqlite"
+    config = StoreConfig(settings=Settings(particles=20), priors={"Clock": 0.1})
+    Store.create(db, scene, config, seed=0).close()
+    app = create_app(db)
+    try:
+        with running(app, timeout=10) as url, httpx.Client(base_url=url, timeout=10) as client:
+            assert client.get("/").status_code == 200
+            q = client.get("/api/question")
+            assert q.status_code == 200 and q.json()["object"] in ("cup-1", "cup-2", "clock-1")
+            # no areas to name: a move without one is taken, one naming an area is refused
+            assert client.patch("/api/objects/cup-1", json={"x": 1.0, "y": 1.5}).status_code == 200
+            r = client.patch("/api/objects/cup-2", json={"x": 1.0, "y": 1.5, "area": "kitchen"})
+            assert r.status_code == 422
+    finally:
+        app.state.store.close()

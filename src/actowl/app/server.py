@@ -138,8 +138,9 @@ SeenAt = Annotated[
 
 
 def _one_of(*names: str) -> Any:
-    """``Literal[names]``, or None (only null allowed) for no names."""
-    return Literal[tuple(names)] if names else None
+    """``Literal[names]``, or ``NoneType`` (only null allowed) for no names (a scene without
+    areas), which can still be written ``X | None``."""
+    return Literal[tuple(names)] if names else type(None)
 
 
 def api_models(scene: Scene) -> SimpleNamespace:
