@@ -126,26 +126,39 @@ def test_simulate_json_is_byte_for_byte_reproducible():
     assert c.stdout != a.stdout
 
 
-def test_simulate_methods_and_ablations_run():
-    r = actowl("simulate", "example-small-house", "--trials", "2", "--particles", "30", "--json")
-    assert r.returncode == 0, r.stderr
-    for extra in (
-        ["--method", "no-llm"],
-        ["--method", "ig-min"],
-        ["--method", "random"],
-        ["--method", "llm-only"],
-        ["--ablation", "color-only"],
-        ["--ablation", "attribute-only"],
-        ["--selector", "exact-ig"],
-        ["--max-questions", "2"],
-    ):
+def test_simulate_methods_and_ablations_act():
+    """Every variant runs and changes what is learned; --max-questions is the default's prefix."""
+    base = json.loads(run_inprocess("simulate", "example-small-house", "--trials", "2",
+                                    "--particles", "30", "--json").stdout)  # fmt: skip
+    assert (base["method"], base["trials"], base["seed"]) == ("actowl", 2, 0)
+    variants = {
+        ("--method", "no-llm"): "no-llm",
+        ("--method", "ig-min"): "ig-min",
+        ("--method", "random"): "random",
+        ("--method", "llm-only"): "llm-only",
+        ("--ablation", "color-only"): "actowl",
+        ("--ablation", "attribute-only"): "actowl",
+        ("--selector", "exact-ig"): "actowl",
+    }
+    seen = {json.dumps(base["steps"])}
+    for extra, method in variants.items():
         particles = [] if "llm-only" in extra else ["--particles", "30"]  # it builds no learner
         r = run_inprocess("simulate", "example-small-house", "--trials", "2", *particles,
                           "--json", *extra)  # fmt: skip
         assert r.returncode == 0, (extra, r.stderr)
-        steps = json.loads(r.stdout)["steps"]
-        if "--max-questions" in extra:
-            assert steps[-1]["step"] == 2
+        data = json.loads(r.stdout)
+        assert data["method"] == method, extra
+        seen.add(json.dumps(data["steps"]))
+        if extra == ("--method", "no-llm"):  # no pre-classification: every object is asked
+            assert data["steps"][-1]["asked"] == 12 > base["steps"][-1]["asked"]
+        if extra == ("--method", "llm-only"):  # the shared objects are right before any answer
+            assert data["steps"][0]["accuracy_mean"] > base["steps"][0]["accuracy_mean"]
+    assert len(seen) == 1 + len(variants), "a variant gave the default's steps: it did not act"
+    r = run_inprocess("simulate", "example-small-house", "--trials", "2", "--particles", "30",
+                      "--json", "--max-questions", "2")  # fmt: skip
+    steps = json.loads(r.stdout)["steps"]
+    assert [s["step"] for s in steps] == [-1, 0, 1, 2]
+    assert steps == base["steps"][:4]
 
 
 def _bad(tmp_path, mutate):
@@ -368,13 +381,20 @@ def test_the_documented_examples_run(tmp_path):
 
 
 def test_simulate_with_the_deviation_calibration_and_a_bad_calibration_name():
-    r = run_inprocess(
-        "simulate", "example-small-house", "--trials", "1", "--particles", "20",
-        "--calibration", "deviation", "--confidence", "0.9", "--json",
-    )  # fmt: skip
-    assert r.returncode == 0, r.stderr
-    data = json.loads(r.stdout)
-    assert data["steps"], data
+    def stop(*extra):
+        r = run_inprocess(
+            "simulate", "example-small-house", "--trials", "1", "--particles", "20",
+            "--confidence", "0.9", "--json", *extra,
+        )  # fmt: skip
+        assert r.returncode == 0, r.stderr
+        data = json.loads(r.stdout)
+        assert data["confidence"] == 0.9
+        return data["stop"]
+
+    plain, calibrated = stop(), stop("--calibration", "deviation")
+    # the learned deviation rate tempers the probabilities: the stop comes later, still right
+    assert calibrated["questions_mean"] > plain["questions_mean"]
+    assert calibrated["accuracy_mean"] >= 0.9
     r = run_inprocess("simulate", "example-small-house", "--calibration", "platt")
     assert r.returncode == 2
     assert "--calibration" in r.stderr and "deviation" in r.stderr
