@@ -59,8 +59,33 @@ def _command_line(
     return shlex.join(parts)
 
 
+class _NoBar:
+    """The progress bar's interface, showing nothing (``console`` is not a terminal)."""
+
+    def __enter__(self) -> _NoBar:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def add_task(self, description: str, total: float | None = None, **fields: Any) -> int:
+        return 0
+
+    def advance(self, task: int, advance: float = 1) -> None:
+        return None
+
+    def update(self, task: int, **fields: Any) -> None:
+        return None
+
+
 def task_progress(console: Any) -> Any:
-    """The progress bar of a long run (on ``console``, only when it is a terminal)."""
+    """The progress bar of a long run on ``console``, only when it is a terminal.
+
+    Off a terminal nothing is drawn, not even the newline that rich's disabled bar printed
+    when it stopped (before rich 14.3), which put an empty line before an error message.
+    """
+    if not console.is_terminal:
+        return _NoBar()
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -78,7 +103,6 @@ def task_progress(console: Any) -> Any:
         TimeRemainingColumn(),
         console=console,
         transient=True,
-        disable=not console.is_terminal,
     )
 
 

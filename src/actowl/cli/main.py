@@ -111,8 +111,6 @@ def simulate(
     settings: Settings = None,  # type: ignore[assignment]
 ) -> None:
     """Simulate question sessions with a user who answers from the ground truth."""
-    from rich.progress import Progress
-
     from actowl.experiments.simulation import METHODS, UserModel
     from actowl.experiments.simulation import simulate as run
 
@@ -139,7 +137,9 @@ def simulate(
         raise UsageProblem(
             f"{', '.join(given)} shape(s) free-text answers; cannot act with --structured"
         )
-    with Progress(console=err, transient=True, disable=not err.is_terminal) as bar:
+    from actowl.cli.experiment import task_progress
+
+    with task_progress(err) as bar:
         task = bar.add_task(f"{sc.name} / {method}", total=trials)
         summary, _ = run(
             sc,
