@@ -55,6 +55,11 @@ for command in "${lines[@]}"; do
         "actowl ask "*)
             printf "it's mine\nstop\n" | eval "$command"
             ;;
+        "actowl resolve "*)  # exit 1: no object chosen, a clarification instead (documented)
+            status=0
+            eval "$command" </dev/null || status=$?
+            [[ $status -le 1 ]] || exit "$status"
+            ;;
         *)
             eval "$command" </dev/null
             ;;

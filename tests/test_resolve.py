@@ -105,7 +105,7 @@ def test_cli_resolve_json(tmp_path, scene):
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
     assert list(data) == ["object", "probability", "alternatives", "clarification",
-                          "owner_probability"]  # fmt: skip
+                          "owner_probability", "owner_unresolved"]  # fmt: skip
     assert data["object"] == "cup-1" and data["probability"] > 0.9
     assert data["alternatives"][0]["object"] in ("cup-2", "cup-3")
     assert data["clarification"] is None

@@ -109,7 +109,7 @@ def test_resolve_reads_a_relation_told_in_a_clarification(tmp_path, scene):
     r = subprocess.run([ACTOWL, "resolve", "--db", str(db), "--speaker", "hanako",
                         "bring me my dad's cup", "--json"],
                        capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert r.returncode == 0, r.stderr
+    assert r.returncode == 1, r.stderr  # no object chosen (a clarification): exit 1
     out = json.loads(r.stdout)
     # without the told relation resolve cannot say whose "my dad's" is (it has no candidates);
     # with it, the cups are weighed by how likely each is taro's

@@ -138,7 +138,8 @@ def test_a_read_only_store_serves_reads_and_refuses_writes(tmp_path, example_sce
     assert r.exit_code == 2 and "read-only" in r.output and "Traceback" not in r.output
     r = runner.invoke(app, ["resolve", "bring me my cup", "--db", str(p), "--speaker", "hanako",
                             "--json"])  # fmt: skip
-    assert r.exit_code == 0 and {"object", "clarification"} <= set(json.loads(r.stdout))
+    data = json.loads(r.stdout)  # exit 1 when no object is chosen (docs/interface.md)
+    assert r.exit_code == (0 if data["object"] else 1) and "clarification" in data
     from fastapi.testclient import TestClient
 
     from actowl.app.server import create_app
@@ -166,7 +167,8 @@ def test_a_store_poisoned_by_an_older_version_opens_and_can_be_repaired(tmp_path
     assert r.returncode == 1 and "event 4 (object_moved) is left out" in r.stdout
     assert "must be within" in r.stdout
     r = run("resolve", "bring me my cup", "--db", str(p), "--speaker", "hanako", "--json")
-    assert r.returncode == 0 and {"object", "clarification"} <= set(json.loads(r.stdout))
+    data = json.loads(r.stdout)  # exit 1 when no object is chosen (docs/interface.md)
+    assert r.returncode == (0 if data["object"] else 1) and "clarification" in data
     r = run("edit", "remove", "cup-1", "--db", str(p))
     assert r.returncode == 0, r.stderr
     r = run("check", "--db", str(p), "--json")

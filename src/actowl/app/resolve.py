@@ -3,8 +3,13 @@
 :func:`resolve_instruction` reads three things from the instruction:
 
 * **whose** — "my X" is the speaker's, "Taro's X" Taro's (typos within the name tolerance of
-  the rules backend), "my father's X" whoever ``relations[speaker]["father"]`` names, "the
-  shared X" / "our X" / "the family's X" shared; nothing said → any owner;
+  the rules backend), a relation word with a possessive — "my father's X", "dad's X", "the
+  mom's X", "私の父の", "お父さんの" — whoever ``relations[speaker]["father"]`` names (any
+  relation word of the rules backend, with or without "my"), "Hanako's brother's X" whoever
+  ``relations["hanako"]["brother"]`` names, "the shared X" / "our X" / "the family's X"
+  shared; nothing said → any owner. A possessive that names nobody (no speaker, no such
+  relation, two owners who are no group) is never dropped: :attr:`Reference.owner_unresolved`
+  says it and the robot asks whose is meant;
 * **what** — a class of the scene by its name, plural ("cups"), the commonsense table's
   synonyms ("rucksack" → Backpack) or a few general words (:data:`CLASS_WORDS`: "mug" → Cup
   when the scene has no Mug class, "bag" → Backpack or Handbag);
@@ -34,8 +39,8 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any
 
-from actowl.language.rules import indefinite, is_plural, plain_place
-from actowl.scenes.scene import COLORS, SHARED, Scene, SceneObject
+from actowl.language.rules import _JP_HONORIFIC, _JP_SELF, indefinite, is_plural, plain_place
+from actowl.scenes.scene import COLORS, SHARED, Scene, SceneObject, owner_named
 
 #: Best probability below which the robot asks which object is meant.
 DEFAULT_THRESHOLD = 0.9
@@ -124,7 +129,8 @@ class Reference:
     owner : str or None
         An owner's name, ``shared``, or None when the instruction names nobody.
     owner_unresolved : str or None
-        A possessive that could not be resolved ("my uncle's" without such a relation).
+        A possessive that could not be resolved, as said: "my uncle's" without such a
+        relation, "dad's" or "my" without a speaker, "taro and jiro's" who are no group.
     classes : tuple of str
         Scene classes the instruction's nouns match (empty: it names none).
     class_words : tuple of str
@@ -137,6 +143,9 @@ class Reference:
     owner_words : tuple of str
         The answer words whose probabilities make P(owner matches): the owner and every group
         that includes them; for "our X" the speaker's groups; empty means ``(owner,)``.
+    owner_unresolved_why : str or None
+        Why :attr:`owner_unresolved` names nobody, as the robot says it ("I don't know who
+        your uncle is.", "I don't know who is speaking.").
     """
 
     owner: str | None = None
@@ -147,6 +156,7 @@ class Reference:
     places: tuple[str, ...] = ()
     unknown_words: tuple[str, ...] = ()
     owner_words: tuple[str, ...] = ()
+    owner_unresolved_why: str | None = None
 
     def matches(self, probabilities: Mapping[str, float]) -> float:
         """P(owner matches): the summed probability of :attr:`owner_words` (1 if no owner)."""
@@ -171,7 +181,9 @@ class Resolution:
     object : str or None
         The object meant, or None when a clarification is needed (or nothing matches).
     probability : float
-        The best candidate's probability (of ``object`` when it is set).
+        The best candidate's share among the candidates, whether it is chosen or not: the
+        probability of ``object`` when it is set, else of the first of ``alternatives``; 0.0
+        when there is no candidate (``alternatives`` empty).
     alternatives : tuple of Candidate
         The other candidates, most probable first (all candidates when ``object`` is None).
     clarification : str or None
@@ -194,15 +206,17 @@ class Resolution:
     owner_probability: float | None = None
 
     def to_json(self) -> dict[str, Any]:
-        """{object, probability, alternatives, clarification}, and ``owner_probability`` (the
+        """{object, probability, alternatives, clarification}, ``owner_probability`` (the
         learner's probability that ``object`` is the named owner's; None when the instruction
-        names nobody or no object is chosen)."""
+        names nobody or no object is chosen) and ``owner_unresolved`` (the possessive that
+        named nobody, as said; None when the owner was resolved or none was named)."""
         return {
             "object": self.object,
             "probability": round(self.probability, 6),
             "alternatives": [c.to_json() for c in self.alternatives],
             "clarification": self.clarification,
             "owner_probability": _round(self.owner_probability),
+            "owner_unresolved": self.reference.owner_unresolved,
         }
 
 
@@ -351,6 +365,97 @@ def _is_relation_word(word: str) -> bool:
     return _fold(word) in RELATION_SYNONYMS
 
 
+#: "my X", "mine", "私のX" (the speaker's).
+_FIRST_PERSON = re.compile(rf"\b(?:my|mine)\b|(?:{_JP_SELF})の")
+#: Relation words read as plain words unless "my" or a name comes before them ("the boy's").
+_RELATION_NEEDS_WHOSE = frozenset({"boy", "girl", "pal", "buddy", "son"})
+
+
+@lru_cache(maxsize=64)
+def _relation_patterns(
+    names: frozenset[str], scene_words: frozenset[str]
+) -> tuple[re.Pattern[str], re.Pattern[str] | None]:
+    """The English and Japanese patterns of a relation word with a possessive.
+
+    English: ``(my|mine|our|the|<name>'s)? <modifiers> <relation>('s|s'|')`` — "my older
+    sister's", "dad's", "the mom's", "hanako's brother's". Japanese: ``(私|うち|<name>)の?
+    <relation>の`` — "私の父の", "お父さんの", "太郎の兄の". The relation words are the rules
+    backend's (:data:`~actowl.language.rules.RELATION_SYNONYMS`) and the scene's own; an
+    owner's name or alias is never one ("Dad" declared as Taro's alias is Taro).
+    """
+    from actowl.language.rules import _REL_MODIFIERS, RELATION_SYNONYMS
+
+    words = {_words(w) for w in (*RELATION_SYNONYMS, *scene_words)} - names - {""}
+    words = {w for w in words if " " not in w}
+    latin = "|".join(re.escape(w) for w in sorted((w for w in words if w.isascii()), key=len,
+                                                  reverse=True))  # fmt: skip
+    english = re.compile(
+        rf"(?<![\w'])(?:(?:(my|mine|our|the)|([^\W\d_]+)'s?)\s+)?"
+        rf"(?P<rel>{_REL_MODIFIERS}({latin})(?:'s|s'|'))(?![\w])"
+    )
+    kanji = sorted((w for w in words if not w.isascii()), key=len, reverse=True)
+    if not kanji:
+        return english, None
+    who = "|".join(
+        [_JP_SELF, "うち", *(re.escape(n) for n in sorted(names, key=len, reverse=True))]
+    )
+    japanese = re.compile(
+        rf"(?:((?:{who}){_JP_HONORIFIC}?)の)?({'|'.join(re.escape(w) for w in kanji)})の"
+    )
+    return english, japanese
+
+
+def _relation_reference(
+    scene: Scene, speaker: str | None, words: str, aliases: Mapping[str, str]
+) -> tuple[str | None, str | None, str | None, str]:
+    """A relation word with a possessive in ``words``, resolved through the scene's relations.
+
+    Returns (owner, unresolved phrase, why it is unresolved, words with the phrase blanked);
+    (None, None, None, words) when the instruction names nobody through a relation. "my",
+    "our", "the" or nothing before the relation word make it the speaker's relation; a name
+    before it ("Hanako's brother's") that name's.
+    """
+    from actowl.language.rules import STOPWORDS
+
+    names = frozenset({_words(o) for o in scene.owners} | set(aliases)) - {""}
+    scene_words = frozenset(w for rel in scene.relations.values() for w in rel)
+    english, japanese = _relation_patterns(names, scene_words)
+    found: tuple[int, int, str | None, str] | None = None  # span, name before, relation
+    for m in english.finditer(words):
+        det, name, word = m.group(1), m.group(2), m.group(4)
+        start = m.start()
+        if name is not None and name in STOPWORDS:  # "where's dad's": no name before it
+            name, start = None, m.start("rel")
+        if name is None and det in (None, "the") and word in _RELATION_NEEDS_WHOSE:
+            continue
+        found = (start, m.end(), name, word)
+        break
+    if found is None and japanese is not None:
+        jm = japanese.search(words)
+        if jm is not None:
+            name = jm.group(1)
+            if name is not None and re.fullmatch(rf"(?:{_JP_SELF}|うち){_JP_HONORIFIC}?", name):
+                name = None
+            found = (jm.start(), jm.end(), name, jm.group(2))
+    if found is None:
+        return None, None, None, words
+    start, end, name, word = found
+    phrase = words[start:end]
+    blanked = words[:start] + " " * (end - start) + words[end:]
+    base: str | None
+    if name is None:
+        if speaker is None or speaker not in scene.owners:
+            return None, phrase, "I don't know who is speaking.", blanked
+        base, whose = speaker, "your"
+    else:
+        base = _match_owner_token(re.sub(rf"{_JP_HONORIFIC}$", "", name), scene.owners, aliases)
+        whose = f"{(base or name).capitalize()}'s"
+    owner = None if base is None else _relation_owner(scene, base, word)
+    if owner is None:
+        return None, phrase, f"I don't know who {whose} {word} is.", blanked
+    return owner, None, None, blanked
+
+
 def _place_names(scene: Scene) -> dict[str, str]:
     """Phrase → place key (``area:<name>`` or ``furniture:<name>``)."""
     out: dict[str, str] = {}
@@ -362,13 +467,21 @@ def _place_names(scene: Scene) -> dict[str, str]:
 
 
 def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference:
-    """Read whose, what and which object an instruction means (see the module docstring)."""
+    """Read whose, what and which object an instruction means (see the module docstring).
+
+    ``speaker`` is canonicalised as every command does it
+    (:func:`~actowl.scenes.scene.owner_named`: any case, an alias); a speaker who is no owner
+    of the scene is nobody "my" can refer to.
+    """
+    if speaker is not None:
+        speaker = owner_named(scene, speaker) or speaker
     words = _words(text)
     places_by_phrase = _place_names(scene)
     places, words = _find_phrases(words, list(places_by_phrase))
     terms = class_terms(scene)
     owner: str | None = None
     unresolved: str | None = None
+    why: str | None = None
     owner_words: tuple[str, ...] = ()
     aliases = _alias_owners(scene)
     # "Taro and Hanako's X", "Taro's and Hanako's X", "mine and Taro's": a group, if declared
@@ -381,13 +494,21 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
                 else _match_owner_token(w, scene.owners, aliases)
                 for w in (m.group(1), m.group(2))
             ]
+            said = f"{m.group(1)} and {m.group(2)}'s"
             if None not in pair and len(set(pair)) == 2:
                 label = scene.group_label([p for p in pair if p is not None])
                 if label in scene.group_labels:
                     owner, owner_words = label, (label,)
                 else:  # two owners who are no group of this scene: ask, never guess
-                    unresolved = f"{m.group(1)} and {m.group(2)}'s (not a group here)"
+                    unresolved = said
+                    why = f"{_whose(label, capital=True)} are not a group here."
                 words = words[: m.start()] + " " * (m.end() - m.start()) + words[m.end() :]
+            elif speaker not in scene.owners and {m.group(1), m.group(2)} & {"my", "mine", "me"}:
+                unresolved, why = said, "I don't know who is speaking."
+                words = words[: m.start()] + " " * (m.end() - m.start()) + words[m.end() :]
+    # A relation word with a possessive: "my father's", "dad's", "私の父の", "Hanako's brother's"
+    if owner is None and unresolved is None:
+        owner, unresolved, why, words = _relation_reference(scene, speaker, words, aliases)
     # An alias: "Dad's mug", "my Dad's mug" (Dad an alias of Taro), "太郎のマグ"
     for phrase, alias_owner in sorted(aliases.items(), key=lambda kv: -len(kv[0])):
         if owner is not None or unresolved is not None:
@@ -399,13 +520,6 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
             words = (
                 words[: found.start()] + " " * (found.end() - found.start()) + words[found.end() :]
             )
-    # "my father's", "my dad's"
-    m = re.search(r"\b(?:my|mine)\s+([^\W\d_]+)'s?(?![\w])", words)
-    if owner is None and m and _is_relation_word(m.group(1)):
-        owner = _relation_owner(scene, speaker, m.group(1))
-        if owner is None:
-            unresolved = f"my {m.group(1)}'s"
-        words = words[: m.start()] + " " * (m.end() - m.start()) + words[m.end() :]
     if owner is None and unresolved is None:
         for m in re.finditer(r"([^\W\d_]+)'s?(?![\w])", words):
             if m.group(0).endswith("'") or m.group(0).endswith("'s"):
@@ -426,10 +540,10 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
             owner, owner_words = theirs[0], tuple(theirs)
     if owner is None and unresolved is None and _SHARED_WORDS.search(words):
         owner = SHARED
-    if owner is None and unresolved is None and re.search(r"\b(?:my|mine)\b", words):
+    if owner is None and unresolved is None and _FIRST_PERSON.search(words):
         owner = speaker if speaker in scene.owners else None
         if owner is None:
-            unresolved = "my (who is speaking?)"
+            unresolved, why = "my", "I don't know who is speaking."
     class_words, words = _find_phrases(words, list(terms))
     classes = tuple(dict.fromkeys(c for w in class_words for c in terms[w]))
     colors = tuple(c for c in COLORS if re.search(rf"\b{c}\b", words))
@@ -450,6 +564,7 @@ def parse_instruction(scene: Scene, speaker: str | None, text: str) -> Reference
         owner_words=owner_words,
         owner=owner,
         owner_unresolved=unresolved,
+        owner_unresolved_why=why,
         classes=classes,
         class_words=tuple(class_words),
         colors=colors,
@@ -576,11 +691,12 @@ def resolve_instruction(
     """
     ref = parse_instruction(scene, speaker, text)
     if ref.owner_unresolved is not None:
+        why = f"{ref.owner_unresolved_why} " if ref.owner_unresolved_why else ""
         return Resolution(
             None,
             0.0,
             (),
-            f"Whose do you mean by {ref.owner_unresolved!r}?",
+            f'{why}Whose do you mean by "{ref.owner_unresolved}"?',
             ref,
             text=text,
         )
@@ -607,7 +723,7 @@ def resolve_instruction(
             named = named[:MAX_CLARIFY_OPTIONS]
             return Resolution(
                 None,
-                0.0,
+                scores[named[0]] / total,  # the best share, as in every case (Resolution)
                 tuple(Candidate(o, scores[o] / total, _owner_p(ref, beliefs, o)) for o in named),
                 f"I don't know of {indefinite(what)} that {'are' if is_plural(what) else 'is'} "
                 f"{whose}. " + clarification_question(scene, named),
@@ -663,9 +779,9 @@ def _owner_p(ref: Reference, beliefs: Mapping[str, Any], object_id: str) -> floa
     return ref.matches(probabilities_of(beliefs.get(object_id)))
 
 
-def _whose(owner: str) -> str:
+def _whose(owner: str, capital: bool = False) -> str:
     """How a message names an owner or a group ("taro+hanako" → "taro and hanako")."""
-    return " and ".join(owner.split("+"))
+    return " and ".join(p.capitalize() if capital else p for p in owner.split("+"))
 
 
 def clarify(

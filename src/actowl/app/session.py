@@ -55,7 +55,7 @@ from actowl.app.store import (
     logged_relations,
 )
 from actowl.language.base import UNKNOWN, SceneContext
-from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
+from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner, owner_named
 
 #: Default probability the owner of every owned object must reach before the session stops.
 DEFAULT_CONFIDENCE = 0.9
@@ -602,12 +602,14 @@ class Session:
         )[0]
 
     def _responder(self, responder: str | None) -> str | None:
+        """The owner ``responder`` names (:func:`~actowl.scenes.scene.owner_named`: any case,
+        an alias), as every command reads a person's name."""
         if responder is None:
             return None
-        for owner in self.scene.owners:
-            if owner.lower() == responder.strip().lower():
-                return owner
-        raise SceneError([f"responder: {responder!r} is not in owners"])
+        who = owner_named(self.scene, responder)
+        if who is None:
+            raise SceneError([f"responder: {responder!r} is not in owners"])
+        return who
 
 
 @dataclass

@@ -12,7 +12,7 @@ import json
 import os
 import socket
 import sys
-from collections.abc import Callable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 from functools import wraps
 from pathlib import Path
@@ -43,6 +43,8 @@ out = Console()
 #: The settings of a store that ``ask`` or ``serve`` starts (the benchmark's best).
 STORE_PRESET = "recommended"
 STOP_WORDS = ("stop", "quit", "exit")
+#: Exit status of ``resolve`` when it chooses no object (as grep's "no match"; 2 is a mistake).
+RESOLVE_NO_OBJECT = 1
 LLM_TIMEOUT_HELP = (
     "Seconds one LLM call may take in all (connect, read, retries; default 20), then the "
     "rules answer. Only with --backend openai."
@@ -216,20 +218,23 @@ class LineReader:
         return text
 
 
-def ask_responder(owners: Sequence[str], reader: LineReader) -> str | None:
-    """ "Who is answering?" until an owner is named; None at end of input.
+def ask_responder(scene: Scene, reader: LineReader) -> str | None:
+    """ "Who is answering?" until an owner is named (as ``--as`` takes names:
+    :func:`person_named`); None at end of input.
 
     Without a terminal a name that is not an owner is refused (exit 2).
     """
-    listed = ", ".join(owners)
+    from actowl.scenes.scene import owner_named
+
+    listed = ", ".join(scene.owners)
     while True:
         line = reader.read(f"Who is answering? ({listed}): ")
         if line is None:
             return None
         name = line.strip()
-        for owner in owners:
-            if owner.lower() == name.lower():
-                return owner
+        who = owner_named(scene, name)
+        if who is not None:
+            return who
         if not reader.interactive:
             raise _usage(f"responder {name!r} is not one of {listed}")
         out.print(f"Please give one of: {listed}")
@@ -337,7 +342,7 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
     from actowl.app.session import Pending
 
     if responder is None:
-        responder = ask_responder(session.scene.owners, reader)
+        responder = ask_responder(session.scene, reader)
         if responder is None:
             out.print("No answers given; stopping.")
             return "eof"
@@ -412,6 +417,32 @@ def _print_changes(session: Any, before: Mapping[str, Any]) -> None:
     out.print(f"{line} {_left_words(session)}", highlight=False, soft_wrap=True)
 
 
+def _print_resolution(scene: Scene, result: Any) -> None:
+    """What ``resolve`` prints without ``--json``."""
+    if result.object is not None:
+        obj = scene.object(result.object)
+        owner = (
+            ""
+            if result.owner_probability is None
+            else f"; {result.reference.owner}'s with probability {result.owner_probability:.3f}"
+        )
+        out.print(
+            f"{result.object} ({obj.class_}): share among the candidates "
+            f"{result.probability:.3f}{owner}",
+            highlight=False,
+            soft_wrap=True,
+        )
+    if result.alternatives:
+        label = "runner-up" if result.object is not None else "candidates"
+        items = ", ".join(f"{c.object_id} {c.probability:.3f}" for c in result.alternatives)
+        out.print(f"{label} (share among the candidates): {items}", highlight=False,
+                  soft_wrap=True)  # fmt: skip
+    if result.reference.owner_unresolved is not None:
+        out.print(f"owner not resolved: {result.reference.owner_unresolved}", highlight=False)
+    if result.clarification is not None:
+        out.print(f"clarification: {result.clarification}", highlight=False, soft_wrap=True)
+
+
 # ------------------------------------------------------------------------------------------
 # Commands
 # ------------------------------------------------------------------------------------------
@@ -464,10 +495,10 @@ def register(app: typer.Typer) -> None:
             # that ends there (end of input, a name that is no owner) leaves nothing behind.
             if scene is None:
                 raise _usage(f"{db} does not exist yet: give the scene file to start it")
-            owners = resolve_scene(scene).owners
-            responder = _owner_named(as_, owners) if as_ is not None else None
+            given = resolve_scene(scene)
+            responder = person_named(given, as_, "--as") if as_ is not None else None
             if responder is None:
-                responder = ask_responder(owners, reader)
+                responder = ask_responder(given, reader)
                 if responder is None:
                     out.print(f"No answers given; stopping ({db} was not created).")
                     return
@@ -479,7 +510,7 @@ def register(app: typer.Typer) -> None:
                 store.set_policy(max_age_days=max_age_days or None)
             session = Session(store, lang, confidence)
             if responder is None and as_ is not None:
-                responder = session._responder(as_)
+                responder = person_named(session.scene, as_, "--as")
             in_effect = answers_in_effect(session.answer_states)
             if store.events():
                 out.print(
@@ -558,14 +589,18 @@ def register(app: typer.Typer) -> None:
         ),
         as_json: bool = typer.Option(False, "--json"),
     ) -> None:
-        """Which object an instruction means, its probability and the runner-up."""
+        """Which object an instruction means, its probability and the runner-up.
+
+        Exit status 0 when an object is chosen, 1 when none is (the clarification question is
+        printed, the JSON too), 2 for a mistake.
+        """
         from actowl.app.resolve import clarify, resolve_instruction
 
         if not instruction.strip():
             raise _usage('the instruction is empty: say what to fetch, e.g. "bring me my cup"')
         scene, beliefs = stored_beliefs(db)
-        if speaker is not None and speaker not in scene.owners:
-            raise _usage(f"--speaker: {speaker!r} is not one of {', '.join(scene.owners)}")
+        if speaker is not None:
+            speaker = person_named(scene, speaker, "--speaker")
         result = resolve_instruction(scene, beliefs, speaker, instruction, threshold=confidence)
         for reply in answer or []:
             if result.clarification is None:
@@ -573,27 +608,10 @@ def register(app: typer.Typer) -> None:
             result = clarify(scene, beliefs, speaker, result, reply, threshold=confidence)
         if as_json:
             print_json(result.to_json())
-            return
-        if result.object is not None:
-            obj = scene.object(result.object)
-            owner = (
-                ""
-                if result.owner_probability is None
-                else f"; {result.reference.owner}'s with probability {result.owner_probability:.3f}"
-            )
-            out.print(
-                f"{result.object} ({obj.class_}): share among the candidates "
-                f"{result.probability:.3f}{owner}",
-                highlight=False,
-                soft_wrap=True,
-            )
-        if result.alternatives:
-            label = "runner-up" if result.object is not None else "candidates"
-            items = ", ".join(f"{c.object_id} {c.probability:.3f}" for c in result.alternatives)
-            out.print(f"{label} (share among the candidates): {items}", highlight=False,
-                      soft_wrap=True)  # fmt: skip
-        if result.clarification is not None:
-            out.print(f"clarification: {result.clarification}")
+        else:
+            _print_resolution(scene, result)
+        if result.object is None:
+            raise typer.Exit(RESOLVE_NO_OBJECT)
 
     @app.command()
     @_errors
@@ -765,12 +783,16 @@ def register(app: typer.Typer) -> None:
         sys.stderr.write(f"actowl: wrote {out_}\n")
 
 
-def _owner_named(name: str, owners: Sequence[str]) -> str:
-    """The owner ``name`` stands for (case-insensitive); refused when it is none of them."""
-    for owner in owners:
-        if owner.lower() == name.strip().lower():
-            return owner
-    raise _usage(f"--as: {name!r} is not one of {', '.join(owners)}")
+def person_named(scene: Scene, name: str, where: str) -> str:
+    """The owner a person's name on the command line stands for
+    (:func:`~actowl.scenes.scene.owner_named`: any case, or an alias of the scene); refused
+    naming the option ``where`` otherwise."""
+    from actowl.scenes.scene import owner_named
+
+    who = owner_named(scene, name)
+    if who is None:
+        raise _usage(f"{where}: {name!r} is not one of {', '.join(scene.owners)}")
+    return who
 
 
 def _at(value: str | None) -> Any:

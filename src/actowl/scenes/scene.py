@@ -673,3 +673,30 @@ def normalise_owner(scene: Scene, answer: str | Sequence[str]) -> str:
         if owner == answer or owner.lower() == answer.strip().lower():
             return owner
     raise SceneError([f"answer: {answer!r} is not an owner of this scene (nor 'shared')"])
+
+
+def owner_named(scene: Scene, name: str) -> str | None:
+    """The owner a person's name stands for, or None when it names nobody of the scene.
+
+    The one rule for a person named on the command line or in a request (``ask --as``,
+    ``resolve --speaker``, a responder): an owner's name or one of their ``aliases``, ignoring
+    case and surrounding spaces (the folding under which the scene keeps names unique).
+
+    Examples
+    --------
+    >>> scene = load_scene({"name": "s", "environment": "household", "owners": ["hanako"],
+    ...                     "aliases": {"hanako": ["Hana"]},
+    ...                     "objects": [{"id": "cup-1", "class": "Cup", "x": 0, "y": 0}]})
+    >>> owner_named(scene, " Hanako"), owner_named(scene, "hana"), owner_named(scene, "bob")
+    ('hanako', 'hanako', None)
+    """
+    if name in scene.owners:
+        return name
+    key = name.strip().casefold()
+    for owner in scene.owners:
+        if owner.strip().casefold() == key:
+            return owner
+    for owner, names in scene.aliases.items():
+        if any(n.strip().casefold() == key for n in names):
+            return owner
+    return None
