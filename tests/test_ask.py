@@ -51,10 +51,13 @@ def test_terminal_session_with_skip_undo_and_stop(tmp_path):
     child.expect("did not understand")
     child.expect("> ")
     child.sendline("skip")
-    child.expect("Skipped")
+    child.expect(r"Skipped (\S+) \(asked again after 3 more questions\)\. (\d+) objects? left")
+    skipped, left = child.match.group(1), child.match.group(2)
     child.expect("> ")
     child.sendline("undo")
-    child.expect("Undid the last answer")
+    child.expect(f"Undid the skip of {skipped}\\.")  # it says what it undid
+    child.expect(r"(\d+) objects? left to ask about")
+    assert child.match.group(1) == left  # a skip and its undo leave the count as it was
     child.expect("> ")
     child.sendline("stop")
     child.expect("Stopped")

@@ -221,10 +221,12 @@ def test_status_reports_owner_sets_and_what_is_left(store):
         probs = o["probabilities"]
         ranked = sorted(probs.values(), reverse=True)
         members = o["owner_set"]
-        # the smallest set in probability order holding >= 0.9
+        # the smallest set in probability order holding >= 0.9, and the labels tied with
+        # the last one it needs (status.owner_set)
         assert [probs[m] for m in members] == ranked[: len(members)]
         assert sum(ranked[: len(members)]) >= 0.9 - 1e-6
-        assert sum(ranked[: len(members) - 1]) < 0.9
+        k = next(k for k in range(1, len(ranked) + 1) if sum(ranked[:k]) >= 0.9 - 1e-6)
+        assert all(p == pytest.approx(ranked[k - 1]) for p in ranked[k : len(members)])
     answered = [o["id"] for o in data["objects"] if o["answered"]]
     assert answered == ["ball-1"]
     assert "ball-1" not in data["left_to_ask"] and data["left_to_ask"]

@@ -1,20 +1,26 @@
 """`resolve` and `ask` as a new user meets them: relations said without "my", who is speaking
-(any case, aliases), the exit status and `probability` of resolve."""
+(any case, aliases), the exit status and `probability` of resolve, what "left to ask" counts
+through answers, skips and undos, and the read-out of `table` (one P(owned), 90 % sets)."""
 
 from __future__ import annotations
 
 import json
+import math
+import re
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from rich.console import Console
 
 from actowl.app.resolve import parse_instruction, resolve_instruction
 from actowl.app.session import Session
+from actowl.app.status import owner_set
 from actowl.app.store import Store, StoreConfig
 from actowl.engine.learner import Learner, LearnerConfig
-from actowl.engine.settings import Settings
+from actowl.engine.settings import PRESETS, Settings
 from actowl.language.rules import RulesBackend
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import SceneError, load_scene, owner_named
@@ -192,13 +198,141 @@ def test_resolve_and_ask_take_a_persons_name_the_same_way(db):
     assert res.stdout.startswith("Resuming") and "Answering as hanako." in res.stdout
 
 
-# -- a responder: the same rule ----------------------------------------------------------
+# -- ask: one definition of "left" --------------------------------------------------------
 @pytest.fixture
 def session(tmp_path, scene):
     config = StoreConfig(settings=Settings(particles=30), priors=PRIORS)
     store = Store.create(tmp_path / "h.sqlite", scene, config, 0)
     yield Session(store, RulesBackend())
     store.close()
+
+
+def stop_rule_left(session: Session) -> list[str]:
+    """What the learner's stop rule looks at: candidates below the confidence."""
+    own = session.ownership()
+    return [o for o in session.learner.candidates() if own[o].confidence < session.confidence]
+
+
+def test_left_to_ask_through_answers_skips_and_undos(session):
+    start = session.left_to_ask()
+    assert start and set(stop_rule_left(session)) <= set(start)
+    q = session.question()
+    assert q.object_id in start
+    # a skip postpones the object; it is still left to ask (it comes back after the cool-down)
+    session.skip(q.object_id)
+    assert session.left_to_ask() == start
+    assert q.object_id not in session.learner.candidates()
+    assert q.object_id in session.skipped_once()
+    # undoing the skip changes nothing either
+    undo = session.undo()
+    assert session.undone(undo).kind == "skip"
+    assert session.left_to_ask() == start
+    # an answer takes its object out
+    session.answer(q.object_id, "it's mine", "hanako")
+    after = session.left_to_ask()
+    assert q.object_id not in after
+    assert set(stop_rule_left(session)) <= set(after)
+    # undoing the answer puts it back
+    undo = session.undo()
+    assert session.undone(undo).kind == "answer"
+    assert session.left_to_ask() == start
+    # a second skip of the same object takes it out: it is never asked again
+    session.skip(q.object_id)
+    session.skip(q.object_id)
+    assert q.object_id not in session.left_to_ask()
+    assert q.object_id not in session.skipped_once()
+
+
+def test_a_skipped_object_is_back_after_the_cool_down_as_counted(session):
+    first = session.question().object_id
+    session.skip(first)
+    for _ in range(session.learner.config.skip_cooldown):
+        q = session.question()
+        assert q.object_id != first
+        session.answer(q.object_id, "it's taro's", "hanako")
+    assert first in session.learner.candidates()  # the learner asks it again, as counted
+
+
+def test_left_is_empty_exactly_when_the_session_is_finished(session, scene):
+    truth = scene.ground_truth()
+    while not session.status().done:
+        assert session.left_to_ask()
+        q = session.question()
+        session.answer_structured(q.object_id, truth[q.object_id])
+    assert session.left_to_ask() == []
+    assert "left to ask about" in session.status().message
+
+
+def left_counts(out: str) -> list[int]:
+    return [
+        int(n) for n in re.findall(r"(\d+)(?: of \d+)? objects? (?:are )?left to ask about", out)
+    ]
+
+
+def test_ask_shows_one_count_after_answers_skips_and_undos(tmp_path):
+    db = tmp_path / "h.sqlite"
+    res = actowl("ask", "example-small-house", "--db", str(db), "--as", "hanako",
+                 "--preset", "paper", stdin="mine\nskip\nundo\nundo\nstop\n")  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    out = res.stdout
+    banner, answered, skipped, undid_skip, undid_answer = left_counts(out)[:5]
+    assert skipped == answered  # a skip postpones, it does not answer
+    assert undid_skip == answered
+    assert undid_answer == banner  # the answered object is back
+    assert re.search(r"Skipped \S+ \(asked again after 3 more questions\)\.", out)
+    assert re.search(r"Undid the skip of \S+\.", out)
+    assert re.search(r'Undid the answer about \S+ \("mine"\)\.', out)
+    undone = re.search(r"Undid the answer about (\S+) ", out).group(1)
+    assert f"less sure now: {undone}" not in out  # the undone object is not news
+    assert "Undid the last answer" not in out
+
+
+# -- table: one P(owned) column, honest 90 % sets -------------------------------------------
+def test_owner_set_takes_tied_labels_together():
+    tied = 0.036
+    probs = {"shared": 1 - 3 * tied, "taro": math.nextafter(tied, 1.0), "hanako": tied,
+             "jiro": tied}  # fmt: skip
+    assert owner_set(probs) == ["shared", "taro", "hanako", "jiro"]  # was ["shared", "taro"]
+    # labels the model does tell apart are not tied
+    probs = {"shared": 0.87, "jiro": 0.054, "taro": 0.038, "hanako": 0.038}
+    assert owner_set(probs) == ["shared", "jiro"]
+    assert owner_set({"shared": 0.95, "taro": 0.05 / 3, "hanako": 0.05 / 3, "jiro": 0.05 / 3}) == [
+        "shared"
+    ]
+
+
+def test_the_sets_of_pre_classified_shared_objects_name_no_owner_by_chance(tmp_path, scene):
+    # the settings a new store of ask gets: P(shared) of these objects is about 0.89 < 0.9
+    settings = replace(PRESETS["recommended"], particles=30)
+    config = StoreConfig(settings=settings, priors=PRIORS)
+    with Store.create(tmp_path / "r.sqlite", scene, config, 0) as store:
+        session = Session(store, RulesBackend())
+        shared = session.learner.pseudo_shared
+        beliefs = session.ownership()
+    owners = set(scene.owners)
+    assert shared
+    for oid in shared:
+        assert beliefs[oid].probabilities["shared"] < 0.9  # the set needs more than shared
+        members = owner_set(beliefs[oid].probabilities)
+        assert members[0] == "shared" and set(members[1:]) in (set(), owners), (oid, members)
+
+
+def test_the_table_has_one_p_owned_column():
+    from actowl.cli.store import ownership_table
+
+    scene = load_scene(bundled_scene_path("example-small-house"))
+    beliefs = {o: {"taro": 0.95, "hanako": 0.02, "jiro": 0.02, "shared": 0.01}
+               for o in scene.object_ids}  # fmt: skip
+    beliefs["cup-1"] = {"taro": 0.3, "hanako": 0.3, "jiro": 0.1, "shared": 0.3}
+    console = Console(record=True, width=200)
+    console.print(ownership_table(scene, beliefs, "Ownership"))
+    text = console.export_text()
+    row = next(line for line in text.splitlines() if " cup-1 " in line)
+    cells = [c.strip() for c in re.split(r"[│┃]", row)[1:-1]]
+    assert cells[3:5] == ["not sure yet", "0.70"]  # was "not sure yet: owned by someone 0.70"
+    assert "owned by someone" not in text
+    row = next(line for line in text.splitlines() if " cup-2 " in line)
+    assert [c.strip() for c in re.split(r"[│┃]", row)[1:-1]][3:6] == ["taro (0.95)", "0.99", "taro"]
 
 
 def test_an_unknown_responder_is_refused_by_the_one_rule(session):

@@ -19,6 +19,15 @@ the same that ``simulate`` and ``benchmark`` apply: the session is finished when
 is left, or when every remaining candidate's most probable label (an owner or ``shared``) has
 probability ≥ ``confidence``.
 
+What is **left to ask** (:meth:`Session.left_to_ask`, the one count every command shows) is what
+stands between the session and that stop: nothing once it is finished; otherwise every object
+it may still ask about — a candidate, or an object skipped once, which comes back after the
+cool-down (``skip_cooldown`` questions) — whose most probable label is below ``confidence``.
+So a skip leaves the count as it was (the object is still to be asked), a second skip of the
+same object takes it out (it is not asked again), an answer takes its object out, and an undo
+puts back what the undone event took out. An answer can also move other objects across
+``confidence``, in or out of the count.
+
 Scene edits (an object added, moved or removed, "this is now Jiro's") go through the session
 too. An object whose answers went stale (it moved to another area, or too far; or they aged)
 is a candidate again, and its question says why: "The red cup moved to the kitchen since
@@ -299,21 +308,55 @@ class Session:
 
     def status(self) -> Status:
         """Finished or not, by the learner's stop rule (see the module docstring)."""
-        reason = self._learner.stop_reason(self.confidence)
-        if reason == "no-candidates":
-            return Status(True, reason, "No object is left to ask about.")
-        if reason == "confident":
+        learner = self._learner
+        reason = learner.stop_reason(self.confidence)
+        if reason is not None:
+            waiting = self._postponed(learner)
+            note = f" Skipped and not asked again: {', '.join(waiting)}." if waiting else ""
+            if reason == "no-candidates":
+                return Status(True, reason, "No object is left to ask about." + note)
             return Status(
                 True,
                 reason,
-                f"Every object left to ask about is known with probability ≥ {self.confidence:g}.",
+                f"Every object left to ask about is known with probability ≥ {self.confidence:g}."
+                + note,
             )
-        left = len(self._learner.candidates())
+        left = len(self._left(learner))
         return Status(
             False,
             None,
-            f"{left} object(s) left to ask about, some below {self.confidence:g}",
+            f"{left} object{'s' if left != 1 else ''} left to ask about (known with probability "
+            f"below {self.confidence:g})",
         )
+
+    def left_to_ask(self) -> list[str]:
+        """The objects left to ask about, in scene order (see the module docstring): [] once
+        :meth:`status` says the session is finished; else every candidate, and every object
+        skipped once (asked again after the cool-down), whose most probable label has
+        probability below ``confidence``."""
+        learner = self._learner
+        if learner.stop_reason(self.confidence) is not None:
+            return []
+        return self._left(learner)
+
+    def _left(self, learner: Any) -> list[str]:
+        ids = set(learner.candidates()) | set(_skipped_once(learner))
+        return _unsure(learner, ids, self.confidence)
+
+    def _postponed(self, learner: Any) -> list[str]:
+        """Objects skipped once, not yet back from the cool-down, below ``confidence``."""
+        now = set(learner.candidates())
+        waiting = {o for o in _skipped_once(learner) if o not in now}
+        return _unsure(learner, waiting, self.confidence)
+
+    def skipped_once(self) -> list[str]:
+        """Objects skipped once and not answered since: asked again after the cool-down."""
+        return _skipped_once(self._learner)
+
+    def undone(self, event: Event) -> Event | None:
+        """The event an ``undo`` event took back (an answer, a skip or an owner change)."""
+        target = event.data.get("undoes")
+        return next((e for e in self._live.events if e.seq == target), None)
 
     # -- asking ------------------------------------------------------------------------
     def question(self) -> Pending | None:
@@ -620,6 +663,29 @@ class _Ticket:
     done: bool = False
     result: Event | Exception | None = None
     replayed: bool = False
+
+
+def _unsure(learner: Any, ids: set[str], confidence: float) -> list[str]:
+    """Those of ``ids`` whose most probable label is below ``confidence``, in scene order
+    (the top probability the stop rule reads, :meth:`Learner.least_confidence`)."""
+    if not ids:
+        return []
+    top = learner.owner_probabilities().max(axis=1)
+    return [o for n, o in enumerate(learner.scene.object_ids) if o in ids and top[n] < confidence]
+
+
+def _skipped_once(learner: Any) -> list[str]:
+    """Objects skipped once and not answered since: the learner asks them again after its
+    cool-down (:meth:`~actowl.engine.learner.Learner.candidates`), in scene order."""
+    record = learner.record
+    ids = learner.scene.object_ids
+    return [
+        ids[n]
+        for n in sorted(record.skipped)
+        if record.skips.get(n, 0) <= 1
+        and n not in record.history
+        and (n not in record.pseudo or n in record.soft)
+    ]
 
 
 def stale_of(live: LiveState) -> dict[str, AnswerState]:

@@ -16,6 +16,7 @@ Three read-outs of one object's owner probabilities (the posterior marginals of 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -24,6 +25,9 @@ from actowl.scenes.scene import SHARED, Scene
 
 #: Mass of an owner set (the smallest set of labels holding at least this probability).
 OWNER_SET_MASS = 0.9
+#: Relative difference below which two labels' probabilities are tied in an owner set (the
+#: rounding of equal probabilities computed along different paths, far below Monte-Carlo error).
+TIE = 1e-6
 #: Below this top probability an object's owner is "not sure yet".
 NOT_SURE_BELOW = 0.5
 #: The ``word`` of an answer the language did not understand (nothing learned from it).
@@ -36,7 +40,15 @@ def ranked(probabilities: Mapping[str, float]) -> list[tuple[str, float]]:
 
 
 def owner_set(probabilities: Mapping[str, float], mass: float = OWNER_SET_MASS) -> list[str]:
-    """The smallest set of labels, in probability order, whose probabilities sum to ≥ ``mass``.
+    """The smallest set of labels, in probability order, whose probabilities sum to ≥ ``mass``;
+    labels tied with the last one it needs are all in it.
+
+    Every label is an outcome (an owner, ``shared``, a group). Labels the model cannot tell
+    apart have the same probability (up to rounding, :data:`TIE`): the owners of an object
+    that looks shared, before anyone has said whose it is. When the set needs one of them,
+    choosing one would be arbitrary, so it takes all of them: such an object's set is
+    ``shared`` alone, or ``shared`` and every owner, never ``shared`` and one owner picked by
+    rounding noise.
 
     Parameters
     ----------
@@ -48,16 +60,20 @@ def owner_set(probabilities: Mapping[str, float], mass: float = OWNER_SET_MASS) 
     --------
     >>> owner_set({"taro": 0.6, "hanako": 0.35, "shared": 0.05})
     ['taro', 'hanako']
+    >>> owner_set({"shared": 0.88, "taro": 0.04, "hanako": 0.04, "jiro": 0.04})
+    ['shared', 'hanako', 'jiro', 'taro']
     """
     if not 0.0 < mass <= 1.0:
         raise ValueError("mass must be in (0, 1]")
     out: list[str] = []
     total = 0.0
+    last: float | None = None
     for label, p in ranked(probabilities):
+        if last is not None and total >= mass - 1e-9 and not math.isclose(p, last, rel_tol=TIE):
+            break
         out.append(label)
         total += p
-        if total >= mass - 1e-9:
-            break
+        last = p
     return out
 
 

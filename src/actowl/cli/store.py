@@ -12,7 +12,7 @@ import json
 import os
 import socket
 import sys
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from functools import wraps
 from pathlib import Path
@@ -168,15 +168,17 @@ def ownership_table(
     P(owned by someone), and the smallest set of owners holding 90 %."""
     from rich.table import Table
 
-    from actowl.app.status import belief_words, owner_set, p_owned
+    from actowl.app.status import owner_set, p_owned, ranked, verdict
 
     table = Table(title=title)
     for col in ("object", "class", "colour", "belief", "P(owned)", "owners (90 %)"):
         table.add_column(col, justify="right" if col == "P(owned)" else "left")
     for obj in scene.objects:
         probs = _probabilities(beliefs[obj.id])
-        words = belief_words(probs)
-        sure = max(probs.values()) >= confidence
+        label, top = ranked(probs)[0]
+        # the most probable label when likely, else "not sure yet": P(owned) has its column
+        words = f"{label} ({top:.2f})" if verdict(probs) == label else "not sure yet"
+        sure = top >= confidence
         table.add_row(
             obj.id,
             obj.class_,
@@ -251,23 +253,17 @@ HELP_TEXT = (
 
 
 def left_to_ask(session: Any) -> list[str]:
-    """Candidates whose owner is still below the session's confidence ([] when it is done)."""
-    if session.status().done:
-        return []
-    beliefs = session.ownership()
-    pseudo = set(session.learner.pseudo_shared)
-    return [
-        o
-        for o in session.learner.candidates()
-        if o not in pseudo and beliefs[o].confidence < session.confidence
-    ]
+    """The objects left to ask about (:meth:`~actowl.app.session.Session.left_to_ask`, the
+    one definition the banner, every line of ``ask`` and ``status`` show)."""
+    return list(session.left_to_ask())
 
 
 def banner(session: Any, responder: str) -> str:
     """Who is answering, how many objects are left, and the commands."""
     scene = session.scene
     left = len(left_to_ask(session))
-    shared = len(session.learner.pseudo_shared)
+    asked = set(session.learner.candidates())
+    shared = len([o for o in session.learner.pseudo_shared if o not in asked])
     note = f" ({shared} look shared to everyone and are not asked about)" if shared else ""
     return (
         f"Answering as {responder}. {left} of {len(scene.objects)} objects are left to ask "
@@ -371,17 +367,20 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
                                       session.confidence))  # fmt: skip
             continue
         before = session.ownership()
+        left = left_to_ask(session)
         if cmd == "skip":
             session.skip(q.object_id)
-            out.print(f"Skipped {q.object_id}. {_left_words(session)}", highlight=False)
+            out.print(f"Skipped {q.object_id}{_skip_note(session, q.object_id)}. "
+                      f"{_left_words(session, left, q.object_id)}", highlight=False)  # fmt: skip
             continue
         if cmd == "undo":
             event = session.undo()
             if event is None:
                 out.print("Nothing to undo.")
             else:
-                out.print(f"Undid the last answer (about {event.object_id}).", highlight=False)
-                _print_changes(session, before)
+                out.print(f"Undid {_undone_words(session, event)}.", highlight=False,
+                          soft_wrap=True)  # fmt: skip
+                _print_changes(session, before, left, event.object_id)
             continue
         outcome = session.answer(q.object_id, line, responder)
         while getattr(outcome, "clarification", None) is not None:
@@ -397,24 +396,65 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
                 break
             outcome = session.clarify(reply) or outcome
         if outcome.effect == "skip":
-            out.print("Understood: you don't know. Skipping this object.")
+            note = _skip_note(session, q.object_id)
+            out.print(f"Understood: you don't know. Skipping this object{note}. "
+                      f"{_left_words(session, left, q.object_id)}", highlight=False,
+                      soft_wrap=True)  # fmt: skip
         elif outcome.effect == "none":
             out.print(_not_understood(outcome, session.scene, responder), highlight=False,
                       soft_wrap=True)  # fmt: skip
         else:
             words = _owner_words(outcome.owner, responder)
             out.print(f"Understood: {q.object_id} is {words}.", highlight=False, soft_wrap=True)
-            _print_changes(session, before)
+            _print_changes(session, before, left, q.object_id)
 
 
-def _left_words(session: Any) -> str:
-    left = len(left_to_ask(session))
-    return f"{left} object{'s' if left != 1 else ''} left to ask about."
+def _left_words(session: Any, before: Sequence[str] | None = None, acted: str | None = None) -> str:
+    """ "7 objects left to ask about." — and, given what was left ``before`` an answer, skip
+    or undo about ``acted``, the other objects that came in or went out (an answer moved
+    them across the confidence), so that the count is never a surprise."""
+    left = left_to_ask(session)
+    text = f"{len(left)} object{'s' if len(left) != 1 else ''} left to ask about"
+    if before is None:
+        return text + "."
+    came = [o for o in left if o not in before and o != acted]
+    went = [o for o in before if o not in left and o != acted]
+    notes = []
+    if came:
+        notes.append(f"less sure now: {', '.join(came)}")
+    if went and left:
+        notes.append(f"known well enough now: {', '.join(went)}")
+    return text + (f" ({'; '.join(notes)})." if notes else ".")
 
 
-def _print_changes(session: Any, before: Mapping[str, Any]) -> None:
+def _skip_note(session: Any, object_id: str) -> str:
+    """When a skipped object is asked again, as the learner's cool-down says."""
+    if object_id in session.skipped_once():
+        n = session.learner.config.skip_cooldown
+        return f" (asked again after {n} more question{'s' if n != 1 else ''})"
+    return " (not asked again)"
+
+
+def _undone_words(session: Any, event: Any) -> str:
+    """What an undo took back: "the skip of cup-3", 'the answer about cup-1 ("mine")'."""
+    from actowl.app.store import ANSWER, SKIP
+
+    target = session.undone(event)
+    oid = event.object_id
+    if target is None:
+        return f"the last event about {oid}"
+    if target.kind == SKIP:
+        return f"the skip of {oid}"
+    if target.kind == ANSWER:
+        return f'the answer about {oid} ("{target.data.get("text", "")}")'
+    return f"the owner change of {oid}"
+
+
+def _print_changes(
+    session: Any, before: Mapping[str, Any], left: Sequence[str], acted: str | None
+) -> None:
     line = changes_line(session.scene, before, session.ownership())
-    out.print(f"{line} {_left_words(session)}", highlight=False, soft_wrap=True)
+    out.print(f"{line} {_left_words(session, left, acted)}", highlight=False, soft_wrap=True)
 
 
 def _print_resolution(scene: Scene, result: Any) -> None:
