@@ -301,7 +301,4 @@ def test_object_count_is_capped_before_anything_is_built() -> None:
     data["objects"].append({**first, "id": "one-more"})
     with pytest.raises(SceneError) as err:
         scene_from_data(data)
-    assert (
-        str(err.value)
-        == f"objects: Tuple should have at most {MAX_OBJECTS} items after validation, not {MAX_OBJECTS + 1}"
-    )
+    assert str(err.value) == f"objects: at most {MAX_OBJECTS} items, not {MAX_OBJECTS + 1}"

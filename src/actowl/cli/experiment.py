@@ -8,6 +8,7 @@ import signal
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from types import FrameType
 from typing import Any
@@ -59,8 +60,18 @@ def _command_line(
     return shlex.join(parts)
 
 
+@dataclass
+class _Count:
+    completed: float = 0.0
+    total: float | None = None
+
+
 class _NoBar:
-    """The progress bar's interface, showing nothing (``console`` is not a terminal)."""
+    """The progress bar's interface (its tasks counted), showing nothing: ``console`` is not
+    a terminal."""
+
+    def __init__(self) -> None:
+        self.tasks: list[_Count] = []
 
     def __enter__(self) -> _NoBar:
         return self
@@ -69,13 +80,28 @@ class _NoBar:
         return None
 
     def add_task(self, description: str, total: float | None = None, **fields: Any) -> int:
-        return 0
+        self.tasks.append(_Count(total=total))
+        return len(self.tasks) - 1
 
     def advance(self, task: int, advance: float = 1) -> None:
-        return None
+        self.tasks[task].completed += advance
 
-    def update(self, task: int, **fields: Any) -> None:
-        return None
+    def update(
+        self,
+        task: int,
+        *,
+        advance: float | None = None,
+        completed: float | None = None,
+        total: float | None = None,
+        **fields: Any,
+    ) -> None:
+        count = self.tasks[task]
+        if total is not None:
+            count.total = total
+        if completed is not None:
+            count.completed = completed
+        if advance is not None:
+            count.completed += advance
 
 
 def task_progress(console: Any) -> Any:

@@ -389,6 +389,9 @@ def _describe(err: Any, data: Mapping[str, Any]) -> str:
         msg = "unknown field"
     elif err.get("type") == "missing":
         msg = "required field is missing"
+    elif err.get("type") == "too_long":  # pydantic's wording of it differs between versions
+        ctx = err.get("ctx") or {}
+        msg = f"at most {ctx.get('max_length')} items, not {ctx.get('actual_length')}"
     parts: list[str] = []
     i = 0
     while i < len(loc):
