@@ -1,7 +1,7 @@
 """Mutation testing of the method's code: does the test suite notice when a formula changes?
 
-Run:  python benchmarks/mutation.py [--jobs 2] [--only NAME ...] [--list] [--timeout 300]
-                                     [--out docs/results/mutation/output.txt]
+Run:  python benchmarks/mutation.py [--jobs 2] [--only NAME ...] [--package app ...] [--list]
+                                     [--timeout 300] [--out docs/results/mutation/output.txt]
 
 Each mutant in ``benchmarks/mutants.toml`` names a file under ``src/actowl/``, a snippet that
 must occur in it exactly once, its replacement and the reason the change is wrong. For every
@@ -12,10 +12,15 @@ copied too, so that the repository may change meanwhile) against the copy: ``PYT
 fails, *survived* when all pass, *timeout* when the limit is hit (counted as killed: the
 change made the code hang). A snippet that is missing or occurs more than once makes the
 script refuse to run (the list must be updated after a refactor), never skip silently.
-Before the mutants the unmutated copy must pass the same tests.
+Before the mutants the unmutated copy must pass the same tests (every test file any of
+the selected mutants runs).
 
-Prints one row per mutant, then the kill rate per module and overall. The repository is
-never modified.
+``--package NAME`` (repeatable) runs only the mutants of that package, the first folder under
+``src/actowl/`` (``scenes``, ``core``, ``policies``, ``engine``, ``language``, ``app``, ...);
+``--only NAME`` picks mutants by name (both given: the mutants that match both).
+
+Prints one row per mutant, then the kill rate per module, per package and overall. The
+repository is never modified.
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ import sys
 import tempfile
 import time
 import tomllib
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -63,7 +69,27 @@ FIRST = {
     "policies/calibration.py": ("tests/test_calibration.py",),
     "engine/learner.py": ("tests/test_paper_guards.py", "tests/test_learner.py"),
     "engine/settings.py": ("tests/test_paper_guards.py",),
+    "scenes/scene.py": ("tests/test_mutation_kills_scenes.py", "tests/test_bundled_scenes.py"),
+    "scenes/generate.py": ("tests/test_mutation_kills_scenes.py", "tests/test_generate.py"),
+    "language/rules.py": ("tests/test_mutation_kills_language.py", "tests/test_language_rules.py"),
+    "language/openai_backend.py": (
+        "tests/test_mutation_kills_language.py",
+        "tests/test_openai_backend.py",
+    ),
+    "language/prompts.py": (
+        "tests/test_mutation_kills_language.py",
+        "tests/test_openai_backend.py",
+    ),
+    "language/registry.py": (
+        "tests/test_mutation_kills_language.py",
+        "tests/test_language_rules.py",
+    ),
+    "app/store.py": ("tests/test_mutation_kills_app.py", "tests/test_store.py"),
+    "app/server.py": ("tests/test_mutation_kills_app.py", "tests/test_server.py"),
+    "app/session.py": ("tests/test_mutation_kills_app.py", "tests/test_store_live.py"),
 }
+#: The packages (first folder under src/actowl/) in the order of the layers, for the report.
+LAYERS = ("scenes", "core", "policies", "engine", "language", "experiments", "app", "cli")
 GUARD = """
 import os
 from pathlib import Path
@@ -91,6 +117,11 @@ class Mutant:
     @property
     def module(self) -> str:
         return self.file.removesuffix(".py").replace("/", ".")
+
+    @property
+    def package(self) -> str:
+        """The first folder under ``src/actowl/`` (``app`` for ``app/store.py``)."""
+        return self.file.split("/", 1)[0]
 
 
 @dataclass(frozen=True)
@@ -132,6 +163,9 @@ def stale(mutants: list[Mutant], src: Path) -> list[str]:
             )
         elif m.find == m.replace:
             problems.append(f"mutant {m.name}: the replacement equals the snippet")
+        missing = [t for t in m.tests if not (src.parent / t.split("::")[0]).exists()]
+        if missing:
+            problems.append(f"mutant {m.name}: no such test file {missing[0]}")
     return problems
 
 
@@ -213,23 +247,56 @@ def table(outcomes: list[Outcome]) -> list[str]:
         lines.append(
             f"| {o.mutant.name} | {o.mutant.module} | {o.status} | {o.seconds:.1f} | {why} |"
         )
-    lines += ["", "| module | mutants | killed | survived | timeout | kill rate |"]
-    lines.append("|---|---|---|---|---|---|")
     modules = sorted({o.mutant.module for o in outcomes})
-    for mod in [*modules, "all"]:
-        rows = [o for o in outcomes if mod == "all" or o.mutant.module == mod]
+    lines += ["", *_rates("module", modules, outcomes, lambda m: m.module)]
+    lines += ["", *_rates("package", packages_of(outcomes), outcomes, lambda m: m.package)]
+    return lines
+
+
+def packages_of(outcomes: list[Outcome]) -> list[str]:
+    """The packages of the mutants run, in the order of the layers (others after, by name)."""
+    found = {o.mutant.package for o in outcomes}
+    rank = {p: i for i, p in enumerate(LAYERS)}
+    return sorted(found, key=lambda p: (rank.get(p, len(LAYERS)), p))
+
+
+def _rates(
+    label: str, groups: list[str], outcomes: list[Outcome], key: Callable[[Mutant], str]
+) -> list[str]:
+    """The kill rate of each group of mutants (a timeout counts as killed), then overall."""
+    lines = [f"| {label} | mutants | killed | survived | timeout | kill rate |"]
+    lines.append("|---|---|---|---|---|---|")
+    for group in [*groups, "all"]:
+        rows = [o for o in outcomes if group == "all" or key(o.mutant) == group]
         k = sum(o.status == "killed" for o in rows)
         s = sum(o.status == "survived" for o in rows)
         t = sum(o.status == "timeout" for o in rows)
         rate = 100.0 * (k + t) / len(rows)
-        lines.append(f"| {mod} | {len(rows)} | {k} | {s} | {t} | {rate:.1f} % |")
+        lines.append(f"| {group} | {len(rows)} | {k} | {s} | {t} | {rate:.1f} % |")
     return lines
+
+
+def known_packages(src: Path) -> list[str]:
+    """The packages under ``src/actowl/`` (folders holding Python files)."""
+    root = src / "actowl"
+    return sorted(p.name for p in root.iterdir() if p.is_dir() and any(p.glob("*.py")))
+
+
+def tests_of(mutants: list[Mutant]) -> tuple[str, ...]:
+    """Every test file the mutants run, each once, in the order first met."""
+    return tuple(dict.fromkeys(t for m in mutants for t in m.tests))
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--list", action="store_true", help="list the mutants and exit")
     ap.add_argument("--only", action="append", metavar="NAME", help="run only this mutant")
+    ap.add_argument(
+        "--package",
+        action="append",
+        metavar="NAME",
+        help="run only the mutants of this package (the first folder under src/actowl/)",
+    )
     ap.add_argument("--jobs", type=int, default=1, help="mutants run at once (default 1)")
     ap.add_argument("--timeout", type=float, default=300.0, help="seconds per mutant")
     ap.add_argument("--out", type=Path, help="also write the tables to this file")
@@ -244,6 +311,17 @@ def main(argv: list[str] | None = None) -> int:
         if unknown:
             ap.error(f"unknown mutant(s): {', '.join(unknown)} (see --list)")
         mutants = [m for m in mutants if m.name in args.only]
+    if args.package:
+        known_pkgs = known_packages(ROOT / "src")
+        unknown = [p for p in args.package if p not in known_pkgs]
+        if unknown:
+            ap.error(
+                f"unknown package(s): {', '.join(unknown)} (expected some of "
+                f"{', '.join(known_pkgs)})"
+            )
+        mutants = [m for m in mutants if m.package in args.package]
+        if not mutants:
+            ap.error(f"no mutant in package(s) {', '.join(args.package)}")
     problems = stale(mutants, ROOT / "src")
     if problems:
         for p in problems:
@@ -258,7 +336,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{m.name:32s} {m.module:26s} {m.reason}")
         return 0
     t0 = time.perf_counter()
-    baseline(DEFAULT_TESTS, args.timeout)
+    baseline(tests_of(mutants), args.timeout)
     t_base = time.perf_counter() - t0
     print(f"baseline: the unmutated copy passes ({t_base:.1f} s)", flush=True)
     outcomes: list[Outcome] = []
