@@ -22,13 +22,12 @@ from actowl.app.store import (
     Store,
     StoreConfig,
     StoreUnavailable,
-    dump_learner,
     rebuild_learner,
     replay_is_path_free,
-    safe_unpickle,
     valid_log,
 )
 from actowl.engine.settings import Settings
+from actowl.engine.snapshot import OldSnapshot, SnapshotError, dump_learner, dumps, load_learner
 from actowl.language.registry import get_backend
 from actowl.scenes.scene import SceneError
 
@@ -214,18 +213,23 @@ def test_a_snapshot_with_another_key_or_damaged_is_ignored(tmp_path, example_sce
 
 
 def test_the_snapshot_loader_accepts_nothing_but_a_learner(tmp_path, example_scene):
+    marker = tmp_path / "pwned"
+
     class Evil:
         def __reduce__(self):
-            return (exec, ("open('/tmp/actowl-pwned', 'w').write('x')",))
+            return (exec, (f"open({str(marker)!r}, 'w').write('x')",))
 
-    assert safe_unpickle(pickle.dumps(Evil())) is None
-    assert safe_unpickle(pickle.dumps({"a": np.zeros(3)})) is None  # not a learner
-    assert safe_unpickle(b"not a pickle") is None
+    with pytest.raises(OldSnapshot):  # a pickle is never read
+        load_learner(pickle.dumps(Evil()))
+    assert not marker.exists()
+    with pytest.raises(SnapshotError, match="not a learner"):
+        load_learner(dumps({"a": np.zeros(3)}))
+    with pytest.raises(SnapshotError):
+        load_learner(b"not a snapshot")
     from actowl.engine.learner import Learner, LearnerConfig
 
     learner = Learner(example_scene, LearnerConfig(particles=5), 0)
-    back = safe_unpickle(dump_learner(learner))
-    assert back is not None
+    back = load_learner(dump_learner(learner))
     assert np.array_equal(back.owner_probabilities(), learner.owner_probabilities())
 
 

@@ -27,11 +27,15 @@ earlier answers it leaves alone is one ``tell`` on a copy, which is what the rep
 next; an event that rewrites the past (an undo, an edit of the scene, an owner change that
 supersedes earlier answers, answers that aged) is one rebuild from the log. Where the settings
 make the replay path-independent (:func:`replay_is_path_free`) that rebuild sets the answers
-and updates the model once, not once per answer. The live learner is pickled with its log
+and updates the model once, not once per answer. The live learner is kept with its log
 position as a snapshot in the same transaction as every :data:`SNAPSHOT_EVERY`-th event and
 each event that needed a rebuild, under a key of the code, the
 configuration, the seed and the scene (:func:`snapshot_key`); a snapshot with another key, a
-damaged one, or one that does not match the log is ignored and the learner rebuilt.
+damaged one, one that does not validate, or one that does not match the log is ignored and
+the learner rebuilt (and a store that writes replaces it). A snapshot is data, never code
+(:mod:`actowl.engine.snapshot`: numeric arrays and JSON of one schema; a store file is
+copied, mailed and attached to bug reports): the pickles earlier versions wrote are never
+read.
 
 Every event passes one validation before it is committed (:class:`LogCheck`): the object
 exists, coordinates are numbers on the map (:func:`~actowl.scenes.scene.check_position`),
@@ -55,13 +59,10 @@ function that brings a file from it to the next, starting from an empty file (ve
 from __future__ import annotations
 
 import copy
-import copyreg
 import hashlib
-import io
 import json
 import math
 import os
-import pickle
 import platform
 import sqlite3
 import threading
@@ -71,11 +72,11 @@ from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime, timedelta
 from functools import cache
 from pathlib import Path
-from types import MappingProxyType
 from typing import Any
 
 from actowl.engine.learner import REBUILD_MAX_OBJECTS, Learner
 from actowl.engine.settings import Settings
+from actowl.engine.snapshot import SnapshotError, dump_learner, is_pickle, load_learner
 from actowl.scenes.scene import (
     MAX_COORDINATE,
     SHARED,
@@ -1108,6 +1109,8 @@ class Store:
         live = self._live
         if live is None:
             live = self._live = LiveState.load(self, when)
+            if live.source != "snapshot" and self.read_snapshot_seq() is not None:
+                self._snapshot_seq = -1  # a snapshot not used: replaced at the next write
             return live
         live = self._advance(live, when)
         self._live = live
@@ -1152,7 +1155,7 @@ class Store:
             return
         try:
             data = dump_learner(live.learner)
-        except Exception:  # a learner that cannot be pickled is simply rebuilt next time
+        except Exception:  # a learner the format cannot hold (SnapshotError) is rebuilt next time
             self._db.execute("DELETE FROM snapshot")
             return
         self._db.execute(
@@ -1176,6 +1179,13 @@ class Store:
             return None
         seq, key, states, digest, data = row[0]
         return int(seq), str(key), str(states), str(digest), bytes(data)
+
+    def read_snapshot_seq(self) -> int | None:
+        """The log position of the stored snapshot, or None when there is none."""
+        if "snapshot" not in self._tables():
+            return None
+        row = self._read("SELECT seq FROM snapshot WHERE id = 1")
+        return int(row[0][0]) if row else None
 
     def save_snapshot(self) -> bool:
         """Store the live learner as the snapshot (best effort); True when written."""
@@ -2040,8 +2050,9 @@ class LiveState:
         """From the stored snapshot and the events after it, else rebuilt from the log.
 
         The snapshot is used only when its key is this code's, configuration's, seed's and
-        scene's (:func:`snapshot_key`), its digest matches, its log position exists and the
-        answers in effect up to there are what the log says now.
+        scene's (:func:`snapshot_key`), its digest matches, its log position exists, the
+        answers in effect up to there are what the log says now and it validates
+        (:func:`snapshot_learner`).
         """
         events = store.events()
         snap = store.read_snapshot()
@@ -2056,8 +2067,13 @@ class LiveState:
                 kept, problems = valid_log(store.base_scene, prefix)
                 tracker = AnswerTracker.walk(store.base_scene, kept, store.config)
                 st = tracker.states(now)
-                learner = safe_unpickle(data)
-                if learner is not None and json.dumps([[s.seq, s.status] for s in st]) == states:
+                learner = None
+                if json.dumps([[s.seq, s.status] for s in st]) == states:
+                    try:
+                        learner = snapshot_learner(store, data)
+                    except SnapshotError:  # a pickle, or data that does not validate
+                        pass
+                if learner is not None:
                     check = LogCheck(store.base_scene)
                     for e in kept:
                         check.apply(e)
@@ -2144,7 +2160,7 @@ def _replay_one(learner: Any, s: AnswerState) -> None:
 
 
 # ------------------------------------------------------------------------------------------
-# The snapshot's key and a loader that accepts nothing but a learner
+# The snapshot's key and its learner
 # ------------------------------------------------------------------------------------------
 #: The layers whose code defines the learner's state (their source is part of the key).
 _STATE_LAYERS = ("scenes", "core", "policies", "engine")
@@ -2175,59 +2191,22 @@ def snapshot_key(store: Store) -> str:
     return h.hexdigest()
 
 
-def _proxy(items: dict[Any, Any]) -> Any:
-    """A read-only mapping again (the learner's record keeps its mappings read-only)."""
-    return MappingProxyType(items)
+def snapshot_learner(store: Store, data: bytes) -> Learner:
+    """The learner of a snapshot's ``data``, validated as it is read
+    (:func:`~actowl.engine.snapshot.load_learner`: arrays and JSON, no code) and checked to
+    be one of ``store``'s settings and seed.
 
-
-def dump_learner(learner: Any) -> bytes:
-    """The learner pickled, read-only mappings included (:func:`safe_unpickle` reads it)."""
-    buf = io.BytesIO()
-    pickler = pickle.Pickler(buf, protocol=pickle.HIGHEST_PROTOCOL)
-    pickler.dispatch_table = {
-        **copyreg.dispatch_table,
-        MappingProxyType: lambda m: (_proxy, (dict(m),)),
-    }
-    pickler.dump(learner)
-    return buf.getvalue()
-
-
-_NUMPY_GLOBALS = {
-    ("actowl.app.store", "_proxy"),
-    ("numpy", "dtype"),
-    ("numpy", "ndarray"),
-    ("numpy._core.numeric", "_frombuffer"),
-    ("numpy.core.numeric", "_frombuffer"),
-    ("numpy._core.multiarray", "_reconstruct"),
-    ("numpy.core.multiarray", "_reconstruct"),
-    ("numpy._core.multiarray", "scalar"),
-    ("numpy.core.multiarray", "scalar"),
-    ("builtins", "slice"),
-}
-
-
-class _LearnerUnpickler(pickle.Unpickler):
-    """Resolves only the learner's own classes, numpy's array builders and the read-only
-    mapping of :func:`dump_learner`, nothing else."""
-
-    def find_class(self, module: str, name: str) -> Any:
-        if (module, name) in _NUMPY_GLOBALS:
-            return super().find_class(module, name)
-        parts = module.split(".")
-        if len(parts) >= 2 and parts[0] == "actowl" and parts[1] in _STATE_LAYERS:
-            found = super().find_class(module, name)
-            if isinstance(found, type):
-                return found
-        raise pickle.UnpicklingError(f"{module}.{name} is not part of a learner")
-
-
-def safe_unpickle(data: bytes) -> Any:
-    """The learner pickled in ``data``, or None for anything else (never raises)."""
-    try:
-        learner = _LearnerUnpickler(io.BytesIO(data)).load()
-    except Exception:
-        return None
-    return learner if isinstance(learner, Learner) else None
+    Raises
+    ------
+    OldSnapshot
+        For a pickle (an earlier version's snapshot): it is never read.
+    SnapshotError
+        For data that does not validate.
+    """
+    learner = load_learner(data)
+    if learner.config != store.config.settings or learner.seed != store.seed:
+        raise SnapshotError("the learner of other settings or another seed")
+    return learner
 
 
 def replay_is_path_free(learner: Any) -> bool:
@@ -2300,8 +2279,9 @@ def check_store(path: str | Path) -> dict[str, Any]:
         ``integrity`` (SQLite's ``integrity_check``), ``writable``, ``events`` (count per
         kind and in all), ``objects``, ``owners``, ``answers_in_effect``, ``stale``,
         ``left_out`` (events the replay leaves out, and why), ``snapshot`` (``current``,
-        ``behind`` (events after it are applied on opening), ``other code or settings``,
-        ``damaged``, ``none``) and ``scene``.
+        ``behind`` (events after it are applied on opening), ``old format`` (a pickle, never
+        read), ``other code or settings``, ``damaged``, ``did not validate (why)``, ``none``)
+        and ``scene``.
 
     Raises
     ------
@@ -2352,18 +2332,7 @@ def check_store(path: str | Path) -> dict[str, Any]:
         for e in events:
             kinds[e.kind] = kinds.get(e.kind, 0) + 1
         report["events"] = {"total": len(events), **dict(sorted(kinds.items()))}
-        snap = store.read_snapshot()
-        if snap is None:
-            report["snapshot"] = "none"
-        elif snap[1] != snapshot_key(store):
-            report["snapshot"] = "other code or settings (ignored; the learner is rebuilt)"
-        elif hashlib.sha256(snap[4]).hexdigest() != snap[3] or safe_unpickle(snap[4]) is None:
-            report["snapshot"] = "damaged (ignored; the learner is rebuilt)"
-            report["problems"].append("the learner snapshot is damaged; it is rebuilt")
-        elif snap[0] == (events[-1].seq if events else 0):
-            report["snapshot"] = "current"
-        else:
-            report["snapshot"] = f"behind (event {snap[0]} of {events[-1].seq if events else 0})"
+        _check_snapshot(store, events, report)
         try:
             live = store.live()
         except Exception as exc:  # a report, not a crash: name what failed
@@ -2381,3 +2350,38 @@ def check_store(path: str | Path) -> dict[str, Any]:
         store.close()
     report["healthy"] = not report["problems"]
     return report
+
+
+def _check_snapshot(store: Store, events: Sequence[Event], report: dict[str, Any]) -> None:
+    """``check_store``'s snapshot line, and its note or problem."""
+    snap = store.read_snapshot()
+    last = events[-1].seq if events else 0
+    rebuilt = "the learner is rebuilt from the log"
+    if snap is None:
+        report["snapshot"] = "none"
+    elif is_pickle(snap[4]):
+        report["snapshot"] = f"old format (a pickle, never read; {rebuilt})"
+        if snap[1] == snapshot_key(store):  # no earlier version wrote it under this key
+            report["problems"].append(
+                "the learner snapshot is a pickle (code, not data) that this actowl did not "
+                f"write; it is never read, and {rebuilt}"
+            )
+        else:
+            report["notes"].append(
+                "the learner snapshot is a pickle from an earlier version; it is never read: "
+                f"{rebuilt}, and the next command that writes replaces it"
+            )
+    elif snap[1] != snapshot_key(store):
+        report["snapshot"] = "other code or settings (ignored; the learner is rebuilt)"
+    elif hashlib.sha256(snap[4]).hexdigest() != snap[3]:
+        report["snapshot"] = "damaged (ignored; the learner is rebuilt)"
+        report["problems"].append("the learner snapshot is damaged; it is rebuilt")
+    else:
+        try:
+            snapshot_learner(store, snap[4])
+        except SnapshotError as exc:
+            why = str(exc) if len(str(exc)) <= 160 else str(exc)[:159] + "…"
+            report["snapshot"] = f"did not validate ({why}); rebuilt from the log"
+            report["problems"].append(f"the learner snapshot did not validate ({why}); {rebuilt}")
+            return
+        report["snapshot"] = "current" if snap[0] == last else f"behind (event {snap[0]} of {last})"
