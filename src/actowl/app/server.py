@@ -32,7 +32,9 @@ Status codes (each declared in the schema where it can occur): 400 no Host heade
 missing or wrong token, 404 unknown object, 409 an object id already in use, nothing to undo,
 the last object, or an Idempotency-Key reused for another body, 421 a Host this server does
 not answer to, 422 a bad answer or edit (an owner not in the scene, an unknown responder or
-area, a position off the map, a malformed body), 503 the store is busy, read-only or damaged.
+area, a position off the map, a malformed body), 503 the store is busy, read-only or damaged,
+507 the disk cannot take a write (full, a file-size limit, an I/O error: the reply names the
+cause; that write is not kept, every one acknowledged before it is).
 
 Reads serve the last applied state without waiting for a lock; writes go one at a time
 through the session (see :mod:`actowl.app.session`). Each read-out of a state (the ownership
@@ -89,6 +91,7 @@ from actowl.app.store import (
     Store,
     StoreBusy,
     StoreError,
+    StoreFull,
     StoreUnavailable,
     ownership_json,
     with_logged_relations,
@@ -315,8 +318,11 @@ def _errors(*codes: int) -> dict[int | str, dict[str, Any]]:
         421: "The Host header is not one this server answers to",
         422: "A bad body or value",
         503: "The store is busy, read-only or damaged",
+        507: "The disk cannot take the write (full, a file-size limit, an I/O error): not kept",
     }
-    return {c: {"model": ErrorOut, "description": text[c]} for c in (400, 401, 421, 503, *codes)}
+    return {
+        c: {"model": ErrorOut, "description": text[c]} for c in (400, 401, 421, 503, 507, *codes)
+    }
 
 
 _REPLY: TypeAdapter[dict[str, Any]] = TypeAdapter(dict[str, Any])
@@ -537,6 +543,8 @@ def create_app(
             return func()
         except StoreBusy as exc:
             raise ApiError(503, str(exc)) from None
+        except StoreFull as exc:  # the cause in the reply; the write was not kept
+            raise ApiError(507, str(exc)) from None
         except StoreUnavailable as exc:
             raise ApiError(503, str(exc)) from None
         except IdempotencyConflict as exc:

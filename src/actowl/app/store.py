@@ -50,7 +50,12 @@ read-only.
 Durability: WAL journal, ``synchronous=FULL``, one ``BEGIN IMMEDIATE`` transaction per event.
 A process killed at any moment loses no committed event and leaves a file that opens. A
 second writer waits up to ``busy_timeout`` milliseconds and then gets :class:`StoreBusy`
-("in use"), never a corrupt file.
+("in use"), never a corrupt file. A write the disk cannot take (it is full, a file-size
+limit, an I/O error) is rolled back whole and raises :class:`StoreFull`; every event
+committed before it stays. A new store (:meth:`Store.create`, :meth:`Store.import_data`,
+``force`` included) is built whole in a file beside its target and renamed over it only when
+complete and synced (:mod:`actowl.files`): a failure leaves no file, or the old store as it
+was.
 
 Schema versions live in ``PRAGMA user_version``; :data:`MIGRATIONS` maps each version to the
 function that brings a file from it to the next, starting from an empty file (version 0).
@@ -74,6 +79,7 @@ from functools import cache
 from pathlib import Path
 from typing import Any
 
+from actowl import files
 from actowl.engine.learner import REBUILD_MAX_OBJECTS, Learner
 from actowl.engine.settings import Settings
 from actowl.engine.snapshot import SnapshotError, dump_learner, is_pickle, load_learner
@@ -90,8 +96,10 @@ from actowl.scenes.scene import (
 #: The schema version this code writes (2: events have ``seen_at``; ``owner_changed``;
 #: 3: the learner snapshot and the idempotency keys; 4: answers may carry a ``batch`` mark).
 SCHEMA_VERSION = 4
-#: The oldest schema a read-only command reads without upgrading the file.
-READABLE_SCHEMA = 2
+#: The oldest schema a read-only command reads without upgrading the file (every one: a
+#: version-1 file's events are read with their commit time as ``seen_at``, as the upgrade
+#: would give them).
+READABLE_SCHEMA = 1
 #: The learner snapshot is written with every this many events (and after each rebuild from
 #: the log), so opening a store applies at most this many answers after it, one update each.
 SNAPSHOT_EVERY = 25
@@ -99,6 +107,25 @@ SNAPSHOT_EVERY = 25
 MAX_TEXT = 2000
 #: Export format name and version (``actowl export``).
 EXPORT_FORMAT = "actowl-store"
+#: The longest string an import takes anywhere in an export (a name, a class, a time, a
+#: setting, a key; an event's texts keep :data:`MAX_TEXT`).
+MAX_EXPORT_STRING = MAX_TEXT
+#: The fields of an export (``actowl export``); an import refuses any other, naming it.
+EXPORT_FIELDS = ("format", "schema_version", "created", "scene", "config", "seed", "events")
+#: The fields every exported event has, and those of each kind (an import refuses others).
+EVENT_FIELDS = ("seq", "kind", "object", "time", "seen_at")
+KIND_FIELDS: dict[str, tuple[str, ...]] = {
+    "answer": ("text", "responder", "owner", "confidence", "effect", "question", "reason",
+               "batch"),
+    "skip": ("question",),
+    "undo": ("undoes",),
+    "object_added": ("fields", "p_owned"),
+    "object_moved": ("x", "y", "area"),
+    "object_removed": (),
+    "owner_changed": ("owner", "responder", "text"),
+    "seen_using": ("user",),
+    "relation_set": ("who", "relation", "owner"),
+}  # fmt: skip
 #: How long a writer waits for another process's transaction (milliseconds).
 BUSY_TIMEOUT_MS = 5000
 
@@ -141,6 +168,20 @@ class StoreBusy(StoreError):
 
 class StoreUnavailable(StoreError):
     """The store cannot take writes or reads now: read-only, damaged, or a disk error."""
+
+
+class StoreFull(StoreUnavailable):
+    """A write the disk cannot take: it is full, a file-size limit is reached, or it failed
+    to write (an I/O error). The write is rolled back whole; what was committed before stays.
+    ``cause`` is the system's or SQLite's own words ("disk I/O error")."""
+
+    def __init__(self, message: str, cause: str = ""):
+        super().__init__(message)
+        self.cause = cause
+
+
+#: What :class:`StoreFull` says happened.
+NO_ROOM = "the disk is full, a file-size limit is reached or the disk failed"
 
 
 @dataclass(frozen=True)
@@ -344,10 +385,21 @@ def migrate(db: sqlite3.Connection) -> int:
             db.execute(f"PRAGMA user_version = {version + 1}")
             db.execute("COMMIT")
         except BaseException:
-            db.execute("ROLLBACK")
+            _rollback(db)
             raise
         version += 1
     return start
+
+
+def _rollback(db: sqlite3.Connection) -> None:
+    """Roll back the transaction under way, if any: after a failed COMMIT (the disk full, an
+    I/O error) SQLite has often rolled it back itself, and a second ROLLBACK would fail with
+    "no transaction is active", hiding the cause."""
+    if db.in_transaction:
+        try:
+            db.execute("ROLLBACK")
+        except sqlite3.Error:
+            pass  # SQLite rolls back what is left when the connection closes
 
 
 def _now() -> str:
@@ -418,8 +470,26 @@ def _connect(path: Path, *, readonly: bool = False) -> sqlite3.Connection:
     return db
 
 
+#: SQLite's primary result codes of a write the disk cannot take (SQLITE_IOERR, SQLITE_FULL),
+#: and the I/O errors among them that are reads (SQLITE_IOERR_READ, SQLITE_IOERR_SHORT_READ).
+_NO_ROOM_CODES, _READ_ERRORS = (10, 13), (266, 522)
+
+
+def _no_room(exc: sqlite3.Error) -> bool:
+    code = getattr(exc, "sqlite_errorcode", None)
+    if isinstance(code, int):
+        return (code & 0xFF) in _NO_ROOM_CODES and code not in _READ_ERRORS
+    return "disk is full" in str(exc) or "disk I/O error" in str(exc)
+
+
 def _db_error(path: Path, exc: sqlite3.Error) -> StoreError:
     text = str(exc)
+    if _no_room(exc):
+        return StoreFull(
+            f"{path}: cannot write: {NO_ROOM} ({text}); that write was not kept, everything "
+            "before it is",
+            text,
+        )
     if "locked" in text or "busy" in text:
         return StoreBusy(
             f"{path} is in use by another process (waited {BUSY_TIMEOUT_MS / 1000:.0f} s); "
@@ -562,6 +632,9 @@ class Store:
         self.config = StoreConfig.from_json(config)
         check_store_config(self.config)
         self.created = meta.get("created", "")
+        columns = {str(r[1]) for r in self._read("PRAGMA table_info(events)")}
+        # a version-1 file read without upgrading it: its events happened when committed
+        self._seen_column = "seen_at" if "seen_at" in columns else "time"
         self._live: LiveState | None = None
         self._reader: sqlite3.Connection | None = None  # committed_replay's own connection
         self._reader_lock = threading.Lock()
@@ -579,42 +652,21 @@ class Store:
         *,
         force: bool = False,
     ) -> Store:
-        """Make a new store for ``scene``.
+        """Make a new store for ``scene``, whole or not at all (:func:`build_store`).
 
         Raises
         ------
         StoreError
-            If ``path`` exists (unless ``force``, which replaces it).
+            If ``path`` exists (unless ``force``, which replaces a store, never another
+            file). :class:`StoreFull` when the disk cannot take it: then no file is left at
+            ``path``, or the old store as it was.
         """
         p = Path(path)
         cfg = config or StoreConfig()
         check_store_config(cfg)
-        if p.exists():
-            if not force:
-                raise StoreError(f"{p} already exists (use --force to replace it)")
-            if p.is_file() and p.stat().st_size > 0:
-                inspect_file(p)  # --force replaces a store, never some other file
-            for suffix in ("", "-wal", "-shm"):
-                Path(str(p) + suffix).unlink(missing_ok=True)
-        if not p.parent.exists():
-            raise StoreError(f"{p.parent}: no such directory")
-        if not os.access(p.parent, os.W_OK):
-            raise StoreUnavailable(f"{p.parent}: cannot write there; nothing was made")
-        db = _connect(p)
-        try:
-            migrate(db)
-            with _transaction(db, p):
-                rows = {
-                    "scene": json.dumps(scene.to_dict(), ensure_ascii=False),
-                    "config": json.dumps(cfg.to_json(), ensure_ascii=False),
-                    "seed": str(int(seed)),
-                    "created": _now(),
-                }
-                db.executemany("INSERT INTO meta (key, value) VALUES (?, ?)", rows.items())
-        except BaseException:
-            db.close()
-            raise
-        return cls(p, db)
+        rows = _meta_rows(scene, cfg, int(seed), _now())
+        build_store(p, lambda db: _fill(db, rows, []), force=force)
+        return cls.open(p)
 
     @classmethod
     def open(cls, path: str | Path, *, readonly: bool = False) -> Store:
@@ -701,8 +753,8 @@ class Store:
     def events(self, after: int = 0) -> list[Event]:
         """Every event with seq > ``after``, in log order."""
         rows = self._read(
-            "SELECT seq, kind, object_id, data, time, seen_at FROM events WHERE seq > ?"
-            " ORDER BY seq",
+            f"SELECT seq, kind, object_id, data, time, {self._seen_column} FROM events"
+            " WHERE seq > ? ORDER BY seq",
             (after,),
         )
         out = []
@@ -763,11 +815,14 @@ class Store:
         updates the model once for them too. A batch of one is an :meth:`append` (no mark).
         Only answers are batched (:data:`BATCHED`).
 
+        A commit the disk cannot take with the learner snapshot it carries is tried once more
+        without it (the snapshot only saves work when the store is next opened).
+
         Raises
         ------
         StoreError
             When the batch cannot be applied or committed (nothing is): the caller may
-            retry the items one at a time.
+            retry the items one at a time. :class:`StoreFull` when the disk cannot take it.
         """
         if self.readonly:
             raise StoreUnavailable(f"{self.path}: opened read-only; nothing was changed")
@@ -778,6 +833,24 @@ class Store:
                 raise ValueError(f"unknown event kind {it.kind!r}")
         when = _now()
         now = self._clock()
+        tried: list[bool] = []
+        try:
+            return self._append_many(items, when, now, True, tried)
+        except StoreFull:
+            if not any(tried):  # it carried no snapshot: the events alone do not fit
+                raise
+            return self._append_many(items, when, now, False, tried)
+
+    def _append_many(
+        self,
+        items: Sequence[Append],
+        when: str,
+        now: datetime | None,
+        snapshots: bool,
+        tried: list[bool],
+    ) -> list[Event | Exception]:
+        """:meth:`append_many`'s one transaction; ``snapshots`` False leaves the snapshot
+        out; whether it was in is appended to ``tried``."""
         results: list[Event | Exception | int | None] = [None] * len(items)
         with _transaction(self._db, self.path):
             live = self.live(now)
@@ -841,9 +914,15 @@ class Store:
                             (key, event.seq, request, json.dumps(dict(reply(event)))),
                         )
                     results[i] = event
-                snapshot = bool(events) and (
-                    new.rebuilds > live.rebuilds or new.seq - self._snapshot_seq >= SNAPSHOT_EVERY
+                snapshot = (
+                    snapshots
+                    and bool(events)
+                    and (
+                        new.rebuilds > live.rebuilds
+                        or new.seq - self._snapshot_seq >= SNAPSHOT_EVERY
+                    )
                 )
+                tried.append(snapshot)
                 if snapshot:
                     self._write_snapshot(new)
             except sqlite3.Error as exc:
@@ -1215,39 +1294,24 @@ class Store:
 
     @classmethod
     def import_data(cls, path: str | Path, data: Any, *, force: bool = False) -> Store:
-        """Make a store at ``path`` from :meth:`export` data.
+        """Make a store at ``path`` from :meth:`export` data, whole or not at all
+        (:func:`build_store`).
 
-        Every event is checked as it would be when it was first written (:class:`LogCheck`);
-        the first one refused refuses the whole import, and nothing is written.
+        The export is checked first (:func:`parse_export`: every event as it would be when
+        it was first written, no unknown field, no string longer than
+        :data:`MAX_EXPORT_STRING`, the batch marks as committed); the first problem refuses
+        the whole import, and nothing is written. The learner must build from it.
 
         Raises
         ------
         StoreError
-            For data that is not an export, or an existing ``path`` without ``force``.
+            For data that is not an export, or an existing ``path`` without ``force``;
+            :class:`StoreFull` when the disk cannot take it (``path`` is left as it was).
         """
         scene, config, seed, events, created = parse_export(data)
-        if Path(path).exists() and not force:
-            raise StoreError(f"{path} already exists (use --force to replace it)")
-        store = cls.create(path, scene, config, seed, force=force)
-        try:
-            with _transaction(store._db, store.path):
-                store._db.executemany(
-                    "INSERT INTO events (seq, kind, object_id, data, time, seen_at)"
-                    " VALUES (?, ?, ?, ?, ?, ?)",
-                    [
-                        (
-                            e.seq,
-                            e.kind,
-                            e.object_id,
-                            json.dumps(e.data, ensure_ascii=False),
-                            e.time,
-                            e.seen,
-                        )
-                        for e in events
-                    ],
-                )
-                if created:
-                    store._db.execute("UPDATE meta SET value = ? WHERE key = 'created'", (created,))
+        rows = _meta_rows(scene, config, seed, created or _now())
+
+        def builds(store: Store) -> None:
             try:  # the learner must build from it: settings the scene cannot take are refused
                 store.live()
             except StoreError:
@@ -1257,17 +1321,142 @@ class Store:
                     f"store export: its settings and scene give no learner "
                     f"({type(exc).__name__}: {exc})".splitlines()[0][:300]
                 ) from None
-            store.close()
-        except BaseException:
-            store.close()
-            for suffix in ("", "-wal", "-shm"):
-                Path(str(store.path) + suffix).unlink(missing_ok=True)
-            raise
-        return cls.open(store.path)
+            store.save_snapshot()  # best effort, as on closing a store
+
+        build_store(Path(path), lambda db: _fill(db, rows, events), force=force, check=builds)
+        return cls.open(path)
 
 
 class IdempotencyConflict(StoreError):
     """An idempotency key given again for a different request."""
+
+
+# ------------------------------------------------------------------------------------------
+# Making a store whole or not at all
+# ------------------------------------------------------------------------------------------
+def _meta_rows(scene: Scene, config: StoreConfig, seed: int, created: str) -> dict[str, str]:
+    return {
+        "scene": json.dumps(scene.to_dict(), ensure_ascii=False),
+        "config": json.dumps(config.to_json(), ensure_ascii=False),
+        "seed": str(int(seed)),
+        "created": created,
+    }
+
+
+def _fill(db: sqlite3.Connection, meta: Mapping[str, str], events: Sequence[Event]) -> None:
+    db.executemany("INSERT INTO meta (key, value) VALUES (?, ?)", meta.items())
+    db.executemany(
+        "INSERT INTO events (seq, kind, object_id, data, time, seen_at) VALUES (?, ?, ?, ?, ?, ?)",
+        [(e.seq, e.kind, e.object_id, json.dumps(e.data, ensure_ascii=False), e.time, e.seen)
+         for e in events],
+    )  # fmt: skip
+
+
+def _check_target(path: Path, force: bool) -> None:
+    """Refuse a target that exists (without ``force``), is not a store (``force`` replaces
+    only a store, or an empty file), or lies where nothing can be written."""
+    if path.exists() or path.is_symlink():
+        if not force:
+            raise StoreError(f"{path} already exists (use --force to replace it)")
+        if not path.is_file():
+            raise StoreError(f"{path}: not a file; nothing was changed")
+        if path.stat().st_size > 0:
+            inspect_file(path)  # --force replaces a store, never some other file
+    if not path.parent.is_dir():
+        raise StoreError(f"{path.parent}: no such directory")
+    if not os.access(path.parent, os.W_OK):
+        raise StoreUnavailable(f"{path.parent}: cannot write there; nothing was made")
+
+
+def _release(path: Path) -> None:
+    """Just before a new store is renamed over the store at ``path``: the old store's WAL
+    (committed pages not yet in its file) checkpointed into it, then its WAL and WAL index
+    removed, as a WAL left beside the new file would be read as part of it.
+
+    Raises
+    ------
+    StoreBusy
+        When another process has the old store open and the WAL cannot be emptied.
+    StoreFull
+        When the checkpoint cannot be written (the old store keeps its WAL, and all of it).
+    """
+    wal = Path(f"{path}-wal")
+    if wal.is_file() and wal.stat().st_size > 0:
+        db = _connect(path)
+        try:
+            busy = int(db.execute("PRAGMA wal_checkpoint(TRUNCATE)").fetchone()[0])
+        except sqlite3.Error as exc:
+            raise _db_error(path, exc) from None
+        finally:
+            db.close()
+        if busy:
+            raise StoreBusy(f"{path} is in use by another process; nothing was changed")
+    for suffix in ("-wal", "-shm"):
+        Path(f"{path}{suffix}").unlink(missing_ok=True)
+
+
+def build_store(
+    path: Path,
+    fill: Callable[[sqlite3.Connection], None],
+    *,
+    force: bool = False,
+    check: Callable[[Store], None] | None = None,
+) -> None:
+    """Make the store at ``path`` whole or not at all.
+
+    The new file is built beside ``path`` (:func:`actowl.files.replacing`): the schema, then
+    ``fill`` in one transaction, then ``check`` on the new store (an import: the learner
+    builds), then it is switched to the WAL journal and closed. Only then, after the old
+    store's WAL is emptied into it (:func:`_release`), is it synced and renamed over
+    ``path``. Any failure removes the new file and leaves ``path`` as it was: no file, or the
+    old store with every event it had.
+
+    Raises
+    ------
+    StoreError
+        For a target :func:`_check_target` refuses, and whatever ``check`` raises.
+    StoreFull
+        When the disk (or a file-size limit) cannot take the new store.
+    """
+    left = "the old store is left as it was" if path.is_file() else "no file was made"
+    try:
+        _check_target(path, force)
+        with files.replacing(path) as tmp:
+            db = sqlite3.connect(str(tmp), isolation_level=None, check_same_thread=False)
+            try:
+                db.execute("PRAGMA synchronous = FULL")  # a rollback journal until it is whole
+                migrate(db)
+                with _transaction(db, path):
+                    fill(db)
+                if check is not None:
+                    check(Store(tmp, db))
+                mode = db.execute("PRAGMA journal_mode = WAL").fetchone()[0]
+                if str(mode).lower() != "wal":
+                    raise StoreUnavailable(f"{path}: cannot switch the new store to WAL mode")
+            finally:
+                db.close()
+            for suffix in files.SQLITE_SIDE_FILES:  # closed whole: nothing may be left beside
+                side = Path(f"{tmp}{suffix}")
+                if side.is_file() and side.stat().st_size > 0 and suffix != "-shm":
+                    raise StoreFull(f"{path}: cannot write: the new store was not finished "
+                                    f"({suffix} left); {left}")  # fmt: skip
+                side.unlink(missing_ok=True)
+            if path.is_file():
+                _release(path)
+    except sqlite3.Error as exc:
+        err = _db_error(path, exc)
+        if isinstance(err, StoreFull):
+            raise StoreFull(f"{path}: cannot write: {NO_ROOM} ({err.cause}); {left}",
+                            err.cause) from None  # fmt: skip
+        raise err from None
+    except StoreFull as exc:
+        raise StoreFull(f"{path}: cannot write: {NO_ROOM} ({exc.cause}); {left}",
+                        exc.cause) from None  # fmt: skip
+    except OSError as exc:
+        if files.no_room(exc):
+            raise StoreFull(f"{path}: cannot write: {files.why(exc)}; {left}",
+                            exc.strerror or "") from None  # fmt: skip
+        raise StoreUnavailable(f"{path}: cannot write: {files.why(exc)}; {left}") from None
 
 
 def check_store_config(config: StoreConfig) -> None:
@@ -1323,6 +1512,11 @@ def check_settings_data(data: Mapping[str, Any]) -> None:
 def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
     """(scene, configuration, seed, events, created) of :meth:`Store.export` data, checked.
 
+    The export must be strict: no field :meth:`Store.export` does not write
+    (:data:`EXPORT_FIELDS`, :data:`EVENT_FIELDS` and :data:`KIND_FIELDS`, the configuration's
+    keys), no string anywhere longer than :data:`MAX_EXPORT_STRING`, and batch marks as
+    :meth:`Store.append_many` commits them (:func:`check_batches`).
+
     Raises
     ------
     StoreError
@@ -1330,9 +1524,19 @@ def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
     """
     if not isinstance(data, Mapping) or data.get("format") != EXPORT_FORMAT:
         raise StoreError(f"not an actowl store export (expected format {EXPORT_FORMAT!r})")
+    check_strings(data)
+    _no_other_fields(data, EXPORT_FIELDS, "store export")
     for key in ("scene", "config", "seed", "events"):
         if key not in data:
             raise StoreError(f"store export: missing {key!r}")
+    version = data.get("schema_version", SCHEMA_VERSION)
+    if isinstance(version, bool) or not isinstance(version, int) or version < 1:
+        raise StoreError("store export: 'schema_version' must be a whole number >= 1")
+    if version > SCHEMA_VERSION:
+        raise StoreError(
+            f"store export: schema version {version} is newer than this actowl understands "
+            f"({SCHEMA_VERSION}); upgrade actowl"
+        )
     if not isinstance(data["events"], list):
         raise StoreError("store export: 'events' must be a list")
     seed = data["seed"]
@@ -1340,9 +1544,15 @@ def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
         raise StoreError("store export: 'seed' must be a whole number >= 0")
     if not isinstance(data["config"], Mapping):
         raise StoreError("store export: 'config' must be a mapping")
+    _no_other_fields(data["config"], CONFIG_FIELDS, "store export: config")
     created = data.get("created", "")
     if not isinstance(created, str):
         raise StoreError("store export: 'created' must be text")
+    if created:
+        try:
+            parse_time(created)
+        except StoreError as exc:
+            raise StoreError(f"store export: created: {exc}") from None
     try:
         scene = scene_from_data(data["scene"])
     except SceneError as exc:
@@ -1362,6 +1572,8 @@ def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
         where = f"store export: events[{j}]"
         if not isinstance(item, Mapping) or item.get("kind") not in EVENT_KINDS:
             raise StoreError(f"{where}: not an event (a mapping with a known 'kind')")
+        _no_other_fields(item, (*EVENT_FIELDS, *KIND_FIELDS[item["kind"]]),
+                         f"{where} ({item['kind']})")  # fmt: skip
         seq = item.get("seq", last + 1)
         if isinstance(seq, bool) or not isinstance(seq, int) or not last < seq < 2**62:
             raise StoreError(f"{where}: 'seq' must be a whole number that increases")
@@ -1391,11 +1603,108 @@ def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
             raise StoreError(f"{where}: {why}")
         check.apply(event)
         events.append(event)
+    check_batches(events)
     return scene, config, int(seed), events, created
 
 
+#: The keys of a store's configuration (:meth:`StoreConfig.to_json`, and the flat settings of
+#: stores written before the settings were kept whole).
+CONFIG_FIELDS = (
+    "settings", "preclassify", "priors", "backend", "forget_moved", "move_distance",
+    "max_age_days", *LEGACY_SETTINGS,
+)  # fmt: skip
+
+
+def _no_other_fields(data: Mapping[str, Any], known: Sequence[str], where: str) -> None:
+    other = [k for k in data if k not in known]
+    if other:
+        raise StoreError(f"{where}: unknown field {str(other[0])[:60]!r}")
+
+
+def check_strings(data: Any, limit: int = MAX_EXPORT_STRING) -> None:
+    """Refuse a string (a value or a key) longer than ``limit`` anywhere in ``data``, naming
+    where (``store export: scene.name: a string of 104857600 characters (at most 2000)``).
+
+    Raises
+    ------
+    StoreError
+    """
+    stack: list[tuple[str, Any]] = [("", data)]
+    while stack:
+        where, value = stack.pop()
+        if isinstance(value, str):
+            if len(value) > limit:
+                raise StoreError(
+                    f"store export: {where or 'it'}: a string of {len(value)} characters "
+                    f"(at most {limit})"
+                )
+        elif isinstance(value, Mapping):
+            for key, item in value.items():
+                name = f"{where}.{key}" if where else str(key)
+                if isinstance(key, str) and len(key) > limit:
+                    raise StoreError(
+                        f"store export: {where or 'it'}: a field name of {len(key)} characters "
+                        f"(at most {limit})"
+                    )
+                stack.append((name, item))
+        elif isinstance(value, list | tuple):
+            stack.extend((f"{where}[{j}]", item) for j, item in enumerate(value))
+
+
+def check_batches(events: Sequence[Event]) -> None:
+    """Refuse batch marks that :meth:`Store.append_many` cannot have written.
+
+    A batch is two or more answers committed in one transaction: consecutive seqs, one commit
+    time, each marked with the seq of the first (``batch``); an answer committed alone has no
+    mark. A mark that was moved, merged with another batch's, given to a lone answer, or
+    taken off the first or the last answer of a batch is refused, as each changes how the
+    log is replayed (one model update per batch) and so the beliefs.
+
+    Raises
+    ------
+    StoreError
+        Naming the event (``store export: events[3]: ...``).
+    """
+    j = 0
+    while j < len(events):
+        first = events[j]
+        mark = first.data.get("batch") if first.kind == ANSWER else None
+        if mark is None:
+            j += 1
+            continue
+        where = f"store export: events[{j}]"
+        if mark != first.seq:
+            raise StoreError(f"{where}: 'batch' {mark} is not the seq of its batch's first answer")
+        k = j + 1
+        while k < len(events) and events[k].kind == ANSWER and events[k].data.get("batch") == mark:
+            if events[k].seq != events[k - 1].seq + 1 or events[k].time != first.time:
+                raise StoreError(
+                    f"store export: events[{k}]: batch {mark} joins answers committed apart "
+                    "(their seqs or times differ)"
+                )
+            k += 1
+        if k - j < 2:
+            raise StoreError(
+                f"{where}: batch {mark} has one answer (an answer committed alone has no mark)"
+            )
+        after = events[k] if k < len(events) else None
+        if (
+            after is not None
+            and after.kind == ANSWER
+            and "batch" not in after.data
+            and after.seq == events[k - 1].seq + 1
+            and after.time == first.time
+        ):
+            raise StoreError(
+                f"store export: events[{k}]: committed with batch {mark} but not marked"
+            )
+        j = k
+
+
 class _transaction:
-    """``BEGIN IMMEDIATE`` … ``COMMIT``; a lock held too long becomes :class:`StoreBusy`."""
+    """``BEGIN IMMEDIATE`` … ``COMMIT``; a lock held too long becomes :class:`StoreBusy`, a
+    failed statement or COMMIT is rolled back and becomes a :class:`StoreError` naming it
+    (:class:`StoreFull` when the disk cannot take it)."""
 
     def __init__(self, db: sqlite3.Connection, path: Path):
         self.db, self.path = db, path
@@ -1416,10 +1725,12 @@ class _transaction:
             try:
                 self.db.execute("COMMIT")
             except sqlite3.Error as err:
-                self.db.execute("ROLLBACK")
+                _rollback(self.db)
                 raise _db_error(self.path, err) from None
         else:
-            self.db.execute("ROLLBACK")
+            _rollback(self.db)
+            if isinstance(exc, sqlite3.Error):  # a statement of the block: say what it means
+                raise _db_error(self.path, exc) from None
 
 
 # ------------------------------------------------------------------------------------------

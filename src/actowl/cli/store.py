@@ -578,7 +578,9 @@ def register(app: typer.Typer) -> None:
 
         if confidence <= 0.0:
             raise _usage("--confidence must be greater than 0")
-        store = open_store(db, None, create=False)
+        from actowl.app.store import Store
+
+        store = Store.open(db, readonly=True)  # only read: an older version is not upgraded
         try:
             session = Session(store, _backend("rules"), confidence)
             scene = session.scene
@@ -767,8 +769,14 @@ def register(app: typer.Typer) -> None:
         db: str = typer.Option(..., "--db", help="The store."),
         out_: str = typer.Option(..., "--out", help="JSON file to write ('-' for stdout)."),
     ) -> None:
-        """Write the store (scene, configuration, seed, the whole log) as JSON."""
-        store = open_store(db, None, create=False)
+        """Write the store (scene, configuration, seed, the whole log) as JSON.
+
+        The store is only read (an older version is not upgraded); the file is written whole
+        or not at all (an existing one stays as it was when the write fails)."""
+        from actowl.app.store import Store
+        from actowl.files import WriteError, write_text
+
+        store = Store.open(db, readonly=True)
         try:
             data = store.export()
         finally:
@@ -777,9 +785,9 @@ def register(app: typer.Typer) -> None:
             print_json(data)
             return
         try:
-            Path(out_).write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n", "utf-8")
-        except OSError as exc:
-            raise _usage(f"{out_}: cannot write ({exc.strerror})") from None
+            write_text(out_, json.dumps(data, indent=2, ensure_ascii=False) + "\n")
+        except WriteError as exc:
+            raise _usage(str(exc)) from None
         sys.stderr.write(f"actowl: wrote {len(data['events'])} event(s) to {out_}\n")
 
     @app.command("import")
@@ -789,7 +797,10 @@ def register(app: typer.Typer) -> None:
         db: str = typer.Option(..., "--db", help="The store to create."),
         force: bool = typer.Option(False, "--force", help="Replace an existing store."),
     ) -> None:
-        """Make a store from an export (refuses to overwrite one unless --force)."""
+        """Make a store from an export (refuses to overwrite one unless --force).
+
+        The store is built beside --db and put in its place only when whole: a failure (a
+        refused export, a full disk) leaves no file, or the old store as it was."""
         try:
             data = json.loads(Path(file).read_text("utf-8"))
         except FileNotFoundError:

@@ -26,6 +26,7 @@ from actowl.experiments.benchmark import (
 )
 from actowl.experiments.harness import strip_timing
 from actowl.experiments.report import NOTES_BEGIN, NOTES_END, _dumps, _read_notes, header_lines
+from actowl.files import open_replacing, save_figure, write_text
 
 DPI = 100
 CSV_FIELDS = (
@@ -79,7 +80,7 @@ def write_csv(doc: Mapping[str, Any], path: Path, *, timing: bool = True) -> Pat
     """One row per scene × variant × trial (tidy); ``seconds`` last when timing is kept."""
     scenes = {s["key"]: s for s in doc["suite"]}
     fields = CSV_FIELDS + (("seconds",) if timing else ())
-    with path.open("w", newline="", encoding="utf-8") as fh:
+    with open_replacing(path, "w", newline="") as fh:
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(fields)
         for r in doc["runs"]:
@@ -146,8 +147,10 @@ def figure_questions(
     ax.legend(fontsize=7, ncol=min(len(shown), 4))
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
+    try:
+        save_figure(fig, path, dpi=DPI)
+    finally:
+        plt.close(fig)
     return path
 
 
@@ -192,8 +195,10 @@ def figure_reliability(
     hist.set_yscale("log")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
+    try:
+        save_figure(fig, path, dpi=DPI)
+    finally:
+        plt.close(fig)
     return path
 
 
@@ -526,14 +531,12 @@ def write_outputs(
     data = doc if timing else strip_timing(doc)
     written: dict[str, Path] = {}
     if json:
-        (out_dir / "results.json").write_text(_dumps(data), encoding="utf-8")
-        written["json"] = out_dir / "results.json"
+        written["json"] = write_text(out_dir / "results.json", _dumps(data))
     written["csv"] = write_csv(data, out_dir / "results.csv", timing=timing)
     figures = make_figures(data, out_dir / "figures")
     notes = _read_notes(out_dir / "report.md")
     names = [p.name for p in written.values()]
     report = render_report(data, figures, out_dir, command=command, notes=notes, files=names)
-    (out_dir / "report.md").write_text(report, encoding="utf-8")
-    written["report"] = out_dir / "report.md"
+    written["report"] = write_text(out_dir / "report.md", report)
     written.update({f"figure-{k}": p for k, p in figures.items()})
     return written

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from actowl.experiments.harness import ABLATION_VARIANTS, COMPARISON
+from actowl.files import save_figure
 
 DPI = 100
 #: The adjusted Rand index lies in [−0.5, 1] for any two labelings.
@@ -116,8 +117,10 @@ def _plot(
     if fig is None:
         return None
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
+    try:
+        save_figure(fig, path, dpi=DPI)
+    finally:
+        plt.close(fig)
     return path
 
 

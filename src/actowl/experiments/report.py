@@ -25,6 +25,7 @@ from actowl.experiments.harness import (
     strip_timing,
     threshold_label,
 )
+from actowl.files import open_replacing, write_text
 
 NOTES_BEGIN = "<!-- notes:begin -->"
 NOTES_END = "<!-- notes:end -->"
@@ -63,14 +64,13 @@ def _dumps(data: Any) -> str:
 
 def write_json(doc: Mapping[str, Any], path: Path, *, timing: bool = True) -> Path:
     data = doc if timing else strip_timing(doc)
-    path.write_text(_dumps(data), encoding="utf-8")
-    return path
+    return write_text(path, _dumps(data))
 
 
 def write_csv(doc: Mapping[str, Any], path: Path, *, timing: bool = True) -> Path:
     """One row per experiment × trial × method × step."""
     fields = CSV_FIELDS + (CSV_TIMING if timing else ())
-    with path.open("w", newline="", encoding="utf-8") as fh:
+    with open_replacing(path, "w", newline="") as fh:
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(fields)
         for key, exp in doc["experiments"].items():
@@ -508,8 +508,7 @@ def write_outputs(
     written: dict[str, Path] = {}
     text = _dumps(data)
     if json_limit is None or len(text.encode()) <= json_limit:
-        (out_dir / "results.json").write_text(text, encoding="utf-8")
-        written["json"] = out_dir / "results.json"
+        written["json"] = write_text(out_dir / "results.json", text)
     elif (out_dir / "results.json").exists():
         (out_dir / "results.json").unlink()
     written["csv"] = write_csv(data, out_dir / "results.csv", timing=timing)
@@ -517,8 +516,7 @@ def write_outputs(
     notes = _read_notes(out_dir / "report.md")
     names = [p.name for p in written.values()]
     report = render_report(data, figures, out_dir, command=command, notes=notes, files=names)
-    (out_dir / "report.md").write_text(report, encoding="utf-8")
-    written["report"] = out_dir / "report.md"
+    written["report"] = write_text(out_dir / "report.md", report)
     return written
 
 

@@ -499,7 +499,7 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
     if isinstance(groups, list):
         for j, group in enumerate(groups):
             if isinstance(group, list):
-                problems.extend(_group_problems(group, owner_set, f"groups[#{j}]"))
+                problems.extend(_group_problems(group, owner_set, f"groups[#{j}]", declared=True))
     area_names: set[str] = set()
     areas = data.get("areas")
     if isinstance(areas, list):
@@ -635,13 +635,21 @@ def _alias_problems(data: Mapping[str, Any]) -> list[str]:
     return problems
 
 
-def _group_problems(group: list[Any], owner_set: set[str], where: str) -> list[str]:
+def _group_problems(
+    group: list[Any], owner_set: set[str], where: str, *, declared: bool = False
+) -> list[str]:
+    """What is wrong with a group of owners: two or more different owners, each listed once,
+    never all of them (docs/groups.md). An object's ``owner`` list of one name is that owner;
+    a group ``declared`` under ``groups`` must have two."""
     out = []
     names = [g for g in group if isinstance(g, str)]
     for name in names:
         if name not in owner_set:
             out.append(f"{where}: {name!r} is not in owners")
-    if len(set(names)) < 2 and len(group) != 1:
+    repeated = [n for j, n in enumerate(names) if n in names[:j]]
+    if repeated:
+        out.append(f"{where}: {repeated[0]!r} is listed twice")
+    elif len(set(names)) < 2 and (declared or len(group) != 1):
         out.append(f"{where}: a group needs at least two different owners")
     if owner_set and set(names) == owner_set and len(owner_set) > 1:
         out.append(f"{where}: a group of every owner is 'shared'")
