@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import httpx
 import pytest
 
 from actowl.app.server import create_app, running
@@ -93,3 +94,53 @@ def test_answer_through_the_form_changes_the_marker(page_url):
 def _class_word(object_id: str) -> str:
     scene = load_scene(bundled_scene_path("example-small-house"))
     return scene.object(object_id).class_.lower()
+
+
+@pytest.fixture
+def open_page_url(tmp_path):
+    """A server without a token: the page's writes go through the checks against other sites
+    (JSON content type, same Origin) and must pass them."""
+    scene = load_scene(bundled_scene_path("example-small-house"))
+    db = tmp_path / "home.sqlite"
+    Store.create(db, scene, StoreConfig(settings=Settings(particles=40), priors={"Clock": 0.1, "Potted Plant": 0.1}),
+                 seed=0).close()  # fmt: skip
+    app = create_app(db)
+    with running(app) as url:
+        yield f"{url}/"
+    app.state.store.close()
+
+
+def test_answer_skip_and_undo_through_the_page_without_a_token(open_page_url):
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        try:
+            page = browser.new_page(viewport={"width": 1300, "height": 850})
+            page.set_default_timeout(10_000)
+            errors: list[str] = []
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.goto(open_page_url)
+            page.wait_for_selector("#status:text('ready')")
+            first = page.get_attribute("#question-text", "data-object")
+            page.select_option("#responder", "hanako")
+            page.fill("#answer-text", "it's mine")
+            page.click("#answer-button")
+            page.wait_for_selector("#status:text('answer saved')")
+            second = page.get_attribute("#question-text", "data-object")
+            assert second and second != first
+            page.click("#skip-button")
+            page.wait_for_selector(f"#status:text('skipped {second}')")
+            page.click("#undo-button")  # a POST that names nothing: {} as JSON
+            page.wait_for_selector(f"#status:text('undid the answer about {second}')")
+            page.click("#undo-button")
+            page.wait_for_selector(f"#status:text('undid the answer about {first}')")
+            log = page.inner_text("#log")
+            assert "(hanako) → hanako [tell]" in log and "skipped" in log
+            assert log.count("undo #") == 2
+            assert not errors, errors
+        finally:
+            browser.close()
+    with httpx.Client(base_url=open_page_url, timeout=10) as client:
+        kinds = [e["kind"] for e in client.get("api/log").json()["events"]]
+    assert kinds == ["answer", "skip", "undo", "undo"]

@@ -664,7 +664,27 @@ def register(app: typer.Typer) -> None:
         host: str = typer.Option("127.0.0.1", help="Address to listen on."),
         port: int = typer.Option(8000, min=0, max=65535),
         token: str | None = typer.Option(
-            None, help="Require this bearer token (default: $ACTOWL_TOKEN)."
+            None,
+            help="Require this bearer token (default: $ACTOWL_TOKEN). Every user of the "
+            "machine can read a command line: prefer --token-file or the variable.",
+        ),
+        token_file: str | None = typer.Option(
+            None,
+            "--token-file",
+            help="Read the token from this file (its whole text, without the line end). "
+            "Users other than its owner and group must not be able to read or write it.",
+        ),
+        max_connections: int = typer.Option(
+            256,
+            "--max-connections",
+            min=1,
+            help="Open connections at most (more get 503); lowered to fit the open-file limit.",
+        ),
+        read_timeout: float = typer.Option(
+            10.0,
+            "--read-timeout",
+            min=0.1,
+            help="Seconds a client has to send a request's headers, and then its body.",
         ),
         confidence: float = typer.Option(0.9, min=0.0, max=1.0),
         seed: int | None = typer.Option(None, help="Seed of a new store (default 0)."),
@@ -679,14 +699,20 @@ def register(app: typer.Typer) -> None:
         settings_given: tuple[str, ...] = (),
     ) -> None:
         """Serve the HTTP API and the map page for a store."""
-        from actowl.app.server import check_token
+        from actowl.app.server import check_token, connection_cap
 
-        if token is None:
+        if token is not None and token_file is not None:
+            raise _usage("--token and --token-file: give one of them")
+        on_the_line = token is not None
+        source = "--token / ACTOWL_TOKEN"
+        if token_file is not None:
+            token, source = read_token_file(token_file), "--token-file"
+        elif token is None:
             token = os.environ.get("ACTOWL_TOKEN") or None  # an empty variable is unset
         try:
             token = check_token(token)
         except ValueError as exc:
-            raise _usage(f"--token / ACTOWL_TOKEN: {exc}") from None
+            raise _usage(f"{source}: {exc}") from None
         for name in allowed_host or []:
             if not name.strip() or any(c.isspace() or c in "/@" for c in name.strip()):
                 raise _usage(f"--allowed-host: {name!r} is not a host name")
@@ -699,7 +725,7 @@ def register(app: typer.Typer) -> None:
         try:
             import uvicorn
 
-            from actowl.app.server import create_app
+            from actowl.app.server import create_app, limit_log_floods, serve_config
         except ImportError as exc:
             raise _usage(
                 f"the server needs the 'server' extra (pip install 'actowl[server]'): {exc}"
@@ -715,12 +741,36 @@ def register(app: typer.Typer) -> None:
             if host.strip() not in ("0.0.0.0", "::", ""):
                 hosts.append(host.strip())
             app_ = create_app(
-                db, token=token, backend=lang, confidence=confidence, allowed_hosts=hosts
+                db,
+                token=token,
+                backend=lang,
+                confidence=confidence,
+                allowed_hosts=hosts,
+                read_timeout=read_timeout,
             )
             where = address(host, sock.getsockname()[1])  # the port chosen, for --port 0
+            if on_the_line:  # said once it serves: a mistake is still one line
+                sys.stderr.write(
+                    "actowl: warning: --token is visible to every user of this machine (the "
+                    "process list shows the command line); use --token-file FILE or "
+                    "ACTOWL_TOKEN\n"
+                )
+            cap = connection_cap(max_connections)
+            if cap < max_connections:
+                sys.stderr.write(
+                    f"actowl: warning: at most {cap} open connections, not {max_connections}: "
+                    "the process may open only so many files (ulimit -n)\n"
+                )
             sys.stderr.write(f"actowl: serving {db} on http://{where}/\n")
-            # SIGTERM and Ctrl-C stop it within a second, even with a request waiting on the LLM
-            config = uvicorn.Config(app_, log_level="warning", timeout_graceful_shutdown=1)
+            # SIGTERM and Ctrl-C stop it within a second, even with a request waiting on the
+            # LLM; slow or idle clients are cut off, and floods of log lines are cut short
+            limit_log_floods()
+            config = serve_config(
+                app_,
+                max_connections=max_connections,
+                read_timeout=read_timeout,
+                timeout_graceful_shutdown=1,
+            )
             server = uvicorn.Server(config)
             server.run(sockets=[sock])
         finally:
@@ -1078,6 +1128,45 @@ def listen_socket(host: str, port: int) -> socket.socket:
             cause += " (another program listens there: stop it, or choose another --port)"
         raise UsageProblem(f"cannot listen on {address(host, port)}: {cause}") from None
     return sock
+
+
+#: Longest token file read (a token is a line; anything longer is not one).
+TOKEN_FILE_MAX = 4096
+
+
+def read_token_file(path: str) -> str:
+    """The token in ``path``: its text without the surrounding line end and spaces.
+
+    Refused, as a usage error: a file that is missing or unreadable, empty, longer than
+    :data:`TOKEN_FILE_MAX` bytes, not UTF-8, or that users other than its owner and group
+    may read or write (``chmod o-rwx``; the token is a password). Spaces inside the token
+    are refused by ``check_token`` after this."""
+    import stat
+
+    p = Path(path)
+    try:
+        mode = p.stat().st_mode
+        if not stat.S_ISREG(mode):
+            raise _usage(f"--token-file: {path} is not a file")
+        if mode & stat.S_IRWXO:
+            raise _usage(
+                f"--token-file: {path} can be read or written by other users; chmod o-rwx {path}"
+            )
+        with p.open("rb") as f:
+            data = f.read(TOKEN_FILE_MAX + 1)
+    except FileNotFoundError:
+        raise _usage(f"--token-file: {path}: no such file") from None
+    except OSError as exc:
+        raise _usage(f"--token-file: {path}: cannot read ({exc.strerror})") from None
+    if len(data) > TOKEN_FILE_MAX:
+        raise _usage(f"--token-file: {path} is longer than {TOKEN_FILE_MAX} bytes")
+    try:
+        text = data.decode("utf-8").strip()
+    except UnicodeDecodeError:
+        raise _usage(f"--token-file: {path} is not UTF-8 text") from None
+    if not text:
+        raise _usage(f"--token-file: {path} is empty")
+    return text
 
 
 def is_loopback(host: str) -> bool:

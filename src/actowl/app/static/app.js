@@ -5,6 +5,8 @@ const token = new URLSearchParams(location.search).get("token");
 const SVG = "http://www.w3.org/2000/svg";
 const state = { scene: null, colors: {}, ownership: {}, question: null, highlight: null, bounds: null, labels: null };
 
+// A write always sends a JSON body with its Content-Type, even one that names nothing (undo
+// sends {}): the server refuses a write without it (415), which keeps other sites' pages out.
 async function api(path, body) {
   const headers = { "Accept": "application/json" };
   if (token) headers["Authorization"] = "Bearer " + token;
