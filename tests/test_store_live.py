@@ -15,6 +15,8 @@ from datetime import UTC, datetime, timedelta
 import numpy as np
 import pytest
 
+import actowl.app.live as live_mod
+import actowl.app.replay as replay_mod
 import actowl.app.store as store_mod
 from actowl.app.session import Session
 from actowl.app.store import (
@@ -64,12 +66,12 @@ SCRIPT = [
 def full_replay(store: Store) -> object:
     """The reference: every answer told with its own model update."""
     kept, _ = valid_log(store.base_scene, store.events())
-    original = store_mod.replay_is_path_free
-    store_mod.replay_is_path_free = lambda learner: False
+    original = replay_mod.replay_is_path_free
+    replay_mod.replay_is_path_free = lambda learner: False
     try:
         return rebuild_learner(store.base_scene, store.config, store.seed, kept)
     finally:
-        store_mod.replay_is_path_free = original
+        replay_mod.replay_is_path_free = original
 
 
 def same(a: object, b: object) -> None:
@@ -263,7 +265,7 @@ def test_a_write_is_applied_and_committed_or_neither(tmp_path, example_scene, mo
     def broken(*args, **kwargs):
         raise RuntimeError("the learner failed")
 
-    monkeypatch.setattr(store_mod, "rebuild_learner", broken)
+    monkeypatch.setattr(live_mod, "rebuild_learner", broken)
     with pytest.raises(RuntimeError):
         st.move_object("cup-2", 6.0, 0.0, "kitchen")
     monkeypatch.undo()

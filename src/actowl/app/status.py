@@ -115,7 +115,7 @@ def answers_in_effect(states: Iterable[Any]) -> int:
     Undone, superseded, stale and removed answers do not count, nor "I don't know" and
     answers that were not understood.
     """
-    from actowl.app.store import IN_EFFECT
+    from actowl.app.staleness import IN_EFFECT
 
     return sum(
         1 for s in states if s.status == IN_EFFECT and s.word is not None and s.word != _UNKNOWN
@@ -125,7 +125,7 @@ def answers_in_effect(states: Iterable[Any]) -> int:
 def answered_objects(states: Iterable[Any]) -> set[str]:
     """Objects with an answer in effect that told the model something (as
     :func:`answers_in_effect` counts them)."""
-    from actowl.app.store import IN_EFFECT
+    from actowl.app.staleness import IN_EFFECT
 
     return {
         s.object_id

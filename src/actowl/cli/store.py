@@ -74,7 +74,7 @@ def _errors(func: Callable[..., Any]) -> Callable[..., Any]:
         try:
             return func(*args, **kwargs)
         except ValueError as exc:
-            from actowl.app.store import StoreError  # one kind of ValueError
+            from actowl.app.errors import StoreError  # one kind of ValueError
 
             if isinstance(exc, StoreError):
                 fail(str(exc))
@@ -98,7 +98,8 @@ def open_store(
     When the store exists, a given scene must be the stored one and a given seed the stored
     seed, and no learner option may be given (a store keeps the settings it was made with).
     """
-    from actowl.app.store import Store, StoreConfig
+    from actowl.app.config import StoreConfig
+    from actowl.app.store import Store
 
     path = Path(db)
     if path.exists():
@@ -153,7 +154,8 @@ def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
 def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
     """The current scene and ownership beliefs (the live learner: the snapshot and the
     events after it)."""
-    from actowl.app.store import ownership_json, with_logged_relations
+    from actowl.app.edits import with_logged_relations
+    from actowl.app.replay import ownership_json
 
     live = store.live()
     data = ownership_json(live.learner)
@@ -437,7 +439,7 @@ def _skip_note(session: Any, object_id: str) -> str:
 
 def _undone_words(session: Any, event: Any) -> str:
     """What an undo took back: "the skip of cup-3", 'the answer about cup-1 ("mine")'."""
-    from actowl.app.store import ANSWER, SKIP
+    from actowl.app.events import ANSWER, SKIP
 
     target = session.undone(event)
     oid = event.object_id
@@ -789,7 +791,7 @@ def register(app: typer.Typer) -> None:
         Exit status 0 when it is healthy, 1 when it has problems (each named), 2 when the
         file is missing or is not an actowl store.
         """
-        from actowl.app.store import check_store
+        from actowl.app.health import check_store
 
         report = check_store(db)
         if as_json:
@@ -897,7 +899,7 @@ def person_named(scene: Scene, name: str, where: str) -> str:
 
 
 def _at(value: str | None) -> Any:
-    from actowl.app.store import parse_time
+    from actowl.app.events import parse_time
 
     return None if value is None else parse_time(value)
 

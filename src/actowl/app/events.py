@@ -1,0 +1,192 @@
+"""The log's event type: its kinds, one entry (:class:`Event`), one to append (:class:`Append`).
+
+Every entry of a store's log is an :class:`Event`: its position (``seq``), its kind (one of
+:data:`EVENT_KINDS`), its object, its kind-specific data, and two times: ``time``, when it was
+committed, and ``seen_at``, when it happened (a robot's observation, a person's statement;
+given by the caller, default the commit time). Times are ISO 8601 UTC text
+(:func:`format_time`, :func:`parse_time`).
+
+This module holds the type and the pure facts of one event or of a list of them (what an
+undo undoes, what is left to undo); what an event does to the scene is
+:mod:`actowl.app.edits`, whether it may be applied at all :mod:`actowl.app.validation`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from typing import Any
+
+from actowl.app.errors import StoreError
+
+#: The longest text an event may carry (an answer, a question, an owner change).
+MAX_TEXT = 2000
+
+#: Event kinds of the log.
+ANSWER, SKIP, UNDO = "answer", "skip", "undo"
+OBJECT_ADDED, OBJECT_MOVED, OBJECT_REMOVED = "object_added", "object_moved", "object_removed"
+OWNER_CHANGED = "owner_changed"
+SEEN_USING = "seen_using"
+#: A relation someone told the robot ("my dad is Taro"): used to read answers from then on.
+RELATION_SET = "relation_set"
+EVENT_KINDS = (
+    ANSWER,
+    SKIP,
+    UNDO,
+    OBJECT_ADDED,
+    OBJECT_MOVED,
+    OBJECT_REMOVED,
+    OWNER_CHANGED,
+    SEEN_USING,
+    RELATION_SET,
+)
+#: What an answer event does to the learner: ``tell`` (an owner or shared), ``skip`` ("I don't
+#: know") or ``none`` (not understood; the question is asked again).
+EFFECTS = ("tell", "skip", "none")
+#: The event kinds :meth:`~actowl.app.store.Store.append_many` commits together as one batch.
+BATCHED = (ANSWER,)
+
+
+@dataclass(frozen=True)
+class Event:
+    """One entry of the log.
+
+    Attributes
+    ----------
+    seq : int
+        Position in the log (1, 2, ...), the order the learner replays.
+    kind : str
+        One of :data:`EVENT_KINDS`.
+    object_id : str or None
+    data : dict
+        Kind-specific fields. ``answer``: text, responder, owner (owner name, ``shared`` or
+        ``unknown``), confidence, effect (:data:`EFFECTS`), question, reason. ``skip``:
+        question. ``undo``: undoes (the seq undone). ``object_added``: object (scene-file
+        form) and optionally p_owned (its class's P(owned) when the stored priors lack it).
+        ``object_moved``: x, y and optionally area. ``owner_changed``: owner, responder, text
+        (a new answer that supersedes every earlier one about the object).
+    time : str
+        ISO 8601 UTC time of the commit.
+    seen_at : str
+        ISO 8601 UTC time the event happened (default: ``time``); the age rule uses it.
+    """
+
+    seq: int
+    kind: str
+    object_id: str | None
+    data: dict[str, Any]
+    time: str
+    seen_at: str = ""
+
+    @property
+    def seen(self) -> str:
+        return self.seen_at or self.time
+
+    def to_json(self) -> dict[str, Any]:
+        """Flat JSON; an added object's scene-file form is under ``fields`` (``object`` is
+        its id, as in every event)."""
+        data = dict(self.data)
+        if self.kind == OBJECT_ADDED and "object" in data:
+            data["fields"] = data.pop("object")
+        return {
+            "seq": self.seq,
+            "kind": self.kind,
+            "object": self.object_id,
+            "time": self.time,
+            "seen_at": self.seen,
+            **data,
+        }
+
+
+@dataclass(frozen=True)
+class Append:
+    """One event to append (:meth:`~actowl.app.store.Store.append_many`): its kind, object,
+    data, when it happened (None: now) and the idempotency (key, request, reply) or None."""
+
+    kind: str
+    object_id: str | None
+    data: Mapping[str, Any]
+    seen_at: str | datetime | None = None
+    idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None
+
+
+def answer_event(
+    object_id: str,
+    *,
+    text: str,
+    responder: str | None,
+    owner: str,
+    confidence: float,
+    effect: str,
+    question: str = "",
+    reason: str = "",
+    seen_at: str | datetime | None = None,
+    idempotency: tuple[str, str, Callable[[Event], Mapping[str, Any]]] | None = None,
+) -> Append:
+    """An answer to append (:meth:`~actowl.app.store.Store.record_answer`,
+    :meth:`~actowl.app.store.Store.append_many`).
+    ``effect`` says what it does to the learner (:data:`EFFECTS`)."""
+    if effect not in EFFECTS:
+        raise ValueError(f"unknown effect {effect!r}")
+    data = {
+        "text": text,
+        "responder": responder,
+        "owner": owner,
+        "confidence": round(float(confidence), 6),
+        "effect": effect,
+        "question": question,
+        "reason": reason,
+    }
+    return Append(ANSWER, object_id, data, seen_at, idempotency)
+
+
+def format_time(when: datetime) -> str:
+    """ISO 8601 UTC with milliseconds and ``Z`` (a naive time is taken as UTC)."""
+    if when.tzinfo is None:
+        when = when.replace(tzinfo=UTC)
+    return when.astimezone(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
+
+
+def parse_time(value: str | datetime) -> datetime:
+    """An ISO 8601 time (``2025-03-01``, ``2025-03-01T09:30:00Z``, ...) as an aware UTC time.
+
+    Raises
+    ------
+    StoreError
+        For text that is not such a time.
+    """
+    if isinstance(value, datetime):
+        when = value
+    else:
+        try:
+            when = datetime.fromisoformat(str(value).strip())
+        except ValueError:
+            raise StoreError(
+                f"seen_at: {value!r} is not an ISO 8601 time (e.g. 2025-03-01T09:30:00Z)"
+            ) from None
+    if when.tzinfo is None:
+        when = when.replace(tzinfo=UTC)
+    return when.astimezone(UTC)
+
+
+def answer_like(e: Event) -> bool:
+    """Whether ``e`` changes what the learner was told: a skip, an owner change, or an answer
+    that tells (an owner or shared) or skips ("I don't know"); one not understood does not."""
+    if e.kind in (SKIP, OWNER_CHANGED):
+        return True
+    return e.kind == ANSWER and e.data.get("effect") in ("tell", "skip")
+
+
+def undone_seqs(events: Iterable[Event]) -> set[int]:
+    """The seqs the log's undos undo."""
+    return {int(e.data["undoes"]) for e in events if e.kind == UNDO}
+
+
+def undoable(events: Sequence[Event]) -> Event | None:
+    """The last answer, skip or owner change that changed the learner and is not undone yet."""
+    undone = undone_seqs(events)
+    for e in reversed(events):
+        if e.seq not in undone and answer_like(e):
+            return e
+    return None
