@@ -87,6 +87,33 @@ FIRST = {
     "app/store.py": ("tests/test_mutation_kills_app.py", "tests/test_store.py"),
     "app/server.py": ("tests/test_mutation_kills_app.py", "tests/test_server.py"),
     "app/session.py": ("tests/test_mutation_kills_app.py", "tests/test_store_live.py"),
+    "cli/common.py": ("tests/test_mutation_kills_cli.py", "tests/test_first_hour.py"),
+    "cli/options.py": ("tests/test_mutation_kills_cli.py", "tests/test_cli.py"),
+    "cli/experiment.py": ("tests/test_mutation_kills_cli.py", "tests/test_signals.py"),
+    "cli/store.py": ("tests/test_mutation_kills_cli.py", "tests/test_cli_edges.py"),
+    "cli/main.py": ("tests/test_mutation_kills_cli.py", "tests/test_cli_edges.py"),
+    "experiments/metrics.py": ("tests/test_mutation_kills_experiments.py", "tests/test_metrics.py"),
+    "experiments/harness.py": (
+        "tests/test_mutation_kills_experiments.py",
+        "tests/test_experiments.py",
+    ),
+    "experiments/simulation.py": (
+        "tests/test_mutation_kills_experiments.py",
+        "tests/test_experiments.py",
+    ),
+    "experiments/report.py": (
+        "tests/test_mutation_kills_experiments.py",
+        "tests/test_experiments.py",
+    ),
+    "experiments/benchmark.py": (
+        "tests/test_mutation_kills_experiments.py",
+        "tests/test_benchmark.py",
+    ),
+    "experiments/benchmark_report.py": (
+        "tests/test_mutation_kills_experiments.py",
+        "tests/test_benchmark.py",
+    ),
+    "experiments/user.py": ("tests/test_mutation_kills_experiments.py", "tests/test_user.py"),
 }
 #: The packages (first folder under src/actowl/) in the order of the layers, for the report.
 LAYERS = ("scenes", "core", "policies", "engine", "language", "experiments", "app", "cli")
