@@ -38,12 +38,27 @@ in a scene without relations) is logged as not understood and opens a
 :class:`Clarification`: "Who is your dad: taro, hanako or jiro?". :meth:`Session.clarify`
 reads the reply, logs the relation (a ``relation_set`` event of the store) and reads the
 waiting answer again; every later answer of that person uses the relation too.
+
+Several people at once (the HTTP API serves every phone from one session): a clarification
+belongs to whoever gave the answer that raised it, the **party** of that answer. That is its
+*client* when the caller names one (the page makes one id per tab; ``client=`` here), else its
+*responder*. A party has at most one clarification open; its next answer in words closes it
+(and may open another), as one person moving on always did, and nobody else's answer, skip
+or reply touches it. :meth:`Session.clarification_of` is the party's own question,
+:meth:`Session.clarify` answers it. A caller that names neither a client nor a responder
+answers the last question opened without a client (:attr:`Session.clarification`): what
+``actowl ask``, one person at a terminal, does. :meth:`Session.undo` with a ``responder`` or a
+``client`` undoes that one's last answer, skip or owner change not undone yet; without
+either, the last one of anybody's. Which events a client made is remembered by the session
+(the log names responders, not clients): the last :data:`CLIENT_EVENTS` of each of the last
+:data:`CLIENTS` clients, since the session started.
 """
 
 from __future__ import annotations
 
 import json
 import threading
+from collections import OrderedDict
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from datetime import UTC, datetime
@@ -53,6 +68,7 @@ from actowl.app.store import (
     AGED,
     IN_EFFECT,
     MOVED,
+    UNDO,
     AnswerState,
     Append,
     Event,
@@ -62,6 +78,7 @@ from actowl.app.store import (
     StoreError,
     answer_event,
     logged_relations,
+    undoable,
 )
 from actowl.language.base import UNKNOWN, SceneContext
 from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner, owner_named
@@ -70,6 +87,20 @@ from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner, owne
 DEFAULT_CONFIDENCE = 0.9
 #: Interpretation reasons that mean "I don't know" (logged, the object is skipped).
 DONT_KNOW_REASONS = ("unsure",)
+#: Clients whose events a session remembers (for :meth:`Session.undo` by client; the least
+#: recently active is forgotten first), the events remembered per client, and the
+#: clarifications open at most (the oldest is dropped first).
+CLIENTS = 1024
+CLIENT_EVENTS = 1000
+OPEN_CLARIFICATIONS = 1024
+
+#: Whose a clarification is: ``("client", id)`` or ``("responder", name or None)``.
+Party = tuple[str, str | None]
+
+
+def party_of(responder: str | None, client: str | None) -> Party:
+    """The party of a request: its client when it names one, else its responder."""
+    return ("client", client) if client is not None else ("responder", responder)
 
 
 @dataclass(frozen=True)
@@ -113,6 +144,11 @@ class Clarification:
         The waiting answer, read again once the relation is known.
     candidates : tuple of str
         The owners the reply may name.
+    seen_at : str or None
+        When the waiting answer was given.
+    client : str or None
+        The client that gave it, if it named one: the clarification is that client's,
+        else the responder's (see the module docstring).
     """
 
     object_id: str
@@ -123,6 +159,7 @@ class Clarification:
     answer_text: str
     candidates: tuple[str, ...]
     seen_at: str | None = None
+    client: str | None = None
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -215,7 +252,9 @@ class Session:
         self._asking = threading.Lock()
         self._live: LiveState = store.live(self.clock())
         self._pending: tuple[LiveState, Pending] | None = None
-        self._clarification: Clarification | None = None
+        self._people = threading.Lock()  # guards the two below
+        self._clarifications: OrderedDict[Party, Clarification] = OrderedDict()
+        self._made: OrderedDict[str, list[int]] = OrderedDict()  # client -> seqs it wrote
 
     # -- state -------------------------------------------------------------------------
     def sync(self) -> bool:
@@ -292,12 +331,63 @@ class Session:
 
     @property
     def clarification(self) -> Clarification | None:
-        """The question to ask before the last answer can be read, if any."""
-        return self._clarification
+        """The question to ask before the last answer can be read, if any: of the answers
+        given without a client, the last one's (what :meth:`clarify` without a responder or
+        a client answers)."""
+        with self._people:
+            return self._find(None, None)
 
-    def known_owners(self) -> dict[str, str]:
-        """Answers so far and the pre-classified shared objects (for question wording)."""
-        learner = self._live.learner
+    def clarification_of(
+        self, *, responder: str | None = None, client: str | None = None
+    ) -> Clarification | None:
+        """The clarification open for a party (see the module docstring): the client's (when
+        ``client`` is given; asked of ``responder`` when that is given too), else the
+        responder's. None when they have none."""
+        who = self._responder(responder)
+        with self._people:
+            return self._own(who, client)
+
+    def _own(self, who: str | None, client: str | None) -> Clarification | None:
+        c = self._clarifications.get(party_of(who, client))
+        if c is not None and client is not None and who is not None and c.responder != who:
+            return None
+        return c
+
+    def _find(self, who: str | None, client: str | None) -> Clarification | None:
+        """What :meth:`clarify` answers: the party's own; with neither a responder nor a
+        client, the last one opened without a client."""
+        if who is not None or client is not None:
+            return self._own(who, client)
+        for party, c in reversed(self._clarifications.items()):
+            if party[0] == "responder":
+                return c
+        return None
+
+    def _open(self, party: Party, clarification: Clarification | None) -> None:
+        """Close the party's clarification; open ``clarification`` in its place."""
+        with self._people:
+            self._clarifications.pop(party, None)
+            if clarification is not None:
+                self._clarifications[party] = clarification
+                while len(self._clarifications) > OPEN_CLARIFICATIONS:
+                    self._clarifications.popitem(last=False)
+
+    def _remember(self, client: str | None, event: Event) -> None:
+        """Note that ``client`` wrote ``event`` (for :meth:`undo` by client)."""
+        if client is None:
+            return
+        with self._people:
+            seqs = self._made.pop(client, [])
+            if event.seq not in seqs:
+                seqs.append(event.seq)
+            self._made[client] = seqs[-CLIENT_EVENTS:]
+            while len(self._made) > CLIENTS:
+                self._made.popitem(last=False)
+
+    def known_owners(self, live: LiveState | None = None) -> dict[str, str]:
+        """Answers so far and the pre-classified shared objects (for question wording), in
+        ``live`` (default: the state served now)."""
+        learner = (live or self._live).learner
         known = dict.fromkeys(learner.pseudo_shared, SHARED)
         known.update(learner.answers)
         return known
@@ -306,9 +396,10 @@ class Session:
         """Object id → :class:`~actowl.engine.learner.Belief`."""
         return self._live.learner.ownership()
 
-    def status(self) -> Status:
-        """Finished or not, by the learner's stop rule (see the module docstring)."""
-        learner = self._learner
+    def status(self, live: LiveState | None = None) -> Status:
+        """Finished or not, by the learner's stop rule (see the module docstring), in
+        ``live`` (default: the state served now)."""
+        learner = self._learner if live is None else live.learner
         reason = learner.stop_reason(self.confidence)
         if reason is not None:
             waiting = self._postponed(learner)
@@ -359,28 +450,31 @@ class Session:
         return next((e for e in self._live.events if e.seq == target), None)
 
     # -- asking ------------------------------------------------------------------------
-    def question(self) -> Pending | None:
+    def question(self, live: LiveState | None = None) -> Pending | None:
         """The next question, or None when :meth:`status` says the session is finished.
 
-        Phrased by the language backend outside the write lock (writes and reads go on);
-        worked out once per state: concurrent callers wait for it and share it.
+        Of ``live`` when given (a state the caller serves), else of the store now (after
+        :meth:`sync`). Phrased by the language backend outside the write lock (writes and
+        reads go on); worked out once per state: concurrent callers wait for it and share it.
         """
-        self.sync()
+        if live is None:
+            self.sync()
         with self._asking:  # one thread works out the question of a state; the others reuse it
-            live = self._live
+            if live is None:
+                live = self._live
             pending = self._pending
             if pending is not None and pending[0] is live:
                 return pending[1]
-            if self.status().done:
+            if self.status(live).done:
                 return None
             q = live.learner.ask()
             if q is None:
                 return None
-            stale = self.stale().get(q.object_id)
+            stale = stale_of(live).get(q.object_id)
             if stale is not None:
                 text = reask_text(live.scene, q.object_id, stale)
             else:
-                context = SceneContext(live.scene, self.known_owners())
+                context = SceneContext(live.scene, self.known_owners(live))
                 text = self.backend.question(q.object_id, context)
             made = Pending(q.object_id, text, q.utility, q.tied)
             self._pending = (live, made)
@@ -459,11 +553,14 @@ class Session:
         seen_at: str | datetime | None = None,
         *,
         idempotency_key: str | None = None,
+        client: str | None = None,
     ) -> Outcome:
         """Understand a free-text answer about ``object_id``, log it and update the learner.
 
         With ``idempotency_key``, an answer already stored under that key is not stored
         again (and not interpreted again): its outcome comes back with ``replayed``.
+        ``client`` names the caller (see the module docstring): the answer closes that
+        client's clarification (without one, the responder's) and may open another.
 
         Raises
         ------
@@ -487,7 +584,8 @@ class Session:
         result = self.backend.understand(
             question, text, who, scene.owners, self.relations, **groups
         )
-        self._clarification = None
+        party = party_of(who, client)
+        self._open(party, None)
         if result.owner == UNKNOWN:
             effect = "skip" if result.reason in DONT_KNOW_REASONS else "none"
         else:
@@ -518,24 +616,34 @@ class Session:
                 text,
                 tuple(names),
                 event.seen,
+                client,
             )
-            self._clarification = clarification
+            self._open(party, clarification)
+        if not replayed:
+            self._remember(client, event)
         return replace(_outcome(event, replayed), clarification=clarification)
 
-    def clarify(self, text: str) -> Outcome | None:
-        """Read the reply to :attr:`clarification`; None when it names none of the candidates.
+    def clarify(
+        self, text: str, *, responder: str | None = None, client: str | None = None
+    ) -> Outcome | None:
+        """Read the reply to the caller's clarification; None when it names none of the
+        candidates.
 
-        A reply naming one candidate ("Taro", "it's taro", an alias) logs the relation for
-        the person it is relative to and reads the waiting answer again with it (that
-        answer's :class:`Outcome` is returned). Otherwise nothing is logged and the
-        clarification stays open.
+        The caller's is the client's (asked of ``responder`` when that is given too), else
+        the responder's (:meth:`clarification_of`); with neither, the last one opened without
+        a client (:attr:`clarification`). A reply naming one candidate ("Taro", "it's taro",
+        an alias) logs the relation for the person it is relative to and reads the waiting
+        answer again with it, for the same party (that answer's :class:`Outcome` is
+        returned). Otherwise nothing is logged and the clarification stays open.
 
         Raises
         ------
         ValueError
-            When no clarification is open.
+            When the caller has no clarification open.
         """
-        c = self._clarification
+        who = self._responder(responder)
+        with self._people:
+            c = self._find(who, client)
         if c is None:
             raise ValueError("no clarification is open: there is nothing to answer")
         scene = self.scene
@@ -543,9 +651,20 @@ class Session:
         got = self.backend.understand(c.text, text, None, list(c.candidates), {}, **extra)
         if got.owner not in c.candidates:
             return None
-        self._commit(lambda: self.store.record_relation(c.relative_to, c.relation, got.owner))
-        self._clarification = None
-        return self.answer(c.object_id, c.answer_text, c.responder, seen_at=c.seen_at)
+        party = party_of(c.responder, c.client)
+        with self._people:
+            if self._clarifications.get(party) is not c:  # answered or closed meanwhile
+                raise ValueError("no clarification is open: there is nothing to answer")
+            del self._clarifications[party]
+        try:
+            self._commit(lambda: self.store.record_relation(c.relative_to, c.relation, got.owner))
+        except BaseException:
+            with self._people:  # not logged: still open
+                self._clarifications.setdefault(party, c)
+            raise
+        return self.answer(
+            c.object_id, c.answer_text, c.responder, seen_at=c.seen_at, client=c.client
+        )
 
     def answer_structured(
         self,
@@ -555,8 +674,10 @@ class Session:
         seen_at: str | datetime | None = None,
         *,
         idempotency_key: str | None = None,
+        client: str | None = None,
     ) -> Outcome:
-        """Log a structured answer (an owner's name or ``shared``)."""
+        """Log a structured answer (an owner's name or ``shared``); ``client`` names the
+        caller (see the module docstring; a structured answer leaves clarifications open)."""
         self.sync()
         self.scene.index_of(object_id)
         who = self._responder(responder) if responder is not None else None
@@ -579,19 +700,55 @@ class Session:
                 idempotency=_key(idempotency_key, request),
             )
         )
+        if not replayed:
+            self._remember(client, event)
         return _outcome(event, replayed)
 
-    def skip(self, object_id: str) -> Event:
-        """Skip the object without an answer (logged; it is not asked again)."""
-        self._clarification = None
-        self.scene.index_of(object_id)
-        question = self._question_text(object_id)
-        return self._commit(lambda: self.store.record_skip(object_id, question))[0]
+    def skip(self, object_id: str, *, client: str | None = None) -> Event:
+        """Skip the object without an answer (logged; it is not asked again).
 
-    def undo(self) -> Event | None:
-        """Undo the last answer or skip (logged as an ``undo`` event); None if nothing to undo."""
+        It closes the clarification of ``client``; without a client, those opened without
+        one about the skipped object (the waiting answer is dropped with its question)."""
+        self.scene.index_of(object_id)
+        with self._people:
+            for party, c in list(self._clarifications.items()):
+                if (
+                    (party == ("client", client))
+                    if client is not None
+                    else (party[0] == "responder" and c.object_id == object_id)
+                ):
+                    del self._clarifications[party]
+        question = self._question_text(object_id)
+        event = self._commit(lambda: self.store.record_skip(object_id, question))[0]
+        self._remember(client, event)
+        return event
+
+    def undo(self, *, responder: str | None = None, client: str | None = None) -> Event | None:
+        """Undo an answer, skip or owner change (logged as an ``undo`` event); None if there
+        is nothing to undo.
+
+        With ``responder`` or ``client`` (or both), the last one still undoable that this
+        responder gave, or this client wrote through the session (see the module docstring;
+        a skip names no responder); without either, the last one of the log, whoever gave it.
+        """
+        who = self._responder(responder)
         with self._write:
-            event = self.store.record_undo()
+            if who is None and client is None:
+                event = self.store.record_undo()
+            else:
+                live = self.store.live(self.clock())
+                with self._people:
+                    made = None if client is None else set(self._made.get(client, ()))
+
+                def mine(e: Event) -> bool:
+                    return (made is None or e.seq in made) and (
+                        who is None or e.data.get("responder") == who
+                    )
+
+                target = undoable([e for e in live.kept if e.kind == UNDO or mine(e)])
+                event = None
+                if target is not None:
+                    event = self.store.append(UNDO, target.object_id, {"undoes": target.seq})
             self._live = self.store.live(self.clock())
         return event
 
@@ -637,12 +794,17 @@ class Session:
         responder: str | None = None,
         text: str = "",
         seen_at: str | datetime | None = None,
+        *,
+        client: str | None = None,
     ) -> Event:
-        """Log "this is now Jiro's": it supersedes every earlier answer about the object."""
+        """Log "this is now Jiro's": it supersedes every earlier answer about the object.
+        ``client`` names the caller (its :meth:`undo` can take it back)."""
         who = self._responder(responder)
-        return self._commit(
+        event = self._commit(
             lambda: self.store.change_owner(object_id, owner, who, text=text, seen_at=seen_at)
         )[0]
+        self._remember(client, event)
+        return event
 
     def _responder(self, responder: str | None) -> str | None:
         """The owner ``responder`` names (:func:`~actowl.scenes.scene.owner_named`: any case,

@@ -5,8 +5,22 @@ const token = new URLSearchParams(location.search).get("token");
 const SVG = "http://www.w3.org/2000/svg";
 const state = { scene: null, colors: {}, ownership: {}, question: null, highlight: null, bounds: null, labels: null };
 
+// This tab's client id, made once and kept for the tab's life (sessionStorage): the server
+// keeps a clarification question for the client whose answer raised it, and "Undo" takes back
+// this tab's own last answer, not someone else's on another phone.
+const client = (() => {
+  const made = () => "tab-" + Array.from(crypto.getRandomValues(new Uint8Array(12)),
+    (b) => b.toString(16).padStart(2, "0")).join("");
+  try {
+    let id = sessionStorage.getItem("actowl-client");
+    if (!id) { id = made(); sessionStorage.setItem("actowl-client", id); }
+    return id;
+  } catch (err) { return made(); }  // storage refused: one id for this page's life
+})();
+
 // A write always sends a JSON body with its Content-Type, even one that names nothing (undo
 // sends {}): the server refuses a write without it (415), which keeps other sites' pages out.
+// It names this tab (X-Actowl-Client).
 async function api(path, body) {
   const headers = { "Accept": "application/json" };
   if (token) headers["Authorization"] = "Bearer " + token;
@@ -14,6 +28,7 @@ async function api(path, body) {
   if (body !== undefined) {
     init.method = "POST";
     headers["Content-Type"] = "application/json";
+    headers["X-Actowl-Client"] = client;
     init.body = JSON.stringify(body);
   }
   const reply = await fetch(path, init);

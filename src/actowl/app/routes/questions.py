@@ -1,0 +1,214 @@
+# The request bodies are made per store (api_models), so mypy sees their classes as
+# variables, not types.
+# mypy: disable-error-code="valid-type,attr-defined,typeddict-item"
+"""Questions and answers: ``GET /api/question``, ``POST /api/answer``, ``/api/clarify``,
+``/api/skip`` and ``/api/undo``.
+
+A write may name its client (``X-Actowl-Client``, :data:`~actowl.app.routes.common.Client`):
+the clarification an answer raises is then that client's, the reply of an answer carries
+only its caller's clarification, and an undo takes back the caller's own last answer
+(:mod:`actowl.app.session`, "Several people at once").
+"""
+
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Header
+from fastapi.responses import Response
+
+from actowl.app.routes.common import (
+    BODY_WRITE,
+    MAX_NAME,
+    Api,
+    ApiError,
+    Client,
+    JSONText,
+    error_replies,
+    json_bytes,
+)
+from actowl.scenes.scene import SceneError
+
+
+def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
+    """The question, the answers, the clarification, skips and undo.
+
+    Made on ``routes`` (``create_app`` gives the application's own router; default: a new
+    :class:`~fastapi.APIRouter`), which is returned."""
+    routes = APIRouter() if routes is None else routes
+    session, token, models = api.session, api.token, api.models
+    AnswerIn, ObjectIn, UndoIn, ClarifyIn = (
+        models.AnswerIn, models.ObjectIn, models.UndoIn, models.ClarifyIn
+    )  # fmt: skip
+    guarded, check_object, check_person = api.guarded, api.check_object, api.check_person
+
+    @routes.get(
+        "/api/question",
+        summary="The next question",
+        responses=error_replies(),
+        response_model=dict[str, Any],
+    )
+    async def get_question() -> Response:
+        """The best next question in natural language, or ``done: true`` and why.
+
+        Phrasing it may wait for the language backend (within its deadline); every other
+        endpoint answers meanwhile."""
+        return await api.served("question", api.question_of)
+
+    @routes.post(
+        "/api/answer",
+        summary="Post an answer",
+        responses=error_replies(404, 409, *BODY_WRITE),
+        response_model=dict[str, Any],
+    )
+    def post_answer(
+        body: AnswerIn,
+        idempotency_key: Annotated[
+            str | None,
+            Header(
+                alias="Idempotency-Key",
+                min_length=1,
+                max_length=MAX_NAME,
+                pattern=r"^[\x21-\x7e]+$",
+                description="Give the same key when retrying: the answer is stored once.",
+            ),
+        ] = None,
+        client: Client = None,
+    ) -> Response:
+        """Free text (``text`` + ``responder``) or structured (``answer``: owner or shared).
+
+        The reply says what the answer was understood as (``effect``: tell, skip for "I don't
+        know", none when not understood) and the updated ownership. With an
+        ``Idempotency-Key`` header a retried request is stored once (``replayed: true`` on
+        the retries); the same key with another body is refused with 409.
+        """
+
+        def run() -> Response:
+            check_object(body.object)
+            check_person(body.responder, "responder")
+            if body.answer is not None:
+                try:
+                    outcome = session.answer_structured(
+                        body.object, body.answer, body.responder, idempotency_key=idempotency_key,
+                        client=client,
+                    )  # fmt: skip
+                except SceneError as exc:
+                    if "answer:" not in exc.problems[0]:
+                        raise
+                    raise ApiError(
+                        422, f"answer: {body.answer!r} is not an owner of this scene (nor 'shared')"
+                    ) from None
+            elif body.text is not None and body.text.strip():
+                outcome = session.answer(
+                    body.object, body.text, body.responder, idempotency_key=idempotency_key,
+                    client=client,
+                )  # fmt: skip
+            else:
+                raise ApiError(422, "give 'text' (with 'responder') or 'answer'")
+            reply = answer_reply(body.object, outcome, body.responder, client)
+            return JSONText(json_bytes(reply))
+
+        return guarded(run)
+
+    def clarification_data(responder: str | None, client: str | None) -> dict[str, Any] | None:
+        """The caller's open clarification (never another person's)."""
+        c = session.clarification_of(responder=responder, client=client)
+        if c is None:
+            return None
+        return {"object": c.object_id, "question": c.text, "candidates": list(c.candidates)}
+
+    def answer_reply(
+        object_id: str, outcome: Any, responder: str | None, client: str | None
+    ) -> dict[str, Any]:
+        return {
+            "object": object_id,
+            "effect": outcome.effect,
+            "owner": outcome.owner,
+            "confidence": round(outcome.confidence, 6),
+            "reason": outcome.reason,
+            "seq": outcome.event.seq,
+            "replayed": outcome.replayed,
+            "ownership": api.ownership_data()["objects"],
+            "question": api.question_data(),
+            "clarification": clarification_data(responder, client),
+        }
+
+    @routes.post(
+        "/api/clarify",
+        summary="Answer the clarification question",
+        responses=error_replies(409, *BODY_WRITE),
+    )
+    def post_clarify(body: ClarifyIn, client: Client = None) -> dict[str, Any]:
+        """Reply to the question an answer raised ("Who is your dad: taro or jiro?").
+
+        The reply is stored as that person's relation (used for every later answer) and the
+        waiting answer is read again with it; the reply is that answer's, as for
+        ``/api/answer``. 409 when no clarification is open, 422 when the reply names none of
+        the candidates (the question stays open).
+
+        The question answered is the caller's: the one an answer with the same
+        ``X-Actowl-Client`` raised (asked of ``responder`` when the body names one), else,
+        from a request without a client, the ``responder``'s; a request naming neither
+        answers the last question raised without a client.
+        """
+
+        def run() -> dict[str, Any]:
+            check_person(body.responder, "responder")
+            c = session.clarification_of(responder=body.responder, client=client)
+            if body.responder is None and client is None:
+                c = session.clarification
+            if c is None:
+                raise ApiError(409, "no clarification is open: there is nothing to answer")
+            try:
+                outcome = session.clarify(body.text, responder=body.responder, client=client)
+            except ValueError as exc:  # answered meanwhile by another request of theirs
+                raise ApiError(409, str(exc)) from None
+            if outcome is None:
+                raise ApiError(422, f"the reply names none of {', '.join(c.candidates)}: {c.text}")
+            return answer_reply(c.object_id, outcome, c.responder, c.client)
+
+        return guarded(run)
+
+    @routes.post("/api/skip", summary="Skip an object", responses=error_replies(404, *BODY_WRITE))
+    def post_skip(body: ObjectIn, client: Client = None) -> dict[str, Any]:
+        """Mark the object as asked without an answer; it is not asked again."""
+
+        def run() -> dict[str, Any]:
+            check_object(body.object)
+            event = session.skip(body.object, client=client)
+            return {"seq": event.seq, "question": api.question_data()}
+
+        return guarded(run)
+
+    # Without a token the body ``{}`` (and its JSON type) is required: that is what keeps a
+    # page of another site from undoing answers. With one, a POST without a body still works.
+    @routes.post(
+        "/api/undo",
+        summary="Undo the last answer",
+        responses=error_replies(409, *BODY_WRITE),
+        openapi_extra={"requestBody": {"required": True}} if token is None else None,
+    )
+    def post_undo(body: UndoIn | None = None, client: Client = None) -> dict[str, Any]:
+        """Undo the last answer or skip (logged as an undo event). The body is ``{}``, sent
+        as ``application/json``; a server with a token also takes a POST without a body.
+
+        With an ``X-Actowl-Client`` header, or a ``responder`` in the body, it undoes that
+        caller's own last answer, skip or owner change not undone yet (409 when they have
+        none); without either, the last one of anybody's."""
+        responder = None if body is None else body.responder
+
+        def run() -> dict[str, Any]:
+            check_person(responder, "responder")
+            event = session.undo(responder=responder, client=client)
+            if event is None and (responder or client):
+                whose = responder or "this client"
+                if responder and client:
+                    whose += " through this client"
+                raise ApiError(409, f"nothing to undo: {whose} gave no answer, skip or owner "
+                                    "change that is not undone yet")  # fmt: skip
+            if event is None:
+                raise ApiError(409, "nothing to undo")
+            return {"seq": event.seq, "undid": event.data["undoes"], "object": event.object_id,
+                    "question": api.question_data()}  # fmt: skip
+
+        return guarded(run)
+
+    return routes
