@@ -40,6 +40,8 @@ def make_store(db: Path) -> Path:
 @contextmanager
 def serving(db: Path, **options) -> Iterator[tuple[httpx.Client, str]]:
     limits = {k: options.pop(k) for k in ("max_connections", "read_timeout") if k in options}
+    if "read_timeout" in limits:  # the body's deadline (the app) and the headers' (the server)
+        options["read_timeout"] = limits["read_timeout"]
     app = create_app(db, **options)
     try:
         with (

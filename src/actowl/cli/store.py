@@ -1118,11 +1118,16 @@ def listen_socket(host: str, port: int) -> socket.socket:
     An address that cannot be taken (the port in use, a privileged port, an unknown host) is
     a :class:`UsageProblem` naming ``host:port`` and the cause.
     """
+    from actowl.app.server import ACCEPT_BURST
+
     name = host.strip().strip("[]")
     sock = socket.socket(socket.AF_INET6 if ":" in name else socket.AF_INET, socket.SOCK_STREAM)
     try:
         sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         sock.bind((name, port))
+        # Listening before "serving ... on" is printed: a client that connects at once waits
+        # in the queue instead of being refused while the server starts.
+        sock.listen(ACCEPT_BURST)
     except OSError as exc:
         sock.close()
         cause = exc.strerror or str(exc) or type(exc).__name__
