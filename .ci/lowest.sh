@@ -18,6 +18,8 @@ python3 -m venv "$venv"
 import sys
 from importlib.metadata import PackageNotFoundError, version
 
+from packaging.version import Version  # matplotlib's dependency, so installed here
+
 wrong, shown = [], []
 for line in open(sys.argv[1], encoding="utf-8"):
     name, want = line.strip().split("==")
@@ -26,9 +28,7 @@ for line in open(sys.argv[1], encoding="utf-8"):
     except PackageNotFoundError:
         continue
     shown.append(f"{name} {got}")
-    if tuple(int(p) for p in got.split(".")[:3] if p.isdigit()) != tuple(
-        int(p) for p in (want.split(".") + ["0", "0"])[:3]
-    ):
+    if Version(got) != Version(want):
         wrong.append(f"{name}: {got} installed, lower bound {want}")
 print("lowest versions: " + ", ".join(shown))
 if wrong:
