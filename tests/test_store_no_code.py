@@ -15,6 +15,7 @@ import io
 import json
 import os
 import pickle
+import shlex
 import sqlite3
 import zipfile
 
@@ -29,16 +30,39 @@ from actowl.engine.settings import Settings
 PRIORS = {"Clock": 0.1, "Potted Plant": 0.1}
 
 
+def _dotted_gadget() -> tuple[bytes, bytes, bool]:
+    """A dotted name from a module the earlier unpickler allowed to a command runner: numpy 2
+    (the newest) resolves ``np.f2py`` as an attribute, numpy 1.26 (the lowest supported) does
+    not, and there the module ``actowl.engine.heap``'s ``os.system`` does the same."""
+    import actowl.scenes.generate as generate
+
+    try:
+        generate.np.f2py.subprocess.Popen  # noqa: B018  (does the attribute path resolve?)
+    except AttributeError:
+        return b"actowl.engine.heap", b"os.system", False
+    return b"actowl.scenes.generate", b"np.f2py.subprocess.Popen", True
+
+
 def popen_pickle(argv: list[str]) -> bytes:
     """A protocol-4 pickle, written opcode by opcode, of ``subprocess.Popen(argv)`` reached as
-    ``actowl.scenes.generate`` → ``np.f2py.subprocess.Popen``."""
+    ``actowl.scenes.generate`` → ``np.f2py.subprocess.Popen`` (or of ``os.system`` reached
+    through ``actowl.engine.heap`` where numpy has no such attribute path)."""
+    module, name, popen = _dotted_gadget()
     out = b"\x80\x04"  # PROTO 4: GLOBAL names may be dotted paths through attributes
-    out += b"cactowl.scenes.generate\nnp.f2py.subprocess.Popen\n"  # GLOBAL
-    out += b"(]("  # MARK, EMPTY_LIST, MARK
-    for arg in argv:
-        enc = arg.encode()
-        out += b"X" + len(enc).to_bytes(4, "little") + enc  # BINUNICODE
-    out += b"etR."  # APPENDS, TUPLE, REDUCE, STOP
+    out += b"c" + module + b"\n" + name + b"\n"  # GLOBAL
+    args = [argv] if popen else [" ".join(shlex.quote(a) for a in argv)]
+    out += b"("  # MARK
+    for arg in args:
+        if isinstance(arg, list):
+            out += b"]("  # EMPTY_LIST, MARK
+            for item in arg:
+                enc = item.encode()
+                out += b"X" + len(enc).to_bytes(4, "little") + enc  # BINUNICODE
+            out += b"e"  # APPENDS
+        else:
+            enc = arg.encode()
+            out += b"X" + len(enc).to_bytes(4, "little") + enc
+    out += b"tR."  # TUPLE, REDUCE, STOP
     return out
 
 
@@ -89,8 +113,9 @@ def test_the_gadget_is_real(tmp_path):
     protocol-4 pickle, through a dotted name): what the other tests plant is a live exploit."""
     marker = tmp_path / "ran"
     data = popen_pickle(["touch", str(marker)])
-    proc = pickle.loads(data)
-    proc.wait()
+    ran = pickle.loads(data)
+    if hasattr(ran, "wait"):  # a Popen (os.system has already waited)
+        ran.wait()
     assert marker.exists()
 
 
