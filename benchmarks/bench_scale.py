@@ -9,15 +9,17 @@ each ask, on the rows ask gives it (the rest of ask is the candidates' answer pr
 relearning steps timed on their own after each answer — the weight learning
 (``learn_weights``), the calibration EM (``deviation_rate``) and the read-out of every object
 (``owner_marginals``) — how many of the answers moved the learned weights (above 200 objects
-each of those tells rebuilds the particles from every observation,
-an otherwise incremental update), and the peak resident memory of the process (MiB). The
-JSON row also holds every ask's and tell's CPU ms and, per ask, the candidates and the kinds
+such a tell reweights the particles to the new weights, and rebuilds them from every
+observation only when that collapses them in a scene of at most 2 000 objects,
+docs/method.md), and the peak resident memory of the process (MiB). The JSON row also holds
+every ask's, tell's and ask + tell's CPU ms (and wall ms) and, per ask, the candidates and the kinds
 of alike candidates whose predictive is computed once (``predictive.distinct_objects``), and
 the answered objects (answers and pseudo-answers) and their kinds in the read-out, and the
 seconds the generated scene took to generate and load (``generate_s``).
 
     python benchmarks/bench_scale.py                          # the N sweep and the R sweep
     python benchmarks/bench_scale.py --n 10000 --r 100        # one point (--json: its row)
+    python benchmarks/bench_scale.py --n 10000 --steps 12 --warmup 24 --json  # mid-session
     python benchmarks/bench_scale.py --plot docs/results/speed/scale.png
 
 The plot needs the JSON lines the sweep writes (``--out``, default
@@ -51,8 +53,18 @@ def generated_scene(n: int, owners: int):
     return load_scene(generate_scene("household", owners=owners, objects=n, seed=0))
 
 
-def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: str = "") -> dict:
-    """One point, in this process (a bundled scene instead of a generated one if named)."""
+def measure(
+    n: int,
+    r: int,
+    owners: int,
+    steps: int,
+    preset: str,
+    scene_name: str = "",
+    seed: int = 0,
+    warmup: int = 0,
+) -> dict:
+    """One point, in this process (a bundled scene instead of a generated one if named);
+    ``seed`` is the learner's, and ``warmup`` questions are answered before the timed ones."""
     import numpy as np
 
     from actowl.core.predictive import (
@@ -89,10 +101,14 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     else:
         config = LearnerConfig(particles=r)
     t0 = time.perf_counter()
-    learner = Learner(scene, config, seed=0)
+    learner = Learner(scene, config, seed=seed)
     learner.preclassify(class_priors(scene))
     build = time.perf_counter() - t0
     truth = scene.ground_truth()
+    for _ in range(warmup):  # a session under way: later answers name owners named before
+        q = learner.ask()
+        assert q is not None
+        learner.tell(q.object_id, truth[q.object_id])
     times: dict[str, list[tuple[float, float]]] = {
         k: []
         for k in (
@@ -173,6 +189,8 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
         "r": r,
         "owners": owners,
         "steps": steps,
+        "seed": seed,
+        "warmup": warmup,
         "generate_s": generate,
         "build_s": round(build, 2),
         "weights_moved": sum(moved),
@@ -181,9 +199,12 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     for key in times:
         row[f"{key}_ms"] = ms(key, 0)
         row[f"{key}_cpu_ms"] = ms(key, 1)
-    # every tell: the ones that moved the weights rebuilt, the others did not
+    # every tell (weights_moved_each says which moved the weights), ask, and the two together
     row["tell_each_cpu_ms"] = [round(1000 * t[1], 1) for t in times["tell"]]
     row["ask_each_cpu_ms"] = [round(1000 * t[1], 1) for t in times["ask"]]
+    both = [(a[0] + t[0], a[1] + t[1]) for a, t in zip(times["ask"], times["tell"], strict=True)]
+    row["ask_tell_each_ms"] = [round(1000 * w, 1) for w, _ in both]
+    row["ask_tell_each_cpu_ms"] = [round(1000 * c, 1) for _, c in both]
     # the part of each ask's CPU time spent in the kernel (page faults of fresh arrays)
     row["ask_each_kernel_ms"] = [round(1000 * t, 1) for t in kernel["ask"]]
     # candidates, and how many kinds of alike candidates the predictive computed, per ask
@@ -198,9 +219,19 @@ def measure(n: int, r: int, owners: int, steps: int, preset: str, scene_name: st
     }
 
 
-def run_point(n: int, r: int, owners: int, steps: int, preset: str, scene: str = "") -> dict:
+def run_point(
+    n: int,
+    r: int,
+    owners: int,
+    steps: int,
+    preset: str,
+    scene: str = "",
+    seed: int = 0,
+    warmup: int = 0,
+) -> dict:
     """One point in a fresh process (its peak memory is its own)."""
-    cmd = [sys.executable, __file__, "--one", f"{n},{r},{owners},{steps},{preset},{scene}"]
+    point = f"{n},{r},{owners},{steps},{preset},{scene},{seed},{warmup}"
+    cmd = [sys.executable, __file__, "--one", point]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
@@ -255,13 +286,20 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=6, help="Questions per point.")
     parser.add_argument("--preset", default="recommended", choices=("recommended", "paper"))
     parser.add_argument("--scene", default="", help="A bundled scene instead of a generated one.")
+    parser.add_argument("--seed", type=int, default=0, help="The learner's seed.")
+    parser.add_argument(
+        "--warmup", type=int, default=0, help="Questions answered before the timed ones."
+    )
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     parser.add_argument("--plot", type=Path, help="Draw the PNG from --out and stop.")
     parser.add_argument("--json", action="store_true", help="Print each point's JSON row too.")
     args = parser.parse_args()
     if args.one:
-        n, r, owners, steps, preset, scene = args.one.split(",")
-        print(json.dumps(measure(int(n), int(r), int(owners), int(steps), preset, scene)))
+        n, r, owners, steps, preset, scene, seed, warmup = args.one.split(",")
+        row = measure(
+            int(n), int(r), int(owners), int(steps), preset, scene, int(seed), int(warmup)
+        )
+        print(json.dumps(row))
         return
     if args.plot:
         rows = [json.loads(line) for line in args.out.read_text().splitlines() if line]
@@ -285,7 +323,9 @@ def main() -> None:
         args.out.parent.mkdir(parents=True, exist_ok=True)
         args.out.write_text("")
     for n, r in points:
-        row = run_point(n, r, args.owners, args.steps, args.preset, args.scene)
+        row = run_point(
+            n, r, args.owners, args.steps, args.preset, args.scene, args.seed, args.warmup
+        )
         n = row["n"]
         rows.append(row)
         if sweep:  # written as it goes: a long sweep keeps what it measured

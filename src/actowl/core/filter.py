@@ -26,9 +26,12 @@ from actowl.core.model import (
     block_log_predictive,
     categorical_log_predictive,
     log_component_given_concept,
+    log_component_marginal,
     log_concept_prior,
     multihot_log_predictive,
+    niw_log_marginal,
     niw_log_predictive,
+    polya_log_marginal,
     sighting_log_predictive,
 )
 from actowl.core.reduce import max_last, sum_last
@@ -764,6 +767,92 @@ def absorb_answer(
     s = replace(s, n_assigned=s.n_assigned + 1)
     s, ess, resampled, _ = _resampled(rng, s)
     return s, StepInfo(ess=ess, resampled=resampled, increment=increment, prior=prev)
+
+
+#: The fields of :class:`ModelSpec` that :func:`retarget` moves (the learned weights).
+RETARGETED = ("w_phi", "w_position", "block_weights")
+
+
+def modality_log_marginals(spec: ModelSpec, state: ParticleState) -> np.ndarray:
+    """Each tempered modality of every particle's assignment at weight 1, shape (R, 2 + B).
+
+    Columns: log p(i | C) (φ), log p(x | i) (positions), then log p(o_b | C) of each
+    attribute block b (none unless ``spec.blockwise``). A modality weight ω multiplies its
+    column in the particle's log joint: the sequential tables add ω times each object's
+    predictive, and the predictives of all the objects multiply to the marginal likelihood
+    of the assignment in any order — so these are read from the statistics alone.
+    """
+    h = spec.hyper
+    R = state.n_particles
+    out = np.zeros((R, 2 + (0 if spec.block_weights is None else spec.block_weights.size)))
+    if spec.use_position:
+        out[:, 0] = log_component_marginal(state.n_lk, state.n_l, h.lam)
+        out[:, 1] = niw_log_marginal(
+            state.n_k, state.sx, state.sxx, spec.m0, h.kappa0, spec.v0, h.nu0
+        ).sum(axis=1)
+    if spec.block_of_dim is not None and spec.block_weights is not None:
+        counts = state.n_ld[..., : spec.n_dims]
+        for b in range(spec.block_weights.size):
+            dims = np.flatnonzero(spec.block_of_dim == b)
+            out[:, 2 + b] = polya_log_marginal(counts[..., dims], h.alpha).sum(axis=1)
+    return out
+
+
+def weight_log_ratio(spec: ModelSpec, new: ModelSpec, state: ParticleState) -> np.ndarray:
+    """log γ_new(C_r, i_r) − log γ_spec(C_r, i_r) for every particle, shape (R,).
+
+    γ is the tempered joint the filter targets (the particle's ``log_joint``). ``new`` may
+    differ from ``spec`` only in the fields of :data:`RETARGETED`: the other terms of the
+    joint are the same under both and cancel.
+    """
+    for name in spec.__dataclass_fields__:
+        if name in RETARGETED:
+            continue
+        a, b = getattr(spec, name), getattr(new, name)
+        same = (
+            np.array_equal(a, b)
+            if isinstance(a, np.ndarray) or isinstance(b, np.ndarray)
+            else a == b
+        )
+        if not same:
+            raise ValueError(f"retarget moves only {', '.join(RETARGETED)}; {name} differs")
+    if (spec.block_weights is None) != (new.block_weights is None):
+        raise ValueError("retarget cannot switch the attributes to or from blocks")
+    change = [new.w_phi - spec.w_phi, new.w_position - spec.w_position]
+    if spec.block_weights is not None and new.block_weights is not None:
+        change.extend(new.block_weights - spec.block_weights)
+    step = np.array(change, dtype=float)
+    if not spec.use_position:
+        step[:2] = 0.0
+    used = np.flatnonzero(step)
+    if used.size == 0:
+        return np.zeros(state.n_particles)
+    return modality_log_marginals(spec, state)[:, used] @ step[used]
+
+
+def retarget(
+    rng: np.random.Generator,
+    spec: ModelSpec,
+    new: ModelSpec,
+    state: ParticleState,
+    resample: bool = True,
+) -> tuple[ParticleState, StepInfo]:
+    """Move the particles' target from the weights of ``spec`` to those of ``new``.
+
+    With every assignment (C, i) kept, the importance weight of a particle for the new target
+    is its weight for the old one times γ_new(C, i) / γ_old(C, i) (:func:`weight_log_ratio`):
+    the proposal's history stays, only the target changes. ``log_joint`` moves by the same
+    amount; then (unless ``resample`` is False) the particles are resampled if ESS < R/2, as
+    after any step. O(R·L·(K + D)). The ``StepInfo``'s ESS is the one after the reweighting,
+    before resampling.
+    """
+    delta = weight_log_ratio(spec, new, state)
+    prev = normalised_weights(state.log_w)
+    s = state.copy()
+    s.log_w[:] = s.log_w + delta
+    s.log_joint[:] = s.log_joint + delta
+    s, ess, resampled, _ = _resampled(rng, s, resample)
+    return s, StepInfo(ess=ess, resampled=resampled, increment=delta, prior=prev)
 
 
 def step(

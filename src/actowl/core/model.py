@@ -56,6 +56,22 @@ def log_rising(x: Array | float, m: Array | float) -> Array:
 _PRODUCT_TERMS = 8
 
 
+def log_gamma_ratio(x: Array | float, m: Array | float) -> Array:
+    """log Γ(x + m) − log Γ(x) for any m ≥ 0, elementwise (0 where m = 0). Broadcasts.
+
+    :func:`log_rising` for the counts of a whole marginal likelihood, which reach the number
+    of objects: one pair of log-Gammas per non-zero entry instead of m logs.
+    """
+    x, m = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(m, dtype=float))
+    if np.any(m < 0):
+        raise ValueError("log_gamma_ratio needs non-negative increments")
+    out = np.zeros(x.shape)
+    nz = m != 0
+    lgamma = np.frompyfunc(math.lgamma, 1, 1)
+    out[nz] = lgamma(x[nz] + m[nz]).astype(float) - lgamma(x[nz]).astype(float)
+    return out
+
+
 def log_factorial(m: Array | float) -> Array:
     """log m! = :func:`log_rising` (1, m) for whole m ≥ 0."""
     if np.ndim(m) == 0:
@@ -109,6 +125,27 @@ def log_component_given_concept(
     """
     K = n_lk.shape[-1] if n_components is None else n_components
     return np.log(n_lk + lam / K) - np.log(n_l + lam)[..., None]
+
+
+def log_component_marginal(n_lk: Array, n_l: Array, lam: float) -> Array:
+    """log p(i_{1:N} | C_{1:N}) = Σ_l [Σ_k log Γ(n_lk + λ/K)/Γ(λ/K) − log Γ(n_l + λ)/Γ(λ)].
+
+    The product of :func:`log_component_given_concept` over the objects, in any order: φ
+    integrated out of the whole assignment, from the counts alone.
+
+    Parameters
+    ----------
+    n_lk : array of shape (..., L, K)
+    n_l : array of shape (..., L)
+
+    Returns
+    -------
+    array of shape (...)
+    """
+    K = n_lk.shape[-1]
+    return log_gamma_ratio(lam / K, n_lk).sum(axis=(-2, -1)) - log_gamma_ratio(lam, n_l).sum(
+        axis=-1
+    )
 
 
 # -- positions: Normal-inverse-Wishart ----------------------------------------------------
@@ -201,6 +238,29 @@ def niw_log_predictive(
     return student_t_logpdf(x, m_n, scale, dof)
 
 
+def niw_log_marginal(
+    n: Array, sx: Array, sxx: Array, m0: Array, kappa0: float, v0: Array, nu0: float
+) -> Array:
+    """log p(x_1, …, x_n) of the points in a component, the NIW parameters integrated out.
+
+    −(n d/2) log π + log Γ_d(ν_N/2) − log Γ_d(ν0/2) + (ν0/2) log|V0| − (ν_N/2) log|V_N|
+    + (d/2) log(κ0/κ_N): the product of :func:`niw_log_predictive` over the points, in any
+    order. Shapes as in :func:`niw_posterior`; returns (...).
+    """
+    d = sx.shape[-1]
+    n = np.asarray(n, dtype=float)
+    _, kappa_n, v_n, nu_n = niw_posterior(n, sx, sxx, m0, kappa0, v0, nu0)
+    # Γ_d(a) = π^{d(d−1)/4} Π_{j<d} Γ(a − j/2): the ratio of the two is one Γ ratio per j
+    gammas = sum(log_gamma_ratio(nu0 / 2.0 - j / 2.0, n / 2.0) for j in range(d))
+    return (
+        -0.5 * n * d * np.log(np.pi)
+        + gammas
+        + 0.5 * nu0 * np.linalg.slogdet(v0)[1]
+        - 0.5 * nu_n * np.linalg.slogdet(v_n)[1]
+        + 0.5 * d * (np.log(kappa0) - np.log(kappa_n))
+    )
+
+
 # -- attributes: Dirichlet-multinomial ----------------------------------------------------
 def dirmult_log_predictive(o: Array, counts: Array, alpha: float) -> Array:
     """Exact Pólya predictive log p(o | counts) of a count vector o (here multi-hot).
@@ -261,6 +321,19 @@ def block_log_predictive(
     leave-one-out conditionals call it. Arrays broadcast.
     """
     return np.log(alpha + count) - np.log(block_total + alpha * np.asarray(block_size))
+
+
+def polya_log_marginal(counts: Array, alpha: float) -> Array:
+    """log p of a sequence of categorical draws with counts n under a symmetric Dirichlet(α):
+    Σ_d log Γ(α + n_d)/Γ(α) − log Γ(Sα + Σ n)/Γ(Sα), S the last axis.
+
+    The product of :func:`block_log_predictive` over the objects of a concept, one block at a
+    time (each object one value of the block at most), in any order. Returns (...).
+    """
+    size = counts.shape[-1]
+    return log_gamma_ratio(alpha, counts).sum(axis=-1) - log_gamma_ratio(
+        alpha * size, counts.sum(axis=-1)
+    )
 
 
 # -- answers: Dirichlet-categorical -------------------------------------------------------

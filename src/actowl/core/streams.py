@@ -23,6 +23,8 @@ class Stream(IntEnum):
     ABSORB = 2
     #: The LLM-only baseline's order of questions.
     LLM_ONLY_ORDER = 3
+    #: The resampling after a move of the learned weights (incremental path), counted by answers.
+    RETARGET = 4
     #: The simulated user's answers.
     USER = 7
 

@@ -56,6 +56,12 @@ REBUILD_MAX_OBJECTS = 200
 #: (docs/method.md, "Distance to the arithmetic floor"); smaller ones reuse freed memory
 #: (:mod:`actowl.engine.heap` keeps blocks up to 32 MiB in the heap).
 KEEP_PREDICTIVE = 8_000_000
+#: Up to this many objects a move of the learned weights on the incremental path rebuilds
+#: the particles from every observation with the new weights (about 0.2 CPU-s at 1 000
+#: objects and 20 owners, 0.7 at 2 000 and 50 owners: with its question, under a second);
+#: beyond, the particles are reweighted to the new weights' target instead
+#: (:func:`~actowl.core.filter.retarget`, docs/method.md, "UPDATE-MODEL after an answer").
+MOVE_REBUILD_MAX_OBJECTS = 2000
 
 
 def relearn_due(answers: Mapping[int, int], n: int) -> bool:
@@ -337,9 +343,23 @@ class Learner:
         obs = self.observations()
         state, _ = pf.absorb_answer(rng, self.spec, self.state, obs, n)
         due = relearn_due(self.record.answers, n)
+        before = self.spec
         if self.config.weights == "auto" and due and self._relearn(state, obs):
-            state, _ = self._rebuild(obs)
+            state = self._move_weights(before, state, obs)
         self._set(state, obs)
+
+    def _move_weights(
+        self, before: pf.ModelSpec, state: pf.ParticleState, obs: pf.Observations
+    ) -> pf.ParticleState:
+        """The particles after the learned weights moved from ``before`` to ``self.spec`` on
+        the incremental path: rebuilt from every observation with the new weights up to
+        :data:`MOVE_REBUILD_MAX_OBJECTS` objects; beyond, the same assignments reweighted to
+        the new weights' target (:func:`~actowl.core.filter.retarget`, resampled when
+        ESS < R/2)."""
+        if len(self._ids) <= MOVE_REBUILD_MAX_OBJECTS:
+            return self._rebuild(obs)[0]
+        rng = generator(self.seed, Stream.RETARGET, len(self.record.answers))
+        return pf.retarget(rng, before, self.spec, state)[0]
 
     def _loo_predictive(self) -> np.ndarray:
         """P(owner_n = w | everything but n's own answers) for every object, shape (N, W)."""
