@@ -20,7 +20,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from actowl.app.store import Store, StoreConfig, StoreError, check_store
+from actowl.app.health import check_store
+from actowl.app.store import Store, StoreConfig, StoreError
 from actowl.engine.learner import Learner, LearnerConfig
 from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path

@@ -23,7 +23,8 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from actowl.app.store import Store, StoreConfig, check_store, snapshot_key
+from actowl.app.health import check_store
+from actowl.app.store import Store, StoreConfig, snapshot_key
 from actowl.cli.main import app
 from actowl.engine.settings import Settings
 

@@ -15,12 +15,12 @@ import pytest
 from typer.testing import CliRunner
 
 import actowl.app.store as store_mod
+from actowl.app.health import check_store
 from actowl.app.store import (
     Store,
     StoreConfig,
     StoreError,
     StoreUnavailable,
-    check_store,
 )
 from actowl.cli.main import app
 from actowl.engine.settings import Settings

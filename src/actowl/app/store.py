@@ -31,7 +31,8 @@ job, each importing only those before it:
   time;
 * :mod:`actowl.app.schema` -- the schema versions and :data:`MIGRATIONS`;
 * :mod:`actowl.app.export` -- the export format and its strict parse;
-* :mod:`actowl.app.health` -- ``actowl check`` (:func:`check_store`), built on this module.
+* :mod:`actowl.app.health` -- ``actowl check`` (:func:`check_store`), built on this module
+  (import it from there: this module does not import it back).
 
 Every name those modules give the rest of actowl is importable from here too.
 
@@ -1176,14 +1177,3 @@ class _transaction:
             _rollback(self.db)
             if isinstance(exc, sqlite3.Error):  # a statement of the block: say what it means
                 raise _db_error(self.path, exc) from None
-
-
-def __getattr__(name: str) -> Any:
-    """``check_store`` lives in :mod:`actowl.app.health`, which is built on this module: it is
-    imported from there when first asked for here, so that the two never import each other
-    at import time."""
-    if name == "check_store":
-        from actowl.app.health import check_store
-
-        return check_store
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
