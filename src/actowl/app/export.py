@@ -31,7 +31,7 @@ EXPORT_FIELDS = ("format", "schema_version", "created", "scene", "config", "seed
 EVENT_FIELDS = ("seq", "kind", "object", "time", "seen_at")
 KIND_FIELDS: dict[str, tuple[str, ...]] = {
     "answer": ("text", "responder", "owner", "confidence", "effect", "question", "reason",
-               "batch"),
+               "batch", "queued"),
     "skip": ("question",),
     "undo": ("undoes",),
     "object_added": ("fields", "p_owned"),
@@ -175,6 +175,20 @@ def parse_export(data: Any) -> tuple[Scene, StoreConfig, int, list[Event], str]:
     return scene, config, int(seed), events, created
 
 
+def _queued_batch(events: Sequence[Event], j: int) -> int:
+    """Check the queued batch that starts at ``events[j]``; the index after it."""
+    mark = events[j].data["batch"]
+    k = j + 1
+    while k < len(events) and events[k].kind == ANSWER and events[k].data.get("batch") == mark:
+        if events[k].data.get("queued") is not True or events[k].seq != events[k - 1].seq + 1:
+            raise StoreError(
+                f"store export: events[{k}]: queued batch {mark} joins answers that are not "
+                "its own (not queued, or not next in the log)"
+            )
+        k += 1
+    return k
+
+
 def _no_other_fields(data: Mapping[str, Any], known: Sequence[str], where: str) -> None:
     other = [k for k in data if k not in known]
     if other:
@@ -220,6 +234,12 @@ def check_batches(events: Sequence[Event]) -> None:
     taken off the first or the last answer of a batch is refused, as each changes how the
     log is replayed (one model update per batch) and so the beliefs.
 
+    A *queued* batch (every answer also marked ``queued``) is the answers committed while the
+    learner was being rebuilt in the background: consecutive seqs, each marked with the seq
+    of the first, committed in one or more transactions (their times may differ), possibly
+    one answer. When the rebuild ended is not in the log, so an answer after the last one
+    may be unmarked.
+
     Raises
     ------
     StoreError
@@ -229,15 +249,28 @@ def check_batches(events: Sequence[Event]) -> None:
     while j < len(events):
         first = events[j]
         mark = first.data.get("batch") if first.kind == ANSWER else None
+        if (
+            first.kind == ANSWER
+            and "queued" in first.data
+            and (first.data["queued"] is not True or mark is None)
+        ):
+            raise StoreError(f"store export: events[{j}]: 'queued' must be true, with 'batch'")
         if mark is None:
             j += 1
             continue
         where = f"store export: events[{j}]"
         if mark != first.seq:
             raise StoreError(f"{where}: 'batch' {mark} is not the seq of its batch's first answer")
+        if first.data.get("queued") is True:
+            j = _queued_batch(events, j)
+            continue
         k = j + 1
         while k < len(events) and events[k].kind == ANSWER and events[k].data.get("batch") == mark:
-            if events[k].seq != events[k - 1].seq + 1 or events[k].time != first.time:
+            if (
+                events[k].seq != events[k - 1].seq + 1
+                or events[k].time != first.time
+                or "queued" in events[k].data
+            ):
                 raise StoreError(
                     f"store export: events[{k}]: batch {mark} joins answers committed apart "
                     "(their seqs or times differ)"

@@ -8,6 +8,16 @@ rebuild from the log (:func:`~actowl.app.replay.rebuild_learner`). On opening, t
 made from the stored snapshot and the events after it (:mod:`actowl.app.snapshots`), else
 rebuilt from the log. A state is never changed once made, so a reader always sees one whole
 applied state.
+
+Where the rebuild replays every answer (settings that are not path-independent,
+:func:`~actowl.app.replay.replay_is_path_free`: ``recommended``) it takes seconds, so it may be
+*deferred* (``defer=True``): the state is then **provisional** (:attr:`LiveState.pending`, the
+seq of the last event that needs the rebuild) and its learner a stand-in, the same answers in
+effect with one model update (``rebuild_learner(..., approximate=True)``), told the later
+answers as usual. The rebuild of the log up to ``pending`` is made elsewhere (the store's
+background worker, :mod:`actowl.app.rebuild`, or another process's snapshot), and
+:meth:`LiveState.settled` then applies the events after it, as one :func:`replay` of their
+answers, which gives the replay of the whole log.
 """
 
 from __future__ import annotations
@@ -18,7 +28,7 @@ from datetime import datetime
 from typing import Any, Protocol
 
 from actowl.app.events import ANSWER, OWNER_CHANGED, RELATION_SET, SKIP, UNDO, Event
-from actowl.app.replay import rebuild_learner, replay
+from actowl.app.replay import continues, rebuild_learner, replay, replay_is_path_free
 from actowl.app.snapshots import (
     Keyed,
     digest,
@@ -70,6 +80,11 @@ class LiveState:
         ``snapshot`` or ``rebuilt``: how the store's first state was made.
     tracker : AnswerTracker
         The answers' states after ``kept``, carried to the next event (:meth:`advance`).
+    pending : int or None
+        None when ``learner`` is the replay of ``kept``. Otherwise the state is provisional:
+        the rebuild of the log up to this seq (the last event that needed one) is due, and
+        ``learner`` is a stand-in (see the module docstring) never to be stored as a
+        snapshot; :meth:`settled` makes the state whole.
     """
 
     seq: int
@@ -83,6 +98,7 @@ class LiveState:
     rebuilds: int = 0
     source: str = "rebuilt"
     tracker: AnswerTracker | None = None
+    pending: int | None = None
 
     @property
     def scene(self) -> Scene:
@@ -109,55 +125,88 @@ class LiveState:
                    check, now, 1, tracker=tracker)  # fmt: skip
 
     @classmethod
-    def load(cls, store: Log, now: datetime | None) -> LiveState:
+    def load(cls, store: Log, now: datetime | None, *, defer: bool = False) -> LiveState:
         """From the stored snapshot and the events after it, else rebuilt from the log.
 
-        The snapshot is used only when its key is this code's, configuration's, seed's and
-        scene's (:func:`snapshot_key`), its digest matches, its log position exists, the
-        answers in effect up to there are what the log says now and it validates
-        (:func:`snapshot_learner`).
+        The snapshot is used only when :meth:`from_snapshot` takes it. ``defer``: as for
+        :meth:`advance` (a rebuild the events after the snapshot need is left pending).
         """
-        events = store.events()
+        # the snapshot first: the log read after it reaches its position, even when another
+        # process appends (and saves a newer snapshot) in between
         snap = store.read_snapshot()
+        events = store.events()
         if snap is not None:
-            seq, key, signature, stored_digest, data = snap
-            if (
-                key == snapshot_key(store)
-                and digest(data) == stored_digest
-                and seq <= (events[-1].seq if events else 0)
-            ):
-                prefix = [e for e in events if e.seq <= seq]
-                kept, problems = valid_log(store.base_scene, prefix)
-                tracker = AnswerTracker.walk(store.base_scene, kept, store.config)
-                st = tracker.states(now)
-                learner = None
-                if states_signature(st) == signature:
-                    try:
-                        learner = snapshot_learner(store, data)
-                    except SnapshotError:  # a pickle, or data that does not validate
-                        pass
-                if learner is not None:
-                    check = LogCheck(store.base_scene)
-                    for e in kept:
-                        check.apply(e)
-                    live = cls(seq, tuple(prefix), tuple(kept), tuple(problems), tuple(st),
-                               learner, check, now, 0, "snapshot", tracker)  # fmt: skip
-                    return live.advance([e for e in events if e.seq > seq], store, now)
+            live = cls.from_snapshot(store, events, snap, now)
+            if live is not None:
+                return live.advance(
+                    [e for e in events if e.seq > live.seq], store, now, defer=defer
+                )
         return cls.build(store, events, now)
 
+    @classmethod
+    def from_snapshot(
+        cls,
+        store: Keyed,
+        events: list[Event],
+        snap: tuple[int, str, str, str, bytes],
+        now: datetime | None,
+    ) -> LiveState | None:
+        """The state at a snapshot's log position, or None when the snapshot is not usable.
+
+        ``events`` is the log (at least up to the snapshot's position). The snapshot is used
+        only when its key is this code's, configuration's, seed's and scene's
+        (:func:`snapshot_key`), its digest matches, its log position exists, the answers in
+        effect up to there are what the log says now and it validates
+        (:func:`snapshot_learner`).
+        """
+        seq, key, signature, stored_digest, data = snap
+        if (
+            key != snapshot_key(store)
+            or digest(data) != stored_digest
+            or seq > (events[-1].seq if events else 0)
+        ):
+            return None
+        prefix = [e for e in events if e.seq <= seq]
+        kept, problems = valid_log(store.base_scene, prefix)
+        tracker = AnswerTracker.walk(store.base_scene, kept, store.config)
+        st = tracker.states(now)
+        if states_signature(st) != signature:
+            return None
+        try:
+            learner = snapshot_learner(store, data)
+        except SnapshotError:  # a pickle, or data that does not validate
+            return None
+        check = LogCheck(store.base_scene)
+        for e in kept:
+            check.apply(e)
+        return cls(seq, tuple(prefix), tuple(kept), tuple(problems), tuple(st), learner,
+                   check, now, 0, "snapshot", tracker)  # fmt: skip
+
     def advance(
-        self, new: list[Event], store: Log, now: datetime | None, *, strict: bool = False
+        self,
+        new: list[Event],
+        store: Log,
+        now: datetime | None,
+        *,
+        strict: bool = False,
+        defer: bool = False,
     ) -> LiveState:
         """The state after ``new`` events (the log's next ones), as one update.
 
         Answers, skips and owner changes that leave every earlier answer's status alone are
         told to a copy of the learner, which is what the replay does next; anything else
-        (an edit, an undo, earlier answers going stale) rebuilds from the log once. With
-        ``strict`` an event the rules refuse raises (a new write); otherwise it is left out
-        and named in ``problems`` (an old log).
+        (an edit, an undo, earlier answers going stale, answers that go on a batch the
+        learner has ended, :func:`~actowl.app.replay.continues`) rebuilds from the log once.
+        With ``strict`` an event the rules refuse raises (a new write); otherwise it is left
+        out and named in ``problems`` (an old log).
+
+        ``defer``: a rebuild that replays every answer is left pending (the module
+        docstring): the state returned is provisional, with the stand-in learner. A
+        provisional state stays so, its stand-in told the later answers, until
+        :meth:`settled`.
         """
         if not new:
-            return self.at(store, now)
+            return self.at(store, now, defer=defer)
         check = self.check.copy()
         kept, problems = list(self.kept), list(self.problems)
         for e in new:
@@ -181,35 +230,84 @@ class LiveState:
         # a relation told ("my dad is Taro") changes how answers are read, not the learner
         simple = all(e.kind in (ANSWER, SKIP, OWNER_CHANGED, RELATION_SET) for e in added)
         fresh = states[len(old) :]
-        learner, rebuilds = self.learner, self.rebuilds
+        learner, rebuilds, pending = self.learner, self.rebuilds, self.pending
         # the earlier answers' states are mostly the very same objects: a quick comparison
-        if simple and states[: len(old)] == old and all(s.status == IN_EFFECT for s in fresh):
+        if (
+            simple
+            and states[: len(old)] == old
+            and all(s.status == IN_EFFECT for s in fresh)
+            and (pending is not None or not continues(old, fresh))
+        ):
             if fresh:
                 learner = copy.copy(self.learner)  # tell rebinds, never mutates
                 replay(learner, fresh)
         else:
-            learner = rebuild_learner(
-                store.base_scene, store.config, store.seed, kept, now=now, states=states
-            )
-            rebuilds += 1
+            learner, pending = self._rebuilt(store, kept, now, states, defer, new[-1].seq)
+            rebuilds += pending is None
         events = (*self.events, *new)
         return LiveState(new[-1].seq, events, tuple(kept), tuple(problems), states,
-                         learner, check, now, rebuilds, self.source, tracker)  # fmt: skip
+                         learner, check, now, rebuilds, self.source, tracker,
+                         pending)  # fmt: skip
+
+    @staticmethod
+    def _rebuilt(
+        store: Log,
+        kept: list[Event],
+        now: datetime | None,
+        states: tuple[AnswerState, ...],
+        defer: bool,
+        seq: int,
+    ) -> tuple[Any, int | None]:
+        """(learner, pending) of a rebuild at ``seq``: the replay, or with ``defer`` the
+        stand-in (which is the replay itself where the settings are path-independent)."""
+        learner = rebuild_learner(store.base_scene, store.config, store.seed, kept, now=now,
+                                  states=states, approximate=defer)  # fmt: skip
+        if defer and not replay_is_path_free(learner):
+            return learner, seq
+        return learner, None
+
+    def leads(self, base: LiveState) -> bool:
+        """Whether :meth:`settled` can make this state whole from ``base``: ``base`` is at or
+        after :attr:`pending` and not past this state, the answers' states up to it are
+        this state's (not so when the clock moved, or the log was rewritten after it), every
+        answer after it is in effect, and no batch goes on across it
+        (:func:`~actowl.app.replay.continues`)."""
+        if base.seq > self.seq or (self.pending is not None and base.seq < self.pending):
+            return False
+        n = len(base.states)
+        if self.states[:n] != base.states:
+            return False
+        fresh = self.states[n:]
+        return all(s.status == IN_EFFECT for s in fresh) and not continues(base.states, fresh)
+
+    def settled(self, base: LiveState) -> LiveState | None:
+        """This state made whole from ``base``, the replay of the log up to a seq at or
+        after :attr:`pending`: ``base``'s learner told this state's later answers (one
+        :func:`replay`, as the replay of the whole log tells them). None when ``base`` does
+        not lead here (:meth:`leads`).
+        """
+        if not self.leads(base):
+            return None
+        fresh = self.states[len(base.states) :]
+        learner = base.learner
+        if fresh:
+            learner = copy.copy(base.learner)  # tell rebinds, never mutates
+            replay(learner, fresh)
+        return replace(self, learner=learner, rebuilds=self.rebuilds + 1, pending=None)
 
     def _tracker(self, store: Log) -> AnswerTracker:
         if self.tracker is not None:
             return self.tracker
         return AnswerTracker.walk(store.base_scene, self.kept, store.config)
 
-    def at(self, store: Log, now: datetime | None) -> LiveState:
-        """The same log at another clock: rebuilt only if an answer aged in between."""
+    def at(self, store: Log, now: datetime | None, *, defer: bool = False) -> LiveState:
+        """The same log at another clock: rebuilt only if an answer aged in between
+        (``defer``: as for :meth:`advance`, the rebuild due at this state's seq)."""
         if store.config.max_age_days is None or now == self.now:
             return self
-        states = self._tracker(store).states(now)
-        if tuple(states) == self.states:
+        states = tuple(self._tracker(store).states(now))
+        if states == self.states:
             return replace(self, now=now)
-        learner = rebuild_learner(
-            store.base_scene, store.config, store.seed, list(self.kept), now=now, states=states
-        )
-        return replace(self, states=tuple(states), learner=learner, now=now,
-                       rebuilds=self.rebuilds + 1)  # fmt: skip
+        learner, pending = self._rebuilt(store, list(self.kept), now, states, defer, self.seq)
+        return replace(self, states=states, learner=learner, now=now,
+                       rebuilds=self.rebuilds + (pending is None), pending=pending)  # fmt: skip

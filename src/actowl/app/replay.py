@@ -7,8 +7,11 @@ answer in effect, :mod:`actowl.app.staleness`, in log order). :func:`replay` tel
 order, the answers committed as one batch with one model update; where the settings make the
 result path-independent (:func:`replay_is_path_free`) a rebuild updates the model once, not
 once per answer. Both work by holding the learner's UPDATE-MODEL back until the end of a block
-(:class:`_one_update`). :func:`ownership_json` is the learner's read-out as the commands and
-the HTTP API print it.
+(:class:`_one_update`). :func:`rebuild_learner` with ``approximate`` updates the model once
+whatever the settings: the stand-in an open store serves while the replay itself runs in the
+background (:mod:`actowl.app.live`). :func:`continues` says whether answers go on a batch
+that a replay so far has ended, where a replay cannot be split. :func:`ownership_json` is
+the learner's read-out as the commands and the HTTP API print it.
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ def rebuild_learner(
     *,
     now: datetime | None = None,
     states: Sequence[AnswerState] | None = None,
+    approximate: bool = False,
 ) -> Any:
     """A :class:`~actowl.engine.learner.Learner` in the state the log describes.
 
@@ -44,13 +48,19 @@ def rebuild_learner(
     path-independent (:func:`replay_is_path_free`) the model is updated once at the end
     rather than after every answer: the same learner, for a fraction of the work.
     ``states`` are :func:`answer_states` of ``events`` at ``now`` when the caller has them.
+
+    ``approximate``: the model is updated once at the end whatever the settings, as if they
+    were path-independent. For settings that are (:func:`replay_is_path_free`) this is the
+    replay itself; for the others (learned weights, a calibration, learned reliabilities:
+    ``recommended``) it is a stand-in with the same answers, scene and questions to ask, made
+    in the time of about one update, whose probabilities differ a little from the replay's.
     """
     current = apply_edits(scene, events)
     learner = Learner(current, config.settings, seed)
     if states is None:
         states = answer_states(scene, events, config, now)
     states = [s for s in states if s.status == IN_EFFECT]
-    path_free = replay_is_path_free(learner)
+    path_free = approximate or replay_is_path_free(learner)
     with _one_update(learner) if path_free else _nothing():
         if config.preclassify:
             priors = dict(config.priors)
@@ -77,6 +87,26 @@ def replay(learner: Any, states: Sequence[AnswerState], *, once: bool = False) -
             for s in states[j:k]:
                 _replay_one(learner, s)
         j = k
+
+
+def continues(before: Sequence[AnswerState], after: Sequence[AnswerState]) -> bool:
+    """Whether the first answer in effect of ``after`` is of the batch of the last answer in
+    effect of ``before`` (both in log order, ``after`` next).
+
+    :func:`replay` tells a batch with one model update, so a replay of ``before`` then one of
+    ``after`` is a replay of both only when no batch goes on across them. The answers of one
+    transaction are never split so; answers queued while a rebuild runs
+    (:meth:`~actowl.app.store.Store.append_many`) are one batch over several transactions, and
+    a reader of the log may see part of it.
+    """
+    last = next((s for s in reversed(before) if s.status == IN_EFFECT), None)
+    first = next((s for s in after if s.status == IN_EFFECT), None)
+    return (
+        last is not None
+        and first is not None
+        and last.batch is not None
+        and first.batch == last.batch
+    )
 
 
 class _nothing:

@@ -108,7 +108,7 @@ from actowl.app.routes.common import json_bytes as json_bytes
 from actowl.app.routes.models import api_models as api_models
 from actowl.app.routes.page import first_paint as first_paint
 from actowl.app.session import DEFAULT_CONFIDENCE, Session
-from actowl.app.store import Store, StoreUnavailable
+from actowl.app.store import SERVE_BUSY_TIMEOUT, Store, StoreUnavailable
 
 #: Seconds a connection has to send a request's line and headers (from when it opened, or
 #: from the end of its previous reply) and, once they are in, the request's body. Any client
@@ -425,7 +425,10 @@ def create_app(
     Parameters
     ----------
     db : path of an existing store
-        Opened read-only when the file cannot be written (writes then answer 503).
+        Opened read-only when the file cannot be written (writes then answer 503). Otherwise
+        it rebuilds its learner in the background after an edit that rewrites the past, and
+        a write waits :data:`~actowl.app.store.SERVE_BUSY_TIMEOUT` for another process's
+        lock, then answers 503 with ``Retry-After``.
     token : str, optional
         When given, every request must carry it (a blank token is refused).
     backend : language backend, optional
@@ -450,8 +453,8 @@ def create_app(
 
         backend = get_backend("rules")
     path = Path(db)
-    try:
-        store = Store.open(path)
+    try:  # edits are rebuilt in the background; another process's write is waited for briefly
+        store = Store.open(path, background=True, busy_timeout=SERVE_BUSY_TIMEOUT)
     except StoreUnavailable:
         store = Store.open(path, readonly=True)
     session = Session(store, backend, confidence)
@@ -489,7 +492,7 @@ def create_app(
 # -- errors as JSON ---------------------------------------------------------------------------
 def _api_error(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, ApiError)
-    return JSONResponse({"error": exc.message}, status_code=exc.status)
+    return JSONResponse({"error": exc.message}, status_code=exc.status, headers=exc.headers or None)
 
 
 def _bad_body(request: Request, exc: Exception) -> Response:

@@ -12,7 +12,9 @@ model update for all of them (:meth:`~actowl.app.store.Store.append_many`, which
 batch in the log so that every replay does the same), so the work per answer falls as the
 answers come faster. One answer at a time (``actowl ask``, one client) is never batched.
 Reads never wait: they serve the last applied state, which a write replaces whole once it
-has committed.
+has committed. On a store that rebuilds in the background (``actowl serve``,
+:mod:`actowl.app.rebuild`) an edit that rewrites the past is committed at once and served
+provisionally; the rebuilt state replaces it with no write (:meth:`Session.current` notices).
 
 Stopping rule: the learner's one stop rule (:meth:`actowl.engine.learner.Learner.stop_reason`),
 the same that ``simulate`` and ``benchmark`` apply: the session is finished when no candidate
@@ -75,6 +77,7 @@ from actowl.app.store import (
     IdempotencyConflict,
     LiveState,
     Store,
+    StoreBusy,
     StoreError,
     answer_event,
     logged_relations,
@@ -287,6 +290,8 @@ class Session:
             if self.store.config.max_age_days is not None:
                 return None
             live = self._live
+            if live is not self.store.latest():  # made whole in the background meanwhile
+                return None
             return live if self.store.last_seq() == live.seq else None
         except StoreError:
             return None  # sync() says what is wrong
@@ -500,7 +505,9 @@ class Session:
         The answer joins the waiting list, then waits for the write lock; whoever gets it
         first commits every waiting answer in one batch (one model update), and the others
         find theirs done. A batch the store cannot apply is committed one answer at a time,
-        so each answer gets its own result (an answer the rules refuse fails alone)."""
+        so each answer gets its own result (an answer the rules refuse fails alone); a store
+        busy with another process's write fails the whole batch at once (one busy wait, not
+        one per answer)."""
         ticket = _Ticket(item)
         with self._waiting_lock:
             self._waiting.append(ticket)
@@ -512,8 +519,8 @@ class Session:
                 try:
                     results = self.store.append_many([t.item for t in batch])
                 except Exception as exc:
-                    if len(batch) == 1:
-                        results = [exc]
+                    if len(batch) == 1 or isinstance(exc, StoreBusy):  # no wait per answer
+                        results = [exc] * len(batch)
                     else:
                         results = [self._one(t.item) for t in batch]
                 self._live = self.store.live(self.clock())

@@ -38,9 +38,22 @@ Every name those modules give the rest of actowl is importable from here too.
 
 The learner's state is never stored as the truth: it is a pure function of scene + log + seed
 + configuration. The live learner is kept with its log position as a snapshot in the same
-transaction as every :data:`SNAPSHOT_EVERY`-th event and each event that needed a rebuild; a
+transaction as every :data:`SNAPSHOT_EVERY`-th event, and after each rebuild from the log; a
 snapshot with another key, a damaged one, one that does not validate, or one that does not
 match the log is ignored and the learner rebuilt (and a store that writes replaces it).
+
+Rebuilds (:mod:`actowl.app.live`, "deferred"): an event that needs the learner rebuilt from
+the log is applied with the stand-in learner and committed at once; then the rebuild runs.
+By default it runs right after the commit, in the caller's thread, outside the transaction,
+and the store claims it in the file meanwhile (``meta`` key ``rebuilding``: the seq, the
+process and the store's token) so that a store rebuilding in the background in another
+process (``actowl serve``) waits for its snapshot and adopts it instead of rebuilding too.
+With ``background=True`` (:meth:`Store.open`) the rebuild runs in a worker thread
+(:mod:`actowl.app.rebuild`) while the store serves the provisional state: answers committed
+meanwhile are committed at once, told to the stand-in, and marked as one batch *queued*
+behind the rebuild (``batch``: the seq of the first, ``queued``: true; ended by any other
+event), which the worker tells the rebuilt learner with one model update, as every later
+replay of the log does, before it swaps it in. :meth:`Store.settle` waits for that.
 
 Files that are not actowl stores, damaged files and read-only files are refused with one line
 (:class:`StoreError`) before anything is written: a foreign SQLite file is only ever opened
@@ -48,13 +61,15 @@ read-only.
 
 Durability: WAL journal, ``synchronous=FULL``, one ``BEGIN IMMEDIATE`` transaction per event.
 A process killed at any moment loses no committed event and leaves a file that opens. A
-second writer waits up to ``busy_timeout`` milliseconds and then gets :class:`StoreBusy`
-("in use"), never a corrupt file. A write the disk cannot take (it is full, a file-size
-limit, an I/O error) is rolled back whole and raises :class:`StoreFull`; every event
-committed before it stays. A new store (:meth:`Store.create`, :meth:`Store.import_data`,
-``force`` included) is built whole in a file beside its target and renamed over it only when
-complete and synced (:mod:`actowl.files`): a failure leaves no file, or the old store as it
-was.
+second writer waits up to the store's busy timeout (:data:`BUSY_TIMEOUT_MS`; ``actowl serve``
+:data:`SERVE_BUSY_TIMEOUT`) and then gets :class:`StoreBusy` ("in use"), never a corrupt file.
+A transaction holds the lock for its event's check, one update and the inserts, never for a
+rebuild from the log: an event that needs one is committed first and the learner rebuilt
+after. A write the disk cannot take (it is full, a file-size limit, an I/O error) is rolled
+back whole and raises :class:`StoreFull`; every event committed before it stays. A new store
+(:meth:`Store.create`, :meth:`Store.import_data`, ``force`` included) is built whole in a file
+beside its target and renamed over it only when complete and synced (:mod:`actowl.files`): a
+failure leaves no file, or the old store as it was.
 """
 
 from __future__ import annotations
@@ -62,6 +77,8 @@ from __future__ import annotations
 import copy
 import json
 import os
+import secrets
+import socket
 import sqlite3
 import threading
 import time
@@ -172,6 +189,11 @@ __all__ = [
 SNAPSHOT_EVERY = 25
 #: How long a writer waits for another process's transaction (milliseconds).
 BUSY_TIMEOUT_MS = 5000
+#: How long ``actowl serve``'s writes wait for another process's transaction (seconds): a
+#: request then gets 503 with ``Retry-After`` rather than waiting into its client's timeout.
+SERVE_BUSY_TIMEOUT = 1.0
+#: The ``meta`` key of a rebuild claimed by the store that will write its snapshot.
+REBUILD_CLAIM = "rebuilding"
 
 
 def _now() -> str:
@@ -181,26 +203,29 @@ def _now() -> str:
 # ------------------------------------------------------------------------------------------
 # Connections, SQLite's errors, files
 # ------------------------------------------------------------------------------------------
-def _connect(path: Path, *, readonly: bool = False) -> sqlite3.Connection:
-    """A connection; read-only ones never write to the file (nor switch its journal)."""
+def _connect(
+    path: Path, *, readonly: bool = False, busy: float = BUSY_TIMEOUT_MS / 1000.0
+) -> sqlite3.Connection:
+    """A connection; read-only ones never write to the file (nor switch its journal).
+    ``busy``: seconds a statement waits for another process's lock."""
     try:
         if readonly:
             db = sqlite3.connect(
                 path.resolve().as_uri() + "?mode=ro",
                 uri=True,
-                timeout=BUSY_TIMEOUT_MS / 1000.0,
+                timeout=busy,
                 isolation_level=None,
                 check_same_thread=False,
             )
-            db.execute(f"PRAGMA busy_timeout = {BUSY_TIMEOUT_MS}")
+            db.execute(f"PRAGMA busy_timeout = {round(busy * 1000)}")
             return db
         db = sqlite3.connect(
             str(path),
-            timeout=BUSY_TIMEOUT_MS / 1000.0,
+            timeout=busy,
             isolation_level=None,
             check_same_thread=False,
         )
-        db.execute(f"PRAGMA busy_timeout = {BUSY_TIMEOUT_MS}")
+        db.execute(f"PRAGMA busy_timeout = {round(busy * 1000)}")
         mode = db.execute("PRAGMA journal_mode = WAL").fetchone()[0]
         if str(mode).lower() != "wal":
             raise StoreError(f"{path}: cannot switch the store to WAL mode (got {mode})")
@@ -223,7 +248,7 @@ def _no_room(exc: sqlite3.Error) -> bool:
     return "disk is full" in str(exc) or "disk I/O error" in str(exc)
 
 
-def _db_error(path: Path, exc: sqlite3.Error) -> StoreError:
+def _db_error(path: Path, exc: sqlite3.Error, busy: float = BUSY_TIMEOUT_MS / 1000.0) -> StoreError:
     text = str(exc)
     if _no_room(exc):
         return StoreFull(
@@ -233,7 +258,7 @@ def _db_error(path: Path, exc: sqlite3.Error) -> StoreError:
         )
     if "locked" in text or "busy" in text:
         return StoreBusy(
-            f"{path} is in use by another process (waited {BUSY_TIMEOUT_MS / 1000:.0f} s); "
+            f"{path} is in use by another process (waited {busy:g} s); "
             "try again when it has finished"
         )
     if "not a database" in text:
@@ -304,13 +329,31 @@ class Store:
     """An open store. Use :meth:`create` or :meth:`open`, and :meth:`close` (or ``with``).
 
     ``readonly`` stores (:meth:`open` with ``readonly=True``) read the file without ever
-    writing to it; their write methods raise :class:`StoreUnavailable`.
+    writing to it; their write methods raise :class:`StoreUnavailable`. ``background`` and
+    ``busy_timeout``: see :meth:`open`.
+
+    Threads: the live state and every transaction are guarded by one lock of the store, held
+    for an event's check, update and commit, never for a rebuild from the log.
     """
 
-    def __init__(self, path: Path, db: sqlite3.Connection, *, readonly: bool = False):
+    def __init__(
+        self,
+        path: Path,
+        db: sqlite3.Connection,
+        *,
+        readonly: bool = False,
+        background: bool = False,
+        busy_timeout: float = BUSY_TIMEOUT_MS / 1000.0,
+    ):
         self.path = path
         self._db = db
         self.readonly = readonly
+        self.busy_timeout = float(busy_timeout)
+        self._lock = threading.RLock()  # the live state and the transactions on _db
+        self._settled = threading.Condition(self._lock)  # notified when a state is made whole
+        self._token = secrets.token_hex(8)  # names this store's rebuild claims
+        self._worker: Any = None  # the background rebuild (actowl.app.rebuild.Rebuilder)
+        self._closed = False
         meta = dict(self._read("SELECT key, value FROM meta"))
         for key in ("scene", "config", "seed"):
             if key not in meta:
@@ -336,6 +379,10 @@ class Store:
         self._reader_lock = threading.Lock()
         snap = self._read("SELECT seq FROM snapshot") if "snapshot" in self._tables() else []
         self._snapshot_seq = int(snap[0][0]) if snap else 0
+        if background and not readonly:
+            from actowl.app.rebuild import Rebuilder
+
+            self._worker = Rebuilder(self)
 
     # -- opening -----------------------------------------------------------------------
     @classmethod
@@ -365,12 +412,25 @@ class Store:
         return cls.open(p)
 
     @classmethod
-    def open(cls, path: str | Path, *, readonly: bool = False) -> Store:
+    def open(
+        cls,
+        path: str | Path,
+        *,
+        readonly: bool = False,
+        background: bool = False,
+        busy_timeout: float | None = None,
+    ) -> Store:
         """Open an existing store, migrating an older schema (never in ``readonly`` mode).
 
         The file is looked at read-only first: one that is not an actowl store, is damaged,
         or was written by a newer actowl is refused before anything is written to it. A
         read-only file is refused unless ``readonly``.
+
+        ``background``: rebuilds from the log run in a worker thread while the store serves
+        the provisional state (the module docstring; ``actowl serve``), and a rebuild another
+        process claimed is waited for and its snapshot adopted. ``busy_timeout``: seconds a
+        write waits for another process's transaction before :class:`StoreBusy` (default
+        :data:`BUSY_TIMEOUT_MS`).
 
         Raises
         ------
@@ -393,7 +453,8 @@ class Store:
             raise StoreUnavailable(
                 f"{p}: the store is read-only (no write permission); nothing was changed"
             )
-        db = _connect(p, readonly=readonly)
+        busy = BUSY_TIMEOUT_MS / 1000.0 if busy_timeout is None else float(busy_timeout)
+        db = _connect(p, readonly=readonly, busy=busy)
         try:
             integrity = " ".join(str(db.execute("PRAGMA quick_check(1)").fetchone()[0]).split())
             if integrity.lower() != "ok":
@@ -403,7 +464,7 @@ class Store:
                 )
             if not readonly:
                 migrate(db)
-            store = cls(p, db, readonly=readonly)
+            store = cls(p, db, readonly=readonly, background=background, busy_timeout=busy)
         except sqlite3.Error as exc:
             db.close()
             raise _db_error(p, exc) from None
@@ -413,18 +474,36 @@ class Store:
         return store
 
     def close(self) -> None:
-        """Close the file, first saving the live learner when it is ahead of the snapshot."""
-        live = self._live
-        if live is not None and not self.readonly and live.seq > self._snapshot_seq:
-            try:
-                with _transaction(self._db, self.path):
-                    self._write_snapshot(live)
-                self._snapshot_seq = live.seq
-            except (StoreError, sqlite3.Error):
-                pass  # best effort: the next open rebuilds or catches up from an older one
-        if self._reader is not None and self._reader is not self._db:
-            self._reader.close()
-        self._db.close()
+        """Close the file, first saving the live learner when it is ahead of the snapshot.
+
+        A rebuild under way in the background is abandoned (a provisional learner is never
+        saved: the next open catches up from the last snapshot)."""
+        if self._worker is not None:
+            self._worker.stop()
+        with self._lock:
+            if self._closed:
+                return
+            live = self._live
+            if (
+                live is not None
+                and live.pending is None
+                and not self.readonly
+                and live.seq > self._snapshot_seq
+            ):
+                try:
+                    with self._transaction():
+                        self._write_snapshot(live)
+                    self._snapshot_seq = live.seq
+                except (StoreError, sqlite3.Error):
+                    pass  # best effort: the next open rebuilds or catches up from an older one
+            self._closed = True
+            with self._reader_lock:
+                if self._reader is not None and self._reader is not self._db:
+                    self._reader.close()
+            self._db.close()
+
+    def _transaction(self) -> _transaction:
+        return _transaction(self._db, self.path, self.busy_timeout)
 
     def __enter__(self) -> Store:
         return self
@@ -440,7 +519,7 @@ class Store:
         try:
             return self._db.execute(sql, args).fetchall()
         except sqlite3.Error as exc:
-            raise _db_error(self.path, exc) from None
+            raise _db_error(self.path, exc, self.busy_timeout) from None
 
     def _tables(self) -> set[str]:
         return {str(r[0]) for r in self._read("SELECT name FROM sqlite_master WHERE type='table'")}
@@ -514,6 +593,12 @@ class Store:
         A commit the disk cannot take with the learner snapshot it carries is tried once more
         without it (the snapshot only saves work when the store is next opened).
 
+        An event that needs the learner rebuilt from the log is applied to the stand-in
+        (:mod:`actowl.app.live`) and committed; the rebuild comes after the commit, here
+        (the store claims it meanwhile) or, with ``background``, in the worker. Should the
+        rebuild here fail, the event stays committed and the state provisional; the next
+        write, or the next open, rebuilds.
+
         Raises
         ------
         StoreError
@@ -530,12 +615,80 @@ class Store:
         when = _now()
         now = self._clock()
         tried: list[bool] = []
+        with self._lock:
+            try:
+                out = self._append_many(items, when, now, True, tried)
+            except StoreFull:
+                if not any(tried):  # it carried no snapshot: the events alone do not fit
+                    raise
+                out = self._append_many(items, when, now, False, tried)
+            live = self._live
+            if live is not None and live.pending is not None:
+                if self._worker is not None:
+                    self._worker.kick()
+                else:  # rebuilt here and now, outside the transaction
+                    self._rebuild_now(live, now)
+        return out
+
+    def _rebuild_now(self, live: LiveState, now: datetime | None) -> None:
+        """Make the provisional ``live`` whole by rebuilding it from the log in this thread;
+        then save the snapshot and drop this store's claim (both best effort)."""
+        built = LiveState.build(self, list(live.events), now)
+        whole = live.settled(built)
+        assert whole is not None  # the same log, the same clock
+        self._install(whole)
+
+    def _install(self, whole: LiveState) -> None:
+        """Serve ``whole`` (a state made whole, of the log as far as the live state has
+        read it) and save it as the snapshot, dropping this store's rebuild claim."""
+        with self._lock:
+            self._live = whole
+            self._settled.notify_all()
+            if self.readonly or self._closed:
+                return
+            try:
+                with self._transaction():
+                    self._write_snapshot(whole)
+                    self._db.execute(
+                        "DELETE FROM meta WHERE key = ? AND value LIKE ?",
+                        (REBUILD_CLAIM, f'%"token": "{self._token}"%'),
+                    )
+                self._snapshot_seq = whole.seq
+            except (StoreError, sqlite3.Error):
+                pass  # best effort: the next open rebuilds, or catches up from an older one
+
+    def settle(self, timeout: float | None = None) -> bool:
+        """Wait until the live state is whole (no rebuild pending); True when it is.
+
+        Only a store rebuilding in the background (:meth:`open`) ever waits."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        with self._settled:
+            while self._live is not None and self._live.pending is not None:
+                if self._closed or self._worker is None:
+                    return False
+                left = None if deadline is None else deadline - time.monotonic()
+                if left is not None and left <= 0:
+                    return False
+                self._settled.wait(left)
+        return True
+
+    def latest(self) -> LiveState | None:
+        """The live state as applied now, without reading the file (None before the first
+        :meth:`live`): a state served earlier that is not this one has been replaced (by a
+        write, or by a rebuild made whole in the background)."""
+        return self._live
+
+    def rebuild_claim(self) -> dict[str, Any] | None:
+        """The rebuild a store has claimed in the file (``seq``, ``pid``, ``host``,
+        ``token``), or None."""
+        row = self._read("SELECT value FROM meta WHERE key = ?", (REBUILD_CLAIM,))
+        if not row:
+            return None
         try:
-            return self._append_many(items, when, now, True, tried)
-        except StoreFull:
-            if not any(tried):  # it carried no snapshot: the events alone do not fit
-                raise
-            return self._append_many(items, when, now, False, tried)
+            claim = json.loads(row[0][0])
+        except (TypeError, ValueError):
+            return None
+        return claim if isinstance(claim, dict) else None
 
     def _append_many(
         self,
@@ -548,7 +701,7 @@ class Store:
         """:meth:`append_many`'s one transaction; ``snapshots`` False leaves the snapshot
         out; whether it was in is appended to ``tried``."""
         results: list[Event | Exception | int | None] = [None] * len(items)
-        with _transaction(self._db, self.path):
+        with self._transaction():
             live = self.live(now)
             check = live.check.copy()
             taken: dict[str, tuple[int, str]] = {}
@@ -586,12 +739,17 @@ class Store:
                 accepted.append((i, event))
                 if it.idempotency is not None:
                     taken[it.idempotency[0]] = (i, it.idempotency[1])
-            if len(accepted) > 1:
+            if live.pending is not None and accepted and accepted[0][1].kind == ANSWER:
+                mark = _queued_mark(live)
+                first_seq = accepted[0][1].seq if mark is None else mark
+                accepted = [(i, replace(e, data={**e.data, "batch": first_seq, "queued": True}))
+                            for i, e in accepted]  # fmt: skip
+            elif len(accepted) > 1:
                 first_seq = accepted[0][1].seq
                 accepted = [(i, replace(e, data={**e.data, "batch": first_seq}))
                             for i, e in accepted]  # fmt: skip
             events = [e for _, e in accepted]
-            new = live.advance(events, self, now, strict=True) if events else live
+            new = live.advance(events, self, now, strict=True, defer=True) if events else live
             snapshot = False
             try:
                 for i, event in accepted:
@@ -613,6 +771,7 @@ class Store:
                 snapshot = (
                     snapshots
                     and bool(events)
+                    and new.pending is None
                     and (
                         new.rebuilds > live.rebuilds
                         or new.seq - self._snapshot_seq >= SNAPSHOT_EVERY
@@ -621,8 +780,10 @@ class Store:
                 tried.append(snapshot)
                 if snapshot:
                     self._write_snapshot(new)
+                if new.pending is not None and self._worker is None:
+                    self._claim(new.pending)
             except sqlite3.Error as exc:
-                raise _db_error(self.path, exc) from None
+                raise _db_error(self.path, exc, self.busy_timeout) from None
         self._live = new
         if snapshot:
             self._snapshot_seq = new.seq
@@ -635,6 +796,16 @@ class Store:
             assert r is not None
             out.append(r)
         return out
+
+    def _claim(self, seq: int) -> None:
+        """Claim the rebuild up to ``seq`` (in the transaction that commits its event): a
+        store rebuilding in the background elsewhere waits for this one's snapshot."""
+        claim = {"seq": seq, "pid": os.getpid(), "host": socket.gethostname(),
+                 "token": self._token}  # fmt: skip
+        self._db.execute(
+            "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)",
+            (REBUILD_CLAIM, json.dumps(claim)),
+        )
 
     def _idempotent(self, key: str, request: str) -> Event | None:
         row = self._read("SELECT seq, request FROM idempotency WHERE key = ?", (key,))
@@ -855,16 +1026,16 @@ class Store:
         config = replace(self.config, **changes)
         if config == self.config:
             return config
-        with _transaction(self._db, self.path):
+        with self._lock, self._transaction():
             try:
                 self._db.execute(
                     "UPDATE meta SET value = ? WHERE key = 'config'",
                     (json.dumps(config.to_json(), ensure_ascii=False),),
                 )
             except sqlite3.Error as exc:
-                raise _db_error(self.path, exc) from None
-        self.config = config
-        self._live = None
+                raise _db_error(self.path, exc, self.busy_timeout) from None
+            self.config = config
+            self._live = None
         return config
 
     def scene(self, events: Iterable[Event] | None = None) -> Scene:
@@ -879,23 +1050,28 @@ class Store:
 
         Brought up to date with the file (another process may have appended) and with the
         clock (answers may have aged); built from the snapshot, else rebuilt, on first use.
+        A store rebuilding in the background may return a provisional state
+        (:attr:`LiveState.pending`), whose rebuild is then under way.
         """
         when = self._now(now) if now is not None else self._clock()
-        live = self._live
-        if live is None:
-            live = self._live = LiveState.load(self, when)
-            if live.source != "snapshot" and self.read_snapshot_seq() is not None:
-                self._snapshot_seq = -1  # a snapshot not used: replaced at the next write
-            return live
-        live = self._advance(live, when)
-        self._live = live
+        defer = self._worker is not None
+        with self._lock:
+            live = self._live
+            if live is None:
+                live = self._live = LiveState.load(self, when, defer=defer)
+                if live.source != "snapshot" and self.read_snapshot_seq() is not None:
+                    self._snapshot_seq = -1  # a snapshot not used: replaced at the next write
+            else:
+                live = self._live = self._advance(live, when, defer)
+        if live.pending is not None and self._worker is not None:
+            self._worker.kick()
         return live
 
-    def _advance(self, live: LiveState, now: datetime | None) -> LiveState:
+    def _advance(self, live: LiveState, now: datetime | None, defer: bool) -> LiveState:
         last = self.last_seq()
         if last != live.seq:
-            return live.advance(self.events(live.seq), self, now)
-        return live.at(self, now)
+            return live.advance(self.events(live.seq), self, now, defer=defer)
+        return live.at(self, now, defer=defer)
 
     def _clock(self) -> datetime | None:
         return self._now(None)
@@ -926,7 +1102,13 @@ class Store:
 
     # -- the snapshot ------------------------------------------------------------------
     def _write_snapshot(self, live: LiveState) -> None:
-        if "snapshot" not in self._tables():
+        if "snapshot" not in self._tables() or live.pending is not None:
+            return  # a provisional learner is never saved
+        last = live.events[-1] if live.events else None
+        if self._worker is None and last is not None and last.data.get("queued") is True:
+            # a batch another store queues behind its rebuild may go on: a snapshot here
+            # would be of no use to it (it adopts one the batch does not go on across) and
+            # would replace the one it waits for
             return
         row = snapshot_row(self, live.seq, live.states, live.learner)
         if row is None:  # a learner the format cannot hold is rebuilt next time
@@ -960,10 +1142,13 @@ class Store:
         if self.readonly:
             return False
         try:
-            live = self.live()
-            with _transaction(self._db, self.path):
-                self._write_snapshot(live)
-            self._snapshot_seq = live.seq
+            with self._lock:
+                live = self.live()
+                if live.pending is not None:
+                    return False
+                with self._transaction():
+                    self._write_snapshot(live)
+                self._snapshot_seq = live.seq
         except (StoreError, sqlite3.Error):
             return False
         return True
@@ -1148,22 +1333,22 @@ def build_store(
 # One transaction
 # ------------------------------------------------------------------------------------------
 class _transaction:
-    """``BEGIN IMMEDIATE`` … ``COMMIT``; a lock held too long becomes :class:`StoreBusy`, a
-    failed statement or COMMIT is rolled back and becomes a :class:`StoreError` naming it
-    (:class:`StoreFull` when the disk cannot take it)."""
+    """``BEGIN IMMEDIATE`` … ``COMMIT``; a lock held longer than ``busy`` seconds becomes
+    :class:`StoreBusy`, a failed statement or COMMIT is rolled back and becomes a
+    :class:`StoreError` naming it (:class:`StoreFull` when the disk cannot take it)."""
 
-    def __init__(self, db: sqlite3.Connection, path: Path):
-        self.db, self.path = db, path
+    def __init__(self, db: sqlite3.Connection, path: Path, busy: float = BUSY_TIMEOUT_MS / 1000.0):
+        self.db, self.path, self.busy = db, path, busy
 
     def __enter__(self) -> None:
-        deadline = time.monotonic() + BUSY_TIMEOUT_MS / 1000.0
+        deadline = time.monotonic() + self.busy
         while True:
             try:
                 self.db.execute("BEGIN IMMEDIATE")
                 return
             except sqlite3.OperationalError as exc:
                 if time.monotonic() > deadline or "locked" not in str(exc):
-                    raise _db_error(self.path, exc) from None
+                    raise _db_error(self.path, exc, self.busy) from None
                 time.sleep(0.05)
 
     def __exit__(self, exc_type: object, exc: object, tb: object) -> None:
@@ -1172,8 +1357,26 @@ class _transaction:
                 self.db.execute("COMMIT")
             except sqlite3.Error as err:
                 _rollback(self.db)
-                raise _db_error(self.path, err) from None
+                raise _db_error(self.path, err, self.busy) from None
         else:
             _rollback(self.db)
             if isinstance(exc, sqlite3.Error):  # a statement of the block: say what it means
-                raise _db_error(self.path, exc) from None
+                raise _db_error(self.path, exc, self.busy) from None
+
+
+def _queued_mark(live: LiveState) -> int | None:
+    """The batch mark of the answers queued behind ``live``'s rebuild that the next answers
+    join (the last event is one of them, committed since the rebuild was last due), or None:
+    they start a new one, marked with the seq of their first."""
+    last = live.events[-1] if live.events else None
+    if (
+        last is not None
+        and live.pending is not None
+        and last.seq > live.pending
+        and last.kind == ANSWER
+        and last.data.get("queued") is True
+        and isinstance(last.data.get("batch"), int)
+    ):
+        return int(last.data["batch"])
+    return None
+

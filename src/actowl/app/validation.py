@@ -154,6 +154,8 @@ class LogCheck:
                 isinstance(batch, bool) or not isinstance(batch, int) or not 1 <= batch <= e.seq
             ):
                 raise StoreError("answer: 'batch' must be the seq of its batch's first answer")
+            if "queued" in d and (d["queued"] is not True or batch is None):
+                raise StoreError("answer: 'queued' must be true, with 'batch'")
         elif e.kind == SKIP:
             question = d.get("question", "")
             if not isinstance(question, str) or len(question) > MAX_TEXT:

@@ -38,12 +38,18 @@ SEEN_AT = "When it happened (ISO 8601; default: now). The age limit counts from 
 
 
 class ApiError(Exception):
-    """An error reply: status and one-line message."""
+    """An error reply: status, one-line message and headers."""
 
-    def __init__(self, status: int, message: str):
+    def __init__(self, status: int, message: str, headers: dict[str, str] | None = None):
         super().__init__(message)
         self.status = status
         self.message = message
+        self.headers = headers or {}
+
+
+#: Seconds a client is asked to wait (``Retry-After``) when the store was busy with another
+#: process's write for longer than the server waits (``actowl.app.store.SERVE_BUSY_TIMEOUT``).
+RETRY_AFTER = 1
 
 
 #: Longest id, name or class the API takes, and longest text.
@@ -98,9 +104,16 @@ def error_replies(*codes: int) -> dict[int | str, dict[str, Any]]:
         503: "The store is busy, read-only or damaged, or too many connections are open",
         507: "The disk cannot take the write (full, a file-size limit, an I/O error): not kept",
     }
-    return {
+    replies: dict[int | str, dict[str, Any]] = {
         c: {"model": ErrorOut, "description": text[c]} for c in (400, 401, 421, 503, 507, *codes)
     }
+    replies[503]["headers"] = {
+        "Retry-After": {
+            "description": "Seconds to wait before trying again (when the store was busy)",
+            "schema": {"type": "integer", "minimum": 1},
+        }
+    }
+    return replies
 
 
 #: What every write with a body can get besides its own statuses (POST, PATCH).
@@ -187,10 +200,20 @@ Client = Annotated[
 
 
 def ownership_of(live: Any) -> dict[str, Any]:
-    """The ownership table of a state (``actowl ownership --json``, with the scene's name)."""
+    """The ownership table of a state (``actowl ownership --json``, with the scene's name and
+    :func:`rebuilding`)."""
     data = ownership_json(live.learner)
     data["scene"] = live.scene.name
+    data["rebuilding"] = rebuilding(live)
     return data
+
+
+def rebuilding(live: Any) -> bool:
+    """Whether the state is provisional: the store is rebuilding its learner from the log
+    after an edit that rewrote the past, and serves a stand-in with the same answers in
+    effect (:attr:`~actowl.app.store.LiveState.pending`; the probabilities move a little
+    when the rebuild is swapped in)."""
+    return live.pending is not None
 
 
 class Api:
@@ -211,8 +234,8 @@ class Api:
         """Run ``func`` with the store's errors as replies (reads: no lock, no wait)."""
         try:
             return func()
-        except StoreBusy as exc:
-            raise ApiError(503, str(exc)) from None
+        except StoreBusy as exc:  # waited a short while only: the client may try again
+            raise ApiError(503, str(exc), {"Retry-After": str(RETRY_AFTER)}) from None
         except StoreFull as exc:  # the cause in the reply; the write was not kept
             raise ApiError(507, str(exc)) from None
         except StoreUnavailable as exc:
@@ -276,9 +299,10 @@ class Api:
         status = self.session.status(live)
         if q is None:
             return {"object": None, "text": None, "done": True, "reason": status.reason,
-                    "message": status.message}  # fmt: skip
+                    "message": status.message, "rebuilding": rebuilding(live)}  # fmt: skip
         return {"object": q.object_id, "text": q.text, "utility": round(q.utility, 6),
-                "tied": q.tied, "done": False, "reason": None, "message": status.message}  # fmt: skip
+                "tied": q.tied, "done": False, "reason": None, "message": status.message,
+                "rebuilding": rebuilding(live)}  # fmt: skip
 
     def ownership_data(self) -> dict[str, Any]:
         return self.readout("ownership", ownership_of)

@@ -24,11 +24,13 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
 
     def edit_reply(event: Any) -> dict[str, Any]:
         stale = session.stale().get(event.object_id)
+        ownership = api.ownership_data()
         return {
             "seq": event.seq,
             "event": event.to_json(),
             "stale": None if stale is None else {"status": stale.status, "why": stale.why},
-            "ownership": api.ownership_data()["objects"],
+            "ownership": ownership["objects"],
+            "rebuilding": ownership["rebuilding"],
             "question": api.question_data(),
         }
 

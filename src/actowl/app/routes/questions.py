@@ -118,6 +118,7 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
     def answer_reply(
         object_id: str, outcome: Any, responder: str | None, client: str | None
     ) -> dict[str, Any]:
+        ownership = api.ownership_data()
         return {
             "object": object_id,
             "effect": outcome.effect,
@@ -126,7 +127,8 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
             "reason": outcome.reason,
             "seq": outcome.event.seq,
             "replayed": outcome.replayed,
-            "ownership": api.ownership_data()["objects"],
+            "ownership": ownership["objects"],
+            "rebuilding": ownership["rebuilding"],
             "question": api.question_data(),
             "clarification": clarification_data(responder, client),
         }
