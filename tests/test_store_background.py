@@ -19,6 +19,7 @@ import json
 import os
 import sqlite3
 import subprocess
+import sys
 import threading
 from collections.abc import Callable
 from datetime import UTC, datetime, timedelta
@@ -30,6 +31,7 @@ import pytest
 
 import actowl.app.live as live_mod
 import actowl.app.replay as replay_mod
+from actowl.app.rebuild import open_background
 from actowl.app.replay import ownership_json
 from actowl.app.server import create_app, running
 from actowl.app.session import Session
@@ -38,6 +40,7 @@ from actowl.app.store import (
     Store,
     StoreConfig,
     StoreError,
+    StoreUnavailable,
     answer_event,
     check_batches,
     rebuild_learner,
@@ -152,7 +155,7 @@ def db(tmp_path, example_scene):
 @pytest.mark.parametrize("edit", sorted(EDITS))
 def test_answers_are_committed_while_the_edit_is_rebuilt(db, monkeypatch, edit):
     gate = Gate(monkeypatch)
-    store = Store.open(db, background=True)
+    store = open_background(db)
     try:
         event = returns(lambda: EDITS[edit](store))
         assert gate.reached.wait(BOUND)  # the rebuild is under way, held at the gate
@@ -222,7 +225,7 @@ def test_the_served_state_is_marked_and_made_whole_over_http(db, monkeypatch):
 
 def test_a_rebuild_claimed_by_another_process_is_adopted_not_made_again(db, monkeypatch):
     gate = Gate(monkeypatch, threads=("editor",))  # only the other "process" is held
-    served = Store.open(db, background=True)
+    served = open_background(db)
     editor = Store.open(db)  # as actowl edit: it rebuilds after its commit, claiming it
     hold = threading.Event()  # the served store looks for a snapshot only once the editor
     adopted = served._worker._adopted  # has closed, as when its poll comes late
@@ -278,7 +281,7 @@ def test_the_claim_of_a_process_that_is_gone_is_not_waited_for(db, monkeypatch):
         raw.execute("UPDATE meta SET value = ? WHERE key = ?",
                     (json.dumps({**claim, "pid": gone.pid}), REBUILD_CLAIM))  # fmt: skip
     raw.close()
-    served = Store.open(db, background=True)
+    served = open_background(db)
     try:
         assert served.live().pending == event.seq
         assert served.settle(BOUND)
@@ -292,7 +295,7 @@ def test_a_reader_that_saw_part_of_a_queued_batch_does_not_split_it(db, monkeypa
     """Another process reads the log while answers are queued behind a rebuild: it must not
     tell the rest of that batch as an update of its own (a replay tells it with one)."""
     gate = Gate(monkeypatch, threads=("actowl-rebuild",))
-    served = Store.open(db, background=True)
+    served = open_background(db)
     try:
         returns(lambda: EDITS["move"](served))
         answer(served, "cup-3", "taro")
@@ -321,7 +324,7 @@ def test_answers_that_age_are_rebuilt_in_the_background(tmp_path, example_scene,
             st.record_answer(oid, text=owner, responder=None, owner=owner, confidence=1.0,
                              effect="tell", seen_at=start - timedelta(days=5 - n))  # fmt: skip
     gate = Gate(monkeypatch)
-    store = Store.open(path, background=True)
+    store = open_background(path)
     try:
         assert store.live().pending is None  # from the snapshot: nothing aged yet
         later = start + timedelta(days=7, hours=12)  # the first three answers aged
@@ -342,7 +345,7 @@ def test_answers_that_age_are_rebuilt_in_the_background(tmp_path, example_scene,
 
 def test_closing_during_a_rebuild_saves_no_stand_in(db, monkeypatch):
     gate = Gate(monkeypatch, threads=("actowl-rebuild",))
-    store = Store.open(db, background=True)
+    store = open_background(db)
     try:
         returns(lambda: EDITS["owner"](store))
         answer(store, "cup-3", "taro")
@@ -414,7 +417,7 @@ def test_check_batches_takes_queued_batches_and_refuses_forged_ones(db):
 
 def test_a_session_serves_the_rebuilt_state_without_a_write(db, monkeypatch):
     gate = Gate(monkeypatch)
-    store = Store.open(db, background=True)
+    store = open_background(db)
     session = Session(store, get_backend("rules"))
     try:
         returns(lambda: session.move_object("cup-1", 6.0, 0.0, "kitchen"))
@@ -478,3 +481,28 @@ def test_a_store_opened_while_another_process_writes_uses_the_snapshot(db, monke
     finally:
         reader.close()
         other.close()
+
+
+def test_the_store_does_not_import_its_worker() -> None:
+    """actowl.app.rebuild is built on actowl.app.store, never the other way (no import cycle):
+    a fresh interpreter importing the store has not loaded the worker's module."""
+    out = subprocess.run(
+        [sys.executable, "-c", "import sys, actowl.app.store; print('actowl.app.rebuild' in sys.modules)"],
+        capture_output=True, text=True, check=True,
+    )  # fmt: skip
+    assert out.stdout.strip() == "False"
+
+
+def test_a_worker_is_attached_once_and_never_to_a_read_only_store(db) -> None:
+    store = open_background(db)
+    try:
+        with pytest.raises(StoreError, match="already attached"):
+            store.attach_worker(store._worker)
+    finally:
+        store.close()
+    reader = Store.open(db, readonly=True)
+    try:
+        with pytest.raises(StoreUnavailable, match="read-only"):
+            reader.attach_worker(object())  # type: ignore[arg-type]
+    finally:
+        reader.close()

@@ -1,7 +1,7 @@
 """The background rebuild of an open store's learner: answers go on while it runs.
 
-A store opened with ``background=True`` (:meth:`~actowl.app.store.Store.open`; ``actowl
-serve``) leaves the rebuild from the log that an event needs pending
+A store opened with :func:`open_background` (``actowl serve``; a :class:`Rebuilder` attached
+with :meth:`~actowl.app.store.Store.attach_worker`) leaves the rebuild from the log that an event needs pending
 (:mod:`actowl.app.live`): the event is committed at once and the store serves a provisional
 state. One worker thread per store (:class:`Rebuilder`) then makes it whole:
 
@@ -33,12 +33,11 @@ import os
 import socket
 import threading
 import time
-from typing import TYPE_CHECKING, Any
+from pathlib import Path
+from typing import Any
 
 from actowl.app.live import LiveState
-
-if TYPE_CHECKING:
-    from actowl.app.store import Store
+from actowl.app.store import Store
 
 log = logging.getLogger(__name__)
 
@@ -48,6 +47,21 @@ POLL = 0.2
 CLAIM_WAIT = 600.0
 #: Attempts at one pending seq before the worker waits for the next event.
 ATTEMPTS = 3
+
+
+def open_background(path: str | Path, *, busy_timeout: float | None = None) -> Store:
+    """Open the store at ``path`` for writing (:meth:`Store.open`) with a :class:`Rebuilder`
+    attached: rebuilds from the log run in its thread while the store serves the provisional
+    state, and a rebuild another process claimed is waited for and its snapshot adopted."""
+    store = Store.open(path, busy_timeout=busy_timeout)
+    worker = Rebuilder(store)
+    try:
+        store.attach_worker(worker)
+    except BaseException:
+        worker.stop()
+        store.close()
+        raise
+    return store
 
 
 class Rebuilder:

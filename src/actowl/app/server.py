@@ -87,6 +87,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.routing import Match
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from actowl.app.rebuild import open_background
 from actowl.app.routes import ROUTERS
 from actowl.app.routes.common import BODY_WRITE as BODY_WRITE
 from actowl.app.routes.common import CLIENT_HEADER as CLIENT_HEADER
@@ -454,7 +455,7 @@ def create_app(
         backend = get_backend("rules")
     path = Path(db)
     try:  # edits are rebuilt in the background; another process's write is waited for briefly
-        store = Store.open(path, background=True, busy_timeout=SERVE_BUSY_TIMEOUT)
+        store = open_background(path, busy_timeout=SERVE_BUSY_TIMEOUT)
     except StoreUnavailable:
         store = Store.open(path, readonly=True)
     session = Session(store, backend, confidence)

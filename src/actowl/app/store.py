@@ -48,8 +48,8 @@ By default it runs right after the commit, in the caller's thread, outside the t
 and the store claims it in the file meanwhile (``meta`` key ``rebuilding``: the seq, the
 process and the store's token) so that a store rebuilding in the background in another
 process (``actowl serve``) waits for its snapshot and adopts it instead of rebuilding too.
-With ``background=True`` (:meth:`Store.open`) the rebuild runs in a worker thread
-(:mod:`actowl.app.rebuild`) while the store serves the provisional state: answers committed
+With a background worker attached (:func:`actowl.app.rebuild.open_background`, which
+``actowl serve`` uses; :meth:`Store.attach_worker`) the rebuild runs in a worker thread while the store serves the provisional state: answers committed
 meanwhile are committed at once, told to the stand-in, and marked as one batch *queued*
 behind the rebuild (``batch``: the seq of the first, ``queued``: true; ended by any other
 event), which the worker tells the rebuilt learner with one model update, as every later
@@ -86,7 +86,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import replace
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from actowl import files
 from actowl.app.config import (
@@ -325,6 +325,16 @@ def _writable(path: Path) -> bool:
 # ------------------------------------------------------------------------------------------
 # The store
 # ------------------------------------------------------------------------------------------
+class Worker(Protocol):
+    """What a store asks of its background rebuild worker (:meth:`Store.attach_worker`)."""
+
+    def kick(self) -> None:
+        """A rebuild may be due: look."""
+
+    def stop(self) -> None:
+        """Stop working on this store."""
+
+
 class Store:
     """An open store. Use :meth:`create` or :meth:`open`, and :meth:`close` (or ``with``).
 
@@ -342,7 +352,6 @@ class Store:
         db: sqlite3.Connection,
         *,
         readonly: bool = False,
-        background: bool = False,
         busy_timeout: float = BUSY_TIMEOUT_MS / 1000.0,
     ):
         self.path = path
@@ -352,7 +361,7 @@ class Store:
         self._lock = threading.RLock()  # the live state and the transactions on _db
         self._settled = threading.Condition(self._lock)  # notified when a state is made whole
         self._token = secrets.token_hex(8)  # names this store's rebuild claims
-        self._worker: Any = None  # the background rebuild (actowl.app.rebuild.Rebuilder)
+        self._worker: Worker | None = None  # the background rebuild (attach_worker)
         self._closed = False
         meta = dict(self._read("SELECT key, value FROM meta"))
         for key in ("scene", "config", "seed"):
@@ -379,10 +388,6 @@ class Store:
         self._reader_lock = threading.Lock()
         snap = self._read("SELECT seq FROM snapshot") if "snapshot" in self._tables() else []
         self._snapshot_seq = int(snap[0][0]) if snap else 0
-        if background and not readonly:
-            from actowl.app.rebuild import Rebuilder
-
-            self._worker = Rebuilder(self)
 
     # -- opening -----------------------------------------------------------------------
     @classmethod
@@ -417,7 +422,6 @@ class Store:
         path: str | Path,
         *,
         readonly: bool = False,
-        background: bool = False,
         busy_timeout: float | None = None,
     ) -> Store:
         """Open an existing store, migrating an older schema (never in ``readonly`` mode).
@@ -426,9 +430,7 @@ class Store:
         or was written by a newer actowl is refused before anything is written to it. A
         read-only file is refused unless ``readonly``.
 
-        ``background``: rebuilds from the log run in a worker thread while the store serves
-        the provisional state (the module docstring; ``actowl serve``), and a rebuild another
-        process claimed is waited for and its snapshot adopted. ``busy_timeout``: seconds a
+        ``busy_timeout``: seconds a
         write waits for another process's transaction before :class:`StoreBusy` (default
         :data:`BUSY_TIMEOUT_MS`).
 
@@ -464,7 +466,7 @@ class Store:
                 )
             if not readonly:
                 migrate(db)
-            store = cls(p, db, readonly=readonly, background=background, busy_timeout=busy)
+            store = cls(p, db, readonly=readonly, busy_timeout=busy)
         except sqlite3.Error as exc:
             db.close()
             raise _db_error(p, exc) from None
@@ -472,6 +474,18 @@ class Store:
             db.close()
             raise
         return store
+
+    def attach_worker(self, worker: Worker) -> None:
+        """Hand the rebuilds from the log to ``worker`` (a thread of its own, made on this
+        store: :class:`actowl.app.rebuild.Rebuilder`): from now on an edit that rewrites the
+        past is committed with the provisional state and the worker is kicked to make it whole
+        (the module docstring). Refused on a read-only store, and once a worker is attached."""
+        with self._lock:
+            if self.readonly:
+                raise StoreUnavailable(f"{self.path}: a read-only store does not rebuild")
+            if self._worker is not None:
+                raise StoreError(f"{self.path}: a background worker is already attached")
+            self._worker = worker
 
     def close(self) -> None:
         """Close the file, first saving the live learner when it is ahead of the snapshot.
@@ -1379,4 +1393,3 @@ def _queued_mark(live: LiveState) -> int | None:
     ):
         return int(last.data["batch"])
     return None
-
