@@ -62,6 +62,11 @@ def one_line_error(r: subprocess.CompletedProcess[str]) -> str:
     return lines[0]
 
 
+def run_ok(*args: str) -> bool:
+    """``actowl ARGS`` without a limit succeeded."""
+    return subprocess.run([ACTOWL, *args], capture_output=True, timeout=180).returncode == 0
+
+
 def leftovers(folder: Path) -> list[str]:
     """Temporary files a write left behind."""
     return sorted(p.name for p in folder.iterdir() if ".tmp" in p.name)
@@ -379,3 +384,27 @@ def test_groups_that_are_groups_still_load():
     one = copy.deepcopy(BASE)
     one["objects"][0]["owner"] = ["taro"]  # an owner list of one name is that owner
     assert load_scene(one).objects[0].owner == "taro"
+
+
+def test_generate_and_plot_that_cannot_be_written_leave_the_old_files(tmp_path, example_scene):
+    """``generate`` and ``plot`` write beside their target and rename when whole: under a
+    file-size limit the old scene and the old image stay as they were, one line says why,
+    and no partial file is left (they used to write in place)."""
+    scene = tmp_path / "home.yaml"
+    scene.write_text("an: older scene\n")
+    r = limited(4096, "generate", str(scene), "--owners", "5", "--objects", "200", "--seed", "1")
+    line = one_line_error(r)
+    assert "disk is full" in line and "left as it was" in line, line
+    assert scene.read_text() == "an: older scene\n" and leftovers(tmp_path) == []
+    db = tmp_path / "home.sqlite"
+    make_store(db, example_scene, 3)
+    whole = tmp_path / "whole.png"  # the image without a limit, to pick one it exceeds
+    assert run_ok("plot", "--db", str(db), "--out", str(whole))
+    limit = 40960  # plot opens the store read-only: its 32 KiB shared-memory file still fits
+    assert whole.stat().st_size > limit
+    whole.unlink()
+    image = tmp_path / "map.png"
+    image.write_bytes(b"an older image")
+    line = one_line_error(limited(limit, "plot", "--db", str(db), "--out", str(image)))
+    assert "disk is full" in line and "left as it was" in line, line
+    assert image.read_bytes() == b"an older image" and leftovers(tmp_path) == []

@@ -251,13 +251,13 @@ def plot_map(
     """
     import matplotlib.pyplot as plt
 
+    from actowl.files import save_figure
+
     fig = map_figure(scene, beliefs, highlight=highlight, title=title)
-    out = Path(path)
-    try:
-        fig.savefig(out)
+    try:  # written beside the target and renamed over it when whole: a failure leaves it
+        return save_figure(fig, path)
     finally:
         plt.close(fig)
-    return out
 
 
 def map_figure(

@@ -875,12 +875,15 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Draw the map (areas, furniture, objects coloured by their most probable owner)."""
         from actowl.app.mapplot import plot_map
+        from actowl.files import WriteError
 
         scene, beliefs = stored_beliefs(db)
         if highlight is not None:
             known_object(scene, highlight, "--highlight")
         try:
             plot_map(scene, beliefs, out_, highlight=highlight)
+        except WriteError as exc:
+            raise _usage(str(exc)) from None
         except OSError as exc:
             raise _usage(f"{out_}: cannot write ({exc.strerror or exc})") from None
         sys.stderr.write(f"actowl: wrote {out_}\n")

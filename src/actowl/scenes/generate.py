@@ -53,6 +53,8 @@ from typing import Any
 import numpy as np
 import yaml
 
+from actowl.files import WriteError, write_text
+
 from .scene import COLORS, SHARED, SceneError, load_scene
 
 KINDS: tuple[str, ...] = ("household", "laboratory")
@@ -321,8 +323,10 @@ def write_scene(data: Mapping[str, Any], path: str | Path) -> Path:
             allow_unicode=True,
             width=1_000_000,
         )
-    try:
-        p.write_text(text, encoding="utf-8")
+    try:  # written beside the target and renamed over it when whole: a failure leaves it
+        write_text(p, text)
+    except WriteError as exc:  # names the cause, and says the old file is left as it was
+        raise SceneError([str(exc)]) from None
     except OSError as exc:
         raise SceneError([f"{p}: cannot write ({exc.strerror or exc})"]) from None
     return p
