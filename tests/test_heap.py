@@ -20,9 +20,13 @@ from actowl.engine import heap
 pytestmark = pytest.mark.skipif(not heap._glibc(), reason="the setting is glibc's mallopt")
 
 PROBE = """
-import json, resource
+import json, resource, sys
+from actowl.engine import heap
 from actowl.engine.heap import keep_freed_memory
+if sys.argv[1] == "opt-in":
+    keep_freed_memory()  # what the actowl command does first
 from actowl.engine.learner import Learner
+from actowl.engine.snapshot import dump_learner, load_learner
 from actowl.engine.settings import Settings
 from actowl.scenes.bundled import bundled_scene_path
 from actowl.scenes.scene import load_scene
@@ -33,22 +37,28 @@ learner = Learner(scene, Settings(selector="lookahead", elimination=3.0), seed=0
 for oid in scene.object_ids[:10]:
     learner.tell(oid, truth[oid])
 learner.ask()  # warm-up: the heap grows to the question's working set
+learner = load_learner(dump_learner(learner))
 faults = []
 for _ in range(5):
     before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
     learner.ask()
     faults.append(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
-print(json.dumps({"decided": keep_freed_memory(), "faults": sorted(faults)[2]}))
+untouched = heap._decided is None
+print(json.dumps({"untouched": untouched, "decided": keep_freed_memory(), "faults": sorted(faults)[2]}))
 """
 
 
-def probe(**env_changes: str) -> dict:
+def probe(opt_in: bool = True, **env_changes: str) -> dict:
     env = {k: v for k, v in os.environ.items() if not k.startswith("MALLOC_")}
     env.pop("GLIBC_TUNABLES", None)
     env.update(env_changes)
     env["OPENBLAS_NUM_THREADS"] = "1"
     out = subprocess.run(
-        [sys.executable, "-c", PROBE], env=env, capture_output=True, text=True, check=True
+        [sys.executable, "-c", PROBE, "opt-in" if opt_in else "library"],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     return json.loads(out.stdout)
 
@@ -58,6 +68,14 @@ def test_a_question_reuses_the_heap():
     assert kept["decided"] == "set"
     # the look-ahead with elimination frees ~12 MB per question: ~3 000 pages if returned
     assert kept["faults"] < 100, kept
+
+
+def test_the_library_leaves_the_allocator_alone():
+    # a learner made, taught, asked and read back from a snapshot never sets the allocator:
+    # the process-wide setting is the application's (then each question maps afresh)
+    alone = probe(opt_in=False)
+    assert alone["untouched"] is True
+    assert alone["faults"] > 1000, alone
 
 
 def test_the_environment_keeps_its_own_allocator_settings():
@@ -116,3 +134,21 @@ def test_a_refused_value_is_reported(fake_libc):
     fake_libc.ok = 0
     assert heap.keep_freed_memory() == "refused"
     assert len(fake_libc.calls) == 2  # both were tried
+
+
+def test_the_actowl_command_opts_in(fake_libc):
+    from typer.testing import CliRunner
+
+    from actowl.cli.main import app
+
+    assert CliRunner().invoke(app, ["scenes"]).exit_code == 0
+    assert heap._decided == "set"
+    assert fake_libc.calls == [(-3, 32 << 20), (-1, 64 << 20)]
+
+
+def test_the_experiment_workers_opt_in(fake_libc):
+    from actowl.experiments.harness import make_tasks, run_task
+
+    task = make_tasks(["exp1"], trials=1, variants=["random"], max_questions=1)[0]
+    run_task(task)
+    assert heap._decided == "set" and len(fake_libc.calls) == 2

@@ -113,7 +113,9 @@ def test_a_learner_round_trips_through_the_format():
     assert_same(learner, back)
     assert back.scene == scene and back.config == learner.config
     assert type(back.record.answers) is MappingProxyType  # read-only, as it was
-    assert back.state.C.flags.writeable
+    # a state is a value: read back with read-only arrays, as an update leaves them
+    assert not learner.state.C.flags.writeable and not back.state.C.flags.writeable
+    back.tell("cup-2", "taro")  # and it goes on learning (the kernels copy at entry)
 
 
 def test_values_round_trip():
@@ -196,17 +198,19 @@ def test_what_does_not_validate_is_refused():
         return _archive(t, **arrays)
 
     bad = {
-        "an unknown class": edited(lambda a: a["record"]["object"].__setitem__(0, "Popen")),
+        "an unknown class": edited(
+            lambda a: a["value"]["object"][1]["record"]["object"].__setitem__(0, "Popen")
+        ),
         "a missing attribute": edited(lambda a: a.pop("seed")),
         "an extra attribute": edited(lambda a: a.__setitem__("update_model", "x")),
         "a wrong type": edited(lambda a: a.__setitem__("seed", "seven")),
         "a wrong field type": edited(
-            lambda a: a["record"]["object"][1].__setitem__("questions", [1])
+            lambda a: a["value"]["object"][1]["record"]["object"][1].__setitem__("questions", [1])
         ),
         "an unknown tag": edited(lambda a: a.__setitem__("seed", {"code": "id"})),
         "a reference ahead": edited(lambda a: a.__setitem__("seed", {"ref": 10**6})),
         "a model that does not validate": edited(
-            lambda a: a["scene"]["model"][1].__setitem__("objects", "cup-1")
+            lambda a: a["model"]["object"][1]["scene"]["model"][1].__setitem__("objects", "cup-1")
         ),
         "kept work memory": edited(lambda a: a.__setitem__("_predictive_memory", [])),
         "an infinity outside a float node": _archive(1e999),

@@ -292,17 +292,20 @@ def moving_learner(**settings):
 
 
 def after_a_move(learner, weights):
-    """What the learner's _move_weights does with the current particles when its weights
-    move to ``weights`` ([w_pos, w_class, w_color, w_size, w_shape]), and the parts of it."""
+    """What the update's move_weights does with the current particles when the learned
+    weights move to ``weights`` ([w_pos, w_class, w_color, w_size, w_shape]), the parts of
+    it, and the update's working state (with the new weights)."""
     from actowl.core.streams import Stream, generator
+    from actowl.engine import update as up
 
     before, state, obs = learner.spec, learner.state, learner.current_observations
-    learner.spec = replace(
-        before, w_position=weights[0], w_phi=weights[0], block_weights=np.array(weights[1:])
+    work = up._Work(
+        learner.seed, learner.model, learner.record, state, obs, np.array(weights, dtype=float)
     )
+    work.last = ("absorb", [])
     rng = generator(learner.seed, Stream.RETARGET, len(learner.record.answers))
-    moved, info = pf.retarget(rng, before, learner.spec, state)
-    return learner._move_weights(before, state, obs), moved, info
+    moved, info = pf.retarget(rng, before, work.spec, state)
+    return up.move_weights(work, before, state, obs), moved, info, work
 
 
 def same_state(a, b):
@@ -312,21 +315,23 @@ def same_state(a, b):
 
 def test_up_to_the_limit_a_move_rebuilds_the_particles():
     learner, _ = moving_learner()
-    got, *_ = after_a_move(learner, [0.0, 3.0, 0.0, 3.0, 0.0])
+    from actowl.engine import update as up
+
+    got, _, _, work = after_a_move(learner, [0.0, 3.0, 0.0, 3.0, 0.0])
     # the rebuild UPDATE-MODEL makes, with the new weights
-    same_state(got, learner._rebuild(learner.current_observations)[0])
+    same_state(got, up._rebuild(work, learner.current_observations)[0])
 
 
 @pytest.mark.parametrize("move", ["mild", "far"])
 def test_beyond_the_limit_a_move_reweights_the_particles(move, monkeypatch):
-    from actowl.engine import learner as learner_module
+    from actowl.engine import update as update_module
 
     learner, _ = moving_learner()
     # as if the 20 objects were beyond MOVE_REBUILD_MAX_OBJECTS
-    monkeypatch.setattr(learner_module, "MOVE_REBUILD_MAX_OBJECTS", 19)
+    monkeypatch.setattr(update_module, "MOVE_REBUILD_MAX_OBJECTS", 19)
     start = [learner.spec.w_position, *learner.spec.block_weights]
     weights = [start[0] * 1.02, *start[1:]] if move == "mild" else [0.0, 3.0, 0.0, 3.0, 0.0]
-    got, moved, info = after_a_move(learner, weights)
+    got, moved, info, _ = after_a_move(learner, weights)
     same_state(got, moved)
     if move == "mild":  # the same assignments, reweighted
         assert info.ess >= 0.5 * learner.state.n_particles and not info.resampled
@@ -337,9 +342,9 @@ def test_beyond_the_limit_a_move_reweights_the_particles(move, monkeypatch):
 
 
 def test_the_incremental_path_is_reproducible_with_its_moves(monkeypatch):
-    from actowl.engine import learner as learner_module
+    from actowl.engine import update as update_module
 
-    monkeypatch.setattr(learner_module, "MOVE_REBUILD_MAX_OBJECTS", 19)  # moves reweight
+    monkeypatch.setattr(update_module, "MOVE_REBUILD_MAX_OBJECTS", 19)  # moves reweight
     calls = []
     retarget = pf.retarget
 

@@ -61,7 +61,9 @@ def _root(
         help="Print the version (actowl X.Y.Z) and exit.",
     ),
 ) -> None:
-    pass
+    from actowl.engine.heap import keep_freed_memory
+
+    keep_freed_memory()  # the application's choice, made once per process (engine/heap.py)
 
 
 # -- simulate -------------------------------------------------------------------------------

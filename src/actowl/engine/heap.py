@@ -10,7 +10,11 @@ a fifth of the CPU time of a look-ahead question (``benchmarks/bench_engine.py``
 ``faults`` and ``sys`` columns).
 
 :func:`keep_freed_memory` pins both thresholds once per process, so freed work arrays stay
-in the heap for the next question:
+in the heap for the next question. It is a process-wide setting, so it is the application's
+to make, never the library's: the ``actowl`` command makes it for every subcommand (``serve``
+included), and the experiment and benchmark task runners in their worker processes; a
+program that embeds the learner calls it itself if it wants it (nothing in
+:mod:`actowl.engine` or :mod:`actowl.core` does). The thresholds:
 
 - the mmap threshold at 32 MiB, the ceiling glibc's own adaptive rule may raise it to on
   64-bit systems: blocks up to that size come from the heap and are reused; larger ones

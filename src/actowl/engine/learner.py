@@ -1,9 +1,14 @@
 """The ask/tell learner: the object a robot asks about next, and what it believes so far.
 
-The learner holds its :class:`~actowl.engine.settings.Settings`, a
-:class:`~actowl.engine.state.Record` of what it was told (a value: every step returns a new
-one) and the particle approximation computed from them. Its components are small and
-replaceable: the question selector (:mod:`actowl.policies.selection`), the answer model
+The learner is a thin shell over values (:mod:`actowl.engine.update`): a fixed
+:class:`~actowl.engine.update.Model` (scene, settings, features, model spec), a
+:class:`~actowl.engine.update.LearnerState` (the :class:`~actowl.engine.state.Record` of what
+it was told, the particles, the learned weights) and the seed; ``tell`` and the other updates
+rebind the state to ``update(seed, model, state, event)``'s, which never changes the one it
+was given. What the shell adds is the read-out and the questions, with caches of the
+read-out (pure functions of the state, never written into) and work memory of its own that a
+copy never shares (:meth:`Learner.__copy__`). Its components are small and replaceable: the
+question selector (:mod:`actowl.policies.selection`), the answer model
 (:mod:`actowl.policies.answers`), the pre-classification (:mod:`actowl.policies.sharedness`),
 the weight learning (:mod:`actowl.policies.relevance`) and the read-out's calibration
 (:mod:`actowl.policies.calibration`). One stop rule (:meth:`Learner.stop_reason`) serves
@@ -13,20 +18,20 @@ UPDATE-MODEL (the paper's Algorithm 1) is implemented by rebuilding the particle
 approximation from all observations after each answer, with the answered objects processed
 first in the order they were answered, from a stream seeded by (seed, number of answers).
 That makes the learner's state a pure function of scene + answers + seed (what the
-persistent store relies on), keeps every particle consistent with every answer, and costs a
-few milliseconds at the paper's sizes (docs/method.md has the measurements and the
-alternatives).
+persistent store relies on: :func:`~actowl.engine.update.fold`), keeps every particle
+consistent with every answer, and costs a few milliseconds at the paper's sizes
+(docs/method.md has the measurements and the alternatives).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
 from actowl.core import filter as pf
-from actowl.core.features import Features, build_features
+from actowl.core.features import Features
 from actowl.core.predictive import (
     answer_predictive,
     answer_predictive_by_kind,
@@ -34,8 +39,17 @@ from actowl.core.predictive import (
 )
 from actowl.core.streams import Stream, generator
 from actowl.engine import state as st
-from actowl.engine.heap import keep_freed_memory
+from actowl.engine import update as up
 from actowl.engine.settings import BLOCKS, Settings
+from actowl.engine.update import (
+    MOVE_REBUILD_MAX_OBJECTS,
+    REBUILD_MAX_OBJECTS,
+    LearnerState,
+    Model,
+    UpdateInfo,
+    make_spec,
+    relearn_due,
+)
 from actowl.policies.answers import AnswerModel
 from actowl.policies.calibration import calibrate, deviation_rate
 from actowl.policies.selection import (
@@ -46,48 +60,30 @@ from actowl.policies.selection import (
     reads_kinds,
 )
 from actowl.policies.sharedness import Sharedness, soft_fraction
-from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
+from actowl.scenes.scene import Scene
 
-#: Beyond this many objects ``update="auto"`` is incremental (docs/method.md).
-REBUILD_MAX_OBJECTS = 200
 #: From this many numbers (64 MB) the candidates' answer predictive is written into memory the
 #: learner keeps between questions. An array that large is mapped afresh by the allocator at
 #: every ask, and the kernel's page faults on it cost up to as much as its arithmetic
 #: (docs/method.md, "Distance to the arithmetic floor"); smaller ones reuse freed memory
-#: (:mod:`actowl.engine.heap` keeps blocks up to 32 MiB in the heap).
+#: (with :func:`actowl.engine.heap.keep_freed_memory`, which the applications opt into).
 KEEP_PREDICTIVE = 8_000_000
-#: Up to this many objects a move of the learned weights on the incremental path rebuilds
-#: the particles from every observation with the new weights (about 0.2 CPU-s at 1 000
-#: objects and 20 owners, 0.7 at 2 000 and 50 owners: with its question, under a second);
-#: beyond, the particles are reweighted to the new weights' target instead
-#: (:func:`~actowl.core.filter.retarget`, docs/method.md, "UPDATE-MODEL after an answer").
-MOVE_REBUILD_MAX_OBJECTS = 2000
-
-
-def relearn_due(answers: Mapping[int, int], n: int) -> bool:
-    """Whether the incremental update re-fits the learned weights after the answer about ``n``.
-
-    On the incremental path an answer costs O(R·L·K) but a change of the weights a rebuild
-    from every object, O(N·R·L·K). The weights are re-fitted after an answer that names an
-    owner (or ``shared``) another answer already names: the leave-one-out score that chooses
-    them learns which features group an owner's objects from answers whose owner has other
-    answers; an answer naming a new owner is predicted near-uniformly over the owners
-    nobody has named yet whatever the weights, and leaves them to the next repeat. Rebuilding
-    updates (every answer up to 200 objects) re-fit after every answer.
-    """
-    word = answers[n]
-    return any(w == word for m, w in answers.items() if m != n)
-
 
 #: The learner's settings under their former name.
 LearnerConfig = Settings
 __all__ = [
+    "MOVE_REBUILD_MAX_OBJECTS",
+    "REBUILD_MAX_OBJECTS",
     "Belief",
     "Learner",
     "LearnerConfig",
+    "LearnerState",
+    "Model",
     "Question",
     "Settings",
+    "UpdateInfo",
     "make_spec",
+    "relearn_due",
     "soft_fraction",
 ]
 
@@ -126,55 +122,6 @@ class Belief:
     probabilities: dict[str, float]
 
 
-def make_spec(scene: Scene, features: Features, config: Settings) -> pf.ModelSpec:
-    """The model for a scene: sizes, hyperparameters and weights.
-
-    ``config.weights`` may hold the paper's modality weights (position, attribute, answer)
-    and per-block attribute weights (class, color, size, shape); any block weight, or
-    ``weights="auto"``, switches the attributes to one Dirichlet-multinomial per block.
-    """
-    weights = {"position": 1.0, "attribute": 1.0, "answer": 5.0, "use": 1.0}
-    if scene.model.weights is not None:
-        weights.update(scene.model.weights.model_dump())
-    block_given: dict[str, float] = {}
-    if isinstance(config.weights, Mapping):
-        for k, v in config.weights.items():
-            (block_given if k in BLOCKS else weights)[k] = float(v)
-    blockwise = bool(block_given) or config.weights == "auto"
-    block_of_dim = None
-    block_weights = None
-    if blockwise and features.n_dims:
-        names = [b for b in BLOCKS if b in features.blocks]
-        block_of_dim = np.zeros(features.n_dims, dtype=int)
-        for j, name in enumerate(names):
-            block_of_dim[features.blocks[name]] = j
-        block_weights = np.array(
-            [block_given.get(b, weights["attribute"] if not block_given else 1.0) for b in names]
-        )
-    h = config.hyper
-    m0 = np.asarray(h.m0 if h.m0 is not None else features.positions.mean(axis=0), dtype=float)
-    L = config.concepts or scene.model.concepts or len(scene.owners) + 1
-    return pf.ModelSpec(
-        n_concepts=int(L),
-        n_components=features.n_components,
-        n_words=len(scene.answer_words),
-        n_dims=features.n_dims,
-        hyper=h,
-        m0=m0,
-        v0=h.v0 * np.eye(2),
-        w_position=weights["position"],
-        w_attribute=weights["attribute"],
-        w_answer=weights["answer"],
-        w_use=weights["use"] if config.use_observations else 0.0,
-        n_users=len(scene.owners),
-        use_position=features.use_position,
-        elimination=float(config.elimination or 0.0),
-        block_of_dim=block_of_dim,
-        block_weights=block_weights,
-        w_phi=weights["position"] if blockwise else 1.0,
-    )
-
-
 class Learner:
     """Active ownership learning with ask/tell.
 
@@ -190,48 +137,116 @@ class Learner:
     Examples
     --------
     >>> learner = Learner(scene, seed=0)            # doctest: +SKIP
-    >>> q = learner.ask(); learner.tell(q.object_id, "hanako")
-    >>> learner.ownership()["cup-1"].owner
+    >>> q = learner.ask(); info = learner.tell(q.object_id, "hanako")
+    >>> learner.ownership()["cup-1"].owner, info.min_ess
     """
 
     def __init__(self, scene: Scene, config: Settings | None = None, seed: int = 0):
-        keep_freed_memory()  # once per process: work arrays stay mapped between questions
-        self.scene = scene
-        self.config = config or Settings()
+        self.model = Model.of(scene, config or Settings())
         self.seed = int(seed)
-        if self.config.components is not None:
-            features = build_features(
-                scene, n_components=self.config.components, ablation=self.config.ablation
-            )
-        else:
-            features = build_features(scene, ablation=self.config.ablation)
-        self.features = features
-        self.spec = make_spec(scene, features, self.config)
-        self.answer_model = AnswerModel(self.config.reliability, self.config.reliability_value)
-        self.sharedness = Sharedness(self.config.sharedness)
-        self._ids = scene.object_ids
-        self._index = {oid: n for n, oid in enumerate(self._ids)}
-        self._words = scene.answer_words
-        users = {u: j for j, u in enumerate(scene.owners)}
-        sightings = np.zeros((len(self._ids), len(scene.owners)))
-        for n, obj in enumerate(scene.objects):
-            for who in obj.seen:
-                sightings[n, users[who]] += 1
-        self.record = st.Record(sightings=sightings)
-        self._obs_base = pf.Observations.from_features(
-            features, np.full(len(self._ids), pf.NO_ANSWER), np.zeros(len(self._ids))
-        )
-        self._state: pf.ParticleState | None = None
-        self._obs: pf.Observations
+        value, info = up.initial(self.seed, self.model)
+        self._adopt(value, info)
+
+    @classmethod
+    def of_state(
+        cls, model: Model, seed: int, value: LearnerState, info: UpdateInfo = up.NO_STEPS
+    ) -> Learner:
+        """A learner on a given model, seed and state (no update is run; the state's arrays
+        are made read-only, as an update leaves them)."""
+        learner = cls.__new__(cls)
+        up.published(value)
+        learner.model = model
+        learner.seed = int(seed)
+        learner._adopt(value, info)
+        return learner
+
+    def _adopt(self, value: LearnerState, info: UpdateInfo) -> None:
+        """Rebind to a new state: the read-out caches start again, work memory is kept."""
+        self.value = value
+        self.last_update = info
+        self._spec = up.spec_of(self.model, value)
         self._loo_cache: np.ndarray | None = None
         self._probs_cache: np.ndarray | None = None
-        self._predictive_memory: np.ndarray | None = None
-        self.update_model()
+        if not hasattr(self, "_predictive_memory"):
+            self._predictive_memory: np.ndarray | None = None
+
+    def __copy__(self) -> Learner:
+        """Another learner on the same (immutable) state, with work memory of its own."""
+        other = Learner.of_state(self.model, self.seed, self.value, self.last_update)
+        other._loo_cache, other._probs_cache = self._loo_cache, self._probs_cache
+        return other
+
+    def update(self, event: up.Event) -> UpdateInfo:
+        """Apply one event (:func:`actowl.engine.update.update`) and rebind to its state.
+
+        On an error the learner is left as it was."""
+        value, info = up.update(self.seed, self.model, self.value, event)
+        self._adopt(value, info)
+        return info
+
+    def folded(self, log: Iterable[up.Event]) -> Learner:
+        """A new learner after every event of ``log`` (:func:`actowl.engine.update.fold`);
+        this one is left as it was."""
+        value, info = up.fold(self.seed, self.model, self.value, log)
+        return Learner.of_state(self.model, self.seed, value, info)
+
+    # the fixed model's parts under the names the commands read
+    @property
+    def scene(self) -> Scene:
+        return self.model.scene
+
+    @property
+    def config(self) -> Settings:
+        """The learner's settings."""
+        return self.model.settings
 
     @property
     def settings(self) -> Settings:
         """The learner's settings (the same object as ``config``)."""
-        return self.config
+        return self.model.settings
+
+    @property
+    def features(self) -> Features:
+        return self.model.features
+
+    @property
+    def spec(self) -> pf.ModelSpec:
+        """The model spec in effect: the fixed model's with the learned weights."""
+        return self._spec
+
+    @property
+    def answer_model(self) -> AnswerModel:
+        return self.model.answer_model
+
+    @property
+    def sharedness(self) -> Sharedness:
+        return self.model.sharedness
+
+    @property
+    def record(self) -> st.Record:
+        """Everything the learner was told (:class:`~actowl.engine.state.Record`)."""
+        return self.value.record
+
+    @property
+    def state(self) -> pf.ParticleState:
+        """The particle approximation (computed from the record; read-only arrays)."""
+        return self.value.particles
+
+    @property
+    def _obs(self) -> pf.Observations:
+        return self.value.obs
+
+    @property
+    def _ids(self) -> tuple[str, ...]:
+        return self.model.ids
+
+    @property
+    def _index(self) -> Mapping[str, int]:
+        return self.model.index
+
+    @property
+    def _words(self) -> tuple[str, ...]:
+        return self.model.words
 
     # the record's fields under the names the selection code reads
     @property
@@ -262,32 +277,6 @@ class Learner:
         """The observations the particles were last computed from."""
         return self._obs
 
-    def observations(self) -> pf.Observations:
-        """The filter's observations of the record: answers (or, unless answers are trusted,
-        their evidence), pseudo-answers and sightings."""
-        rec = self.record
-        answers = np.full(len(self._ids), pf.NO_ANSWER)
-        weight = np.zeros(len(self._ids))
-        count = np.ones(len(self._ids))
-        shared = self._words.index(SHARED)
-        for n, (w_pseudo, c_pseudo) in rec.pseudo.items():
-            answers[n], weight[n], count[n] = shared, w_pseudo, c_pseudo
-        for n, w in rec.answers.items():
-            answers[n], weight[n], count[n] = w, self.spec.w_answer, 1.0
-        base = self._obs_base
-        if rec.sightings.any():
-            base = replace(base, sightings=rec.sightings.copy())
-        if self.answer_model.trusting:
-            return base.with_answers(answers, weight, count)
-        W = len(self._words)
-        evidence = self.answer_model.evidence(rec.history, len(self._ids), W, rec.reliabilities)
-        for n in rec.pseudo:
-            if n not in rec.history:
-                evidence[n] = np.eye(W)[shared]
-        for n in rec.history:
-            answers[n] = int(np.argmax(evidence[n]))
-        return base.with_answers(answers, weight, count, evidence)
-
     def reliability_of(self, responder: str | None) -> float:
         """How likely an answer from ``responder`` is to be right (1 with ``trust``)."""
         return self.answer_model.reliability_of(responder, self.record.reliabilities)
@@ -305,62 +294,6 @@ class Learner:
             for n, hist in self.record.history.items()
         }
 
-    # -- UPDATE-MODEL ------------------------------------------------------------------
-    def update_model(self) -> list[pf.StepInfo]:
-        """UPDATE-MODEL: rebuild the particles from every observation so far.
-
-        Then the learned components take their turn: the weights (``weights="auto"``) and
-        the reliabilities (``reliability="learn"``) are re-fitted to the new particles, and
-        when they change the particles are rebuilt with them.
-        """
-        obs = self.observations()
-        state, infos = self._rebuild(obs)
-        if self.config.weights == "auto" and self._relearn(state, obs):
-            state, infos = self._rebuild(obs)
-        if self.config.reliability == "learn" and self._learn_reliability(state, obs):
-            obs = self.observations()
-            state, infos = self._rebuild(obs)
-        self._set(state, obs)
-        return infos
-
-    def _set(self, state: pf.ParticleState, obs: pf.Observations) -> None:
-        self._state = state
-        self._obs = obs
-        self._loo_cache = None
-        self._probs_cache = None
-
-    def _rebuild(self, obs: pf.Observations) -> tuple[pf.ParticleState, list[pf.StepInfo]]:
-        rec = self.record
-        rng = generator(self.seed, Stream.REBUILD, rec.n_answers, len(rec.pseudo))
-        state, infos = pf.run(rng, self.spec, obs, rec.order(len(self._ids)), self.config.particles)
-        for _ in range(self.config.rejuvenation):
-            state = pf.gibbs_sweep(rng, self.spec, state, obs)
-        return state, infos
-
-    def _absorb(self, n: int) -> None:
-        """The incremental UPDATE-MODEL of a first answer about object ``n``."""
-        rng = generator(self.seed, Stream.ABSORB, len(self.record.answers))
-        obs = self.observations()
-        state, _ = pf.absorb_answer(rng, self.spec, self.state, obs, n)
-        due = relearn_due(self.record.answers, n)
-        before = self.spec
-        if self.config.weights == "auto" and due and self._relearn(state, obs):
-            state = self._move_weights(before, state, obs)
-        self._set(state, obs)
-
-    def _move_weights(
-        self, before: pf.ModelSpec, state: pf.ParticleState, obs: pf.Observations
-    ) -> pf.ParticleState:
-        """The particles after the learned weights moved from ``before`` to ``self.spec`` on
-        the incremental path: rebuilt from every observation with the new weights up to
-        :data:`MOVE_REBUILD_MAX_OBJECTS` objects; beyond, the same assignments reweighted to
-        the new weights' target (:func:`~actowl.core.filter.retarget`, resampled when
-        ESS < R/2)."""
-        if len(self._ids) <= MOVE_REBUILD_MAX_OBJECTS:
-            return self._rebuild(obs)[0]
-        rng = generator(self.seed, Stream.RETARGET, len(self.record.answers))
-        return pf.retarget(rng, before, self.spec, state)[0]
-
     def _loo_predictive(self) -> np.ndarray:
         """P(owner_n = w | everything but n's own answers) for every object, shape (N, W)."""
         if self._loo_cache is None:
@@ -369,24 +302,8 @@ class Learner:
             idx = np.arange(len(self._ids))
             pred = loo_answer_predictive(self.spec, self.state, self._obs, idx)
             self._loo_cache = np.einsum("r,raw->aw", self.state.weights(), pred)
+            self._loo_cache.flags.writeable = False  # shared by copies of the learner
         return self._loo_cache
-
-    def _learn_reliability(self, state: pf.ParticleState, obs: pf.Observations) -> bool:
-        """EM for one reliability per responder; True when any changed by more than 0.02."""
-        from actowl.core.predictive import loo_answer_predictive
-        from actowl.policies.answers import CHANGE
-
-        rec = self.record
-        answered = np.array(sorted(rec.history), dtype=int)
-        if answered.size < 2:
-            return False
-        pred = np.einsum(
-            "r,raw->aw", state.weights(), loo_answer_predictive(self.spec, state, obs, answered)
-        )
-        rho = self.answer_model.learn(pred, answered.tolist(), rec.history, rec.reliabilities)
-        changed = any(abs(rho[w] - self.reliability_of(w)) > CHANGE for w in rho)
-        self.record = replace(rec, reliabilities=st._frozen({**rec.reliabilities, **rho}))
-        return changed
 
     def contradictions(self, evidence_threshold: float = 0.1, strong: float = 0.7) -> list[str]:
         """Objects whose answers disagree, or whose only answer fights strong evidence.
@@ -409,22 +326,6 @@ class Learner:
                 out.append(self._ids[n])
         return out
 
-    def _relearn(self, state: pf.ParticleState, obs: pf.Observations) -> bool:
-        """``weights="auto"``: re-fit the weights to the answers; True when they changed."""
-        from actowl.policies.relevance import learn_weights
-
-        answers = self.record.answers
-        if self.spec.block_weights is None or len(set(answers.values())) < 2:
-            return False
-        start = np.concatenate([[self.spec.w_position], self.spec.block_weights])
-        new, _ = learn_weights(self.spec, state, obs, np.array(list(answers)), start=start)
-        if np.array_equal(new, start):
-            return False
-        self.spec = replace(
-            self.spec, w_position=float(new[0]), w_phi=float(new[0]), block_weights=new[1:]
-        )
-        return True
-
     @property
     def learned_weights(self) -> dict[str, float]:
         """The position and per-block attribute weights in use (learned with ``weights="auto"``)."""
@@ -436,11 +337,15 @@ class Learner:
             out["attribute"] = float(self.spec.w_attribute)
         return out
 
-    @property
-    def state(self) -> pf.ParticleState:
-        """The particle approximation (computed from the record)."""
-        assert self._state is not None
-        return self._state
+    def observations(self) -> pf.Observations:
+        """The filter's observations of the record: answers (or, unless answers are trusted,
+        their evidence), pseudo-answers and sightings."""
+        return up.observations(self.model, self.record)
+
+    def update_model(self) -> UpdateInfo:
+        """UPDATE-MODEL from every observation so far (as after any event that changes the
+        model): :class:`~actowl.engine.update.Refresh`."""
+        return self.update(up.Refresh())
 
     # -- the pre-classification hook ---------------------------------------------------
     def add_shared_pseudo_answers(
@@ -450,7 +355,7 @@ class Learner:
         *,
         fraction: float = 1.0,
         ask: bool = False,
-    ) -> None:
+    ) -> UpdateInfo:
         """Give these objects a ``Shared`` pseudo-answer (ActOwL's step 2).
 
         Parameters
@@ -462,14 +367,9 @@ class Learner:
         ask : bool
             Keep the objects as candidates (soft sharedness); the paper never asks them.
         """
-        w = self._pseudo_weight() if weight is None else float(weight)
-        marks = {self._index_of(oid): (w * fraction, fraction) for oid in object_ids}
-        self.record = st.pseudo_answered(self.record, marks, ask=ask)
-        self.update_model()
-
-    def _pseudo_weight(self) -> float:
-        w = self.config.pseudo_answer_weight
-        return self.spec.w_answer if w is None else float(w)
+        w = self.model.pseudo_weight() if weight is None else float(weight)
+        marks = {oid: (w * fraction, fraction) for oid in object_ids}
+        return self.update(up.SharedPseudo(marks, ask=ask))
 
     def preclassify(self, p_owned: Mapping[str, float], threshold: float = 0.5) -> list[str]:
         """The shared/owned pre-classification from a language backend's P(owned).
@@ -489,14 +389,11 @@ class Learner:
         list of str
             The objects given a ``Shared`` pseudo-answer.
         """
-        classes = [(o.id, o.class_) for o in self.scene.objects]
-        fractions = self.sharedness.fractions(classes, p_owned, threshold)
-        if fractions:
-            w = self._pseudo_weight()
-            marks = {self._index_of(oid): (w * f, f) for oid, f in fractions.items()}
-            self.record = st.pseudo_answered(self.record, marks, ask=self.sharedness.asks_shared)
-            self.update_model()
-        return list(fractions)
+        event = up.preclassified(self.model, p_owned, threshold)
+        if event is None:
+            return []
+        self.update(event)
+        return list(event.marks)
 
     # -- the stop rule ------------------------------------------------------------------
     def least_confidence(self) -> float:
@@ -636,8 +533,7 @@ class Learner:
         return memory[: R * n_candidates * W].reshape(R, n_candidates, W)
 
     def _index_of(self, object_id: str) -> int:
-        n = self._index.get(object_id)
-        return self.scene.index_of(object_id) if n is None else n
+        return self.model.index_of(object_id)
 
     def _lookahead(self, idx: np.ndarray, q_cand: np.ndarray | None = None) -> LookaheadModel:
         """What the look-ahead selectors read beyond the answer predictive (built on demand).
@@ -674,7 +570,7 @@ class Learner:
         responder: str | None = None,
         *,
         replace_old: bool = False,
-    ) -> None:
+    ) -> UpdateInfo:
         """Record an answer (an owner's name or ``shared``) and update the model.
 
         Parameters
@@ -685,56 +581,38 @@ class Learner:
             Drop earlier answers about this object ("this is now Jiro's"). With
             ``reliability="trust"`` a new answer always replaces the old one.
 
+        Returns
+        -------
+        UpdateInfo
+            The filter's diagnostics of the update (ESS and resampling of every step), also
+            kept as :attr:`last_update`.
+
         Raises
         ------
         SceneError
-            For an unknown object or an answer outside the owners and ``shared``.
+            For an unknown object or an answer outside the owners and ``shared`` (the
+            learner is left as it was).
         """
-        n = self._index_of(object_id)
-        word = normalise_owner(self.scene, answer)
-        rec = self.record
-        fresh = n not in rec.answers and n not in rec.pseudo
-        w = self._words.index(word)
-        if self.config.calibration != "none" and n not in rec.history:
-            # the read-out of object n alone, whether or not every object's is cached, so
-            # that the record does not depend on what was read before
-            row = owner_marginals(self.spec, self.state, self._obs, np.array([n]))[0]
-            top = int(np.argmax(row))
-            p = st.Prediction(n, w, float(row[w]), float(row[top]), top == w)
-            rec = replace(rec, predictions=(*rec.predictions, p))
-        keep_old = not (replace_old or self.answer_model.trusting)
-        self.record = st.told(rec, n, w, responder, keep_old=keep_old)
-        if fresh and self._incremental() and self.answer_model.trusting:
-            self._absorb(n)
-        else:
-            self.update_model()
+        return self.update(up.Told(object_id, answer, responder, replace_old))
 
-    def observe_use(self, object_id: str, user: str, count: int = 1) -> None:
+    def observe_use(self, object_id: str, user: str, count: int = 1) -> UpdateInfo:
         """Record that ``user`` was seen using an object (observed use) and update the model."""
-        n = self._index_of(object_id)
-        if user not in self.scene.owners:
-            raise SceneError([f"seen: {user!r} is not an owner of this scene"])
-        self.record = st.seen_using(self.record, n, self.scene.owners.index(user), count)
-        self.update_model()
+        return self.update(up.Seen(object_id, user, count))
 
-    def forget(self, object_id: str) -> None:
+    def forget(self, object_id: str) -> UpdateInfo:
         """Drop every answer about an object (its situation changed): it may be asked again."""
-        self.record = st.forgotten(self.record, self._index_of(object_id))
-        self.update_model()
-
-    def _incremental(self) -> bool:
-        mode = self.config.update
-        return mode == "incremental" or (mode == "auto" and len(self._ids) > REBUILD_MAX_OBJECTS)
+        return self.update(up.Forgotten(object_id))
 
     def skip(self, object_id: str) -> None:
         """\"I don't know\": no model change; the object waits ``skip_cooldown`` questions."""
-        self.record = st.skipped(self.record, self._index_of(object_id))
+        self.update(up.Skipped(object_id))
 
     # -- read-out -------------------------------------------------------------------------
     def _model_probabilities(self) -> np.ndarray:
         """P(owner_n = w) as the model gives it, before calibration, shape (N, W)."""
         if self._probs_cache is None:
             self._probs_cache = owner_marginals(self.spec, self.state, self._obs)
+            self._probs_cache.flags.writeable = False  # shared by copies of the learner
         return self._probs_cache
 
     @property

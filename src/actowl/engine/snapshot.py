@@ -64,10 +64,10 @@ from actowl.core.features import Features
 from actowl.core.filter import ModelSpec, Observations, ParticleState
 from actowl.core.spec import Hyperparameters
 from actowl.core.streams import Stream
-from actowl.engine.heap import keep_freed_memory
 from actowl.engine.learner import Learner
 from actowl.engine.settings import FrozenWeights, Settings
 from actowl.engine.state import Prediction, Record
+from actowl.engine.update import LearnerState, Model, UpdateInfo
 from actowl.policies.answers import AnswerModel
 from actowl.policies.sharedness import Sharedness
 from actowl.scenes.scene import Area, Furniture, ModelOverrides, Scene, SceneObject, Weights
@@ -85,6 +85,9 @@ CLASSES: Mapping[str, type] = MappingProxyType(
         cls.__name__: cls
         for cls in (
             Learner,
+            Model,
+            LearnerState,
+            UpdateInfo,
             Settings,
             FrozenWeights,
             Hyperparameters,
@@ -113,20 +116,11 @@ _ARRAY_OR_NONE = (np.ndarray, type(None))
 ATTRIBUTES: Mapping[type, Mapping[str, tuple[type, ...]]] = MappingProxyType(
     {
         Learner: {
-            "scene": (Scene,),
-            "config": (Settings,),
+            "model": (Model,),
             "seed": (int,),
-            "features": (Features,),
-            "spec": (ModelSpec,),
-            "answer_model": (AnswerModel,),
-            "sharedness": (Sharedness,),
-            "_ids": (list,),
-            "_index": (dict,),
-            "_words": (list,),
-            "record": (Record,),
-            "_obs_base": (Observations,),
-            "_state": (ParticleState, type(None)),
-            "_obs": (Observations,),
+            "value": (LearnerState,),
+            "last_update": (UpdateInfo,),
+            "_spec": (ModelSpec,),
             "_loo_cache": _ARRAY_OR_NONE,
             "_probs_cache": _ARRAY_OR_NONE,
             "_predictive_memory": _ARRAY_OR_NONE,
@@ -201,8 +195,13 @@ def load_learner(data: bytes) -> Learner:
     learner = loads(data)
     if type(learner) is not Learner:
         raise SnapshotError(f"the snapshot holds a {type(learner).__name__}, not a learner")
-    keep_freed_memory()  # as Learner() does: it is made here without its __init__
-    return learner
+    # a state is a value: its arrays read-only, as an update leaves them
+    out = Learner.of_state(learner.model, learner.seed, learner.value, learner.last_update)
+    for cache in (learner._loo_cache, learner._probs_cache):
+        if cache is not None:
+            cache.flags.writeable = False
+    out._loo_cache, out._probs_cache = learner._loo_cache, learner._probs_cache
+    return out
 
 
 def dumps(value: Any) -> bytes:

@@ -332,8 +332,10 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
     the same over every object with a ground truth, answered ones included), and under
     ``timing`` the wall time.
     """
+    from actowl.engine.heap import keep_freed_memory
     from actowl.experiments.simulation import run_trial
 
+    keep_freed_memory()  # the benchmark's worker processes opt in as the CLI does
     variant = VARIANTS[task.variant] if variant is None else variant
     scene = _scene(task.scene)
     priors = dict(_priors(task.scene))

@@ -138,8 +138,10 @@ def run_task(task: Task) -> dict[str, Any]:
     step (``step, asked, ari, accuracy, object_id, answer, ig, utility, tied``) and, under
     ``timing``, the task's wall time and the per-step select/update seconds.
     """
+    from actowl.engine.heap import keep_freed_memory
     from actowl.experiments.simulation import run_trial
 
+    keep_freed_memory()  # the experiment's worker processes opt in as the CLI does
     method, ablation = VARIANTS[task.variant]
     scene = _scene(task.scene)
     priors = None if method == "no-llm" else dict(_priors(task.scene))
