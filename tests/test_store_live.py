@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 import actowl.app.live as live_mod
-import actowl.app.replay as replay_mod
 import actowl.app.store as store_mod
+import actowl.engine.update as update_mod
 from actowl.app.session import Session
 from actowl.app.store import (
     LiveState,
@@ -66,12 +66,12 @@ SCRIPT = [
 def full_replay(store: Store) -> object:
     """The reference: every answer told with its own model update."""
     kept, _ = valid_log(store.base_scene, store.events())
-    original = replay_mod.replay_is_path_free
-    replay_mod.replay_is_path_free = lambda learner: False
+    original = update_mod.path_free
+    update_mod.path_free = lambda model: False
     try:
         return rebuild_learner(store.base_scene, store.config, store.seed, kept)
     finally:
-        replay_mod.replay_is_path_free = original
+        update_mod.path_free = original
 
 
 def same(a: object, b: object) -> None:
@@ -159,13 +159,13 @@ def test_the_one_update_rebuild_is_the_full_replay(tmp_path, example_scene):
     assert replay_is_path_free(fast)
     same(fast, full_replay(store))
     calls = []
-    original = fast.__class__.update_model
+    original = update_mod._update_model
 
-    def counting(self):
+    def counting(work):
         calls.append(1)
-        return original(self)
+        return original(work)
 
-    fast.__class__.update_model = counting
+    update_mod._update_model = counting
     try:
         rebuild_learner(store.base_scene, store.config, store.seed, kept)
         quick = len(calls)
@@ -173,7 +173,7 @@ def test_the_one_update_rebuild_is_the_full_replay(tmp_path, example_scene):
         full_replay(store)
         slow = len(calls)
     finally:
-        fast.__class__.update_model = original
+        update_mod._update_model = original
     told = [a for a in store.answer_states() if a.status == "in-effect" and a.word is not None]
     assert len(told) >= 5
     # construction + one update, against construction + pre-classification + one per answer
@@ -354,17 +354,17 @@ def test_a_batch_of_answers_is_one_update_live_and_in_every_replay(tmp_path, exa
     items.insert(2, store_mod.answer_event("nope", text="x", responder=None, owner="taro",
                                            confidence=1.0, effect="tell"))  # fmt: skip
     updates = []
-    original = store.live().learner.__class__.update_model
+    original = update_mod._update_model
 
-    def counted(learner):
+    def counted(work):
         updates.append(1)
-        return original(learner)
+        return original(work)
 
-    store.live().learner.__class__.update_model = counted
+    update_mod._update_model = counted
     try:
         results = store.append_many(items)
     finally:
-        store.live().learner.__class__.update_model = original
+        update_mod._update_model = original
     events = [r for r in results if isinstance(r, store_mod.Event)]
     assert isinstance(results[2], SceneError)  # refused alone; the others are committed
     assert [e.seq for e in events] == [2, 3, 4, 3]  # the key given twice: one event

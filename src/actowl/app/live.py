@@ -1,8 +1,9 @@
 """The live state of an open store: the learner kept up to date one event at a time.
 
 An open store keeps the *live* learner (:class:`LiveState`) and applies each new event as one
-update: an answer about an object whose earlier answers it leaves alone is one ``tell`` on a
-copy, which is what the replay would do next; an event that rewrites the past (an undo, an
+update: an answer about an object whose earlier answers it leaves alone is folded into a new
+learner (:func:`~actowl.app.replay.replay`: the engine's ``fold``, which never changes the
+learner it starts from), which is what the replay would do next; an event that rewrites the past (an undo, an
 edit of the scene, an owner change that supersedes earlier answers, answers that aged) is one
 rebuild from the log (:func:`~actowl.app.replay.rebuild_learner`). On opening, the state is
 made from the stored snapshot and the events after it (:mod:`actowl.app.snapshots`), else
@@ -22,10 +23,9 @@ answers, which gives the replay of the whole log.
 
 from __future__ import annotations
 
-import copy
 from dataclasses import dataclass, replace
 from datetime import datetime
-from typing import Any, Protocol
+from typing import Protocol
 
 from actowl.app.events import ANSWER, OWNER_CHANGED, RELATION_SET, SKIP, UNDO, Event
 from actowl.app.replay import continues, rebuild_learner, replay, replay_is_path_free
@@ -38,6 +38,7 @@ from actowl.app.snapshots import (
 )
 from actowl.app.staleness import IN_EFFECT, AnswerState, AnswerTracker
 from actowl.app.validation import LogCheck, valid_log
+from actowl.engine.learner import Learner
 from actowl.engine.snapshot import SnapshotError
 from actowl.scenes.scene import Scene, SceneError
 
@@ -55,8 +56,9 @@ class Log(Keyed, Protocol):
 class LiveState:
     """The log as applied, the answers in effect and the learner they give.
 
-    Never changed once made: :meth:`advance` returns a new state (on a copy of the learner),
-    so a reader always sees one whole applied state.
+    Never changed once made: :meth:`advance` returns a new state with a new learner (the
+    engine's updates return new values and leave the old learner as it was), so a reader
+    always sees one whole applied state.
 
     Attributes
     ----------
@@ -92,7 +94,7 @@ class LiveState:
     kept: tuple[Event, ...]
     problems: tuple[str, ...]
     states: tuple[AnswerState, ...]
-    learner: Any
+    learner: Learner
     check: LogCheck
     now: datetime | None = None
     rebuilds: int = 0
@@ -194,7 +196,7 @@ class LiveState:
         """The state after ``new`` events (the log's next ones), as one update.
 
         Answers, skips and owner changes that leave every earlier answer's status alone are
-        told to a copy of the learner, which is what the replay does next; anything else
+        folded into a new learner, which is what the replay does next; anything else
         (an edit, an undo, earlier answers going stale, answers that go on a batch the
         learner has ended, :func:`~actowl.app.replay.continues`) rebuilds from the log once.
         With ``strict`` an event the rules refuse raises (a new write); otherwise it is left
@@ -239,8 +241,7 @@ class LiveState:
             and (pending is not None or not continues(old, fresh))
         ):
             if fresh:
-                learner = copy.copy(self.learner)  # tell rebinds, never mutates
-                replay(learner, fresh)
+                learner = replay(self.learner, fresh)  # a new learner; the old one is kept
         else:
             learner, pending = self._rebuilt(store, kept, now, states, defer, new[-1].seq)
             rebuilds += pending is None
@@ -257,7 +258,7 @@ class LiveState:
         states: tuple[AnswerState, ...],
         defer: bool,
         seq: int,
-    ) -> tuple[Any, int | None]:
+    ) -> tuple[Learner, int | None]:
         """(learner, pending) of a rebuild at ``seq``: the replay, or with ``defer`` the
         stand-in (which is the replay itself where the settings are path-independent)."""
         learner = rebuild_learner(store.base_scene, store.config, store.seed, kept, now=now,
@@ -291,8 +292,7 @@ class LiveState:
         fresh = self.states[len(base.states) :]
         learner = base.learner
         if fresh:
-            learner = copy.copy(base.learner)  # tell rebinds, never mutates
-            replay(learner, fresh)
+            learner = replay(base.learner, fresh)  # a new learner; base's is kept
         return replace(self, learner=learner, rebuilds=self.rebuilds + 1, pending=None)
 
     def _tracker(self, store: Log) -> AnswerTracker:

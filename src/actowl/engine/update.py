@@ -485,8 +485,12 @@ def fold(
     return state, info
 
 
-def _flat(event: Event) -> tuple[Any, ...]:
+def events_of(event: Event) -> tuple[Any, ...]:
+    """The events of a :class:`Batch`, or the one event."""
     return event.events if isinstance(event, Batch) else (event,)
+
+
+_flat = events_of
 
 
 class _Work:
