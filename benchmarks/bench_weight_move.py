@@ -41,7 +41,7 @@ ARMS = ("as-is", "reweight", "reweight-ess")
 @contextmanager
 def arm(name: str):
     """The rule of one arm for a move of the weights on the incremental path."""
-    from actowl.engine import learner as learner_module
+    from actowl.engine import update as up
 
     if name == "as-is":
         yield
@@ -49,54 +49,52 @@ def arm(name: str):
     from actowl.core import filter as pf
     from actowl.core.streams import Stream, generator
 
-    cls = learner_module.Learner
-    move = cls._move_weights
+    move = up.move_weights
 
-    def reweight(self, before, state, obs):
-        rng = generator(self.seed, Stream.RETARGET, len(self.record.answers))
-        moved, info = pf.retarget(rng, before, self.spec, state)
-        if name == "reweight-ess" and info.ess < 0.5 * state.n_particles:
-            return self._rebuild(obs)[0]
+    def reweight(work, before, particles, obs):
+        rng = generator(work.seed, Stream.RETARGET, len(work.record.answers))
+        moved, info = pf.retarget(rng, before, work.spec, particles)
+        if name == "reweight-ess" and info.ess < 0.5 * particles.n_particles:
+            return up._rebuild(work, obs)[0]
         return moved
 
-    cls._move_weights = reweight  # type: ignore[method-assign]
+    up.move_weights = reweight
     try:
         yield
     finally:
-        cls._move_weights = move  # type: ignore[method-assign]
+        up.move_weights = move
 
 
 @contextmanager
 def counting():
     """Counts the re-fits that moved the weights and the rebuilds that followed a move."""
-    from actowl.engine import learner as learner_module
+    from actowl.engine import update as up
 
-    cls = learner_module.Learner
     counts = {"moves": 0, "rebuilds": 0}
-    relearn, absorb, rebuild = cls._relearn, cls._absorb, cls._rebuild
+    relearn, absorb, rebuild = up._relearn, up._absorb, up._rebuild
     inside = [False]
 
-    def counted_relearn(self, state, obs):
-        moved = relearn(self, state, obs)
+    def counted_relearn(work, particles, obs):
+        moved = relearn(work, particles, obs)
         counts["moves"] += bool(moved and inside[0])
         return moved
 
-    def counted_absorb(self, n):
+    def counted_absorb(work, n):
         inside[0] = True
         try:
-            return absorb(self, n)
+            return absorb(work, n)
         finally:
             inside[0] = False
 
-    def counted_rebuild(self, obs):
+    def counted_rebuild(work, obs):
         counts["rebuilds"] += inside[0]  # a rebuild inside an incremental update: a move's
-        return rebuild(self, obs)
+        return rebuild(work, obs)
 
-    cls._relearn, cls._absorb, cls._rebuild = counted_relearn, counted_absorb, counted_rebuild
+    up._relearn, up._absorb, up._rebuild = counted_relearn, counted_absorb, counted_rebuild
     try:
         yield counts
     finally:
-        cls._relearn, cls._absorb, cls._rebuild = relearn, absorb, rebuild
+        up._relearn, up._absorb, up._rebuild = relearn, absorb, rebuild
 
 
 def mean_se(values: list[float]) -> tuple[float, float]:

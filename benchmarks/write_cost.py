@@ -33,7 +33,6 @@ from pathlib import Path
 import numpy as np
 
 from actowl.app.store import Store, StoreConfig, rebuild_learner, valid_log
-from actowl.engine.learner import Learner
 from actowl.engine.settings import PRESETS
 from actowl.scenes.generate import generate_scene
 from actowl.scenes.scene import scene_from_data
@@ -43,21 +42,24 @@ TARGET = 2.0
 
 
 class UpdateClock:
-    """CPU seconds spent in ``Learner.update_model`` (wrapped while the benchmark runs)."""
+    """CPU seconds spent in UPDATE-MODEL (``actowl.engine.update._update_model``, wrapped
+    while the benchmark runs)."""
 
     def __init__(self) -> None:
+        from actowl.engine import update as engine_update
+
         self.seconds = 0.0
-        self._inner = Learner.update_model
+        self._inner = engine_update._update_model
         clock = self
 
-        def timed(learner, *args, **kwargs):
+        def timed(work, *args, **kwargs):
             start = time.process_time()
             try:
-                return clock._inner(learner, *args, **kwargs)
+                return clock._inner(work, *args, **kwargs)
             finally:
                 clock.seconds += time.process_time() - start
 
-        Learner.update_model = timed  # type: ignore[method-assign]
+        engine_update._update_model = timed
 
 
 def main() -> None:

@@ -234,6 +234,12 @@ class Observations:
 class ParticleState:
     """R weighted particles with their assignments and sufficient statistics.
 
+    A value: the kernels of this module (:func:`step`, :func:`run`, :func:`absorb_answer`,
+    :func:`retarget`, :func:`gibbs_sweep`) copy the state they are given once at entry
+    (:meth:`copy`, :meth:`take`, :func:`init_state`), update that copy in place while they
+    own it, and return it; the state given is never written. The engine makes the arrays of
+    every state it keeps read-only (:func:`actowl.engine.update.published`).
+
     Attributes
     ----------
     log_w : array of shape (R,)
