@@ -30,7 +30,6 @@ import numpy as np
 import pytest
 
 import actowl.app.live as live_mod
-import actowl.app.replay as replay_mod
 from actowl.app.rebuild import open_background
 from actowl.app.replay import ownership_json
 from actowl.app.server import create_app, running
@@ -441,14 +440,16 @@ def test_replay_tells_a_stand_in_with_one_update(example_scene, monkeypatch):
                                            "text": w, "responder": None}, "t", "t")
               for n, (oid, w) in enumerate(FIRST)]  # fmt: skip
     config = StoreConfig(settings=SETTINGS, priors=PRIORS)
+    from actowl.engine import update as update_mod
+
     calls: list[int] = []
-    original = replay_mod.Learner.update_model
+    original = update_mod._update_model
 
-    def counting(self: Any) -> Any:
+    def counting(work: Any) -> Any:
         calls.append(1)
-        return original(self)
+        return original(work)
 
-    monkeypatch.setattr(replay_mod.Learner, "update_model", counting)
+    monkeypatch.setattr(update_mod, "_update_model", counting)
     rebuild_learner(example_scene, config, 0, events, approximate=True)
     quick = len(calls)
     calls.clear()
