@@ -24,6 +24,7 @@ byte for byte for the same seed whatever the backend or the number of workers.
 from __future__ import annotations
 
 import functools
+import logging
 import os
 import platform
 import time
@@ -344,8 +345,15 @@ def connect_dask(scheduler: str | None, workers: int) -> tuple[Any, Any]:
         except (OSError, TimeoutError, ValueError) as exc:
             first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
             raise ExperimentError(f"--scheduler: cannot reach {scheduler}: {first}") from exc
+    # The workers' own log lines are silenced below CRITICAL: a trial's error reaches the run
+    # through its future (and is reported as one line), while a stop (Ctrl-C, SIGTERM) that
+    # closes the scheduler first would otherwise let a worker print a heartbeat traceback.
     cluster = LocalCluster(
-        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=workers,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.CRITICAL,
     )
     return Client(cluster, set_as_default=False), cluster
 
