@@ -257,6 +257,10 @@ def ownership(
     learner = Learner(sc, settings, seed)
     if preclassify:
         learner.preclassify(class_priors(sc, lang))
+    if sc.profiles:
+        from actowl.language.profiles import apply_profiles
+
+        apply_profiles(learner, lang)
     for oid, word in items:
         learner.tell(oid, word)
     beliefs = learner.ownership()

@@ -33,6 +33,9 @@ MODALITIES = ("position", "attribute", "answer", "use")
 BLOCKS = ("class", "color", "size", "shape")
 #: Upper limits of the sizes (a typo of 1e6 particles is refused, not allocated).
 MAX_PARTICLES = 100_000
+#: How much of an answer an owner profile's guess is worth by default (docs/profiles.md has
+#: the measurement that chose it).
+PROFILE_WEIGHT = 0.5
 MAX_CONCEPTS = 1_000
 MAX_PSEUDO_ANSWERS = 10_000
 MAX_SWEEPS = 100
@@ -205,6 +208,10 @@ class Settings:
         prediction (:mod:`actowl.policies.calibration`); ``none`` reads the model as it is.
     deviation_prior : (mean, strength)
         The prior of that rate: ``strength`` answers' worth at rate ``mean``.
+    profile_weight : float in [0, 1]
+        How much of an answer the owner prior from the scene's profiles is worth
+        (docs/profiles.md; learned from the answers with ``weights="auto"``). Scenes without
+        profiles are not affected.
     hyper : Hyperparameters
     """
 
@@ -278,6 +285,10 @@ class Settings:
     deviation_prior: tuple[float, float] = _rule(
         Rule("prior (mean, strength) of the deviation rate", cli=False), DEVIATION_PRIOR
     )
+    profile_weight: float = _rule(
+        Rule("how much of an answer an owner profile's guess is worth (0: profiles unused)",
+             float, low=0.0, high=1.0), PROFILE_WEIGHT
+    )  # fmt: skip
     hyper: Hyperparameters = _rule(
         Rule("hyperparameters of the model", cli=False), factory=Hyperparameters
     )

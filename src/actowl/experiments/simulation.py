@@ -259,6 +259,10 @@ def run_trial(
     record(-1)
     if method != "no-llm":
         learner.preclassify(priors if priors is not None else class_priors(scene, backend))
+        if scene.profiles:
+            from actowl.language.profiles import apply_profiles
+
+            apply_profiles(learner, _language(backend))
     record(0)
     step = 0
     cap = max_questions

@@ -168,3 +168,46 @@ def learn_weights(
         if not moved:
             break
     return current, best
+
+
+#: The prior of the learned profile weight: this many answers' worth at the settings' value.
+PROFILE_PRIOR_STRENGTH = 2.0
+#: EM steps of :func:`learn_profile_weight` (it converges to 1e-6 well within them).
+PROFILE_EM_STEPS = 200
+
+
+def learn_profile_weight(
+    rows: np.ndarray, answers: np.ndarray, owner_words: list[int], start: float
+) -> float:
+    """How much of an answer the profile prior is worth, from the answers so far.
+
+    The answers about objects that have a profile prior are read as draws from a mixture:
+    with probability f the owner follows the prior, P(u) = rows[a, u] / Σ_owners rows[a],
+    else any owner equally (1/U). f is the posterior mode under a Beta prior worth
+    :data:`PROFILE_PRIOR_STRENGTH` answers at ``start`` (EM: the log-likelihood is concave
+    in f), so a prior that predicts the answers better than chance keeps or gains its say
+    and one that predicts them worse loses it (f → 0). No answers: ``start``.
+
+    Parameters
+    ----------
+    rows : (A, W)       the prior's evidence rows of the answered objects
+    answers : (A,)      the owner word each was answered with
+    owner_words : the word indices of the owners
+    start : float in [0, 1]
+    """
+    if answers.size == 0:
+        return float(start)
+    owners = np.asarray(owner_words, dtype=int)
+    p = rows[np.arange(answers.size), answers] / rows[:, owners].sum(axis=1)
+    u = 1.0 / owners.size
+    a = PROFILE_PRIOR_STRENGTH * start
+    b = PROFILE_PRIOR_STRENGTH * (1.0 - start)
+    f = float(start)
+    for _ in range(PROFILE_EM_STEPS):
+        resp = f * p / (f * p + (1.0 - f) * u)
+        new = (resp.sum() + a) / (answers.size + a + b)
+        if abs(new - f) < 1e-9:
+            f = new
+            break
+        f = new
+    return float(min(1.0, max(0.0, f)))

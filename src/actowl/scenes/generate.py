@@ -162,6 +162,8 @@ def generate_scene(
     shared_fraction: float = 0.25,
     name: str | None = None,
     group_fraction: float = 0.0,
+    profiles: str = "none",
+    profile_break: float = 0.2,
 ) -> dict[str, Any]:
     """Generate a scene as plain data, valid for :func:`actowl.scenes.scene.load_scene`.
 
@@ -186,6 +188,11 @@ def generate_scene(
     group_fraction : float in [0, 1]
         Fraction of owned objects owned by a group of two owners (see the module docstring);
         needs at least three owners. 0 (default) gives no groups.
+    profiles : {"none", "informative", "uninformative", "misleading"}
+        Owner profiles (a role each, from ``data/profile_table.yaml``; see
+        :func:`add_profiles`). ``none`` (default) gives none.
+    profile_break : float in [0, 1]
+        With profiles: the share of owned objects whose class breaks the pattern.
 
     Returns
     -------
@@ -256,7 +263,74 @@ def generate_scene(
     }
     if group_fraction > 0:
         _make_groups(data, n_owned, float(group_fraction), np.random.default_rng([seed, 1]))
+    if profiles != "none":
+        add_profiles(data, profiles, profile_break, np.random.default_rng([seed, 2]))
     return data
+
+
+#: The kinds of profile household :func:`add_profiles` makes.
+PROFILE_KINDS: tuple[str, ...] = ("none", "informative", "uninformative", "misleading")
+#: A class is typical of a role when the table's ratio for it is at least this.
+TYPICAL_RATIO = 4.0
+
+
+def add_profiles(
+    data: dict[str, Any], kind: str, profile_break: float, rng: np.random.Generator
+) -> None:
+    """Give every owner a role of the profile table and re-draw the owned objects' classes.
+
+    Each owner gets a different role (drawn without replacement; the table must have as
+    many). Every owned object of one owner takes, with probability ``1 − profile_break``,
+    a class typical of a role (table ratio ≥ :data:`TYPICAL_RATIO`), else a class typical
+    of any of the household's roles (the pattern broken):
+
+    * ``informative``: the role is the owner's own;
+    * ``misleading``: it is the next owner's (owner k's objects follow owner k+1's role),
+      so every profile points at another owner's objects;
+    * ``uninformative``: any of the household's roles, drawn independently of the owner.
+
+    Positions and colours stay as drawn; ids are given again (``<class>-<k>``). Group-owned
+    objects keep their class. Draws come from ``rng`` alone (the caller's own generator),
+    so the objects' places are those of the scene without profiles.
+    """
+    from actowl.language.profiles import default_table
+
+    if kind not in PROFILE_KINDS:
+        raise SceneError([f"profiles: {kind!r} is not one of {', '.join(PROFILE_KINDS)}"])
+    if not (isinstance(profile_break, int | float) and 0.0 <= profile_break <= 1.0):
+        raise SceneError([f"profile_break: {profile_break!r} must be in [0, 1]"])
+    table = default_table()
+    roles = sorted({name for (k, name) in table.ratios if k == "roles"})
+    owners = list(data["owners"])
+    if len(owners) > len(roles):
+        raise SceneError([f"profiles: at most {len(roles)} owners (one role each)"])
+    chosen = [roles[i] for i in rng.permutation(len(roles))[: len(owners)]]
+    typical = {
+        r: sorted(c for c, v in table.ratios[("roles", r)].items() if v >= TYPICAL_RATIO)
+        for r in chosen
+    }
+    pool = sorted({c for r in chosen for c in typical[r]})
+    names = {c: c.title() for c in pool}
+    objects = []
+    for obj in data["objects"]:
+        obj = {k: v for k, v in obj.items() if k != "id"}
+        owner = obj.get("owner")
+        if isinstance(owner, str) and owner in owners:
+            k = owners.index(owner)
+            role = {
+                "informative": chosen[k],
+                "misleading": chosen[(k + 1) % len(owners)],
+                "uninformative": chosen[int(rng.integers(len(chosen)))],
+            }[kind]
+            if rng.random() < profile_break:
+                cls = pool[int(rng.integers(len(pool)))]
+            else:
+                cls = typical[role][int(rng.integers(len(typical[role])))]
+            obj["class"] = names[cls]
+        objects.append(obj)
+    data["objects"] = _number(objects)
+    data["profiles"] = {u: {"role": r} for u, r in zip(owners, chosen, strict=True)}
+    data["name"] = f"{data['name']}-{kind}"
 
 
 def pair_groups(owner_names: Sequence[str]) -> list[list[str]]:

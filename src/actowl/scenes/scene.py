@@ -41,6 +41,12 @@ MAX_CONCEPTS = 128
 MAX_POSITION_COMPONENTS = 128
 #: The largest modality weight (an exponent on a log-likelihood).
 MAX_WEIGHT = 1.0e3
+#: An owner's profile (``profiles``, docs/profiles.md): the longest free text, the longest
+#: tag (a role, an interest), the most interests, and the age groups a profile may name.
+MAX_PROFILE_TEXT = 300
+MAX_PROFILE_TAG = 40
+MAX_PROFILE_INTERESTS = 16
+AGE_GROUPS: tuple[str, ...] = ("child", "teen", "adult", "senior")
 
 
 class SceneError(ValueError):
@@ -151,6 +157,41 @@ class ModelOverrides(_Strict):
     weights: Weights | None = None
 
 
+def _tag(value: Any) -> str:
+    """A profile tag: one line of 1 to :data:`MAX_PROFILE_TAG` characters, folded to lower case
+    with single spaces ("Night  Nurse" -> "night nurse")."""
+    text = " ".join(_text(value).split()).lower()
+    if not 0 < len(text) <= MAX_PROFILE_TAG:
+        raise ValueError(f"must be 1 to {MAX_PROFILE_TAG} characters, not {_short(value)}")
+    return text
+
+
+Tag = Annotated[str, BeforeValidator(_tag)]
+
+
+class Profile(_Strict):
+    """Who an owner is (docs/profiles.md): free text and optional structured tags."""
+
+    text: Text = Field(default="", max_length=MAX_PROFILE_TEXT)
+    role: Tag | None = None
+    age_group: Tag | None = None
+    interests: tuple[Tag, ...] = Field(default=(), max_length=MAX_PROFILE_INTERESTS)
+
+    @field_validator("text")
+    @classmethod
+    def _one_line(cls, value: str) -> str:
+        return " ".join(value.split())
+
+    @field_validator("age_group")
+    @classmethod
+    def _age(cls, value: str | None) -> str | None:
+        return _choice(value, AGE_GROUPS, "age group")
+
+    @property
+    def empty(self) -> bool:
+        return not (self.text or self.role or self.age_group or self.interests)
+
+
 class SceneObject(_Strict):
     id: Text
     class_: Text = Field(alias="class")
@@ -219,6 +260,7 @@ class Scene(_Strict):
     relations: dict[str, dict[str, Text]] = Field(default_factory=dict)
     groups: tuple[tuple[Text, ...], ...] = ()
     aliases: dict[str, tuple[Text, ...]] = Field(default_factory=dict)
+    profiles: dict[str, Profile] = Field(default_factory=dict)
     areas: tuple[Area, ...] = Field(default=(), max_length=MAX_AREAS)
     furniture: tuple[Furniture, ...] = Field(default=(), max_length=MAX_FURNITURE)
     model: ModelOverrides = Field(default_factory=ModelOverrides)
@@ -307,6 +349,12 @@ class Scene(_Strict):
         for key in ("relations", "aliases", "areas", "furniture"):
             if not data.get(key):
                 data.pop(key, None)
+        profiles = {
+            who: {k: v for k, v in p.items() if v not in ("", [], None)}
+            for who, p in data.pop("profiles", {}).items()
+        }
+        if any(profiles.values()):
+            data["profiles"] = {who: p for who, p in profiles.items() if p}
         model = data.get("model") or {}
         if not model:
             data.pop("model", None)
@@ -495,6 +543,13 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
                 for word, target in rel.items():
                     if isinstance(target, str) and target not in owner_set:
                         problems.append(f"relations[{who}].{word}: {target!r} is not in owners")
+    profiles = data.get("profiles")
+    if isinstance(profiles, Mapping):
+        for who in profiles:
+            if who not in owner_set:
+                problems.append(f"profiles[{who}]: {who!r} is not in owners")
+    elif profiles is not None:
+        problems.append("profiles: must map an owner to their profile")
     groups = data.get("groups")
     if isinstance(groups, list):
         for j, group in enumerate(groups):
