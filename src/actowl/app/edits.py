@@ -21,6 +21,7 @@ from actowl.app.events import (
     OBJECT_ADDED,
     OBJECT_MOVED,
     OBJECT_REMOVED,
+    PROFILE_SET,
     RELATION_SET,
     SEEN_USING,
     Event,
@@ -104,3 +105,17 @@ def with_logged_relations(scene: Scene, events: Iterable[Event]) -> Scene:
     if relations == scene.relations:
         return scene
     return scene_from_data({**scene.to_dict(), "relations": relations})
+
+
+def with_logged_profiles(scene: Scene, events: Iterable[Event]) -> tuple[Scene, Any]:
+    """The scene with the profiles people told (``profile_set`` events, later wins), and the
+    owner prior the last of them recorded (None when none was told)."""
+    profiles = {who: p.model_dump() for who, p in scene.profiles.items()}
+    prior = None
+    for e in events:
+        if e.kind == PROFILE_SET:
+            profiles[str(e.data["who"])] = dict(e.data["profile"])
+            prior = e.data["prior"]
+    if prior is None:
+        return scene, None
+    return scene_from_data({**scene.to_dict(), "profiles": profiles}), prior

@@ -30,6 +30,9 @@ OWNER_CHANGED = "owner_changed"
 SEEN_USING = "seen_using"
 #: A relation someone told the robot ("my dad is Taro"): used to read answers from then on.
 RELATION_SET = "relation_set"
+#: A profile someone told ("Taro is a student"): the owner's profile and the owner prior
+#: it gives (docs/profiles.md).
+PROFILE_SET = "profile_set"
 EVENT_KINDS = (
     ANSWER,
     SKIP,
@@ -40,6 +43,7 @@ EVENT_KINDS = (
     OWNER_CHANGED,
     SEEN_USING,
     RELATION_SET,
+    PROFILE_SET,
 )
 #: What an answer event does to the learner: ``tell`` (an owner or shared), ``skip`` ("I don't
 #: know") or ``none`` (not understood; the question is asked again).

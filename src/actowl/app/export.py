@@ -40,6 +40,7 @@ KIND_FIELDS: dict[str, tuple[str, ...]] = {
     "owner_changed": ("owner", "responder", "text"),
     "seen_using": ("user",),
     "relation_set": ("who", "relation", "owner"),
+    "profile_set": ("who", "profile", "prior"),
 }  # fmt: skip
 
 

@@ -630,6 +630,30 @@ class Session:
             self._remember(client, event)
         return replace(_outcome(event, replayed), clarification=clarification)
 
+    def tell_profile(
+        self, text: str, seen_at: str | datetime | None = None
+    ) -> tuple[str, dict[str, Any], Event] | None:
+        """Log a profile statement ("Taro is a student", "Jiro is a child", "Hanako likes
+        cooking": :func:`~actowl.language.profiles.parse_statement`) with the owner prior it
+        gives; (owner, fields, event), or None when ``text`` is no such statement.
+
+        Raises
+        ------
+        SceneError
+            When the statement's fields are no valid profile.
+        """
+        from actowl.language.profiles import parse_statement
+
+        self.sync()
+        found = parse_statement(text, self.scene)
+        if found is None:
+            return None
+        who, fields = found
+        event, _ = self._commit(
+            lambda: self.store.record_profile(who, fields, self.backend, seen_at=seen_at)
+        )
+        return who, fields, event
+
     def clarify(
         self, text: str, *, responder: str | None = None, client: str | None = None
     ) -> Outcome | None:

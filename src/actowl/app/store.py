@@ -115,6 +115,7 @@ from actowl.app.events import (
     OBJECT_MOVED,
     OBJECT_REMOVED,
     OWNER_CHANGED,
+    PROFILE_SET,
     RELATION_SET,
     SEEN_USING,
     SKIP,
@@ -991,6 +992,38 @@ class Store:
         return self.append(
             RELATION_SET, None, {"who": who, "relation": word, "owner": owner}, seen_at
         )
+
+    def record_profile(
+        self,
+        who: str,
+        fields: Mapping[str, Any],
+        backend: Any = None,
+        *,
+        seen_at: str | datetime | None = None,
+    ) -> Event:
+        """Log ``who``'s profile as a statement updated it ("Taro is a student"), with the
+        owner prior of every profile then known (``backend``'s, else the rules'), so that a
+        rebuild never asks a backend again.
+
+        Raises
+        ------
+        SceneError
+            When ``who`` is not an owner or the fields are no valid profile.
+        """
+        from actowl.app.edits import with_logged_profiles
+        from actowl.language.profiles import prior_of, with_profile
+
+        scene = self.scene()
+        if who not in scene.owners:
+            raise SceneError([f"profile: {who!r} is not in owners"])
+        told, _ = with_logged_profiles(scene, self.events())
+        try:
+            after = with_profile(told, who, fields)
+        except ValueError as exc:
+            raise SceneError([f"profile: {str(exc).splitlines()[0]}"]) from None
+        prior = prior_of(backend, after)
+        data = {"who": who, "profile": after.profiles[who].model_dump(), "prior": prior}
+        return self.append(PROFILE_SET, None, data, seen_at)
 
     def change_owner(
         self,

@@ -26,6 +26,7 @@ from actowl.app.events import (
     OBJECT_MOVED,
     OBJECT_REMOVED,
     OWNER_CHANGED,
+    PROFILE_SET,
     RELATION_SET,
     SEEN_USING,
     SKIP,
@@ -126,6 +127,17 @@ class LogCheck:
                 raise SceneError(["relation: needs two different owners"])
             if not isinstance(word, str) or not 1 <= len(" ".join(word.split())) <= 40:
                 raise SceneError([f"relation: {word!r} must be a word of 1 to 40 characters"])
+            return
+        if e.kind == PROFILE_SET:
+            from actowl.language.profiles import check_prior
+            from actowl.scenes.scene import Profile
+
+            self._person(d.get("who"), "profile")
+            try:
+                Profile.model_validate(d.get("profile"))
+                check_prior(d.get("prior"), self.base)
+            except ValueError as exc:
+                raise SceneError([f"profile: {str(exc).splitlines()[0]}"]) from None
             return
         if not isinstance(oid, str) or oid not in self.objects:
             raise SceneError([f"answers: unknown object {oid!r}"])

@@ -384,6 +384,14 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
                           soft_wrap=True)  # fmt: skip
                 _print_changes(session, before, left, event.object_id)
             continue
+        told = session.tell_profile(line)
+        if told is not None:  # "Taro is a student": a profile, then the same question again
+            who, fields, _ = told
+            said = ", ".join(f"{k.replace('_', ' ')} {v if isinstance(v, str) else v[0]}"
+                             for k, v in fields.items())  # fmt: skip
+            out.print(f"Noted: {who}'s {said}.", highlight=False, soft_wrap=True)
+            _print_changes(session, before, left, q.object_id)
+            continue
         outcome = session.answer(q.object_id, line, responder)
         while getattr(outcome, "clarification", None) is not None:
             # "Who is your dad: taro, hanako or jiro?" (recorded as a relation for next time)

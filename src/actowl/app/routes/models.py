@@ -128,7 +128,15 @@ def api_models(scene: Scene) -> SimpleNamespace:
             None, description="Who replies: the question asked of them (an owner)."
         )
 
+    class ProfileIn(BaseModel):
+        """A profile statement ("Taro is a student", docs/profiles.md)."""
+
+        model_config = ConfigDict(extra="forbid")
+
+        text: Words = Field(..., description='The statement, e.g. "Taro is a student".')
+
     return SimpleNamespace(
+        ProfileIn=ProfileIn,
         ClarifyIn=ClarifyIn,
         AnswerIn=AnswerIn,
         ObjectIn=ObjectIn,

@@ -169,6 +169,37 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
 
         return guarded(run)
 
+    ProfileIn = models.ProfileIn
+
+    @routes.post(
+        "/api/profile",
+        summary="Tell who someone is",
+        responses=error_replies(*BODY_WRITE),
+    )
+    def post_profile(body: ProfileIn) -> dict[str, Any]:
+        """Log a profile statement ("Taro is a student", "Jiro is a child", "Hanako likes
+        cooking"): the owner's profile and the owner prior it gives (docs/profiles.md).
+        422 when the text is no such statement about an owner."""
+
+        def run() -> dict[str, Any]:
+            try:
+                told = session.tell_profile(body.text)
+            except SceneError as exc:
+                raise ApiError(422, str(exc).splitlines()[0]) from None
+            if told is None:
+                raise ApiError(
+                    422, 'not a profile statement about an owner (e.g. "Taro is a student")'
+                )
+            who, _, event = told
+            return {
+                "seq": event.seq,
+                "who": who,
+                "profile": event.data["profile"],
+                "question": api.question_data(),
+            }
+
+        return guarded(run)
+
     @routes.post("/api/skip", summary="Skip an object", responses=error_replies(404, *BODY_WRITE))
     def post_skip(body: ObjectIn, client: Client = None) -> dict[str, Any]:
         """Mark the object as asked without an answer; it is not asked again."""
