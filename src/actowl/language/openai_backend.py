@@ -626,6 +626,15 @@ class OpenAIBackend:
             log.warning("fallback classify failed (%s)", exc)
             return NeutralBackend().classify(classes, environment)
 
+    # -- the profile prior (docs/profiles.md) ---------------------------------------------
+    def profile_prior(self, scene: Scene) -> dict[str, dict[str, float]]:
+        """P(owner | class, profiles) from the server's JSON reply, validated; a class it
+        misses or gets wrong, or every class when the call fails, takes the rules prior
+        (:func:`~actowl.language.profiles.llm_prior`)."""
+        from actowl.language.profiles import llm_prior
+
+        return llm_prior(self, scene)
+
     # -- Prompt 2 -----------------------------------------------------------------------
     def question(self, target: str, context: SceneContext) -> str:
         """One brief question about ``target``; the fallback's when the reply is unusable."""

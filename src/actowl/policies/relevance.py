@@ -15,6 +15,7 @@ move away from the paper's 1 only when the answers support it.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -170,10 +171,11 @@ def learn_weights(
     return current, best
 
 
-#: The prior of the learned profile weight: this many answers' worth at the settings' value.
+#: The prior of the learned profile weight: this many answers' worth at the settings' value,
+#: on top of a flat prior (Beta(1 + s·start, 1 + s·(1 − start)): the score stays concave).
 PROFILE_PRIOR_STRENGTH = 2.0
-#: EM steps of :func:`learn_profile_weight` (it converges to 1e-6 well within them).
-PROFILE_EM_STEPS = 200
+#: Bisection steps of :func:`learn_profile_weight` (2^-60: exact to the float).
+PROFILE_STEPS = 60
 
 
 def learn_profile_weight(
@@ -183,10 +185,12 @@ def learn_profile_weight(
 
     The answers about objects that have a profile prior are read as draws from a mixture:
     with probability f the owner follows the prior, P(u) = rows[a, u] / Σ_owners rows[a],
-    else any owner equally (1/U). f is the posterior mode under a Beta prior worth
-    :data:`PROFILE_PRIOR_STRENGTH` answers at ``start`` (EM: the log-likelihood is concave
-    in f), so a prior that predicts the answers better than chance keeps or gains its say
-    and one that predicts them worse loses it (f → 0). No answers: ``start``.
+    else any owner equally (1/U). f is the posterior mode under the Beta prior
+    Beta(1 + s·start, 1 + s·(1 − start)), s = :data:`PROFILE_PRIOR_STRENGTH` answers: the
+    log posterior is concave in f, so its mode is where the derivative changes sign
+    (bisection), or an end of [0, 1]. A prior that predicts the answers better than chance
+    keeps or gains its say, one that predicts them worse loses it (f → 0). No answers:
+    ``start``.
 
     Parameters
     ----------
@@ -200,14 +204,21 @@ def learn_profile_weight(
     owners = np.asarray(owner_words, dtype=int)
     p = rows[np.arange(answers.size), answers] / rows[:, owners].sum(axis=1)
     u = 1.0 / owners.size
-    a = PROFILE_PRIOR_STRENGTH * start
-    b = PROFILE_PRIOR_STRENGTH * (1.0 - start)
-    f = float(start)
-    for _ in range(PROFILE_EM_STEPS):
-        resp = f * p / (f * p + (1.0 - f) * u)
-        new = (resp.sum() + a) / (answers.size + a + b)
-        if abs(new - f) < 1e-9:
-            f = new
-            break
-        f = new
-    return float(min(1.0, max(0.0, f)))
+    a1 = PROFILE_PRIOR_STRENGTH * start  # a - 1 and b - 1 of the Beta prior
+    b1 = PROFILE_PRIOR_STRENGTH * (1.0 - start)
+
+    def slope(f: float) -> float:
+        up = (a1 / f if f > 0.0 else math.inf) if a1 else 0.0
+        down = (b1 / (1.0 - f) if f < 1.0 else math.inf) if b1 else 0.0
+        prior = up - down
+        return float(np.sum((p - u) / (f * p + (1.0 - f) * u))) + prior
+
+    if slope(0.0) <= 0.0:
+        return 0.0
+    if slope(1.0) >= 0.0:
+        return 1.0
+    lo, hi = 0.0, 1.0
+    for _ in range(PROFILE_STEPS):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if slope(mid) > 0.0 else (lo, mid)
+    return 0.5 * (lo + hi)

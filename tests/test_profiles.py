@@ -1,0 +1,333 @@
+"""Owner profiles: validation, the rules prior, the model's soft pseudo-answer against exact
+enumeration, the learned weight, the statement path through ask and the API, the OpenAI
+backend's prompt through the scripted server of the OpenAI tests."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from scipy.special import logsumexp
+
+from actowl.core import filter as pf
+from actowl.core.model import Hyperparameters
+from actowl.core.predictive import owner_marginals
+from actowl.engine.learner import Learner
+from actowl.engine.settings import Settings
+from actowl.language import profiles as pr
+from actowl.policies.relevance import learn_profile_weight
+from actowl.scenes.generate import generate_scene
+from actowl.scenes.scene import SceneError, scene_from_data
+
+H = Hyperparameters()
+
+
+def scene_data(profiles=None):
+    data = {
+        "name": "tiny-profiles",
+        "environment": "household",
+        "owners": ["taro", "hanako", "jiro"],
+        "areas": [{"name": "a", "box": [0, 0, 2, 2]}, {"name": "b", "box": [3, 0, 5, 2]}],
+        "objects": [
+            {"id": "s-1", "class": "Stethoscope", "x": 1, "y": 1, "area": "a", "owner": "taro"},
+            {"id": "t-1", "class": "Textbook", "x": 1.2, "y": 1, "area": "a", "owner": "hanako"},
+            {"id": "c-1", "class": "Toy Car", "x": 4, "y": 1, "area": "b", "owner": "jiro"},
+            {"id": "c-2", "class": "Toy Car", "x": 4.2, "y": 1, "area": "b", "owner": "jiro"},
+            {"id": "cup-1", "class": "Cup", "x": 4.1, "y": 1.3, "area": "b", "owner": "taro"},
+        ],
+    }
+    if profiles is not None:
+        data["profiles"] = profiles
+    return data
+
+
+PROFILES = {
+    "taro": {"role": "nurse"},
+    "hanako": {"text": "a university student who loves music"},
+    "jiro": {"age_group": "child"},
+}
+
+
+# -- the scene format ----------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        ({"bob": {"role": "x"}}, "profiles[bob]: 'bob' is not in owners"),
+        ({"taro": {"role": "x" * 41}}, "profiles.taro.role: must be 1 to 40 characters"),
+        ({"taro": {"age_group": "baby"}}, "unknown age group 'baby'"),
+        ({"taro": {"text": "x" * 301}}, "at most 300 characters"),
+        ({"taro": {"hobby": "x"}}, "profiles.taro.hobby"),
+        ({"taro": {"interests": ["a"] * 17}}, "at most 16 items"),
+        ({"taro": {"role": 3}}, "must be text"),
+    ],
+)
+def test_bad_profiles_are_refused_naming_the_field(bad, message):
+    with pytest.raises(SceneError, match=message.replace("[", r"\[").replace("(", r"\(")):
+        scene_from_data(scene_data(bad))
+
+
+def test_profiles_fold_and_round_trip_and_a_scene_without_them_is_unchanged():
+    s = scene_from_data(scene_data({"taro": {"role": " Night  Nurse ", "text": "a\n nurse"}}))
+    assert s.profiles["taro"].role == "night nurse" and s.profiles["taro"].text == "a nurse"
+    assert scene_from_data(s.to_dict()).to_dict() == s.to_dict()
+    assert "profiles" not in scene_from_data(scene_data()).to_dict()
+    assert "profiles" not in scene_from_data(scene_data({"taro": {}})).to_dict()
+
+
+# -- the rules prior -----------------------------------------------------------------------
+def test_rules_prior_multiplies_the_table_ratios_of_each_owners_tags():
+    s = scene_from_data(scene_data(PROFILES))
+    prior = pr.rules_prior(s)
+    # nurse: Stethoscope 8; the student's text names the role; a child: Toy Car 8
+    assert prior["Stethoscope"] == pytest.approx({"taro": 0.8, "hanako": 0.1, "jiro": 0.1})
+    assert prior["Textbook"] == pytest.approx({"taro": 0.1, "hanako": 0.8, "jiro": 0.1})
+    assert prior["Toy Car"] == pytest.approx({"taro": 0.1, "hanako": 0.1, "jiro": 0.8})
+    assert "Cup" not in prior  # nobody's tags say anything about a cup
+    assert pr.rules_prior(scene_from_data(scene_data())) == {}
+
+
+def test_the_table_refuses_ratios_out_of_bounds():
+    with pytest.raises(ValueError, match="ratio must be in"):
+        pr.ProfileTable.from_data({"roles": {"x": {"classes": {"Cup": 1000}}}})
+    with pytest.raises(ValueError, match="needs a classes mapping"):
+        pr.ProfileTable.from_data({"roles": {"x": {}}})
+
+
+def test_rules_prior_for_a_thousand_objects_and_twenty_owners_is_cached_per_class():
+    data = generate_scene("household", owners=10, objects=1000, seed=3, profiles="informative")
+    owners = [f"p{j}" for j in range(20)]
+    roles = sorted({n for (k, n) in pr.default_table().ratios if k == "roles"})
+    data["owners"] = owners
+    data["profiles"] = {u: {"role": roles[j % len(roles)]} for j, u in enumerate(owners)}
+    for o in data["objects"]:
+        if o["owner"] != "shared":
+            o["owner"] = owners[hash(o["id"]) % 20]
+    data.pop("groups", None)
+    s = scene_from_data(data)
+    pr._ratio.cache_clear()
+    t0 = time.perf_counter()
+    prior = pr.object_prior(s, pr.rules_prior(s))
+    assert time.perf_counter() - t0 < 1.0
+    assert len(prior) > 500
+    info = pr._ratio.cache_info()
+    assert info.currsize == len(s.classes) * len(set(map(str, data["profiles"].values())))
+
+
+# -- the statement -------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("Taro is a student", ("taro", {"role": "student"})),
+        ("taro is an office worker.", ("taro", {"role": "office worker"})),
+        ("Jiro is a kid", ("jiro", {"age_group": "child"})),
+        ("Hanako likes cooking", ("hanako", {"interests": ["cooking"]})),
+        ("it's Taro's", None),
+        ("Taro is the owner", None),
+        ("Bob is a student", None),
+        ("Taro is mine", None),
+        ("Taro is a " + "x" * 41, None),
+    ],
+)
+def test_parse_statement(text, expected):
+    assert pr.parse_statement(text, scene_from_data(scene_data())) == expected
+
+
+# -- the model: exact against enumeration --------------------------------------------------
+def soft_target(spec, obs, order):
+    """Every assignment C with fixed areas: the filter's target with soft answers, the
+    sequential product in ``order`` of p(C_n | C_<n) · p(i_n | C_n) · p(x) · p(o | C)^ω ·
+    (Σ_z p(z | l) L_n(z))^ω_n, each recomputed from raw counts with plain loops."""
+    N, L, W = obs.positions.shape[0], spec.n_concepts, spec.n_words
+    K, D = spec.n_components, spec.n_dims
+    rows = []
+    for C in itertools.product(range(L), repeat=N):
+        lp = 0.0
+        done: list[int] = []
+        for n in order:
+            l = C[n]
+            members = [m for m in done if C[m] == l]
+            lp += np.log(len(members) + H.gamma / L) - np.log(len(done) + H.gamma)
+            k = obs.fixed_area[n]
+            n_lk = sum(1 for m in members if obs.fixed_area[m] == k)
+            lp += np.log(n_lk + H.lam / K) - np.log(len(members) + H.lam)
+            tok = np.zeros(D)
+            for m in members:
+                tok[obs.active[m][obs.active[m] < D]] += 1
+            own = obs.active[n][obs.active[n] < D]
+            a = 0.0
+            t = tok.copy()
+            for j, d in enumerate(own):  # Polya predictive of the tokens, one at a time
+                a += np.log(t[d] + H.alpha) - np.log(t.sum() + D * H.alpha)
+                t[d] += 1
+            lp += spec.w_attribute * a
+            if obs.answers[n] >= 0:
+                counts = np.zeros(W)
+                for m in members:
+                    if obs.answers[m] >= 0:
+                        ev = obs.evidence[m]
+                        counts += obs.answer_count[m] * ev / ev.sum()
+                p = (counts + H.beta) / (counts.sum() + W * H.beta)
+                lp += obs.answer_weight[n] * np.log(p @ obs.evidence[n])
+            done.append(n)
+        rows.append((np.array(C), lp))
+    lps = np.array([r[1] for r in rows])
+    probs = np.exp(lps - logsumexp(lps))
+    return [(r[0], p) for r, p in zip(rows, probs, strict=True)]
+
+
+def test_profile_pseudo_answers_match_exact_enumeration():
+    rng = np.random.default_rng(4)
+    N, L, K, W, D = 5, 3, 2, 3, 4
+    x = rng.normal(size=(N, 2))
+    active = np.array([[0, 2], [0, 3], [1, 2], [1, 3], [0, 2]])
+    fixed = np.array([0, 0, 1, 1, 0])
+    answers = np.array([0, -1, 1, -1, -1])
+    # objects 2 and 4 carry a profile's guess: evidence U·P for owners 0, 1 and 1 for shared
+    evidence = np.eye(W)[np.where(answers >= 0, answers, 0)]
+    evidence[2] = [0.3, 2.4, 1.0]
+    evidence[4] = [2.1, 0.6, 1.0]
+    answers[[2, 4]] = [1, 0]
+    f = 0.5
+    weight = np.array([5.0, 0.0, 5 * f, 0.0, 5 * f])
+    count = np.array([1.0, 1.0, f, 1.0, f])
+    spec = pf.ModelSpec(
+        n_concepts=L, n_components=K, n_words=W, n_dims=D, hyper=H, m0=x.mean(0),
+        v0=0.1 * np.eye(2), w_position=1.0, w_attribute=1.0, w_answer=5.0,
+    )  # fmt: skip
+    obs = pf.Observations(
+        positions=x, active=active, n_tokens=np.full(N, 2), fixed_area=fixed,
+        answers=answers, answer_weight=weight, answer_count=count, evidence=evidence,
+    )  # fmt: skip
+    order = [0, 2, 4, 1, 3]
+    rows = soft_target(spec, obs, order)
+    co_exact = sum(p * (C[:, None] == C[None, :]) for C, p in rows)
+    seeds = range(8)
+    co = []
+    for s in seeds:
+        state, _ = pf.run(np.random.default_rng(s), spec, obs, order, 3000)
+        same = (state.C[:, :, None] == state.C[:, None, :]).astype(float)
+        co.append(np.einsum("r,rab->ab", state.weights(), same))
+    co = np.array(co)
+    se = co.std(0, ddof=1) / np.sqrt(len(seeds))
+    assert np.all(np.abs(co.mean(0) - co_exact) <= 5 * se + 0.01)
+    # a real mutation of the target (the profile weight left out) is detectably different
+    plain = pf.Observations(**{**obs.__dict__, "answer_weight": np.where(weight == 2.5, 0, weight)})
+    co_off = sum(p * (C[:, None] == C[None, :]) for C, p in soft_target(spec, plain, order))
+    assert np.max(np.abs(co_off - co_exact)) > 0.05
+
+
+def test_the_learner_carries_the_prior_as_a_soft_pseudo_answer_a_real_answer_replaces():
+    s = scene_from_data(scene_data(PROFILES))
+    learner = Learner(s, Settings(particles=50), seed=0)
+    assert pr.apply_profiles(learner)
+    obs = learner.observations()
+    n = s.index_of("s-1")
+    assert obs.evidence[n].tolist() == pytest.approx([3 * 0.8, 3 * 0.1, 3 * 0.1, 1.0])
+    assert obs.answer_weight[n] == pytest.approx(0.5 * learner.spec.w_answer)
+    assert obs.answer_count[n] == pytest.approx(0.5)
+    assert obs.answers[s.index_of("cup-1")] == pf.NO_ANSWER
+    own = learner.ownership()
+    assert own["s-1"].owner == "taro" and own["c-1"].owner == "jiro"
+    assert "s-1" in learner.candidates()  # a guess is no answer: still asked
+    learner.tell("s-1", "hanako")
+    obs = learner.observations()
+    assert obs.answers[n] == s.owners.index("hanako") and obs.answer_count[n] == 1.0
+    off = Learner(s, Settings(particles=50, profile_weight=0.0), seed=0)
+    assert pr.apply_profiles(off) == {}
+    assert off.observations().evidence is None
+
+
+def test_scenes_without_profiles_give_the_same_learner():
+    plain = Learner(scene_from_data(scene_data()), Settings(particles=30), seed=2)
+    other = Learner(scene_from_data(scene_data()), Settings(particles=30), seed=2)
+    assert pr.apply_profiles(other) == {}
+    np.testing.assert_array_equal(plain.state.log_w, other.state.log_w)
+
+
+# -- the learned weight --------------------------------------------------------------------
+def test_learned_weight_follows_how_well_the_prior_predicted_the_answers():
+    owners = [0, 1, 2]
+    rows = np.array([[2.4, 0.3, 0.3, 1.0]] * 6)
+    right = learn_profile_weight(rows, np.zeros(6, dtype=int), owners, 0.5)
+    wrong = learn_profile_weight(rows, np.ones(6, dtype=int), owners, 0.5)
+    assert right > 0.7 and wrong < 0.2
+    many = np.array([[2.4, 0.3, 0.3, 1.0]] * 30)
+    assert learn_profile_weight(many, np.ones(30, dtype=int), owners, 0.5) < 0.05
+    assert learn_profile_weight(rows[:0], np.zeros(0, dtype=int), owners, 0.4) == 0.4
+    # MAP of the mixture weight under the Beta prior, against a grid search
+    grid = np.linspace(1e-4, 1 - 1e-4, 20001)
+    p, u = 0.8, 1 / 3
+    ans = np.array([0, 0, 1, 0, 2, 1])
+    pa = np.where(ans == 0, p, 0.1)
+    # Beta(2, 2): two answers' worth at 0.5 on a flat prior
+    score = [np.sum(np.log(g * pa + (1 - g) * u)) + np.log(g) + np.log(1 - g) for g in grid]
+    got = learn_profile_weight(np.array([[2.4, 0.3, 0.3, 1.0]] * 6), ans, owners, 0.5)
+    assert got == pytest.approx(grid[int(np.argmax(score))], abs=1e-3)
+
+
+def test_weights_auto_gives_a_misleading_profile_less_say():
+    data = generate_scene("household", owners=3, objects=16, seed=1, profiles="misleading")
+    s = scene_from_data(data)
+    learner = Learner(s, Settings(particles=30, weights="auto"), seed=0)
+    pr.apply_profiles(learner)
+    start = learner.profile_fraction
+    for o in s.objects[:8]:
+        if o.owner != "shared":
+            learner.tell(o.id, o.owner)
+    assert learner.profile_fraction < start / 2
+
+
+# -- the statement through ask and the API --------------------------------------------------
+def run_cli(*args, stdin=""):
+    return subprocess.run(
+        [sys.executable, "-m", "actowl", *args], input=stdin, capture_output=True, text=True,
+        timeout=300,
+    )  # fmt: skip
+
+
+def test_ask_takes_a_profile_statement_and_a_rebuild_keeps_it(tmp_path):
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps(scene_data()))
+    db = tmp_path / "s.db"
+    res = run_cli("ask", str(scene), "--db", str(db), "--as", "taro",
+                  stdin="Jiro is a child\nstop\n")  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    assert "Noted: jiro's age group child." in res.stdout
+    from actowl.app.store import Store
+
+    store = Store.open(db)
+    try:
+        (event,) = [e for e in store.events() if e.kind == "profile_set"]
+        assert event.data["who"] == "jiro" and event.data["profile"]["age_group"] == "child"
+        assert event.data["prior"]["Toy Car"]["jiro"] == pytest.approx(0.8)
+        from actowl.app.replay import rebuild_learner
+
+        learner = rebuild_learner(store.base_scene, store.config, store.seed, store.events())
+        assert learner.ownership()["c-1"].owner == "jiro"
+    finally:
+        store.close()
+
+
+def test_the_api_takes_a_profile_statement(tmp_path):
+    pytest.importorskip("fastapi")
+    from fastapi.testclient import TestClient
+
+    from actowl.app.server import create_app
+    from actowl.app.store import Store
+
+    from actowl.app.config import StoreConfig
+
+    db = tmp_path / "api.db"
+    Store.create(db, scene_from_data(scene_data()), StoreConfig(), seed=0).close()
+    client = TestClient(create_app(db), base_url="http://127.0.0.1")
+    got = client.post("/api/profile", json={"text": "Taro is a nurse"})
+    assert got.status_code == 200, got.text
+    assert got.json()["who"] == "taro" and got.json()["profile"]["role"] == "nurse"
+    bad = client.post("/api/profile", json={"text": "it's mine"})
+    assert bad.status_code == 422 and "not a profile statement" in bad.text
+    assert client.post("/api/profile", json={"text": 3}).status_code == 422
