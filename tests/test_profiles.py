@@ -16,7 +16,6 @@ from scipy.special import logsumexp
 
 from actowl.core import filter as pf
 from actowl.core.model import Hyperparameters
-from actowl.core.predictive import owner_marginals
 from actowl.engine.learner import Learner
 from actowl.engine.settings import Settings
 from actowl.language import profiles as pr
@@ -161,7 +160,7 @@ def soft_target(spec, obs, order):
             own = obs.active[n][obs.active[n] < D]
             a = 0.0
             t = tok.copy()
-            for j, d in enumerate(own):  # Polya predictive of the tokens, one at a time
+            for d in own:  # Polya predictive of the tokens, one at a time
                 a += np.log(t[d] + H.alpha) - np.log(t.sum() + D * H.alpha)
                 t[d] += 1
             lp += spec.w_attribute * a
@@ -317,10 +316,9 @@ def test_the_api_takes_a_profile_statement(tmp_path):
     pytest.importorskip("fastapi")
     from fastapi.testclient import TestClient
 
+    from actowl.app.config import StoreConfig
     from actowl.app.server import create_app
     from actowl.app.store import Store
-
-    from actowl.app.config import StoreConfig
 
     db = tmp_path / "api.db"
     Store.create(db, scene_from_data(scene_data()), StoreConfig(), seed=0).close()
@@ -331,3 +329,28 @@ def test_the_api_takes_a_profile_statement(tmp_path):
     bad = client.post("/api/profile", json={"text": "it's mine"})
     assert bad.status_code == 422 and "not a profile statement" in bad.text
     assert client.post("/api/profile", json={"text": 3}).status_code == 422
+
+
+# -- the OpenAI-compatible backend, through the scripted server of its tests ---------------
+def test_openai_prior_is_validated_and_falls_back_to_the_rules_prior():
+    from actowl.language.openai_backend import OpenAIBackend
+    from test_openai_backend import ScriptedServer
+
+    srv = ScriptedServer()
+    srv.thread.start()
+    try:
+        s = scene_from_data(scene_data(PROFILES))
+        rows = {c: {"taro": 0.2, "hanako": 0.2, "jiro": 0.6} for c in s.classes}
+        rows["Cup"] = {"taro": 2.0, "hanako": -1.0, "jiro": 0.0}  # invalid: the rules' row
+        srv.script = [("reply", "Here: " + json.dumps(rows)), ("reply", "no JSON at all")]
+        backend = OpenAIBackend(base_url=srv.base_url, model="m", max_retries=0, timeout=2.0)
+        got = pr.prior_of(backend, s)
+        assert got["Toy Car"] == pytest.approx({"taro": 0.2, "hanako": 0.2, "jiro": 0.6})
+        assert "Cup" not in got  # the rules prior says nothing of a cup
+        assert backend.stats["fallbacks"] == 1
+        assert "Taro" in srv.requests[0]["messages"][1]["content"] or "taro" in str(srv.requests[0])
+        again = pr.prior_of(backend, s)  # an unusable reply: the rules prior whole
+        assert again == pr.rules_prior(s)
+    finally:
+        srv.httpd.shutdown()
+        srv.httpd.server_close()

@@ -28,7 +28,7 @@ import json
 import logging
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache, lru_cache
 from importlib import resources
@@ -199,7 +199,9 @@ def rules_prior(scene: Scene, table: ProfileTable | None = None) -> Prior:
     return out
 
 
-def object_prior(scene: Scene, prior: Mapping[str, Mapping[str, float]]) -> dict[str, dict[str, float]]:
+def object_prior(
+    scene: Scene, prior: Mapping[str, Mapping[str, float]]
+) -> dict[str, dict[str, float]]:
     """The prior of every object whose class has one: object id -> {owner: probability}."""
     return {o.id: dict(prior[o.class_]) for o in scene.objects if o.class_ in prior}
 
@@ -239,7 +241,10 @@ def check_prior(prior: Any, scene: Scene) -> Prior:
 
 
 # -- the statement "Taro is a student" ------------------------------------------------------
-_IS = re.compile(r"^\s*(?P<who>[^\s,.!?]+(?:\s[^\s,.!?]+)?)\s+is\s+(?:an?\s+)?(?P<what>[^.!?]+?)\s*[.!]?\s*$", re.I)
+_IS = re.compile(
+    r"^\s*(?P<who>[^\s,.!?]+(?:\s[^\s,.!?]+)?)\s+is\s+(?:an?\s+)?(?P<what>[^.!?]+?)\s*[.!]?\s*$",
+    re.I,
+)
 _LIKES = re.compile(
     r"^\s*(?P<who>[^\s,.!?]+(?:\s[^\s,.!?]+)?)\s+(?:likes|loves|enjoys|is into)\s+(?P<what>[^.!?]+?)\s*[.!]?\s*$",
     re.I,
@@ -313,10 +318,11 @@ def prior_messages(scene: Scene) -> list[dict[str, str]]:
     people = []
     for u in scene.owners:
         p = scene.profiles.get(u)
-        parts = [] if p is None else [
-            p.text, p.role and f"role: {p.role}", p.age_group and f"age group: {p.age_group}",
-            p.interests and f"interests: {', '.join(p.interests)}",
-        ]  # fmt: skip
+        parts: list[str] = []
+        if p is not None:
+            parts = [p.text, f"role: {p.role}" if p.role else "",
+                     f"age group: {p.age_group}" if p.age_group else "",
+                     f"interests: {', '.join(p.interests)}" if p.interests else ""]  # fmt: skip
         people.append(f"- {u}: {'; '.join(x for x in parts if x) or 'nothing known'}")
     task = "\n".join(
         [
@@ -386,9 +392,7 @@ def llm_prior(backend: Any, scene: Scene) -> Prior:
     good, bad = parse_prior_reply(result.text, scene)
     if bad:
         backend._note_fallback("profile prior", f"no valid row for {', '.join(bad[:5])}")
-    return {
-        c: row for c in scene.classes if (row := good.get(c, fallback.get(c))) is not None
-    }
+    return {c: row for c in scene.classes if (row := good.get(c, fallback.get(c))) is not None}
 
 
 def prior_of(backend: Any, scene: Scene) -> Prior:
