@@ -158,7 +158,7 @@ def test_json_round_trip_of_every_field():
         components=3, pseudo_answer_weight=2.5, ablation="color-only", rejuvenation=1,
         map_rule="weight", update="rebuild", sharedness="soft", elimination=2.0,
         reliability="learn", use_observations=False, reliability_value=0.7, reask_limit=1,
-        skip_cooldown=2, calibration="deviation", deviation_prior=(0.3, 2.0),
+        skip_cooldown=2, calibration="deviation", deviation_prior=(0.3, 2.0), profile_weight=0.3,
         hyper=dataclasses.replace(Settings().hyper, gamma=3.0, m0=(1.0, -2.0)),
     )  # fmt: skip
     other = Settings(pseudo_answers=3)  # J acts with the paper's selector only
