@@ -8,7 +8,6 @@ import itertools
 import json
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -97,24 +96,20 @@ def test_the_table_refuses_ratios_out_of_bounds():
         pr.ProfileTable.from_data({"roles": {"x": {}}})
 
 
-def test_rules_prior_for_a_thousand_objects_and_twenty_owners_is_cached_per_class():
-    data = generate_scene("household", owners=10, objects=1000, seed=3, profiles="informative")
-    owners = [f"p{j}" for j in range(20)]
-    roles = sorted({n for (k, n) in pr.default_table().ratios if k == "roles"})
-    data["owners"] = owners
-    data["profiles"] = {u: {"role": roles[j % len(roles)]} for j, u in enumerate(owners)}
-    for o in data["objects"]:
-        if o["owner"] != "shared":
-            o["owner"] = owners[hash(o["id"]) % 20]
-    data.pop("groups", None)
+def test_rules_prior_is_computed_once_per_class_and_profile():
+    # the speed (1 000 objects x 20 owners) is measured by benchmarks/profile_prior_speed.py
+    data = generate_scene("household", owners=4, objects=60, seed=3, profiles="informative")
+    data["profiles"]["taro"] = dict(data["profiles"]["hanako"])  # two owners share a profile
     s = scene_from_data(data)
     pr._ratio.cache_clear()
-    t0 = time.perf_counter()
     prior = pr.object_prior(s, pr.rules_prior(s))
-    assert time.perf_counter() - t0 < 1.0
-    assert len(prior) > 500
+    assert len(prior) > 30
     info = pr._ratio.cache_info()
-    assert info.currsize == len(s.classes) * len(set(map(str, data["profiles"].values())))
+    distinct = len({json.dumps(p.model_dump(), sort_keys=True) for p in s.profiles.values()})
+    assert distinct == 3 and info.currsize == len(s.classes) * distinct
+    misses = info.misses
+    assert pr.object_prior(s, pr.rules_prior(s)) == prior
+    assert pr._ratio.cache_info().misses == misses  # asked again: every product from the cache
 
 
 # -- the statement -------------------------------------------------------------------------
@@ -354,3 +349,42 @@ def test_openai_prior_is_validated_and_falls_back_to_the_rules_prior():
     finally:
         srv.httpd.shutdown()
         srv.httpd.server_close()
+
+
+# -- actowl generate --profiles -------------------------------------------------------------
+def run_inprocess(*args):
+    from typer.testing import CliRunner
+
+    from actowl.cli.main import app
+
+    result = CliRunner().invoke(app, list(args))
+    return result.exit_code, result.stdout, result.stderr
+
+
+def test_generate_writes_profile_households(tmp_path):
+    from actowl.scenes.scene import load_scene
+
+    out = tmp_path / "p.yaml"
+    code, _, err = run_inprocess("generate", str(out), "--profiles", "misleading", "--seed", "4",
+                                 "--objects", "20", "--profile-break", "0.3")  # fmt: skip
+    assert code == 0, err
+    s = load_scene(out)
+    want = generate_scene("household", owners=3, objects=20, seed=4, profiles="misleading",
+                          profile_break=0.3)  # fmt: skip
+    assert s.to_dict() == scene_from_data(want).to_dict()
+    assert set(s.profiles) == set(s.owners) and s.name.endswith("-misleading")
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (("--profile-break", "0.3"), "--profile-break: needs --profiles"),
+        (("--profiles", "helpful"), "--profiles: 'helpful' is not one of none, informative"),
+        (("--profiles", "informative", "--owners", "11"), "--profiles: at most 10 --owners"),
+    ],
+)
+def test_generate_refuses_profile_options_that_cannot_act(tmp_path, args, message):
+    out = tmp_path / "p.yaml"
+    code, _, err = run_inprocess("generate", str(out), *args)
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()

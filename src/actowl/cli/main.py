@@ -394,11 +394,38 @@ def generate(
     group_fraction: float = typer.Option(
         0.0, min=0.0, max=1.0, help="Fraction of owned objects owned by a pair of owners."
     ),
+    profiles: str = typer.Option(
+        "none",
+        help="Owner profiles: none | informative | uninformative | misleading (docs/profiles.md).",
+    ),
+    profile_break: float | None = typer.Option(
+        None,
+        min=0.0,
+        max=1.0,
+        help="With --profiles: share of owned objects whose class breaks the pattern "
+        "(default 0.2).",
+    ),
 ) -> None:
     """Write a procedurally generated household or laboratory scene."""
-    from actowl.scenes.generate import generate_scene, write_scene
+    from actowl.scenes.generate import (
+        PROFILE_BREAK,
+        PROFILE_KINDS,
+        generate_scene,
+        profile_roles,
+        write_scene,
+    )
 
     choice(kind, ("household", "laboratory"), "--kind")
+    choice(profiles, PROFILE_KINDS, "--profiles")
+    if profile_break is not None and profiles == "none":
+        raise UsageProblem(
+            "--profile-break: needs --profiles informative, uninformative or misleading"
+        )
+    if profiles != "none" and owners > len(profile_roles()):
+        raise UsageProblem(
+            f"--profiles: at most {len(profile_roles())} --owners (one role of the profile "
+            f"table each), not {owners}"
+        )
     data = generate_scene(
         kind,
         owners=owners,
@@ -409,6 +436,8 @@ def generate(
         shared_fraction=shared_fraction,
         name=name,
         group_fraction=group_fraction,
+        profiles=profiles,
+        profile_break=PROFILE_BREAK if profile_break is None else profile_break,
     )
     path = write_scene(data, out_path)
     err.print(f"wrote {path} ({owners} owners, {objects} objects)", highlight=False)

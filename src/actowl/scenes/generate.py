@@ -143,6 +143,10 @@ HOUSE_LANDMARKS: frozenset[str] = frozenset(
     }
 )  # fmt: skip
 
+#: The share of owned objects whose class breaks the profile pattern by default (about one
+#: in five: a profile that explains most of a person's things, not all of them).
+PROFILE_BREAK = 0.2
+
 LAB_MEETING_WIDTH = 4.0  # metres, the meeting space on the west side
 LAB_DESK_CELL = 2.5  # metres, side of a desk cell
 LAB_MIN_HEIGHT = 8.0  # metres, the room is at least this deep (north-south)
@@ -163,7 +167,7 @@ def generate_scene(
     name: str | None = None,
     group_fraction: float = 0.0,
     profiles: str = "none",
-    profile_break: float = 0.2,
+    profile_break: float = PROFILE_BREAK,
 ) -> dict[str, Any]:
     """Generate a scene as plain data, valid for :func:`actowl.scenes.scene.load_scene`.
 
@@ -274,6 +278,13 @@ PROFILE_KINDS: tuple[str, ...] = ("none", "informative", "uninformative", "misle
 TYPICAL_RATIO = 4.0
 
 
+def profile_roles() -> list[str]:
+    """The roles of the shipped profile table, sorted (a generated owner takes one each)."""
+    from actowl.language.profiles import default_table
+
+    return sorted({name for (k, name) in default_table().ratios if k == "roles"})
+
+
 def add_profiles(
     data: dict[str, Any], kind: str, profile_break: float, rng: np.random.Generator
 ) -> None:
@@ -300,10 +311,11 @@ def add_profiles(
     if not (isinstance(profile_break, int | float) and 0.0 <= profile_break <= 1.0):
         raise SceneError([f"profile_break: {profile_break!r} must be in [0, 1]"])
     table = default_table()
-    roles = sorted({name for (k, name) in table.ratios if k == "roles"})
+    roles = profile_roles()
     owners = list(data["owners"])
     if len(owners) > len(roles):
-        raise SceneError([f"profiles: at most {len(roles)} owners (one role each)"])
+        problem = f"profiles: at most {len(roles)} owners (one role of the table each)"
+        raise SceneError([f"{problem}, not {len(owners)}"])
     chosen = [roles[i] for i in rng.permutation(len(roles))[: len(owners)]]
     typical = {
         r: sorted(c for c, v in table.ratios[("roles", r)].items() if v >= TYPICAL_RATIO)
