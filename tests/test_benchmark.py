@@ -21,6 +21,8 @@ from actowl.experiments.benchmark import (
     families,
     make_tasks,
     merge_calibration,
+    profile_suite,
+    profile_summary,
     questions_to_accuracy,
     reliability,
     run_benchmark,
@@ -269,7 +271,8 @@ def test_quick_document(quick_doc):
     doc = quick_doc
     assert doc["format"] == "actowl-benchmark/1" and doc["complete"] is True
     specs = suite(quick=True)
-    assert doc["expected"] == doc["finished"] == len(specs) * 2
+    households = profile_suite(quick=True)
+    assert doc["expected"] == doc["finished"] == (len(specs) + 2 * len(households)) * 2
     assert [(r["scene"], r["variant"]) for r in doc["runs"]] == [
         (s.key, v) for s in specs for v in (PAPER, "exact-ig")
     ]
@@ -367,3 +370,100 @@ def test_cli_out_is_a_file(tmp_path):
     f.write_text("x")
     r = invoke("--quick", "--out", str(f))
     assert r.exit_code == 2 and "exists and is not a directory" in r.stderr
+
+
+# -- the profile households -----------------------------------------------------------------
+def test_profile_households_are_numbered_after_the_suite_and_differ_only_in_classes():
+    for quick in (True, False):
+        specs, extra = suite(quick), profile_suite(quick)
+        assert [s.index for s in extra] == list(range(len(specs), len(specs) + len(extra)))
+        assert {s.profiles for s in extra} == {"informative", "uninformative", "misleading"}
+        assert len({s.key for s in [*specs, *extra]}) == len(specs) + len(extra)
+    a, b = (profile_suite()[j].data() for j in (0, 4))  # household a, informative/uninformative
+    assert [(o["x"], o["y"], o["color"]) for o in a["objects"]] == [
+        (o["x"], o["y"], o["color"]) for o in b["objects"]
+    ]
+    assert "profiles" not in suite()[0].describe() and "profiles" in profile_suite()[0].describe()
+
+
+def test_profile_arms_share_trial_seeds_and_only_the_with_arm_has_profiles():
+    from actowl.experiments.benchmark import _scene
+
+    spec = profile_suite(quick=True)[0]
+    tasks = make_tasks([spec], [PAPER], seed=3)
+    assert [t.arm for t in tasks] == ["without", "with"]
+    assert tasks[0].seed == tasks[1].seed
+    assert _scene(spec, "with").profiles and not _scene(spec, "without").profiles
+    assert _scene(spec, "with").objects == _scene(spec, "without").objects
+
+
+def _profile_run(scene, variant, arm, trial, q, ari=0.5, subset=0.5, questions=10):
+    metrics = {"q_0.9": q, "questions": questions, "ari_after_u": ari, "subset_after_u": subset}
+    return {"scene": scene, "variant": variant, "arm": arm, "trial": trial, "metrics": metrics}
+
+
+def test_profile_summary_known_answer():
+    specs = [s for s in profile_suite() if s.profiles == "informative"][:2]
+    a, b = specs[0].key, specs[1].key
+    runs = [
+        _profile_run(a, PAPER, "without", 0, 8, ari=0.2),
+        _profile_run(a, PAPER, "without", 1, None, ari=0.4),  # never: counts its 10 questions
+        _profile_run(a, PAPER, "with", 0, 4, ari=0.6, subset=0.9),
+        _profile_run(a, PAPER, "with", 1, 6, ari=0.8, subset=0.7),
+        _profile_run(b, PAPER, "without", 0, 6),
+        _profile_run(b, PAPER, "with", 0, 6),
+        _profile_run(b, "exact-ig", "with", 0, 2),  # no without arm: left out
+    ]
+    out = profile_summary(runs, specs, [PAPER, "exact-ig"])
+    assert list(out) == ["informative"] and list(out["informative"]) == [PAPER]
+    g = out["informative"][PAPER]
+    assert g["households"] == 2
+    assert g["without"]["qc_0.9"] == pytest.approx((9 + 6) / 2)
+    assert g["with"]["qc_0.9"] == pytest.approx((5 + 6) / 2)
+    assert g["change_0.9"] == pytest.approx(5.5 / 7.5 - 1)
+    assert g["without"]["ari_after_u"] == pytest.approx((0.3 + 0.5) / 2)
+    assert g["with"]["subset_after_u"] == pytest.approx((0.8 + 0.5) / 2)
+    diffs = [4 - 8, 6 - 10, 0]
+    import numpy as np
+
+    assert g["se_0.9"] == pytest.approx(np.std(diffs, ddof=1) / np.sqrt(3))
+
+
+def test_quick_document_has_the_three_kinds_with_and_without_profiles(quick_doc):
+    doc = quick_doc
+    households = profile_suite(quick=True)
+    assert [(r["scene"], r["variant"], r["arm"]) for r in doc["profile_runs"]] == [
+        (s.key, v, arm)
+        for s in households
+        for v in (PAPER, "exact-ig")
+        for arm in ("without", "with")
+    ]
+    for r in doc["profile_runs"]:
+        assert 0.0 <= r["metrics"]["subset_after_u"] <= 1.0
+        assert all("subset_accuracy" in s for s in r["steps"])
+    assert all("arm" not in r and "subset_accuracy" not in r["steps"][0] for r in doc["runs"])
+    assert set(doc["summary"]["profiles"]) == {"informative", "uninformative", "misleading"}
+    plain = run_benchmark(workers=1, profiles=False, **FAST)
+    assert "profile_runs" not in plain and "profiles" not in plain["summary"]
+    assert strip_timing(plain)["runs"] == strip_timing(doc)["runs"]
+    assert strip_timing(plain)["summary"] == {
+        k: v for k, v in strip_timing(doc)["summary"].items() if k != "profiles"
+    }
+
+
+def test_cli_report_has_the_profile_households(tmp_path):
+    out = tmp_path / "bench"
+    r = invoke("--quick", "--out", str(out), "--workers", "1", "--particles", "16",
+               "--variants", "paper", "--no-timing")  # fmt: skip
+    assert r.exit_code == 0, r.output
+    report = (out / "report.md").read_text()
+    assert "## Owner profiles" in report
+    for kind in ("informative", "uninformative", "misleading"):
+        assert f"| {kind} | paper | 1 |" in report
+    rows = list(csv.DictReader((out / "profiles.csv").open()))
+    assert len(rows) == 6 and {r["arm"] for r in rows} == {"with", "without"}
+    r = invoke("--quick", "--out", str(tmp_path / "plain"), "--workers", "1", "--particles",
+               "16", "--variants", "paper", "--no-timing", "--no-profiles")  # fmt: skip
+    assert r.exit_code == 0, r.output
+    assert "## Owner profiles" not in (tmp_path / "plain" / "report.md").read_text()
+    assert not (tmp_path / "plain" / "profiles.csv").exists()

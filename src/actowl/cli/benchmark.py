@@ -38,6 +38,12 @@ def register(app: Any) -> None:
         timing: bool = typer.Option(
             True, "--timing/--no-timing", help="Record wall-clock times (off: deterministic files)."
         ),
+        profiles: bool = typer.Option(
+            True,
+            "--profiles/--no-profiles",
+            help="Also run the households whose owners have profiles, with and without them "
+            "(docs/profiles.md).",
+        ),
         settings: Settings = None,  # type: ignore[assignment]
     ) -> None:
         """Benchmark the paper's method against the project's variants on generated scenes.
@@ -82,6 +88,8 @@ def register(app: Any) -> None:
                 parts += [flag, str(value)]
         if not timing:
             parts.append("--no-timing")
+        if not profiles:
+            parts.append("--no-profiles")
         progress = task_progress(err)
         state: dict[str, Any] = {}
         stop = Stop()
@@ -117,6 +125,7 @@ def register(app: Any) -> None:
                     client=client,
                     on_start=on_start,
                     on_done=on_done,
+                    profiles=profiles,
                 )
             written = write_outputs(doc, out, command=shlex.join(parts), timing=timing)
         report = written["report"]

@@ -13,6 +13,17 @@ outside their owner's area (``inconsistency`` 0, 0.1, 0.3). Scenes are grouped i
 *families*, kind × colour strength for the scenes of up to 80 objects and one family of
 large scenes (120–200 objects), so that results can be reported per family.
 
+Owner profiles
+--------------
+Beside the suite, households whose owners have profiles (:func:`profile_suite`,
+docs/profiles.md): for each kind — ``informative`` (an owner's objects follow their own
+role), ``uninformative`` (any role of the household) and ``misleading`` (the next owner's
+role) — a few households, each run twice per variant and trial with the same trial seeds:
+``with`` its profiles and ``without`` them (the same objects, places and colours). Their
+runs are kept apart (``profile_runs``) and summarised per kind (:func:`profile_summary`:
+questions to owner accuracy 0.9, ARI and subset accuracy after U questions, with and without
+profiles); they do not enter the comparisons with the paper's variant.
+
 Tasks
 -----
 A task is one trial of one variant on one scene; it is a pure function of its fields. Trial
@@ -45,6 +56,7 @@ from actowl.experiments.variants import PAPER as PAPER
 from actowl.experiments.variants import TAU as TAU
 from actowl.experiments.variants import VARIANTS as VARIANTS
 from actowl.experiments.variants import Variant as Variant
+from actowl.scenes.generate import PROFILE_BREAK
 
 FORMAT = "actowl-benchmark/1"
 #: Owner-accuracy thresholds of the questions-to-threshold columns.
@@ -58,6 +70,9 @@ COLOR_LEVELS: dict[str, float] = {"strong": 1.0, "medium": 0.8, "weak": 0.5, "no
 INCONSISTENCY_LEVELS = (0.0, 0.1, 0.3)
 KINDS = ("household", "laboratory")
 SHARED_FRACTION = 0.25
+#: The kinds of profile household (:func:`profile_suite`), and the two arms each one runs.
+PROFILE_FAMILIES = ("informative", "uninformative", "misleading")
+ARMS = ("without", "with")
 
 
 class BenchmarkError(ValueError):
@@ -94,6 +109,8 @@ class SceneSpec:
     seed: int
     trials: int
     shared_fraction: float = SHARED_FRACTION
+    profiles: str = "none"
+    profile_break: float = PROFILE_BREAK
 
     @property
     def color_strength(self) -> float:
@@ -116,10 +133,15 @@ class SceneSpec:
             inconsistency=self.inconsistency,
             shared_fraction=self.shared_fraction,
             name=f"bench-{self.key}",
+            profiles=self.profiles,
+            profile_break=self.profile_break,
         )
 
     def describe(self) -> dict[str, Any]:
-        return {**asdict(self), "color_strength": self.color_strength, "band": self.band}
+        out = {**asdict(self), "color_strength": self.color_strength, "band": self.band}
+        if self.profiles == "none":  # the suite's scenes are described as they always were
+            del out["profiles"], out["profile_break"]
+        return out
 
 
 def size_band(objects: int) -> str:
@@ -187,6 +209,39 @@ def suite(quick: bool = False) -> list[SceneSpec]:
     return out
 
 
+#: The profile households: 3 owners, 20 objects, colour ``weak`` (0.5) and inconsistency 0.3,
+#: where place and colour leave most of the work to the answers and a profile can save
+#: questions; the same four generator seeds for every kind, so the kinds differ only in how
+#: the objects' classes follow the roles.
+PROFILE_HOUSEHOLDS = 4
+PROFILE_SHAPE = (3, 20, 0.3)  # owners, objects, inconsistency
+PROFILE_COLOR = "weak"
+
+
+def profile_suite(quick: bool = False, start: int | None = None) -> list[SceneSpec]:
+    """The profile households, numbered on from the suite's scenes (``start``: their first
+    index, default ``len(suite(quick))``; the index derives the trial seeds).
+
+    Full: :data:`PROFILE_HOUSEHOLDS` households per kind of :data:`PROFILE_FAMILIES`,
+    :data:`SMALL_TRIALS` trials; quick: one household of 3 owners and 12 objects per kind,
+    one trial.
+    """
+    index = len(suite(quick)) if start is None else start
+    owners, objects, inc = (3, 12, 0.3) if quick else PROFILE_SHAPE
+    households = 1 if quick else PROFILE_HOUSEHOLDS
+    trials = 1 if quick else SMALL_TRIALS
+    out: list[SceneSpec] = []
+    for kind in PROFILE_FAMILIES:
+        for j in range(households):
+            key = f"profiles-{kind}-{'abcd'[j]}" if not quick else f"quick-profiles-{kind}"
+            out.append(
+                SceneSpec(index + len(out), key, f"profiles · {kind}", "household",
+                          PROFILE_COLOR, owners, objects, inc, 300 + j, trials,
+                          profiles=kind)
+            )  # fmt: skip
+    return out
+
+
 def families(specs: Iterable[SceneSpec]) -> list[str]:
     """The families of these scenes, in suite order."""
     return list(dict.fromkeys(s.family for s in specs))
@@ -227,6 +282,8 @@ class BenchTask:
     seed: int
     particles: int = 100
     tau: float = TAU
+    #: a profile household's arm (``with`` or ``without`` its profiles; "" for the suite)
+    arm: str = ""
 
 
 def scene_trial_seeds(seed: int, index: int, trials: int) -> list[int]:
@@ -246,14 +303,17 @@ def make_tasks(
     particles: int = 100,
     tau: float = TAU,
 ) -> list[BenchTask]:
-    """Every scene × variant × trial, in document order (``trials`` overrides the suite's)."""
+    """Every scene × variant × trial, in document order (``trials`` overrides the suite's);
+    a profile household × variant × arm × trial, both arms with the same trial seeds."""
     tasks = []
     for spec in specs:
         n = spec.trials if trials is None else trials
         seeds = scene_trial_seeds(seed, spec.index, n)
+        arms = ARMS if spec.profiles != "none" else ("",)
         for v in variants:
-            for j, s in enumerate(seeds):
-                tasks.append(BenchTask(spec, v, j, s, particles, tau))
+            for arm in arms:
+                for j, s in enumerate(seeds):
+                    tasks.append(BenchTask(spec, v, j, s, particles, tau, arm))
     return tasks
 
 
@@ -263,10 +323,14 @@ def task_cost(task: BenchTask) -> float:
 
 
 @functools.lru_cache(maxsize=16)
-def _scene(spec: SceneSpec) -> Any:
+def _scene(spec: SceneSpec, arm: str = "") -> Any:
+    """The spec's scene; a profile household's ``without`` arm is it with no profiles."""
     from actowl.scenes.scene import load_scene
 
-    return load_scene(spec.data())
+    data = spec.data()
+    if arm == "without":
+        data.pop("profiles", None)
+    return load_scene(data)
 
 
 @functools.lru_cache(maxsize=16)
@@ -337,7 +401,7 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
 
     keep_freed_memory()  # the benchmark's worker processes opt in as the CLI does
     variant = VARIANTS[task.variant] if variant is None else variant
-    scene = _scene(task.scene)
+    scene = _scene(task.scene, task.arm)
     priors = dict(_priors(task.scene))
     config = variant.settings(task.particles)
     extra: dict[str, Any] = {"record_beliefs": True}
@@ -357,6 +421,15 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
         }
         for s, rows in zip(result.steps, per_step, strict=True)
     ]
+    metrics = trial_metrics(steps, task.scene.owners, task.tau)
+    arm: dict[str, Any] = {}
+    if task.arm:  # a profile household's run: its arm and the subset accuracy too
+        for rec, s in zip(steps, result.steps, strict=True):
+            rec["subset_accuracy"] = round(float(s.set_accuracy), 9)
+        metrics["subset_after_u"] = round(
+            after_questions(steps, task.scene.owners, "subset_accuracy"), 9
+        )
+        arm = {"arm": task.arm, "profiles": task.scene.profiles}
     pooled = [r for rows in per_step if rows for r in rows]
     everything = [
         (p, ok)
@@ -372,8 +445,9 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
         "trial": task.trial,
         "seed": task.seed,
         "beliefs": bool(extra) and any(rows is not None for rows in per_step),
+        **arm,
         "steps": steps,
-        "metrics": trial_metrics(steps, task.scene.owners, task.tau),
+        "metrics": metrics,
         "calibration": calibration_counts(pooled),
         "calibration_all": calibration_counts(everything),
         "timing": {"seconds": round(seconds, 6)},
@@ -397,12 +471,18 @@ def ari_after(steps: Sequence[Any], questions: int) -> float:
 
     A trial that ended earlier (no candidate left) gives its final ARI.
     """
+    return after_questions(steps, questions, "ari")
+
+
+def after_questions(steps: Sequence[Any], questions: int, key: str) -> float:
+    """A step's ``key`` after ``questions`` questions: the last step with at most that many
+    asked (a trial that ended earlier gives its final value)."""
     value = None
     for s in steps:
         if _get(s, "step") >= 0 and _get(s, "asked") <= questions:
-            value = float(_get(s, "ari"))
+            value = float(_get(s, key))
     if value is None:
-        raise ValueError("ari_after: no step at or after the pre-classification")
+        raise ValueError(f"{key} after {questions}: no step at or after the pre-classification")
     return value
 
 
@@ -665,6 +745,64 @@ def summarise(
     }
 
 
+def profile_summary(
+    runs: Sequence[Mapping[str, Any]], specs: Sequence[SceneSpec], variants: Sequence[str]
+) -> dict[str, dict[str, Any]]:
+    """The profile households per kind and variant, with and without profiles.
+
+    Returns
+    -------
+    dict
+        {kind: {variant: {"households", "without": means, "with": means, "change_0.9",
+        "se_0.9"}}}; the means (over households of the mean over trials) are ``qc_0.9``
+        (censored questions to owner accuracy 0.9), ``ari_after_u`` and ``subset_after_u``;
+        ``change_0.9`` is with / without − 1 of the ``qc_0.9`` means, ``se_0.9`` the standard
+        error (in questions) of the paired per-trial difference (None with one pair).
+        Only households where both arms finished count.
+    """
+    by: dict[tuple[str, str, str], list[Mapping[str, Any]]] = {}
+    for r in runs:
+        by.setdefault((r["scene"], r["variant"], r["arm"]), []).append(r)
+    out: dict[str, dict[str, Any]] = {}
+    for kind in PROFILE_FAMILIES:
+        table: dict[str, Any] = {}
+        for v in variants:
+            means: dict[str, list[dict[str, float]]] = {arm: [] for arm in ARMS}
+            diffs: list[float] = []
+            for spec in (s for s in specs if s.profiles == kind):
+                pair = {arm: by.get((spec.key, v, arm), []) for arm in ARMS}
+                if not all(pair.values()):
+                    continue
+                trials = {arm: {r["trial"]: r["metrics"] for r in pair[arm]} for arm in ARMS}
+                for arm in ARMS:
+                    ms = list(trials[arm].values())
+                    means[arm].append(
+                        {
+                            "qc_0.9": float(np.mean([censored(m, THRESHOLDS[0]) for m in ms])),
+                            "ari_after_u": float(np.mean([m["ari_after_u"] for m in ms])),
+                            "subset_after_u": float(np.mean([m["subset_after_u"] for m in ms])),
+                        }
+                    )
+                for t in sorted(set(trials["with"]) & set(trials["without"])):
+                    diffs.append(
+                        censored(trials["with"][t], THRESHOLDS[0])
+                        - censored(trials["without"][t], THRESHOLDS[0])
+                    )
+            if not means["with"]:
+                continue
+            row: dict[str, Any] = {"households": len(means["with"])}
+            for arm in ARMS:
+                row[arm] = {k: float(np.mean([m[k] for m in means[arm]])) for k in means[arm][0]}
+            base = row["without"]["qc_0.9"]
+            row["change_0.9"] = row["with"]["qc_0.9"] / base - 1.0 if base > 0 else None
+            d = np.asarray(diffs, dtype=float)
+            row["se_0.9"] = float(d.std(ddof=1) / np.sqrt(d.size)) if d.size > 1 else None
+            table[v] = row
+        if table:
+            out[kind] = table
+    return out
+
+
 def best_variant(overall: Mapping[str, Mapping[str, Any]]) -> str | None:
     """The non-paper variant with the largest mean saving to accuracy 0.9 (None: none ran)."""
     scored = [
@@ -773,14 +911,18 @@ def run_benchmark(
     client: Any | None = None,
     on_start: Callable[[int], None] | None = None,
     on_done: Callable[[dict[str, Any]], None] | None = None,
+    profiles: bool = True,
 ) -> dict[str, Any]:
     """Run the suite and return the results document (what ``results.json`` holds).
 
     The document: ``format``, ``versions``, ``config``, ``complete``, ``suite`` (every scene's
     parameters), ``runs`` (one record per scene × variant × trial, in that order),
-    ``summary`` (:func:`summarise`) and ``execution`` (wall time, workers). Everything but
-    the ``timing`` and ``execution`` keys is identical for the same seed whatever the backend
-    or the number of workers.
+    ``summary`` (:func:`summarise`) and ``execution`` (wall time, workers). With
+    ``profiles`` (default) also the profile households: ``profile_suite``, ``profile_runs``
+    (scene × variant × arm × trial) and ``summary["profiles"]`` (:func:`profile_summary`);
+    ``profiles=False`` leaves them out (and those keys). Everything but the ``timing`` and
+    ``execution`` keys is identical for the same seed whatever the backend or the number of
+    workers.
     """
     from actowl.experiments.harness import timed_execute
 
@@ -792,7 +934,10 @@ def run_benchmark(
         raise BenchmarkError("--tau must be in (0, 1]")
     names = parse_variants(variants)
     specs = suite(quick)
-    tasks = make_tasks(specs, names, seed=seed, trials=trials, particles=particles, tau=tau)
+    extra = profile_suite(quick, start=len(specs)) if profiles else []
+    tasks = make_tasks(
+        [*specs, *extra], names, seed=seed, trials=trials, particles=particles, tau=tau
+    )
     if on_start is not None:
         on_start(len(tasks))
     records, interrupted, execution = timed_execute(
@@ -821,6 +966,7 @@ def run_benchmark(
         },
         interrupted=interrupted,
         execution=execution,
+        profile_specs=extra if profiles else None,
     )
 
 
@@ -833,12 +979,20 @@ def build_document(
     config: Mapping[str, Any],
     interrupted: bool = False,
     execution: Mapping[str, Any] | None = None,
+    profile_specs: Sequence[SceneSpec] | None = None,
 ) -> dict[str, Any]:
-    """Assemble the document from finished records (any completion order)."""
+    """Assemble the document from finished records (any completion order); with
+    ``profile_specs`` (a list, even empty) the profile households' part too."""
     from actowl.experiments.harness import versions
 
     rank = {v: i for i, v in enumerate(variants)}
-    runs = sorted(records, key=lambda r: (r["index"], rank[r["variant"]], r["trial"]))
+    arm_rank = {"": 0, **{a: i for i, a in enumerate(ARMS)}}
+
+    def order(r: Mapping[str, Any]) -> tuple[int, int, int, int]:
+        return (r["index"], rank[r["variant"]], arm_rank[r.get("arm", "")], r["trial"])
+
+    runs = sorted((r for r in records if "arm" not in r), key=order)
+    profile_runs = sorted((r for r in records if "arm" in r), key=order)
     scenes = []
     for s in specs:
         sc = _scene(s)
@@ -858,6 +1012,11 @@ def build_document(
         "runs": runs,
         "summary": summarise(runs, specs, variants, float(config.get("tau", TAU))),
     }
+    if profile_specs is not None:
+        doc["config"]["profiles"] = True
+        doc["profile_suite"] = [s.describe() for s in profile_specs]
+        doc["profile_runs"] = profile_runs
+        doc["summary"]["profiles"] = profile_summary(profile_runs, profile_specs, variants)
     if execution is not None:
         doc["execution"] = dict(execution)
     return doc

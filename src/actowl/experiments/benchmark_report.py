@@ -3,10 +3,13 @@
 - ``results.json``: the whole document (:func:`actowl.experiments.benchmark.run_benchmark`), compact;
 - ``results.csv``: tidy, one row per scene × variant × trial with the scene's parameters and
   the trial's numbers;
+- ``profiles.csv`` (with the profile households): one row per household × variant × arm ×
+  trial;
 - ``figures/questions-to-0.9.png``: questions to owner accuracy 0.9 per family and variant;
 - ``figures/reliability.png``: reliability diagram of the best variant and the paper's;
 - ``report.md``: the targets with their verdicts, the overall, per-family, per-size and
-  per-scene tables, calibration, and the suite. A hand-written section between
+  per-scene tables, calibration, the profile households (with and without profiles), and
+  the suite. A hand-written section between
   ``<!-- notes:begin -->`` and ``<!-- notes:end -->`` of an existing report.md is kept.
 """
 
@@ -48,6 +51,22 @@ CSV_FIELDS = (
     "ari_after_u",
     "stop_questions",
     "stop_accuracy",
+)
+PROFILE_CSV_FIELDS = (
+    "scene",
+    "family",
+    "profiles",
+    "arm",
+    "owners",
+    "objects",
+    "variant",
+    "trial",
+    "seed",
+    "questions_to_0.9",
+    "questions_to_1.0",
+    "questions",
+    "ari_after_u",
+    "subset_accuracy_after_u",
 )
 STYLE = {
     "paper": ("tab:gray", "o"),
@@ -109,6 +128,23 @@ def write_csv(doc: Mapping[str, Any], path: Path, *, timing: bool = True) -> Pat
             if timing:
                 row.append((r.get("timing") or {}).get("seconds", ""))
             w.writerow(row)
+    return path
+
+
+def write_profiles_csv(doc: Mapping[str, Any], path: Path) -> Path:
+    """One row per profile household × variant × arm × trial (tidy)."""
+    scenes = {s["key"]: s for s in doc["profile_suite"]}
+    with open_replacing(path, "w", newline="") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(PROFILE_CSV_FIELDS)
+        for r in doc["profile_runs"]:
+            s = scenes[r["scene"]]
+            m = r["metrics"]
+            w.writerow(
+                [r["scene"], s["family"], s["profiles"], r["arm"], s["owners"], s["objects"],
+                 r["variant"], r["trial"], r["seed"], _cell(m["q_0.9"]), _cell(m["q_1.0"]),
+                 m["questions"], m["ari_after_u"], m["subset_after_u"]]
+            )  # fmt: skip
     return path
 
 
@@ -320,6 +356,54 @@ def scene_table(doc: Mapping[str, Any], variants: Sequence[str]) -> list[str]:
     return _table(["scene", "kind", "colour", "inconsistency", "U", "N", *variants], rows)
 
 
+def profile_table(profiles: Mapping[str, Any], variants: Sequence[str]) -> list[str]:
+    """Per kind × variant: questions to 0.9, ARI and subset accuracy after U, without → with."""
+    rows = []
+    for kind, table in profiles.items():
+        for v in variants:
+            g = table.get(v)
+            if g is None:
+                continue
+            a, b = g["without"], g["with"]
+            se = "" if g["se_0.9"] is None else f", ±{g['se_0.9']:.2f} q"
+            rows.append(
+                [
+                    kind,
+                    v,
+                    str(g["households"]),
+                    f"{a['qc_0.9']:.2f} → {b['qc_0.9']:.2f} ({_pct(g['change_0.9'])}{se})",
+                    f"{a['ari_after_u']:.3f} → {b['ari_after_u']:.3f}",
+                    f"{a['subset_after_u']:.3f} → {b['subset_after_u']:.3f}",
+                ]
+            )
+    return _table(
+        [
+            "household",
+            "variant",
+            "households",
+            "q → 0.9 without → with (change)",
+            "ARI after U",
+            "subset accuracy after U",
+        ],
+        rows,
+    )
+
+
+def profile_suite_text(doc: Mapping[str, Any]) -> str:
+    specs = doc["profile_suite"]
+    if not specs:
+        return "no profile household"
+    s = specs[0]
+    kinds = list(dict.fromkeys(x["profiles"] for x in specs))
+    return (
+        f"{len(specs)} households ({len(specs) // max(len(kinds), 1)} per kind: "
+        f"{', '.join(kinds)}), {s['owners']} owners, {s['objects']} objects, colour "
+        f"{s['color']} ({s['color_strength']:g}), inconsistency {s['inconsistency']:g}, a share "
+        f"{s['profile_break']:g} of owned objects breaking the pattern; each run with and "
+        f"without its profiles, {doc['config'].get('trials') or s['trials']} trial(s) each"
+    )
+
+
 def suite_text(doc: Mapping[str, Any]) -> list[str]:
     suite = doc["suite"]
     kinds = sorted({s["kind"] for s in suite})
@@ -434,6 +518,24 @@ def render_report(
         "",
         *group_table(summary["bands"], variants, "qc_0.9", 1, saving=True),
         "",
+    ]
+    if "profiles" in summary:
+        lines += [
+            "## Owner profiles",
+            "",
+            f"Households whose owners have profiles (docs/profiles.md): "
+            f"{profile_suite_text(doc)}. *informative*: an owner's objects follow their own "
+            "role; *uninformative*: any role of the household; *misleading*: the next "
+            "owner's role. *without*: the same household with its profiles removed; the "
+            "change is with / without − 1, ± the standard error of the paired per-trial "
+            "difference. ARI and subset accuracy (the fraction of objects whose most probable "
+            "owner set is exactly right) after U questions. These households do not enter the "
+            "tables above.",
+            "",
+            *profile_table(summary["profiles"], variants),
+            "",
+        ]
+    lines += [
         "## Calibration",
         "",
     ]
@@ -533,6 +635,8 @@ def write_outputs(
     if json:
         written["json"] = write_text(out_dir / "results.json", _dumps(data))
     written["csv"] = write_csv(data, out_dir / "results.csv", timing=timing)
+    if "profile_runs" in data:
+        written["profiles-csv"] = write_profiles_csv(data, out_dir / "profiles.csv")
     figures = make_figures(data, out_dir / "figures")
     notes = _read_notes(out_dir / "report.md")
     names = [p.name for p in written.values()]
