@@ -131,6 +131,41 @@ def test_parse_statement(text, expected):
     assert pr.parse_statement(text, scene_from_data(scene_data())) == expected
 
 
+JA_ALIASES = {"taro": ["太郎"], "jiro": ["次郎"], "hanako": ["花子"]}
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("太郎は学生です", ("taro", {"role": "student"})),
+        ("太郎さんは看護師です。", ("taro", {"role": "nurse"})),
+        ("Taroは医者です", ("taro", {"role": "doctor"})),
+        ("花子は大学生", ("hanako", {"role": "student"})),
+        ("次郎くんは子供だよ", ("jiro", {"age_group": "child"})),
+        ("次郎は高校生です", ("jiro", {"age_group": "teen"})),
+        ("花子は料理が好きです", ("hanako", {"interests": ["cooking"]})),
+        ("花子の趣味は音楽です", ("hanako", {"interests": ["music"]})),
+        ("太郎のです", None),  # an answer
+        ("それは太郎のです", None),
+        ("太郎は知らない", None),
+        ("太郎は違う", None),
+        ("太郎は宇宙飛行士です", None),  # a word the table does not know
+        ("ボブは学生です", None),  # no such owner
+        ("花子は散歩が好きです", None),
+    ],
+)
+def test_parse_japanese_statement(text, expected):
+    scene = scene_from_data({**scene_data(), "aliases": JA_ALIASES})
+    assert pr.parse_statement(text, scene) == expected
+
+
+def test_japanese_words_name_the_table_tags():
+    table = pr.default_table()
+    assert table.tags(pr.Profile(text="夜勤の看護師")) == (("roles", "nurse"),)
+    assert table.tags(pr.Profile(interests=["料理"])) == (("interests", "cooking"),)
+    assert table.tags(pr.Profile(text="a 看護師")) == (("roles", "nurse"),)
+
+
 # -- the model: exact against enumeration --------------------------------------------------
 def soft_target(spec, obs, order):
     """Every assignment C with fixed areas: the filter's target with soft answers, the
@@ -286,17 +321,22 @@ def run_cli(*args, stdin=""):
 
 def test_ask_takes_a_profile_statement_and_a_rebuild_keeps_it(tmp_path):
     scene = tmp_path / "s.json"
-    scene.write_text(json.dumps(scene_data()))
+    scene.write_text(json.dumps({**scene_data(), "aliases": JA_ALIASES}, ensure_ascii=False))
     db = tmp_path / "s.db"
     res = run_cli("ask", str(scene), "--db", str(db), "--as", "taro",
                   stdin="Jiro is a child\nstop\n")  # fmt: skip
     assert res.returncode == 0, res.stderr
     assert "Noted: jiro's age group child." in res.stdout
+    res = run_cli("ask", str(scene), "--db", str(db), "--as", "taro",
+                  stdin="太郎は看護師です\nstop\n")  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    assert "Noted: taro's role nurse." in res.stdout
     from actowl.app.store import Store
 
     store = Store.open(db)
     try:
-        (event,) = [e for e in store.events() if e.kind == "profile_set"]
+        event, nurse = [e for e in store.events() if e.kind == "profile_set"]
+        assert nurse.data["who"] == "taro" and nurse.data["profile"]["role"] == "nurse"
         assert event.data["who"] == "jiro" and event.data["profile"]["age_group"] == "child"
         assert event.data["prior"]["Toy Car"]["jiro"] == pytest.approx(0.8)
         from actowl.app.replay import rebuild_learner

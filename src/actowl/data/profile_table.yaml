@@ -7,38 +7,39 @@
 # it. Classes a tag does not list have ratio 1 (the tag says nothing about them). Ratios are
 # round numbers on one scale: 8 "almost only such a person owns one", 4 "typically theirs",
 # 2 "somewhat more often theirs", 0.5 "rarely theirs". Synonyms are the words a free-text
-# profile or a statement ("Taro is a doctor") may use for the tag.
+# profile or a statement ("Taro is a doctor", "太郎は医者です") may use for the tag; an
+# interest's synonyms are those of a Japanese statement ("花子は料理が好きです").
 version: 1
 roles:
   student:
-    synonyms: [pupil, schoolboy, schoolgirl, undergraduate, university student]
+    synonyms: [pupil, schoolboy, schoolgirl, undergraduate, university student, 学生, 大学生, 生徒]
     classes: {Textbook: 8, Notebook: 4, Pencil Case: 6, Backpack: 3, Calculator: 4, Book: 2, Laptop: 1.5}
   nurse:
-    synonyms: [night nurse, carer, caregiver]
+    synonyms: [night nurse, carer, caregiver, 看護師, 看護婦]
     classes: {Stethoscope: 8, Scrubs: 8, Face Mask: 4, Thermometer: 4, Nurse Shoes: 6, Watch: 1.5}
   doctor:
-    synonyms: [physician, surgeon, gp]
+    synonyms: [physician, surgeon, gp, 医者, 医師]
     classes: {Stethoscope: 6, White Coat: 8, Medical Bag: 6, Face Mask: 3, Pager: 6}
   chef:
-    synonyms: [cook, baker]
+    synonyms: [cook, baker, 料理人, シェフ, コック]
     classes: {Apron: 8, Chef Knife: 8, Cookbook: 6, Chef Hat: 8, Whisk: 4}
   musician:
-    synonyms: [guitarist, pianist, singer, violinist]
+    synonyms: [guitarist, pianist, singer, violinist, 音楽家, ミュージシャン]
     classes: {Guitar: 8, Headphones: 3, Sheet Music: 8, Metronome: 8, Violin: 8}
   athlete:
-    synonyms: [runner, footballer, player, swimmer]
+    synonyms: [runner, footballer, player, swimmer, スポーツ選手, 選手, アスリート]
     classes: {Running Shoes: 8, Dumbbell: 6, Yoga Mat: 4, Sports Bag: 6, Ball: 3, Bottle: 2}
   office worker:
-    synonyms: [salaryman, manager, accountant, clerk, engineer, programmer]
+    synonyms: [salaryman, manager, accountant, clerk, engineer, programmer, 会社員, サラリーマン, 事務員]
     classes: {Briefcase: 8, Necktie: 8, Laptop: 3, Smartphone: 1.5, Business Card Holder: 8}
   gardener:
-    synonyms: [farmer, florist]
+    synonyms: [farmer, florist, 庭師, 農家]
     classes: {Gardening Gloves: 8, Watering Can: 6, Pruning Shears: 8, Sun Hat: 4}
   artist:
-    synonyms: [painter, illustrator, designer]
+    synonyms: [painter, illustrator, designer, 画家, 芸術家, デザイナー]
     classes: {Paintbrush: 8, Sketchbook: 8, Easel: 8, Palette: 8}
   researcher:
-    synonyms: [scientist, professor, postdoc, phd student]
+    synonyms: [scientist, professor, postdoc, phd student, 研究者, 科学者, 教授]
     classes: {Lab Coat: 8, Safety Goggles: 6, Lab Notebook: 8, Pipette: 6, Laptop: 2, Book: 2}
 age_groups:
   child:
@@ -50,10 +51,10 @@ age_groups:
   senior:
     classes: {Reading Glasses: 8, Cane: 8, Pill Box: 8, Hearing Aid: 8, Glasses: 2, Toy Car: 0.2, Skateboard: 0.2}
 interests:
-  cooking: {classes: {Apron: 3, Cookbook: 4, Chef Knife: 2, Whisk: 3}}
-  music: {classes: {Guitar: 4, Headphones: 3, Sheet Music: 4, Metronome: 4}}
-  sports: {classes: {Running Shoes: 4, Ball: 3, Dumbbell: 3, Yoga Mat: 3, Sports Bag: 3}}
-  reading: {classes: {Book: 3, Picture Book: 2, Reading Glasses: 2, Cookbook: 1.5}}
-  gaming: {classes: {Game Console: 6, Headphones: 2}}
-  art: {classes: {Paintbrush: 4, Sketchbook: 4, Crayons: 2, Palette: 4}}
-  gardening: {classes: {Gardening Gloves: 4, Watering Can: 4, Pruning Shears: 4, Sun Hat: 2}}
+  cooking: {synonyms: [料理], classes: {Apron: 3, Cookbook: 4, Chef Knife: 2, Whisk: 3}}
+  music: {synonyms: [音楽], classes: {Guitar: 4, Headphones: 3, Sheet Music: 4, Metronome: 4}}
+  sports: {synonyms: [スポーツ, 運動], classes: {Running Shoes: 4, Ball: 3, Dumbbell: 3, Yoga Mat: 3, Sports Bag: 3}}
+  reading: {synonyms: [読書], classes: {Book: 3, Picture Book: 2, Reading Glasses: 2, Cookbook: 1.5}}
+  gaming: {synonyms: [ゲーム], classes: {Game Console: 6, Headphones: 2}}
+  art: {synonyms: [絵, 美術, アート], classes: {Paintbrush: 4, Sketchbook: 4, Crayons: 2, Palette: 4}}
+  gardening: {synonyms: [園芸, ガーデニング], classes: {Gardening Gloves: 4, Watering Can: 4, Pruning Shears: 4, Sun Hat: 2}}

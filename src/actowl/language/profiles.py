@@ -29,7 +29,7 @@ import logging
 import math
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache, lru_cache
 from importlib import resources
 from typing import Any
@@ -55,12 +55,18 @@ def _fold(text: str) -> str:
     return " ".join(re.sub(r"[^\w\s]", " ", str(text).lower()).split())
 
 
+#: Japanese script (kana, kanji): a word in it is found inside a text without spaces.
+_JAPANESE = re.compile(r"[\u3040-\u30ff\u3400-\u9fff]")
+
+
 @dataclass(frozen=True, eq=False)  # hashed by identity: the cache keys on it
 class ProfileTable:
     """Tags (roles, age groups, interests) with the class ratios they imply and their words."""
 
     ratios: Mapping[tuple[str, str], Mapping[str, float]]
     synonyms: Mapping[str, str]
+    #: an interest's words (its name and synonyms) -> the interest
+    interest_words: Mapping[str, str] = field(default_factory=dict)
 
     @classmethod
     def from_data(cls, data: Any) -> ProfileTable:
@@ -69,6 +75,7 @@ class ProfileTable:
             raise ValueError("profile table: must be a mapping")
         ratios: dict[tuple[str, str], dict[str, float]] = {}
         synonyms: dict[str, str] = {}
+        interest_words: dict[str, str] = {}
         for kind in ("roles", "age_groups", "interests"):
             section = data.get(kind, {})
             if not isinstance(section, Mapping):
@@ -87,16 +94,19 @@ class ProfileTable:
                         )
                     row[_fold(c)] = value
                 ratios[(kind, name)] = row
-                if kind == "roles":
+                words = {"roles": synonyms, "interests": interest_words}.get(kind)
+                if words is not None:
                     for word in (tag, *entry.get("synonyms", ())):
-                        synonyms[_fold(word)] = name
-        return cls(ratios, synonyms)
+                        words[_fold(word)] = name
+        return cls(ratios, synonyms, interest_words)
 
     def role_of(self, text: str) -> str | None:
         """The table's role a role text or a free text names (its name or a synonym, the
-        longest found), else None."""
+        longest found; a Japanese one anywhere in the text, "夜勤の看護師"), else None."""
         folded = f" {_fold(text)} "
-        found = [w for w in self.synonyms if f" {w} " in folded]
+        found = [
+            w for w in self.synonyms if f" {w} " in folded or (_JAPANESE.search(w) and w in folded)
+        ]
         if not found:
             return None
         return self.synonyms[max(found, key=lambda w: (len(w), w))]
@@ -115,7 +125,8 @@ class ProfileTable:
         if profile.age_group:
             out.append(("age_groups", profile.age_group))
         for interest in profile.interests:
-            out.append(("interests", _fold(interest)))
+            word = _fold(interest)
+            out.append(("interests", self.interest_words.get(word, word)))
         return tuple(t for t in out if t in self.ratios)
 
     def ratio(self, cls_: str, profile: Profile) -> float:
@@ -257,6 +268,47 @@ AGE_WORDS = {
     "old woman": "senior", "retiree": "senior", "pensioner": "senior",
 }  # fmt: skip
 _NOT_PROFILE = re.compile(r"\b(mine|yours|his|hers|theirs|shared|'s|owner|it|this|that)\b", re.I)
+#: Japanese words of an age group ("次郎は子供です").
+AGE_WORDS_JA = {
+    "子供": "child", "子ども": "child", "こども": "child", "男の子": "child", "女の子": "child",
+    "小学生": "child", "幼児": "child", "中学生": "teen", "高校生": "teen", "十代": "teen",
+    "大人": "adult", "おとな": "adult", "成人": "adult", "高齢者": "senior",
+    "お年寄り": "senior", "老人": "senior", "おじいさん": "senior", "おばあさん": "senior",
+}  # fmt: skip
+_JA_WHO = r"^\s*(?P<who>[^\s、。！？!?]+?)(?:さん|くん|君|ちゃん|様|さま|先生|氏)?\s*"
+_JA_END = r"\s*(?:です|だ|である)?\s*(?:よ|ね|よね)?\s*[。！!]?\s*$"
+#: "花子は料理が好きです", "花子の趣味は料理です": an interest.
+_JA_LIKES = (
+    re.compile(_JA_WHO + r"は\s*(?P<what>[^\s、。！？!?]+?)\s*[がも]\s*(?:大好き|好き)" + _JA_END),
+    re.compile(_JA_WHO + r"の趣味は\s*(?P<what>[^\s、。！？!?]+?)" + _JA_END),
+)
+#: "太郎は学生です", "次郎くんは子供だよ": a role or an age group.
+_JA_IS = re.compile(_JA_WHO + r"は\s*(?P<what>[^\s、。！？!?]+?)" + _JA_END)
+
+
+def _japanese_statement(
+    text: str, scene: Scene, table: ProfileTable
+) -> tuple[str, dict[str, Any]] | None:
+    """A Japanese profile statement; only the table's words (a role, an age group, an
+    interest) are taken, so "太郎は知らない" or "太郎は違う" is no statement."""
+    from actowl.scenes.scene import owner_named
+
+    for pattern, kind in ((_JA_LIKES[0], "likes"), (_JA_LIKES[1], "likes"), (_JA_IS, "is")):
+        m = pattern.match(text)
+        if m is None:
+            continue
+        who = owner_named(scene, m.group("who"))
+        what = _fold(m.group("what"))
+        if who is None:
+            return None
+        if kind == "likes":
+            interest = table.interest_words.get(what)
+            return (who, {"interests": [interest]}) if interest else None
+        if what in AGE_WORDS_JA:
+            return who, {"age_group": AGE_WORDS_JA[what]}
+        role = table.synonyms.get(what)
+        return (who, {"role": role}) if role else None
+    return None
 
 
 def parse_statement(
@@ -265,7 +317,10 @@ def parse_statement(
     """A profile statement: (owner, profile fields it sets), or None when ``text`` is none.
 
     "Taro is a student" sets the role (folded), "Jiro is a child" the age group, "Hanako
-    likes cooking" adds an interest; the owner is named by name or alias. Anything else —
+    likes cooking" adds an interest; the owner is named by name or alias. In Japanese,
+    "太郎は学生です", "次郎くんは子供だよ", "花子は料理が好きです" and "花子の趣味は料理です"
+    do the same with the table's words (the role or interest stored under its table name,
+    "student", "cooking"); a Japanese word the table does not know is no statement. Anything else —
     an answer ("it's Taro's", "Taro is the owner"), a name that is no owner, a role longer
     than :data:`~actowl.scenes.scene.MAX_PROFILE_TAG` — is None.
     """
@@ -273,6 +328,8 @@ def parse_statement(
 
     if len(text) > 200:
         return None
+    if _JAPANESE.search(text):
+        return _japanese_statement(text, scene, table or default_table())
     for pattern, kind in ((_IS, "is"), (_LIKES, "likes")):
         m = pattern.match(text)
         if m is None:
