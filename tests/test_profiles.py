@@ -428,3 +428,44 @@ def test_generate_refuses_profile_options_that_cannot_act(tmp_path, args, messag
     code, _, err = run_inprocess("generate", str(out), *args)
     assert code == 2 and message in err and len(err.strip().splitlines()) == 1
     assert not out.exists()
+
+
+# -- a store's export and import ------------------------------------------------------------
+def test_profile_events_survive_export_and_import_and_a_bad_one_is_refused(tmp_path):
+    from actowl.app.config import StoreConfig
+    from actowl.app.errors import StoreError
+    from actowl.app.store import Store
+
+    scene = scene_from_data(scene_data({"taro": {"role": "nurse"}}))
+    cfg = StoreConfig(settings=Settings(particles=30, weights="auto"))
+    with Store.create(tmp_path / "a.db", scene, cfg, seed=3) as st:
+        st.record_profile("jiro", {"age_group": "child"})
+        st.record_answer("s-1", text="taro's", responder="taro", owner="taro", confidence=0.9,
+                         effect="tell")  # fmt: skip
+        st.add_object({"id": "bear-1", "class": "Teddy Bear", "x": 4.3, "y": 1.1})
+        st.record_profile("hanako", {"role": "student"})
+        data = json.loads(json.dumps(st.export(), ensure_ascii=False))
+        before = {
+            k: (b.owner, round(b.confidence, 12)) for k, b in st.learner().ownership().items()
+        }
+    kinds = [e["kind"] for e in data["events"]]
+    assert kinds.count("profile_set") == 2
+    assert set(data["events"][-1]["prior"]["Teddy Bear"]) == {"taro", "hanako", "jiro"}
+    with Store.import_data(tmp_path / "b.db", data) as copy:
+        assert copy.export() == data
+        after = {
+            k: (b.owner, round(b.confidence, 12)) for k, b in copy.learner().ownership().items()
+        }
+    assert after == before and before["bear-1"][0] == "jiro"
+    last = len(data["events"]) - 1
+    for bad, message in [
+        ({"Teddy Bear": {"taro": float("nan"), "hanako": 0.5, "jiro": 0.5}}, "must be in [0, 1]"),
+        ({"Rocket": {"taro": 1.0, "hanako": 0.0, "jiro": 0.0}}, "'Rocket' is no class"),
+        ({"Teddy Bear": {"taro": 0.9, "hanako": 0.9, "jiro": 0.9}}, "must sum to 1"),
+    ]:
+        tampered = json.loads(json.dumps(data))
+        tampered["events"][last]["prior"] = bad
+        with pytest.raises(StoreError, match=rf"events\[{last}\]: profile") as info:
+            Store.import_data(tmp_path / "c.db", tampered)
+        assert message in str(info.value) and "\n" not in str(info.value)
+        assert not (tmp_path / "c.db").exists()

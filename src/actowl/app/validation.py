@@ -135,7 +135,7 @@ class LogCheck:
             self._person(d.get("who"), "profile")
             try:
                 Profile.model_validate(d.get("profile"))
-                check_prior(d.get("prior"), self.base)
+                check_prior(d.get("prior"), self.scene)  # its classes now, added ones too
             except ValueError as exc:
                 raise SceneError([f"profile: {str(exc).splitlines()[0]}"]) from None
             return
