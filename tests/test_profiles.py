@@ -461,7 +461,8 @@ def test_profile_events_survive_export_and_import_and_a_bad_one_is_refused(tmp_p
     for bad, message in [
         ({"Teddy Bear": {"taro": float("nan"), "hanako": 0.5, "jiro": 0.5}}, "must be in [0, 1]"),
         ({"Rocket": {"taro": 1.0, "hanako": 0.0, "jiro": 0.0}}, "'Rocket' is no class"),
-        ({"Teddy Bear": {"taro": 0.9, "hanako": 0.9, "jiro": 0.9}}, "must sum to 1"),
+        ({"Teddy Bear": {"taro": 0.5, "hanako": 0.5, "jiro": 0.5}}, "must sum to 1"),
+        ({"Teddy Bear": {"taro": 0.6, "hanako": 0.6, "jiro": -0.2}}, "must be in [0, 1]"),
     ]:
         tampered = json.loads(json.dumps(data))
         tampered["events"][last]["prior"] = bad
