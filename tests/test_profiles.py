@@ -470,3 +470,15 @@ def test_profile_events_survive_export_and_import_and_a_bad_one_is_refused(tmp_p
             Store.import_data(tmp_path / "c.db", tampered)
         assert message in str(info.value) and "\n" not in str(info.value)
         assert not (tmp_path / "c.db").exists()
+
+
+def test_an_llm_row_must_sum_to_one_within_two_hundredths():
+    s = scene_from_data(scene_data(PROFILES))
+    reply = {c: {"taro": 0.2, "hanako": 0.2, "jiro": 0.6} for c in s.classes}
+    reply["Cup"] = {"taro": 0.21, "hanako": 0.2, "jiro": 0.6}  # 1.01: renormalised, kept
+    reply["Toy Car"] = {"taro": 0.5, "hanako": 0.2, "jiro": 0.6}  # 1.3: that class falls back
+    good, bad = pr.parse_prior_reply("```json\n" + json.dumps(reply) + "\n```", s)
+    assert bad == ["Toy Car"]
+    assert good["Cup"] == pytest.approx(
+        {"taro": 0.21 / 1.01, "hanako": 0.2 / 1.01, "jiro": 0.6 / 1.01}
+    )
