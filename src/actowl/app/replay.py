@@ -24,7 +24,7 @@ from typing import Any
 
 from actowl.app.config import StoreConfig
 from actowl.app.edits import apply_edits
-from actowl.app.events import OBJECT_ADDED, Event
+from actowl.app.events import OBJECT_ADDED, PROFILE_SET, Event
 from actowl.app.staleness import IN_EFFECT, AnswerState, answer_states
 from actowl.engine import update as up
 from actowl.engine.learner import Learner
@@ -70,10 +70,39 @@ def rebuild_learner(
         marks = up.preclassified(learner.model, priors)
         if marks is not None:
             log.append(marks)
-    log.extend(learner_log([s for s in states if s.status == IN_EFFECT]))
+    in_effect = [s for s in states if s.status == IN_EFFECT]
+    told = profile_log(learner, events)
+    for seq, prior in told:
+        # the answers logged before this profile statement, then its prior
+        before = [s for s in in_effect if s.seq < seq]
+        in_effect = in_effect[len(before) :]
+        log.extend(learner_log(before))
+        log.append(prior)
+    log.extend(learner_log(in_effect))
     if approximate:
         log = [up.Batch(tuple(e for item in log for e in up.events_of(item)))]
     return learner.folded(log)
+
+
+def profile_log(learner: Learner, events: Sequence[Event]) -> list[tuple[int, up.ProfilePrior]]:
+    """The profile priors of a log as (seq, engine event), in log order (docs/profiles.md):
+    the rules prior of the scene's own profiles first (seq -1), then the prior each
+    ``profile_set`` event recorded (of every profile then known), each replacing the one
+    before; [] when the settings' ``profile_weight`` is 0 or nothing gives a prior."""
+    from actowl.language.profiles import object_prior, rules_prior
+
+    if learner.config.profile_weight <= 0.0:
+        return []
+    scene = learner.scene
+    out: list[tuple[int, up.ProfilePrior]] = []
+    if scene.profiles:
+        start = rules_prior(scene)
+        if start:
+            out.append((-1, up.ProfilePrior(object_prior(scene, start))))
+    for e in events:
+        if e.kind == PROFILE_SET:
+            out.append((e.seq, up.ProfilePrior(object_prior(scene, e.data["prior"]))))
+    return out
 
 
 def learner_log(states: Sequence[AnswerState]) -> list[up.Event]:

@@ -340,7 +340,22 @@ class Learner:
     def observations(self) -> pf.Observations:
         """The filter's observations of the record: answers (or, unless answers are trusted,
         their evidence), pseudo-answers and sightings."""
-        return up.observations(self.model, self.record)
+        v = self.value
+        return up.observations(self.model, self.record, v.profile_rows, v.profile_fraction)
+
+    # -- the profile prior (docs/profiles.md) -----------------------------------------
+    def set_profile_prior(self, prior: Mapping[str, Mapping[str, float]]) -> UpdateInfo:
+        """Take P(owner | class, profiles) for some objects (object id -> {owner: p}):
+        :class:`~actowl.engine.update.ProfilePrior`. An empty prior removes it."""
+        return self.update(up.ProfilePrior(prior))
+
+    @property
+    def profile_fraction(self) -> float:
+        """How much of an answer the profile prior's guess is worth now (the settings'
+        ``profile_weight`` until a prior is given and, with ``weights="auto"``, re-fitted)."""
+        if self.value.profile_rows is None:
+            return float(self.config.profile_weight)
+        return float(self.value.profile_fraction)
 
     def update_model(self) -> UpdateInfo:
         """UPDATE-MODEL from every observation so far (as after any event that changes the

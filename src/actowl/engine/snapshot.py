@@ -124,8 +124,6 @@ ATTRIBUTES: Mapping[type, Mapping[str, tuple[type, ...]]] = MappingProxyType(
             "_loo_cache": _ARRAY_OR_NONE,
             "_probs_cache": _ARRAY_OR_NONE,
             "_predictive_memory": _ARRAY_OR_NONE,
-            "_profile_rows": _ARRAY_OR_NONE,
-            "profile_fraction": (float,),
         },
         FrozenWeights: {"_items": (dict,)},
     }

@@ -8,7 +8,7 @@ The learner is three values and one function:
   of everything told, the particle approximation, the observations it was computed from and
   the learned weights (``weights="auto"``);
 - an event (:class:`Told`, :class:`Skipped`, :class:`Forgotten`, :class:`Seen`,
-  :class:`SharedPseudo`, or a :class:`Batch` of them updated once);
+  :class:`SharedPseudo`, :class:`ProfilePrior`, or a :class:`Batch` of them updated once);
 - :func:`update`, which returns a new state and an :class:`UpdateInfo` (the filter's
   diagnostics: ESS, resampling and log-evidence increment of every step that made the new
   particles) and never changes the state it was given.
@@ -223,12 +223,20 @@ class LearnerState:
     weights : array of shape (1 + B,), optional
         The learned position and per-block attribute weights (``weights="auto"`` once they
         moved); None: the model's starting weights.
+    profile_rows : array of shape (N, W), optional
+        The owner prior of the profiles (:class:`ProfilePrior`) as evidence rows over the
+        answer words, NaN for an object it says nothing about; None: no prior.
+    profile_fraction : float
+        How much of an answer the prior's guess is worth: ``settings.profile_weight`` when
+        the prior was given, re-fitted to the answers with ``weights="auto"``.
     """
 
     record: Record
     particles: ParticleState
     obs: Observations
     weights: np.ndarray | None = None
+    profile_rows: np.ndarray | None = None
+    profile_fraction: float = 0.0
 
 
 def spec_of(model: Model, state: LearnerState) -> pf.ModelSpec:
@@ -318,6 +326,8 @@ def published(state: LearnerState) -> LearnerState:
     _readonly(state.record)
     if state.weights is not None:
         state.weights.flags.writeable = False
+    if state.profile_rows is not None:
+        state.profile_rows.flags.writeable = False
     return state
 
 
@@ -369,6 +379,22 @@ class SharedPseudo:
 
 
 @dataclass(frozen=True)
+class ProfilePrior:
+    """The owner prior of the profiles, P(owner | class, profiles) per object (object id ->
+    {owner: p}), replacing any earlier one; an empty prior removes it (docs/profiles.md).
+
+    Each object it speaks for that has no (pseudo-)answer carries a soft pseudo-answer in the
+    answer modality: its evidence row L(u) = U · P(u) for the owners and 1 (neutral) for
+    ``shared``, its weight ``profile_fraction`` · ω_answer and its count
+    ``profile_fraction``. A real answer replaces it. ``profile_fraction`` starts at
+    ``settings.profile_weight`` and, with ``weights="auto"``, is learned from how well the
+    prior predicted the answers so far (:func:`~actowl.policies.relevance.learn_profile_weight`).
+    """
+
+    prior: Mapping[str, Mapping[str, float]]
+
+
+@dataclass(frozen=True)
 class Refresh:
     """UPDATE-MODEL from every observation so far, nothing new recorded."""
 
@@ -381,7 +407,7 @@ class Batch:
     events: tuple[Any, ...]
 
 
-Event = Told | Skipped | Forgotten | Seen | SharedPseudo | Refresh | Batch
+Event = Told | Skipped | Forgotten | Seen | SharedPseudo | ProfilePrior | Refresh | Batch
 
 
 def preclassified(
@@ -399,9 +425,15 @@ def preclassified(
 
 
 # -- UPDATE-MODEL -------------------------------------------------------------------------
-def observations(model: Model, record: st.Record) -> pf.Observations:
+def observations(
+    model: Model,
+    record: st.Record,
+    profile_rows: np.ndarray | None = None,
+    profile_fraction: float = 0.0,
+) -> pf.Observations:
     """The filter's observations of a record: answers (or, unless answers are trusted, their
-    evidence), pseudo-answers and sightings."""
+    evidence), pseudo-answers, the profile prior's soft pseudo-answers (:class:`ProfilePrior`)
+    and sightings."""
     N = model.n_objects
     answers = np.full(N, pf.NO_ANSWER)
     weight = np.zeros(N)
@@ -415,16 +447,62 @@ def observations(model: Model, record: st.Record) -> pf.Observations:
     base = model.base
     if record.sightings.any():
         base = replace(base, sightings=record.sightings.copy())
-    if model.answer_model.trusting:
-        return base.with_answers(answers, weight, count)
+    guessed = _profile_guessed(profile_rows, profile_fraction, answers)
     W = len(words)
-    evidence = model.answer_model.evidence(record.history, N, W, record.reliabilities)
-    for n in record.pseudo:
-        if n not in record.history:
-            evidence[n] = np.eye(W)[shared]
-    for n in record.history:
-        answers[n] = int(np.argmax(evidence[n]))
+    if model.answer_model.trusting:
+        if not guessed.size:
+            return base.with_answers(answers, weight, count)
+        evidence = np.eye(W)[np.where(answers >= 0, answers, 0)]
+    else:
+        evidence = model.answer_model.evidence(record.history, N, W, record.reliabilities)
+        for n in record.pseudo:
+            if n not in record.history:
+                evidence[n] = np.eye(W)[shared]
+        for n in record.history:
+            answers[n] = int(np.argmax(evidence[n]))
+    if guessed.size:
+        # the profile's guess: a soft pseudo-answer worth profile_fraction of an answer
+        assert profile_rows is not None
+        f = profile_fraction
+        evidence[guessed] = profile_rows[guessed]
+        answers[guessed] = np.argmax(profile_rows[guessed], axis=1)
+        weight[guessed], count[guessed] = f * model.spec.w_answer, f
     return base.with_answers(answers, weight, count, evidence)
+
+
+def _profile_guessed(rows: np.ndarray | None, fraction: float, answers: np.ndarray) -> np.ndarray:
+    """The objects the profile prior speaks for now: a prior row, no (pseudo-)answer."""
+    if rows is None or fraction <= 0.0:
+        return np.zeros(0, dtype=int)
+    return np.flatnonzero(~np.isnan(rows[:, 0]) & (answers == pf.NO_ANSWER))
+
+
+def profile_rows(model: Model, prior: Mapping[str, Mapping[str, float]]) -> np.ndarray | None:
+    """The evidence rows of a :class:`ProfilePrior`'s prior (None when it is empty).
+
+    Raises
+    ------
+    SceneError
+        For an unknown object, an owner not of this scene, or a probability that is not a
+        finite number in [0, 1].
+    """
+    if not prior:
+        return None
+    owners = model.scene.owners
+    U = len(owners)
+    rows = np.full((model.n_objects, len(model.words)), np.nan)
+    for oid, probs in prior.items():
+        n = model.index_of(oid)
+        unknown = sorted(set(probs) - set(owners))
+        if unknown:
+            raise SceneError([f"profile prior: {unknown[0]!r} is not an owner of this scene"])
+        rows[n] = 1.0
+        for u in owners:
+            p = float(probs.get(u, 0.0))
+            if not 0.0 <= p <= 1.0:  # NaN fails too
+                raise SceneError([f"profile prior: P({u} | {oid}) = {p!r} is not in [0, 1]"])
+            rows[n, model.words.index(u)] = U * p
+    return rows
 
 
 def initial(seed: int, model: Model) -> tuple[LearnerState, UpdateInfo]:
@@ -434,7 +512,7 @@ def initial(seed: int, model: Model) -> tuple[LearnerState, UpdateInfo]:
     for n, obj in enumerate(model.scene.objects):
         for who in obj.seen:
             sightings[n, users[who]] += 1
-    work = _Work(seed, model, Record(sightings=sightings), None, None, None)
+    work = _Work(seed, model, Record(sightings=sightings), None, None, None, None, 0.0)
     _update_model(work)
     assert work.last is not None
     return work.state(), _info(*work.last, work.moved)
@@ -454,7 +532,16 @@ def update(
         For an unknown object or owner, or an answer outside the owners and ``shared``
         (then nothing is returned: the caller's state stays what it was).
     """
-    work = _Work(seed, model, state.record, state.particles, state.obs, state.weights)
+    work = _Work(
+        seed,
+        model,
+        state.record,
+        state.particles,
+        state.obs,
+        state.weights,
+        state.profile_rows,
+        state.profile_fraction,
+    )
     due = False
     for e in _flat(event):
         due = _record(work, e) or due
@@ -504,6 +591,8 @@ class _Work:
         particles: pf.ParticleState | None,
         obs: pf.Observations | None,
         weights: np.ndarray | None,
+        profile_rows: np.ndarray | None,
+        profile_fraction: float,
     ):
         self.seed = seed
         self.model = model
@@ -512,6 +601,8 @@ class _Work:
         self.obs = obs
         self.spec = _with_weights(model.spec, weights)
         self.weights = weights
+        self.profile_rows = profile_rows
+        self.profile_fraction = profile_fraction
         self.moved = False
         #: how the particles were last made, and the steps that made them
         self.last: tuple[str, list[pf.StepInfo]] | None = None
@@ -521,7 +612,20 @@ class _Work:
 
     def state(self) -> LearnerState:
         assert self.particles is not None and self.obs is not None
-        return published(LearnerState(self.record, self.particles, self.obs, self.weights))
+        return published(
+            LearnerState(
+                self.record,
+                self.particles,
+                self.obs,
+                self.weights,
+                self.profile_rows,
+                self.profile_fraction,
+            )
+        )
+
+    def observations(self) -> pf.Observations:
+        """The observations of the record being made (with the profile prior's guesses)."""
+        return observations(self.model, self.record, self.profile_rows, self.profile_fraction)
 
 
 def _record(work: _Work, event: Any) -> bool:
@@ -547,6 +651,13 @@ def _record(work: _Work, event: Any) -> bool:
         marks = {model.index_of(oid): m for oid, m in event.marks.items()}
         work.record = st.pseudo_answered(work.record, marks, ask=event.ask)
         return True
+    if isinstance(event, ProfilePrior):
+        rows = profile_rows(model, event.prior)  # checked whatever the weight
+        if model.settings.profile_weight <= 0.0:
+            return False  # profile_weight 0: the profiles are not used (docs/settings.md)
+        work.profile_rows = rows
+        work.profile_fraction = float(model.settings.profile_weight)
+        return True
     if isinstance(event, Refresh):
         return True
     if isinstance(event, Batch):
@@ -560,6 +671,9 @@ def _told(work: _Work, event: Told) -> bool:
     word = normalise_owner(model.scene, event.answer)
     rec = work.record
     fresh = n not in rec.answers and n not in rec.pseudo
+    rows = work.profile_rows
+    if rows is not None and not np.isnan(rows[n, 0]):
+        fresh = False  # its profile pseudo-answer leaves with a rebuild
     w = model.words.index(word)
     if model.settings.calibration != "none" and n not in rec.history:
         # the read-out of object n alone, whether or not every object's is cached, so that
@@ -586,12 +700,14 @@ def _update_model(work: _Work) -> None:
     change the particles are rebuilt with them.
     """
     cfg = work.model.settings
-    obs = observations(work.model, work.record)
+    if cfg.weights == "auto":
+        _relearn_profile(work)  # the observations below carry the re-fitted fraction
+    obs = work.observations()
     particles, infos = _rebuild(work, obs)
     if cfg.weights == "auto" and _relearn(work, particles, obs):
         particles, infos = _rebuild(work, obs)
     if cfg.reliability == "learn" and _learn_reliability(work, particles, obs):
-        obs = observations(work.model, work.record)
+        obs = work.observations()
         particles, infos = _rebuild(work, obs)
     work.set(particles, obs)
     work.last = ("rebuild", infos)
@@ -625,7 +741,7 @@ def _absorb(work: _Work, n: int) -> None:
     """The incremental UPDATE-MODEL of a first answer about object ``n``."""
     assert work.particles is not None
     rng = generator(work.seed, Stream.ABSORB, len(work.record.answers))
-    obs = observations(work.model, work.record)
+    obs = work.observations()
     particles, info = pf.absorb_answer(rng, work.spec, work.particles, obs, n)
     work.last = ("absorb", [info])
     due = relearn_due(work.record.answers, n)
@@ -668,6 +784,29 @@ def _relearn(work: _Work, particles: pf.ParticleState, obs: pf.Observations) -> 
     work.weights = np.array(new, dtype=float)
     work.spec = _with_weights(work.model.spec, work.weights)
     work.moved = True
+    return True
+
+
+def _relearn_profile(work: _Work) -> bool:
+    """``weights="auto"``: re-fit ``profile_fraction``; True when it moved by > 0.02."""
+    from actowl.policies.relevance import learn_profile_weight
+
+    rows = work.profile_rows
+    if rows is None:
+        return False
+    model = work.model
+    owners = {model.words.index(u) for u in model.scene.owners}
+    told = [(n, w) for n, w in work.record.answers.items() if w in owners]
+    told = [(n, w) for n, w in told if not np.isnan(rows[n, 0])]
+    new = learn_profile_weight(
+        np.array([rows[n] for n, _ in told]).reshape(-1, rows.shape[1]),
+        np.array([w for _, w in told], dtype=int),
+        sorted(owners),
+        float(model.settings.profile_weight),
+    )
+    if abs(new - work.profile_fraction) <= 0.02:
+        return False
+    work.profile_fraction = new
     return True
 
 
