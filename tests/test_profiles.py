@@ -482,3 +482,71 @@ def test_an_llm_row_must_sum_to_one_within_two_hundredths():
     assert good["Cup"] == pytest.approx(
         {"taro": 0.21 / 1.01, "hanako": 0.2 / 1.01, "jiro": 0.6 / 1.01}
     )
+
+
+# -- a log folds to the learner told in order ---------------------------------------------
+@pytest.mark.parametrize(
+    "settings",
+    [
+        Settings(particles=20),
+        Settings(particles=20, weights="auto"),
+        Settings(particles=20, weights="auto", update="incremental"),
+    ],
+    ids=["paper", "auto-weights", "incremental"],
+)
+def test_a_log_with_profile_statements_folds_to_the_learner_told_in_order(tmp_path, settings):
+    from actowl.app.config import StoreConfig
+    from actowl.app.replay import rebuild_learner
+    from actowl.app.store import Store
+    from actowl.engine import snapshot
+
+    scene = scene_from_data(scene_data({"taro": {"role": "nurse"}}))
+    cfg = StoreConfig(settings=settings, preclassify=False)
+    with Store.create(tmp_path / "a.db", scene, cfg, seed=4) as st:
+        first = st.record_profile("jiro", {"age_group": "child"})
+        for oid, owner in [("s-1", "hanako"), ("c-1", "jiro")]:
+            st.record_answer(oid, text=owner, responder="taro", owner=owner, confidence=0.9,
+                             effect="tell")  # fmt: skip
+        second = st.record_profile("hanako", {"role": "student"})
+        st.record_answer("t-1", text="taro", responder=None, owner="taro", confidence=0.9,
+                         effect="tell")  # fmt: skip
+        events = st.events()
+        stored = st.learner()
+    folded = rebuild_learner(scene, cfg, 4, events)
+    told = Learner(scene, settings, seed=4)
+    told.set_profile_prior(pr.object_prior(scene, pr.rules_prior(scene)))
+    told.set_profile_prior(pr.object_prior(scene, first.data["prior"]))
+    told.tell("s-1", "hanako", responder="taro")
+    told.tell("c-1", "jiro", responder="taro")
+    told.set_profile_prior(pr.object_prior(scene, second.data["prior"]))
+    told.tell("t-1", "taro")
+    assert snapshot.dumps(folded.value) == snapshot.dumps(told.value)
+    assert snapshot.dumps(stored.value) == snapshot.dumps(told.value)
+    assert told.value.profile_rows is not None and not told.value.profile_rows.flags.writeable
+    # the prior and its learned fraction are the state's, and a snapshot keeps them
+    back = snapshot.loads(snapshot.dumps(told))
+    np.testing.assert_array_equal(back.value.profile_rows, told.value.profile_rows)
+    assert back.profile_fraction == told.profile_fraction
+    assert np.array_equal(back.owner_probabilities(), told.owner_probabilities())
+
+
+def test_the_prior_event_is_checked_and_an_empty_one_removes_the_prior():
+    from actowl.engine import update as up
+
+    s = scene_from_data(scene_data(PROFILES))
+    learner = Learner(s, Settings(particles=20), seed=0)
+    before = learner.value
+    for bad, message in [
+        ({"nope": {"taro": 1.0}}, "nope"),
+        ({"s-1": {"bob": 1.0}}, "'bob' is not an owner"),
+        ({"s-1": {"taro": float("nan")}}, "is not in [0, 1]"),
+        ({"s-1": {"taro": 1.5}}, "is not in [0, 1]"),
+    ]:
+        with pytest.raises(SceneError) as info:
+            learner.update(up.ProfilePrior(bad))
+        assert message in str(info.value)
+        assert learner.value is before
+    learner.set_profile_prior({"s-1": {"taro": 0.8, "hanako": 0.1, "jiro": 0.1}})
+    assert learner.observations().evidence is not None
+    learner.set_profile_prior({})
+    assert learner.value.profile_rows is None and learner.observations().evidence is None

@@ -70,7 +70,15 @@ from actowl.engine.state import Prediction, Record
 from actowl.engine.update import LearnerState, Model, UpdateInfo
 from actowl.policies.answers import AnswerModel
 from actowl.policies.sharedness import Sharedness
-from actowl.scenes.scene import Area, Furniture, ModelOverrides, Scene, SceneObject, Weights
+from actowl.scenes.scene import (
+    Area,
+    Furniture,
+    ModelOverrides,
+    Profile,
+    Scene,
+    SceneObject,
+    Weights,
+)
 
 FORMAT = "actowl-learner"
 VERSION = 1
@@ -104,6 +112,7 @@ CLASSES: Mapping[str, type] = MappingProxyType(
             Area,
             Furniture,
             ModelOverrides,
+            Profile,
             Weights,
             Stream,
         )
