@@ -541,6 +541,7 @@ def test_the_prior_event_is_checked_and_an_empty_one_removes_the_prior():
         ({"s-1": {"bob": 1.0}}, "'bob' is not an owner"),
         ({"s-1": {"taro": float("nan")}}, "is not in [0, 1]"),
         ({"s-1": {"taro": 1.5}}, "is not in [0, 1]"),
+        ({"s-1": {"taro": -0.1}}, "is not in [0, 1]"),
     ]:
         with pytest.raises(SceneError) as info:
             learner.update(up.ProfilePrior(bad))
@@ -550,3 +551,19 @@ def test_the_prior_event_is_checked_and_an_empty_one_removes_the_prior():
     assert learner.observations().evidence is not None
     learner.set_profile_prior({})
     assert learner.value.profile_rows is None and learner.observations().evidence is None
+
+
+def test_an_answer_about_a_guessed_object_rebuilds_and_weight_zero_takes_no_prior():
+    from actowl.engine import update as up
+    from actowl.engine.snapshot import dumps
+
+    s = scene_from_data(scene_data(PROFILES))
+    learner = Learner(s, Settings(particles=20, update="incremental"), seed=1)
+    pr.apply_profiles(learner)
+    learner.tell("c-1", "jiro")  # a first answer, absorbed were it not for the guess
+    assert learner.last_update.path == "rebuild"
+    again = learner.folded([up.Refresh()])
+    assert dumps(again.value) == dumps(learner.value)
+    off = Learner(s, Settings(particles=20, profile_weight=0.0), seed=1)
+    info = off.set_profile_prior({"s-1": {"taro": 0.8, "hanako": 0.1, "jiro": 0.1}})
+    assert off.value.profile_rows is None and info.path == "none"
