@@ -491,8 +491,10 @@ def test_an_llm_row_must_sum_to_one_within_two_hundredths():
         Settings(particles=20),
         Settings(particles=20, weights="auto"),
         Settings(particles=20, weights="auto", update="incremental"),
+        # the read-out recorded with each answer is the prior's then: the order shows
+        Settings(particles=20, calibration="deviation"),
     ],
-    ids=["paper", "auto-weights", "incremental"],
+    ids=["paper", "auto-weights", "incremental", "calibrated"],
 )
 def test_a_log_with_profile_statements_folds_to_the_learner_told_in_order(tmp_path, settings):
     from actowl.app.config import StoreConfig
@@ -503,6 +505,8 @@ def test_a_log_with_profile_statements_folds_to_the_learner_told_in_order(tmp_pa
     scene = scene_from_data(scene_data({"taro": {"role": "nurse"}}))
     cfg = StoreConfig(settings=settings, preclassify=False)
     with Store.create(tmp_path / "a.db", scene, cfg, seed=4) as st:
+        st.record_answer("cup-1", text="taro", responder=None, owner="taro", confidence=0.9,
+                         effect="tell")  # fmt: skip
         first = st.record_profile("jiro", {"age_group": "child"})
         for oid, owner in [("s-1", "hanako"), ("c-1", "jiro")]:
             st.record_answer(oid, text=owner, responder="taro", owner=owner, confidence=0.9,
@@ -515,6 +519,7 @@ def test_a_log_with_profile_statements_folds_to_the_learner_told_in_order(tmp_pa
     folded = rebuild_learner(scene, cfg, 4, events)
     told = Learner(scene, settings, seed=4)
     told.set_profile_prior(pr.object_prior(scene, pr.rules_prior(scene)))
+    told.tell("cup-1", "taro")
     told.set_profile_prior(pr.object_prior(scene, first.data["prior"]))
     told.tell("s-1", "hanako", responder="taro")
     told.tell("c-1", "jiro", responder="taro")
