@@ -512,7 +512,7 @@ def initial(seed: int, model: Model) -> tuple[LearnerState, UpdateInfo]:
     for n, obj in enumerate(model.scene.objects):
         for who in obj.seen:
             sightings[n, users[who]] += 1
-    work = _Work(seed, model, Record(sightings=sightings), None, None, None, None, 0.0)
+    work = _Work(seed, model, Record(sightings=sightings), None, None, None)
     _update_model(work)
     assert work.last is not None
     return work.state(), _info(*work.last, work.moved)
@@ -591,8 +591,8 @@ class _Work:
         particles: pf.ParticleState | None,
         obs: pf.Observations | None,
         weights: np.ndarray | None,
-        profile_rows: np.ndarray | None,
-        profile_fraction: float,
+        profile_rows: np.ndarray | None = None,
+        profile_fraction: float = 0.0,
     ):
         self.seed = seed
         self.model = model
