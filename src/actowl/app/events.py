@@ -28,6 +28,9 @@ ANSWER, SKIP, UNDO = "answer", "skip", "undo"
 OBJECT_ADDED, OBJECT_MOVED, OBJECT_REMOVED = "object_added", "object_moved", "object_removed"
 OWNER_CHANGED = "owner_changed"
 SEEN_USING = "seen_using"
+#: A robot saw an object where the scene has it (``actowl observe``): when and where it was
+#: seen, nothing else; it leaves the scene and the learner as they are.
+OBJECT_SEEN = "object_seen"
 #: A relation someone told the robot ("my dad is Taro"): used to read answers from then on.
 RELATION_SET = "relation_set"
 EVENT_KINDS = (
@@ -40,7 +43,12 @@ EVENT_KINDS = (
     OWNER_CHANGED,
     SEEN_USING,
     RELATION_SET,
+    OBJECT_SEEN,
 )
+#: The event kinds that say where an object was seen (its last-seen time, :func:`last_seen`).
+SIGHTINGS = (OBJECT_ADDED, OBJECT_MOVED, OBJECT_SEEN)
+#: The longest ``source`` an observed event may name (a bag, a topic, a stream).
+MAX_SOURCE = 500
 #: What an answer event does to the learner: ``tell`` (an owner or shared), ``skip`` ("I don't
 #: know") or ``none`` (not understood; the question is asked again).
 EFFECTS = ("tell", "skip", "none")
@@ -65,7 +73,9 @@ class Event:
         question. ``undo``: undoes (the seq undone). ``object_added``: object (scene-file
         form) and optionally p_owned (its class's P(owned) when the stored priors lack it).
         ``object_moved``: x, y and optionally area. ``owner_changed``: owner, responder, text
-        (a new answer that supersedes every earlier one about the object).
+        (a new answer that supersedes every earlier one about the object). ``object_seen``:
+        x, y (where it was seen). Edits and sightings from ``actowl observe`` also carry
+        ``source`` (the bag or stream they came from).
     time : str
         ISO 8601 UTC time of the commit.
     seen_at : str
@@ -190,3 +200,22 @@ def undoable(events: Sequence[Event]) -> Event | None:
         if e.seq not in undone and answer_like(e):
             return e
     return None
+
+
+def last_seen(events: Iterable[Event]) -> dict[str, dict[str, Any]]:
+    """Where and when each object was last seen: object id -> ``{"time", "x", "y",
+    "source"}``, from the last :data:`SIGHTINGS` event about it that names a ``source`` (an
+    observation; an object typed in by a person was never seen). ``time`` is the event's
+    ``seen_at``; ``x``, ``y`` where it was seen. Objects removed since are left out."""
+    out: dict[str, dict[str, Any]] = {}
+    for e in events:
+        oid = e.object_id
+        if oid is None:
+            continue
+        if e.kind == OBJECT_REMOVED:
+            out.pop(oid, None)
+        elif e.kind in SIGHTINGS and "source" in e.data:
+            where = e.data["object"] if e.kind == OBJECT_ADDED else e.data
+            out[oid] = {"time": e.seen, "x": float(where["x"]), "y": float(where["y"]),
+                        "source": str(e.data["source"])}  # fmt: skip
+    return out

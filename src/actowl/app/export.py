@@ -34,12 +34,13 @@ KIND_FIELDS: dict[str, tuple[str, ...]] = {
                "batch", "queued"),
     "skip": ("question",),
     "undo": ("undoes",),
-    "object_added": ("fields", "p_owned"),
-    "object_moved": ("x", "y", "area"),
+    "object_added": ("fields", "p_owned", "source"),
+    "object_moved": ("x", "y", "area", "source"),
     "object_removed": (),
     "owner_changed": ("owner", "responder", "text"),
-    "seen_using": ("user",),
+    "seen_using": ("user", "source"),
     "relation_set": ("who", "relation", "owner"),
+    "object_seen": ("x", "y", "source"),
 }  # fmt: skip
 
 

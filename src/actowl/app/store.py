@@ -704,6 +704,39 @@ class Store:
             return None
         return claim if isinstance(claim, dict) else None
 
+    def append_all(self, items: Sequence[Append]) -> list[Event]:
+        """Check, apply and commit several events of any kinds in one transaction, all or
+        none (an observation run, ``actowl observe``); return them.
+
+        Each is checked after the ones before it (:class:`LogCheck`) and the live learner
+        moves on once for all of them (an edit among them rebuilds it once). No batch mark:
+        every replay applies them one after the other, which gives the same learner.
+
+        Raises
+        ------
+        SceneError
+            For the first event the rules refuse (nothing is committed).
+        StoreError
+            When they cannot be committed (nothing is).
+        """
+        if self.readonly:
+            raise StoreUnavailable(f"{self.path}: opened read-only; nothing was changed")
+        for it in items:
+            if it.kind not in EVENT_KINDS:
+                raise ValueError(f"unknown event kind {it.kind!r}")
+            if it.idempotency is not None:
+                raise ValueError("append_all takes no idempotency keys")
+        if not items:
+            return []
+        when, now, tried = _now(), self._clock(), []
+        try:
+            results = self._append_many(items, when, now, True, tried, whole=True)
+        except StoreFull:
+            if not any(tried):
+                raise
+            results = self._append_many(items, when, now, False, tried, whole=True)
+        return [r for r in results if isinstance(r, Event)]
+
     def _append_many(
         self,
         items: Sequence[Append],
@@ -711,9 +744,13 @@ class Store:
         now: datetime | None,
         snapshots: bool,
         tried: list[bool],
+        *,
+        whole: bool = False,
     ) -> list[Event | Exception]:
         """:meth:`append_many`'s one transaction; ``snapshots`` False leaves the snapshot
-        out; whether it was in is appended to ``tried``."""
+        out; whether it was in is appended to ``tried``. ``whole``: the first event
+        refused raises (nothing is committed) and no batch mark is made
+        (:meth:`append_all`)."""
         results: list[Event | Exception | int | None] = [None] * len(items)
         with self._transaction():
             live = self.live(now)
@@ -747,18 +784,20 @@ class Store:
                               when, seen)  # fmt: skip
                 why = check.problem(event)
                 if why is not None:
+                    if whole:
+                        raise SceneError([f"event {i + 1} ({it.kind}): {why}"])
                     results[i] = SceneError([why])
                     continue
                 check.apply(event)
                 accepted.append((i, event))
                 if it.idempotency is not None:
                     taken[it.idempotency[0]] = (i, it.idempotency[1])
-            if live.pending is not None and accepted and accepted[0][1].kind == ANSWER:
+            if not whole and live.pending is not None and accepted and accepted[0][1].kind == ANSWER:
                 mark = _queued_mark(live)
                 first_seq = accepted[0][1].seq if mark is None else mark
                 accepted = [(i, replace(e, data={**e.data, "batch": first_seq, "queued": True}))
                             for i, e in accepted]  # fmt: skip
-            elif len(accepted) > 1:
+            elif len(accepted) > 1 and not whole:
                 first_seq = accepted[0][1].seq
                 accepted = [(i, replace(e, data={**e.data, "batch": first_seq}))
                             for i, e in accepted]  # fmt: skip

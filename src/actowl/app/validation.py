@@ -21,10 +21,12 @@ from actowl.app.events import (
     ANSWER,
     EFFECTS,
     EVENT_KINDS,
+    MAX_SOURCE,
     MAX_TEXT,
     OBJECT_ADDED,
     OBJECT_MOVED,
     OBJECT_REMOVED,
+    OBJECT_SEEN,
     OWNER_CHANGED,
     RELATION_SET,
     SEEN_USING,
@@ -108,6 +110,8 @@ class LogCheck:
                 p = check_number(d["p_owned"], limit=1.0)
                 if p < 0:
                     raise StoreError("p_owned must be in [0, 1]")
+            if "source" in d:
+                self._source(d["source"])
             return
         if e.kind == UNDO:
             target = d.get("undoes")
@@ -183,6 +187,14 @@ class LogCheck:
             user = d.get("user")
             if not isinstance(user, str) or user not in owners:
                 raise SceneError([f"seen: {user!r} is not in owners"])
+        elif e.kind == OBJECT_SEEN:
+            check_position(self.base, d.get("x"), d.get("y"), f"objects[{oid}]")
+        if "source" in d:
+            self._source(d["source"])
+
+    def _source(self, source: Any) -> None:
+        if not isinstance(source, str) or not 1 <= len(source) <= MAX_SOURCE:
+            raise StoreError(f"'source' must be text of 1 to {MAX_SOURCE} characters")
 
     def _person(self, who: Any, field: str) -> None:
         if who is not None and (not isinstance(who, str) or who not in self.base.owners):
