@@ -26,7 +26,10 @@ EXPORT_FORMAT = "actowl-store"
 #: setting, a key; an event's texts keep :data:`MAX_TEXT`).
 MAX_EXPORT_STRING = MAX_TEXT
 #: The fields of an export (``actowl export``); an import refuses any other, naming it.
-EXPORT_FIELDS = ("format", "schema_version", "created", "scene", "config", "seed", "events")
+EXPORT_FIELDS = ("format", "schema_version", "created", "scene", "config", "seed", "events",
+                 "map")  # fmt: skip
+#: Fields of an export that follow from the others (an import does not read them).
+DERIVED_FIELDS = ("map",)
 #: The fields every exported event has, and those of each kind (an import refuses others).
 EVENT_FIELDS = ("seq", "kind", "object", "time", "seen_at")
 KIND_FIELDS: dict[str, tuple[str, ...]] = {

@@ -175,6 +175,7 @@ def store_status(
     confidence: float,
     answers: int,
     mass: float = OWNER_SET_MASS,
+    seen: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> dict[str, Any]:
     """The status of a store as plain data (the JSON of ``actowl status --json``).
 
@@ -194,6 +195,9 @@ def store_status(
         Answers in effect (:func:`answers_in_effect`).
     mass : float
         The owner sets' mass.
+    seen : mapping, optional
+        Where each object was last seen (:func:`~actowl.app.events.last_seen`): each row
+        gets its ``pose`` and ``last_seen`` (:func:`map_layer`).
     """
     done = set(answered)
     left = set(left_to_ask)
@@ -218,13 +222,43 @@ def store_status(
             )
         )
     sure = sum(1 for r in rows if r.probability >= confidence)
+    layer = map_layer(scene, seen or {})
+    objects = [r.to_json() for r in rows]
+    for row in objects:
+        place = layer[row["id"]]
+        row["pose"], row["last_seen"] = place["pose"], place["last_seen"]
     return {
         "scene": scene.name,
         "answers_in_effect": answers,
         "confidence": confidence,
         "owner_set_mass": mass,
         "objects_sure": sure,
-        "objects": [r.to_json() for r in rows],
+        "objects": objects,
         "left_to_ask": [o.id for o in scene.objects if o.id in left],
         "finished": not left,
     }
+
+
+#: The frame of every position a store holds (the map's; ``actowl observe --frame``).
+MAP_FRAME = "map"
+
+
+def pose_of(scene: Scene, object_id: str | None) -> dict[str, Any] | None:
+    """An object's map pose as a planner reads it: ``{"frame", "x", "y", "area"}`` (where
+    the store has it now, after moves; ``area`` the declared area containing it, or None);
+    None for no object."""
+    if object_id is None:
+        return None
+    o = scene.objects[scene.index_of(object_id)]
+    area = scene.area_of(o)
+    return {"frame": MAP_FRAME, "x": o.x, "y": o.y, "area": None if area is None else area.name}
+
+
+def map_layer(scene: Scene, seen: Mapping[str, Mapping[str, Any]]) -> dict[str, dict[str, Any]]:
+    """Each object's class, map pose (:func:`pose_of`) and ``last_seen`` (when, where and by
+    what source a robot last saw it, :func:`~actowl.app.events.last_seen`; None: never)."""
+    return {
+        o.id: {"class": o.class_, "pose": pose_of(scene, o.id),
+               "last_seen": None if o.id not in seen else dict(seen[o.id])}
+        for o in scene.objects
+    }  # fmt: skip

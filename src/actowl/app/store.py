@@ -1208,7 +1208,10 @@ class Store:
 
     # -- export / import ---------------------------------------------------------------
     def export(self) -> dict[str, Any]:
-        """The whole store as plain data (scene, configuration, seed and the full log)."""
+        """The whole store as plain data (scene, configuration, seed and the full log), and
+        ``map``: the semantic-map layer a planner reads (every object's id, class, map pose,
+        last-seen time and owner distribution, :func:`map_json`; an import ignores it: it
+        follows from the rest)."""
         return {
             "format": EXPORT_FORMAT,
             "schema_version": SCHEMA_VERSION,
@@ -1217,6 +1220,7 @@ class Store:
             "config": self.config.to_json(),
             "seed": self.seed,
             "events": [e.to_json() for e in self.events()],
+            "map": map_json(self.live()),
         }
 
     @classmethod
@@ -1257,6 +1261,18 @@ class Store:
 # ------------------------------------------------------------------------------------------
 # Making a store whole or not at all
 # ------------------------------------------------------------------------------------------
+def map_json(live: LiveState) -> list[dict[str, Any]]:
+    """The semantic-map layer of a state: per object its id, class, map pose, last-seen
+    time and place (:func:`~actowl.app.status.map_layer`), owner and probabilities."""
+    from actowl.app.events import last_seen
+    from actowl.app.status import map_layer
+
+    layer = map_layer(live.scene, last_seen(live.kept))
+    return [{"id": row["id"], **layer[row["id"]], "owner": row["owner"],
+             "probabilities": row["probabilities"]}
+            for row in ownership_json(live.learner)["objects"]]  # fmt: skip
+
+
 def _meta_rows(scene: Scene, config: StoreConfig, seed: int, created: str) -> dict[str, str]:
     return {
         "scene": json.dumps(scene.to_dict(), ensure_ascii=False),

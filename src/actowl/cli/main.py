@@ -428,11 +428,13 @@ def _register_commands() -> None:
     """Commands that live beside their concept: the experiments, the store and its interfaces."""
     from actowl.cli.benchmark import register as register_benchmark
     from actowl.cli.experiment import register as register_experiment
+    from actowl.cli.observe import register as register_observe
     from actowl.cli.store import register as register_store
 
     register_experiment(app)
     register_store(app)
     register_benchmark(app)
+    register_observe(app)
 
 
 _register_commands()

@@ -576,6 +576,7 @@ def register(app: typer.Typer) -> None:
         """What a store believes now: who owns what, how sure, what is left to ask, and for
         each object the smallest set of owners holding 90 %."""
         from actowl.app.session import Session
+        from actowl.app.events import last_seen
         from actowl.app.status import answered_objects, answers_in_effect, store_status
 
         if confidence <= 0.0:
@@ -596,6 +597,7 @@ def register(app: typer.Typer) -> None:
                 left_to_ask=left,
                 confidence=confidence,
                 answers=answers_in_effect(session.answer_states),
+                seen=last_seen(session.store.live().kept),
             )
         finally:
             store.close()
@@ -639,6 +641,7 @@ def register(app: typer.Typer) -> None:
         printed, the JSON too), 2 for a mistake.
         """
         from actowl.app.resolve import clarify, resolve_instruction
+        from actowl.app.status import pose_of
 
         if not instruction.strip():
             raise _usage('the instruction is empty: say what to fetch, e.g. "bring me my cup"')
@@ -651,7 +654,7 @@ def register(app: typer.Typer) -> None:
                 break
             result = clarify(scene, beliefs, speaker, result, reply, threshold=confidence)
         if as_json:
-            print_json(result.to_json())
+            print_json({**result.to_json(), "pose": pose_of(scene, result.object)})
         else:
             _print_resolution(scene, result)
         if result.object is None:

@@ -283,9 +283,10 @@ class Associator:
         self.counts["frames"] += 1
         self.counts["detections"] += len(frame.detections)
         labels: list[Label] = [None] * len(frame.detections)
+        now = frame.time
+        self._expire(now)  # a track lost for longer than the timeout cannot be matched now
         idx = [i for i, d in enumerate(frame.detections) if d.score >= g.min_score]
         self.counts["ignored"] += len(frame.detections) - len(idx)
-        now = frame.time
         if idx:
             dets = [frame.detections[i] for i in idx]
             pos = np.array([[d.x, d.y] for d in dets])
@@ -311,7 +312,6 @@ class Associator:
                     t = self.tracks[int(columns[1][c - nk])]
                     self._hit(t, det, now)
                     labels[idx[r]] = ("track", t.serial)
-        self._expire(now)
         return labels
 
     def _costs(

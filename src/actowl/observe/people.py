@@ -12,7 +12,7 @@ evidence.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -50,13 +50,13 @@ class Proximity:
         Metres: how close counts as near.
     dwell : float
         Seconds a visit lasts before it is evidence.
-    owners : mapping of person id -> owner name
-        Who each person is; a person id not in it is no owner.
+    owner_of : callable
+        ``owner_of(person_id)``: the owner a person is, or None for someone who is no owner.
     """
 
     near: float
     dwell: float
-    owners: Mapping[str, str]
+    owner_of: Callable[[str], str | None]
     visits: dict[str, dict[int, _Visit]] = field(default_factory=dict)
     strangers: set[str] = field(default_factory=set)
     positions: int = 0
@@ -70,7 +70,7 @@ class Proximity:
     def step(self, p: Person, positions: np.ndarray, ids: Sequence[str]) -> list[Use]:
         """The uses one position gives; ``positions`` (K, 2) are the objects', ``ids`` theirs."""
         self.positions += 1
-        owner = self.owners.get(p.id)
+        owner = self.owner_of(p.id)
         if owner is None:
             self.strangers.add(p.id)
             return []

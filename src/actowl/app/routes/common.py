@@ -22,7 +22,9 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import Response
 from pydantic import BaseModel, BeforeValidator, Field, TypeAdapter, WithJsonSchema
 
+from actowl.app.events import last_seen
 from actowl.app.session import Session
+from actowl.app.status import map_layer
 from actowl.app.store import (
     MAX_TEXT,
     IdempotencyConflict,
@@ -205,6 +207,9 @@ def ownership_of(live: Any) -> dict[str, Any]:
     data = ownership_json(live.learner)
     data["scene"] = live.scene.name
     data["rebuilding"] = rebuilding(live)
+    layer = map_layer(live.scene, last_seen(live.kept))
+    for row in data["objects"]:
+        row.update(layer[row["id"]])
     return data
 
 

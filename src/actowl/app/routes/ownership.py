@@ -12,6 +12,7 @@ from fastapi.responses import Response
 from actowl.app.resolve import clarify, resolve_instruction
 from actowl.app.routes.common import BODY_WRITE, Api, error_replies, ownership_of
 from actowl.app.session import stale_of
+from actowl.app.status import pose_of
 from actowl.app.store import with_logged_relations
 
 
@@ -70,7 +71,8 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
                 result = clarify(
                     scene, beliefs, body.speaker, result, reply, threshold=body.confidence
                 )
-            return {**result.to_json(), "options": list(result.options)}
+            return {**result.to_json(), "options": list(result.options),
+                    "pose": pose_of(scene, result.object)}  # fmt: skip
 
         return api.read(run)
 
