@@ -50,8 +50,16 @@ def home(tmp_path_factory: pytest.TempPathFactory) -> dict:
     first = list(one_pass(world, rng, sensor, START))
     moved = world.move(rng, 2 / 21)
     second = list(one_pass(world, rng, sensor, START + 3600.0))
-    return {"dir": d, "scene": scene, "data": data, "extra": extra, "world": world,
-            "first": first, "second": second, "moved": [world.ids[i] for i in moved]}
+    return {
+        "dir": d,
+        "scene": scene,
+        "data": data,
+        "extra": extra,
+        "world": world,
+        "first": first,
+        "second": second,
+        "moved": [world.ids[i] for i in moved],
+    }
 
 
 def frames(passes: list) -> list[Frame]:
@@ -108,9 +116,12 @@ def test_json_lines_and_a_bag_of_the_same_stream_give_the_same_events(home, tmp_
     from dataclasses import replace
 
     lines = tmp_path / "run.jsonl"
-    plain = [replace(f, detections=tuple(replace(d, color=None, size=None, shape=None)
-                                         for d in f.detections))
-             for f in frames(home["first"])]  # fmt: skip  (a Detection3D has no attributes)
+    plain = [
+        replace(
+            f, detections=tuple(replace(d, color=None, size=None, shape=None) for d in f.detections)
+        )
+        for f in frames(home["first"])
+    ]  # fmt: skip  (a Detection3D has no attributes)
     with lines.open("w") as handle:
         write_json_lines(handle, plain)
     bag = write_bag(tmp_path / "bag", frames(home["first"]), storage="mcap")
@@ -129,7 +140,9 @@ def _store_with_log(home, tmp_path) -> tuple[Path, int]:
     lines = tmp_path / "ok.jsonl"
     with lines.open("w") as handle:
         write_json_lines(handle, frames(home["first"])[:3])
-    assert run("observe", str(lines), "--db", str(db), "--scene", str(home["scene"])).returncode == 0
+    assert (
+        run("observe", str(lines), "--db", str(db), "--scene", str(home["scene"])).returncode == 0
+    )
     return db, len(log_of(db))
 
 
@@ -153,7 +166,9 @@ def test_bad_input_is_one_line_exit_2_and_commits_nothing(home, tmp_path) -> Non
     assert "line 6" in _refused(db, n, str(bad)) and "x" in _refused(db, n, str(bad))
     bad.write_text('{"time": 1, "class": "Cup", "x": 0, "y": 0, "frame": "odom"}\n')
     assert "frame 'odom' is not 'map'" in _refused(db, n, str(bad))
-    bad.write_text('{"time": 2, "class": "Cup", "x": 0, "y": 0}\n{"time": 1, "class": "Cup", "x": 0, "y": 0}\n')
+    bad.write_text(
+        '{"time": 2, "class": "Cup", "x": 0, "y": 0}\n{"time": 1, "class": "Cup", "x": 0, "y": 0}\n'
+    )
     assert "line 2: time 1.0 is before" in _refused(db, n, str(bad))
     bad.write_text('{"time": 1, "class": "Cup", "x": 0, "y": 0, "colour": "red"}\n')
     assert "colour" in _refused(db, n, str(bad))
@@ -207,10 +222,16 @@ def test_labels_map_class_ids(home, tmp_path) -> None:
                              for i in range(3)))  # fmt: skip
     labels = tmp_path / "labels.yaml"
     labels.write_text(f"'7': {cls}\n")
-    assert "class id '7' is not in the label map" in _refused(db, n, str(lines), "--labels", str(tmp_path / "labels2.yaml")) or True
+    assert (
+        "class id '7' is not in the label map"
+        in _refused(db, n, str(lines), "--labels", str(tmp_path / "labels2.yaml"))
+        or True
+    )
     labels2 = tmp_path / "labels2.yaml"
     labels2.write_text("'8': Cup\n")
-    assert "class id '7' is not in the label map" in _refused(db, n, str(lines), "--labels", str(labels2))
+    assert "class id '7' is not in the label map" in _refused(
+        db, n, str(lines), "--labels", str(labels2)
+    )
     r = run("observe", str(lines), "--db", str(db), "--labels", str(labels), "--json")
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["matched"] == 3
@@ -242,8 +263,11 @@ def _brute_force(gate: Gate, known: list[Known], dets: list[Detection]) -> float
                 total = math.inf
                 break
             total += d2 / (2 * var)
-            total += sum(-math.log(gate.attribute_error) for a in ("color", "size", "shape")
-                         if getattr(d, a) and getattr(o, a) and getattr(d, a) != getattr(o, a))
+            total += sum(
+                -math.log(gate.attribute_error)
+                for a in ("color", "size", "shape")
+                if getattr(d, a) and getattr(o, a) and getattr(d, a) != getattr(o, a)
+            )
         best = min(best, total)
     return best
 
@@ -257,8 +281,11 @@ def _cost_of(gate: Gate, known: list[Known], dets: list[Detection], labels) -> f
             continue
         o = known[label[1]]
         total += ((d.x - o.x) ** 2 + (d.y - o.y) ** 2) / (2 * var)
-        total += sum(-math.log(gate.attribute_error) for a in ("color", "size", "shape")
-                     if getattr(d, a) and getattr(o, a) and getattr(d, a) != getattr(o, a))
+        total += sum(
+            -math.log(gate.attribute_error)
+            for a in ("color", "size", "shape")
+            if getattr(d, a) and getattr(o, a) and getattr(d, a) != getattr(o, a)
+        )
     return total
 
 
@@ -339,7 +366,9 @@ def test_a_moved_object_keeps_its_id_and_answers(home, tmp_path) -> None:
     lines = tmp_path / "first.jsonl"
     with lines.open("w") as handle:
         write_json_lines(handle, frames(home["first"]))
-    assert run("observe", str(lines), "--db", str(db), "--scene", str(home["scene"])).returncode == 0
+    assert (
+        run("observe", str(lines), "--db", str(db), "--scene", str(home["scene"])).returncode == 0
+    )
     with Store.open(db) as store:
         store.record_answer(o["id"], text="mine", responder="taro", owner="taro",
                             confidence=1.0, effect="tell")  # fmt: skip
@@ -400,7 +429,8 @@ def test_people_in_a_bag_become_seen_using(home, tmp_path) -> None:
             "--people", str(ids), "--json")  # fmt: skip
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout)["used"] == [
-        {"object": o["id"], "owner": "jiro", "seen_at": "2025-01-01T00:01:50.000Z"}]
+        {"object": o["id"], "owner": "jiro", "seen_at": "2025-01-01T00:01:50.000Z"}
+    ]
     uses = [e for e in log_of(db) if e["kind"] == "seen_using"]
     assert [(e["object"], e["user"]) for e in uses] == [(o["id"], "jiro")]
     ids.write_text("person-7: nobody\n")
@@ -443,7 +473,15 @@ def test_the_example_bag_is_small_and_observed(tmp_path) -> None:
     bag = ROOT / "examples" / "observe-bag"
     assert sum(p.stat().st_size for p in bag.iterdir()) < 200_000
     db = tmp_path / "e.sqlite"
-    r = run("observe", str(bag), "--db", str(db), "--scene", str(ROOT / "examples" / "observe-home.yaml"), "--json")
+    r = run(
+        "observe",
+        str(bag),
+        "--db",
+        str(db),
+        "--scene",
+        str(ROOT / "examples" / "observe-home.yaml"),
+        "--json",
+    )
     assert r.returncode == 0, r.stderr
     report = json.loads(r.stdout)
     assert len(report["moved"]) == 1 and len(report["added"]) == 1 and len(report["used"]) == 1

@@ -27,7 +27,7 @@ from dataclasses import dataclass, replace
 from datetime import datetime
 from typing import Protocol
 
-from actowl.app.events import ANSWER, OWNER_CHANGED, RELATION_SET, SKIP, UNDO, Event
+from actowl.app.events import ANSWER, OBJECT_SEEN, OWNER_CHANGED, RELATION_SET, SKIP, UNDO, Event
 from actowl.app.replay import continues, rebuild_learner, replay, replay_is_path_free
 from actowl.app.snapshots import (
     Keyed,
@@ -229,8 +229,11 @@ class LiveState:
                 tracker.add(e)
         states = tuple(tracker.states(now))
         old = self.states
-        # a relation told ("my dad is Taro") changes how answers are read, not the learner
-        simple = all(e.kind in (ANSWER, SKIP, OWNER_CHANGED, RELATION_SET) for e in added)
+        # a relation told ("my dad is Taro") changes how answers are read, not the learner;
+        # a sighting where the object is changes nothing the learner reads
+        simple = all(
+            e.kind in (ANSWER, SKIP, OWNER_CHANGED, RELATION_SET, OBJECT_SEEN) for e in added
+        )
         fresh = states[len(old) :]
         learner, rebuilds, pending = self.learner, self.rebuilds, self.pending
         # the earlier answers' states are mostly the very same objects: a quick comparison

@@ -728,7 +728,8 @@ class Store:
                 raise ValueError("append_all takes no idempotency keys")
         if not items:
             return []
-        when, now, tried = _now(), self._clock(), []
+        when, now = _now(), self._clock()
+        tried: list[bool] = []
         try:
             results = self._append_many(items, when, now, True, tried, whole=True)
         except StoreFull:

@@ -59,10 +59,14 @@ def register(app: typer.Typer) -> None:
         ),
         near: float = typer.Option(1.0, "--near", help="Metres a person must be within."),
         dwell: float = typer.Option(10.0, "--dwell", help="Seconds they must stay (observed use)."),
-        sigma: float = typer.Option(0.1, "--sigma", help="Detections' position noise (m, per axis)."),
+        sigma: float = typer.Option(
+            0.1, "--sigma", help="Detections' position noise (m, per axis)."
+        ),
         min_score: float = typer.Option(0.5, "--min-score", help="Detections below are ignored."),
         min_hits: int = typer.Option(3, "--min-hits", help="Frames a new object needs."),
-        dry_run: bool = typer.Option(False, "--dry-run", help="Say what it would do; commit nothing."),
+        dry_run: bool = typer.Option(
+            False, "--dry-run", help="Say what it would do; commit nothing."
+        ),
         as_json: bool = typer.Option(False, "--json", help="Print the run's report as JSON."),
     ) -> None:
         """Detections become sightings, moves and new objects; people near things, observed
@@ -90,7 +94,9 @@ def register(app: typer.Typer) -> None:
             if id_map is not None:
                 for pid, owner in id_map.items():
                     if owner_named(current, owner) is None:
-                        raise UsageProblem(f"--people {people}: {pid!r} maps to {owner!r}, who is not an owner")
+                        raise UsageProblem(
+                            f"--people {people}: {pid!r} maps to {owner!r}, who is not an owner"
+                        )
 
             def owner_of(pid: str) -> str | None:
                 name = id_map.get(pid) if id_map is not None else pid

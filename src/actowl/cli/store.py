@@ -575,8 +575,8 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """What a store believes now: who owns what, how sure, what is left to ask, and for
         each object the smallest set of owners holding 90 %."""
-        from actowl.app.session import Session
         from actowl.app.events import last_seen
+        from actowl.app.session import Session
         from actowl.app.status import answered_objects, answers_in_effect, store_status
 
         if confidence <= 0.0:

@@ -28,8 +28,6 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from typing import Any
 
-import numpy as np
-
 from actowl.app.events import (
     MAX_SOURCE,
     OBJECT_ADDED,
@@ -147,8 +145,10 @@ def observe(
     for item in items:
         if isinstance(item, Person):
             if people is None:
-                raise ObserveError(f"{item.where}: a person's position, but no --near/--dwell "
-                                   "to use it (give --near and --dwell, or leave people out)")
+                raise ObserveError(
+                    f"{item.where}: a person's position, but no --near/--dwell "
+                    "to use it (give --near and --dwell, or leave people out)"
+                )
             uses.extend(people.step(item, assoc.pos, ids))
             continue
         for j, d in enumerate(item.detections, 1):
@@ -219,5 +219,3 @@ def _new_id(class_: str, taken: set[str]) -> str:
     oid = f"{slug}-{k}"
     taken.add(oid)
     return oid
-
-

@@ -422,7 +422,9 @@ class Associator:
                 votes = t.attrs.setdefault(a, {})
                 votes[word] = votes.get(word, 0) + 1
         if det.embedding is not None:
-            t.embedding = det.embedding.copy() if t.embedding is None else t.embedding + det.embedding
+            t.embedding = (
+                det.embedding.copy() if t.embedding is None else t.embedding + det.embedding
+            )
 
     def _expire(self, now: float) -> None:
         g = self.gate

@@ -58,7 +58,7 @@ class World:
             np.array([[o["x"], o["y"]] for o in objs], dtype=np.float64),
             [{k: o[k] for k in ("color", "size", "shape") if o.get(k)} for o in objs],
             app,
-            areas,  # type: ignore[arg-type]
+            areas,
             [o.get("area") for o in objs],
         )
 
@@ -124,7 +124,7 @@ def one_pass(
         (x0, y0), (x1, y1) = box.min(axis=0) - 0.5, box.max(axis=0) + 0.5
         for _ in range(rng.poisson(sensor.false_positive * len(view))):
             dim = world.appearance.shape[1]
-            emb = _noisy(rng.normal(size=dim), rng, sensor) if dim else None
+            emb = _noisy(np.asarray(rng.normal(size=dim)), rng, sensor) if dim else None
             dets.append(Detection(classes[int(rng.integers(len(classes)))],
                                   float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)),
                                   float(rng.uniform(0.5, 1.0)), embedding=emb))  # fmt: skip

@@ -118,7 +118,7 @@ def _json_lines(handle: TextIO, name: str, frame: str, labels: Labels) -> Iterat
     start, last = 0, -math.inf
     n = 0
     try:
-        for n, raw in enumerate(handle, 1):  # noqa: B007 - n names the line in messages
+        for n, raw in enumerate(handle, 1):
             where = f"{name}: line {n}"
             if len(raw) > MAX_LINE:
                 raise ObserveError(f"{where}: longer than {MAX_LINE} characters")
@@ -126,8 +126,10 @@ def _json_lines(handle: TextIO, name: str, frame: str, labels: Labels) -> Iterat
                 continue
             try:
                 data = json.loads(raw)
-            except ValueError as exc:
+            except json.JSONDecodeError as exc:
                 raise ObserveError(f"{where}: not JSON ({exc.msg})") from None
+            except ValueError as exc:  # a number too long to convert
+                raise ObserveError(f"{where}: not JSON ({exc})"[:300]) from None
             if not isinstance(data, dict):
                 raise ObserveError(f"{where}: must be a JSON object")
             kind = data.get("kind", "detection")
@@ -137,7 +139,9 @@ def _json_lines(handle: TextIO, name: str, frame: str, labels: Labels) -> Iterat
                 elif kind == "detection":
                     d = DetectionLine.model_validate(data)
                 else:
-                    raise ObserveError(f"{where}: kind {kind!r} is neither 'detection' nor 'person'")
+                    raise ObserveError(
+                        f"{where}: kind {kind!r} is neither 'detection' nor 'person'"
+                    )
             except ValidationError as exc:
                 raise ObserveError(f"{where}: {_first_problem(exc)}") from None
             if kind == "person":
@@ -191,14 +195,20 @@ def _bag(path: Path, topic: str | None, frame: str, labels: Labels) -> Iterator[
         found = sorted({c.topic for c in conns if c.msgtype == DETECTIONS})
         if topic is not None:
             if topic not in {c.topic for c in conns}:
-                raise ObserveError(f"{path}: no topic {topic!r} (topics: {_list(c.topic for c in conns)})")
+                raise ObserveError(
+                    f"{path}: no topic {topic!r} (topics: {_list(c.topic for c in conns)})"
+                )
             if topic not in found:
                 raise ObserveError(f"{path}: topic {topic!r} is not of type {DETECTIONS}")
             chosen = topic
         elif not found:
-            raise ObserveError(f"{path}: no topic of type {DETECTIONS} (topics: {_list(c.topic for c in conns)})")
+            raise ObserveError(
+                f"{path}: no topic of type {DETECTIONS} (topics: {_list(c.topic for c in conns)})"
+            )
         elif len(found) > 1:
-            raise ObserveError(f"{path}: {len(found)} topics of type {DETECTIONS} ({_list(found)}): name one with --topic")
+            raise ObserveError(
+                f"{path}: {len(found)} topics of type {DETECTIONS} ({_list(found)}): name one with --topic"
+            )
         else:
             chosen = found[0]
         people = {c.topic: _person_id(c.topic) for c in conns
@@ -223,7 +233,7 @@ def _bag(path: Path, topic: str | None, frame: str, labels: Labels) -> Iterator[
             if conn.topic == chosen:
                 yield _frame_of(msg, frame, labels, where)
             else:
-                yield _person_of(msg, people[conn.topic], frame, where)
+                yield _person_of(msg, str(people[conn.topic]), frame, where)
     finally:
         reader.close()
 
@@ -251,7 +261,9 @@ def _stamp(header: Any) -> float:
 def _position(where: str, x: float, y: float) -> tuple[float, float]:
     for name, v in (("x", x), ("y", y)):
         if not math.isfinite(v) or abs(v) > MAX_COORDINATE:
-            raise ObserveError(f"{where}: position {name} is {v} (a finite number of metres within ±{MAX_COORDINATE:g})")
+            raise ObserveError(
+                f"{where}: position {name} is {v} (a finite number of metres within ±{MAX_COORDINATE:g})"
+            )
     return float(x), float(y)
 
 

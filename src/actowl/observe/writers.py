@@ -64,7 +64,7 @@ def write_bag(
         det_conn = writer.add_connection(topic, DETECTIONS, typestore=ts)
         people: dict[str, Any] = {}
         for item in items:
-            ns = int(round(item.time * 1e9))
+            ns = round(item.time * 1e9)
             header = T["std_msgs/msg/Header"](
                 stamp=T["builtin_interfaces/msg/Time"](sec=ns // 10**9, nanosec=ns % 10**9),
                 frame_id=item.frame_id if item.frame_id is not None else frame_id,
