@@ -105,8 +105,9 @@ def test_cli_resolve_json(tmp_path, scene):
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
     assert list(data) == ["object", "probability", "alternatives", "clarification",
-                          "owner_probability", "owner_unresolved"]  # fmt: skip
+                          "owner_probability", "owner_unresolved", "pose"]  # fmt: skip
     assert data["object"] == "cup-1" and data["probability"] > 0.9
+    assert set(data["pose"]) == {"frame", "x", "y", "area"} and data["pose"]["frame"] == "map"
     assert data["alternatives"][0]["object"] in ("cup-2", "cup-3")
     assert data["clarification"] is None
     res = subprocess.run([*run, "--speaker", "taro", "the cup", "--answer", "the blue one"],
