@@ -793,7 +793,12 @@ class Store:
                 accepted.append((i, event))
                 if it.idempotency is not None:
                     taken[it.idempotency[0]] = (i, it.idempotency[1])
-            if not whole and live.pending is not None and accepted and accepted[0][1].kind == ANSWER:
+            if (
+                not whole
+                and live.pending is not None
+                and accepted
+                and accepted[0][1].kind == ANSWER
+            ):
                 mark = _queued_mark(live)
                 first_seq = accepted[0][1].seq if mark is None else mark
                 accepted = [(i, replace(e, data={**e.data, "batch": first_seq, "queued": True}))
