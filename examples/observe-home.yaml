@@ -40,15 +40,15 @@ model:
   position_components: 4
   weights: {position: 1.0, attribute: 1.0, answer: 5.0}
 objects:
-- {id: ball-1, class: Ball, x: -3.186, y: 2.516, color: white, size: medium, shape: round, area: sleeping_area, owner: taro}
-- {id: sofa-1, class: Sofa, x: 8.856, y: 1.874, color: blue, size: large, shape: square, area: kitchen, owner: shared}
-- {id: ball-2, class: Ball, x: 1.326, y: 4.626, color: red, size: medium, shape: round, area: living_room_north_bay, owner: jiro}
-- {id: toothbrush-1, class: Toothbrush, x: 2.305, y: -1.296, color: yellow, size: small, shape: square, area: living_room, owner: hanako}
-- {id: glasses-1, class: Glasses, x: 0.742, y: 4.862, color: red, size: small, shape: round, area: living_room_north_bay, owner: jiro}
-- {id: laptop-1, class: Laptop, x: -1.15, y: 4.397, color: red, size: medium, shape: square, area: living_room_north_bay, owner: jiro}
-- {id: backpack-1, class: Backpack, x: -6.829, y: -0.517, color: blue, size: large, shape: square, area: sleeping_area, owner: taro}
-- {id: clock-1, class: Clock, x: 8.002, y: -4.864, color: white, size: medium, shape: round, area: kitchen, owner: shared}
-- {id: glasses-2, class: Glasses, x: -7.393, y: 2.519, color: green, size: small, shape: round, area: sleeping_area, owner: taro}
-- {id: trash-bin-can-1, class: Trash bin Can, x: 7.227, y: 1.362, color: white, size: medium, shape: round, area: kitchen, owner: shared}
-- {id: bottle-1, class: Bottle, x: 1.186, y: 2.66, color: yellow, size: medium, shape: round, area: living_room, owner: hanako}
-- {id: laptop-2, class: Laptop, x: -4.376, y: -0.437, color: blue, size: medium, shape: square, area: sleeping_area, owner: taro}
+- {id: cup-1, class: Cup, x: -7.78, y: 0.1, color: blue, size: small, shape: round, area: sleeping_area, owner: taro}
+- {id: potted-plant-1, class: Potted Plant, x: 5.499, y: 1.559, color: green, size: large, shape: round, area: kitchen, owner: shared}
+- {id: smartphone-1, class: Smartphone, x: 3.089, y: -3.269, color: black, size: small, shape: square, area: living_room, owner: hanako}
+- {id: vase-1, class: Vase, x: 8.812, y: -2.005, color: white, size: medium, shape: triangle, area: kitchen, owner: shared}
+- {id: smartphone-2, class: Smartphone, x: 4.206, y: 2.161, color: black, size: small, shape: square, area: living_room, owner: hanako}
+- {id: glasses-1, class: Glasses, x: -1.051, y: 4.718, color: yellow, size: small, shape: round, area: living_room_north_bay, owner: jiro}
+- {id: trash-bin-can-1, class: Trash bin Can, x: 5.226, y: 2.266, color: white, size: medium, shape: round, area: kitchen, owner: shared}
+- {id: ball-1, class: Ball, x: 3.704, y: 4.996, color: yellow, size: medium, shape: round, area: living_room_north_bay, owner: jiro}
+- {id: laptop-1, class: Laptop, x: -5.666, y: -0.114, color: blue, size: medium, shape: square, area: sleeping_area, owner: taro}
+- {id: glasses-2, class: Glasses, x: 2.326, y: 1.935, color: black, size: small, shape: round, area: living_room, owner: hanako}
+- {id: backpack-1, class: Backpack, x: 1.141, y: 4.683, color: red, size: large, shape: square, area: living_room_north_bay, owner: taro}
+- {id: glasses-3, class: Glasses, x: -8.993, y: 0.813, color: blue, size: small, shape: round, area: sleeping_area, owner: taro}

@@ -25,7 +25,7 @@ HERE = Path(__file__).resolve().parent
 
 
 def main() -> None:
-    data = generate_scene("household", owners=3, objects=13, seed=4, name="observed-home")
+    data = generate_scene("household", owners=3, objects=13, seed=5, name="observed-home")
     extra = data["objects"].pop()  # the robot finds it; the scene does not list it
     write_scene(data, HERE / "observe-home.yaml")
     rng = np.random.default_rng(0)

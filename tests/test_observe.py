@@ -356,10 +356,27 @@ def test_no_false_object_survives_three_passes() -> None:
         assert a.finish().added == []
 
 
+def _area_of(data: dict, o: dict) -> dict:
+    return next(a for a in data["areas"] if a["box"][0] <= o["x"] <= a["box"][2]
+                and a["box"][1] <= o["y"] <= a["box"][3])  # fmt: skip
+
+
+def _moved_stream(path: Path, data: dict, o: dict, x: float, y: float, look: bool) -> None:
+    """Four frames that see ``o`` at (x, y) and, with ``look``, the other objects of its old
+    area where they are (the robot went through it and ``o`` was not there)."""
+    old = _area_of(data, o)
+    others = [p for p in data["objects"] if p is not o and _area_of(data, p) is old]
+    with path.open("w") as handle:
+        for i in range(4):
+            for p, px, py in [(o, x, y), *((p, p["x"], p["y"]) for p in others if look)]:
+                handle.write(json.dumps({"time": 2.0e9 + 0.2 * i, "class": p["class"], "x": px,
+                    "y": py, **{k: p[k] for k in ("color", "size", "shape") if k in p}}) + "\n")  # fmt: skip
+
+
 def test_a_moved_object_keeps_its_id_and_answers(home, tmp_path) -> None:
     db = tmp_path / "m.sqlite"
     o = home["data"]["objects"][0]
-    other = next(a for a in home["data"]["areas"] if a["name"] != o.get("area"))
+    other = next(a for a in home["data"]["areas"] if a is not _area_of(home["data"], o))
     x = (other["box"][0] + other["box"][2]) / 2
     y = (other["box"][1] + other["box"][3]) / 2
     assert run("edit", "policy", "--db", str(db)).returncode != 0  # no store yet
@@ -373,11 +390,15 @@ def test_a_moved_object_keeps_its_id_and_answers(home, tmp_path) -> None:
         store.record_answer(o["id"], text="mine", responder="taro", owner="taro",
                             confidence=1.0, effect="tell")  # fmt: skip
         before = store.live().learner.ownership()[o["id"]].probabilities
+    # its old area not visited: not seeing it there says nothing, so this is a new object
+    away = tmp_path / "away.jsonl"
+    _moved_stream(away, home["data"], o, x, y, look=False)
+    r = run("observe", str(away), "--db", str(db), "--json", "--dry-run")
+    assert r.returncode == 0, r.stderr
+    report = json.loads(r.stdout)
+    assert report["moved"] == [] and [a["class"] for a in report["added"]] == [o["class"]]
     moved = tmp_path / "moved.jsonl"
-    moved.write_text("".join(
-        json.dumps({"time": 2.0e9 + 0.2 * i, "class": o["class"], "x": x, "y": y,
-                    **{k: o[k] for k in ("color", "size", "shape") if k in o}}) + "\n"
-        for i in range(4)))  # fmt: skip
+    _moved_stream(moved, home["data"], o, x, y, look=True)
     r = run("observe", str(moved), "--db", str(db), "--json")
     assert r.returncode == 0, r.stderr
     assert [m["id"] for m in json.loads(r.stdout)["moved"]] == [o["id"]]

@@ -138,7 +138,7 @@ def observe(
     live = store.live()
     scene = live.scene
     known = known_objects(scene, live.kept)
-    assoc = Associator(known, gate)
+    assoc = Associator(known, gate, [a.box for a in scene.areas])
     xmin, ymin, xmax, ymax = scene.bounds()
     ids = [k.id for k in known]
     uses: list[Use] = []

@@ -37,13 +37,32 @@ positive, seen once, does not become an object).
 
 The end of a run (stage 2)
 --------------------------
-Nothing is removed because it was not seen (there is no field of view). A known object that
-no detection of the run matched may have been moved: the confirmed tracks and these unseen
-objects are assigned once more, with the same class, attribute (here a difference refuses)
-and embedding gates, at cost ``kappa (1 - cos) + distance / move_scale`` (the nearer of two
-otherwise equal candidates: how far people carry things, about a room). A matched track is
-that object, moved; an unmatched one is a new object. Without embeddings or attributes
-two unseen objects of one class that were both moved are told apart by distance only.
+Nothing is removed because it was not seen (there is no field of view). A known object may
+have been moved; it is a *move candidate* only when
+
+* no detection of the run matched it, and
+* its place was *looked at and found empty*: it lay in the view of at least ``min_hits``
+  frames (the confirmation rule's count: a present object is missed in all of them with
+  probability ``miss ** min_hits``). No field of view is known, so a frame's view is taken
+  as the box its detections span, widened by ``view_margin`` metres, and the scene's areas
+  its detections are in (a robot that reports things in a room has been through the room).
+  An object whose place the run never came near is not a candidate: not seeing it there
+  says nothing.
+
+The confirmed tracks and the move candidates are compared with the same class gate and
+attribute (a difference refuses) and embedding gates, at cost ``kappa (1 - cos) + distance
+/ move_scale`` (the negative log-likelihood of the track being that object, moved: a von
+Mises-Fisher term for the embeddings and an exponential law of how far people carry things,
+about a room). A pair is decided a move only when it is *unambiguous*: its cost is at least
+``log(move_margin)`` below that of every other candidate for the track and of every other
+track for the object (a likelihood ratio of ``move_margin`` against the second best; with
+two candidates the chosen one is right with probability at least ``move_margin / (1 +
+move_margin)``). Decided pairs leave the comparison, which is repeated until no pair is
+decided; every other confirmed track is a new object. The reason: a wrong move hands one
+object's answers to another, which the learner then believes (a wrong owner), while a new
+object costs a question; so when two unseen objects of one look were both moved, or one
+was moved and a new one of its look came in, the run adds new objects and the unseen ones
+stay where they were last seen (their answers with them).
 
 Memory is the known objects, the live tracks and the run's counts: flat in the length of
 the stream.
@@ -51,6 +70,7 @@ the stream.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -93,7 +113,11 @@ class Gate:
     track_ratio : float
         How much likelier a match is when the detector's tracking id is the candidate's.
     move_scale : float
-        Metres: the scale of how far people move things (stage 2's tie-break).
+        Metres: the scale of how far people move things (stage 2).
+    move_margin : float
+        The likelihood ratio a move must have against the second best (stage 2).
+    view_margin : float
+        Metres a frame's view reaches beyond the box of its detections (stage 2).
     """
 
     sigma: float = 0.1
@@ -106,6 +130,8 @@ class Gate:
     kappa: float = 10.0
     track_ratio: float = 10.0
     move_scale: float = 5.0
+    move_margin: float = 20.0
+    view_margin: float = 1.0
 
     def __post_init__(self) -> None:
         checks = (
@@ -119,6 +145,8 @@ class Gate:
             ("kappa", 0.0 <= self.kappa <= 1000.0, "in [0, 1000]"),
             ("track_ratio", 1.0 <= self.track_ratio <= 1e6, "in [1, 1e6]"),
             ("move_scale", 0.0 < self.move_scale <= 1e4, "in (0, 1e4] metres"),
+            ("move_margin", 1.0 < self.move_margin <= 1e6, "in (1, 1e6]"),
+            ("view_margin", 0.0 <= self.view_margin <= 100.0, "in [0, 100] metres"),
         )
         for name, ok, rule in checks:
             value = getattr(self, name)
@@ -175,6 +203,10 @@ class Track:
         if not votes:
             return None
         return sorted(votes.items(), key=lambda kv: (-kv[1], kv[0]))[0][0]
+
+    def codes(self) -> list[int]:
+        """Its attributes' words as :func:`_attr_code` numbers (-1: none given)."""
+        return [_attr_code(self.attribute(a)) for a in ATTRIBUTES]
 
     def unit_embedding(self) -> np.ndarray | None:
         if self.embedding is None:
@@ -239,7 +271,12 @@ Label = tuple[str, int] | None
 class Associator:
     """Associates a run's frames with known objects (see the module for the rule)."""
 
-    def __init__(self, known: Sequence[Known], gate: Gate | None = None):
+    def __init__(
+        self,
+        known: Sequence[Known],
+        gate: Gate | None = None,
+        areas: Sequence[tuple[float, float, float, float]] = (),
+    ):
         self.gate = gate or Gate()
         self.known = list(known)
         self._codes: dict[str, int] = {}
@@ -250,25 +287,28 @@ class Associator:
         self._dim = dims.pop() if len(dims) == 1 else None
         self.emb: np.ndarray | None = None
         if self._dim is not None:
-            self.emb = np.zeros((k, self._dim))
+            self.emb = np.full((k, self._dim), np.nan)  # an object without one compares as NaN
             for i, o in enumerate(self.known):
-                if o.embedding is not None:
+                if o.embedding is not None and o.embedding.shape == (self._dim,):
                     self.emb[i] = o.embedding
         self.attr_codes = np.array(
             [[_attr_code(getattr(o, a)) for a in ATTRIBUTES] for o in self.known], dtype=np.int64
         ).reshape(k, 3)
-        if self.emb is not None:  # an object without an embedding compares as NaN
-            missing = np.array([o.embedding is None for o in self.known])
-            self.emb[missing] = np.nan
         self.hits = np.zeros(k, dtype=np.int64)
         self.sums = np.zeros((k, 2))
         self.last = np.full(k, np.nan)
-        self.last_track: list[str | None] = [None] * k
+        self.looked = np.zeros(k, dtype=np.int64)  # frames whose view held the object's place
+        self.areas = np.array(areas, dtype=np.float64).reshape(-1, 4)  # xmin, ymin, xmax, ymax
+        self.area_of = self._area_index(self.pos)
+        self.last_track = np.full(k, None, dtype=object)
         self.tracks: list[Track] = []
         self._serial = 0
         self.counts = {"frames": 0, "detections": 0, "ignored": 0, "matched": 0, "blips": 0}
         self._chi2 = self.gate.chi2
         self._var_known = self.gate.sigma**2 * 2.0
+        self._unmatched = self._chi2 / 2.0
+        self._attr_cost = -math.log(self.gate.attribute_error)
+        self._track_bonus = math.log(self.gate.track_ratio)
         # the known objects stay where they are during a run: one tree finds those in reach
         self._radius = math.sqrt(self._chi2 * self._var_known) * (1.0 + 1e-9)
         self._tree = cKDTree(self.pos)
@@ -287,124 +327,153 @@ class Associator:
         self._expire(now)  # a track lost for longer than the timeout cannot be matched now
         idx = [i for i, d in enumerate(frame.detections) if d.score >= g.min_score]
         self.counts["ignored"] += len(frame.detections) - len(idx)
-        if idx:
-            dets = [frame.detections[i] for i in idx]
-            pos = np.array([[d.x, d.y] for d in dets])
-            codes = np.array([self._code(d.class_) for d in dets])
-            cost, columns = self._costs(dets, pos, codes)
-            rows, cols = linear_sum_assignment(cost)
-            nk = len(columns[0])
-            for r, c in zip(rows, cols):
-                det = dets[r]
-                if c >= len(columns[0]) + len(columns[1]) or cost[r, c] >= _NEVER:
-                    t = self._new_track(det, codes[r], now)
-                    labels[idx[r]] = ("track", t.serial)
-                    continue
-                self.counts["matched"] += 1
-                if c < nk:
-                    k = int(columns[0][c])
-                    self.hits[k] += 1
-                    self.sums[k] += pos[r]
-                    self.last[k] = now
-                    self.last_track[k] = det.track
-                    labels[idx[r]] = ("known", k)
-                else:
-                    t = self.tracks[int(columns[1][c - nk])]
-                    self._hit(t, det, now)
-                    labels[idx[r]] = ("track", t.serial)
+        if not idx:
+            return labels
+        dets = [frame.detections[i] for i in idx]
+        pos = np.array([(d.x, d.y) for d in dets], dtype=np.float64)
+        codes = np.array([self._code(d.class_) for d in dets], dtype=np.int64)
+        self._look(pos)
+        cost, kcols, tcols = self._costs(dets, pos, codes)
+        rows, cols = linear_sum_assignment(cost)
+        nk, nc = len(kcols), len(kcols) + len(tcols)
+        for r, c in zip(rows.tolist(), cols.tolist()):
+            det = dets[r]
+            if c >= nc or cost[r, c] >= _NEVER:
+                t = self._new_track(det, int(codes[r]), now)
+                labels[idx[r]] = ("track", t.serial)
+                continue
+            self.counts["matched"] += 1
+            if c < nk:
+                k = int(kcols[c])
+                self.hits[k] += 1
+                self.sums[k] += pos[r]
+                self.last[k] = now
+                self.last_track[k] = det.track
+                labels[idx[r]] = ("known", k)
+            else:
+                t = self.tracks[int(tcols[c - nk])]
+                self._hit(t, det, now)
+                labels[idx[r]] = ("track", t.serial)
         return labels
+
+    def _area_index(self, pos: np.ndarray) -> np.ndarray:
+        """Per position, the index of the first area box holding it; -1: none."""
+        if not len(self.areas) or not len(pos):
+            return np.full(len(pos), -1, dtype=np.int64)
+        a = self.areas
+        inside = (
+            (pos[:, None, 0] >= a[None, :, 0]) & (pos[:, None, 1] >= a[None, :, 1])
+            & (pos[:, None, 0] <= a[None, :, 2]) & (pos[:, None, 1] <= a[None, :, 3])
+        )  # fmt: skip
+        return np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
+
+    def _look(self, pos: np.ndarray) -> None:
+        """Count the frame's view for the known objects whose place is in it: the box of its
+        detections widened by ``view_margin``, and the areas its detections are in."""
+        if not len(self.known):
+            return
+        lo = pos.min(axis=0) - self.gate.view_margin
+        hi = pos.max(axis=0) + self.gate.view_margin
+        centre = (lo + hi) / 2.0
+        reach = float(np.hypot(*(hi - lo))) / 2.0 * (1.0 + 1e-9)
+        near = np.asarray(self._tree.query_ball_point(centre, reach), dtype=np.int64)
+        seen_areas = np.unique(self._area_index(pos))
+        seen_areas = seen_areas[seen_areas >= 0]
+        mask = np.isin(self.area_of, seen_areas) if len(seen_areas) else np.zeros(
+            len(self.known), dtype=bool)  # fmt: skip
+        if len(near):
+            p = self.pos[near]
+            mask[near[((p >= lo) & (p <= hi)).all(axis=1)]] = True
+        self.looked += mask
 
     def _costs(
         self, dets: list[Detection], pos: np.ndarray, codes: np.ndarray
-    ) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray]]:
-        """The frame's cost matrix (D, Ck + Ct + D) and the candidates' indices (known
-        objects, tracks) its first Ck + Ct columns stand for."""
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The frame's cost matrix (D, Ck + Ct + D) and the candidates (indices of known
+        objects, of tracks) its first Ck + Ct columns stand for."""
         g = self.gate
         n = len(dets)
         # known objects: only those some detection's gate reaches
-        near = self._tree.query_ball_point(pos, self._radius) if len(self.known) else []
-        kcols = np.unique(np.fromiter((k for ks in near for k in ks), dtype=np.int64))
-        d2k = ((pos[:, None, :] - self.pos[None, kcols, :]) ** 2).sum(-1)  # (D, Ck)
-        okk = (d2k <= self._chi2 * self._var_known) & (codes[:, None] == self.cls[None, kcols])
-        d2 = [d2k]
-        var = [np.full(len(kcols), self._var_known)]
-        ok = [okk]
-        attrs = [self.attr_codes[kcols]]
-        tracks = [self.last_track[k] for k in kcols]
-        embs: list[np.ndarray | None] = [None if self.emb is None else self.emb[kcols]]
-        tcols = np.arange(len(self.tracks))
-        if len(self.tracks):
-            tpos = np.array([[t.x, t.y] for t in self.tracks])
-            tvar = g.sigma**2 * (1.0 + 1.0 / np.array([t.hits for t in self.tracks]))
-            tcode = np.array([t.code for t in self.tracks])
+        if len(self.known):
+            near = self._tree.query_ball_point(pos, self._radius)
+            kcols = np.unique(np.fromiter(itertools.chain.from_iterable(near), dtype=np.int64))
+        else:
+            kcols = np.zeros(0, dtype=np.int64)
+        cpos, ccls, cvar = self.pos[kcols], self.cls[kcols], np.full(len(kcols), self._var_known)
+        cattr, ctrack = self.attr_codes[kcols], self.last_track[kcols]
+        tcols = np.zeros(0, dtype=np.int64)
+        present = set(codes.tolist())
+        where = [i for i, t in enumerate(self.tracks) if t.code in present]
+        live = [self.tracks[i] for i in where]
+        if live:
+            tpos = np.array([(t.sx / t.hits, t.sy / t.hits) for t in live])
+            tvar = g.sigma**2 * (1.0 + 1.0 / np.array([t.hits for t in live], dtype=np.float64))
+            tcode = np.array([t.code for t in live], dtype=np.int64)
             d2t = ((pos[:, None, :] - tpos[None, :, :]) ** 2).sum(-1)
             okt = (d2t <= self._chi2 * tvar[None, :]) & (codes[:, None] == tcode[None, :])
-            tcols = np.flatnonzero(okt.any(axis=0))
-            chosen = [self.tracks[int(c)] for c in tcols]
-            d2.append(d2t[:, tcols])
-            var.append(tvar[tcols])
-            ok.append(okt[:, tcols])
-            attrs.append(np.array([[_attr_code(t.attribute(a)) for a in ATTRIBUTES]
-                                   for t in chosen], dtype=np.int64).reshape(-1, 3))  # fmt: skip
-            tracks.extend(t.track for t in chosen)
-            embs.append(self._track_embeddings(chosen))
-        cost = np.concatenate(d2, axis=1) / (2.0 * np.concatenate(var))[None, :]
-        feasible = np.concatenate(ok, axis=1)
+            reach = np.flatnonzero(okt.any(axis=0))
+            if len(reach):
+                chosen = [live[int(c)] for c in reach]
+                tcols = np.array(where, dtype=np.int64)[reach]
+                cpos = np.concatenate([cpos, tpos[reach]])
+                ccls = np.concatenate([ccls, tcode[reach]])
+                cvar = np.concatenate([cvar, tvar[reach]])
+                tattr = np.array([t.codes() for t in chosen], dtype=np.int64)
+                cattr = np.concatenate([cattr, tattr])
+                ctrack = np.concatenate([ctrack, np.array([t.track for t in chosen], dtype=object)])
+        d2 = ((pos[:, None, :] - cpos[None, :, :]) ** 2).sum(-1)  # (D, C)
+        feasible = (d2 <= self._chi2 * cvar[None, :]) & (codes[:, None] == ccls[None, :])
+        cost = d2 / (2.0 * cvar)[None, :]
         if cost.shape[1]:
             # attributes both give and that differ
-            dattr = np.array([[_attr_code(getattr(d, a)) for a in ATTRIBUTES] for d in dets])
-            cattr = np.concatenate(attrs, axis=0)
+            dattr = np.array([[_attr_code(d.color), _attr_code(d.size), _attr_code(d.shape)]
+                              for d in dets], dtype=np.int64)  # fmt: skip
             differ = (dattr[:, None, :] >= 0) & (cattr[None, :, :] >= 0)
             differ &= dattr[:, None, :] != cattr[None, :, :]
-            cost += differ.sum(axis=2) * -math.log(g.attribute_error)
+            cost += differ.sum(axis=2) * self._attr_cost
             # the tracking id the candidate had last
-            same = np.array([[d.track is not None and d.track == t for t in tracks] for d in dets],
-                            dtype=bool).reshape(n, -1)  # fmt: skip
-            cost -= same * math.log(g.track_ratio)
+            dtrack = np.array([d.track for d in dets], dtype=object)
+            if any(t is not None for t in dtrack):
+                same = (dtrack[:, None] == ctrack[None, :]) & (dtrack != None)[:, None]  # noqa: E711
+                cost -= same.astype(np.float64) * self._track_bonus
             # embeddings, where both have one
-            cos = self._cosines(dets, embs, [len(kcols), len(tcols)])
-            if cos is not None:
-                both = ~np.isnan(cos)
-                feasible &= ~both | (cos >= g.min_cosine)
-                cost += np.where(both, g.kappa * (1.0 - np.nan_to_num(cos)), 0.0)
+            if any(d.embedding is not None for d in dets):
+                cos = self._cosines(dets, kcols, [self.tracks[int(c)] for c in tcols])
+                if cos is not None:
+                    both = ~np.isnan(cos)
+                    feasible &= ~both | (cos >= g.min_cosine)
+                    cost += np.where(both, g.kappa * (1.0 - np.nan_to_num(cos)), 0.0)
         cost = np.where(feasible, cost, _NEVER)
         unmatched = np.full((n, n), _NEVER)
-        np.fill_diagonal(unmatched, self._chi2 / 2.0)
-        return np.concatenate([cost, unmatched], axis=1), (kcols, tcols)
+        np.fill_diagonal(unmatched, self._unmatched)
+        return np.concatenate([cost, unmatched], axis=1), kcols, tcols
 
-    def _track_embeddings(self, tracks: list[Track]) -> np.ndarray | None:
+    def _cosines(
+        self, dets: list[Detection], kcols: np.ndarray, tracks: list[Track]
+    ) -> np.ndarray | None:
+        """(D, C) cosines of detections' and candidates' embeddings, NaN where either has
+        none (or they differ in length); None when no dimension is known."""
         if self._dim is None:
-            dims = {t.embedding.shape[0] for t in tracks if t.embedding is not None}
+            dims = {d.embedding.shape[0] for d in dets if d.embedding is not None}
             if len(dims) != 1:
                 return None
             self._dim = dims.pop()
-        out = np.full((len(tracks), self._dim), np.nan)
-        for i, t in enumerate(tracks):
-            u = t.unit_embedding()
-            if u is not None and u.shape == (self._dim,):
-                out[i] = u
-        return out
-
-    def _cosines(
-        self, dets: list[Detection], embs: list[np.ndarray | None], sizes: list[int]
-    ) -> np.ndarray | None:
-        """(D, C) cosines of detections' and candidates' embeddings, NaN where either has
-        none (or they differ in length); None when no detection has one."""
-        if all(d.embedding is None for d in dets):
-            return None
-        dim = self._dim if self._dim is not None else next(
-            d.embedding.shape[0] for d in dets if d.embedding is not None)  # fmt: skip
+        dim = self._dim
         demb = np.full((len(dets), dim), np.nan)
         for i, d in enumerate(dets):
             if d.embedding is not None and d.embedding.shape == (dim,):
                 demb[i] = d.embedding
-        parts = [np.full((size, dim), np.nan) if e is None or e.shape[1] != dim else e
-                 for e, size in zip(embs, sizes)]  # fmt: skip
-        return demb @ np.concatenate(parts, axis=0).T
+        kemb = self.emb[kcols] if self.emb is not None else np.full((len(kcols), dim), np.nan)
+        temb = np.full((len(tracks), dim), np.nan)
+        for i, t in enumerate(tracks):
+            u = t.unit_embedding()
+            if u is not None and u.shape == (dim,):
+                temb[i] = u
+        return demb @ np.concatenate([kemb, temb], axis=0).T
 
     def _new_track(self, det: Detection, code: int, now: float) -> Track:
         self._serial += 1
-        t = Track(self._serial, det.class_, int(code), 0.0, 0.0, 0, now, now, None)
+        t = Track(self._serial, det.class_, code, 0.0, 0.0, 0, now, now, None)
         self.tracks.append(t)
         self._hit(t, det, now)
         return t
@@ -437,29 +506,32 @@ class Associator:
         self.tracks = keep
 
     # -- stage 2 -------------------------------------------------------------------------
+    def candidates(self) -> np.ndarray:
+        """The move candidates: known objects no detection matched whose place was in the
+        view of at least ``min_hits`` frames (indices into the known objects)."""
+        return np.flatnonzero((self.hits == 0) & (self.looked >= self.gate.min_hits))
+
     def finish(self) -> Outcome:
         """What the run found (see the module's "end of a run")."""
         g = self.gate
         confirmed = [t for t in self.tracks if t.hits >= g.min_hits]
         self.counts["blips"] += len(self.tracks) - len(confirmed)
-        unseen = np.flatnonzero(self.hits == 0)
         seen = [
             Sighting(self.known[k].id, float(self.sums[k, 0] / self.hits[k]),
                      float(self.sums[k, 1] / self.hits[k]), float(self.last[k]),
                      int(self.hits[k]))
             for k in np.flatnonzero(self.hits > 0)
         ]  # fmt: skip
+        unseen = self.candidates()
         moved: list[tuple[Sighting, int]] = []
         matched_tracks: set[int] = set()
         if confirmed and len(unseen):
-            cost = self._move_costs(confirmed, unseen)
-            rows, cols = linear_sum_assignment(cost)
-            for r, c in zip(rows, cols):
-                if cost[r, c] >= _NEVER:
-                    continue
+            cost = self.move_costs(confirmed, unseen)
+            for r, c in decide_moves(cost, math.log(g.move_margin)):
                 t, o = confirmed[r], self.known[int(unseen[c])]
                 moved.append((Sighting(o.id, t.x, t.y, t.last, t.hits), t.serial))
                 matched_tracks.add(t.serial)
+        moved.sort(key=lambda m: m[1])
         added = [
             NewObject(t.serial, t.class_, t.x, t.y, t.last, t.hits, t.attribute("color"),
                       t.attribute("size"), t.attribute("shape"),
@@ -469,27 +541,65 @@ class Associator:
         ]  # fmt: skip
         return Outcome(seen, moved, added, dict(self.counts))
 
-    def _move_costs(self, tracks: list[Track], unseen: np.ndarray) -> np.ndarray:
+    def move_costs(self, tracks: list[Track], unseen: np.ndarray) -> np.ndarray:
+        """(T, U) negative log-likelihoods of each track being each unseen object, moved;
+        ``inf`` where a gate refuses (another class, an attribute that differs, embeddings
+        below ``min_cosine``)."""
         g = self.gate
-        cost = np.full((len(tracks), len(unseen)), _NEVER)
-        for r, t in enumerate(tracks):
-            emb = t.unit_embedding()
-            attrs = [t.attribute(a) for a in ATTRIBUTES]
-            for c, k in enumerate(unseen):
-                o = self.known[int(k)]
-                if o.class_ != t.class_:
-                    continue
-                if any(a is not None and b is not None and a != b
-                       for a, b in zip(attrs, (getattr(o, n) for n in ATTRIBUTES))):  # fmt: skip
-                    continue
-                value = math.hypot(t.x - o.x, t.y - o.y) / g.move_scale
-                if emb is not None and o.embedding is not None:
-                    cos = _cosine(emb, o.embedding)
-                    if cos < g.min_cosine:
-                        continue
-                    value += g.kappa * (1.0 - cos)
-                cost[r, c] = value
-        return cost
+        tpos = np.array([(t.x, t.y) for t in tracks])
+        tcode = np.array([t.code for t in tracks], dtype=np.int64)
+        tattr = np.array([t.codes() for t in tracks], dtype=np.int64)
+        opos, ocode, oattr = self.pos[unseen], self.cls[unseen], self.attr_codes[unseen]
+        ok = tcode[:, None] == ocode[None, :]
+        both = (tattr[:, None, :] >= 0) & (oattr[None, :, :] >= 0)
+        ok &= ~(both & (tattr[:, None, :] != oattr[None, :, :])).any(axis=2)
+        dist = np.sqrt(((tpos[:, None, :] - opos[None, :, :]) ** 2).sum(-1))
+        cost = dist / g.move_scale
+        if self.emb is not None or any(t.embedding is not None for t in tracks):
+            dim = self._dim
+            if dim is not None:
+                temb = np.full((len(tracks), dim), np.nan)
+                for i, t in enumerate(tracks):
+                    u = t.unit_embedding()
+                    if u is not None and u.shape == (dim,):
+                        temb[i] = u
+                oemb = (
+                    self.emb[unseen]
+                    if self.emb is not None
+                    else np.full((len(unseen), dim), np.nan)
+                )
+                cos = temb @ oemb.T
+                has = ~np.isnan(cos)
+                ok &= ~has | (cos >= g.min_cosine)
+                cost = cost + np.where(has, g.kappa * (1.0 - np.nan_to_num(cos)), 0.0)
+        return np.where(ok, cost, np.inf)
+
+
+def decide_moves(cost: np.ndarray, margin: float) -> list[tuple[int, int]]:
+    """The (track, object) pairs of ``cost`` (T, U; ``inf``: refused) decided as moves: a
+    pair whose cost is at least ``margin`` (> 0) below every other finite cost in its row
+    and in its column; decided pairs leave the matrix and the rule is applied again, until no
+    pair is decided."""
+    c = np.array(cost, dtype=np.float64)
+    out: list[tuple[int, int]] = []
+    while np.isfinite(c).any():
+        decided = []
+        for r in np.flatnonzero(np.isfinite(c).any(axis=1)):
+            k = int(np.argmin(c[r]))
+            best = c[r, k]
+            row = np.delete(c[r], k)
+            col = np.delete(c[:, k], r)
+            if (row.size == 0 or row.min() - best >= margin) and (
+                col.size == 0 or col.min() - best >= margin
+            ):
+                decided.append((int(r), k))
+        if not decided:
+            break
+        for r, k in decided:
+            out.append((r, k))
+            c[r, :] = np.inf
+            c[:, k] = np.inf
+    return sorted(out)
 
 
 #: Attribute words as small integers (the scene's words; -1: not given).
@@ -500,9 +610,3 @@ def _attr_code(word: str | None) -> int:
     if word is None:
         return -1
     return _WORDS.setdefault(word, len(_WORDS))
-
-
-def _cosine(a: np.ndarray, b: np.ndarray) -> float:
-    if a.shape != b.shape:
-        return -1.0  # embeddings of different models never match
-    return float(np.dot(a, b))
