@@ -43,9 +43,11 @@ have been moved; it is a *move candidate* only when
 * no detection of the run matched it, and
 * its place was *looked at and found empty*: it lay in the view of at least ``min_hits``
   frames (the confirmation rule's count: a present object is missed in all of them with
-  probability ``miss ** min_hits``). No field of view is known, so a frame's view is taken
-  as the box its detections span, widened by ``view_margin`` metres, and the scene's areas
-  its detections are in (a robot that reports things in a room has been through the room).
+  probability ``miss ** min_hits``). No field of view is known, so a place counts as in
+  view of a frame when it lies in the box the frame's detections span, widened by
+  ``view_margin`` metres, or in a scene area some of the frame's detections are in (a robot
+  that reports things in a room has been through the room); the larger of the two counts
+  is taken.
   An object whose place the run never came near is not a candidate: not seeing it there
   says nothing.
 
@@ -300,6 +302,7 @@ class Associator:
         self.looked = np.zeros(k, dtype=np.int64)  # frames whose view held the object's place
         self.areas = np.array(areas, dtype=np.float64).reshape(-1, 4)  # xmin, ymin, xmax, ymax
         self.area_of = self._area_index(self.pos)
+        self.area_looks = np.zeros(len(self.areas), dtype=np.int64)  # frames seen in each area
         self.last_track = np.full(k, None, dtype=object)
         self.tracks: list[Track] = []
         self._serial = 0
@@ -368,8 +371,8 @@ class Associator:
         return np.where(inside.any(axis=1), inside.argmax(axis=1), -1)
 
     def _look(self, pos: np.ndarray) -> None:
-        """Count the frame's view for the known objects whose place is in it: the box of its
-        detections widened by ``view_margin``, and the areas its detections are in."""
+        """Count the frame's view: for the known objects whose place is in the box of its
+        detections widened by ``view_margin``, and for the areas its detections are in."""
         if not len(self.known):
             return
         lo = pos.min(axis=0) - self.gate.view_margin
@@ -377,14 +380,12 @@ class Associator:
         centre = (lo + hi) / 2.0
         reach = float(np.hypot(*(hi - lo))) / 2.0 * (1.0 + 1e-9)
         near = np.asarray(self._tree.query_ball_point(centre, reach), dtype=np.int64)
-        seen_areas = np.unique(self._area_index(pos))
-        seen_areas = seen_areas[seen_areas >= 0]
-        mask = np.isin(self.area_of, seen_areas) if len(seen_areas) else np.zeros(
-            len(self.known), dtype=bool)  # fmt: skip
         if len(near):
             p = self.pos[near]
-            mask[near[((p >= lo) & (p <= hi)).all(axis=1)]] = True
-        self.looked += mask
+            self.looked[near[((p >= lo) & (p <= hi)).all(axis=1)]] += 1
+        if len(self.areas):
+            found = np.unique(self._area_index(pos))
+            self.area_looks[found[found >= 0]] += 1
 
     def _costs(
         self, dets: list[Detection], pos: np.ndarray, codes: np.ndarray
@@ -506,10 +507,18 @@ class Associator:
         self.tracks = keep
 
     # -- stage 2 -------------------------------------------------------------------------
+    def views(self) -> np.ndarray:
+        """Per known object, the frames whose view held its place: the more of those that
+        held it in their widened box and those with detections in its area."""
+        if not len(self.areas):
+            return self.looked.copy()
+        by_area = np.where(self.area_of >= 0, self.area_looks[np.maximum(self.area_of, 0)], 0)
+        return np.maximum(self.looked, by_area)
+
     def candidates(self) -> np.ndarray:
         """The move candidates: known objects no detection matched whose place was in the
         view of at least ``min_hits`` frames (indices into the known objects)."""
-        return np.flatnonzero((self.hits == 0) & (self.looked >= self.gate.min_hits))
+        return np.flatnonzero((self.hits == 0) & (self.views() >= self.gate.min_hits))
 
     def finish(self) -> Outcome:
         """What the run found (see the module's "end of a run")."""

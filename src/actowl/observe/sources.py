@@ -124,29 +124,10 @@ def _json_lines(handle: TextIO, name: str, frame: str, labels: Labels) -> Iterat
                 raise ObserveError(f"{where}: longer than {MAX_LINE} characters")
             if not raw.strip():
                 continue
-            try:
-                data = json.loads(raw)
-            except json.JSONDecodeError as exc:
-                raise ObserveError(f"{where}: not JSON ({exc.msg})") from None
-            except ValueError as exc:  # a number too long to convert
-                raise ObserveError(f"{where}: not JSON ({exc})"[:300]) from None
-            if not isinstance(data, dict):
-                raise ObserveError(f"{where}: must be a JSON object")
-            kind = data.get("kind", "detection")
-            try:
-                if kind == "person":
-                    p = PersonLine.model_validate(data)
-                elif kind == "detection":
-                    d = DetectionLine.model_validate(data)
-                else:
-                    raise ObserveError(
-                        f"{where}: kind {kind!r} is neither 'detection' nor 'person'"
-                    )
-            except ValidationError as exc:
-                raise ObserveError(f"{where}: {_first_problem(exc)}") from None
-            if kind == "person":
-                _check_frame(p.frame, frame, where)
-                yield Person(p.time, p.id, p.x, p.y, p.frame, where)
+            d = _parse_line(raw, where)
+            if isinstance(d, PersonLine):
+                _check_frame(d.frame, frame, where)
+                yield Person(d.time, d.id, d.x, d.y, d.frame, where)
                 continue
             _check_frame(d.frame, frame, where)
             if d.time < last:
@@ -164,6 +145,30 @@ def _json_lines(handle: TextIO, name: str, frame: str, labels: Labels) -> Iterat
         raise ObserveError(f"{name}: line {n + 1}: not UTF-8 text") from None
     if pending:
         yield Frame(last, frame, tuple(pending), f"{name}: line {start}")
+
+
+def _parse_line(raw: str, where: str) -> DetectionLine | PersonLine:
+    """A line's kind and its checked model: a detection is parsed and checked in one step
+    (pydantic's JSON parser); any other line is read as JSON first to find its kind."""
+    try:
+        return DetectionLine.model_validate_json(raw)
+    except ValidationError as exc:
+        errors = exc.errors()
+        if errors[0]["type"] == "json_invalid":
+            msg = str(errors[0].get("ctx", {}).get("error", errors[0]["msg"]))
+            raise ObserveError(f"{where}: not JSON ({msg})"[:300]) from None
+        if errors[0]["type"] == "model_type":
+            raise ObserveError(f"{where}: must be a JSON object") from None
+        if not any(e["loc"] == ("kind",) for e in errors):
+            raise ObserveError(f"{where}: {_first_problem(exc)}") from None
+    data = json.loads(raw)  # valid JSON: the model's parser took it
+    kind = data.get("kind")
+    if kind != "person":
+        raise ObserveError(f"{where}: kind {kind!r} is neither 'detection' nor 'person'")
+    try:
+        return PersonLine.model_validate(data)
+    except ValidationError as exc:
+        raise ObserveError(f"{where}: {_first_problem(exc)}") from None
 
 
 def _first_problem(exc: ValidationError) -> str:
