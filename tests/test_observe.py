@@ -17,7 +17,16 @@ from actowl.app.store import Store
 from actowl.observe.apply import observe
 from actowl.observe.association import Associator, Gate, Known
 from actowl.observe.people import Proximity
-from actowl.observe.records import SCHEMA_FILE, Detection, Frame, Person, schema_text
+from actowl.observe.records import (
+    SCHEMA_FILE,
+    Detection,
+    DetectionLine,
+    Frame,
+    Person,
+    detection_of,
+    schema_text,
+    size_word,
+)
 from actowl.observe.simulate import START, Sensor, World, one_pass
 from actowl.observe.sources import ObserveError, open_source
 from actowl.observe.writers import write_bag, write_json_lines
@@ -118,10 +127,10 @@ def test_json_lines_and_a_bag_of_the_same_stream_give_the_same_events(home, tmp_
     lines = tmp_path / "run.jsonl"
     plain = [
         replace(
-            f, detections=tuple(replace(d, color=None, size=None, shape=None) for d in f.detections)
+            f, detections=tuple(replace(d, color=None, shape=None) for d in f.detections)
         )
         for f in frames(home["first"])
-    ]  # fmt: skip  (a Detection3D has no attributes)
+    ]  # fmt: skip  (a Detection3D has no colour or shape; its box gives the size word)
     with lines.open("w") as handle:
         write_json_lines(handle, plain)
     bag = write_bag(tmp_path / "bag", frames(home["first"]), storage="mcap")
@@ -506,3 +515,29 @@ def test_the_example_bag_is_small_and_observed(tmp_path) -> None:
     assert r.returncode == 0, r.stderr
     report = json.loads(r.stdout)
     assert len(report["moved"]) == 1 and len(report["added"]) == 1 and len(report["used"]) == 1
+
+
+# -- sizes from boxes -----------------------------------------------------------------------
+@pytest.mark.parametrize(
+    ("extent", "word"),
+    [((0.15, 0.07, 0.01), "small"), ((0.08, 0.08, 0.1), "small"), ((0.1, 0.1, 0.1), "medium"),
+     ((0.24, 0.17, 0.03), "medium"), ((0.35, 0.35, 0.35), "large"), ((0.5, 0.5, 0.9), "large"),
+     ((0.3, 0.3, 0.0), None)],
+)  # fmt: skip
+def test_a_box_becomes_the_scenes_size_word(extent, word) -> None:
+    assert size_word(extent) == word
+    line = DetectionLine.model_validate({"time": 1.0, "class": "Cup", "x": 0, "y": 0,
+                                         "bbox": list(extent)})  # fmt: skip
+    assert detection_of(line, "Cup").size == word
+    # a size word given wins over the box
+    given = DetectionLine.model_validate({"time": 1.0, "class": "Cup", "x": 0, "y": 0,
+                                          "bbox": list(extent), "size": "large"})  # fmt: skip
+    assert detection_of(given, "Cup").size == "large"
+
+
+def test_a_bag_gives_each_detection_the_size_word_of_its_box(tmp_path) -> None:
+    dets = tuple(Detection("Cup", 0.5 * i, 0.0, 0.9, size) for i, size in
+                 enumerate(["small", "medium", "large", None]))  # fmt: skip
+    bag = write_bag(tmp_path / "sizes", [Frame(START, "map", dets)], storage="mcap")
+    (frame,) = list(open_source(bag))
+    assert [d.size for d in frame.detections] == ["small", "medium", "large", None]

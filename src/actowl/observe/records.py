@@ -27,6 +27,13 @@ MAX_NAME = 200
 #: The longest embedding vector (CLIP and SigLIP give 512 to 1 152).
 MAX_EMBEDDING = 4096
 
+#: A box's size as the scene's words (``small``, ``medium``, ``large``): the edge of the cube
+#: of the box's volume, in metres, below the first limit is small, at or above the second
+#: large, else medium. A phone (0.15 x 0.07 x 0.01 m, edge 0.05) and a cup (0.08 x 0.08 x
+#: 0.1, 0.09) are small; a book (0.24 x 0.17 x 0.03, 0.11), a bottle (0.07 x 0.07 x 0.25,
+#: 0.11) and a ball (0.22) medium; a chair (0.5 x 0.5 x 0.9, 0.61) large.
+SIZE_LIMITS = (0.1, 0.35)
+
 #: Where the JSON Schema of a line is shipped.
 SCHEMA_FILE = Path(__file__).with_name("detections.schema.json")
 
@@ -125,10 +132,22 @@ def unit(vector: Any) -> np.ndarray:
     return v / float(np.linalg.norm(v))
 
 
+def size_word(extent: tuple[float, float, float] | None) -> str | None:
+    """The scene's size word of a box of the given extent (metres; :data:`SIZE_LIMITS`);
+    None when there is no box or one of its sizes is 0 (a detector that gives none)."""
+    if extent is None or min(extent) <= 0.0:
+        return None
+    edge = (extent[0] * extent[1] * extent[2]) ** (1.0 / 3.0)
+    small, large = SIZE_LIMITS
+    return "small" if edge < small else "large" if edge >= large else "medium"
+
+
 def detection_of(line: DetectionLine, class_name: str) -> Detection:
-    """The :class:`Detection` of a checked line, its class already mapped."""
+    """The :class:`Detection` of a checked line, its class already mapped; its size is the
+    line's ``size`` word, else the word of its ``bbox`` (:func:`size_word`)."""
     emb = None if line.embedding is None else unit(line.embedding)
-    return Detection(class_name, line.x, line.y, line.score, line.size, line.color,
+    size = line.size if line.size is not None else size_word(line.bbox)
+    return Detection(class_name, line.x, line.y, line.score, size, line.color,
                      line.shape, line.track, emb)  # fmt: skip
 
 

@@ -40,6 +40,7 @@ from actowl.observe.records import (
     Person,
     PersonLine,
     detection_of,
+    size_word,
 )
 
 #: The longest JSON line read (an embedding of MAX_EMBEDDING numbers fits).
@@ -294,7 +295,13 @@ def _frame_of(msg: Any, frame: str, labels: Labels, where: str) -> Frame:
         c = det.bbox.center.position
         x, y = _position(here, c.x, c.y)
         track = str(det.id) or None
-        out.append(Detection(labels.name(class_id, here), x, y, score, track=track))
+        e = (float(det.bbox.size.x), float(det.bbox.size.y), float(det.bbox.size.z))
+        if not all(math.isfinite(v) and 0.0 <= v <= MAX_COORDINATE for v in e):
+            raise ObserveError(
+                f"{here}: bbox.size {e} is not three finite sizes in [0, {MAX_COORDINATE:g}] m"
+            )
+        size = size_word(e)
+        out.append(Detection(labels.name(class_id, here), x, y, score, size, track=track))
     return Frame(_stamp(header), header.frame_id, tuple(out), where)
 
 

@@ -18,6 +18,11 @@ from actowl.observe.records import Detection, Frame, Person
 from actowl.observe.sources import PERSONS_PREFIX
 
 
+#: The cube a size word is written as in a bag (its edge, metres;
+#: :data:`~actowl.observe.records.SIZE_LIMITS`), and no box (zeros) for a detection without one.
+BOX_EDGE = {"small": 0.06, "medium": 0.2, "large": 0.6}
+
+
 def detection_json(d: Detection, time: float, frame: str | None = None) -> dict[str, Any]:
     """One detection as its JSON line's object."""
     out: dict[str, Any] = {"time": round(time, 6), "class": d.class_, "x": round(d.x, 6),
@@ -101,7 +106,7 @@ def _detection(T: Any, header: Any, d: Detection) -> Any:
         ),
     )
     bbox = T["vision_msgs/msg/BoundingBox3D"](
-        center=_pose(T, d.x, d.y), size=T["geometry_msgs/msg/Vector3"](x=0.1, y=0.1, z=0.1)
+        center=_pose(T, d.x, d.y), size=T["geometry_msgs/msg/Vector3"](*[BOX_EDGE.get(d.size, 0.0)] * 3)
     )
     return T["vision_msgs/msg/Detection3D"](header=header, results=[hyp], bbox=bbox,
                                             id=d.track or "")  # fmt: skip
