@@ -30,7 +30,6 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 import numpy as np
-
 from scipy.spatial import cKDTree
 
 from actowl.observe.association import Associator, Gate, Known
@@ -102,7 +101,9 @@ def association(
             k = index[s.id]
             if truth_of[k] is not None and store[k][0] == world.ids[truth_of[k]]:
                 right += per_track[serial][truth_of[k]]
-                right_still += per_track[serial][truth_of[k]] if truth_of[k] not in moved_ever else 0
+                right_still += (
+                    per_track[serial][truth_of[k]] if truth_of[k] not in moved_ever else 0
+                )
         truly = {world.ids[i] for i in moved}
         found = {s.id for s, _ in out.moved}
         unique = sum(1 for i in moved if sum(look[j] == look[i] for j in moved) == 1)

@@ -126,9 +126,7 @@ def test_json_lines_and_a_bag_of_the_same_stream_give_the_same_events(home, tmp_
 
     lines = tmp_path / "run.jsonl"
     plain = [
-        replace(
-            f, detections=tuple(replace(d, color=None, shape=None) for d in f.detections)
-        )
+        replace(f, detections=tuple(replace(d, color=None, shape=None) for d in f.detections))
         for f in frames(home["first"])
     ]  # fmt: skip  (a Detection3D has no colour or shape; its box gives the size word)
     with lines.open("w") as handle:
@@ -541,3 +539,41 @@ def test_a_bag_gives_each_detection_the_size_word_of_its_box(tmp_path) -> None:
     bag = write_bag(tmp_path / "sizes", [Frame(START, "map", dets)], storage="mcap")
     (frame,) = list(open_source(bag))
     assert [d.size for d in frame.detections] == ["small", "medium", "large", None]
+
+
+# -- a move only when it is unambiguous ----------------------------------------------------
+def _decided(cost: list[list[float]], margin: float = math.log(20.0)) -> list:
+    from actowl.observe.association import decide_moves
+
+    return decide_moves(np.array(cost, dtype=float), margin)
+
+
+def test_a_move_is_decided_only_with_a_margin_against_the_second_best() -> None:
+    inf, m = math.inf, math.log(20.0)
+    assert _decided([[0.5]]) == [(0, 0)]  # one track, one candidate
+    assert _decided([[0.5, 0.5 + m + 0.01]]) == [(0, 0)]
+    assert _decided([[0.5, 0.5 + m - 0.01]]) == []  # two objects of one look: a new object
+    assert _decided([[0.5], [0.5 + m - 0.01]]) == []  # two tracks for one object
+    assert _decided([[0.5], [0.5 + m + 0.01]]) == [(0, 0)]
+    # a decided pair leaves the comparison: then the other track has one candidate
+    assert _decided([[0.1, inf], [0.2, 0.3]], margin=1.0) == []
+    assert _decided([[0.1, inf], [2.0, 0.3]], margin=1.0) == [(0, 0), (1, 1)]
+
+
+def test_an_unmoved_object_keeps_its_place_when_two_of_its_look_were_moved() -> None:
+    """Two cups of one look vanish from a looked-at area and two such cups turn up elsewhere:
+    no move is decided (either could be either), both are new objects."""
+    known = [Known("cup-1", "Cup", 0.0, 0.0, "red"), Known("cup-2", "Cup", 1.0, 0.0, "red"),
+             Known("book-1", "Book", 0.5, 0.5, "red")]  # fmt: skip
+    a = Associator(known, Gate(), [(-1.0, -1.0, 2.0, 2.0), (4.0, -1.0, 8.0, 2.0)])
+    for i in range(4):
+        a.step(Frame(float(i) * 0.2, "map", (Detection("Book", 0.5, 0.5, color="red"),
+                     Detection("Cup", 5.0, 0.0, color="red"), Detection("Cup", 7.0, 0.0, color="red"))))  # fmt: skip
+    out = a.finish()
+    assert out.moved == [] and len(out.added) == 2
+    # with one of them seen where it was, the other is unambiguous
+    b = Associator(known, Gate(), [(-1.0, -1.0, 2.0, 2.0), (4.0, -1.0, 8.0, 2.0)])
+    for i in range(4):
+        b.step(Frame(float(i) * 0.2, "map", (Detection("Cup", 1.0, 0.0, color="red"),
+                     Detection("Cup", 5.0, 0.0, color="red"))))  # fmt: skip
+    assert [s.id for s, _ in b.finish().moved] == ["cup-1"]

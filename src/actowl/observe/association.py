@@ -604,10 +604,10 @@ def decide_moves(cost: np.ndarray, margin: float) -> list[tuple[int, int]]:
                 decided.append((int(r), k))
         if not decided:
             break
-        for r, k in decided:
-            out.append((r, k))
-            c[r, :] = np.inf
-            c[:, k] = np.inf
+        for row_, col_ in decided:
+            out.append((row_, col_))
+            c[row_, :] = np.inf
+            c[:, col_] = np.inf
     return sorted(out)
 
 

@@ -17,7 +17,6 @@ from actowl.observe.msgs import DETECTIONS, PERSON_POSE
 from actowl.observe.records import Detection, Frame, Person
 from actowl.observe.sources import PERSONS_PREFIX
 
-
 #: The cube a size word is written as in a bag (its edge, metres;
 #: :data:`~actowl.observe.records.SIZE_LIMITS`), and no box (zeros) for a detection without one.
 BOX_EDGE = {"small": 0.06, "medium": 0.2, "large": 0.6}
@@ -106,7 +105,8 @@ def _detection(T: Any, header: Any, d: Detection) -> Any:
         ),
     )
     bbox = T["vision_msgs/msg/BoundingBox3D"](
-        center=_pose(T, d.x, d.y), size=T["geometry_msgs/msg/Vector3"](*[BOX_EDGE.get(d.size, 0.0)] * 3)
+        center=_pose(T, d.x, d.y),
+        size=T["geometry_msgs/msg/Vector3"](*[BOX_EDGE.get(d.size or "", 0.0)] * 3),
     )
     return T["vision_msgs/msg/Detection3D"](header=header, results=[hyp], bbox=bbox,
                                             id=d.track or "")  # fmt: skip
