@@ -197,11 +197,13 @@ def stale(mutants: list[Mutant], src: Path) -> list[str]:
 
 
 def _copy(work: Path) -> Path:
-    """Copy src/, tests/ and pyproject.toml (the pytest settings) into ``work``."""
+    """Copy src/, tests/, examples/ (tests observe its bag) and pyproject.toml (the pytest
+    settings) into ``work``."""
     skip = shutil.ignore_patterns("__pycache__", "*.egg-info", ".pytest_cache")
     src = work / "src"
     shutil.copytree(ROOT / "src", src, ignore=skip)
     shutil.copytree(ROOT / "tests", work / "tests", ignore=skip)
+    shutil.copytree(ROOT / "examples", work / "examples", ignore=skip)
     shutil.copy2(ROOT / "pyproject.toml", work / "pyproject.toml")
     (work / "_mutation_guard.py").write_text(GUARD, encoding="utf-8")
     return src
