@@ -577,3 +577,16 @@ def test_an_unmoved_object_keeps_its_place_when_two_of_its_look_were_moved() -> 
         b.step(Frame(float(i) * 0.2, "map", (Detection("Cup", 1.0, 0.0, color="red"),
                      Detection("Cup", 5.0, 0.0, color="red"))))  # fmt: skip
     assert [s.id for s, _ in b.finish().moved] == ["cup-1"]
+
+
+def test_a_track_of_another_colour_is_not_the_unseen_object_moved() -> None:
+    known = [Known("cup-1", "Cup", 0.0, 0.0, "red"), Known("book-1", "Book", 0.5, 0.5, "red")]
+    area = [(-1.0, -1.0, 8.0, 2.0)]
+    for colour, moved in (("blue", []), ("red", ["cup-1"])):
+        a = Associator(known, Gate(), area)
+        for i in range(4):
+            a.step(Frame(float(i) * 0.2, "map", (Detection("Book", 0.5, 0.5, color="red"),
+                                                 Detection("Cup", 5.0, 0.0, color=colour))))  # fmt: skip
+        out = a.finish()
+        assert [s.id for s, _ in out.moved] == moved
+        assert len(out.added) == 1 - len(moved)
