@@ -9,11 +9,13 @@ looks in /proc for any process still in that session.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import queue
 import re
 import signal
+import socket
 import subprocess
 import sys
 import threading
@@ -125,11 +127,19 @@ def _stop_midway(run: str, signum: int, out: Path) -> tuple[int, str, list[str]]
     ids=["experiment-TERM", "experiment-INT", "benchmark-TERM", "benchmark-INT", "dask-TERM"],
 )
 def test_a_signal_keeps_the_finished_trials_and_leaves_no_process(tmp_path, run, signum):
+    busy = socket.socket()  # the scheduler's default HTTP port taken, as by another cluster
     if run.endswith("dask"):
         pytest.importorskip("dask.distributed")
+        busy.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        with contextlib.suppress(OSError):  # already taken: the same case
+            busy.bind(("", 8787))
+            busy.listen()
     command = run.split("-")[0]
     out = tmp_path / "out"
-    status, stderr, left = _stop_midway(run, signum, out)
+    try:
+        status, stderr, left = _stop_midway(run, signum, out)
+    finally:
+        busy.close()
 
     assert left == [], f"processes left behind: {left}"
     assert status == STATUS[signum], stderr

@@ -348,13 +348,19 @@ def connect_dask(scheduler: str | None, workers: int) -> tuple[Any, Any]:
     # The workers' own log lines are silenced below CRITICAL: a trial's error reaches the run
     # through its future (and is reported as one line), while a stop (Ctrl-C, SIGTERM) that
     # closes the scheduler first would otherwise let a worker print a heartbeat traceback.
-    cluster = LocalCluster(
-        n_workers=workers,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        silence_logs=logging.CRITICAL,
-    )
+    # The scheduler's own HTTP server (health and metrics; no dashboard) takes another port
+    # when its default one is taken, e.g. by another Dask cluster: nothing of the run's.
+    with warnings.catch_warnings():
+        warnings.filterwarnings(
+            "ignore", message=r"Port \d+ is already in use", category=UserWarning
+        )
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.CRITICAL,
+        )
     return Client(cluster, set_as_default=False), cluster
 
 
