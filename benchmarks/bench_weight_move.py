@@ -6,22 +6,35 @@ Runs the sessions of ``actowl simulate FILE --preset recommended --max-questions
 mean ± standard error over the trials of the owner accuracy after the last question, the mean
 over questions 1..Q of the accuracy and of the ARI, the CPU seconds of a trial, and how many
 answers moved the weights and how many of those rebuilt the particles from every object
-(on the incremental path, above 200 objects: up to ``learner.MOVE_REBUILD_MAX_OBJECTS`` every
-move, beyond none, the particles reweighted to the new weights' target, ``filter.retarget``).
+(on the incremental path, above ``update.MOVE_REBUILD_MAX_OBJECTS`` = 200 objects, every
+move reweights the particles to the new weights' target, ``filter.retarget``, and puts the
+unanswered objects back around the answers, ``rejuvenation.reinsert``; none rebuilds).
 ``--arm`` runs another rule for the moves of the incremental path instead of the code's:
 
+- ``rebuild``: every move rebuilds the particles from every observation with the new weights
+  (the rule up to 2 000 objects before ``reinsert``);
 - ``reweight``: every move reweights the particles (the rule beyond the limit, everywhere);
 - ``reweight-ess``: a move reweights the particles while their ESS stays ≥ R/2 and rebuilds
-  them otherwise.
+  them otherwise;
+- ``gibbs``: a move reweights the particles, then one Gibbs sweep over every object (in
+  UPDATE-MODEL's order) re-places them under the new weights;
+- ``temper``: a move goes only as far as the particles carry it: the largest fraction
+  1, 1/2, 1/4 or 1/8 of the way to the new weights whose reweighted particles keep ESS ≥ R/2
+  (none: the weights stay);
+- ``sweep:B[:S]``: a move reweights the particles, then S (default 1) vectorised sweeps re-place
+  every unanswered object's concept in B batches (``rejuvenation.sweep_concepts``);
+- ``reinsert:B``: a move reweights the particles, then takes every unanswered object out and
+  puts it back in batches of 1, 2, 4, … up to 1/B of them (``rejuvenation.reinsert``).
 
 With ``--json`` every trial's row too; ``--compare A B`` reads two such outputs (two arms, or
 the code before and after) and prints the differences, paired by scene and trial.
 
     actowl generate home0.yaml --owners 20 --objects 1000 --seed 0
-    python benchmarks/bench_weight_move.py home0.yaml --trials 30 --json > after.jsonl
-    PYTHONPATH=/path/to/the/code/before/src python benchmarks/bench_weight_move.py \\
-        home0.yaml --trials 30 --json > before.jsonl
-    python benchmarks/bench_weight_move.py --compare before.jsonl after.jsonl
+    python benchmarks/bench_weight_move.py home0.yaml --trials 30 --json --arm rebuild > rebuild.jsonl
+    python benchmarks/bench_weight_move.py home0.yaml --trials 30 --json > reinsert.jsonl
+    python benchmarks/bench_weight_move.py --compare rebuild.jsonl reinsert.jsonl
+
+(``PYTHONPATH=/path/to/the/code/before/src`` runs the code before a change the same way.)
 """
 
 from __future__ import annotations
@@ -35,7 +48,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 METRICS = ("accuracy_last", "accuracy_mean", "ari_mean", "cpu_s", "moves", "rebuilds")
-ARMS = ("as-is", "reweight", "reweight-ess")
+ARMS = ("as-is", "rebuild", "reweight", "reweight-ess", "gibbs", "temper")
 
 
 @contextmanager
@@ -46,6 +59,8 @@ def arm(name: str):
     if name == "as-is":
         yield
         return
+    import numpy as np
+
     from actowl.core import filter as pf
     from actowl.core.streams import Stream, generator
 
@@ -58,7 +73,58 @@ def arm(name: str):
             return up._rebuild(work, obs)[0]
         return moved
 
-    up.move_weights = reweight
+    def rebuild(work, before, particles, obs):
+        return up._rebuild(work, obs)[0]
+
+    def gibbs(work, before, particles, obs):
+        rng = generator(work.seed, Stream.RETARGET, len(work.record.answers))
+        moved, _ = pf.retarget(rng, before, work.spec, particles)
+        order = work.record.order(work.model.n_objects)
+        return pf.gibbs_sweep(rng, work.spec, moved, obs, order)
+
+    def temper(work, before, particles, obs):
+        rng = generator(work.seed, Stream.RETARGET, len(work.record.answers))
+        old = np.concatenate([[before.w_position], before.block_weights])
+        new, t = work.weights, 1.0
+        while t >= 1.0 / 8:
+            weights = old + t * (new - old)
+            spec = up._with_weights(work.model.spec, weights)
+            moved, info = pf.retarget(rng, before, spec, particles)
+            if info.ess >= 0.5 * particles.n_particles:
+                work.weights, work.spec = weights, spec
+                return moved
+            t /= 2
+        work.weights, work.spec = old, before
+        return particles
+
+    def sweep(work, before, particles, obs):
+        from actowl.core.rejuvenation import sweep_concepts, sweepable
+
+        rng = generator(work.seed, Stream.RETARGET, len(work.record.answers))
+        moved, _ = pf.retarget(rng, before, work.spec, particles)
+        idx = rng.permutation(sweepable(work.spec, obs, moved))
+        parts = name.split(":")
+        size = max(1, -(-idx.size // int(parts[1])))
+        for _ in range(int(parts[2]) if len(parts) > 2 else 1):
+            moved = sweep_concepts(rng, work.spec, moved, obs, idx, size)
+        return moved
+
+    def reinserted(work, before, particles, obs):
+        from actowl.core.rejuvenation import reinsert, sweepable
+
+        rng = generator(work.seed, Stream.RETARGET, len(work.record.answers))
+        moved, _ = pf.retarget(rng, before, work.spec, particles)
+        idx = sweepable(work.spec, obs, moved)
+        largest = max(1, -(-idx.size // int(name.split(":")[1])))
+        return reinsert(rng, work.spec, moved, obs, idx, largest)
+
+    rules = {"rebuild": rebuild, "gibbs": gibbs, "temper": temper}
+    if name.startswith("sweep:"):
+        up.move_weights = sweep
+    elif name.startswith("reinsert:"):
+        up.move_weights = reinserted
+    else:
+        up.move_weights = rules.get(name, reweight)
     try:
         yield
     finally:
@@ -177,13 +243,26 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=30)
     parser.add_argument("--seed", type=int, default=0, help="Master seed, as simulate's.")
     parser.add_argument("--max-questions", type=int, default=40)
-    parser.add_argument("--arm", default="as-is", choices=ARMS, help="The rule for a move.")
+    parser.add_argument(
+        "--arm",
+        default="as-is",
+        help="The rule for a move: " + ", ".join(ARMS) + ", sweep:B[:S] or reinsert:B.",
+    )
     parser.add_argument("--json", action="store_true", help="Print every trial's row too.")
     parser.add_argument(
         "--summary", type=Path, help="Write each scene's simulate summary (JSON lines) here."
     )
     parser.add_argument("--compare", nargs=2, type=Path, metavar=("BEFORE", "AFTER"))
     args = parser.parse_args()
+    counts = args.arm.split(":")[1:]
+    if args.arm not in ARMS and not (
+        args.arm.split(":")[0] in ("sweep", "reinsert")
+        and 0 < len(counts) <= (2 if args.arm.startswith("sweep:") else 1)
+        and all(c.isdigit() and int(c) > 0 for c in counts)
+    ):
+        parser.error(
+            f"--arm: {args.arm!r} is not one of {', '.join(ARMS)}, sweep:B[:S], reinsert:B"
+        )
     if args.compare:
         before, after = (
             [json.loads(line) for line in p.read_text().splitlines() if line.startswith("{")]

@@ -323,7 +323,12 @@ def test_up_to_the_limit_a_move_rebuilds_the_particles():
 
 
 @pytest.mark.parametrize("move", ["mild", "far"])
-def test_beyond_the_limit_a_move_reweights_the_particles(move, monkeypatch):
+def test_beyond_the_limit_a_move_reweights_and_reinserts(move, monkeypatch):
+    """Beyond the limit a move reweights the particles (retarget) and then puts their
+    unanswered fixed-area objects back around the answers (reinsert), on one stream; the
+    other objects keep the reweighted particles' assignments."""
+    from actowl.core.rejuvenation import reinsert, sweepable
+    from actowl.core.streams import Stream, generator
     from actowl.engine import update as update_module
 
     learner, _ = moving_learner()
@@ -331,14 +336,22 @@ def test_beyond_the_limit_a_move_reweights_the_particles(move, monkeypatch):
     monkeypatch.setattr(update_module, "MOVE_REBUILD_MAX_OBJECTS", 19)
     start = [learner.spec.w_position, *learner.spec.block_weights]
     weights = [start[0] * 1.02, *start[1:]] if move == "mild" else [0.0, 3.0, 0.0, 3.0, 0.0]
-    got, moved, info, _ = after_a_move(learner, weights)
-    same_state(got, moved)
+    before, state, obs = learner.spec, learner.state, learner.current_observations
+    got, moved, info, work = after_a_move(learner, weights)
     if move == "mild":  # the same assignments, reweighted
         assert info.ess >= 0.5 * learner.state.n_particles and not info.resampled
-        np.testing.assert_array_equal(got.C, learner.state.C)
+        np.testing.assert_array_equal(moved.C, state.C)
     else:  # collapsed, resampled
         assert info.ess < 0.5 * learner.state.n_particles and info.resampled
-        assert not got.log_w.any()
+    rng = generator(learner.seed, Stream.RETARGET, len(learner.record.answers))
+    again, _ = pf.retarget(rng, before, work.spec, state)
+    idx = sweepable(work.spec, obs, again)
+    assert 0 < idx.size < state.C.shape[1]
+    largest = math.ceil(update_module.MOVE_LARGEST_BATCH * idx.size)
+    same_state(got, reinsert(rng, work.spec, again, obs, idx, largest))
+    kept = np.setdiff1d(np.arange(state.C.shape[1]), idx)
+    rows = {tuple(r) for r in moved.C[:, kept]}
+    assert all(tuple(r) in rows for r in got.C[:, kept])
 
 
 def test_the_incremental_path_is_reproducible_with_its_moves(monkeypatch):
@@ -381,3 +394,185 @@ def test_rebuilding_updates_never_reweight(monkeypatch):
     for oid, owner in list(scene.ground_truth().items())[:10]:
         learner.tell(oid, owner)
     assert learner.spec is not start  # the weights moved, and no retarget was asked for
+
+
+# -- re-placing objects after a move (rejuvenation.sweep_concepts) ---------------------------
+def household_state(objects=60, owners=4, seed=3):
+    """A generated household's particles after the pre-classification and a few answers (fixed
+    areas, per-block attributes, pseudo-answers: what a move's sweep meets)."""
+    from actowl.engine.learner import Learner, LearnerConfig
+    from actowl.experiments.simulation import class_priors
+    from actowl.scenes.generate import generate_scene
+    from actowl.scenes.scene import load_scene
+
+    scene = load_scene(generate_scene("household", owners=owners, objects=objects, seed=seed))
+    config = LearnerConfig(weights="auto", update="incremental", elimination=3.0)
+    learner = Learner(scene, config, seed=seed)
+    learner.preclassify(class_priors(scene))
+    truth = scene.ground_truth()
+    for oid in scene.object_ids[:6]:
+        learner.tell(oid, truth[oid])
+    return learner.spec, learner.state, learner.current_observations
+
+
+def rebuilt_statistics(spec, obs, s):
+    """The statistics of s's assignments, added object by object as the filter adds them."""
+    return assigned(spec, obs, s.C, s.I, s.log_w, s.log_joint)
+
+
+def test_sweepable_objects_change_only_their_concept():
+    from actowl.core.rejuvenation import sweepable
+
+    spec, s, obs = household_state()
+    idx = sweepable(spec, obs, s)
+    assert 0 < idx.size < s.C.shape[1]
+    assert np.all(obs.answers[idx] == pf.NO_ANSWER)
+    assert np.all(obs.fixed_area[idx] >= 0)
+    rest = np.setdiff1d(np.arange(s.C.shape[1]), idx)
+    assert np.all((obs.answers[rest] != pf.NO_ANSWER) | (obs.fixed_area[rest] < 0))
+    # latent areas and sightings are left to the exact moves
+    latent = replace(obs, fixed_area=np.where(np.arange(obs.fixed_area.size) % 2, -1, 0))
+    assert np.all(sweepable(spec, latent, s) % 2 == 0)
+    seen = np.zeros((obs.fixed_area.size, 2))
+    seen[idx[0], 1] = 1.0
+    assert idx[0] not in sweepable(spec, replace(obs, sightings=seen), s)
+
+
+def test_one_object_a_batch_is_the_gibbs_sweep():
+    """batch=1 draws each object from its exact conditional after the earlier ones moved:
+    the Gibbs sweep, draw for draw from the same stream."""
+    from actowl.core.rejuvenation import sweep_concepts, sweepable
+
+    spec, s, obs = household_state()
+    order = sweepable(spec, obs, s)
+    a = sweep_concepts(np.random.default_rng(5), spec, s, obs, order, batch=1)
+    b = pf.gibbs_sweep(np.random.default_rng(5), spec, s, obs, order=order.tolist())
+    assert np.any(a.C != s.C)  # something moved
+    np.testing.assert_array_equal(a.C, b.C)
+    np.testing.assert_array_equal(a.I, s.I)
+    np.testing.assert_array_equal(a.log_w, s.log_w)  # a move, not a reweighting
+    for name in ("n_l", "n_lk", "n_ld", "tok_l", "n_lw", "n_k"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+    np.testing.assert_allclose(a.log_joint, b.log_joint, rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.parametrize("batch", [2, 7, 1000])
+def test_a_batch_moves_the_statistics_with_the_assignments(batch):
+    from actowl.core.rejuvenation import sweep_concepts, sweepable
+
+    spec, s, obs = household_state()
+    got = sweep_concepts(np.random.default_rng(2), spec, s, obs, sweepable(spec, obs, s), batch)
+    assert np.any(got.C != s.C)
+    ref = rebuilt_statistics(spec, obs, got)
+    for name in ("n_l", "n_lk", "n_ld", "tok_l", "n_lw", "n_lu", "n_k", "sx", "sxx"):
+        np.testing.assert_allclose(getattr(got, name), getattr(ref, name), err_msg=name, atol=1e-9)
+    assert got.n_assigned == s.n_assigned
+
+
+def test_a_redrawn_concept_follows_the_exact_conditional():
+    """One object redrawn many times from the same particles: the frequencies of its concept
+    are the filter's own table for it (the object taken out), within 5 standard errors."""
+    from actowl.core.rejuvenation import sweep_concepts, sweepable
+
+    spec, s, obs = household_state()
+    n = int(sweepable(spec, obs, s)[0])
+    out = s.copy()
+    rows = np.arange(s.n_particles)
+    pf._move(spec, out, obs, n, rows, s.C[:, n], s.I[:, n], -1.0)
+    out = replace(out, n_assigned=s.n_assigned - 1)
+    table = pf.object_table(spec, out, obs, n)[:, :, int(obs.fixed_area[n])]  # (R, L)
+    exact = np.exp(table - pf.logsumexp(table, axis=1)[:, None])
+    draws = 400
+    rng = np.random.default_rng(9)
+    hits = np.zeros_like(exact)
+    for _ in range(draws):
+        c = sweep_concepts(rng, spec, s, obs, np.array([n]), 1).C[:, n]
+        hits[rows, c] += 1
+    freq = hits / draws
+    se = np.sqrt(exact * (1 - exact) / draws)
+    assert np.all(np.abs(freq - exact) <= 5 * se + 1e-9)
+
+
+def test_a_batch_must_hold_an_object():
+    from actowl.core.rejuvenation import sweep_concepts
+
+    spec, s, obs = household_state()
+    with pytest.raises(ValueError, match="at least one object"):
+        sweep_concepts(np.random.default_rng(0), spec, s, obs, np.array([1]), 0)
+
+
+def taken_out(spec, s, obs, idx):
+    """s with objects idx taken out of every particle, one by one (the filter's own move)."""
+    out = s.copy()
+    rows = np.arange(s.n_particles)
+    for n in idx:
+        pf._move(spec, out, obs, int(n), rows, out.C[:, n], out.I[:, n], -1.0)
+        out.C[:, n] = -1
+        out.I[:, n] = -1
+    out.log_w[:] = 0.0
+    return replace(out, n_assigned=s.n_assigned - len(idx))
+
+
+def test_reinserting_one_object_a_batch_is_the_sequential_filter():
+    """largest=1: each object drawn from the sequential step's table given the objects before
+    it, weighted and resampled as the filter does, draw for draw from the same stream."""
+    from actowl.core.rejuvenation import reinsert, sweepable
+
+    spec, s, obs = household_state()
+    idx = sweepable(spec, obs, s)
+    got = reinsert(np.random.default_rng(4), spec, s, obs, idx, largest=1)
+    ref = taken_out(spec, s, obs, idx)
+    rng = np.random.default_rng(4)
+    for n in idx:
+        ref, _ = pf.step(rng, spec, ref, obs, int(n))
+    np.testing.assert_array_equal(got.C, ref.C)
+    np.testing.assert_array_equal(got.I, ref.I)
+    # the position term a fixed area gives is the same in every particle: the weights agree
+    np.testing.assert_allclose(got.weights(), ref.weights(), rtol=1e-9, atol=1e-12)
+    for name in ("n_l", "n_lk", "n_ld", "tok_l", "n_lw", "n_k"):
+        np.testing.assert_allclose(getattr(got, name), getattr(ref, name), err_msg=name)
+    assert got.n_assigned == s.n_assigned
+
+
+@pytest.mark.parametrize("largest", [3, 1000])
+def test_reinserting_in_batches_keeps_the_statistics_of_the_assignments(largest):
+    from actowl.core.rejuvenation import reinsert, sweepable
+
+    spec, s, obs = household_state()
+    idx = sweepable(spec, obs, s)
+    got = reinsert(np.random.default_rng(2), spec, s, obs, idx, largest)
+    assert np.any(got.C != s.C) and np.all(got.C >= 0)
+    ref = rebuilt_statistics(spec, obs, got)
+    for name in ("n_l", "n_lk", "n_ld", "tok_l", "n_lw", "n_lu", "n_k", "sx", "sxx"):
+        np.testing.assert_allclose(getattr(got, name), getattr(ref, name), err_msg=name, atol=1e-9)
+    assert got.n_assigned == s.n_assigned
+
+
+def test_the_pseudo_joint_is_the_filters_log_joint_up_to_a_constant():
+    """With fixed areas (the same position term in every particle) and answers of one weight
+    per concept, the order-free joint equals the filter's sequential one but for a constant."""
+    from actowl.core.rejuvenation import pseudo_joint
+
+    spec, s, obs = household_state()
+    diff = pseudo_joint(spec, s, obs) - s.log_joint
+    assert np.ptp(s.log_joint) > 1.0  # the particles differ
+    assert np.ptp(diff) < 1e-8
+
+
+def test_reinsert_refuses_what_it_cannot_do():
+    from actowl.core.rejuvenation import reinsert
+
+    spec, s, obs = household_state()
+    rng = np.random.default_rng(0)
+    with pytest.raises(ValueError, match="at least one object"):
+        reinsert(rng, spec, s, obs, np.array([1]), 0)
+    with pytest.raises(ValueError, match="per-block attributes"):
+        reinsert(rng, replace(spec, block_weights=None), s, obs, np.array([1]), 1)
+
+
+def test_every_move_of_the_automatic_incremental_path_reinserts():
+    """update="auto" goes incremental above REBUILD_MAX_OBJECTS: none of its moves rebuilds."""
+    from actowl.engine import update as update_module
+
+    assert update_module.MOVE_REBUILD_MAX_OBJECTS <= update_module.REBUILD_MAX_OBJECTS
+    assert 0 < update_module.MOVE_LARGEST_BATCH < 1

@@ -31,6 +31,7 @@ depend only on the answers in the end (:func:`path_free`), the whole log with on
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
 from types import MappingProxyType
@@ -42,6 +43,7 @@ from actowl.core import filter as pf
 from actowl.core.features import Features, build_features
 from actowl.core.filter import ModelSpec, Observations, ParticleState
 from actowl.core.predictive import owner_marginals
+from actowl.core.rejuvenation import reinsert, sweepable
 from actowl.core.streams import Stream, generator
 from actowl.engine import state as st
 from actowl.engine.settings import BLOCKS, Settings
@@ -53,11 +55,18 @@ from actowl.scenes.scene import SHARED, Scene, SceneError, normalise_owner
 #: Beyond this many objects ``update="auto"`` is incremental (docs/method.md).
 REBUILD_MAX_OBJECTS = 200
 #: Up to this many objects a move of the learned weights on the incremental path rebuilds
-#: the particles from every observation with the new weights (about 0.2 CPU-s at 1 000
-#: objects and 20 owners, 0.7 at 2 000 and 50 owners: with its question, under a second);
-#: beyond, the particles are reweighted to the new weights' target instead
-#: (:func:`~actowl.core.filter.retarget`, docs/method.md, "UPDATE-MODEL after an answer").
-MOVE_REBUILD_MAX_OBJECTS = 2000
+#: the particles from every observation with the new weights; beyond, the particles are
+#: reweighted to the new weights' target and their unanswered objects put back around the
+#: answers in batches (:func:`~actowl.core.filter.retarget`,
+#: :func:`~actowl.core.rejuvenation.reinsert`; docs/method.md, "UPDATE-MODEL after an
+#: answer": as accurate as the rebuild on the generated 1 000-object homes, at a fraction
+#: of its cost). The incremental path starts above :data:`REBUILD_MAX_OBJECTS`, so every
+#: move there reinserts.
+MOVE_REBUILD_MAX_OBJECTS = REBUILD_MAX_OBJECTS
+#: The largest batch of :func:`~actowl.core.rejuvenation.reinsert` after a move is this
+#: fraction of the objects it puts back (batches of 1, 2, 4, … up to it): a fraction, so that
+#: the batches' approximation is the same at every size of scene.
+MOVE_LARGEST_BATCH = 1 / 8
 
 
 # -- the fixed model ----------------------------------------------------------------------
@@ -640,8 +649,11 @@ def move_weights(
 ) -> pf.ParticleState:
     """The particles after the learned weights moved from ``before`` to ``work.spec`` on the
     incremental path: rebuilt from every observation with the new weights up to
-    :data:`MOVE_REBUILD_MAX_OBJECTS` objects; beyond, the same assignments reweighted to the
-    new weights' target (:func:`~actowl.core.filter.retarget`, resampled when ESS < R/2)."""
+    :data:`MOVE_REBUILD_MAX_OBJECTS` objects; beyond, reweighted to the new weights' target
+    (:func:`~actowl.core.filter.retarget`, resampled when ESS < R/2) and the unanswered
+    objects with a fixed area taken out and put back around the answers, in scene order, in
+    batches of up to :data:`MOVE_LARGEST_BATCH` of them
+    (:func:`~actowl.core.rejuvenation.reinsert`)."""
     if work.model.n_objects <= MOVE_REBUILD_MAX_OBJECTS:
         rebuilt, infos = _rebuild(work, obs)
         work.last = ("rebuild", infos)
@@ -650,7 +662,11 @@ def move_weights(
     moved, info = pf.retarget(rng, before, work.spec, particles)
     assert work.last is not None
     work.last = ("absorb", [*work.last[1], info])
-    return moved
+    objects = sweepable(work.spec, obs, moved)
+    if work.spec.block_weights is None or objects.size == 0:
+        return moved
+    largest = max(1, math.ceil(MOVE_LARGEST_BATCH * objects.size))
+    return reinsert(rng, work.spec, moved, obs, objects, largest)
 
 
 def _relearn(work: _Work, particles: pf.ParticleState, obs: pf.Observations) -> bool:
