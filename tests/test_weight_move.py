@@ -576,3 +576,20 @@ def test_every_move_of_the_automatic_incremental_path_reinserts():
 
     assert update_module.MOVE_REBUILD_MAX_OBJECTS <= update_module.REBUILD_MAX_OBJECTS
     assert 0 < update_module.MOVE_LARGEST_BATCH < 1
+
+
+def test_reinserted_batches_double_from_one_object_up_to_the_largest(monkeypatch):
+    from actowl.core import rejuvenation
+
+    spec, s, obs = household_state()
+    idx = rejuvenation.sweepable(spec, obs, s)
+    sizes = []
+    logits = rejuvenation.signature_logits
+
+    def recorded(spec, s, obs, batch, tables):
+        sizes.append(len(batch))
+        return logits(spec, s, obs, batch, tables)
+
+    monkeypatch.setattr(rejuvenation, "signature_logits", recorded)
+    rejuvenation.reinsert(np.random.default_rng(0), spec, s, obs, idx, largest=5)
+    assert sizes[:4] == [1, 2, 4, 5] and set(sizes[3:-1]) == {5} and sum(sizes) == idx.size
