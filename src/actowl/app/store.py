@@ -705,6 +705,40 @@ class Store:
             return None
         return claim if isinstance(claim, dict) else None
 
+    def append_all(self, items: Sequence[Append]) -> list[Event]:
+        """Check, apply and commit several events of any kinds in one transaction, all or
+        none (an observation run, ``actowl observe``); return them.
+
+        Each is checked after the ones before it (:class:`LogCheck`) and the live learner
+        moves on once for all of them (an edit among them rebuilds it once). No batch mark:
+        every replay applies them one after the other, which gives the same learner.
+
+        Raises
+        ------
+        SceneError
+            For the first event the rules refuse (nothing is committed).
+        StoreError
+            When they cannot be committed (nothing is).
+        """
+        if self.readonly:
+            raise StoreUnavailable(f"{self.path}: opened read-only; nothing was changed")
+        for it in items:
+            if it.kind not in EVENT_KINDS:
+                raise ValueError(f"unknown event kind {it.kind!r}")
+            if it.idempotency is not None:
+                raise ValueError("append_all takes no idempotency keys")
+        if not items:
+            return []
+        when, now = _now(), self._clock()
+        tried: list[bool] = []
+        try:
+            results = self._append_many(items, when, now, True, tried, whole=True)
+        except StoreFull:
+            if not any(tried):
+                raise
+            results = self._append_many(items, when, now, False, tried, whole=True)
+        return [r for r in results if isinstance(r, Event)]
+
     def _append_many(
         self,
         items: Sequence[Append],
@@ -712,9 +746,13 @@ class Store:
         now: datetime | None,
         snapshots: bool,
         tried: list[bool],
+        *,
+        whole: bool = False,
     ) -> list[Event | Exception]:
         """:meth:`append_many`'s one transaction; ``snapshots`` False leaves the snapshot
-        out; whether it was in is appended to ``tried``."""
+        out; whether it was in is appended to ``tried``. ``whole``: the first event
+        refused raises (nothing is committed) and no batch mark is made
+        (:meth:`append_all`)."""
         results: list[Event | Exception | int | None] = [None] * len(items)
         with self._transaction():
             live = self.live(now)
@@ -748,18 +786,25 @@ class Store:
                               when, seen)  # fmt: skip
                 why = check.problem(event)
                 if why is not None:
+                    if whole:
+                        raise SceneError([f"event {i + 1} ({it.kind}): {why}"])
                     results[i] = SceneError([why])
                     continue
                 check.apply(event)
                 accepted.append((i, event))
                 if it.idempotency is not None:
                     taken[it.idempotency[0]] = (i, it.idempotency[1])
-            if live.pending is not None and accepted and accepted[0][1].kind == ANSWER:
+            if (
+                not whole
+                and live.pending is not None
+                and accepted
+                and accepted[0][1].kind == ANSWER
+            ):
                 mark = _queued_mark(live)
                 first_seq = accepted[0][1].seq if mark is None else mark
                 accepted = [(i, replace(e, data={**e.data, "batch": first_seq, "queued": True}))
                             for i, e in accepted]  # fmt: skip
-            elif len(accepted) > 1:
+            elif len(accepted) > 1 and not whole:
                 first_seq = accepted[0][1].seq
                 accepted = [(i, replace(e, data={**e.data, "batch": first_seq}))
                             for i, e in accepted]  # fmt: skip
@@ -1202,7 +1247,10 @@ class Store:
 
     # -- export / import ---------------------------------------------------------------
     def export(self) -> dict[str, Any]:
-        """The whole store as plain data (scene, configuration, seed and the full log)."""
+        """The whole store as plain data (scene, configuration, seed and the full log), and
+        ``map``: the semantic-map layer a planner reads (every object's id, class, map pose,
+        last-seen time and owner distribution, :func:`map_json`; an import ignores it: it
+        follows from the rest)."""
         return {
             "format": EXPORT_FORMAT,
             "schema_version": SCHEMA_VERSION,
@@ -1211,6 +1259,7 @@ class Store:
             "config": self.config.to_json(),
             "seed": self.seed,
             "events": [e.to_json() for e in self.events()],
+            "map": map_json(self.live()),
         }
 
     @classmethod
@@ -1251,6 +1300,18 @@ class Store:
 # ------------------------------------------------------------------------------------------
 # Making a store whole or not at all
 # ------------------------------------------------------------------------------------------
+def map_json(live: LiveState) -> list[dict[str, Any]]:
+    """The semantic-map layer of a state: per object its id, class, map pose, last-seen
+    time and place (:func:`~actowl.app.status.map_layer`), owner and probabilities."""
+    from actowl.app.events import last_seen
+    from actowl.app.status import map_layer
+
+    layer = map_layer(live.scene, last_seen(live.kept))
+    return [{"id": row["id"], **layer[row["id"]], "owner": row["owner"],
+             "probabilities": row["probabilities"]}
+            for row in ownership_json(live.learner)["objects"]]  # fmt: skip
+
+
 def _meta_rows(scene: Scene, config: StoreConfig, seed: int, created: str) -> dict[str, str]:
     return {
         "scene": json.dumps(scene.to_dict(), ensure_ascii=False),
