@@ -200,7 +200,7 @@ def test_unknown_name_lists_every_available_one(fresh_registry):
     assert str(err.value) == (
         f"unknown selector 'best' (expected one of {', '.join((*SELECTORS, 'last'))})"
     )
-    with pytest.raises(ValueError, match=r"'best' is not one of .*hybrid, last$"):
+    with pytest.raises(ValueError, match=r"'best' is not one of .*hybrid, epig, last$"):
         LearnerConfig(selector="best")  # the settings list the registered names too
 
 

@@ -149,7 +149,9 @@ def test_the_combinations_are_allowed_where_they_act():
     Settings(calibration="deviation", deviation_prior=(0.2, 5.0))
     Settings(update="incremental")
     Settings(rejuvenation=2)
-    assert len(REQUIRES) == 6
+    Settings(kinds="whose,confirm-owner", selector="epig", request={"cup": 2.0})
+    Settings(kinds="which-mine", selector="exact-ig")
+    assert len(REQUIRES) == 8
 
 
 def test_json_round_trip_of_every_field():
@@ -162,9 +164,14 @@ def test_json_round_trip_of_every_field():
         hyper=dataclasses.replace(Settings().hyper, gamma=3.0, m0=(1.0, -2.0)),
     )  # fmt: skip
     other = Settings(pseudo_answers=3)  # J acts with the paper's selector only
+    kinds = Settings(
+        selector="epig", kinds="whose,which-mine", subset_size=3, costs={"whose": 6.0},
+        request={"cup": 2.0}, stop_level=0.95,
+    )  # fmt: skip
     every = {f.name for f in dataclasses.fields(Settings)}
-    assert set(s.changed()) | set(other.changed()) == every  # together they change every field
-    for settings in (s, other):
+    changed = set(s.changed()) | set(other.changed()) | set(kinds.changed())
+    assert changed == every  # together they change every field
+    for settings in (s, other, kinds):
         text = json.dumps(settings.to_json())
         assert Settings.from_json(json.loads(text)) == settings
     with pytest.raises(ValueError, match="unknown setting 'colour'"):

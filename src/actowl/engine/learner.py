@@ -75,6 +75,7 @@ __all__ = [
     "MOVE_REBUILD_MAX_OBJECTS",
     "REBUILD_MAX_OBJECTS",
     "Belief",
+    "KindQuestion",
     "Learner",
     "LearnerConfig",
     "LearnerState",
@@ -111,6 +112,40 @@ class Question:
     utilities: dict[str, float]
     tied: int
     avoid: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class KindQuestion:
+    """What :meth:`Learner.ask_question` returns: a question of one kind, and whom to ask.
+
+    Attributes
+    ----------
+    kind : str
+        ``whose``, ``confirm-owner``, ``same-owner`` or ``which-mine``.
+    objects : tuple of str
+        The object asked about (which-mine: up to ``subset_size`` objects of one area).
+    word : str or None
+        The owner asked about (confirm-owner: "Is this Mei's?"; same-owner: the reference's
+        owner; which-mine: the person asked); None for whose.
+    reference : str or None
+        Same-owner's "that one" (an answered object).
+    responder : str or None
+        Whom to ask.
+    gain : float
+        Its EPIG (or IG) in nats; ``cost`` its person-seconds; ``utility`` = gain / cost.
+    tied : int
+        Questions sharing the best utility.
+    """
+
+    kind: str
+    objects: tuple[str, ...]
+    word: str | None
+    reference: str | None
+    responder: str | None
+    gain: float
+    cost: float
+    utility: float
+    tied: int
 
 
 @dataclass(frozen=True)
@@ -414,13 +449,54 @@ class Learner:
 
         The one stop rule of every command: ``no-candidates`` when nothing is left to ask;
         ``confident`` when ``confidence`` is given and every remaining candidate's most
-        probable owner has at least that probability (:meth:`confident`).
+        probable owner has at least that probability (:meth:`confident`); ``singletons``
+        when the settings' ``stop_level`` is set and every remaining candidate's conformal
+        owner set at that level holds one owner (:meth:`singletons`).
         """
         if not self.candidates():
             return "no-candidates"
         if confidence is not None and self.confident(confidence):
             return "confident"
+        level = self.config.stop_level
+        if level is not None and self.singletons(level):
+            return "singletons"
         return None
+
+    # -- conformal owner sets (actowl.policies.conformal) ------------------------------
+    def conformal_threshold(self, level: float) -> float:
+        """q̂ of the answers so far at ``level`` (+inf while too few answers were scored).
+
+        The scores are 1 − p̂ of every first answer, p̂ the model's probability of it just
+        before (recorded with a calibration or ``stop_level``; none: +inf).
+        """
+        from actowl.policies.conformal import threshold
+
+        scores = np.array([1.0 - p.p_word for p in self.record.predictions])
+        return threshold(scores, level)
+
+    def conformal_sets(
+        self, level: float, object_ids: list[str] | None = None
+    ) -> dict[str, list[str]]:
+        """Each object's conformal owner set at ``level`` (labels in probability order)."""
+        from actowl.policies.conformal import sets
+
+        ids = self._ids if object_ids is None else object_ids
+        idx = np.array([self._index_of(o) for o in ids], dtype=int)
+        probs = self._model_probabilities()[idx]
+        member = sets(probs, self.conformal_threshold(level))
+        order = np.argsort(-probs, axis=1, kind="stable")
+        return {
+            oid: [self._words[w] for w in order[j] if member[j, w]] for j, oid in enumerate(ids)
+        }
+
+    def singletons(self, level: float) -> bool:
+        """True when every remaining candidate's conformal set at ``level`` is one owner."""
+        from actowl.policies.conformal import all_singletons
+
+        ids = self.candidates()
+        idx = np.array([self._index_of(o) for o in ids], dtype=int)
+        probs = self._model_probabilities()[idx]
+        return all_singletons(probs, self.conformal_threshold(level))
 
     # -- ask / tell ---------------------------------------------------------------------
     def candidates(self) -> list[str]:
@@ -511,6 +587,130 @@ class Learner:
         chosen = ids[choice.index]
         avoid = tuple(dict.fromkeys(w for _, w in self._history.get(self._index[chosen], []) if w))
         return Question(chosen, float(choice.utilities[choice.index]), by_id, choice.tied, avoid)
+
+    # -- question kinds and whom to ask (actowl.policies.kinds) ------------------------
+    def _denial_rows(self) -> tuple[np.ndarray, np.ndarray]:
+        """The denied objects and their likelihoods ℓ(v), shapes (D,) and (D, W)."""
+        return up.denial_rows(self.model, self.record)
+
+    def ask_question(
+        self,
+        present: list[str] | None = None,
+        person_costs: Mapping[str, float] | None = None,
+    ) -> KindQuestion | None:
+        """The next question of any of the settings' ``kinds``, and whom to ask it.
+
+        Chooses the question and responder with the largest gain per person-second
+        (:func:`actowl.policies.kinds.choose`): the gain is the EPIG over the candidates
+        with the settings' ``request`` distribution (``selector="epig"``), else the IG.
+
+        Parameters
+        ----------
+        present : list of str, optional
+            The owners who may be asked (default: everyone).
+        person_costs : mapping of owner -> factor, optional
+            A factor on every question's person-seconds for that person (default 1).
+
+        Raises
+        ------
+        SceneError
+            For an unknown person or a cost factor outside (0, 1000].
+        """
+        from actowl.policies import kinds as qk
+
+        ids = self.candidates()
+        if not ids:
+            return None
+        owners = self.scene.owners
+        people = list(owners) if present is None else list(dict.fromkeys(present))
+        factors = dict(person_costs or {})
+        bad = [p for p in [*people, *factors] if p not in owners]
+        if bad or not people:
+            raise SceneError([f"present: {bad[0]!r} is not an owner" if bad else "present: nobody"])
+        for who, f in factors.items():
+            if isinstance(f, bool) or not isinstance(f, int | float) or not 0.0 < f <= 1000.0:
+                raise SceneError([f"person_costs.{who}: must be a number in (0, 1000]"])
+        idx = np.array([self._index_of(o) for o in ids], dtype=int)
+        pred = answer_predictive(self.spec, self.state, self._obs, idx)
+        if self.record.denials:
+            d_idx, d_lik = self._denial_rows()
+            lik = np.ones((idx.size, len(self._words)))
+            where = {n: j for j, n in enumerate(d_idx.tolist())}
+            for a, n in enumerate(idx.tolist()):
+                if n in where:
+                    lik[a] = d_lik[where[n]]
+            pred = qk.conditioned(pred, lik)[0]
+        weights = self.state.weights()
+        area_names = [self.scene.objects[n].area or "" for n in idx]
+        areas = np.unique(area_names, return_inverse=True)[1]
+        shared = self._words.index(SHARED)
+        references = {
+            w: n for n, w in self.record.answers.items() if w != shared and w < len(owners)
+        }
+        words = [owners.index(p) for p in people]
+        groups = qk.generate(
+            qk.parse_kinds(self.config.kinds), pred, weights, owners=words, areas=areas,
+            references=references, subset_size=self.config.subset_size, costs=self.config.costs,
+        )  # fmt: skip
+        responders = [
+            qk.Responder(p, owners.index(p), self.reliability_of(p), float(factors.get(p, 1.0)))
+            for p in people
+        ]
+        request = None
+        if self.config.request is not None:
+            req = self.config.request
+            request = np.array([float(req.get(self.scene.objects[n].class_, 1.0)) for n in idx])
+            if request.sum() <= 0:
+                request = None
+        rng = generator(self.seed, Stream.SELECT, self._n_questions, len(self._answers))
+        criterion = "epig" if self.config.selector == "epig" else "ig"
+        c = qk.choose(rng, groups, pred, weights, responders, criterion=criterion, request=request)
+        word = self._words[c.word] if c.word >= 0 else None
+        ref = self._ids[c.reference] if c.reference >= 0 else None
+        objs = tuple(ids[a] for a in c.objects)
+        return KindQuestion(c.kind, objs, word, ref, c.responder, c.gain, c.cost, c.utility, c.tied)
+
+    def tell_reply(self, question: KindQuestion, reply: str | list[str] | None) -> None:
+        """Record the reply to a :class:`KindQuestion` and update the model once.
+
+        ``reply``: whose — an owner or ``shared``; confirm-owner — ``yes``/``no``;
+        same-owner — ``same``/``different``; which-mine — the objects that are the person's
+        (a list, possibly empty). None or ``unknown``: "I don't know" (the objects wait).
+
+        Raises
+        ------
+        SceneError
+            For a reply that does not fit the kind.
+        """
+        q = question
+        who = q.responder
+        if q.kind == "whose":
+            if reply is None or reply == "unknown":
+                self.skip(q.objects[0])
+            else:
+                self.tell(q.objects[0], str(reply), who)
+            return
+        if reply is None or reply == "unknown":
+            for oid in q.objects:
+                self.skip(oid)
+            return
+        assert q.word is not None
+        if q.kind == "which-mine":
+            if isinstance(reply, str) or not all(isinstance(o, str) for o in reply):
+                raise SceneError(["reply: which-mine takes a list of object ids"])
+            named = set(reply)
+            if not named <= set(q.objects):
+                raise SceneError([f"reply: {sorted(named - set(q.objects))[0]!r} was not asked"])
+            yes, no = [o for o in q.objects if o in named], [o for o in q.objects if o not in named]
+        else:
+            ok = {"confirm-owner": ("yes", "no"), "same-owner": ("same", "different")}[q.kind]
+            if reply not in ok:
+                raise SceneError([f"reply: {q.kind} takes {ok[0]!r} or {ok[1]!r}, not {reply!r}"])
+            yes, no = (list(q.objects), []) if reply == ok[0] else ([], list(q.objects))
+        # every denial and answer in the record, then one UPDATE-MODEL
+        events = [up.Denied(oid, q.word, who) for oid in no]
+        events += [up.Told(oid, q.word, who) for oid in yes]
+        self.update(up.Batch(tuple(events)))
 
     def _kept_memory(self, n_candidates: int) -> np.ndarray | None:
         """Flat memory for the candidates' answer predictive (one row per candidate or per
@@ -611,8 +811,13 @@ class Learner:
     def _model_probabilities(self) -> np.ndarray:
         """P(owner_n = w) as the model gives it, before calibration, shape (N, W)."""
         if self._probs_cache is None:
-            self._probs_cache = owner_marginals(self.spec, self.state, self._obs)
-            self._probs_cache.flags.writeable = False  # shared by copies of the learner
+            probs = owner_marginals(self.spec, self.state, self._obs)
+            if self.record.denials:  # "no" replies condition the denied objects' read-out
+                idx, probs_d = up.denied_marginals(self.model, self.record, self.spec,
+                                                   self.state, self._obs)  # fmt: skip
+                probs[idx] = probs_d
+            probs.flags.writeable = False  # shared by copies of the learner
+            self._probs_cache = probs
         return self._probs_cache
 
     @property

@@ -281,11 +281,34 @@ class Settings:
     hyper: Hyperparameters = _rule(
         Rule("hyperparameters of the model", cli=False), factory=Hyperparameters
     )
+    # -- conformal owner sets, question kinds, responders (docs/kinds.md) -------------
+    stop_level: float | None = _rule(
+        Rule("stop when every candidate's conformal owner set at this level is one owner",
+             float, low=0.0, high=1.0, open_low=True, nullable=True)
+    )  # fmt: skip
+    kinds: str = _rule(
+        Rule("question kinds the learner may ask, comma-separated (whose, confirm-owner, "
+             "which-mine, same-owner)"), "whose"
+    )  # fmt: skip
+    subset_size: int = _rule(
+        Rule("objects of one which-mine question at most", int, low=2, high=8), 4
+    )
+    costs: Mapping[str, float] | None = _rule(
+        Rule("person-seconds per question kind (default: docs/kinds.md)", cli=False,
+             nullable=True)
+    )  # fmt: skip
+    request: Mapping[str, float] | None = _rule(
+        Rule("how often each class is requested (default: every object alike)", cli=False,
+             nullable=True)
+    )  # fmt: skip
 
     def __post_init__(self) -> None:
         # a copy of what was given, read-only: the caller's containers may change afterwards
         if isinstance(self.weights, Mapping):
             object.__setattr__(self, "weights", FrozenWeights(self.weights))
+        for name in ("costs", "request"):
+            if isinstance(getattr(self, name), Mapping):
+                object.__setattr__(self, name, FrozenWeights(getattr(self, name)))
         prior = self.deviation_prior
         if isinstance(prior, Iterable) and not isinstance(prior, tuple | str):
             object.__setattr__(self, "deviation_prior", tuple(prior))
@@ -300,6 +323,8 @@ class Settings:
                     check_prior(tuple(value))
                 except (TypeError, ValueError) as exc:
                     problems.append(f"--deviation-prior: {exc}")
+            elif f.name in ("kinds", "costs", "request"):
+                problems += _kind_problems(f.name, value)
             elif f.name == "hyper":
                 if not isinstance(value, Hyperparameters):
                     problems.append("hyper: expected Hyperparameters")
@@ -332,6 +357,8 @@ class Settings:
                 value = {str(k): float(v) for k, v in value.items()}
             elif f.name == "deviation_prior":
                 value = [float(v) for v in value]
+            elif f.name in ("costs", "request") and isinstance(value, Mapping):
+                value = {str(k): float(v) for k, v in value.items()}
             elif f.name == "hyper":
                 value = {
                     h.name: (list(getattr(value, h.name)) if h.name == "m0" and
@@ -390,6 +417,37 @@ def _weight_problems(weights: Mapping[str, Any]) -> list[str]:
     return out
 
 
+def _kind_problems(name: str, value: Any) -> list[str]:
+    """The problems of the question-kind settings (``kinds``, ``costs``, ``request``)."""
+    from actowl.policies.spec import KINDS
+
+    flag = option_name(name)
+    if name == "kinds":
+        if not isinstance(value, str):
+            return [f"{flag}: expected a comma-separated list of kinds"]
+        parts = [k.strip() for k in value.split(",")]
+        bad = [k for k in parts if k not in KINDS]
+        if bad or not parts:
+            return [f"{flag}: {bad[0] if bad else value!r} is not one of {', '.join(KINDS)}"]
+        if len(set(parts)) != len(parts):
+            return [f"{flag}: a kind is listed twice in {value!r}"]
+        return []
+    if value is None:
+        return []
+    if not isinstance(value, Mapping) or len(value) > 10_000:
+        return [f"{flag}: expected a mapping of names to numbers"]
+    for key, v in value.items():
+        if not isinstance(key, str) or (name == "costs" and key not in KINDS):
+            return [f"{flag}: {key!r} is not one of {', '.join(KINDS)}"]
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            return [f"{flag}: {key} must be a finite number"]
+        if name == "costs" and not 0.0 < v <= 3600.0:
+            return [f"{flag}: {key} must be in (0, 3600] seconds"]
+        if name == "request" and not 0.0 <= v <= 1e6:
+            return [f"{flag}: {key} must be in [0, 1e6]"]
+    return []
+
+
 def _needs(
     option: str,
     value_ok: Callable[[Settings], bool],
@@ -417,6 +475,10 @@ REQUIRES: tuple[Callable[[Settings], str | None], ...] = (
            lambda s: s.calibration == "deviation", "deviation"),
     _needs("update", lambda s: s.update == "incremental", "reliability",
            lambda s: s.reliability == "trust", "trust (weighed answers are recombined by a rebuild)"),
+    _needs("kinds", lambda s: s.kinds != "whose", "selector",
+           lambda s: s.selector in ("epig", "exact-ig"), "epig or exact-ig (gains per person-second)"),
+    _needs("request", lambda s: s.request is not None, "selector",
+           lambda s: s.selector == "epig", "epig (the request distribution weighs its targets)"),
     _needs("rejuvenation", lambda s: s.rejuvenation > 0, "update",
            lambda s: s.update != "incremental", "rebuild or auto (sweeps follow a rebuild)"),
 )  # fmt: skip

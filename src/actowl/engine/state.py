@@ -58,7 +58,11 @@ class Record:
     reliabilities : mapping of responder -> float
         Learned reliabilities (``reliability="learn"``).
     predictions : tuple of Prediction
-        With a calibration: the model's prediction before each first answer.
+        With a calibration or a conformal stop: the model's prediction before each first
+        answer.
+    denials : mapping of object index -> tuple of (word, responder)
+        Replies that an object's owner is *not* a word ("no" to "is this Mei's?"), oldest
+        first (:mod:`actowl.policies.kinds`).
     """
 
     answers: Mapping[int, int] = field(default_factory=lambda: _frozen({}))
@@ -72,6 +76,7 @@ class Record:
     sightings: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     reliabilities: Mapping[str | None, float] = field(default_factory=lambda: _frozen({}))
     predictions: tuple[Prediction, ...] = ()
+    denials: Mapping[int, tuple[Answer, ...]] = field(default_factory=lambda: _frozen({}))
 
     @property
     def n_answers(self) -> int:
@@ -111,6 +116,16 @@ def told(record: Record, n: int, word: int, responder: str | None, *, keep_old: 
     )
 
 
+def denied(record: Record, n: int, word: int, responder: str | None) -> Record:
+    """The record after a reply that object ``n``'s owner is not ``word``.
+
+    The object stays a candidate (its owner is still unknown); the reply counts as a question.
+    """
+    denials = dict(record.denials)
+    denials[n] = (*denials.get(n, ()), (word, responder))
+    return replace(record, denials=_frozen(denials), questions=record.questions + 1)
+
+
 def skipped(record: Record, n: int) -> Record:
     """The record after "I don't know" about object ``n``."""
     questions = record.questions + 1
@@ -136,6 +151,7 @@ def forgotten(record: Record, n: int) -> Record:
         history=drop(record.history),
         skipped=drop(record.skipped),
         skips=drop(record.skips),
+        denials=drop(record.denials),
         asked=record.asked - {n},
     )
 

@@ -42,7 +42,7 @@ import numpy as np
 from actowl.core import filter as pf
 from actowl.core.features import Features, build_features
 from actowl.core.filter import ModelSpec, Observations, ParticleState
-from actowl.core.predictive import owner_marginals
+from actowl.core.predictive import answer_predictive, owner_marginals
 from actowl.core.rejuvenation import reinsert, sweepable
 from actowl.core.streams import Stream, generator
 from actowl.engine import state as st
@@ -346,6 +346,17 @@ class Told:
 
 
 @dataclass(frozen=True)
+class Denied:
+    """ "No, it's not ``owner``'s" (docs/kinds.md): the object stays a candidate; the
+    particles are reweighted by the denial's exact likelihood through ``responder``'s
+    reliability and the object's read-out is conditioned on it."""
+
+    object_id: str
+    owner: str
+    responder: str | None = None
+
+
+@dataclass(frozen=True)
 class Skipped:
     """ "I don't know": no model change; the object waits ``skip_cooldown`` questions."""
 
@@ -390,7 +401,7 @@ class Batch:
     events: tuple[Any, ...]
 
 
-Event = Told | Skipped | Forgotten | Seen | SharedPseudo | Refresh | Batch
+Event = Told | Denied | Skipped | Forgotten | Seen | SharedPseudo | Refresh | Batch
 
 
 def preclassified(
@@ -526,6 +537,12 @@ class _Work:
         self.last: tuple[str, list[pf.StepInfo]] | None = None
 
     def set(self, particles: pf.ParticleState, obs: pf.Observations) -> None:
+        if self.record.denials:  # "no" replies: an exact likelihood reweighting
+            from actowl.policies.kinds import conditioned
+
+            idx, lik = denial_rows(self.model, self.record)
+            pred = answer_predictive(self.spec, particles, obs, idx)
+            particles = replace(particles, log_w=particles.log_w + conditioned(pred, lik)[1])
         self.particles, self.obs = particles, obs
 
     def state(self) -> LearnerState:
@@ -539,6 +556,11 @@ def _record(work: _Work, event: Any) -> bool:
     model = work.model
     if isinstance(event, Told):
         return _told(work, event)
+    if isinstance(event, Denied):
+        n = model.index_of(event.object_id)
+        w = model.words.index(normalise_owner(model.scene, event.owner))
+        work.record = st.denied(work.record, n, w, event.responder)
+        return True
     if isinstance(event, Skipped):
         work.record = st.skipped(work.record, model.index_of(event.object_id))
         return False
@@ -570,21 +592,56 @@ def _told(work: _Work, event: Told) -> bool:
     rec = work.record
     fresh = n not in rec.answers and n not in rec.pseudo
     w = model.words.index(word)
-    if model.settings.calibration != "none" and n not in rec.history:
+    scored = model.settings.calibration != "none" or model.settings.stop_level is not None
+    if scored and n not in rec.history:
         # the read-out of object n alone, whether or not every object's is cached, so that
-        # the record does not depend on what was read before
+        # the record does not depend on what was read before (given its denials, if any)
         assert work.particles is not None and work.obs is not None
-        row = owner_marginals(work.spec, work.particles, work.obs, np.array([n]))[0]
+        if n in rec.denials:
+            idx, rows = denied_marginals(model, rec, work.spec, work.particles, work.obs)
+            row = rows[int(np.flatnonzero(idx == n)[0])]
+        else:
+            row = owner_marginals(work.spec, work.particles, work.obs, np.array([n]))[0]
         top = int(np.argmax(row))
         p = st.Prediction(n, w, float(row[w]), float(row[top]), top == w)
         rec = replace(rec, predictions=(*rec.predictions, p))
     trusting = model.answer_model.trusting
     keep_old = not (event.replace_old or trusting)
     work.record = st.told(rec, n, w, event.responder, keep_old=keep_old)
-    if fresh and model.incremental() and trusting:
+    if fresh and model.incremental() and trusting and not rec.denials:
         _absorb(work, n)
         return False
     return True
+
+
+def denial_rows(model: Model, record: st.Record) -> tuple[np.ndarray, np.ndarray]:
+    """The denied objects and their likelihoods ℓ(v) (docs/kinds.md), shapes (D,), (D, W)."""
+    from actowl.policies.kinds import denial_likelihood
+
+    idx = np.array(sorted(record.denials), dtype=int)
+    W = len(model.words)
+    rel = model.answer_model.reliability_of
+    lik = [
+        denial_likelihood(W, [(w, rel(who, record.reliabilities)) for w, who in record.denials[n]])
+        for n in idx
+    ]
+    return idx, np.array(lik).reshape(idx.size, W)
+
+
+def denied_marginals(
+    model: Model,
+    record: st.Record,
+    spec: pf.ModelSpec,
+    particles: pf.ParticleState,
+    obs: pf.Observations,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The denied objects and their owner read-out given the denials, shapes (D,), (D, W):
+    p(v) ∝ Σ_r ω_r p_r(v) ℓ(v) / Σ_u p_r(u) ℓ(u)."""
+    from actowl.policies.kinds import conditioned
+
+    idx, lik = denial_rows(model, record)
+    pred = answer_predictive(spec, particles, obs, idx)
+    return idx, np.einsum("r,raw->aw", particles.weights(), conditioned(pred, lik)[0])
 
 
 def _update_model(work: _Work) -> None:

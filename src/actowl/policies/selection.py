@@ -9,7 +9,7 @@ per candidate and picks one; ties are broken with the seeded generator, never by
 
 where ``context`` is a :class:`SelectionContext`. The built-ins are ``paper-ig`` (the
 paper's estimator), ``exact-ig``, ``ig-min``, ``random``, ``lookahead``,
-``expected-accuracy`` and ``hybrid``. More come from :func:`register_selector` or from an
+``expected-accuracy``, ``hybrid`` and ``epig``. More come from :func:`register_selector` or from an
 installed package that declares an entry point in the group ``actowl.selectors``::
 
     [project.entry-points."actowl.selectors"]
@@ -414,6 +414,26 @@ class Hybrid(UtilitySelector):
         return context.per_candidate(hybrid_utility(context.pred, context.weights, self.ig_weight))
 
 
+class EPIG(UtilitySelector):
+    """``epig``: the expected predictive information gain about the owners of the objects a
+    robot may be asked for, uniform over the candidates (:func:`actowl.policies.kinds.epig`;
+    with several question kinds the learner weighs it per person-second)."""
+
+    def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
+        from actowl.policies.kinds import MAX_TARGETS, epig
+
+        pred, A = context.pred, context.n_candidates
+        if A <= MAX_TARGETS:
+            return epig(pred, pred, context.weights, np.full(A, 1.0 / A))
+        pick = rng.choice(A, size=MAX_TARGETS)
+        t = np.full(MAX_TARGETS, 1.0 / MAX_TARGETS)
+        out = np.empty(A)
+        for start in range(0, A, MAX_TARGETS):  # blocks of questions bound the temporary
+            part = slice(start, start + MAX_TARGETS)
+            out[part] = epig(pred[:, part], pred[:, pick], context.weights, t)
+        return out
+
+
 class Lookahead(UtilitySelector):
     """``lookahead`` / ``expected-accuracy``: the expected improvement of every owner marginal
     after the answer (:func:`lookahead_gain`); reads ``context.lookahead``.
@@ -455,6 +475,7 @@ _BUILTINS: dict[str, Selector] = {
     "lookahead": Lookahead("entropy"),
     "expected-accuracy": Lookahead("accuracy"),
     "hybrid": Hybrid(),
+    "epig": EPIG(),
 }
 _registered: dict[str, Selector] = {}  # register_selector and loaded plugins
 _entry_points: dict[str, EntryPoint] | None = None  # discovered, not yet loaded

@@ -17,7 +17,10 @@ SELECTORS = (
     "lookahead",
     "expected-accuracy",
     "hybrid",
+    "epig",
 )
+#: The question kinds (:mod:`actowl.policies.kinds`, docs/kinds.md).
+KINDS = ("whose", "confirm-owner", "which-mine", "same-owner")
 #: The read-out calibrations (:mod:`actowl.policies.calibration`).
 CALIBRATIONS = ("none", "deviation")
 #: Prior mean and strength (in answers) of ε: one object in ten departs from the pattern,
