@@ -49,6 +49,8 @@ from actowl.experiments.variants import Variant as Variant
 FORMAT = "actowl-benchmark/1"
 #: Owner-accuracy thresholds of the questions-to-threshold columns.
 THRESHOLDS = (0.9, 1.0)
+#: The level of the conformal owner sets the benchmark measures (coverage, singleton stop).
+LEVEL = 0.9
 #: Equal-width bins of the most probable owner's probability (reliability diagram, ECE).
 CALIBRATION_BINS = 10
 _EPS = 1e-9
@@ -342,7 +344,10 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
     config = variant.settings(task.particles)
     extra: dict[str, Any] = {"record_beliefs": True}
     t0 = time.perf_counter()
-    result = run_trial(scene, variant.method, task.seed, config, priors=priors, **extra)
+    level = config.stop_level if config.stop_level is not None else LEVEL
+    result = run_trial(
+        scene, variant.method, task.seed, config, priors=priors, level=level, **extra
+    )
     seconds = time.perf_counter() - t0
     per_step = candidate_beliefs(result.steps)
     steps = [
@@ -354,6 +359,7 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
             "min_confidence": None
             if rows is None
             else round(min((p for p, _ in rows), default=1.0), 9),
+            **_effort_step(s),
         }
         for s, rows in zip(result.steps, per_step, strict=True)
     ]
@@ -380,6 +386,76 @@ def run_benchmark_task(task: BenchTask, variant: Variant | None = None) -> dict[
     }
 
 
+def _effort_step(s: Any) -> dict[str, Any]:
+    """A step's effort fields: kind, person-seconds, subset accuracy, Jaccard, conformal."""
+    out: dict[str, Any] = {
+        "kind": s.kind,
+        "cost": round(float(s.cost), 6),
+        "set_accuracy": round(float(s.set_accuracy), 9),
+        "jaccard": round(float(s.jaccard), 9),
+    }
+    if s.singletons is not None:
+        out["singletons"] = bool(s.singletons)
+    if s.covered is not None:
+        out["covered"] = list(s.covered)
+    return out
+
+
+def effort_metrics(steps: Sequence[Any]) -> dict[str, Any]:
+    """Effort of one trial: person-seconds to owner accuracy 0.9, per-kind interactions,
+    the conformal (``singletons``) stop and the owner sets' coverage.
+
+    Returns
+    -------
+    dict
+        ``seconds_0.9`` (person-seconds when accuracy first reaches 0.9; the whole trial's
+        when it never does), ``seconds``, ``kinds`` {kind: questions}; at the first step
+        t ≥ 0 where every candidate's conformal set is one owner (the last step when none
+        is): ``level_questions``, ``level_seconds``, ``level_accuracy``,
+        ``level_set_accuracy``, ``level_jaccard``; ``covered``/``coverable``: over every
+        step, objects not yet answered whose true owner is in its set / such objects.
+    """
+    seconds = 0.0
+    to_09 = None
+    kinds: dict[str, int] = {}
+    level: dict[str, Any] = {}
+    covered = coverable = 0
+    for st in steps:
+        if _get(st, "step") < 0:
+            continue
+        seconds += float(_get(st, "cost") or 0.0)
+        kind = _get(st, "kind")
+        if kind is not None:
+            kinds[kind] = kinds.get(kind, 0) + 1
+        if to_09 is None and _get(st, "accuracy") >= THRESHOLDS[0] - _EPS:
+            to_09 = seconds
+        cov = _get(st, "covered")
+        if cov is not None:
+            covered, coverable = covered + cov[0], coverable + cov[1]
+        if not level and _get(st, "singletons"):
+            level = _level_row(st, seconds)
+    if not level and steps:
+        level = _level_row(steps[-1], seconds)
+    return {
+        "seconds_0.9": round(seconds if to_09 is None else to_09, 6),
+        "seconds": round(seconds, 6),
+        "kinds": kinds,
+        **level,
+        "covered": covered,
+        "coverable": coverable,
+    }
+
+
+def _level_row(st: Any, seconds: float) -> dict[str, Any]:
+    return {
+        "level_questions": int(_get(st, "asked")),
+        "level_seconds": round(seconds, 6),
+        "level_accuracy": round(float(_get(st, "accuracy")), 9),
+        "level_set_accuracy": _get(st, "set_accuracy"),
+        "level_jaccard": _get(st, "jaccard"),
+    }
+
+
 # -- per-trial metrics ----------------------------------------------------------------------
 def questions_to_accuracy(steps: Sequence[Any], threshold: float) -> int | None:
     """Questions asked when owner accuracy first reaches ``threshold`` (None: never)."""
@@ -389,7 +465,7 @@ def questions_to_accuracy(steps: Sequence[Any], threshold: float) -> int | None:
 
 
 def _get(step: Any, key: str) -> Any:
-    return step[key] if isinstance(step, Mapping) else getattr(step, key, None)
+    return step.get(key) if isinstance(step, Mapping) else getattr(step, key, None)
 
 
 def ari_after(steps: Sequence[Any], questions: int) -> float:
@@ -453,6 +529,8 @@ def trial_metrics(steps: Sequence[Any], owners: int, tau: float = TAU) -> dict[s
     j = stop_index(steps, tau)
     out["stop_questions"] = None if j is None else int(_get(steps[j], "asked"))
     out["stop_accuracy"] = None if j is None else round(float(_get(steps[j], "accuracy")), 9)
+    if any(_get(s, "cost") is not None for s in steps):
+        out.update(effort_metrics(steps))
     return out
 
 
@@ -549,11 +627,31 @@ def scene_summary(runs: Sequence[Mapping[str, Any]], tau: float = TAU) -> dict[s
     out["ari_after_u"] = _mean(m["ari_after_u"] for m in ms)
     out["stop_questions"] = _mean(m["stop_questions"] for m in ms)
     out["stop_accuracy"] = _mean(m["stop_accuracy"] for m in ms)
+    for name in EFFORT:
+        out[name] = _mean(m.get(name) for m in ms)
+    for name in ("covered", "coverable"):
+        out[name] = sum(m.get(name, 0) for m in ms)
+    out["kinds"] = {k: sum(m.get("kinds", {}).get(k, 0) for m in ms) / len(ms) for k in
+                    sorted({k for m in ms for k in m.get("kinds", {})})}  # fmt: skip
+    levels = [m["level_accuracy"] for m in ms if m.get("level_accuracy") is not None]
+    out["level_ok"] = (
+        sum(1 for a in levels if a >= TARGET_LEVEL_ACCURACY - _EPS) / len(levels)
+        if levels else None
+    )  # fmt: skip
     stops = [m["stop_accuracy"] for m in ms if m["stop_accuracy"] is not None]
     out["stop_ok"] = (
         sum(1 for a in stops if a >= THRESHOLDS[0] - _EPS) / len(stops) if stops else None
     )
     return out
+
+
+#: The effort means of the per-scene summaries (:func:`effort_metrics`).
+EFFORT = (
+    "seconds_0.9", "seconds", "level_questions", "level_seconds", "level_accuracy",
+    "level_set_accuracy", "level_jaccard",
+)  # fmt: skip
+#: Accuracy a trial must have at the conformal stop to count as a good stop.
+TARGET_LEVEL_ACCURACY = 0.95
 
 
 def relative_saving(ours: float | None, paper: float | None) -> float | None:
@@ -584,6 +682,12 @@ def _group(
         g: dict[str, Any] = {"scenes": len(rows)}
         for name in ("qc_0.9", "qc_1.0", "ari_after_u", "stop_questions", "stop_accuracy"):
             g[name] = _mean(r[name] for r in rows)
+        for name in (*EFFORT, "level_ok"):
+            g[name] = _mean(r.get(name) for r in rows)
+        cov = sum(r.get("covered", 0) for r in rows), sum(r.get("coverable", 0) for r in rows)
+        g["coverage"] = cov[0] / cov[1] if cov[1] else None
+        g["kinds"] = {k: _mean(r.get("kinds", {}).get(k, 0.0) for r in rows)
+                      for k in sorted({k for r in rows for k in r.get("kinds", {})})}  # fmt: skip
         g["never_0.9"] = sum(r["never_0.9"] for r in rows)
         g["never_1.0"] = sum(r["never_1.0"] for r in rows)
         ok = [

@@ -269,6 +269,47 @@ def overall_table(summary: Mapping[str, Any], variants: Sequence[str]) -> list[s
     )
 
 
+def effort_table(summary: Mapping[str, Any], variants: Sequence[str]) -> list[str]:
+    """Effort per variant over every scene: person-seconds, kinds, the conformal stop."""
+    rows = []
+    for v in variants:
+        g = summary["overall"].get(v)
+        if g is None or g.get("seconds_0.9") is None:
+            continue
+        kinds = ", ".join(f"{k} {n:.1f}" for k, n in g.get("kinds", {}).items()) or "–"
+        rows.append(
+            [
+                v,
+                _fmt(g["qc_0.9"], 1),
+                _fmt(g["seconds_0.9"], 1),
+                kinds,
+                _fmt(g["level_questions"], 1),
+                _fmt(g["level_seconds"], 1),
+                _fmt(g["level_accuracy"], 3),
+                "–" if g.get("level_ok") is None else f"{100 * g['level_ok']:.0f} %",
+                _fmt(g["level_set_accuracy"], 3),
+                _fmt(g["level_jaccard"], 3),
+                _fmt(g.get("coverage"), 3),
+            ]
+        )
+    return _table(
+        [
+            "variant",
+            "q → 0.9",
+            "person-s → 0.9",
+            "questions per trial by kind",
+            "q at conformal stop",
+            "person-s at stop",
+            "accuracy at stop",
+            "scenes with stop accuracy ≥ 0.95",
+            "subset accuracy at stop",
+            "Jaccard at stop",
+            "coverage of the sets",
+        ],
+        rows,
+    )
+
+
 def group_table(
     groups: Mapping[str, Mapping[str, Mapping[str, Any]]],
     variants: Sequence[str],
@@ -405,6 +446,32 @@ def render_report(
     if "questions" in figures:
         rel = Path(figures["questions"]).relative_to(out_dir).as_posix()
         lines += [f"![questions to owner accuracy 0.9 per family and variant]({rel})", ""]
+    effort = effort_table(summary, variants)
+    if len(effort) > 2:
+        level = cfg.get("level", 0.9)
+        lines += [
+            "## Effort",
+            "",
+            f"Person-seconds from each kind's cost (docs/kinds.md); the conformal stop ends a "
+            f"session when every candidate's owner set at level {level:g} is one owner; the "
+            f"coverage is how often those sets hold the true owner of an object not yet "
+            f"answered, over every step.",
+            "",
+            *effort,
+            "",
+            "Person-seconds to owner accuracy 0.9 per family:",
+            "",
+            *group_table(summary["families"], variants, "seconds_0.9", 1),
+            "",
+            "Questions at the conformal stop per family:",
+            "",
+            *group_table(summary["families"], variants, "level_questions", 1),
+            "",
+            "Accuracy at the conformal stop per family:",
+            "",
+            *group_table(summary["families"], variants, "level_accuracy", 3),
+            "",
+        ]
     lines += [
         "## Per family",
         "",

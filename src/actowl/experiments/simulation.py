@@ -78,6 +78,10 @@ class StepRecord:
     candidates: tuple[str, ...] | None = None  # the learner's candidates (with beliefs)
     set_accuracy: float = float("nan")  # exact owner-set match (docs/groups.md)
     jaccard: float = float("nan")  # mean Jaccard of owner sets (docs/groups.md)
+    kind: str | None = None  # the question's kind (docs/kinds.md)
+    cost: float = 0.0  # its person-seconds
+    singletons: bool | None = None  # every candidate's conformal set one owner (at ``level``)
+    covered: tuple[int, int] | None = None  # (true owner in the set, objects) of unanswered ones
 
 
 @dataclass(frozen=True)
@@ -199,6 +203,7 @@ def run_trial(
     confidence: float | None = None,
     record_beliefs: bool = False,
     reask_budget: float | None = None,
+    level: float | None = None,
 ) -> TrialResult:
     """Run one simulated session and record every step.
 
@@ -220,6 +225,14 @@ def run_trial(
     reask_budget : float, optional
         Cap the questions at (1 + reask_budget) × the candidates after step 0 (re-asks of
         contradicted objects, and of "I don't know", come out of that budget).
+    level : float, optional
+        Record, per step, whether every candidate's conformal owner set at this level is one
+        owner (the ``stop_level`` stop) and the sets' coverage of the unanswered objects.
+
+    With question kinds other than ``whose`` in the settings, each step is one question of
+    any kind (:meth:`Learner.ask_question`), answered from the same answerer: a yes/no,
+    same/different or subset reply is what the responder's whose-answer about each object
+    implies.
     """
     config = method_settings(method, config)
     user = user or UserModel()
@@ -252,6 +265,7 @@ def run_trial(
                 candidates=candidates,
                 set_accuracy=set_accuracy(truth, predicted, scene),
                 jaccard=mean_jaccard(truth, predicted, scene),
+                **_conformal_record(learner, truth, level),
                 **extra,
             )
         )
@@ -265,9 +279,29 @@ def run_trial(
     if reask_budget is not None:
         budget = int(np.ceil((1.0 + reask_budget) * len(learner.candidates())))
         cap = budget if cap is None else min(cap, budget)
+    from actowl.policies.kinds import cost_of
+
+    kinds = config.kinds != "whose"
     while cap is None or step < cap:
         if learner.stop_reason(confidence) is not None:
             break
+        if kinds:
+            t0 = time.perf_counter()
+            kq = learner.ask_question()
+            t_select = time.perf_counter() - t0
+            if kq is None:
+                break
+            step += 1
+            reply = _reply(kq, answer_of)
+            t0 = time.perf_counter()
+            learner.tell_reply(kq, reply)
+            t_update = time.perf_counter() - t0
+            record(
+                step, object_id=",".join(kq.objects), answer=str(reply), utility=kq.utility,
+                tied=kq.tied, select_seconds=t_select, update_seconds=t_update, kind=kq.kind,
+                cost=kq.cost,
+            )  # fmt: skip
+            continue
         t0 = time.perf_counter()
         question = learner.ask()
         t_select = time.perf_counter() - t0
@@ -291,8 +325,39 @@ def run_trial(
             tied=question.tied,
             select_seconds=t_select,
             update_seconds=t_update,
+            kind="whose",
+            cost=cost_of("whose", 1, config.costs),
         )
     return result
+
+
+def _reply(question: Any, answer_of: Answerer) -> str | list[str] | None:
+    """The reply to a question of any kind, from each object's whose-answer."""
+    said = [answer_of(o, ())[0] for o in question.objects]
+    if question.kind == "whose":
+        return said[0]
+    if question.kind == "which-mine":
+        return [o for o, w in zip(question.objects, said, strict=True) if w == question.word]
+    if said[0] is None:
+        return None
+    yes = said[0] == question.word
+    if question.kind == "confirm-owner":
+        return "yes" if yes else "no"
+    return "same" if yes else "different"
+
+
+def _conformal_record(learner: Learner, truth: Mapping[str, str], level: float | None) -> dict:
+    """The ``singletons`` and ``covered`` fields of a step at ``level`` (none: empty)."""
+    if level is None:
+        return {}
+    singletons = learner.singletons(level)
+    if not np.isfinite(learner.conformal_threshold(level)):  # no guarantee yet: no coverage
+        return {"singletons": singletons}
+    answered = set(learner.answers)
+    rest = [o for o in learner.scene.object_ids if o in truth and o not in answered]
+    sets = learner.conformal_sets(level, rest)
+    hits = sum(truth[o] in sets[o] for o in rest)
+    return {"singletons": singletons, "covered": (hits, len(rest))}
 
 
 def _run_llm_only(

@@ -100,6 +100,18 @@ VARIANTS: dict[str, Variant] = {
             ),
         ),
         Variant(
+            "kinds",
+            "every question kind, EPIG per person-second, conformal stop at 0.9",
+            (
+                ("selector", "epig"),
+                ("weights", "auto"),
+                ("elimination", 3.0),
+                ("calibration", "deviation"),
+                ("kinds", "whose,confirm-owner,which-mine,same-owner"),
+                ("stop_level", 0.9),
+            ),
+        ),
+        Variant(
             "recommended",
             "hybrid selector + auto weights + elimination + the deviation calibration",
             (
