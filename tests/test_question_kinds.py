@@ -116,7 +116,7 @@ def test_information_gain_and_epig_equal_their_definitions(kind, rho):
 
 
 def test_denial_conditioning_is_bayes_rule_per_particle():
-    pred, w = problem(7, A=3)
+    pred, _w = problem(7, A=3)
     W = pred.shape[2]
     lik = np.ones((3, W))
     lik[1] = qk.denial_likelihood(W, [(2, 1.0)])  # "not word 2", trusted

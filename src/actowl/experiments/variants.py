@@ -101,14 +101,13 @@ VARIANTS: dict[str, Variant] = {
         ),
         Variant(
             "kinds",
-            "every question kind, EPIG per person-second, conformal stop at 0.9",
+            "every question kind, EPIG per person-second (+ recommended's model settings)",
             (
                 ("selector", "epig"),
                 ("weights", "auto"),
                 ("elimination", 3.0),
                 ("calibration", "deviation"),
                 ("kinds", "whose,confirm-owner,which-mine,same-owner"),
-                ("stop_level", 0.9),
             ),
         ),
         Variant(

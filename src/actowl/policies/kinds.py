@@ -151,7 +151,7 @@ def outcome_probabilities(q: Questions, pred: np.ndarray, rho: float = 1.0) -> n
     ``whose``: O = W (the word said); ``confirm-owner``/``same-owner``: O = 2 (yes, no);
     ``which-mine``: O = 2^k, bit i of o set when the question's i-th object is named.
     """
-    R, _, W = pred.shape
+    _R, _, W = pred.shape
     if q.kind == "whose":
         return noisy(pred[:, q.objects[:, 0]], rho, W)
     if q.kind in ("confirm-owner", "same-owner"):
@@ -176,7 +176,7 @@ def information_gain(outcomes: np.ndarray, weights: np.ndarray) -> np.ndarray:
     return np.maximum(np.einsum("r,rmo->m", weights, outcomes * ratio), 0.0)
 
 
-def _entropy(p: np.ndarray, axis: int) -> np.ndarray:
+def _entropy(p: np.ndarray, axis: int | tuple[int, ...]) -> np.ndarray:
     return -np.sum(p * np.log(np.maximum(p, _TINY)), axis=axis)
 
 
@@ -189,14 +189,16 @@ def channel(n_words: int, rho: float) -> np.ndarray:
     return c
 
 
-def self_joint(q: Questions, pred: np.ndarray, weights: np.ndarray, rho: float, i: int) -> np.ndarray:
+def self_joint(
+    q: Questions, pred: np.ndarray, weights: np.ndarray, rho: float, i: int
+) -> np.ndarray:
     """P(reply = o, Y_t = y) for t the i-th object of each question, shape (M, O, W).
 
     The reply and the owner of an object it is about are linked through that object's word,
     not only through the particle: P_r(o, y) = p_r(y) P(o | y) for whose and confirm-owner,
     and for which-mine P_r(o, y) = p_r(y) c(o_i | y) Π_{j≠i} P_r(o_j).
     """
-    R, _, W = pred.shape
+    _R, _, W = pred.shape
     C = channel(W, rho)
     if q.kind == "whose":
         mix = np.einsum("r,raw->aw", weights, pred[:, q.objects[:, 0]])  # (M, W)
@@ -335,7 +337,7 @@ def generate(
     Confirm-owner and same-owner are asked about each candidate's two most probable words;
     which-mine about, per present person and area, the k candidates most probably theirs.
     """
-    R, A, W = pred.shape
+    _R, A, W = pred.shape
     mix = np.einsum("r,raw->aw", weights, pred)
     out: list[Questions] = []
     none = np.full(A, -1)
@@ -362,7 +364,9 @@ def generate(
                           np.full(objs.size, cost_of("same-owner", 1, costs)))
             )  # fmt: skip
     if "which-mine" in kinds and len(owners) and A >= 2:
-        rows, words, sizes = [], [], []
+        rows: list[np.ndarray] = []
+        people: list[int] = []
+        sizes: list[int] = []
         for area in np.unique(areas):
             members = np.flatnonzero(areas == area)
             if members.size < 2:
@@ -372,11 +376,11 @@ def generate(
                 row = np.full(subset_size, -1)
                 row[: order.size] = order
                 rows.append(row)
-                words.append(p)
-                sizes.append(order.size)
+                people.append(int(p))
+                sizes.append(int(order.size))
         if rows:
             out.append(
-                Questions("which-mine", np.array(rows), np.array(words), np.full(len(rows), -1),
+                Questions("which-mine", np.array(rows), np.array(people), np.full(len(rows), -1),
                           np.array([cost_of("which-mine", s, costs) for s in sizes]))
             )  # fmt: skip
     return out
@@ -482,7 +486,7 @@ def choose(
         gains = np.empty(keep.size)
         by_group: dict[tuple[int, float], list[int]] = {}
         for pos, r in enumerate(keep):
-            g, m, j = rows[r]
+            g, _, j = rows[int(r)]
             by_group.setdefault((g, responders[j].reliability), []).append(pos)
         for (g, rho), positions in by_group.items():
             ms = np.array([rows[keep[p]][1] for p in positions])
