@@ -161,3 +161,20 @@ def test_costs_are_the_documented_defaults_and_configurable():
     assert qk.cost_of("whose", 1) == 5.0
     assert qk.cost_of("which-mine", 3) == 2.0 + 3 * qk.PER_OBJECT_SECONDS
     assert qk.cost_of("confirm-owner", 1, {"confirm-owner": 1.5}) == 1.5
+
+
+def test_epig_batch_of_several_groups_equals_each_group_alone(monkeypatch):
+    """One product for every group (in blocks that split questions) gives each group's EPIG;
+    a Monte-Carlo sample of targets (with repeats) is the request of its frequencies."""
+    pred, w = problem(13, A=5)
+    A = pred.shape[1]
+    qs = questions(A, pred.shape[2])
+    sample = np.array([0, 2, 2, 4, 1, 2])
+    freq = np.bincount(sample, minlength=A) / sample.size
+    parts = [(qs[k], qk.outcome_probabilities(qs[k], pred, rho), rho)
+             for k, rho in (("whose", 0.9), ("confirm-owner", 1.0), ("which-mine", 0.7))]  # fmt: skip
+    alone = [qk.epig_of(q, pred, w, rho, freq) for q, _, rho in parts]
+    monkeypatch.setattr(qk, "JOINT_BLOCK", 7)
+    batched = qk.epig_batch(parts, pred, w, np.full(A, 1.0 / A), sample)
+    for want, got in zip(alone, batched, strict=True):
+        assert got == pytest.approx(want, abs=1e-12)

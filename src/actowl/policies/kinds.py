@@ -245,32 +245,73 @@ def epig_of(
     ``pred`` (R, A, W) the candidates' predictive and ``request`` (A,) π over them; with
     ``targets`` (T,) of candidate positions (a Monte-Carlo sample of π), π is uniform over
     those. An object the question is about enters through :func:`self_joint`, every other
-    object through the particles (:func:`epig`).
+    object through the particles (:func:`epig`). One group of :func:`epig_batch`.
     """
     outcomes = outcome_probabilities(q, pred, rho)
+    return epig_batch([(q, outcomes, rho)], pred, weights, request, targets)[0]
+
+
+#: Elements of one block of the reply × target joint in :func:`epig_batch` (32 MB of floats):
+#: the joint of every question with every target is made in row blocks of at most this size.
+JOINT_BLOCK = 1 << 22
+
+
+def epig_batch(
+    parts: Sequence[tuple[Questions, np.ndarray, float]],
+    pred: np.ndarray,
+    weights: np.ndarray,
+    request: np.ndarray,
+    targets: np.ndarray | None = None,
+) -> list[np.ndarray]:
+    """:func:`epig_of` of several groups of questions with one matrix product.
+
+    ``parts``: (questions, their :func:`outcome_probabilities` (R, M, O) at ρ, ρ) per group;
+    the groups may differ in kind, reply count O and ρ. The joints P(o, Y_t = w) of every
+    question's every reply with every target are the rows of one product
+    (Σ M·O, R) × (R, T·W), made in blocks of :data:`JOINT_BLOCK` elements; the asked objects'
+    own terms (:func:`self_joint`) replace theirs, vectorised over the questions.
+    """
     if targets is None:
-        t_idx, t_w = np.arange(pred.shape[1]), request
+        t_idx, t_w = np.arange(pred.shape[1]), np.asarray(request, float)
     else:
         t_idx, t_w = targets, np.full(targets.size, 1.0 / targets.size)
-    gains = epig(outcomes, pred[:, t_idx], weights, t_w)
-    # replace the terms of the targets that the question is about
-    for i in range(q.objects.shape[1]):
-        col = q.objects[:, i]
-        live = col >= 0
-        if not live.any():
-            continue
-        m_live = np.flatnonzero(live)
-        sub = Questions(q.kind, q.objects[m_live], q.words[m_live], q.references[m_live],
-                        q.costs[m_live])  # fmt: skip
-        mi_self = np.maximum(_mi(self_joint(sub, pred, weights, rho, i)), 0.0)  # (M',)
-        for mm, a, mi in zip(m_live, col[m_live], mi_self, strict=True):
-            hits = np.flatnonzero(t_idx == a)
-            if hits.size == 0:
+    R = pred.shape[0]
+    tgt = pred[:, t_idx]  # (R, T, W)
+    T, W = tgt.shape[1], tgt.shape[2]
+    h_t = _entropy(np.einsum("r,rtw->tw", weights, tgt), axis=1)  # (T,)
+    rows = np.concatenate(
+        [(o * weights[:, None, None]).reshape(R, -1) for _, o, _ in parts], axis=1
+    ).T  # (Σ M·O, R)
+    flat = tgt.reshape(R, T * W)
+    h_rows = np.empty((rows.shape[0], T))  # −Σ_w P(o, w) log P(o, w) per (question, o), t
+    step = max(1, JOINT_BLOCK // max(1, T * W))
+    for lo in range(0, rows.shape[0], step):
+        joint = (rows[lo : lo + step] @ flat).reshape(-1, T, W)
+        h_rows[lo : lo + step] = _entropy(joint, axis=2)
+    out: list[np.ndarray] = []
+    lo = 0
+    for q, outcomes, rho in parts:
+        M, O = outcomes.shape[1], outcomes.shape[2]
+        h_joint = h_rows[lo : lo + M * O].reshape(M, O, T).sum(axis=1)  # (M, T)
+        lo += M * O
+        h_o = _entropy(np.einsum("r,rmo->mo", weights, outcomes), axis=1)  # (M,)
+        mi = np.maximum(h_t[None] + h_o[:, None] - h_joint, 0.0)  # (M, T)
+        gains = mi @ t_w
+        # the terms of the targets a question is about, through that object's word
+        for i in range(q.objects.shape[1]):
+            col = q.objects[:, i]
+            live = np.flatnonzero(col >= 0)
+            if live.size == 0:
                 continue
-            joint = np.einsum("r,ro,rw->ow", weights, outcomes[:, mm], pred[:, a])
-            mi_indep = max(float(_mi(joint)), 0.0)
-            gains[mm] += t_w[hits].sum() * (mi - mi_indep)
-    return np.maximum(gains, 0.0)
+            hit = (t_idx[None] == col[live, None]) * t_w[None]  # (M', T)
+            if not hit.any():
+                continue
+            sub = Questions(q.kind, q.objects[live], q.words[live], q.references[live],
+                            q.costs[live])  # fmt: skip
+            mi_self = np.maximum(_mi(self_joint(sub, pred, weights, rho, i)), 0.0)  # (M',)
+            gains[live] += hit.sum(axis=1) * mi_self - (hit * mi[live]).sum(axis=1)
+        out.append(np.maximum(gains, 0.0))
+    return out
 
 
 def epig(
@@ -460,6 +501,7 @@ def choose(
         sample = rng.choice(A, size=MAX_TARGETS, p=pi)
     rows: list[tuple[int, int, int]] = []  # (group, question, responder)
     ig_rate: list[np.ndarray] = []
+    seconds: list[np.ndarray] = []
     outcome_cache: dict[tuple[int, float], np.ndarray] = {}
     for g, q in enumerate(groups):
         for j, who in enumerate(responders):
@@ -475,10 +517,12 @@ def choose(
             ig = information_gain(outcome_cache[key], weights)
             for m in np.flatnonzero(ok):
                 rows.append((g, int(m), j))
-            ig_rate.append(ig[ok] / (q.costs[ok] * who.cost_factor))
+            seconds.append(q.costs[ok] * who.cost_factor)
+            ig_rate.append(ig[ok] / seconds[-1])
     if not rows:
         raise ValueError("choose: no question can be asked of the people present")
     rate = np.concatenate(ig_rate)
+    all_cost = np.concatenate(seconds)
     keep = np.arange(rate.size)
     if criterion == "epig":
         if rate.size > SHORTLIST:
@@ -488,14 +532,19 @@ def choose(
         for pos, r in enumerate(keep):
             g, _, j = rows[int(r)]
             by_group.setdefault((g, responders[j].reliability), []).append(pos)
+        parts: list[tuple[Questions, np.ndarray, float]] = []
         for (g, rho), positions in by_group.items():
             ms = np.array([rows[keep[p]][1] for p in positions])
             q = groups[g]
             sub = Questions(q.kind, q.objects[ms], q.words[ms], q.references[ms], q.costs[ms])
-            gains[positions] = epig_of(sub, pred, weights, rho, pi, sample)
+            parts.append((sub, outcome_cache[(g, rho)][:, ms], rho))
+        for positions, part_gains in zip(
+            by_group.values(), epig_batch(parts, pred, weights, pi, sample), strict=True
+        ):
+            gains[positions] = part_gains
     else:
-        gains = np.array([rate[r] * _cost(groups, responders, rows[r]) for r in keep])
-    cost = np.array([_cost(groups, responders, rows[r]) for r in keep])
+        gains = rate[keep] * all_cost[keep]
+    cost = all_cost[keep]
     utility = gains / cost
     best, _ = rand_argmax(rng, utility)
     g, m, j = rows[keep[best]]
@@ -506,7 +555,3 @@ def choose(
         float(gains[best]), float(cost[best]), float(utility[best]), tie_count(utility, best),
     )  # fmt: skip
 
-
-def _cost(groups: Sequence[Questions], responders: Sequence[Responder], row: tuple) -> float:
-    g, m, j = row
-    return float(groups[g].costs[m] * responders[j].cost_factor)
