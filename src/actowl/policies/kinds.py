@@ -554,4 +554,3 @@ def choose(
         q.kind, objs, int(q.words[m]), int(q.references[m]), responders[j].name,
         float(gains[best]), float(cost[best]), float(utility[best]), tie_count(utility, best),
     )  # fmt: skip
-
