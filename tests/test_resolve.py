@@ -105,9 +105,13 @@ def test_cli_resolve_json(tmp_path, scene):
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
     assert list(data) == ["object", "probability", "alternatives", "clarification",
-                          "owner_probability", "owner_unresolved", "pose"]  # fmt: skip
+                          "owner_probability", "owner_unresolved", "pose", "conformal_level",
+                          "conformal_set"]  # fmt: skip
     assert data["object"] == "cup-1" and data["probability"] > 0.9
     assert set(data["pose"]) == {"frame", "x", "y", "area"} and data["pose"]["frame"] == "map"
+    # no answer was scored (no calibration, no stop level): the set holds every label
+    assert data["conformal_level"] == 0.9 and data["conformal_set"][0] == "hanako"
+    assert sorted(data["conformal_set"]) == sorted([*scene.owners, "shared"])
     assert data["alternatives"][0]["object"] in ("cup-2", "cup-3")
     assert data["clarification"] is None
     res = subprocess.run([*run, "--speaker", "taro", "the cup", "--answer", "the blue one"],

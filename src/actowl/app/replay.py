@@ -133,7 +133,10 @@ def replay_is_path_free(learner: Learner) -> bool:
 
 
 def ownership_json(learner: Learner) -> dict[str, Any]:
-    """Posterior ownership as docs/interface.md §3's ``objects`` list (rounded to 6 places)."""
+    """Posterior ownership as docs/interface.md §3's ``objects`` list (rounded to 6 places),
+    each object with its conformal owner set, and the sets' level (:func:`conformal_json`)."""
+    conformal = conformal_json(learner)
+    sets = conformal.pop("sets")
     return {
         "objects": [
             {
@@ -141,7 +144,39 @@ def ownership_json(learner: Learner) -> dict[str, Any]:
                 "owner": b.owner,
                 "confidence": round(b.confidence, 6),
                 "probabilities": {w: round(p, 6) for w, p in b.probabilities.items()},
+                "conformal_set": sets[oid],
             }
             for oid, b in learner.ownership().items()
-        ]
+        ],
+        "conformal": conformal,
+    }
+
+
+def conformal_json(learner: Learner) -> dict[str, Any]:
+    """The conformal owner sets (docs/kinds.md) as the commands and the API print them.
+
+    ``level``: the settings' ``stop_level``, else :data:`actowl.policies.conformal.LEVEL`;
+    ``threshold``: q̂ (None while too few answers were scored: then every set holds every
+    label); ``scores``: the answers scored so far; ``sets``: object id → its set, labels in
+    probability order.
+    """
+    from actowl.policies.conformal import LEVEL
+
+    level = learner.config.stop_level or LEVEL
+    q_hat = learner.conformal_threshold(level)
+    return {
+        "level": level,
+        "threshold": round(q_hat, 6) if q_hat != float("inf") else None,
+        "scores": len(learner.record.predictions),
+        "sets": learner.conformal_sets(level),
+    }
+
+
+def conformal_of(object_id: str | None, conformal: dict[str, Any]) -> dict[str, Any]:
+    """The fields ``resolve`` adds for the object it chose: ``conformal_level`` and
+    ``conformal_set`` (that object's set, None when no object is chosen)."""
+    sets = conformal["sets"]
+    return {
+        "conformal_level": conformal["level"],
+        "conformal_set": list(sets[object_id]) if object_id in sets else None,
     }

@@ -411,6 +411,14 @@ class Session:
             note = f" Skipped and not asked again: {', '.join(waiting)}." if waiting else ""
             if reason == "no-candidates":
                 return Status(True, reason, "No object is left to ask about." + note)
+            if reason == "singletons":
+                level = learner.config.stop_level
+                return Status(
+                    True,
+                    reason,
+                    "Every object left to ask about has a conformal owner set of one owner at "
+                    f"level {level:g}." + note,
+                )
             return Status(
                 True,
                 reason,

@@ -176,6 +176,7 @@ def store_status(
     answers: int,
     mass: float = OWNER_SET_MASS,
     seen: Mapping[str, Mapping[str, Any]] | None = None,
+    conformal: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The status of a store as plain data (the JSON of ``actowl status --json``).
 
@@ -198,6 +199,9 @@ def store_status(
     seen : mapping, optional
         Where each object was last seen (:func:`~actowl.app.events.last_seen`): each row
         gets its ``pose`` and ``last_seen`` (:func:`map_layer`).
+    conformal : mapping, optional
+        :func:`~actowl.app.replay.conformal_json` of the learner: each object's row gains
+        ``conformal_set`` and the status ``conformal`` (level, threshold, scores).
     """
     done = set(answered)
     left = set(left_to_ask)
@@ -227,6 +231,11 @@ def store_status(
     for row in objects:
         place = layer[row["id"]]
         row["pose"], row["last_seen"] = place["pose"], place["last_seen"]
+    extra: dict[str, Any] = {}
+    if conformal is not None:
+        for row in objects:
+            row["conformal_set"] = list(conformal["sets"][row["id"]])
+        extra["conformal"] = {k: v for k, v in conformal.items() if k != "sets"}
     return {
         "scene": scene.name,
         "answers_in_effect": answers,
@@ -236,6 +245,7 @@ def store_status(
         "objects": objects,
         "left_to_ask": [o.id for o in scene.objects if o.id in left],
         "finished": not left,
+        **extra,
     }
 
 

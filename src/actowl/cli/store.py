@@ -140,13 +140,20 @@ def open_store(
 
 def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
     """:func:`current_beliefs` of an existing store, opened read-only and closed again."""
+    scene, beliefs, _ = stored_readout(db)
+    return scene, beliefs
+
+
+def stored_readout(db: str) -> tuple[Scene, dict[str, Any], dict[str, Any]]:
+    """:func:`current_beliefs` of an existing store and its conformal owner sets
+    (:func:`~actowl.app.replay.conformal_json`), opened read-only and closed again."""
     if not Path(db).exists():
         raise _usage(f"{db}: no such store")
     from actowl.app.store import Store
 
     store = Store.open(db, readonly=True)
     try:
-        return current_beliefs(store)
+        return current_readout(store)
     finally:
         store.close()
 
@@ -154,13 +161,23 @@ def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
 def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
     """The current scene and ownership beliefs (the live learner: the snapshot and the
     events after it)."""
+    scene, beliefs, _ = current_readout(store)
+    return scene, beliefs
+
+
+def current_readout(store: Store) -> tuple[Scene, dict[str, Any], dict[str, Any]]:
+    """:func:`current_beliefs` and the conformal owner sets of the live learner."""
     from actowl.app.edits import with_logged_relations
     from actowl.app.replay import ownership_json
 
     live = store.live()
     data = ownership_json(live.learner)
     scene = with_logged_relations(live.scene, live.kept)
-    return scene, {o["id"]: o["probabilities"] for o in data["objects"]}
+    conformal = {
+        **data["conformal"],
+        "sets": {o["id"]: o["conformal_set"] for o in data["objects"]},
+    }
+    return scene, {o["id"]: o["probabilities"] for o in data["objects"]}, conformal
 
 
 def ownership_table(
@@ -576,6 +593,7 @@ def register(app: typer.Typer) -> None:
         """What a store believes now: who owns what, how sure, what is left to ask, and for
         each object the smallest set of owners holding 90 %."""
         from actowl.app.events import last_seen
+        from actowl.app.replay import conformal_json
         from actowl.app.session import Session
         from actowl.app.status import answered_objects, answers_in_effect, store_status
 
@@ -598,6 +616,7 @@ def register(app: typer.Typer) -> None:
                 confidence=confidence,
                 answers=answers_in_effect(session.answer_states),
                 seen=last_seen(session.store.live().kept),
+                conformal=conformal_json(session.learner),
             )
         finally:
             store.close()
@@ -640,12 +659,13 @@ def register(app: typer.Typer) -> None:
         Exit status 0 when an object is chosen, 1 when none is (the clarification question is
         printed, the JSON too), 2 for a mistake.
         """
+        from actowl.app.replay import conformal_of
         from actowl.app.resolve import clarify, resolve_instruction
         from actowl.app.status import pose_of
 
         if not instruction.strip():
             raise _usage('the instruction is empty: say what to fetch, e.g. "bring me my cup"')
-        scene, beliefs = stored_beliefs(db)
+        scene, beliefs, conformal = stored_readout(db)
         if speaker is not None:
             speaker = person_named(scene, speaker, "--speaker")
         result = resolve_instruction(scene, beliefs, speaker, instruction, threshold=confidence)
@@ -654,7 +674,8 @@ def register(app: typer.Typer) -> None:
                 break
             result = clarify(scene, beliefs, speaker, result, reply, threshold=confidence)
         if as_json:
-            print_json({**result.to_json(), "pose": pose_of(scene, result.object)})
+            print_json({**result.to_json(), "pose": pose_of(scene, result.object),
+                        **conformal_of(result.object, conformal)})  # fmt: skip
         else:
             _print_resolution(scene, result)
         if result.object is None:

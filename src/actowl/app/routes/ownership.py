@@ -9,6 +9,7 @@ from typing import Any
 from fastapi import APIRouter
 from fastapi.responses import Response
 
+from actowl.app.replay import conformal_json, conformal_of
 from actowl.app.resolve import clarify, resolve_instruction
 from actowl.app.routes.common import BODY_WRITE, Api, error_replies, ownership_of
 from actowl.app.session import stale_of
@@ -58,9 +59,9 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
 
         def run() -> dict[str, Any]:
             api.check_person(body.speaker, "speaker")
-            scene, beliefs = api.readout(
+            scene, beliefs, conformal = api.readout(
                 "resolve", lambda live: (with_logged_relations(live.scene, live.kept),
-                                         live.learner.ownership())
+                                         live.learner.ownership(), conformal_json(live.learner))
             )  # fmt: skip
             result = resolve_instruction(
                 scene, beliefs, body.speaker, body.text, threshold=body.confidence
@@ -72,7 +73,8 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
                     scene, beliefs, body.speaker, result, reply, threshold=body.confidence
                 )
             return {**result.to_json(), "options": list(result.options),
-                    "pose": pose_of(scene, result.object)}  # fmt: skip
+                    "pose": pose_of(scene, result.object),
+                    **conformal_of(result.object, conformal)}  # fmt: skip
 
         return api.read(run)
 
