@@ -33,6 +33,16 @@ SEEN_USING = "seen_using"
 OBJECT_SEEN = "object_seen"
 #: A relation someone told the robot ("my dad is Taro"): used to read answers from then on.
 RELATION_SET = "relation_set"
+#: The reply to a question of another kind than "whose is this?" (docs/kinds.md): "no, it's
+#: not Mei's", "the same owner", "these are mine".
+REPLY = "reply"
+#: The question kinds a ``reply`` event answers, and the structured replies each takes
+#: (which-mine: the list of the objects that are the person's).
+REPLY_KINDS: dict[str, tuple[str, ...]] = {
+    "confirm-owner": ("yes", "no"),
+    "same-owner": ("same", "different"),
+    "which-mine": (),
+}
 EVENT_KINDS = (
     ANSWER,
     SKIP,
@@ -44,6 +54,7 @@ EVENT_KINDS = (
     SEEN_USING,
     RELATION_SET,
     OBJECT_SEEN,
+    REPLY,
 )
 #: The event kinds that say where an object was seen (its last-seen time, :func:`last_seen`).
 SIGHTINGS = (OBJECT_ADDED, OBJECT_MOVED, OBJECT_SEEN)
@@ -75,7 +86,10 @@ class Event:
         ``object_moved``: x, y and optionally area. ``owner_changed``: owner, responder, text
         (a new answer that supersedes every earlier one about the object). ``object_seen``:
         x, y (where it was seen). Edits and sightings from ``actowl observe`` also carry
-        ``source`` (the bag or stream they came from).
+        ``source`` (the bag or stream they came from). ``reply``
+        (:func:`reply_event`): question kind, objects, owner asked about, reference,
+        responder, reply, effect, named (told as that owner's), denied (not that owner's),
+        text, question; ``object`` is its first object.
     time : str
         ISO 8601 UTC time of the commit.
     seen_at : str
@@ -151,6 +165,74 @@ def answer_event(
     return Append(ANSWER, object_id, data, seen_at, idempotency)
 
 
+def reply_parts(
+    kind: str, objects: Sequence[str], reply: str | Sequence[str]
+) -> tuple[list[str], list[str]]:
+    """(named, denied) of a structured ``reply`` to a question of ``kind`` about ``objects``:
+    the objects told as the asked owner's and those said not to be.
+
+    Raises
+    ------
+    ValueError
+        For a reply that does not fit the kind (a which-mine reply naming an object that
+        was not asked about, a confirm-owner reply other than yes/no, ...).
+    """
+    if kind not in REPLY_KINDS:
+        raise ValueError(f"reply: unknown question kind {kind!r} (one of {', '.join(REPLY_KINDS)})")
+    if kind == "which-mine":
+        if isinstance(reply, str) or not all(isinstance(o, str) for o in reply):
+            raise ValueError("reply: which-mine takes the list of the objects that are theirs")
+        extra = [o for o in reply if o not in objects]
+        if extra:
+            raise ValueError(f"reply: {extra[0]!r} was not asked about")
+        named = [o for o in objects if o in set(reply)]
+        return named, [o for o in objects if o not in set(reply)]
+    yes, no = REPLY_KINDS[kind]
+    if reply not in (yes, no):
+        raise ValueError(f"reply: {kind} takes {yes!r} or {no!r}, not {reply!r}")
+    return (list(objects), []) if reply == yes else ([], list(objects))
+
+
+def reply_event(
+    kind: str,
+    objects: Sequence[str],
+    *,
+    owner: str,
+    responder: str | None,
+    reply: str | Sequence[str] | None,
+    reference: str | None = None,
+    text: str = "",
+    question: str = "",
+    confidence: float = 1.0,
+    seen_at: str | datetime | None = None,
+) -> Append:
+    """A reply to a question of another kind to append (:meth:`Session.reply`).
+
+    ``reply`` None is not understood (effect ``none``: nothing learned, the question comes
+    again); ``unknown`` is "I don't know" (effect ``skip``: its objects wait); otherwise
+    :func:`reply_parts` (effect ``tell``)."""
+    if reply is None or reply == "unknown":
+        effect, named, denied = ("none" if reply is None else "skip"), [], []
+    else:
+        effect = "tell"
+        named, denied = reply_parts(kind, objects, reply)
+    data = {
+        "question_kind": kind,
+        "objects": list(objects),
+        "owner": owner,
+        "reference": reference,
+        "responder": responder,
+        "reply": reply if isinstance(reply, str) or reply is None else list(reply),
+        "effect": effect,
+        "named": named,
+        "denied": denied,
+        "confidence": round(float(confidence), 6),
+        "text": text,
+        "question": question,
+    }
+    return Append(REPLY, objects[0], data, seen_at)
+
+
 def format_time(when: datetime) -> str:
     """ISO 8601 UTC with milliseconds and ``Z`` (a naive time is taken as UTC)."""
     if when.tzinfo is None:
@@ -182,10 +264,11 @@ def parse_time(value: str | datetime) -> datetime:
 
 def answer_like(e: Event) -> bool:
     """Whether ``e`` changes what the learner was told: a skip, an owner change, or an answer
-    that tells (an owner or shared) or skips ("I don't know"); one not understood does not."""
+    or a reply that tells (an owner or shared, a denial) or skips ("I don't know"); one not
+    understood does not."""
     if e.kind in (SKIP, OWNER_CHANGED):
         return True
-    return e.kind == ANSWER and e.data.get("effect") in ("tell", "skip")
+    return e.kind in (ANSWER, REPLY) and e.data.get("effect") in ("tell", "skip")
 
 
 def undone_seqs(events: Iterable[Event]) -> set[int]:

@@ -27,7 +27,16 @@ from dataclasses import dataclass, replace
 from datetime import datetime
 from typing import Protocol
 
-from actowl.app.events import ANSWER, OBJECT_SEEN, OWNER_CHANGED, RELATION_SET, SKIP, UNDO, Event
+from actowl.app.events import (
+    ANSWER,
+    OBJECT_SEEN,
+    OWNER_CHANGED,
+    RELATION_SET,
+    REPLY,
+    SKIP,
+    UNDO,
+    Event,
+)
 from actowl.app.replay import continues, rebuild_learner, replay, replay_is_path_free
 from actowl.app.snapshots import (
     Keyed,
@@ -232,7 +241,7 @@ class LiveState:
         # a relation told ("my dad is Taro") changes how answers are read, not the learner;
         # a sighting where the object is changes nothing the learner reads
         simple = all(
-            e.kind in (ANSWER, SKIP, OWNER_CHANGED, RELATION_SET, OBJECT_SEEN) for e in added
+            e.kind in (ANSWER, REPLY, SKIP, OWNER_CHANGED, RELATION_SET, OBJECT_SEEN) for e in added
         )
         fresh = states[len(old) :]
         learner, rebuilds, pending = self.learner, self.rebuilds, self.pending

@@ -94,9 +94,11 @@ def learner_log(states: Sequence[AnswerState]) -> list[up.Event]:
     return out
 
 
-def _event(s: AnswerState) -> up.Told | up.Skipped:
+def _event(s: AnswerState) -> up.Told | up.Denied | up.Skipped:
     if s.word is None:
         return up.Skipped(s.object_id)
+    if s.denied:
+        return up.Denied(s.object_id, s.word, s.responder)
     return up.Told(s.object_id, s.word, s.responder, s.replace_old)
 
 

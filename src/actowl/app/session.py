@@ -119,12 +119,28 @@ class Pending:
         The selector's utility of the object (IG in nats).
     tied : int
         Candidates sharing the best utility.
+    kind : str
+        The question's kind (docs/kinds.md): ``whose``, or with the settings' ``kinds``
+        ``confirm-owner``, ``same-owner`` or ``which-mine`` (replied to with :meth:`Session.reply`).
+    objects : tuple of str
+        The objects it is about (``object_id`` first).
+    owner : str or None
+        The owner asked about (which-mine: the person asked); None for whose.
+    reference : str or None
+        Same-owner's "that one".
+    responder : str or None
+        Whom to ask (chosen with the question among the people present); None: whoever answers.
     """
 
     object_id: str
     text: str
     utility: float
     tied: int
+    kind: str = "whose"
+    objects: tuple[str, ...] = ()
+    owner: str | None = None
+    reference: str | None = None
+    responder: str | None = None
 
 
 @dataclass(frozen=True)
@@ -211,6 +227,24 @@ class Outcome:
     event: Event
     clarification: Clarification | None = None
     replayed: bool = False
+
+
+@dataclass(frozen=True)
+class ReplyOutcome:
+    """What a reply to a question of another kind did (:meth:`Session.reply`).
+
+    ``effect``: ``tell``, ``skip`` ("I don't know") or ``none`` (not understood); ``reply``
+    the structured reply (None: not understood); ``named`` the objects told as the owner's,
+    ``denied`` those said not to be; ``event`` the logged ``reply`` event.
+    """
+
+    effect: str
+    reply: str | list[str] | None
+    named: list[str]
+    denied: list[str]
+    confidence: float
+    reason: str
+    event: Event
 
 
 @dataclass(frozen=True)
@@ -463,12 +497,17 @@ class Session:
         return next((e for e in self._live.events if e.seq == target), None)
 
     # -- asking ------------------------------------------------------------------------
-    def question(self, live: LiveState | None = None) -> Pending | None:
+    def question(
+        self, live: LiveState | None = None, present: tuple[str, ...] | None = None
+    ) -> Pending | None:
         """The next question, or None when :meth:`status` says the session is finished.
 
         Of ``live`` when given (a state the caller serves), else of the store now (after
         :meth:`sync`). Phrased by the language backend outside the write lock (writes and
         reads go on); worked out once per state: concurrent callers wait for it and share it.
+        With the settings' ``kinds`` (other than ``whose`` alone) the question may be of any
+        of them, asked of one of ``present`` (default: everyone) chosen with it
+        (:meth:`~actowl.engine.learner.Learner.ask_question`).
         """
         if live is None:
             self.sync()
@@ -476,10 +515,15 @@ class Session:
             if live is None:
                 live = self._live
             pending = self._pending
-            if pending is not None and pending[0] is live:
+            if pending is not None and pending[0] is live and present is None:
                 return pending[1]
             if self.status(live).done:
                 return None
+            if live.learner.config.kinds != "whose":
+                made_kind = self._kind_question(live, present)
+                if made_kind is not None and present is None:
+                    self._pending = (live, made_kind)
+                return made_kind
             q = live.learner.ask()
             if q is None:
                 return None
@@ -492,6 +536,32 @@ class Session:
             made = Pending(q.object_id, text, q.utility, q.tied)
             self._pending = (live, made)
             return made
+
+    def _kind_question(self, live: LiveState, present: tuple[str, ...] | None) -> Pending | None:
+        """The next question of the settings' kinds, phrased (:mod:`actowl.language.kinds`)."""
+        from actowl.language.kinds import phrase
+
+        people = None if present is None else [self._responder(p) or "" for p in present]
+        q = live.learner.ask_question(people)
+        if q is None:
+            return None
+        scene = live.scene
+        stale = stale_of(live).get(q.objects[0])
+        if q.kind == "whose" and stale is not None:
+            text = reask_text(scene, q.objects[0], stale)
+        elif q.kind == "whose":
+            text = self.backend.question(q.objects[0], SceneContext(scene, self.known_owners(live)))
+            if q.responder:
+                text = f"{q.responder.capitalize()}, {text[:1].lower()}{text[1:]}"
+        else:
+            assert q.word is not None
+            text = phrase(
+                q.kind, [describe(scene, o) for o in q.objects], owner=q.word,
+                responder=q.responder,
+                reference=describe(scene, q.reference) if q.reference else None,
+            )  # fmt: skip
+        return Pending(q.objects[0], text, q.utility, q.tied, q.kind, q.objects, q.word,
+                       q.reference, q.responder)  # fmt: skip
 
     def _question_text(self, object_id: str) -> str:
         pending = self._pending
@@ -820,6 +890,71 @@ class Session:
         )[0]
         self._remember(client, event)
         return event
+
+    # -- replies to questions of other kinds (docs/kinds.md) ----------------------------
+    def reply(
+        self,
+        kind: str,
+        objects: list[str],
+        *,
+        owner: str,
+        responder: str | None,
+        reply: str | list[str] | None = None,
+        text: str | None = None,
+        reference: str | None = None,
+        seen_at: str | datetime | None = None,
+        client: str | None = None,
+    ) -> ReplyOutcome:
+        """Log the reply to a question of ``kind`` (confirm-owner, same-owner, which-mine)
+        and update the learner: structured (``reply``: yes/no, same/different, the list of
+        the objects that are ``owner``'s, or ``unknown``) or free text (``text``, read by
+        :func:`actowl.language.kinds.understand`; not understood: logged, nothing learned).
+        A "no" is a denial; a "yes" an answer; a which-mine reply both (one model update).
+        ``client`` names the caller (its :meth:`undo` can take the reply back).
+
+        Raises
+        ------
+        SceneError
+            For an unknown object, owner or responder, or a reply that does not fit the kind.
+        """
+        from actowl.app.events import REPLY_KINDS, reply_event
+        from actowl.language.kinds import understand
+
+        self.sync()
+        scene = self.scene
+        if kind not in REPLY_KINDS:
+            raise SceneError([f"kind: {kind!r} is not one of {', '.join(REPLY_KINDS)}"])
+        for o in [*objects, *([reference] if reference else [])]:
+            scene.index_of(o)
+        who = self._responder(responder)
+        word = normalise_owner(scene, owner)
+        if (reply is None) == (text is None or not text.strip()):
+            raise SceneError(["reply: give 'reply' (structured) or 'text'"])
+        confidence, reason = 1.0, "structured"
+        if text is not None and reply is None:
+            got = understand(kind, text, [(o, describe(scene, o)) for o in objects])
+            if got is not None:
+                reply, confidence, reason = got.reply, got.confidence, got.reason
+            else:
+                confidence, reason = 0.0, "not understood"
+        pending = self._pending
+        question = pending[1].text if pending is not None and pending[1].objects == tuple(
+            objects) else ""  # fmt: skip
+        try:
+            item = reply_event(
+                kind, objects, owner=word, responder=who, reply=reply, reference=reference,
+                text=text if text is not None else "", question=question,
+                confidence=confidence, seen_at=seen_at,
+            )  # fmt: skip
+        except ValueError as exc:
+            raise SceneError([str(exc)]) from None
+        event = self._commit(
+            lambda: self.store.append(item.kind, item.object_id, item.data, item.seen_at)
+        )[0]
+        self._remember(client, event)
+        d = event.data
+        return ReplyOutcome(str(d["effect"]), d["reply"], list(d["named"]), list(d["denied"]),
+                            float(d["confidence"]), reason, event)  # fmt: skip
 
     def _responder(self, responder: str | None) -> str | None:
         """The owner ``responder`` names (:func:`~actowl.scenes.scene.owner_named`: any case,

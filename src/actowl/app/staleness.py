@@ -25,6 +25,7 @@ from actowl.app.events import (
     OBJECT_MOVED,
     OBJECT_REMOVED,
     OWNER_CHANGED,
+    REPLY,
     SKIP,
     UNDO,
     Event,
@@ -62,7 +63,10 @@ class AnswerState:
         For ``moved``: where to ("the kitchen", or "2.3 m"); for ``aged``: the age in days.
     batch : int or None
         The batch it was committed in (:meth:`~actowl.app.store.Store.append_many`): answers
-        of one batch are replayed with one model update.
+        of one batch are replayed with one model update. The states of one ``reply`` event
+        (one per object it is about) are its batch.
+    denied : bool
+        A denial ("no, it's not Mei's"): ``word`` is the owner the object is not.
     """
 
     seq: int
@@ -74,6 +78,7 @@ class AnswerState:
     seen_at: str = ""
     why: str = ""
     batch: int | None = None
+    denied: bool = False
 
 
 def area_at(scene: Scene, x: float, y: float, area: str | None = None) -> str | None:
@@ -180,6 +185,10 @@ class AnswerTracker:
 
     def _step(self, e: Event, undone: bool) -> None:
         oid, states = e.object_id, self._states
+        if e.kind == REPLY:
+            if answer_like(e):
+                self._reply(e, undone)
+            return
         if answer_like(e) and oid is not None:
             if e.kind == OWNER_CHANGED:
                 word: str | None = str(e.data["owner"])
@@ -210,6 +219,25 @@ class AnswerTracker:
             why = moved_since(self.anchor[oid], self.where(oid), self.config.move_distance)
             if why:
                 self._close(oid, MOVED, why)
+
+    def _reply(self, e: Event, undone: bool) -> None:
+        """The states of a ``reply``: per object, its denial, its answer (the owner asked
+        about) or its skip, denials first (as ``Learner.tell_reply`` records them)."""
+        d = e.data
+        word = str(d["owner"])
+        if d.get("effect") == "skip":
+            parts = [(o, None, False) for o in d["objects"]]
+        else:
+            parts = [(o, word, True) for o in d["denied"]] + [(o, word, False) for o in d["named"]]
+        for oid, w, denied in parts:
+            status = UNDONE if undone else (REMOVED if oid not in self.objects else IN_EFFECT)
+            self._states.append(
+                AnswerState(e.seq, oid, w, d.get("responder"), status, seen_at=e.seen,
+                            batch=e.seq, denied=denied)
+            )  # fmt: skip
+            if status == IN_EFFECT:
+                self.live.setdefault(oid, []).append(len(self._states) - 1)
+                self.anchor[oid] = self.where(oid)
 
     def states(self, now: datetime | None = None) -> list[AnswerState]:
         """Every answer's state, in log order; with an age limit and ``now``, answers in

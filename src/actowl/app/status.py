@@ -124,13 +124,16 @@ def answers_in_effect(states: Iterable[Any]) -> int:
 
 def answered_objects(states: Iterable[Any]) -> set[str]:
     """Objects with an answer in effect that told the model something (as
-    :func:`answers_in_effect` counts them)."""
+    :func:`answers_in_effect` counts them), a denial ("not Mei's") aside."""
     from actowl.app.staleness import IN_EFFECT
 
     return {
         s.object_id
         for s in states
-        if s.status == IN_EFFECT and s.word is not None and s.word != _UNKNOWN
+        if s.status == IN_EFFECT
+        and s.word is not None
+        and s.word != _UNKNOWN
+        and not getattr(s, "denied", False)  # "not Mei's" leaves the owner unknown
     }
 
 

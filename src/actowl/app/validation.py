@@ -29,13 +29,17 @@ from actowl.app.events import (
     OBJECT_SEEN,
     OWNER_CHANGED,
     RELATION_SET,
+    REPLY,
+    REPLY_KINDS,
     SEEN_USING,
     SKIP,
     UNDO,
     Event,
     answer_like,
     parse_time,
+    reply_parts,
 )
+from actowl.engine.settings import SUBSET_SIZE_MAX
 from actowl.scenes.scene import (
     SHARED,
     Scene,
@@ -134,7 +138,9 @@ class LogCheck:
         if not isinstance(oid, str) or oid not in self.objects:
             raise SceneError([f"answers: unknown object {oid!r}"])
         owners = self.base.owners
-        if e.kind == ANSWER:
+        if e.kind == REPLY:
+            self._reply(e)
+        elif e.kind == ANSWER:
             for key in ("text", "question", "reason"):
                 value = d.get(key, "")
                 if not isinstance(value, str) or len(value) > MAX_TEXT:
@@ -195,6 +201,63 @@ class LogCheck:
     def _source(self, source: Any) -> None:
         if not isinstance(source, str) or not 1 <= len(source) <= MAX_SOURCE:
             raise StoreError(f"'source' must be text of 1 to {MAX_SOURCE} characters")
+
+    def _reply(self, e: Event) -> None:
+        """A ``reply``: a known question kind about 1 to SUBSET_SIZE_MAX distinct objects of
+        the scene (one for confirm-owner and same-owner, the event's object first), an owner
+        or ``shared`` asked about, the reference an object for same-owner, a which-mine
+        reply from the person it asks about, the reply one its kind takes (named and denied
+        exactly what it says), bounded texts."""
+        d = e.data
+        kind, objects = d.get("question_kind"), d.get("objects")
+        if kind not in REPLY_KINDS:
+            raise StoreError(f"reply: unknown question kind {kind!r}")
+        if (
+            not isinstance(objects, list)
+            or not 1 <= len(objects) <= (SUBSET_SIZE_MAX if kind == "which-mine" else 1)
+            or not all(isinstance(o, str) for o in objects)
+            or len(set(objects)) != len(objects)
+            or objects[0] != e.object_id
+        ):
+            raise StoreError(
+                f"reply: 'objects' must list the distinct objects asked about ({kind})"
+            )
+        for o in objects:
+            if o not in self.objects:
+                raise SceneError([f"answers: unknown object {o!r}"])
+        owner = d.get("owner")
+        if not isinstance(owner, str):
+            raise StoreError("reply: 'owner' must be text")
+        self._word(owner)
+        who = d.get("responder")
+        self._person(who, "responder")
+        ref = d.get("reference")
+        if kind == "same-owner":
+            if not isinstance(ref, str) or ref not in self.objects or ref in objects:
+                raise StoreError("reply: same-owner needs a 'reference', another object")
+        elif ref is not None:
+            raise StoreError(f"reply: {kind} takes no 'reference'")
+        if kind == "which-mine" and who != owner:
+            raise StoreError("reply: which-mine is answered by the person it asks about")
+        for key in ("text", "question"):
+            value = d.get(key, "")
+            if not isinstance(value, str) or len(value) > MAX_TEXT:
+                raise StoreError(f"reply: {key!r} must be text of at most {MAX_TEXT} characters")
+        try:
+            confidence = check_number(d.get("confidence"), limit=1.0)
+        except ValueError as exc:
+            raise StoreError(f"reply: confidence {exc}") from None
+        if confidence < 0:
+            raise StoreError("reply: confidence must be in [0, 1]")
+        effect, reply = d.get("effect"), d.get("reply")
+        if effect == "tell":
+            named, denied = reply_parts(kind, objects, reply)
+        elif (effect, reply) in (("skip", "unknown"), ("none", None)):
+            named, denied = [], []
+        else:
+            raise StoreError(f"reply: effect {effect!r} does not fit the reply {reply!r}")
+        if d.get("named") != named or d.get("denied") != denied:
+            raise StoreError("reply: 'named' and 'denied' must be what the reply says")
 
     def _person(self, who: Any, field: str) -> None:
         if who is not None and (not isinstance(who, str) or who not in self.base.owners):

@@ -60,7 +60,7 @@ from actowl.policies.selection import (
     reads_kinds,
 )
 from actowl.policies.sharedness import Sharedness, soft_fraction
-from actowl.scenes.scene import Scene
+from actowl.scenes.scene import SHARED, Scene, SceneError
 
 #: From this many numbers (64 MB) the candidates' answer predictive is written into memory the
 #: learner keeps between questions. An array that large is mapped afresh by the allocator at
@@ -806,6 +806,18 @@ class Learner:
     def skip(self, object_id: str) -> None:
         """\"I don't know\": no model change; the object waits ``skip_cooldown`` questions."""
         self.update(up.Skipped(object_id))
+
+    def deny(self, object_id: str, owner: str, responder: str | None = None) -> None:
+        """\"No, it's not ``owner``'s\": the denial is recorded (the object stays a candidate)
+        and the model updated once; the particles are reweighted by its exact likelihood
+        through ``responder``'s reliability (docs/kinds.md), as :meth:`tell_reply` does.
+
+        Raises
+        ------
+        SceneError
+            For an unknown object or owner.
+        """
+        self.update(up.Denied(object_id, owner, responder))
 
     # -- read-out -------------------------------------------------------------------------
     def _model_probabilities(self) -> np.ndarray:

@@ -31,6 +31,8 @@ from actowl.policies.spec import SELECTORS as BUILTIN_SELECTORS
 #: Modality weights a scene or the settings may give, and the per-block attribute weights.
 MODALITIES = ("position", "attribute", "answer", "use")
 BLOCKS = ("class", "color", "size", "shape")
+#: The most objects one which-mine question may be about (its replies are 2^k subsets).
+SUBSET_SIZE_MAX = 8
 #: Upper limits of the sizes (a typo of 1e6 particles is refused, not allocated).
 MAX_PARTICLES = 100_000
 MAX_CONCEPTS = 1_000
@@ -291,7 +293,7 @@ class Settings:
              "which-mine, same-owner)"), "whose"
     )  # fmt: skip
     subset_size: int = _rule(
-        Rule("objects of one which-mine question at most", int, low=2, high=8), 4
+        Rule("objects of one which-mine question at most", int, low=2, high=SUBSET_SIZE_MAX), 4
     )
     costs: Mapping[str, float] | None = _rule(
         Rule("person-seconds per question kind (default: docs/kinds.md)", cli=False,

@@ -8,6 +8,7 @@
                             ``GET /api/answers``
 :mod:`.objects`             ``POST /api/objects``, ``PATCH``/``DELETE /api/objects/{id}``,
                             ``POST /api/objects/{id}/owner``
+:mod:`.replies`             ``POST /api/reply`` (questions of other kinds, docs/kinds.md)
 ==========================  ==================================================================
 
 Each module's ``router(api, routes=None)`` makes its routes for one application, on
@@ -20,7 +21,7 @@ route of its own, which the guard's route check and the 405's ``Allow`` header d
 into.
 """
 
-from actowl.app.routes import objects, ownership, page, questions
+from actowl.app.routes import objects, ownership, page, questions, replies
 
 #: The routers in the order they are made (the order of the schema's paths).
-ROUTERS = (page, questions, ownership, objects)
+ROUTERS = (page, questions, ownership, objects, replies)

@@ -298,15 +298,18 @@ class Api:
             owners = ", ".join(session.scene.owners)
             raise ApiError(422, f"{field}: {who!r} is not an owner ({owners})")
 
-    def question_of(self, live: Any) -> dict[str, Any]:
-        """The next question of the state ``live`` (the reply of ``GET /api/question``)."""
-        q = self.session.question(live)
+    def question_of(self, live: Any, present: tuple[str, ...] | None = None) -> dict[str, Any]:
+        """The next question of the state ``live`` (the reply of ``GET /api/question``),
+        asked of one of ``present`` (default: everyone) with the settings' ``kinds``."""
+        q = self.session.question(live, present)
         status = self.session.status(live)
         if q is None:
             return {"object": None, "text": None, "done": True, "reason": status.reason,
                     "message": status.message, "rebuilding": rebuilding(live)}  # fmt: skip
         return {"object": q.object_id, "text": q.text, "utility": round(q.utility, 6),
                 "tied": q.tied, "done": False, "reason": None, "message": status.message,
+                "kind": q.kind, "objects": list(q.objects) or [q.object_id], "owner": q.owner,
+                "reference": q.reference, "responder": q.responder,
                 "rebuilding": rebuilding(live)}  # fmt: skip
 
     def ownership_data(self) -> dict[str, Any]:

@@ -12,7 +12,7 @@ only its caller's clarification, and an undo takes back the caller's own last an
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Header
+from fastapi import APIRouter, Header, Query
 from fastapi.responses import Response
 
 from actowl.app.routes.common import (
@@ -43,15 +43,37 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
     @routes.get(
         "/api/question",
         summary="The next question",
-        responses=error_replies(),
+        responses=error_replies(422),
         response_model=dict[str, Any],
     )
-    async def get_question() -> Response:
-        """The best next question in natural language, or ``done: true`` and why.
+    async def get_question(
+        present: Annotated[
+            str | None,
+            Query(
+                max_length=4096,
+                description="Who may be asked, comma-separated owners "
+                "(default: everyone); with the settings' kinds the reply's 'responder' "
+                "is the one chosen.",
+            ),
+        ] = None,
+    ) -> Response:
+        """The best next question in natural language, or ``done: true`` and why: its
+        ``kind``, ``objects``, the ``owner`` asked about, ``reference`` and the ``responder``
+        to ask (docs/kinds.md; a reply to a kind other than ``whose`` goes to
+        ``POST /api/reply``).
 
         Phrasing it may wait for the language backend (within its deadline); every other
         endpoint answers meanwhile."""
-        return await api.served("question", api.question_of)
+        if present is None:
+            return await api.served("question", api.question_of)
+        people = tuple(dict.fromkeys(p.strip() for p in present.split(",") if p.strip()))
+        for p in people:
+            check_person(p, "present")
+        if not people:
+            raise ApiError(422, "present: name at least one owner")
+        return await api.served(
+            "question?present=" + ",".join(people), lambda live: api.question_of(live, people)
+        )
 
     @routes.post(
         "/api/answer",
