@@ -5,6 +5,7 @@ read from words; the conformal sets and the chosen person in the read-outs."""
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 import httpx
 import numpy as np
@@ -247,7 +248,6 @@ def test_status_reports_the_conformal_sets(store, tmp_path):
     import json
     import subprocess
     import sys
-    from pathlib import Path
 
     session = Session(store, get_backend("rules"))
     session.reply("which-mine", ["cup-1", "cup-2"], owner="taro", responder="taro",
@@ -263,3 +263,61 @@ def test_status_reports_the_conformal_sets(store, tmp_path):
     assert {o["id"]: o["conformal_set"] for o in data["objects"]} == want
     answered = {o["id"]: o["answered"] for o in data["objects"]}
     assert answered["cup-2"] and not answered["cup-1"]  # a denial leaves the owner unknown
+
+
+@pytest.mark.browser
+@pytest.mark.skipif(not Path("/usr/bin/chromium").exists(), reason="no chromium")
+def test_the_page_offers_the_kinds_and_sends_the_reply(store):
+    from playwright.sync_api import sync_playwright
+
+    app = create_app(store.path)
+    with running(app, timeout=10) as url, sync_playwright() as p:
+        browser = p.chromium.launch(executable_path="/usr/bin/chromium",
+                                    args=["--no-sandbox", "--disable-gpu"])  # fmt: skip
+        try:
+            page = browser.new_page()
+            page.set_default_timeout(10_000)
+            errors: list[str] = []
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.goto(url + "/")
+            page.wait_for_selector("#status:text('ready')")
+            q = page.evaluate("state.question")
+            assert q["kind"] != "whose"  # this store's first question (seed 0): which-mine
+            assert page.is_visible("#reply-choices")
+            if q["kind"] == "which-mine":
+                page.locator("#reply-choices input.mine").first.check()
+                page.click("text=These are mine")
+                want = f"→ {q['owner']}'s: {q['objects'][0]};"
+            else:
+                page.click("#reply-choices button.reply >> nth=1")  # No / Different
+                want = f"→ {q['owner']}'s: –;"
+            page.wait_for_selector("#log li")
+            assert want in page.inner_text("#log")
+            assert not errors, errors
+        finally:
+            browser.close()
+    app.state.store.close()
+
+
+def test_ask_asks_the_kinds_of_the_person_at_the_terminal(tmp_path):
+    import subprocess
+    import sys
+
+    exe = str(Path(sys.executable).parent / "actowl")
+    db = tmp_path / "k.sqlite"
+    args = [exe, "ask", "example-small-house", "--db", str(db), "--as", "taro", "--selector",
+            "epig", "--kinds", "whose,confirm-owner,same-owner,which-mine", "--stop-level", "0.9"]  # fmt: skip
+    res = subprocess.run(args, input="no\nwhat?\n1\nundo\nstop\n", capture_output=True,
+                         text=True, timeout=300)  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    said = res.stdout
+    assert "Taro, which of these are yours: 1." in said
+    assert "are not taro's (yours)." in said  # "no" to which-mine: none of them
+    assert "Sorry, I did not understand that. Please name the ones that are yours" in said
+    assert "is taro's (yours)" in said and "Undid the reply about" in said
+    store = Store.open(db, readonly=True)
+    try:
+        kinds = [e.kind for e in store.events()]
+    finally:
+        store.close()
+    assert kinds == ["reply", "reply", "reply", "undo"]  # the one not understood is logged too

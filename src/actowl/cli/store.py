@@ -362,12 +362,15 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
             out.print("No answers given; stopping.")
             return "eof"
     out.print(banner(session, responder), highlight=False, soft_wrap=True)
+    # with the settings' kinds the question is chosen for the person at the terminal
+    kinds = session.learner.config.kinds != "whose" and responder is not None
     while True:
-        q: Pending | None = session.question()
+        q: Pending | None = session.question(None, (responder,)) if kinds else session.question()
         if q is None:
             out.print(session.status().message + " Done.", highlight=False, soft_wrap=True)
             return "done"
-        out.print(f"[bold]{q.object_id}[/bold]: {q.text}", highlight=False, soft_wrap=True)
+        about = ", ".join(q.objects) if q.kind == "which-mine" else q.object_id
+        out.print(f"[bold]{about}[/bold]: {q.text}", highlight=False, soft_wrap=True)
         line = reader.read("> ")
         if line is None:
             out.print("End of input; stopping. Every answer so far is saved.")
@@ -401,6 +404,9 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
                           soft_wrap=True)  # fmt: skip
                 _print_changes(session, before, left, event.object_id)
             continue
+        if q.kind != "whose":
+            _reply_line(session, q, line, responder, before, left)
+            continue
         outcome = session.answer(q.object_id, line, responder)
         while getattr(outcome, "clarification", None) is not None:
             # "Who is your dad: taro, hanako or jiro?" (recorded as a relation for next time)
@@ -426,6 +432,40 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
             words = _owner_words(outcome.owner, responder)
             out.print(f"Understood: {q.object_id} is {words}.", highlight=False, soft_wrap=True)
             _print_changes(session, before, left, q.object_id)
+
+
+#: What to say to a question of each kind when a reply was not understood.
+REPLY_HINTS = {
+    "confirm-owner": "Please answer yes or no",
+    "same-owner": "Please answer same or different",
+    "which-mine": 'Please name the ones that are yours ("1 and 3", "the cup", "all", "none")',
+}
+
+
+def _reply_line(
+    session: Any, q: Any, line: str, responder: str | None, before: Any, left: Sequence[str]
+) -> None:
+    """Read the reply to a question of another kind than "whose" and say what it did."""
+    outcome = session.reply(q.kind, list(q.objects), owner=q.owner, responder=responder,
+                            text=line, reference=q.reference)  # fmt: skip
+    if outcome.effect == "none":
+        out.print(f"Sorry, I did not understand that. {REPLY_HINTS[q.kind]} (or skip, undo, "
+                  "help, stop).", highlight=False, soft_wrap=True)  # fmt: skip
+        return
+    if outcome.effect == "skip":
+        out.print(f"Understood: you don't know. {_left_words(session, left)}", highlight=False,
+                  soft_wrap=True)  # fmt: skip
+        return
+    whose = _owner_words(q.owner, responder)
+    said = []
+    if outcome.named:
+        said.append(f"{', '.join(outcome.named)} {'is' if len(outcome.named) == 1 else 'are'} "
+                    f"{whose}")  # fmt: skip
+    if outcome.denied:
+        said.append(f"{', '.join(outcome.denied)} {'is' if len(outcome.denied) == 1 else 'are'} "
+                    f"not {whose}")  # fmt: skip
+    out.print(f"Understood: {'; '.join(said)}.", highlight=False, soft_wrap=True)
+    _print_changes(session, before, left, q.object_id)
 
 
 def _left_words(session: Any, before: Sequence[str] | None = None, acted: str | None = None) -> str:
@@ -456,7 +496,7 @@ def _skip_note(session: Any, object_id: str) -> str:
 
 def _undone_words(session: Any, event: Any) -> str:
     """What an undo took back: "the skip of cup-3", 'the answer about cup-1 ("mine")'."""
-    from actowl.app.events import ANSWER, SKIP
+    from actowl.app.events import ANSWER, REPLY, SKIP
 
     target = session.undone(event)
     oid = event.object_id
@@ -464,6 +504,10 @@ def _undone_words(session: Any, event: Any) -> str:
         return f"the last event about {oid}"
     if target.kind == SKIP:
         return f"the skip of {oid}"
+    if target.kind == REPLY:
+        objects = ", ".join(target.data.get("objects", [oid]))
+        return f'the reply about {objects} ("{target.data.get("text", "")}")'
+
     if target.kind == ANSWER:
         return f'the answer about {oid} ("{target.data.get("text", "")}")'
     return f"the owner change of {oid}"

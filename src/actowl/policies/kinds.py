@@ -499,10 +499,13 @@ def choose(
     sample = None
     if criterion == "epig" and A > MAX_TARGETS:
         sample = rng.choice(A, size=MAX_TARGETS, p=pi)
-    rows: list[tuple[int, int, int]] = []  # (group, question, responder)
+    row_g: list[np.ndarray] = []  # each row: (group, question, responder)
+    row_m: list[np.ndarray] = []
+    row_j: list[np.ndarray] = []
     ig_rate: list[np.ndarray] = []
     seconds: list[np.ndarray] = []
     outcome_cache: dict[tuple[int, float], np.ndarray] = {}
+    ig_cache: dict[tuple[int, float], np.ndarray] = {}  # responders of one ρ share the IG
     for g, q in enumerate(groups):
         for j, who in enumerate(responders):
             if q.kind == "which-mine":
@@ -514,13 +517,16 @@ def choose(
             key = (g, who.reliability)
             if key not in outcome_cache:
                 outcome_cache[key] = outcome_probabilities(q, pred, who.reliability)
-            ig = information_gain(outcome_cache[key], weights)
-            for m in np.flatnonzero(ok):
-                rows.append((g, int(m), j))
+                ig_cache[key] = information_gain(outcome_cache[key], weights)
+            ms = np.flatnonzero(ok)
+            row_g.append(np.full(ms.size, g))
+            row_m.append(ms)
+            row_j.append(np.full(ms.size, j))
             seconds.append(q.costs[ok] * who.cost_factor)
-            ig_rate.append(ig[ok] / seconds[-1])
-    if not rows:
+            ig_rate.append(ig_cache[key][ok] / seconds[-1])
+    if not row_m:
         raise ValueError("choose: no question can be asked of the people present")
+    rows_g, rows_m, rows_j = (np.concatenate(x) for x in (row_g, row_m, row_j))
     rate = np.concatenate(ig_rate)
     all_cost = np.concatenate(seconds)
     keep = np.arange(rate.size)
@@ -530,11 +536,11 @@ def choose(
         gains = np.empty(keep.size)
         by_group: dict[tuple[int, float], list[int]] = {}
         for pos, r in enumerate(keep):
-            g, _, j = rows[int(r)]
-            by_group.setdefault((g, responders[j].reliability), []).append(pos)
+            key = (int(rows_g[r]), responders[int(rows_j[r])].reliability)
+            by_group.setdefault(key, []).append(pos)
         parts: list[tuple[Questions, np.ndarray, float]] = []
         for (g, rho), positions in by_group.items():
-            ms = np.array([rows[keep[p]][1] for p in positions])
+            ms = rows_m[keep[positions]]
             q = groups[g]
             sub = Questions(q.kind, q.objects[ms], q.words[ms], q.references[ms], q.costs[ms])
             parts.append((sub, outcome_cache[(g, rho)][:, ms], rho))
@@ -547,7 +553,7 @@ def choose(
     cost = all_cost[keep]
     utility = gains / cost
     best, _ = rand_argmax(rng, utility)
-    g, m, j = rows[keep[best]]
+    g, m, j = (int(x[keep[best]]) for x in (rows_g, rows_m, rows_j))
     q = groups[g]
     objs = tuple(int(o) for o in q.objects[m] if o >= 0)
     return Choice(

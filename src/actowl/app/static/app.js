@@ -138,6 +138,7 @@ function showQuestion() {
   text.textContent = disabled ? (q ? q.message + " Done." : "…") : q.text;
   text.dataset.object = disabled ? "" : q.object;
   for (const id of ["answer-button", "skip-button", "answer-text"]) document.getElementById(id).disabled = disabled;
+  showChoices(disabled ? null : q);
 }
 
 function describeEvent(e) {
@@ -145,6 +146,7 @@ function describeEvent(e) {
   if (e.kind === "answer") return `${when} ${e.object}: "${e.text}" (${e.responder || "?"}) → ${e.owner} [${e.effect}]`;
   if (e.kind === "undo") return `${when} undo #${e.undoes} (${e.object})`;
   if (e.kind === "skip") return `${when} ${e.object}: skipped`;
+  if (e.kind === "reply") return `${when} ${e.objects.join(", ")}: ${e.question_kind} "${e.text || JSON.stringify(e.reply)}" (${e.responder || "?"}) → ${e.owner}'s: ${e.named.join(", ") || "–"}; not: ${e.denied.join(", ") || "–"} [${e.effect}]`;
   return `${when} ${e.kind} ${e.object || ""}`;
 }
 
@@ -209,6 +211,7 @@ document.getElementById("answer-form").addEventListener("submit", async (ev) => 
   const q = state.question;
   if (!q || q.done || !input.value.trim()) return;
   try {
+    if (!clarifying && q.kind && q.kind !== "whose") { await sendReply(q, { text: input.value }); input.value = ""; return; }
     const r = clarifying
       ? await api("api/clarify", { text: input.value })
       : await api("api/answer", { object: q.object, text: input.value, responder: document.getElementById("responder").value });
@@ -234,6 +237,48 @@ document.getElementById("undo-button").addEventListener("click", async () => {
   try { const r = await api("api/undo", {}); await refresh(); setStatus(`undid the answer about ${r.object}`); }
   catch (err) { setStatus(err.message, true); }
 });
+
+// -- questions of other kinds (docs/kinds.md): "Is this Mei's?", "the same owner as that
+// one?", "which of these are yours?" — answered with buttons, a subset or words (api/reply)
+function showChoices(q) {
+  const box = document.getElementById("reply-choices");
+  box.replaceChildren();
+  box.hidden = !q || !q.kind || q.kind === "whose";
+  if (box.hidden) return;
+  if (q.responder) document.getElementById("responder").value = q.responder;
+  const button = (label, reply) => {
+    const b = document.createElement("button");
+    b.type = "button"; b.className = "reply"; b.textContent = label;
+    box.appendChild(b);
+    b.addEventListener("click", () => sendReply(q, { reply: reply() }));
+  };
+  if (q.kind === "confirm-owner") { button("Yes", () => "yes"); button("No", () => "no"); }
+  else if (q.kind === "same-owner") { button("Same", () => "same"); button("Different", () => "different"); }
+  else {
+    for (const id of q.objects) {
+      const label = document.createElement("label");
+      const tick = document.createElement("input");
+      tick.type = "checkbox"; tick.value = id; tick.className = "mine";
+      label.append(tick, " " + id);
+      box.appendChild(label);
+    }
+    button("These are mine", () => [...box.querySelectorAll("input.mine:checked")].map((t) => t.value));
+  }
+  button("I don't know", () => "unknown");
+}
+
+async function sendReply(q, answer) {
+  try {
+    const responder = q.kind === "which-mine" ? q.owner : document.getElementById("responder").value;
+    const r = await api("api/reply", { kind: q.kind, objects: q.objects, owner: q.owner, reference: q.reference,
+                                       responder, ...answer });
+    const said = { tell: `${q.owner}'s: ${r.named.join(", ") || "none"}; not ${q.owner}'s: ${r.denied.join(", ") || "none"}`,
+                   skip: "understood: you don't know — skipped", none: "not understood; please try again" };
+    document.getElementById("understood").textContent = said[r.effect];
+    await refresh();
+    setStatus("reply saved");
+  } catch (err) { setStatus(err.message, true); }
+}
 
 let pending = null;  // the last resolution awaiting a clarification answer
 document.getElementById("instruction-form").addEventListener("submit", async (ev) => {
