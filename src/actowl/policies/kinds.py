@@ -153,7 +153,9 @@ def outcome_probabilities(q: Questions, pred: np.ndarray, rho: float = 1.0) -> n
     """
     _R, _, W = pred.shape
     if q.kind == "whose":
-        return noisy(pred[:, q.objects[:, 0]], rho, W)
+        idx = q.objects[:, 0]
+        every = idx.size == pred.shape[1] and bool((idx == np.arange(idx.size)).all())
+        return noisy(pred if every else pred[:, idx], rho, W)  # every candidate: no copy
     if q.kind in ("confirm-owner", "same-owner"):
         yes = noisy(pred[:, q.objects[:, 0], q.words], rho, W)  # (R, M)
         return np.stack([yes, 1.0 - yes], axis=2)
@@ -170,10 +172,16 @@ def outcome_probabilities(q: Questions, pred: np.ndarray, rho: float = 1.0) -> n
 
 
 def information_gain(outcomes: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """I(Z; O) per question: Σ_r ω_r Σ_o P_r(o) log[P_r(o) / P̄(o)], shape (M,)."""
-    mix = np.einsum("r,rmo->mo", weights, outcomes)
-    ratio = np.log(np.maximum(outcomes, _TINY)) - np.log(np.maximum(mix, _TINY))[None]
-    return np.maximum(np.einsum("r,rmo->m", weights, outcomes * ratio), 0.0)
+    """I(Z; O) per question: Σ_r ω_r Σ_o P_r(o) log[P_r(o) / P̄(o)], shape (M,).
+
+    Computed as H(P̄) − Σ_r ω_r H(P_r): one logarithm of the (R, M, O) outcomes."""
+    R, M, O = outcomes.shape
+    mix = (weights @ outcomes.reshape(R, M * O)).reshape(M, O)
+    plogp = np.maximum(outcomes, _TINY)  # one (R, M, O) temporary, worked in place
+    np.log(plogp, out=plogp)
+    plogp *= outcomes
+    expected = (weights @ plogp.reshape(R, M * O)).reshape(M, O).sum(axis=1)
+    return np.maximum(expected + _entropy(mix, axis=1), 0.0)
 
 
 def _entropy(p: np.ndarray, axis: int | tuple[int, ...]) -> np.ndarray:

@@ -26,7 +26,7 @@ def answers_of(live: Any) -> dict[str, Any]:
     """Every answer of a state with its status, and the objects whose answers went stale."""
     rows = [
         {"seq": a.seq, "object": a.object_id, "owner": a.word, "responder": a.responder,
-         "status": a.status, "why": a.why, "seen_at": a.seen_at}
+         "status": a.status, "why": a.why, "seen_at": a.seen_at, "denied": a.denied}
         for a in live.states
     ]  # fmt: skip
     return {"answers": rows, "stale": sorted(stale_of(live))}
