@@ -211,8 +211,10 @@ def reply_event(
     ``reply`` None is not understood (effect ``none``: nothing learned, the question comes
     again); ``unknown`` is "I don't know" (effect ``skip``: its objects wait); otherwise
     :func:`reply_parts` (effect ``tell``)."""
+    named: list[str] = []
+    denied: list[str] = []
     if reply is None or reply == "unknown":
-        effect, named, denied = ("none" if reply is None else "skip"), [], []
+        effect = "none" if reply is None else "skip"
     else:
         effect = "tell"
         named, denied = reply_parts(kind, objects, reply)

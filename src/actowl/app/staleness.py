@@ -225,6 +225,7 @@ class AnswerTracker:
         about) or its skip, denials first (as ``Learner.tell_reply`` records them)."""
         d = e.data
         word = str(d["owner"])
+        parts: list[tuple[str, str | None, bool]]
         if d.get("effect") == "skip":
             parts = [(o, None, False) for o in d["objects"]]
         else:

@@ -250,7 +250,7 @@ class LogCheck:
         if confidence < 0:
             raise StoreError("reply: confidence must be in [0, 1]")
         effect, reply = d.get("effect"), d.get("reply")
-        if effect == "tell":
+        if effect == "tell" and reply is not None:
             named, denied = reply_parts(kind, objects, reply)
         elif (effect, reply) in (("skip", "unknown"), ("none", None)):
             named, denied = [], []
