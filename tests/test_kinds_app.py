@@ -321,3 +321,18 @@ def test_ask_asks_the_kinds_of_the_person_at_the_terminal(tmp_path):
     finally:
         store.close()
     assert kinds == ["reply", "reply", "reply", "undo"]  # the one not understood is logged too
+
+
+def test_the_read_outs_give_the_sets_at_the_settings_stop_level(scene):
+    from actowl.app.replay import conformal_json, ownership_json
+
+    learner = Learner(scene, replace(KINDS, stop_level=0.75), 0)
+    for oid in ("cup-1", "cup-2", "book-1", "bag-1", "laptop-1"):
+        learner.tell(oid, scene.ground_truth()[oid])
+    got = conformal_json(learner)
+    assert got["level"] == 0.75 and got["scores"] == 5
+    assert got["sets"] == learner.conformal_sets(0.75)
+    assert got["threshold"] == round(learner.conformal_threshold(0.75), 6)
+    own = ownership_json(learner)
+    assert own["conformal"] == {k: v for k, v in got.items() if k != "sets"}
+    assert {o["id"]: o["conformal_set"] for o in own["objects"]} == got["sets"]
