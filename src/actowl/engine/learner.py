@@ -708,7 +708,7 @@ class Learner:
                 raise SceneError([f"reply: {q.kind} takes {ok[0]!r} or {ok[1]!r}, not {reply!r}"])
             yes, no = (list(q.objects), []) if reply == ok[0] else ([], list(q.objects))
         # every denial and answer in the record, then one UPDATE-MODEL
-        events = [up.Denied(oid, q.word, who) for oid in no]
+        events: list[up.Denied | up.Told] = [up.Denied(oid, q.word, who) for oid in no]
         events += [up.Told(oid, q.word, who) for oid in yes]
         self.update(up.Batch(tuple(events)))
 
