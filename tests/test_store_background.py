@@ -217,7 +217,7 @@ def test_the_served_state_is_marked_and_made_whole_over_http(db, monkeypatch):
             own = http.get("/api/ownership").json()  # no write needed to serve the new state
             assert own["rebuilding"] is False and http.get("/api/question").json()[
                 "rebuilding"] is False  # fmt: skip
-            keys = ("id", "owner", "confidence", "probabilities")  # its map fields are added
+            keys = ("id", "owner", "confidence", "probabilities", "conformal_set")  # + map fields
             assert [{k: o[k] for k in keys} for o in own["objects"]] == ownership_json(
                 full_replay(store)
             )["objects"]
