@@ -124,13 +124,16 @@ def answers_in_effect(states: Iterable[Any]) -> int:
 
 def answered_objects(states: Iterable[Any]) -> set[str]:
     """Objects with an answer in effect that told the model something (as
-    :func:`answers_in_effect` counts them)."""
+    :func:`answers_in_effect` counts them), a denial ("not Mei's") aside."""
     from actowl.app.staleness import IN_EFFECT
 
     return {
         s.object_id
         for s in states
-        if s.status == IN_EFFECT and s.word is not None and s.word != _UNKNOWN
+        if s.status == IN_EFFECT
+        and s.word is not None
+        and s.word != _UNKNOWN
+        and not getattr(s, "denied", False)  # "not Mei's" leaves the owner unknown
     }
 
 
@@ -176,6 +179,7 @@ def store_status(
     answers: int,
     mass: float = OWNER_SET_MASS,
     seen: Mapping[str, Mapping[str, Any]] | None = None,
+    conformal: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The status of a store as plain data (the JSON of ``actowl status --json``).
 
@@ -198,6 +202,9 @@ def store_status(
     seen : mapping, optional
         Where each object was last seen (:func:`~actowl.app.events.last_seen`): each row
         gets its ``pose`` and ``last_seen`` (:func:`map_layer`).
+    conformal : mapping, optional
+        :func:`~actowl.app.replay.conformal_json` of the learner: each object's row gains
+        ``conformal_set`` and the status ``conformal`` (level, threshold, scores).
     """
     done = set(answered)
     left = set(left_to_ask)
@@ -227,6 +234,11 @@ def store_status(
     for row in objects:
         place = layer[row["id"]]
         row["pose"], row["last_seen"] = place["pose"], place["last_seen"]
+    extra: dict[str, Any] = {}
+    if conformal is not None:
+        for row in objects:
+            row["conformal_set"] = list(conformal["sets"][row["id"]])
+        extra["conformal"] = {k: v for k, v in conformal.items() if k != "sets"}
     return {
         "scene": scene.name,
         "answers_in_effect": answers,
@@ -236,6 +248,7 @@ def store_status(
         "objects": objects,
         "left_to_ask": [o.id for o in scene.objects if o.id in left],
         "finished": not left,
+        **extra,
     }
 
 

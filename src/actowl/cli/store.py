@@ -140,13 +140,20 @@ def open_store(
 
 def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
     """:func:`current_beliefs` of an existing store, opened read-only and closed again."""
+    scene, beliefs, _ = stored_readout(db)
+    return scene, beliefs
+
+
+def stored_readout(db: str) -> tuple[Scene, dict[str, Any], dict[str, Any]]:
+    """:func:`current_beliefs` of an existing store and its conformal owner sets
+    (:func:`~actowl.app.replay.conformal_json`), opened read-only and closed again."""
     if not Path(db).exists():
         raise _usage(f"{db}: no such store")
     from actowl.app.store import Store
 
     store = Store.open(db, readonly=True)
     try:
-        return current_beliefs(store)
+        return current_readout(store)
     finally:
         store.close()
 
@@ -154,13 +161,23 @@ def stored_beliefs(db: str) -> tuple[Scene, dict[str, Any]]:
 def current_beliefs(store: Store) -> tuple[Scene, dict[str, Any]]:
     """The current scene and ownership beliefs (the live learner: the snapshot and the
     events after it)."""
+    scene, beliefs, _ = current_readout(store)
+    return scene, beliefs
+
+
+def current_readout(store: Store) -> tuple[Scene, dict[str, Any], dict[str, Any]]:
+    """:func:`current_beliefs` and the conformal owner sets of the live learner."""
     from actowl.app.edits import with_logged_relations
     from actowl.app.replay import ownership_json
 
     live = store.live()
     data = ownership_json(live.learner)
     scene = with_logged_relations(live.scene, live.kept)
-    return scene, {o["id"]: o["probabilities"] for o in data["objects"]}
+    conformal = {
+        **data["conformal"],
+        "sets": {o["id"]: o["conformal_set"] for o in data["objects"]},
+    }
+    return scene, {o["id"]: o["probabilities"] for o in data["objects"]}, conformal
 
 
 def ownership_table(
@@ -345,12 +362,15 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
             out.print("No answers given; stopping.")
             return "eof"
     out.print(banner(session, responder), highlight=False, soft_wrap=True)
+    # with the settings' kinds the question is chosen for the person at the terminal
+    kinds = session.learner.config.kinds != "whose" and responder is not None
     while True:
-        q: Pending | None = session.question()
+        q: Pending | None = session.question(None, (responder,)) if kinds else session.question()
         if q is None:
             out.print(session.status().message + " Done.", highlight=False, soft_wrap=True)
             return "done"
-        out.print(f"[bold]{q.object_id}[/bold]: {q.text}", highlight=False, soft_wrap=True)
+        about = ", ".join(q.objects) if q.kind == "which-mine" else q.object_id
+        out.print(f"[bold]{about}[/bold]: {q.text}", highlight=False, soft_wrap=True)
         line = reader.read("> ")
         if line is None:
             out.print("End of input; stopping. Every answer so far is saved.")
@@ -392,6 +412,9 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
             out.print(f"Noted: {who}'s {said}.", highlight=False, soft_wrap=True)
             _print_changes(session, before, left, q.object_id)
             continue
+        if q.kind != "whose":
+            _reply_line(session, q, line, responder, before, left)
+            continue
         outcome = session.answer(q.object_id, line, responder)
         while getattr(outcome, "clarification", None) is not None:
             # "Who is your dad: taro, hanako or jiro?" (recorded as a relation for next time)
@@ -417,6 +440,40 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
             words = _owner_words(outcome.owner, responder)
             out.print(f"Understood: {q.object_id} is {words}.", highlight=False, soft_wrap=True)
             _print_changes(session, before, left, q.object_id)
+
+
+#: What to say to a question of each kind when a reply was not understood.
+REPLY_HINTS = {
+    "confirm-owner": "Please answer yes or no",
+    "same-owner": "Please answer same or different",
+    "which-mine": 'Please name the ones that are yours ("1 and 3", "the cup", "all", "none")',
+}
+
+
+def _reply_line(
+    session: Any, q: Any, line: str, responder: str | None, before: Any, left: Sequence[str]
+) -> None:
+    """Read the reply to a question of another kind than "whose" and say what it did."""
+    outcome = session.reply(q.kind, list(q.objects), owner=q.owner, responder=responder,
+                            text=line, reference=q.reference)  # fmt: skip
+    if outcome.effect == "none":
+        out.print(f"Sorry, I did not understand that. {REPLY_HINTS[q.kind]} (or skip, undo, "
+                  "help, stop).", highlight=False, soft_wrap=True)  # fmt: skip
+        return
+    if outcome.effect == "skip":
+        out.print(f"Understood: you don't know. {_left_words(session, left)}", highlight=False,
+                  soft_wrap=True)  # fmt: skip
+        return
+    whose = _owner_words(q.owner, responder)
+    said = []
+    if outcome.named:
+        said.append(f"{', '.join(outcome.named)} {'is' if len(outcome.named) == 1 else 'are'} "
+                    f"{whose}")  # fmt: skip
+    if outcome.denied:
+        said.append(f"{', '.join(outcome.denied)} {'is' if len(outcome.denied) == 1 else 'are'} "
+                    f"not {whose}")  # fmt: skip
+    out.print(f"Understood: {'; '.join(said)}.", highlight=False, soft_wrap=True)
+    _print_changes(session, before, left, q.object_id)
 
 
 def _left_words(session: Any, before: Sequence[str] | None = None, acted: str | None = None) -> str:
@@ -447,7 +504,7 @@ def _skip_note(session: Any, object_id: str) -> str:
 
 def _undone_words(session: Any, event: Any) -> str:
     """What an undo took back: "the skip of cup-3", 'the answer about cup-1 ("mine")'."""
-    from actowl.app.events import ANSWER, SKIP
+    from actowl.app.events import ANSWER, REPLY, SKIP
 
     target = session.undone(event)
     oid = event.object_id
@@ -455,6 +512,10 @@ def _undone_words(session: Any, event: Any) -> str:
         return f"the last event about {oid}"
     if target.kind == SKIP:
         return f"the skip of {oid}"
+    if target.kind == REPLY:
+        objects = ", ".join(target.data.get("objects", [oid]))
+        return f'the reply about {objects} ("{target.data.get("text", "")}")'
+
     if target.kind == ANSWER:
         return f'the answer about {oid} ("{target.data.get("text", "")}")'
     return f"the owner change of {oid}"
@@ -584,6 +645,7 @@ def register(app: typer.Typer) -> None:
         """What a store believes now: who owns what, how sure, what is left to ask, and for
         each object the smallest set of owners holding 90 %."""
         from actowl.app.events import last_seen
+        from actowl.app.replay import conformal_json
         from actowl.app.session import Session
         from actowl.app.status import answered_objects, answers_in_effect, store_status
 
@@ -606,6 +668,7 @@ def register(app: typer.Typer) -> None:
                 confidence=confidence,
                 answers=answers_in_effect(session.answer_states),
                 seen=last_seen(session.store.live().kept),
+                conformal=conformal_json(session.learner),
             )
         finally:
             store.close()
@@ -648,12 +711,13 @@ def register(app: typer.Typer) -> None:
         Exit status 0 when an object is chosen, 1 when none is (the clarification question is
         printed, the JSON too), 2 for a mistake.
         """
+        from actowl.app.replay import conformal_of
         from actowl.app.resolve import clarify, resolve_instruction
         from actowl.app.status import pose_of
 
         if not instruction.strip():
             raise _usage('the instruction is empty: say what to fetch, e.g. "bring me my cup"')
-        scene, beliefs = stored_beliefs(db)
+        scene, beliefs, conformal = stored_readout(db)
         if speaker is not None:
             speaker = person_named(scene, speaker, "--speaker")
         result = resolve_instruction(scene, beliefs, speaker, instruction, threshold=confidence)
@@ -662,7 +726,8 @@ def register(app: typer.Typer) -> None:
                 break
             result = clarify(scene, beliefs, speaker, result, reply, threshold=confidence)
         if as_json:
-            print_json({**result.to_json(), "pose": pose_of(scene, result.object)})
+            print_json({**result.to_json(), "pose": pose_of(scene, result.object),
+                        **conformal_of(result.object, conformal)})  # fmt: skip
         else:
             _print_resolution(scene, result)
         if result.object is None:

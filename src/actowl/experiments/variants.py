@@ -100,6 +100,17 @@ VARIANTS: dict[str, Variant] = {
             ),
         ),
         Variant(
+            "kinds",
+            "every question kind, EPIG per person-second (+ recommended's model settings)",
+            (
+                ("selector", "epig"),
+                ("weights", "auto"),
+                ("elimination", 3.0),
+                ("calibration", "deviation"),
+                ("kinds", "whose,confirm-owner,which-mine,same-owner"),
+            ),
+        ),
+        Variant(
             "recommended",
             "hybrid selector + auto weights + elimination + the deviation calibration",
             (
