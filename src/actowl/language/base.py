@@ -9,12 +9,18 @@ scene declares).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol, runtime_checkable
 
 from actowl.scenes.scene import SHARED, Scene
 
 UNKNOWN = "unknown"
+#: Below this confidence an understood owner is confirmed with the person ("So it's Mei's?")
+#: before anything is stored. Every plain claim (0.95), relation (0.93), pronoun (0.9) and
+#: hedged plain claim (0.81) is above it; a fallback name (0.6), a hedge on a story read from
+#: one of its parts (0.95 x 0.9 x 0.85 = 0.73), a typo two letters off and a claim next to
+#: "I don't know" are below. docs/language.md measures the definite-wrong rate either side.
+CONFIRM_THRESHOLD = 0.75
 
 
 @dataclass(frozen=True)
@@ -40,6 +46,9 @@ class Interpretation:
         Set only with ``owner == "unknown"``: two or more owners named together ("mine and
         Jiro's") who form no group the scene knows, in ``owners`` order. Such an answer is
         ownership by those people, never ``shared``.
+    suggest : str or None
+        An owner the person deferred to ("ask Mei", "Sota would know"): whom to ask next about
+        this object. Never the responder; an answer that only defers is ``unknown``.
     """
 
     owner: str
@@ -48,6 +57,12 @@ class Interpretation:
     relation: str | None = None
     relative_to: str | None = None
     members: tuple[str, ...] = ()
+    suggest: str | None = None
+
+    @property
+    def confirm(self) -> bool:
+        """Whether to ask "So it's X's?" before storing: an owner below the threshold."""
+        return self.owner != UNKNOWN and self.confidence < CONFIRM_THRESHOLD
 
     @property
     def unresolved_relation(self) -> bool:
@@ -64,6 +79,10 @@ class Interpretation:
             out["relative_to"] = self.relative_to
         if self.members:
             out["members"] = list(self.members)
+        if self.suggest is not None:
+            out["suggest"] = self.suggest
+        if self.confirm:
+            out["confirm"] = True
         return out
 
 
@@ -172,8 +191,24 @@ def validate_interpretation(
     group may come back with its members in any order or case (``"Hanako+taro"``); it is
     returned as the label given in ``groups``. An owner's alias (``aliases``) is returned as
     the owner's name. Any other set of owners is ``unknown``. Only an ``unknown`` carries a
-    relation or members, and only ones naming owners of the list.
+    relation or members, and only ones naming owners of the list. A ``suggest`` is kept only
+    if it names an owner of the list (returned as the owner's name).
     """
+    suggest = result.suggest
+    checked = _validated(replace(result, suggest=None), owners, groups, aliases)
+    if suggest is not None:
+        who = _owner_named(str(suggest), owners, aliases)
+        if who is not None:
+            checked = replace(checked, suggest=who)
+    return checked
+
+
+def _validated(
+    result: Interpretation,
+    owners: Sequence[str],
+    groups: Sequence[str],
+    aliases: Mapping[str, Sequence[str]] | None,
+) -> Interpretation:
     if result.owner == UNKNOWN:
         return _checked_extras(result, owners, aliases)
     if result.relation is not None or result.relative_to is not None or result.members:

@@ -26,7 +26,7 @@ import re
 import unicodedata
 import zlib
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -41,6 +41,10 @@ from actowl.language.base import (
     group_members,
     validate_interpretation,
 )
+from actowl.language.possessives import to_english
+from actowl.language.scripts import canonical_names
+from actowl.language.structure import lead_not_claim
+from actowl.language.structure import read as read_structure
 from actowl.scenes.scene import SHARED, Scene, SceneError, SceneObject, normalise_owner
 
 log = logging.getLogger(__name__)
@@ -435,7 +439,7 @@ _FIRST_PERSON_PATTERNS = [
 _FIRST_PERSON = re.compile("|".join(_FIRST_PERSON_PATTERNS))
 _NEGATION = re.compile(
     r"\b(?:not|never|neither|nor|no|none)\b|n't\b|\bdont\b|\bisnt\b|\bdoesnt\b|\bwasnt\b"
-    r"|\b(?:nicht|kein\w*|pas|nie|non|nein|nunca|nada|não|nao|niet|geen|inte|ikke|не|нет)\b"
+    r"|\b(?:nicht|kein\w*|pas|nie|non|nein|nunca|nada|não|niet|geen|inte|ikke|не|нет)\b"
     r"|\bn'(?=[a-z])"
 )
 #: Japanese negation follows what it negates ("私のじゃない" = not mine).
@@ -492,7 +496,7 @@ _TOKEN = re.compile(r"[^\W\d_]+(?:'[^\W\d_]+)*'?")
 _OWNERSHIP_CUE = re.compile(
     r"\b(?:belong\w*|own|owns|owned|owner|uses?|used|using|property|his|hers|her|theirs|for|of|"
     r"does|did|bought|has|wears?|wearing|reads?|drinks?|plays?|sleeps?|sits?|brought|keeps?|"
-    r"carries|got)\b|使|持っ|持ち|買っ|もの|物"
+    r"carries|got|won|received|inherited|paid)\b|使|持っ|持ち|買っ|もの|物"
 )
 #: Third-person pronouns that point to a person named elsewhere in the answer.
 _PRONOUN = re.compile(
@@ -904,12 +908,45 @@ class RulesBackend:
         labels = [str(g) for g in (groups or ())]
         alias_map = {str(k): tuple(str(a) for a in v) for k, v in (aliases or {}).items()}
         try:
-            result = self._understand(
-                answer_text, responder, owners, relations or {}, labels, alias_map
-            )
+            result = self._read(answer_text, responder, owners, relations or {}, labels, alias_map)
         except re.error as exc:  # pragma: no cover - defensive: never crash on an answer
             result = Interpretation(UNKNOWN, 0.0, f"parser error: {exc}")
         return validate_interpretation(result, owners, labels, alias_map)
+
+    def _read(
+        self,
+        answer_text: Any,
+        responder: str | None,
+        owners: list[str],
+        relations: Mapping[str, Mapping[str, str]],
+        groups: Sequence[str],
+        aliases: Mapping[str, Sequence[str]],
+    ) -> Interpretation:
+        """Names across scripts, other languages' possessives, then the answer's structure."""
+        if not isinstance(answer_text, str) or not answer_text.strip():
+            return Interpretation(UNKNOWN, 0.0, "empty answer")
+        if len(answer_text) > MAX_ANSWER_CHARS:
+            return Interpretation(UNKNOWN, 0.0, f"answer longer than {MAX_ANSWER_CHARS} characters")
+        text = unicodedata.normalize("NFKC", answer_text).translate(_QUOTE_MAP)
+        if _clauses(_CONTROL.sub(" ", fold(text)))[1]:
+            # An answer with an instruction to the system is read as written: only what the
+            # English rules read directly counts (no rewriting to make more of it evidence).
+            return self._understand(answer_text, responder, owners, relations, groups, aliases)
+        text = to_english(canonical_names(text, owners))
+
+        def parse(piece: str) -> Interpretation:
+            return self._understand(piece, responder, owners, relations, groups, aliases)
+
+        owner_folds = {**_alias_folds(aliases, owners), **{fold(o): o for o in owners}}
+        named = _owners_named(_CONTROL.sub(" ", fold(text)), owner_folds, fuzzy=False)
+        who = _match_owner(responder, owners)
+        new = lead_not_claim(read_structure(text, parse, who, named), text, who)
+        # The new layers only change what the rules alone did not read, or read otherwise:
+        # where both agree, the rules' own reading (and its confidence) stands.
+        old = parse(answer_text)
+        if (old.owner, old.members, old.relation) == (new.owner, new.members, new.relation):
+            return replace(old, suggest=new.suggest)
+        return new
 
     def _understand(
         self,
