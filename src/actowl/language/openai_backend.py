@@ -157,6 +157,10 @@ def parse_structured_reply(
     if len(values) != 1 or _PLACEHOLDER.search(reply):
         return None
     value = values.pop()
+    ask = re.match(r"^\s*ask\s*:\s*(.+?)\s*$", value, re.IGNORECASE)
+    if ask:
+        # A deferral: unknown, with the user to ask (validated: dropped unless an owner).
+        return Interpretation(UNKNOWN, 0.0, "llm: defers", suggest=ask.group(1).strip(" \"'"))
     m = _RELATION_REPLY.match(value)
     if m:
         from actowl.language.rules import _canonical_relation, _relation_map

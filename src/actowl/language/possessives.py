@@ -119,7 +119,7 @@ _TABLE: list[tuple[str, str, int]] = [
     (rf"\b(?:es|era|fue|son|sea|é|è|era)\s+(?:de|di|da|do)\s+{_W}", " it's \\1's ", _I),
     (rf"(?:^|(?<=[\s,¿¡]))(?:de|di|da|do)\s+{_W}", " \\1's ", 0),
     (rf"(?:^|(?<=[\s,¿¡]))(?:De|Di)\s+{_W}", " \\1's ", 0),
-    (rf"(?<![\w])([A-Za-z][\w\-]*|[\u3040-\u30ff\u4e00-\u9fff]+?)\s*(?:씨\s*)?(?:거|것|꺼)(?:예요|에요|야|다|임|이에요|일)?", " \\1's ", 0),
+    (r"(?<![\w])([A-Za-z][\w\-]*|[\u3040-\u30ff\u4e00-\u9fff]+?)\s*(?:씨\s*)?(?:거|것|꺼)(?:예요|에요|야|다|임|이에요|일)?", " \\1's ", 0),
     (r"([A-Za-z][\w\-]*|my\s+\w+)\s*的(?![^。.!！]*[?？])", " \\1's ", 0),
     (r"\s(?:ou|oder|o)\s(?=[^\W\d_])", " or ", 0),
 ]  # fmt: skip
@@ -127,7 +127,9 @@ _TABLE: list[tuple[str, str, int]] = [
 _COMPILED: list[tuple[re.Pattern[str], str]] = [(re.compile(p, f), r) for p, r, f in _TABLE]
 
 #: German "gehört X" / "gehört nicht X, sondern Y": belongs to.
-_GEHOERT = re.compile(rf"\bgehört\s+(?:(?:es|das|der|die|den|wohl|eigentlich|jetzt)\s+)*(nicht\s+)?{_W}", _I)
+_GEHOERT = re.compile(
+    rf"\bgehört\s+(?:(?:es|das|der|die|den|wohl|eigentlich|jetzt)\s+)*(nicht\s+)?{_W}", _I
+)
 _GERMAN_GENITIVE = re.compile(r"\b(?:das|der|die|es)\s+(?:ist|war)\s+([A-Z][a-z]+s)\b")
 
 # Discourse words, verbs and tense of other languages, into English.

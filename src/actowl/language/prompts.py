@@ -283,6 +283,7 @@ def understanding_messages(
             ),
             "",
             "Answers may contain typos: then choose the closest name in the user list.",
+            *STRUCTURE_LINES,
             "If the answer names the owner only through a relation that is not listed (such as "
             '"my dad" when no dad is listed), reply answer_output = "relation: <the relation '
             'word> of <the user whose relation it is>" instead.',
@@ -291,6 +292,20 @@ def understanding_messages(
         ]
     )
     return _messages(environment, task)
+
+
+#: How to read a story (the rules backend's structure layer, docs/language.md), for Prompt 3.
+STRUCTURE_LINES: tuple[str, ...] = (
+    'Read the answer\'s structure: after a correction ("no wait", "scratch that", '
+    '"actually") the corrected owner counts; of "X uses it, but it is Y\'s" and "it is Y\'s, '
+    'although X uses it" the owner is Y (use is not ownership); after "it used to be X\'s" '
+    'the owner now counts; "X gave / handed down / sold it to Y" and "bought it for Y" '
+    'make Y the owner, "borrowed it from Y" and "lent it to Y" keep the lender.',
+    '"mine" in any language (meins, mío, à moi, 我的, 私の, 제 거) is the responding user; a word '
+    "of another language that resembles a name (meins, mía, mais, não) is not that name.",
+    'If the person only points to someone else who would know ("ask Mei", "Sota would '
+    'know"), reply answer_output = "ask: <that user>".',
+)
 
 
 # ------------------------------------------------------------------------------------

@@ -102,7 +102,9 @@ def _owner_keys(owners: tuple[str, ...]) -> tuple[tuple[str, frozenset[str], boo
     return tuple(out)
 
 
-def _match(romaji: str, table: Sequence[tuple[str, frozenset[str], bool]], latin: bool) -> str | None:
+def _match(
+    romaji: str, table: Sequence[tuple[str, frozenset[str], bool]], latin: bool
+) -> str | None:
     keys = romaji_keys(romaji)
     hits = {owner for owner, k, is_latin in table if is_latin == latin and keys & k}
     return hits.pop() if len(hits) == 1 else None

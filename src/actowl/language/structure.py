@@ -105,7 +105,9 @@ _USE = re.compile(
     r"\b|使",
     re.IGNORECASE,
 )
-_CLAIM = re.compile(r"'s\b|\bmine\b|\bbelongs?\b|\bowns?\b|\bhis\b|\bhers\b|の|\bours\b|\btheirs\b", re.I)
+_CLAIM = re.compile(
+    r"'s\b|\bmine\b|\bbelongs?\b|\bowns?\b|\bhis\b|\bhers\b|の|\bours\b|\btheirs\b", re.I
+)
 
 
 @dataclass(frozen=True)
@@ -170,9 +172,10 @@ def read(
             structured = True
     # Hand-overs: the part says whose it is now.
     for pattern, role in _TRANSFERS:
-        m = pattern.search(text)
-        if m is None:
+        hand = pattern.search(text)
+        if hand is None:
             continue
+        m = hand
         if role == "giver":
             giver = m.group("giver") or ""
             if giver.lower() in ("i", "we"):
@@ -209,7 +212,7 @@ def read(
 
 
 def lead_not_claim(reading: Interpretation, text: str, responder: str | None) -> Interpretation:
-    """"I don't know, maybe Mei": a bare name after "I don't know" is a lead, not a claim.
+    """ "I don't know, maybe Mei": a bare name after "I don't know" is a lead, not a claim.
 
     When the answer says the person does not know and names its one owner only bare (no
     possessive, no "belongs", "uses", ...), the reading is ``unknown`` with that owner as the
