@@ -74,8 +74,10 @@ _DEFERRALS: list[re.Pattern[str]] = [
     ]
 ]
 #: Possessive pronouns that point back to a person named before ("Ask Yui, it's hers").
-_BACK_PRONOUN = re.compile(r"\b(?:hers|his|her's)\b(?!\s+[^\W\d_])", re.IGNORECASE)
-_BACK_DETERMINER = re.compile(r"\b(it's|that's|it\s+is|that\s+is)\s+(?:his|her)\b", re.IGNORECASE)
+_BACK_PRONOUN = re.compile(r"\b(?:hers|his|her's|theirs)\b(?!\s+[^\W\d_])", re.IGNORECASE)
+_BACK_DETERMINER = re.compile(
+    r"\b(it's|that's|it\s+is|that\s+is)\s+(?:his|her|their)\b", re.IGNORECASE
+)
 _JA_BACK_PRONOUN = re.compile(r"(?:彼女|彼|あの人|その人)の")
 #: Statements about another object: "Mio's has a sticker", "mine's in my room".
 _OTHER_THING = re.compile(
