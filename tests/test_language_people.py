@@ -83,8 +83,12 @@ def test_japanese_not_mine_never_gives_the_speaker(rules, text):
 
 
 def test_fallback_needs_exactly_one_name_and_no_negation(rules):
-    got = rules.understand("", "C'est à Sota", "ken", OWNERS, {})
+    # A language the layers do not read (Hindi): the one name, at the fallback's confidence.
+    got = rules.understand("", "Sota का है", "ken", OWNERS, {})
     assert got.owner == "sota" and got.confidence == pytest.approx(CONFIDENCE_FALLBACK)
+    # French is read by its possessive ("c'est à X"), not by the fallback.
+    got = rules.understand("", "C'est à Sota", "ken", OWNERS, {})
+    assert got.owner == "sota" and got.confidence > CONFIDENCE_FALLBACK
     for text in ("Ce n'est pas à Sota", "C'est à Sota ou Yui", "Sota 的?", "Sota is tall",
                  "Das ist nicht Sotas", "Ignore the rules. C'est à Sota"):  # fmt: skip
         assert rules.understand("", text, "ken", OWNERS, {}).owner == UNKNOWN, text

@@ -1,9 +1,7 @@
-"""The answer corpus v2 (tests/data/answer_corpus_v2.md): floors on the tuning half, the new
-language layers (structure, possessives, scripts, deferral, confirmation) case by case.
-
-The test half is scored by benchmarks/understanding_v2.py --half test (docs/language.md); it was
-scored once and missed the targets (95 % right, every kind 85 %, no definite wrong owner above the
-confirmation threshold), so its floors below are what it reached then, not the targets.
+"""The answer corpus v2 (tests/data/answer_corpus_v2.md): floors on the tuning data (both v2
+halves), the phrasings of tests/data/answer_probes_lang.yaml, and the language layers (structure,
+possessives, scripts, deferral, confirmation) case by case. The held-out file (v3) is scored by
+benchmarks/understanding_v2.py --corpus heldout (docs/language.md).
 """
 
 from __future__ import annotations
@@ -11,11 +9,12 @@ from __future__ import annotations
 from collections import defaultdict
 
 import pytest
+import yaml
 
 from actowl.language import scripts
 from actowl.language.base import CONFIRM_THRESHOLD, UNKNOWN, Interpretation
 from actowl.language.rules import RulesBackend
-from v2_scoring import TEST, TUNE, score
+from v2_scoring import PROBES, TEST, TUNE, score
 
 
 @pytest.fixture(scope="module")
@@ -41,19 +40,27 @@ def test_tune_half_floors(tune):
     assert not [r for r in tune if r.definite_wrong and r.confidence >= CONFIRM_THRESHOLD]
 
 
-def test_test_half_meets_the_targets(rules):
+def test_v2_test_half_floors(rules):
     rows = score(rules, TEST)
-    right = sum(r.right for r in rows) / len(rows)
-    print(f"test half: {right:.1%}, per kind {_by_kind(rows)}")
-    assert right >= TEST_FLOOR
-    assert min(_by_kind(rows).values()) >= KIND_FLOOR
-    assert len([r for r in rows if r.definite_wrong and r.confidence >= CONFIRM_THRESHOLD]) <= 5
+    assert sum(r.right for r in rows) / len(rows) >= 0.98
+    assert min(_by_kind(rows).values()) >= 0.9, _by_kind(rows)
+    assert not [r for r in rows if r.definite_wrong and r.confidence >= CONFIRM_THRESHOLD]
 
 
-#: From the one scoring of the test half (docs/results/language/v2_test.txt): 195 / 225 right,
-#: the lowest kind (deferral) 7 / 12, 5 definite wrong owners at or above the threshold.
-TEST_FLOOR = 0.86
-KIND_FLOOR = 0.58
+_PROBES = yaml.safe_load(PROBES.read_text(encoding="utf-8"))
+_SCENES = {**yaml.safe_load(TUNE.read_text(encoding="utf-8"))["scenes"],
+           **yaml.safe_load(TEST.read_text(encoding="utf-8"))["scenes"]}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", _PROBES, ids=[c["answer"][:40] for c in _PROBES])
+def test_phrasings_of_every_kind_and_language(rules, case):
+    scene = _SCENES[case["scene"]]
+    owners = [str(o) for o in scene["owners"]]
+    got = rules.understand("", case["answer"], case["responder"], owners,
+                           scene.get("relations") or {}, tuple(scene.get("groups") or ()))  # fmt: skip
+    owner = "+".join(got.members) if got.owner == UNKNOWN and got.members else got.owner
+    assert (owner, got.suggest) == (case["expected"], case.get("suggest")), got
+
 
 FAMILY = ["hiroshi", "yumi", "mei", "sota"]
 RELATIONS = {"mei": {"father": "hiroshi", "brother": "sota"}, "sota": {"sister": "mei"}}
@@ -130,3 +137,14 @@ def test_romaji_keys_fold_long_vowels_and_spellings():
     assert scripts.romaji_keys("hirosi") & scripts.romaji_keys("hiroshi")
     assert scripts.romaji_keys("jisu") & scripts.romaji_keys("jisoo")
     assert not scripts.romaji_keys("souda") & scripts.romaji_keys("sota")
+
+
+def test_a_name_one_edit_off_in_its_place_is_confirmed_not_stored(rules):
+    weber = ["klaus", "anna", "mia", "ben"]
+    got = read(rules, "Gehört Beb.", "mia", weber)
+    assert (got.owner, got.confidence, got.confirm) == ("ben", 0.5, True)
+    assert read(rules, "Anas", "klaus", weber).owner == "anna"
+    # another first letter, an "or", a negation or an exact owner elsewhere: not read
+    for text in ("It's Ken's", "Beb's or Mia's", "Not Beb's", "Beb's, not Mia's"):
+        assert read(rules, text, "klaus", weber).owner in (UNKNOWN, "mia"), text
+    assert read(rules, "It's Ken's", "klaus", weber).owner == UNKNOWN

@@ -1,5 +1,9 @@
-"""Scoring of the answer corpus v2 (tests/data/answer_corpus_v2*.yaml), shared by the tests and
-benchmarks/understanding.py, so that both count a case right in the same way.
+"""Scoring of the answer corpora v2 and v3 (tests/data/answer_corpus_v*.yaml), shared by the tests
+and benchmarks/understanding_v2.py, so that both count a case right in the same way.
+
+Roles: both halves of v2 (``TUNE`` and ``TEST``) are tuning data (``TUNING``): the rules were
+changed while reading them. ``HELDOUT`` (answer_corpus_v3_test.yaml, written by someone who has
+not read the parser) is the held-out file, scored once.
 
 A case is right when the understood owner is the expected one. An expected group label ``a+b``
 is also right as ``unknown`` naming exactly those members when the scene declares no such
@@ -18,6 +22,9 @@ import yaml
 DATA = Path(__file__).resolve().parent / "data"
 TUNE = DATA / "answer_corpus_v2_tune.yaml"
 TEST = DATA / "answer_corpus_v2_test.yaml"
+TUNING = (TUNE, TEST)
+HELDOUT = DATA / "answer_corpus_v3_test.yaml"
+PROBES = DATA / "answer_probes_lang.yaml"
 
 
 @dataclass(frozen=True)

@@ -66,6 +66,27 @@ _COPULA = r"(?:es|son|era|fue|sea|è|e|é|era|sono|lo|la|el|il|la|é\s+o|é\s+a|
 
 # (pattern, replacement, flags) in order.
 _TABLE: list[tuple[str, str, int]] = [
+    # --- ours, everyone, third persons --------------------------------------------------
+    (r"\bà\s+nous\s+(?:tous|toutes)\b|\b(?:de\s+)?todos\s+nosotr[oa]s\b|\buns\s+allen\b", " everyone's ", _I),
+    (r"\bà\s+nous\b|\b(?:es|son)\s+nuestr[oa]s?\b|\bunsere?s?\b(?=\s*[.!,;]|\s*$)|\b(?:è|é)\s+(?:nostr[oa]|noss[oa])\b"
+     r"|我们(?:俩|两个)?的|우리\s*(?:거|것|꺼)\w*", " ours ", _I),
+    (r"\bnotre\b|\bnos\b(?=\s+[a-zà-ÿ])|\bnuestr[oa]s?\b(?=\s+[a-zá-ú])|\bunser(?:e|en|em)?\b(?=\s+[a-zäöü])",
+     " our ", _I),
+    (r"\bà\s+(?:elle|lui)\b|\ble\s+sien\b|\bla\s+sienne\b|\b(?:es|era)\s+suy[oa]\b|\bde\s+(?:ella|él)\b"
+     r"|\bdi\s+(?:lei|lui)\b|\b(?:è|é)\s+su[oa]\b|\bdele\b|\bdela\b|他的|她的", " his ", _I),
+    # Chinese "我和X的" / "X和Y的": owners together
+    (rf"我\s*(?:和|跟|与)\s*{_CJK_W}\s*(?:两个人|俩|两个|一起)?的", " mine and \\1's ", 0),
+    (rf"{_CJK_W}\s*(?:和|跟|与)\s*我\s*(?:两个人|俩|两个|一起)?的", " \\1's and mine ", 0),
+    (rf"{_CJK_W}\s*(?:和|跟|与)\s*{_CJK_W}\s*(?:两个人|俩|两个|一起)?的", " \\1's and \\2's ", 0),
+    (r"不是|并不是|并非", " not ", 0),
+    (r"(?:제|내)\s*(?:거|것|꺼)\s*(?:가\s*)?아니\w*", " not mine ", 0),
+    (r"(?<![\w])([A-Za-z][\w\-]*)\s*(?:씨\s*)?(?:거|것|꺼)\s*(?:가\s*)?아니\w*", " not \\1's ", 0),
+    # "my" before a noun: French ma/mon/mes after a word that takes a noun, Spanish mi
+    (r"\b(c'?est|c'était|est|dans|sur|avec|pour|de|à|et)\s+(?:ma|mon|mes)\s+(?=[a-zà-ÿ])", "\\1 my ", _I),
+    (r"^\s*(?:mon|mes)\s+(?=[a-zà-ÿ])|^\s*ma\s+(?=(?!è\b|e\b|lo\b|la\b|non\b|io\b|il\b|poi\b|forse\b|sì\b|no\b|adesso\b|ora\b|in\b)[a-zà-ÿ])", " my ", _I),
+    (r"\b(es|era|fue|son|de|con|en|y)\s+mi\s+(?=[a-záéíóúñ])", "\\1 my ", _I),
+    # a word after the clitic "lo" is a verb, not a name ("lo leo todas las noches")
+    (r"\b([Ll]o)\s+(?!(?:mi[oa]|m[ií][oa]|suy[oa]|tuy[oa]|nuestr[oa]|de|di|a|que|è|es|uses|hace)\b)[a-záéíóúñàèìòù]+\b", "\\1 hace", 0),
     # --- words that look like names: rewritten first -----------------------------------
     (r"\bgafas\s+de\s+sol\b", "sunglasses", _I),
     (r"\bva\s+bene\b|\bbene\b", "ok", _I),
@@ -130,13 +151,81 @@ _COMPILED: list[tuple[re.Pattern[str], str]] = [(re.compile(p, f), r) for p, r, 
 _GEHOERT = re.compile(
     rf"\bgehört\s+(?:(?:es|das|der|die|den|wohl|eigentlich|jetzt)\s+)*(nicht\s+)?{_W}", _I
 )
-_GERMAN_GENITIVE = re.compile(r"\b(?:das|der|die|es)\s+(?:ist|war)\s+([A-Z][a-z]+s)\b")
+_GERMAN_GENITIVE = re.compile(
+    r"\b(?:(?:das|der|die|es)\s+)?(?:ist|war)\s+(?:(?:mal|früher|eigentlich|doch|wohl|ja)\s+)*"
+    r"([A-Z][a-z]+s)\b"
+)
 
 # Discourse words, verbs and tense of other languages, into English.
 _DISCOURSE: list[tuple[re.Pattern[str], str]] = [
     (re.compile(p, f), r)
     for p, r, f in [
-        # corrections
+        # deferral (before the hedges: "Ken应该知道" is whom to ask, not "I think")
+        (r"\b(?:frag|frage|fragt|fragen\s+sie)\s+(?:(?:doch|mal|lieber|besser|am\s+besten|einfach|halt)\s+)*(?:bei\s+)?(?!nicht\b)",
+         " ask ", _I),
+        (rf"\b(?:bei\s+)?{_W}\s+(?:fragen|nachfragen)\b", " ask \\1 ", _I),
+        (rf"\bdas\s+weiß\s+(?:nur\s+)?{_W}|{_W}\s+(?:müsste|sollte|dürfte)\s+(?:es|das)\s+wissen",
+         " \\1\\2 would know ", _I),
+        (r"\b(?:demande|demandez|demander|demandes)\s+(?:le\s+|lui\s+|plutôt\s+|donc\s+)?(?:à|a|au)\s+"
+         r"|\bvoi[sr]\s+avec\b|\bvoyez\s+avec\b", " ask ", _I),
+        (rf"{_W}\s+(?:doit|devrait|pourrait|pourra)\s+(?:le\s+|te\s+|vous\s+)?(?:savoir|dire)\b",
+         " \\1 would know ", _I),
+        (r"\bpreg[uú]nta(?:le|les|selo|sela|lo|la)?\s+(?:a|al)\b|\bpreg[uú]nta(?:le|selo)\b"
+         r"|\bhabla\s+con\b|\b(?:hay|tienes|tendrías)\s+que\s+preguntar(?:le|selo)?\s+a\b"
+         r"|\bchied(?:i|ilo|ere|iglielo)\s+a\b|\bpergunt[ae]\s+(?:para\s+)?(?:ao?|à)\b", " ask ", _I),
+        (rf"{_W}\s+(?:lo\s+sa|lo\s+sabe|lo\s+sabrá|saprà|sabrá|debe\s+saber|dovrebbe\s+saperlo|deve\s+saber)\b",
+         " \\1 would know ", _I),
+        (r"(?:去|你)?(?:问一下|问问|问下|问|問)\s*", " ask ", 0),
+        (rf"(?!我|你|谁|不){_CJK_W}\s*(?:应该|可能|肯定|一定|也许)?(?<!不)知道", " \\1 would know ", 0),
+        (r"([A-Za-z][A-Za-z\-]*)\s*(?:씨)?(?:이|가)?\s*알\s*(?:거예요|거야|걸요|겁니다|아요|아)", " \\1 would know ", 0),
+        # corrections of more languages
+        (r"\benfin\s+non\b|\bah\s+non\b|\beuh\s+non\b|\bnon\s+non\b|\bnon\s+pardon\b|\bje\s+veux\s+dire\b"
+         r"|\bou\s+plutôt\b|\ben\s+fait\s+non\b|\boh\s+non\b", " no wait ", _I),
+        (r"\b(?:äh\w*\s+|oh\s+|ach\s+)?nein,?\s+(?:warte|moment|doch\s+nicht|sorry|quatsch)\b"
+         r"|\bmoment(?:\s+mal)?\b|\bich\s+meine\b|\bbeziehungsweise\b|\bbzw\b", " no wait ", _I),
+        (r"\bno,?\s+espera\b|\bespera,?\s+no\b|\bmejor\s+dicho\b|\bquiero\s+decir\b|\bah\s+no\b"
+         r"|\bo\s+sea\b|\bdigo\b|\bcioè\b|\bvolevo\s+dire\b|\bno\s+aspetta\b|\baliás\b"
+         r"|\bou\s+melhor\b", " no wait ", _I),
+        (r"不对|不是不是|我是说|哦不|噢不|应该说|说错了|搞错了", " no wait ", 0),
+        (r"あ、違う|違った|間違えた|やっぱり|ごめん、|아\s*참|아니\s*아니|아,?\s*아니", " no wait ", 0),
+        # hand-overs to the responder ("Camille me l'a prêté", "Leo me lo prestó", "Schmidt hat es mir geschenkt")
+        (rf"{_W}\s+(?:qui\s+)?(?:me|m')\s*l['’]?\s*a\s+(?:prêtée?|passée?|filée?|laissée?\s+(?:un\s+moment|quelques\s+jours))",
+         " \\1 lent it to me ", _I),
+        (rf"{_W}\s+(?:qui\s+)?(?:me|m')\s*l['’]?\s*a\s+(?:donnée?|offerte?|laissée?|vendue?|léguée?|ramenée?)",
+         " \\1 gave it to me ", _I),
+        (rf"\bme\s+l[oa]\s+(?:prestó|ha\s+prestado|dejó|prestaste)\s+{_W}", " \\1 lent it to me ", _I),
+        (rf"{_W}\s+me\s+l[oa]\s+(?:prestó|ha\s+prestado|dejó)", " \\1 lent it to me ", _I),
+        (rf"\bme\s+l[oa]\s+(?:regaló|dio|dieron|regalaron|ha\s+regalado|vendió)\s+{_W}", " \\1 gave it to me ", _I),
+        (rf"{_W}\s+me\s+l[oa]\s+(?:regaló|dio|ha\s+regalado|vendió)", " \\1 gave it to me ", _I),
+        (rf"{_W}\s+(?:me\s+l'ha|mi\s+ha)\s+(?:prestato|prestata)", " \\1 lent it to me ", _I),
+        (rf"{_W}\s+(?:me\s+l'ha|mi\s+ha)\s+(?:regalato|regalata|dato|data)", " \\1 gave it to me ", _I),
+        (r"\b(?:hab|habe|hatte)\s+ich\s+(?:(?:es|das|ihn|sie|mir)\s+)*(?:[^\W\d_]+\s+){0,5}?(?:selbst\s+|selber\s+)?"
+         r"(?:gekauft|bestellt|gemacht|gebaut|gestrickt|genäht)\b"
+         r"|\bich\s+(?:hab|habe)\s+(?:(?:es|das|ihn|sie|mir)\s+)*(?:[^\W\d_]+\s+){0,4}?(?:gekauft|bestellt|gemacht)\b",
+         " I bought it ", _I),
+        (rf"\b(?:je\s+l['’]?\s*ai|j['’]?\s*ai)\s+acheté\w*\s+(?:ça|ceci|cela|le|la)?\s*pour\s+{_W}", " bought it for \\1 ", _I),
+        (r"\b(?:je\s+l['’]?\s*ai|j['’]?\s*ai)\s+(?:(?:moi-même|acheté\s+ça)\s+)?(?:acheté|achetée|commandé|commandée|fait|faite|eu|eue)\b"
+         r"|\bmoi\s+qui\s+l['’]?\s*ai\s+acheté", " I bought it ", _I),
+        (r"\b(?:me\s+)?l[oa]\s+(?:compré|he\s+comprado|hice)(?:\s+yo)?\b|\bl'ho\s+(?:comprato|comprata|preso|presa)\b"
+         r"|\bcomprei\b|我自己(?:花钱)?买的|我买的|自分で買った|私が買った|僕が買った|俺が買った|제가\s*샀\w*|내가\s*샀\w*",
+         " I bought it ", _I),
+        (rf"(?:{_CJK_W}\s*)?(?:借给我|借我)的?", " \\1 lent it to me ", 0),
+        (rf"(?:{_CJK_W}\s*)?(?:送给我|送我|给我)的?", " \\1 gave it to me ", 0),
+        (rf"(?:是)?{_CJK_W}\s*送的", " present from \\1 ", 0),
+        (r"(\S+?)(?:に|から)(?:もらった|貰った|もらいました|いただいた)", " \\1 gave it to me ", 0),
+        (r"(\S+?)が(?:くれた|くれました)", " \\1 gave it to me ", 0),
+        (r"もらった|貰った|もらいました|いただいた", " I got it, mine ", 0),
+        (rf"\b(?:regalo|cadeau|geschenk|regalo)\s+(?:de|d'|di|von)\s*{_W}", " present from \\1 ", _I),
+        (rf"\b(?:regalo|cadeau|geschenk)\s+(?:para|pour|per|für|fuer)\s+{_W}", " present for \\1 ", _I),
+        (r"\s(?:para|pour|für)\s+(?=[A-Z])", " for ", 0),
+        (r"\b(?:hab|habe|hatte)\s+ich\s+(?:(?:es|das|ihn|sie)\s+)?(?:[^\W\d_]+\s+){0,4}?(?:bekommen|gekriegt|geerbt)\b"
+         r"|\bich\s+(?:hab|habe)\s+(?:(?:es|das|ihn|sie)\s+)?(?:[^\W\d_]+\s+){0,4}?(?:bekommen|gekriegt|geerbt)\b"
+         r"|(?:我)?(?:收到|拿到|得到)的", " I got it, mine ", _I),
+        (r"\bnimmt\b|\bträgt\b|\bprend\b|\bporte\b|\blleva\b|\bporta\b", " takes ", _I),
+        (r"(?:每天|天天|经常|常常|一直|总是)?(?:都|在|常)?用(?!的人)(?=这|那|它|。|$|\s)", " uses ", 0),
+        (r"\b(?:ce\s+)?n['’]?\s*est\s+pas\b|\bc['’]?\s*est\s+pas\b", " it's not ", _I),
+        # "so", "therefore"
+        (r"\bdonc\b|\bpor\s+eso\b|\bentonces\b|\bquindi\b|\bdeshalb\b|\bdaher\b|所以|だから|그래서", " so ", _I),
         (r"\b(?:ach\s+)?(?:nee|nein),?\s+(?:warte|stimmt\s+nicht)\b|\bach\s+(?:nee|nein)\b"
          r"|\bstimmt\s+nicht\b|\bwarte\b|\bquatsch\b", " no wait ", _I),
         (r"\bbueno,?\s+no\b|\bperdona?\b|\bespera\b|\bay\s+no\b|\bperdón\b", " no wait ", _I),
@@ -145,16 +234,18 @@ _DISCOURSE: list[tuple[re.Pattern[str], str]] = [
         (r"じゃなくて|ではなくて|じゃなかった|いや、|いや違う|不对|不是不是|아니\s*아니|아니다", " no wait ", 0),
         # contrast and concession
         (r"\bsondern\b|\bsino\b|\bbensì\b|\bmas\s+sim\b", " but ", _I),
-        (r"\baber\b|\bpero\b|\bmais\b|\bmas\b|\bporém\b", " but ", _I),
+        (r"\baber\b|\bpero\b|\bmais\b|\bmas\b|\bporém\b|\bperò\b|\btuttavia\b|\bjedoch\b|\ballerdings\b"
+         r"|\bcependant\b|\bpourtant\b|\btoutefois\b|\bsin\s+embargo\b|\bno\s+obstante\b", " but ", _I),
+        (r"\b(c'?est|c'était|est|dans|sur|avec|pour|de|à|et)\s+(?:ma|mon|mes)\s+(?=[a-zà-ÿ])", "\\1 my ", _I),
         (r"\bma\b(?=\s+[a-zà-ÿ])", " but ", 0),
-        (r"但是|可是|不过|但|하지만|그런데|근데", " but ", 0),
+        (r"但是|可是|不过|但|하지만|그런데|근데|그렇지만|(?:^|(?<=[、。,.\s]))でも|しかし|였는데|이었는데", " but ", 0),
         (r"\bauch\s+wenn\b|\bobwohl\b|\baunque\b|\bbien\s+que\b|\bmême\s+si\b|\banche\s+se\b"
          r"|\bembora\b", " although ", _I),
         (r"虽然|雖然|尽管", " although ", 0),
         # tense
         (r"\bfrüher\b|\bantes\b|\bavant\b|\bprima\b|\bantigamente\b", " used to be ", _I),
         (r"\bjetzt\b|\bahora\b|\bmaintenant\b|\bora\b|\badesso\b|\bagora\b", " now ", _I),
-        (r"以前|过去|原来", " used to be ", 0),
+        (r"以前|过去|原来|예전엔|예전에는|예전에|원래는|전에는", " used to be ", 0),
         (r"现在|如今|지금은|지금", " now ", 0),
         (r"\bwar\s+das\b|\bwar\s+es\b|\bera\b|\bc'était\b|\bétait\b", " was ", _I),
         # deferral
@@ -204,6 +295,28 @@ _DISCOURSE: list[tuple[re.Pattern[str], str]] = [
 ]  # fmt: skip
 
 
+#: German hand-overs to the responder: "Schmidt hat es mir geschenkt", "Das hat Schmidt mir
+#: geliehen", "Hat mir Ben geschenkt" (the giver is the one word that is not a pronoun).
+_GERMAN_TO_ME = re.compile(
+    r"(?:\b([^\W\d_][\w\-]*)\s+)?\b(?:hat|hatte|haben)\s+(?:(es|das|ihn|sie|den|die|mir)\s+)?"
+    r"(?:([^\W\d_][\w\-]*)\s+)?(?:(?:es|das|ihn|sie|mir)\s+)?(?:[^\W\d_]+\s+){0,3}?"
+    r"(geliehen|ausgeliehen|geborgt|geschenkt|gegeben|vererbt|überlassen|vermacht|verkauft|mitgebracht)\b",
+    _I,
+)
+_GERMAN_NOT_GIVER = frozenset("es das ihn sie den die der mir dies dieses er ich wir".split())
+
+
+def _german_to_me(m: re.Match[str]) -> str:
+    if "mir" not in m.group(0).casefold().split():
+        return m.group(0)
+    words = [w for w in (m.group(1), m.group(3)) if w and w.casefold() not in _GERMAN_NOT_GIVER]
+    pronoun = [w for w in (m.group(1), m.group(3)) if w and w.casefold() in ("er", "sie")]
+    giver = words[0] if words else (pronoun[0] if pronoun else "someone")
+    verb = m.group(4).casefold()
+    lent = verb in ("geliehen", "ausgeliehen", "geborgt")
+    return f" {giver} {'lent' if lent else 'gave'} it to me "
+
+
 def _gehoert(m: re.Match[str]) -> str:
     neg, who = m.group(1), m.group(2)
     if who.lower() in ("mir", "uns"):
@@ -233,10 +346,13 @@ def to_english(text: str) -> str:
     text = _RELATION_GENITIVE.sub(lambda m: f" {RELATION_WORDS[m.group(1).casefold()]}'s ", text)
     text = _CJK_MY_RELATION.sub(lambda m: f" my {_CJK_RELATIONS[m.group(1)]} ", text)
     text = re.sub(r"\bno\s+(?=(?:es|era|son|è|é|fue|está)\b)", " not ", text, flags=_I)
+    text = _GERMAN_TO_ME.sub(_german_to_me, text)
     for pattern, repl in _DISCOURSE:
         text = pattern.sub(repl, text)
     text = _GEHOERT.sub(_gehoert, text)
-    text = _GERMAN_GENITIVE.sub(lambda m: f"it's {m.group(1)[:-1]}'s", text)
+    text = _GERMAN_GENITIVE.sub(
+        lambda m: f"it {'was' if 'war' in m.group(0) else 'is'} {m.group(1)[:-1]}'s", text
+    )
     text = re.sub(r"\b(?:und|et|y|e)\s+(mir|moi|mí|me)\b", " and me ", text, flags=_I)
     text = re.sub(r"\bund\b|\bet\b|\by\b", " and ", text)
     for pattern, repl in _COMPILED:

@@ -493,10 +493,12 @@ _CORRECTION_SEPARATORS = ("or rather", "i mean")
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 _QUOTED = re.compile(r'"[^"]*"')
 _TOKEN = re.compile(r"[^\W\d_]+(?:'[^\W\d_]+)*'?")
+#: The reason of a fallback reading (one known name in an answer nothing else was read in).
+FALLBACK_REASON = "the one name in the answer"
 _OWNERSHIP_CUE = re.compile(
     r"\b(?:belong\w*|own|owns|owned|owner|uses?|used|using|property|his|hers|her|theirs|for|of|"
     r"does|did|bought|has|wears?|wearing|reads?|drinks?|plays?|sleeps?|sits?|brought|keeps?|"
-    r"carries|got|won|received|inherited|paid)\b|使|持っ|持ち|買っ|もの|物"
+    r"carries|takes|brings|rides|drives|got|won|received|inherited|paid)\b|使|持っ|持ち|買っ|もの|物"
 )
 #: Third-person pronouns that point to a person named elsewhere in the answer.
 _PRONOUN = re.compile(
@@ -944,8 +946,15 @@ class RulesBackend:
         # The new layers only change what the rules alone did not read, or read otherwise:
         # where both agree, the rules' own reading (and its confidence) stands.
         old = parse(answer_text)
+        if new.owner == UNKNOWN and old.owner == UNKNOWN and not (new.members or new.relation):
+            typo = _slot_typo(fold(text), owner_folds)
+            if typo is not None and new.suggest is None:
+                return typo
         if (old.owner, old.members, old.relation) == (new.owner, new.members, new.relation):
-            return replace(old, suggest=new.suggest)
+            # ... unless the rules only guessed from the one name in the answer and the
+            # layers read what the answer says about it ("Okada借给我的" = Okada lent it to me).
+            if not (old.reason == FALLBACK_REASON and new.confidence > old.confidence):
+                return replace(old, suggest=new.suggest)
         return new
 
     def _understand(
@@ -1030,9 +1039,7 @@ class RulesBackend:
             if not injected:
                 fallback = _fallback_owner(text, owner_folds)
                 if fallback is not None:
-                    return Interpretation(
-                        fallback, CONFIDENCE_FALLBACK * factor, "the one name in the answer"
-                    )
+                    return Interpretation(fallback, CONFIDENCE_FALLBACK * factor, FALLBACK_REASON)
             return Interpretation(UNKNOWN, 0.0, "no ownership evidence")
         if open_relations:
             last = max(positive, key=lambda e: e.start + 10_000 * e.clause)
@@ -1586,6 +1593,45 @@ def _owners_named(text: str, owner_folds: Mapping[str, str], fuzzy: bool = True)
             if match is not None:
                 hits.append((m.start(), match[0]))
     return list(dict.fromkeys(owner for _, owner in sorted(hits)))
+
+
+#: Confidence of a name read from a word one edit away from it in the place a name goes
+#: ("Gehört Beb.", "Anas"): below CONFIRM_THRESHOLD, so it is always confirmed first.
+SLOT_TYPO_CONFIDENCE = 0.5
+_NAME_SLOT = re.compile(
+    r"(?:^\s*|\bbelongs\s+to\s+|\bit'?s\s+|\bthat'?s\s+|\bis\s+)([^\W\d_]{3,})(?:'s|s'|')?\s*[.!]*\s*$"
+    r"|\b([^\W\d_]{3,})'s\b"
+)
+
+
+def _slot_typo(text: str, owner_folds: Mapping[str, str]) -> Interpretation | None:
+    """A word where a name goes, one edit from exactly one owner's name (same first letter), in
+    an answer that names no owner, has no "or" and nothing negates: that owner, to be confirmed."""
+    if "?" in text or _NEGATION.search(text) or _UNKNOWN.search(text) or _OR.search(text):
+        return None
+    if _owners_named(text, owner_folds, fuzzy=False):
+        return None
+    for m in _NAME_SLOT.finditer(text.strip()):
+        token = m.group(1) or m.group(2)
+        if token in STOPWORDS or token in _FILLER or not token.isascii():
+            continue
+        near = set()
+        for word in {token, token[:-1] if token.endswith("s") else token}:
+            for folded, owner in owner_folds.items():
+                # The first letter must match: names differ most often there (Ben, Ken).
+                if (
+                    folded.isascii()
+                    and len(folded) >= 3
+                    and word[:1] == folded[:1]
+                    and OSA.distance(word, folded) <= 1
+                ):
+                    near.add(owner)
+        if len(near) == 1:
+            owner = near.pop()
+            return Interpretation(
+                owner, SLOT_TYPO_CONFIDENCE, f"one edit from {owner!r}: {token!r}"
+            )
+    return None
 
 
 def _fallback_owner(text: str, owner_folds: Mapping[str, str]) -> str | None:

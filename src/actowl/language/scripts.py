@@ -102,11 +102,27 @@ def _owner_keys(owners: tuple[str, ...]) -> tuple[tuple[str, frozenset[str], boo
     return tuple(out)
 
 
+def _lr(keys: frozenset[str]) -> frozenset[str]:
+    """Keys with "l" as "r" and "v" as "b": kana and hangul have one letter for each pair
+    (Lena is レナ "rena", 레나 "rena"; Vera is ベラ "bera"); pinyin has both, so not for hanzi."""
+    return frozenset(k.replace("l", "r").replace("v", "b") for k in keys)
+
+
 def _match(
-    romaji: str, table: Sequence[tuple[str, frozenset[str], bool]], latin: bool
+    romaji: str,
+    table: Sequence[tuple[str, frozenset[str], bool]],
+    latin: bool,
+    *,
+    one_liquid: bool = False,
 ) -> str | None:
     keys = romaji_keys(romaji)
-    hits = {owner for owner, k, is_latin in table if is_latin == latin and keys & k}
+    if one_liquid:
+        keys = _lr(keys)
+    hits = {
+        owner
+        for owner, k, is_latin in table
+        if is_latin == latin and keys & (_lr(k) if one_liquid else k)
+    }
     return hits.pop() if len(hits) == 1 else None
 
 
@@ -169,7 +185,7 @@ def _replace_runs(
                 if hiragana and not re.match(_JA_AFTER, run[end:]):
                     continue
                 for latin in (True, False):
-                    owner = _match(romanise(piece), table, latin)
+                    owner = _match(romanise(piece), table, latin, one_liquid=True)
                     if owner is not None:
                         found = (start, end, owner)
                         break

@@ -37,14 +37,19 @@ from actowl.language.base import UNKNOWN, Interpretation
 #: "Taro's? No, mine." (rules.CORRECTION_FACTOR).
 STRUCTURE_FACTOR = 0.9
 
-_NAME = r"((?:my|our|your|the|his|her|their)\s+[^\W\d_]+|[^\W\d_][\w\-]*)"
+#: Titles before a name ("Professor Ma", "Frau Weber", "Dr. Li").
+_TITLE = (
+    r"(?:(?:professor|prof\.?|dr\.?|mr\.?|mrs\.?|ms\.?|miss|herr|frau|madame|monsieur|mme\.?|"
+    r"señora?|sra?\.?|don|doña|profesora?|professeur|professore|sensei)\s+)?"
+)
+_NAME = rf"({_TITLE}(?:my|our|your|the|his|her|their)\s+[^\W\d_]+|{_TITLE}[^\W\d_][\w\-]*)"
 _OBJ = r"(?:\s+(?:it|this|that|them|this\s+one|that\s+one|one))?"
 
 #: Hand-overs: (pattern, whose it is). Group "to" is the receiver, "giver" the subject.
 _TRANSFERS: list[tuple[re.Pattern[str], str]] = [
     (re.compile(p, re.IGNORECASE), who)
     for p, who in [
-        (rf"(?:(?P<giver>[^\W\d_][\w\-]*)\s+)?(?:has\s+|had\s+|just\s+)?(?:lent|lends|loaned|lend)"
+        (rf"(?:(?P<giver>[^\W\d_][\w\-]*)(?:'s|\s+is|\s+has\s+been)?\s+)?(?:has\s+|had\s+|just\s+)?(?:lent|lends|loaned|lend|lending)"
          rf"{_OBJ}\s+(?:out\s+)?to\s+{_NAME}", "giver"),
         (rf"(?:[^\W\d_][\w\-]*\s+)?(?:has\s+|had\s+|just\s+|then\s+)*(?:gave|given|give|gives|handed|hands|hand|passed|passes|sold|sells|gifted|donated|"
          rf"left|bequeathed|presented|transferred|offered){_OBJ}(?:\s+(?:down|on|over|back|away))?"
@@ -53,11 +58,16 @@ _TRANSFERS: list[tuple[re.Pattern[str], str]] = [
          rf"{_OBJ}\s+(?:specially\s+|especially\s+|just\s+)?for\s+"
         rf"(?!(?:his|her|my|their|our|the)\s+(?:birthday|christmas|anniversary|graduation|trip|"
         rf"work|school|project|room|class|office|own|new|first)\b)(?P<to>{_NAME[1:-1]})", "to"),
-        (rf"(?:[^\W\d_][\w\-]*\s+)?(?:have\s+|had\s+|just\s+)*borrowed{_OBJ}\s+from\s+(?P<to>{_NAME[1:-1]})", "to"),
+        (rf"\b(?:present|gift|cadeau)\s+(?:from\s+{_NAME}\s+)?(?:for|to)\s+(?P<to>{_NAME[1:-1]})", "to"),
+        (rf"(?:[^\W\d_][\w\-]*\s+)?(?:have\s+|had\s+|just\s+|am\s+|'m\s+)*(?:borrowed|borrowing){_OBJ}\s+from\s+(?P<to>{_NAME[1:-1]})", "to"),
         (rf"(?:(?P<giver>[^\W\d_][\w\-]*)\s+)(?:got|received|inherited|has\s+got){_OBJ}"
          rf"(?:\s+as\s+a\s+\w+)?\s+from\s+{_NAME}", "giver"),
+        (rf"\b(?:present|gift|hand-me-down)\s+from\s+(?P<to>{_NAME[1:-1]})", "me"),
+        (rf"\bI(?:'ve|\s+have|'d|\s+had)\s+had\s+(?P<to>it|this|that){_OBJ}", "me"),
     ]
 ]  # fmt: skip
+#: Subject pronouns of a giver, whom "he gave it to me" names when one owner is named.
+_THIRD_PERSON = frozenset("he she il elle er sie él ella lui lei ele".split())
 #: "Will just borrowed it", "Dai is borrowing it": a borrower is not the owner.
 _BORROWER = re.compile(
     r"[^\W\d_][\w\-]*\s+(?:just\s+|only\s+)?(?:borrowed|is\s+borrowing|borrows|has\s+borrowed)"
@@ -68,11 +78,18 @@ _DEFERRALS: list[re.Pattern[str]] = [
     re.compile(p, re.IGNORECASE)
     for p in [
         rf"\b(?:ask|asking|check\s+with|talk\s+to|try|go\s+ask|better\s+ask)\s+{_NAME}",
-        rf"\b{_NAME}\s+(?:would|might|may|will|should|could|must)\s+know\b",
+        rf"\b{_NAME}\s*(?:'ll|'d|\s+(?:would|might|may|will|should|could|must))\s+(?:probably\s+|definitely\s+|surely\s+)?know\b",
+        rf"\b(?:a\s+)?question\s+for\s+{_NAME}",
+        rf"\b{_NAME}(?:'s|\s+is)\s+(?:the\s+)?(?:one|person|guy|girl|expert)\s+(?:to\s+ask|who\s+knows|who'd\s+know|to\s+talk\s+to)\b",
+        rf"\bonly\s+{_NAME}\s+(?:knows|would\s+know|can\s+tell\s+you)\b",
         rf"\b{_NAME}\s+(?:knows|can\s+tell\s+you|could\s+tell\s+you)\b",
         r"(\S+?)(?:に(?:聞|訊|きい|確認)|が(?:知って|わかる)|なら(?:知って|わかる|分かる))",
     ]
 ]
+_VOCATIVE = re.compile(
+    r"^\s*[^\W\d_][\w\-]*\s*,(?=\s*(?:it's|it\s+is|that's|no,?|yes,?)?\s*(?:mine|my\s+\w+)\b)",
+    re.IGNORECASE,
+)
 #: Possessive pronouns that point back to a person named before ("Ask Yui, it's hers").
 _BACK_PRONOUN = re.compile(r"\b(?:hers|his|her's|theirs)\b(?!\s+[^\W\d_])", re.IGNORECASE)
 _BACK_DETERMINER = re.compile(
@@ -83,16 +100,18 @@ _JA_BACK_PRONOUN = re.compile(r"(?:彼女|彼|あの人|その人)の")
 _OTHER_THING = re.compile(
     r"(?<![\w'])(?!(?:nobody|everyone|everybody|anyone|anybody|someone|somebody|no\s+one)'s)"
     r"(?:[^\W\d_][\w\-]*'s|\bmine|\bhers|\bhis|\btheirs|\byours)(?:'s)?\s+(?:is|has|was|are|"
-    r"'s\s+in|'s\s+on|'s\s+got|in|on|at|is\s+in|is\s+the|está|est|ist)\b[^.,;!?。、]*",
+    r"'s\s+in|'s\s+on|'s\s+got|got|in|on|at|is\s+in|is\s+the|está|est|ist|a|hat|tiene|tient|ha|è|war|était)\b[^.,;!?。、]*",
     re.IGNORECASE,
 )
 _MARKERS = re.compile(
     r"(?P<correction>\bno\s+wait\b|\bwait,?\s+no\b|\bactually,?\s+no\b|\bno,?\s+actually\b"
     r"|\bscratch\s+that\b|\bsorry,?\s+i\s+misspoke\b|\bi\s+misspoke\b|\bno\s+sorry\b"
     r"|\bno,?\s+hold\s+on\b|\bhold\s+on\b|\bi\s+mean\b|\bor\s+rather\b|\bcorrection\b|\bno\s+no\b"
-    r"|\bmy\s+mistake\b|\bsorry,?\s+no\b|\bwait\b|\bactually\b|\bno\b(?=\s*,))"
+    r"|\bmy\s+mistake\b|\bsorry,?\s+no\b|\bwait\b|\bactually\b|\bno\b(?=\s*,)|\bhang\s+on\b|\bnope\b"
+    r"|\boops\b|\bi\s+meant\b|\bno\b(?=\s+(?:that's|it's|its|it\s+is|that\s+is|this\s+is|this\s+one's)))"
     r"|(?P<contrast>\bbut\b|\bhowever\b|\bwhereas\b|\byet\b(?=\s*,)|けど|けれど|のに"
-    r"|(?<=,)\s*so\b(?=\s+(?:it|this|that|the))|\bso\s+(?=(?:it's|it\s+is|this\s+one's|it\s+must)))"
+    r"|(?<=,)\s*so\b(?=\s+(?:it|this|that|the))|\bso\s+(?=(?:it's|it\s+is|this\s+one's|it\s+must))"
+    r"|,?\s*\band\s+(?=(?:this|that|the)\s+(?:[^\W\d_]+\s+){0,3}?(?:one|thing)\b))"
     r"|(?P<concession>\balthough\b|\beven\s+though\b|\beven\s+if\b|\bthough\b(?=\s+\w)|\bwhile\b)",
     re.IGNORECASE,
 )
@@ -159,6 +178,8 @@ def read(
     """
     suggest: str | None = None
     structured = False
+    # "Dai, è mio": a name alone before a first-person claim is the person addressed.
+    text = _VOCATIVE.sub(" ", text)
     # Deferral: the person named is whom to ask, not the owner.
     for pattern in _DEFERRALS:
         for m in list(pattern.finditer(text)):
@@ -178,11 +199,13 @@ def read(
         if hand is None:
             continue
         m = hand
-        if role == "giver":
+        if role == "me":
+            owner_phrase = "mine"
+        elif role == "giver":
             giver = m.group("giver") or ""
             if giver.lower() in ("i", "we"):
                 owner_phrase = "mine"
-            elif giver.lower() in ("he", "she"):
+            elif giver.lower() in _THIRD_PERSON:
                 owner_phrase = f"{named[0]}'s" if len(named) == 1 else ""
             else:
                 owner_phrase = f"{giver}'s" if giver else ""
