@@ -148,3 +148,13 @@ def test_a_name_one_edit_off_in_its_place_is_confirmed_not_stored(rules):
     for text in ("It's Ken's", "Beb's or Mia's", "Not Beb's", "Beb's, not Mia's"):
         assert read(rules, text, "klaus", weber).owner in (UNKNOWN, "mia"), text
     assert read(rules, "It's Ken's", "klaus", weber).owner == UNKNOWN
+
+
+def test_the_threshold_is_the_fitted_one_and_the_map_is_monotone():
+    from actowl.language import calibration
+
+    assert calibration.table()["threshold"] == CONFIRM_THRESHOLD
+    values = [calibration.calibrated(c / 20) for c in range(21)]
+    assert values == sorted(values) and all(0.0 <= v <= 1.0 for v in values)
+    assert calibration.calibrated(0.0) == 0.0
+    assert calibration.calibrated(float("nan")) == 0.0
