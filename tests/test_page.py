@@ -144,3 +144,38 @@ def test_answer_skip_and_undo_through_the_page_without_a_token(open_page_url):
     with httpx.Client(base_url=open_page_url, timeout=10) as client:
         kinds = [e["kind"] for e in client.get("api/log").json()["events"]]
     assert kinds == ["answer", "skip", "undo", "undo"]
+
+
+def test_a_doubtful_answer_is_confirmed_on_the_page(open_page_url):
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        try:
+            page = browser.new_page(viewport={"width": 1300, "height": 850})
+            page.set_default_timeout(10_000)
+            errors: list[str] = []
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.goto(open_page_url)
+            page.wait_for_selector("#status:text('ready')")
+            first = page.get_attribute("#question-text", "data-object")
+            page.select_option("#responder", "hanako")
+            page.fill("#answer-text", "Jiro का है")  # the one-name fallback: 0.6
+            page.click("#answer-button")
+            page.wait_for_selector("#status:text('please confirm above')")
+            assert "So it's Jiro's? (yes or no)" in page.inner_text("#understood")
+            assert page.get_attribute("#question-text", "data-object") == first  # not stored
+            page.fill("#answer-text", "yes")
+            page.click("#answer-button")
+            page.wait_for_selector("#status:text('answer saved')")
+            assert "understood: jiro" in page.inner_text("#understood")
+            assert page.get_attribute("#question-text", "data-object") != first
+            assert not errors, errors
+        finally:
+            browser.close()
+    with httpx.Client(base_url=open_page_url, timeout=10) as client:
+        told = [
+            (e["kind"], e.get("data", {}).get("effect"))
+            for e in client.get("api/log").json()["events"]
+        ]
+    assert [k for k, _ in told] == ["answer", "answer"]

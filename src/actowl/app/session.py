@@ -54,6 +54,14 @@ answers the last question opened without a client (:attr:`Session.clarification`
 either, the last one of anybody's. Which events a client made is remembered by the session
 (the log names responders, not clients): the last :data:`CLIENT_EVENTS` of each of the last
 :data:`CLIENTS` clients, since the session started.
+
+A question back instead of a guess (:mod:`actowl.app.confirm`): an answer understood below the
+confirmation threshold ("Es mía" read by the one-name fallback, a name one letter off) is
+logged as not understood and opens a :class:`~actowl.app.confirm.Confirmation` for its party,
+"So it's Mia's?"; :meth:`Session.confirm` reads the reply ("yes" stores the owner, "no" closes
+it and the object is asked again, a reply naming an owner is a new answer). An answer that
+defers ("ask Mei") carries the suggested person (:attr:`Outcome.suggest`), and the next
+:meth:`Session.question` for that responder is about that object.
 """
 
 from __future__ import annotations
@@ -66,6 +74,7 @@ from dataclasses import dataclass, replace
 from datetime import UTC, datetime
 from typing import Any
 
+from actowl.app.confirm import Confirmation, confirmation_text, yes_no
 from actowl.app.store import (
     AGED,
     IN_EFFECT,
@@ -202,6 +211,12 @@ class Outcome:
         the question to ask (:meth:`Session.clarify` reads its reply).
     replayed : bool
         The answer was stored before under the same idempotency key (nothing was added).
+    confirmation : Confirmation or None
+        Set when the owner was understood below the confirmation threshold: nothing was
+        stored yet; ask its question ("So it's Mei's?") and pass the reply to
+        :meth:`Session.confirm`.
+    suggest : str or None
+        The owner the person deferred to ("ask Mei"): whom to ask about this object next.
     """
 
     effect: str
@@ -211,6 +226,8 @@ class Outcome:
     event: Event
     clarification: Clarification | None = None
     replayed: bool = False
+    confirmation: Confirmation | None = None
+    suggest: str | None = None
 
 
 @dataclass(frozen=True)
@@ -258,6 +275,8 @@ class Session:
         self._people = threading.Lock()  # guards the two below
         self._clarifications: OrderedDict[Party, Clarification] = OrderedDict()
         self._made: OrderedDict[str, list[int]] = OrderedDict()  # client -> seqs it wrote
+        self._confirmations: OrderedDict[Party, Confirmation] = OrderedDict()
+        self._suggested: OrderedDict[str, str] = OrderedDict()  # object -> whom to ask next
 
     # -- state -------------------------------------------------------------------------
     def sync(self) -> bool:
@@ -455,8 +474,14 @@ class Session:
         return next((e for e in self._live.events if e.seq == target), None)
 
     # -- asking ------------------------------------------------------------------------
-    def question(self, live: LiveState | None = None) -> Pending | None:
+    def question(
+        self, live: LiveState | None = None, *, responder: str | None = None
+    ) -> Pending | None:
         """The next question, or None when :meth:`status` says the session is finished.
+
+        With ``responder``: an object someone deferred to that person about ("ask Mei") and
+        still to ask comes first (:meth:`suggested_for`; its ``utility`` is the selector's
+        when it is the selector's pick too, else 0).
 
         Of ``live`` when given (a state the caller serves), else of the store now (after
         :meth:`sync`). Phrased by the language backend outside the write lock (writes and
@@ -464,6 +489,14 @@ class Session:
         """
         if live is None:
             self.sync()
+        target = self.suggested_for(self._responder(responder)) if responder else None
+        if target is not None:
+            best = self.question(live)
+            if best is not None and best.object_id == target:
+                return best
+            current = live if live is not None else self._live
+            context = SceneContext(current.scene, self.known_owners(current))
+            return Pending(target, self.backend.question(target, context), 0.0, 1)
         with self._asking:  # one thread works out the question of a state; the others reuse it
             if live is None:
                 live = self._live
@@ -593,20 +626,23 @@ class Session:
         )
         party = party_of(who, client)
         self._open(party, None)
+        self._open_confirmation(party, None)
+        doubtful = result.owner != UNKNOWN and bool(getattr(result, "confirm", False))
         if result.owner == UNKNOWN:
             effect = "skip" if result.reason in DONT_KNOW_REASONS else "none"
         else:
-            effect = "tell"
+            effect = "none" if doubtful else "tell"
+        reason = f"to confirm: {result.owner}: {result.reason}" if doubtful else result.reason
         event, replayed = self._commit_answer(
             answer_event(
                 object_id,
                 text=text,
                 responder=who,
-                owner=result.owner,
+                owner=UNKNOWN if doubtful else result.owner,
                 confidence=result.confidence,
                 effect=effect,
                 question=question,
-                reason=result.reason,
+                reason=reason,
                 seen_at=seen_at,
                 idempotency=_key(idempotency_key, request),
             )
@@ -626,9 +662,115 @@ class Session:
                 client,
             )
             self._open(party, clarification)
+        confirmation = None
+        if doubtful and not replayed:
+            confirmation = Confirmation(
+                object_id, result.owner, float(result.confidence),
+                confirmation_text(result.owner, who), who, text, event.seen, client,
+                result.reason,
+            )  # fmt: skip
+            self._open_confirmation(party, confirmation)
+        suggest = getattr(result, "suggest", None)
+        with self._people:
+            if suggest is not None and suggest != who:
+                self._suggested.pop(object_id, None)
+                self._suggested[object_id] = suggest
+                while len(self._suggested) > OPEN_CLARIFICATIONS:
+                    self._suggested.popitem(last=False)
+            elif effect == "tell" or self._suggested.get(object_id) == who:
+                self._suggested.pop(object_id, None)  # answered, or by the one suggested
         if not replayed:
             self._remember(client, event)
-        return replace(_outcome(event, replayed), clarification=clarification)
+        return replace(
+            _outcome(event, replayed),
+            clarification=clarification,
+            confirmation=confirmation,
+            suggest=suggest,
+        )
+
+    # -- confirmation ("So it's Mei's?") ---------------------------------------------------
+    def confirmation_of(
+        self, *, responder: str | None = None, client: str | None = None
+    ) -> Confirmation | None:
+        """The confirmation open for a party: the client's when ``client`` is given, else the
+        responder's; with neither, the last one opened without a client."""
+        who = self._responder(responder)
+        with self._people:
+            return self._find_confirmation(who, client)
+
+    def _find_confirmation(self, who: str | None, client: str | None) -> Confirmation | None:
+        if who is not None or client is not None:
+            c = self._confirmations.get(party_of(who, client))
+            if c is not None and client is not None and who is not None and c.responder != who:
+                return None
+            return c
+        for party, c in reversed(self._confirmations.items()):
+            if party[0] == "responder":
+                return c
+        return None
+
+    def _open_confirmation(self, party: Party, confirmation: Confirmation | None) -> None:
+        with self._people:
+            self._confirmations.pop(party, None)
+            if confirmation is not None:
+                self._confirmations[party] = confirmation
+                while len(self._confirmations) > OPEN_CLARIFICATIONS:
+                    self._confirmations.popitem(last=False)
+
+    def confirm(
+        self, reply: str, *, responder: str | None = None, client: str | None = None
+    ) -> Outcome | None:
+        """Read the reply to the caller's confirmation ("So it's Mei's?").
+
+        "yes" stores the owner (an answer event with the waiting answer's words, effect
+        ``tell``); "no" closes it, nothing is stored, and None is returned (the object is
+        asked again); any other reply is read as a new answer about the object by the same
+        person (it may open another confirmation).
+
+        Raises
+        ------
+        ValueError
+            When the caller has no confirmation open.
+        """
+        who = self._responder(responder)
+        with self._people:
+            c = self._find_confirmation(who, client)
+            party = party_of(c.responder, c.client) if c is not None else None
+            if c is None or party is None or self._confirmations.get(party) is not c:
+                raise ValueError("no confirmation is open: there is nothing to answer")
+            del self._confirmations[party]
+        said = yes_no(reply)
+        if said is None:
+            return self.answer(c.object_id, reply, c.responder, seen_at=c.seen_at, client=c.client)
+        if not said:
+            return None
+        event, replayed = self._commit_answer(
+            answer_event(
+                c.object_id,
+                text=c.answer_text,
+                responder=c.responder,
+                owner=c.owner,
+                confidence=c.confidence,
+                effect="tell",
+                question=c.text,
+                reason=f"confirmed: {c.reason}",
+                seen_at=c.seen_at,
+            )
+        )
+        if not replayed:
+            self._remember(c.client, event)
+        return _outcome(event, replayed)
+
+    def suggested_for(self, responder: str | None) -> str | None:
+        """The object someone deferred to ``responder`` about ("ask Mei"), still to ask."""
+        if responder is None:
+            return None
+        with self._people:
+            objects = [o for o, who in self._suggested.items() if who == responder]
+        if not objects:
+            return None
+        left = set(self.left_to_ask())
+        return next((o for o in reversed(objects) if o in left), None)
 
     def clarify(
         self, text: str, *, responder: str | None = None, client: str | None = None

@@ -346,7 +346,7 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
             return "eof"
     out.print(banner(session, responder), highlight=False, soft_wrap=True)
     while True:
-        q: Pending | None = session.question()
+        q: Pending | None = session.question(responder=responder)
         if q is None:
             out.print(session.status().message + " Done.", highlight=False, soft_wrap=True)
             return "done"
@@ -397,6 +397,26 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
             if reply.strip().lower() == "skip":
                 break
             outcome = session.clarify(reply) or outcome
+        while getattr(outcome, "confirmation", None) is not None:
+            # "So it's Mei's?": nothing is stored before a yes
+            reply = reader.read(outcome.confirmation.text + " ")
+            if reply is None:
+                out.print("End of input; stopping. Every answer so far is saved.")
+                return "eof"
+            if reply.strip().lower() in STOP_WORDS:
+                out.print("Stopped. Every answer so far is saved; run the same command to resume.")
+                return "stop"
+            confirmed = session.confirm(reply)
+            if confirmed is None:
+                out.print("Not stored; I will ask about it again.", highlight=False)
+                break
+            outcome = confirmed
+        if getattr(outcome, "suggest", None) is not None:
+            out.print(f"{outcome.suggest} may know: the next question for {outcome.suggest} "
+                      f"(actowl ask --responder {outcome.suggest}) is about {q.object_id}.",
+                      highlight=False, soft_wrap=True)  # fmt: skip
+        if getattr(outcome, "confirmation", None) is not None:
+            continue
         if outcome.effect == "skip":
             note = _skip_note(session, q.object_id)
             out.print(f"Understood: you don't know. Skipping this object{note}. "

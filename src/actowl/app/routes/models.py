@@ -128,7 +128,18 @@ def api_models(scene: Scene) -> SimpleNamespace:
             None, description="Who replies: the question asked of them (an owner)."
         )
 
+    class ConfirmIn(BaseModel):
+        """The reply to the open confirmation ("So it's Mei's?"): yes, no, or another answer."""
+
+        model_config = ConfigDict(extra="forbid")
+
+        text: Words = Field(..., description='The reply: "yes", "no" or e.g. "no, it\'s Taro\'s".')
+        responder: Owner | None = Field(
+            None, description="Who replies: the question asked of them (an owner)."
+        )
+
     return SimpleNamespace(
+        ConfirmIn=ConfirmIn,
         ClarifyIn=ClarifyIn,
         AnswerIn=AnswerIn,
         ObjectIn=ObjectIn,

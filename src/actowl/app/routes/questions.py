@@ -2,7 +2,12 @@
 # variables, not types.
 # mypy: disable-error-code="valid-type,attr-defined,typeddict-item"
 """Questions and answers: ``GET /api/question``, ``POST /api/answer``, ``/api/clarify``,
-``/api/skip`` and ``/api/undo``.
+``/api/confirm``, ``/api/skip`` and ``/api/undo``.
+
+An answer understood below the confirmation threshold is not stored: its reply carries
+``confirm`` (``{"object", "owner", "confidence", "question": "So it's Mei's?"}``, the
+caller's own) and ``POST /api/confirm`` answers it. An answer that defers ("ask Mei")
+carries ``suggest``; ``GET /api/question?responder=mei`` then asks Mei about that object.
 
 A write may name its client (``X-Actowl-Client``, :data:`~actowl.app.routes.common.Client`):
 the clarification an answer raises is then that client's, the reply of an answer carries
@@ -12,7 +17,7 @@ only its caller's clarification, and an undo takes back the caller's own last an
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Header
+from fastapi import APIRouter, Header, Query
 from fastapi.responses import Response
 
 from actowl.app.routes.common import (
@@ -35,23 +40,39 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
     :class:`~fastapi.APIRouter`), which is returned."""
     routes = APIRouter() if routes is None else routes
     session, token, models = api.session, api.token, api.models
-    AnswerIn, ObjectIn, UndoIn, ClarifyIn = (
-        models.AnswerIn, models.ObjectIn, models.UndoIn, models.ClarifyIn
+    AnswerIn, ObjectIn, UndoIn, ClarifyIn, ConfirmIn = (
+        models.AnswerIn, models.ObjectIn, models.UndoIn, models.ClarifyIn, models.ConfirmIn
     )  # fmt: skip
     guarded, check_object, check_person = api.guarded, api.check_object, api.check_person
 
     @routes.get(
         "/api/question",
         summary="The next question",
-        responses=error_replies(),
+        responses=error_replies(422),
         response_model=dict[str, Any],
     )
-    async def get_question() -> Response:
+    async def get_question(
+        responder: Annotated[
+            str | None,
+            Query(min_length=1, max_length=MAX_NAME, description="Who will answer (an owner)."),
+        ] = None,
+    ) -> Response:
         """The best next question in natural language, or ``done: true`` and why.
 
-        Phrasing it may wait for the language backend (within its deadline); every other
-        endpoint answers meanwhile."""
+        With ``responder``: an object someone deferred to that person about ("ask Mei") comes
+        first. Phrasing it may wait for the language backend (within its deadline); every
+        other endpoint answers meanwhile."""
+        if responder is not None:
+            check_person(responder, "responder")
+            if session.suggested_for(responder) is not None:
+                return JSONText(json_bytes(guarded(lambda: suggested_question(responder))))
         return await api.served("question", api.question_of)
+
+    def suggested_question(responder: str) -> dict[str, Any]:
+        q = session.question(responder=responder)
+        if q is None:
+            return api.question_data()
+        return {"done": False, "object": q.object_id, "text": q.text, "suggested": True}
 
     @routes.post(
         "/api/answer",
@@ -131,7 +152,49 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
             "rebuilding": ownership["rebuilding"],
             "question": api.question_data(),
             "clarification": clarification_data(responder, client),
+            "confirm": confirm_data(responder, client),
+            "suggest": getattr(outcome, "suggest", None),
         }
+
+    def confirm_data(responder: str | None, client: str | None) -> dict[str, Any] | None:
+        """The caller's open confirmation ("So it's Mei's?"), never another person's."""
+        c = session.confirmation_of(responder=responder, client=client)
+        return None if c is None else c.to_json()
+
+    @routes.post(
+        "/api/confirm",
+        summary="Answer the confirmation question",
+        responses=error_replies(409, *BODY_WRITE),
+    )
+    def post_confirm(body: ConfirmIn, client: Client = None) -> dict[str, Any]:
+        """Reply to "So it's Mei's?" (the ``confirm`` of an answer's reply).
+
+        "yes" stores the owner (the reply is that answer's, ``effect: tell``); "no" stores
+        nothing (``effect: none``, ``confirmed: false``; the object is asked again); any
+        other reply is read as a new answer about the object. 409 when the caller has no
+        confirmation open. Whose it is follows ``/api/clarify``: the ``X-Actowl-Client``'s,
+        else the ``responder``'s, else the last one opened without a client."""
+
+        def run() -> dict[str, Any]:
+            check_person(body.responder, "responder")
+            c = session.confirmation_of(responder=body.responder, client=client)
+            if c is None:
+                raise ApiError(409, "no confirmation is open: there is nothing to answer")
+            try:
+                outcome = session.confirm(body.text, responder=body.responder, client=client)
+            except ValueError as exc:  # answered meanwhile by another request of theirs
+                raise ApiError(409, str(exc)) from None
+            if outcome is None:
+                ownership = api.ownership_data()
+                return {"object": c.object_id, "effect": "none", "owner": "unknown",
+                        "confirmed": False, "ownership": ownership["objects"],
+                        "question": api.question_data(),
+                        "confirm": confirm_data(c.responder, c.client)}  # fmt: skip
+            reply = answer_reply(c.object_id, outcome, c.responder, c.client)
+            reply["confirmed"] = outcome.effect == "tell" and outcome.owner == c.owner
+            return reply
+
+        return guarded(run)
 
     @routes.post(
         "/api/clarify",

@@ -203,23 +203,31 @@ async function init() {
 }
 
 let clarifying = null;  // the question an answer raised ("Who is your dad: ...?"), awaiting a reply
+let confirming = null;  // "So it's Mei's?": an owner understood with too little confidence, not stored yet
 document.getElementById("answer-form").addEventListener("submit", async (ev) => {
   ev.preventDefault();
   const input = document.getElementById("answer-text");
   const q = state.question;
   if (!q || q.done || !input.value.trim()) return;
   try {
-    const r = clarifying
-      ? await api("api/clarify", { text: input.value })
-      : await api("api/answer", { object: q.object, text: input.value, responder: document.getElementById("responder").value });
-    const said = { tell: `understood: ${r.owner} (confidence ${r.confidence.toFixed(2)})`, skip: "understood: you don't know — skipped", none: `not understood (${r.reason}); please try again` };
-    clarifying = r.clarification;
-    document.getElementById("understood").textContent = clarifying
-      ? clarifying.question
-      : `${r.object}: ${said[r.effect]}`;
+    const r = confirming
+      ? await api("api/confirm", { text: input.value })
+      : clarifying
+        ? await api("api/clarify", { text: input.value })
+        : await api("api/answer", { object: q.object, text: input.value, responder: document.getElementById("responder").value });
+    const said = { tell: `understood: ${r.owner} (confidence ${(r.confidence ?? 0).toFixed(2)})`, skip: "understood: you don't know — skipped", none: `not understood (${r.reason}); please try again` };
+    clarifying = r.clarification || null;
+    confirming = r.confirm || null;
+    let words = `${r.object}: ${said[r.effect]}`;
+    if (r.confirmed === false) words = `${r.object}: not stored; it will be asked again`;
+    if (r.suggest) words += ` — ${r.suggest} may know: ask ${r.suggest}`;
+    document.getElementById("understood").textContent = confirming
+      ? `${confirming.question} (yes or no)`
+      : clarifying ? clarifying.question : words;
     input.value = "";
     await refresh();
-    setStatus(clarifying ? "please answer the question above" : "answer saved");
+    setStatus(confirming ? "please confirm above" : clarifying ? "please answer the question above"
+      : r.confirmed === false ? "not stored" : "answer saved");
   } catch (err) { setStatus(err.message, true); }
 });
 
