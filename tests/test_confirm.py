@@ -165,3 +165,31 @@ def test_ask_confirms_before_storing_and_shows_a_suggestion(tmp_path):
         learned = st.learner().answers
     assert told[:3] == [("unknown", "none"), ("unknown", "none"), ("jiro", "tell")]
     assert list(learned.values()) == ["jiro"]
+
+
+def test_the_simulation_asks_the_person_deferred_to_next_and_confirms():
+    from actowl.experiments.simulation import UserModel, _make_answerer
+
+    scene = load_scene(bundled_scene_path("example-small-house"))
+    rules = RulesBackend(embeddings="off")
+    truth = scene.ground_truth()
+    answer = _make_answerer(scene, 3, UserModel(free_text=True, defer_rate=1.0), rules)
+    owned = [o for o, who in truth.items() if who in scene.owners]
+    deferred = 0
+    for obj in owned:
+        word, who = answer(obj, ())
+        if word is None:  # someone else deferred: the next question goes to the owner
+            deferred += 1
+            assert who != truth[obj]
+            word, who = answer(obj, ())
+            assert (word, who) == (truth[obj], truth[obj])
+        else:
+            assert who == truth[obj] and word == truth[obj]
+    assert deferred > 0
+    # with --confirm, a doubtful reading of a wrong word is not used
+    confirm = _make_answerer(
+        scene, 3, UserModel(free_text=True, typo_rate=1.0, confirm=True), rules
+    )
+    for obj in owned:
+        word, _ = confirm(obj, ())
+        assert word in (None, truth[obj])

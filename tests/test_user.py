@@ -252,3 +252,44 @@ def test_style_rates_are_checked(scene):
     for name in ("pronoun_rate", "alias_rate", "japanese_rate"):
         with pytest.raises(ValueError, match=name):
             SimulatedUser(scene, np.random.default_rng(0), **{name: 1.5})
+
+
+# ------------------------------------------------------------------ the language layers' styles
+TOLD = {"story_rate": 0.5, "foreign_rate": 0.3, "defer_rate": 0.3}
+
+
+def test_told_styles_at_zero_are_the_old_user_and_keep_the_first_styles(aliased):
+    old = {"pronoun_rate": 0.5, "alias_rate": 0.5, "japanese_rate": 0.2}
+    plain = SimulatedUser(aliased, np.random.default_rng(5), **old)
+    zero = SimulatedUser(aliased, np.random.default_rng(5), **old, story_rate=0, defer_rate=0)
+    assert _said(plain, aliased) == _said(zero, aliased)
+    told = _said(SimulatedUser(aliased, np.random.default_rng(5), **TOLD), aliased)
+    base = _said(SimulatedUser(aliased, np.random.default_rng(5)), aliased)
+    assert [(u.responder, u.truth) for u in told] == [(u.responder, u.truth) for u in base]
+
+
+@pytest.mark.parametrize(
+    ("rates", "pattern"),
+    [
+        ({"story_rate": 1.0}, r"no wait|but|gave it|bought it|although|used to"),
+        ({"foreign_rate": 1.0}, r"gehört|C'est|Es |是|거예요|meins|mío|Keine|Ni idea|不知道"),
+        ({"defer_rate": 1.0}, r"[Aa]sk|Frag|Demande|Pregúntale|问一下|に聞いて|would know"),
+    ],
+)
+def test_each_told_style_is_spoken_and_understood(aliased, rules, rates, pattern):
+    said = _said(SimulatedUser(aliased, np.random.default_rng(2), **rates), aliased)
+    assert sum(bool(re.search(pattern, u.text)) for u in said) > len(said) // 4
+    for u in said:
+        got = rules.understand("", u.text, u.responder, aliased.owners, aliased.relations, (),
+                               aliased.aliases)  # fmt: skip
+        assert (got.owner, got.suggest) == (u.said, u.suggest), (u.text, got)
+    if "defer_rate" in rates:
+        deferred = [u for u in said if u.suggest is not None]
+        assert deferred and all(u.said == UNKNOWN and u.suggest == u.truth for u in deferred)
+        assert all(u.suggest != u.responder for u in deferred)
+
+
+def test_told_rates_are_checked(scene):
+    for name in ("story_rate", "foreign_rate", "defer_rate"):
+        with pytest.raises(ValueError, match=name):
+            SimulatedUser(scene, np.random.default_rng(0), **{name: -0.1})

@@ -107,6 +107,21 @@ def simulate(
     japanese_rate: float = typer.Option(
         0.0, min=0.0, max=1.0, help="Simulated user: rate of answers in Japanese."
     ),
+    story_rate: float = typer.Option(
+        0.0,
+        min=0.0,
+        max=1.0,
+        help="Simulated user: rate of stories (\"It's Jiro's, no wait, Taro's.\", hand-overs).",
+    ),
+    foreign_rate: float = typer.Option(
+        0.0, min=0.0, max=1.0, help="Simulated user: rate of answers in de/fr/es/zh/ko."
+    ),
+    defer_rate: float = typer.Option(
+        0.0, min=0.0, max=1.0, help='Simulated user: rate of deferrals ("Ask Taro.").'
+    ),
+    confirm: bool = typer.Option(
+        False, "--confirm", help="Ask \"So it's X's?\" of doubtful understandings, as ask does."
+    ),
     backend: str = typer.Option("rules", help="Language backend (rules | openai)."),
     llm_timeout: float | None = typer.Option(None, "--llm-timeout", help=LLM_TIMEOUT_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print exactly one JSON object on stdout."),
@@ -129,11 +144,17 @@ def simulate(
         pronoun_rate=pronoun_rate,
         alias_rate=alias_rate,
         japanese_rate=japanese_rate,
+        story_rate=story_rate,
+        foreign_rate=foreign_rate,
+        defer_rate=defer_rate,
+        confirm=confirm,
     )
     if alias_rate and not sc.aliases:
         raise UsageProblem(f"--alias-rate: scene {sc.name!r} declares no aliases to speak")
     styles = {"--pronoun-rate": pronoun_rate, "--alias-rate": alias_rate,
-              "--japanese-rate": japanese_rate}  # fmt: skip
+              "--japanese-rate": japanese_rate, "--story-rate": story_rate,
+              "--foreign-rate": foreign_rate, "--defer-rate": defer_rate,
+              "--confirm": float(confirm)}  # fmt: skip
     given = [name for name, rate in styles.items() if rate]
     if not free_text and given:
         raise UsageProblem(

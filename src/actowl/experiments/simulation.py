@@ -48,6 +48,13 @@ class UserModel:
     pronoun_rate, alias_rate, japanese_rate : float
         How often the simulated user points back with a pronoun, names someone by an alias
         of the scene, or answers in Japanese (all 0 by default; docs/language.md).
+    story_rate, foreign_rate, defer_rate : float
+        How often the answer is a story, in another language, or a deferral to the owner
+        (all 0 by default; docs/language.md).
+    confirm : bool
+        Ask "So it's X's?" of an understanding below the confirmation threshold, as ``ask``
+        and ``serve`` do: the simulated user says yes when X is what they meant (the owner
+        is used), else no (the answer counts as not understood). Off by default.
     """
 
     free_text: bool = False
@@ -57,6 +64,10 @@ class UserModel:
     pronoun_rate: float = 0.0
     alias_rate: float = 0.0
     japanese_rate: float = 0.0
+    story_rate: float = 0.0
+    foreign_rate: float = 0.0
+    defer_rate: float = 0.0
+    confirm: bool = False
 
 
 @dataclass(frozen=True)
@@ -119,6 +130,7 @@ def _make_answerer(scene: Scene, seed: int, user: UserModel, backend: Any | None
     truth = scene.ground_truth()
     noisy = user.free_text or user.typo_rate or user.wrong_answer_rate or user.unknown_rate
     noisy = noisy or user.pronoun_rate or user.alias_rate or user.japanese_rate
+    noisy = noisy or user.story_rate or user.foreign_rate or user.defer_rate
     if not noisy:
 
         def oracle(object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str | None, str | None]:
@@ -141,17 +153,29 @@ def _make_answerer(scene: Scene, seed: int, user: UserModel, backend: Any | None
         pronoun_rate=user.pronoun_rate,
         alias_rate=user.alias_rate,
         japanese_rate=user.japanese_rate,
+        story_rate=user.story_rate,
+        foreign_rate=user.foreign_rate,
+        defer_rate=user.defer_rate,
     )
+    suggested: dict[str, str] = {}  # object -> whom someone deferred to
 
     groups: dict[str, Any] = {"groups": tuple(scene.group_labels)} if scene.group_labels else {}
     if scene.aliases:
         groups["aliases"] = scene.aliases
 
     def speak(object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str | None, str | None]:
+        if object_id in suggested:  # the next question about it goes to that person
+            whom = suggested.pop(object_id)
+            avoid = tuple(o for o in scene.owners if o != whom)
         said = sim.answer(object_id, avoid)
         result = lang.understand(
             "", said.text, said.responder, scene.owners, scene.relations, **groups
         )
+        suggest = getattr(result, "suggest", None)
+        if result.owner == "unknown" and suggest is not None and suggest != said.responder:
+            suggested[object_id] = suggest
+        if user.confirm and getattr(result, "confirm", False) and result.owner != said.said:
+            return None, said.responder  # "So it's X's?" "No."
         return (None if result.owner == "unknown" else result.owner), said.responder
 
     return speak

@@ -16,6 +16,14 @@ pronoun after the name ("Ask Taro, it's theirs."), an alias of the owner from th
 (which leaves ``rng``'s own stream untouched), so a run with the styles sees the same
 responders and noise as one without, and with every rate 0 nothing changes at all.
 
+Three more styles speak the ways the language layers read (docs/language.md), at their own
+rates from a second spawned generator (so the first three styles are untouched by them): a
+story (a correction, a contrast of use and ownership, a past owner, a hand-over: "It's Jiro's —
+no wait, it's Taro's.", "Jiro gave it to Taro."), another language (German, French, Spanish,
+Chinese or Korean: "Das gehört Taro.", "C'est à moi.", "是Taro的。"), and a deferral: someone
+who does not own it says whom to ask ("Ask Taro.", "Frag Taro.", "问一下Taro。"), which tells
+the owner nothing (``said`` is ``unknown``) but names them as :attr:`Utterance.suggest`.
+
 Every answer takes the same random draws in the same order, so :meth:`SimulatedUser.answer`
 (free text) and :meth:`SimulatedUser.structured` (a label) give the same noise for the same
 generator state.
@@ -84,6 +92,40 @@ GROUP_PHRASES: tuple[str, ...] = (
 )
 #: Phrasings of "I don't know".
 UNKNOWN_PHRASES: tuple[str, ...] = ("I don't know.", "No idea.", "Not sure, sorry.")
+#: Deferrals to the owner ({name}) in the languages the rules read.
+DEFER_PHRASES: tuple[str, ...] = (
+    "Ask {name}.", "No idea, ask {name}.", "{name} would know.", "Frag {name}.",
+    "Demande à {name}.", "Pregúntale a {name}.", "问一下{name}。", "{name}に聞いて。",
+)  # fmt: skip
+#: Stories whose last word is another owner ({name}); {other} is someone else ("I" for the
+#: responder).
+STORY_PHRASES: tuple[str, ...] = (
+    "It's {other}'s — no wait, it's {name}'s.",
+    "{other} uses it a lot, but it's {name}'s.",
+    "It used to be {other}'s, but now it's {name}'s.",
+    "{other} gave it to {name}.",
+    "It's {name}'s, although {other} borrows it sometimes.",
+)
+#: Stories told by the owner ({other}: someone else).
+OWN_STORY_PHRASES: tuple[str, ...] = (
+    "It's {other}'s... no, actually it's mine.",
+    "{other} uses it sometimes, but it's mine.",
+    "{other} gave it to me.",
+    "I bought it myself.",
+)
+#: Answers in other languages: own, another owner ({name}), shared, a group, unknown.
+FOREIGN: tuple[dict[str, str], ...] = (
+    {"own": "Das ist meins.", "name": "Das gehört {name}.", "shared": "Das gehört uns allen.",
+     "group": "Das gehört {a} und {b}.", "unknown": "Keine Ahnung."},
+    {"own": "C'est à moi.", "name": "C'est à {name}.", "shared": "C'est à tout le monde.",
+     "group": "C'est à {a} et {b}.", "unknown": "Aucune idée."},
+    {"own": "Es mío.", "name": "Es de {name}.", "shared": "Es de todos.",
+     "group": "Es de {a} y {b}.", "unknown": "Ni idea."},
+    {"own": "是我的。", "name": "是{name}的。", "shared": "是大家的。",
+     "group": "是{a}和{b}的。", "unknown": "不知道。"},
+    {"own": "제 거예요.", "name": "{name} 거예요.", "shared": "모두의 거예요.",
+     "group": "{a}하고 {b} 거예요.", "unknown": "모르겠어요."},
+)  # fmt: skip
 #: Phrasings naming another owner, then pointing back with a pronoun ({name}).
 PRONOUN_PHRASES: tuple[str, ...] = (
     "Ask {name}, it's theirs.",
@@ -133,12 +175,15 @@ class Utterance:
     said : str
         What the text means: the owner it names, ``shared`` or ``unknown`` (differs from
         ``truth`` when the answer is wrong or "I don't know").
+    suggest : str or None
+        Whom the responder deferred to ("Ask Taro."), when they did.
     """
 
     text: str
     responder: str
     truth: str
     said: str = ""
+    suggest: str | None = None
 
 
 def typo(name: str, kind: int, position: int) -> str:
@@ -190,6 +235,9 @@ class _Draw:
     alias: bool = False
     japanese: bool = False
     alias_pick: int = 0
+    story: bool = False
+    foreign: bool = False
+    defer: bool = False
 
 
 class SimulatedUser:
@@ -216,6 +264,13 @@ class SimulatedUser:
         when they have any.
     japanese_rate : float
         Probability that the answer is in Japanese.
+    story_rate : float
+        Probability that an answer naming an owner is told as a story (a correction, a
+        contrast, a past owner, a hand-over).
+    foreign_rate : float
+        Probability that the answer is in German, French, Spanish, Chinese or Korean.
+    defer_rate : float
+        Probability that someone who is not the owner defers to the owner ("Ask Taro.").
     """
 
     def __init__(
@@ -229,6 +284,9 @@ class SimulatedUser:
         pronoun_rate: float = 0.0,
         alias_rate: float = 0.0,
         japanese_rate: float = 0.0,
+        story_rate: float = 0.0,
+        foreign_rate: float = 0.0,
+        defer_rate: float = 0.0,
     ):
         self.scene = scene
         self.rng = rng
@@ -241,6 +299,11 @@ class SimulatedUser:
         self._truth = scene.ground_truth()
         styled = self.pronoun_rate > 0 or self.alias_rate > 0 or self.japanese_rate > 0
         self._style = rng.spawn(1)[0] if styled else None
+        self.story_rate = _check_rate(story_rate, "story_rate")
+        self.foreign_rate = _check_rate(foreign_rate, "foreign_rate")
+        self.defer_rate = _check_rate(defer_rate, "defer_rate")
+        told = self.story_rate > 0 or self.foreign_rate > 0 or self.defer_rate > 0
+        self._told = rng.spawn(1)[0] if told else None
 
     def _draw(self, object_id: str, avoid: tuple[str, ...] = ()) -> tuple[str, _Draw]:
         """All random draws of one answer, always the same number and in the same order.
@@ -276,6 +339,15 @@ class SimulatedUser:
                 "japanese": bool(u_japanese < self.japanese_rate),
                 "alias_pick": int(self._style.integers(1 << 16)),
             }
+        if self._told is not None:
+            u_story, u_foreign, u_defer = self._told.random(3)
+            style["story"] = bool(u_story < self.story_rate)
+            style["foreign"] = bool(u_foreign < self.foreign_rate)
+            style["defer"] = bool(u_defer < self.defer_rate)
+            if style["defer"] and said in (UNKNOWN, SHARED, responder, *self.scene.group_labels):
+                style["defer"] = False  # only someone else defers, to one owner
+            if style["defer"]:
+                said = UNKNOWN
         draw = _Draw(
             responder=responder,
             said=said,
@@ -311,7 +383,54 @@ class SimulatedUser:
         """
         truth, draw = self._draw(object_id, avoid)
         cls = self.scene.object(object_id).class_.split("/")[0].strip().lower()
+        if draw.defer:
+            text = DEFER_PHRASES[draw.phrase % len(DEFER_PHRASES)].format(name=_display(truth))
+            return Utterance(text, draw.responder, truth, UNKNOWN, suggest=truth)
+        if draw.foreign:
+            return Utterance(self._foreign(draw), draw.responder, truth, draw.said)
+        if draw.story:
+            told = self._story_text(draw)
+            if told is not None:
+                return Utterance(told, draw.responder, truth, draw.said)
         return Utterance(self._text(draw, cls), draw.responder, truth, draw.said)
+
+    def _other(self, draw: _Draw, *exclude: str) -> str | None:
+        """Another owner, picked by the phrase draw (None when there is none)."""
+        others = [o for o in self.scene.owners if o not in exclude]
+        return others[(draw.phrase // 7) % len(others)] if others else None
+
+    def _story_text(self, draw: _Draw) -> str | None:
+        """A story whose last word is the owner (None for shared, groups and unknown)."""
+        said, responder = draw.said, draw.responder
+        if said in (UNKNOWN, SHARED) or said in self.scene.group_labels:
+            return None
+        if said == responder:
+            other = self._other(draw, responder)
+            if other is None:
+                return None
+            template = OWN_STORY_PHRASES[draw.phrase % len(OWN_STORY_PHRASES)]
+            return template.format(other=_display(other))
+        other = self._other(draw, said, responder) or self._other(draw, said)
+        if other is None:
+            return None
+        template = STORY_PHRASES[draw.phrase % len(STORY_PHRASES)]
+        other_name = "I" if other == responder else _display(other)
+        return template.format(name=self._spoken(draw, said), other=other_name)
+
+    def _foreign(self, draw: _Draw) -> str:
+        """The answer in German, French, Spanish, Chinese or Korean (picked by the phrase)."""
+        said, responder = draw.said, draw.responder
+        lang = FOREIGN[draw.phrase % len(FOREIGN)]
+        if said == UNKNOWN:
+            return lang["unknown"]
+        if said == SHARED:
+            return lang["shared"]
+        if said == responder:
+            return lang["own"]
+        if said in self.scene.group_labels:
+            names = [_display(m) for m in self.scene.members(said)]
+            return lang["group"].format(a=names[0], b=" ".join(names[1:]))
+        return lang["name"].format(name=self._spoken(draw, said))
 
     def _spoken(self, draw: _Draw, owner: str, with_typo: bool = True) -> str:
         """How the responder says another owner's name: an alias at the alias rate, a typo."""
