@@ -56,7 +56,9 @@ def completion(content: str) -> dict[str, Any]:
 class ScriptedServer:
     """Answers POSTs from a script of steps; the last step repeats.
 
-    Steps: ``("reply", text)``, ``("status", code)``, ``("raw", bytes)``, ``("sleep", s)``.
+    Steps: ``("reply", text)``, ``("status", code)``, ``("raw", bytes)``, ``("sleep", s)``,
+    ``("call", f)`` (the reply text is ``f(request body)``: a stand-in model, for
+    benchmarks/openai_v2.py).
     """
 
     def __init__(self) -> None:
@@ -78,6 +80,8 @@ class ScriptedServer:
                 if kind == "sleep":
                     time.sleep(value)
                     kind, value = "reply", 'answer_output = "taro"'
+                if kind == "call":
+                    kind, value = "reply", value(server.requests[index])
                 if kind == "status":
                     payload = json.dumps({"error": {"message": "boom"}}).encode()
                     self._send(value, payload)
