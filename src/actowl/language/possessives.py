@@ -132,6 +132,7 @@ _TABLE: list[tuple[str, str, int]] = [
     (rf"\b(?:es\s+)?de\s+{_W}\s+(?:y|and)\s+(?:de\s+)?{_W}", " it's \\1's and \\2's ", _I),
     (rf"\b(?:c'?est\s+)?(?:à|de|di)\s+{_W}\s+(?:ou|o|or|oder)\s+(?:à\s+|de\s+|di\s+)?{_W}",
      " it's \\1's or \\2's ", _I),
+    (rf"\b(?:du|de\s+la|des)\s+(?:professeure?|prof|docteure?|dr\.?|madame|monsieur)\s+{_W}", " \\1's ", _I),
     (r"\bc'?\s*est\s+(?:celui|celle)\s+d[e']\s*", " it's of ", _I),
     (rf"\b(?:celui|celle)\s+d[e']\s*{_W}", " \\1's ", _I),
     (rf"\b(?:c'?est|il\s+est|elle\s+est|c)\s+à\s+{_W}", " it's \\1's ", _I),
