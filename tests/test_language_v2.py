@@ -158,3 +158,9 @@ def test_the_threshold_is_the_fitted_one_and_the_map_is_monotone():
     assert values == sorted(values) and all(0.0 <= v <= 1.0 for v in values)
     assert calibration.calibrated(0.0) == 0.0
     assert calibration.calibrated(float("nan")) == 0.0
+
+
+def test_one_letter_for_l_and_r_in_kana_only():
+    lab = ["ma", "okada", "li", "ken"]
+    assert scripts.canonical_names("レナさんのです", ["lena", "mio"]).startswith("lena")
+    assert scripts.canonical_names("这是我生日的时候收到的。", lab) == "这是我生日的时候收到的。"

@@ -385,7 +385,7 @@ class SimulatedUser:
         cls = self.scene.object(object_id).class_.split("/")[0].strip().lower()
         if draw.defer:
             text = DEFER_PHRASES[draw.phrase % len(DEFER_PHRASES)].format(name=_display(truth))
-            return Utterance(text, draw.responder, truth, UNKNOWN, suggest=truth)
+            return Utterance(text, draw.responder, truth, draw.said, suggest=truth)
         if draw.foreign:
             return Utterance(self._foreign(draw), draw.responder, truth, draw.said)
         if draw.story:

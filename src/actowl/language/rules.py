@@ -493,6 +493,13 @@ _CORRECTION_SEPARATORS = ("or rather", "i mean")
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 _QUOTED = re.compile(r'"[^"]*"')
 _TOKEN = re.compile(r"[^\W\d_]+(?:'[^\W\d_]+)*'?")
+
+
+def _too_long(answer_text: str) -> bool:
+    """An answer over MAX_ANSWER_CHARS characters is not read (one rule, every reader)."""
+    return len(answer_text) > MAX_ANSWER_CHARS
+
+
 #: The reason of a fallback reading (one known name in an answer nothing else was read in).
 FALLBACK_REASON = "the one name in the answer"
 _OWNERSHIP_CUE = re.compile(
@@ -927,7 +934,7 @@ class RulesBackend:
         """Names across scripts, other languages' possessives, then the answer's structure."""
         if not isinstance(answer_text, str) or not answer_text.strip():
             return Interpretation(UNKNOWN, 0.0, "empty answer")
-        if len(answer_text) > MAX_ANSWER_CHARS:
+        if _too_long(answer_text):
             return Interpretation(UNKNOWN, 0.0, f"answer longer than {MAX_ANSWER_CHARS} characters")
         text = unicodedata.normalize("NFKC", answer_text).translate(_QUOTE_MAP)
         if _clauses(_CONTROL.sub(" ", fold(text)))[1]:
@@ -968,7 +975,7 @@ class RulesBackend:
     ) -> Interpretation:
         if not isinstance(answer_text, str) or not answer_text.strip():
             return Interpretation(UNKNOWN, 0.0, "empty answer")
-        if len(answer_text) > MAX_ANSWER_CHARS:
+        if _too_long(answer_text):
             return Interpretation(UNKNOWN, 0.0, f"answer longer than {MAX_ANSWER_CHARS} characters")
         text = _CONTROL.sub(" ", fold(answer_text))
         text = _QUOTED.sub(" ", text).replace('"', " ")
