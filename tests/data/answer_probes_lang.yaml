@@ -730,3 +730,148 @@
   answer: lol no idea
   expected: unknown
 
+- scene: flat
+  responder: jo
+  answer: Oh that thing, Priya got it at a car boot sale for like two quid, it's hers.
+  expected: priya
+- scene: flat
+  responder: jo
+  answer: That's the one Marco keeps leaving in the sink, so, Marco's.
+  expected: marco
+- scene: flat
+  responder: will
+  answer: Ana picked that up in Lisbon last summer.
+  expected: ana
+- scene: flat
+  responder: will
+  answer: Jo brought that back from her mum's place.
+  expected: jo
+- scene: flat
+  responder: ana
+  answer: Came free with Will's phone contract.
+  expected: will
+- scene: flat
+  responder: ana
+  answer: Marco's girlfriend gave it to him.
+  expected: marco
+- scene: flat
+  responder: ana
+  answer: It was a leaving present for Jo from her old job.
+  expected: jo
+- scene: flat
+  responder: ana
+  answer: I think it's Marco's, or maybe Will's, not sure.
+  expected: unknown
+- scene: flat
+  responder: ana
+  answer: Definitely not mine. Probably Jo's.
+  expected: jo
+- scene: flat
+  responder: ana
+  answer: Jo's? No, hang on, Priya's. Jo's is the blue one.
+  expected: priya
+- scene: flat
+  responder: ana
+  answer: Will said it was his but it's actually Jo's.
+  expected: jo
+- scene: flat
+  responder: ana
+  answer: Everyone uses it but technically Marco bought it.
+  expected: marco
+- scene: flat
+  responder: ana
+  answer: We all chipped in for it.
+  expected: shared
+- scene: flat
+  responder: ana
+  answer: That's communal.
+  expected: shared
+- scene: flat
+  responder: ana
+  answer: Dunno, someone left it after the party.
+  expected: unknown
+- scene: flat
+  responder: ana
+  answer: I've no idea whose that is, maybe ask Marco?
+  expected: unknown
+  suggest: marco
+- scene: flat
+  responder: ana
+  answer: Not a clue. Jo might.
+  expected: unknown
+  suggest: jo
+- scene: flat
+  responder: ana
+  answer: Priya will tell you.
+  expected: unknown
+  suggest: priya
+- scene: flat
+  responder: ana
+  answer: Check with Will, I think he knows.
+  expected: unknown
+  suggest: will
+- scene: flat
+  responder: ana
+  answer: You'd better ask the others.
+  expected: unknown
+- scene: tanaka
+  responder: mei
+  answer: My brother's, obviously.
+  expected: sota
+- scene: tanaka
+  responder: mei
+  answer: Dad's. Well, Dad and Mum's really.
+  expected: hiroshi+yumi
+- scene: tanaka
+  responder: mei
+  answer: Mum uses it every morning for her coffee.
+  expected: yumi
+- scene: tanaka
+  responder: mei
+  answer: Sota got it for his birthday from Grandma.
+  expected: sota
+- scene: tanaka
+  responder: mei
+  answer: Sota gave it to me when he got a new one.
+  expected: mei
+- scene: tanaka
+  responder: mei
+  answer: I lent it to Sota but it's mine.
+  expected: mei
+- scene: tanaka
+  responder: mei
+  answer: It's Sota's now, I gave it to him.
+  expected: sota
+- scene: tanaka
+  responder: mei
+  answer: That used to be mine but I gave it to Dad.
+  expected: hiroshi
+- scene: tanaka
+  responder: sota
+  answer: Not Dad's, not Mei's... mine!
+  expected: sota
+- scene: lab
+  responder: li
+  answer: Professor Ma's. She uses it for lectures.
+  expected: ma
+- scene: lab
+  responder: li
+  answer: Okada-san's, I believe.
+  expected: okada
+- scene: lab
+  responder: li
+  answer: It's Ken's, he's been using it for his thesis.
+  expected: ken
+- scene: lab
+  responder: li
+  answer: That's the lab's, everyone uses it.
+  expected: shared
+- scene: lab
+  responder: li
+  answer: Schmidt left it here, it's his.
+  expected: schmidt
+- scene: lab
+  responder: li
+  answer: Ask Schmidt, it's probably his.
+  expected: schmidt
+  suggest: schmidt

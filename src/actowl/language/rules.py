@@ -505,7 +505,8 @@ FALLBACK_REASON = "the one name in the answer"
 _OWNERSHIP_CUE = re.compile(
     r"\b(?:belong\w*|own|owns|owned|owner|uses?|used|using|property|his|hers|her|theirs|for|of|"
     r"does|did|bought|has|wears?|wearing|reads?|drinks?|plays?|sleeps?|sits?|brought|keeps?|"
-    r"carries|takes|brings|rides|drives|got|won|received|inherited|paid)\b|使|持っ|持ち|買っ|もの|物"
+    r"carries|takes|brings|rides|drives|got|won|received|inherited|paid|picked|ordered|made|"
+    r"built|knitted)\b|使|持っ|持ち|買っ|もの|物"
 )
 #: Third-person pronouns that point to a person named elsewhere in the answer.
 _PRONOUN = re.compile(

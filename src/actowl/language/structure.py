@@ -61,7 +61,7 @@ _TRANSFERS: list[tuple[re.Pattern[str], str]] = [
         (rf"\b(?:present|gift|cadeau)\s+(?:from\s+{_NAME}\s+)?(?:for|to)\s+(?P<to>{_NAME[1:-1]})", "to"),
         (rf"(?:[^\W\d_][\w\-]*\s+)?(?:have\s+|had\s+|just\s+|am\s+|'m\s+)*(?:borrowed|borrowing){_OBJ}\s+from\s+(?P<to>{_NAME[1:-1]})", "to"),
         (rf"(?:(?P<giver>[^\W\d_][\w\-]*)\s+)(?:got|received|inherited|has\s+got){_OBJ}"
-         rf"(?:\s+as\s+a\s+\w+)?\s+from\s+{_NAME}", "giver"),
+         rf"(?:\s+as\s+a\s+\w+|\s+(?:for|on|at)\s+(?:his|her|my|their|the)\s+\w+)*\s+from\s+{_NAME}", "giver"),
         (rf"\b(?:present|gift|hand-me-down)\s+from\s+(?P<to>{_NAME[1:-1]})", "me"),
         (rf"\bI(?:'ve|\s+have|'d|\s+had)\s+had\s+(?P<to>it|this|that){_OBJ}", "me"),
     ]
@@ -80,6 +80,8 @@ _DEFERRALS: list[re.Pattern[str]] = [
         rf"\b(?:ask|asking|check\s+with|talk\s+to|try|go\s+ask|better\s+ask)\s+{_NAME}",
         rf"\b{_NAME}\s*(?:'ll|'d|\s+(?:would|might|may|will|should|could|must))\s+(?:probably\s+|definitely\s+|surely\s+)?know\b",
         rf"\b(?:a\s+)?question\s+for\s+{_NAME}",
+        rf"\b{_NAME}\s+(?:might|may|would|will|should|could)(?:\s+(?:do|have\s+an\s+idea))?\s*(?=[.!]|$)",
+        rf"\b{_NAME}\s+(?:will|would|can|could|might|should)\s+(?:be\s+able\s+to\s+)?tell\s+you\b",
         rf"\b{_NAME}(?:'s|\s+is)\s+(?:the\s+)?(?:one|person|guy|girl|expert)\s+(?:to\s+ask|who\s+knows|who'd\s+know|to\s+talk\s+to)\b",
         rf"\bonly\s+{_NAME}\s+(?:knows|would\s+know|can\s+tell\s+you)\b",
         rf"\b{_NAME}\s+(?:knows|can\s+tell\s+you|could\s+tell\s+you)\b",
@@ -101,6 +103,11 @@ _OTHER_THING = re.compile(
     r"(?<![\w'])(?!(?:nobody|everyone|everybody|anyone|anybody|someone|somebody|no\s+one)'s)"
     r"(?:[^\W\d_][\w\-]*'s|\bmine|\bhers|\bhis|\btheirs|\byours)(?:'s)?\s+(?:is|has|was|are|"
     r"'s\s+in|'s\s+on|'s\s+got|got|in|on|at|is\s+in|is\s+the|está|est|ist|a|hat|tiene|tient|ha|è|war|était)\b[^.,;!?。、]*",
+    re.IGNORECASE,
+)
+_PLACE = re.compile(
+    r"\b(?:from|at|round)\s+(?:(?:his|her|my|their|our|the)\s+)?(?:[^\W\d_][\w\-]*'s\s+)?"
+    r"(?:place|house|flat|room|home|office|party|wedding|work|school)\b",
     re.IGNORECASE,
 )
 _MARKERS = re.compile(
@@ -221,6 +228,8 @@ def read(
         structured = True
         break
     text = _BORROWER.sub(" ", text)
+    # "brought it back from her mum's place": a possessive of a place says where, not whose.
+    text = _PLACE.sub(" ", text)
     if _OTHER_THING.search(text):
         structured = True
     tensed = bool(_PAST.search(text) and (_PRESENT.search(text) or _CLAIM.search(text)))
