@@ -5,7 +5,7 @@ Run:  python benchmarks/openai_v2.py [--model oracle|rules] [--out docs/results/
 No language model runs: tests/test_openai_backend.py's ScriptedServer answers every Prompt 3 with
 a stand-in, and the backend has no fallback (``fallback="none"``: what is scored is the backend
 alone). ``oracle`` replies the corpus label itself in the reply format the prompt asks for
-(``answer_output = "mei"``, ``"ask: mei"`` for a deferral, ``"a+b"`` for several owners,
+(``answer_output = "mei"``, ``"ask: mei"`` for a deferral, ``"mei; ask: mei"`` for both, ``"a+b"`` for several owners,
 ``"unknown"``); ``rules`` replies what the offline rules backend reads. What is measured is
 what the backend adds or loses between a model's reply and the stored understanding: the prompt
 carries the answer, responder, owners, relations and groups (the stand-in finds its case from the
@@ -63,12 +63,16 @@ def stand_in(model: str) -> Any:
         if case is None:
             return 'answer_output = "unknown"'
         if model == "oracle":
+            if case.get("suggest") and case["expected"] != "unknown":
+                return f'answer_output = "{case["expected"]}; ask: {case["suggest"]}"'
             if case.get("suggest"):
                 return f'answer_output = "ask: {case["suggest"]}"'
             return f'answer_output = "{case["expected"]}"'
         scene = scenes[case["scene"]]
         got = rules.understand("", case["answer"], case["responder"], list(owners),
                                scene.get("relations") or {}, tuple(scene.get("groups") or ()))  # fmt: skip
+        if got.owner != "unknown" and got.suggest:
+            return f'answer_output = "{got.owner}; ask: {got.suggest}"'
         if got.owner == "unknown" and got.suggest:
             return f'answer_output = "ask: {got.suggest}"'
         if got.owner == "unknown" and got.members:

@@ -581,3 +581,19 @@ def test_prompts_follow_the_paper(scene: Scene) -> None:
     assert "cup-1" not in q  # ids are not shown to the question writer
     p = prompts.prediction_messages(scene, {"cup-1": "hanako"})[1]["content"]
     assert "cup-1: Cup (red, small, round)" in p and "observed user: hanako" in p
+
+
+def test_an_owner_with_someone_to_ask(server: ScriptedServer) -> None:
+    from actowl.language.openai_backend import split_suggestion
+
+    assert split_suggestion('answer_output = "taro; ask: jiro"') == (
+        'answer_output = "taro"',
+        "jiro",
+    )
+    assert split_suggestion('answer_output = "taro"') == ('answer_output = "taro"', None)
+    server.script = [("reply", 'answer_output = "taro; ask: jiro"')]
+    backend, fallback, _ = make(server)
+    got = understand(backend, "Probably Taro's, but ask Jiro to be sure.")
+    assert (got.owner, got.suggest, fallback.calls) == ("taro", "jiro", [])
+    server.script = [("reply", 'answer_output = "taro; ask: nobody"')]
+    assert understand(backend, "x").suggest is None  # validated: not an owner

@@ -136,6 +136,22 @@ def parse_owner_reply(
     return found[0]
 
 
+_OWNER_AND_ASK = re.compile(
+    r'(answer_output\s*[=:]\s*"?)([^";]+?)\s*;\s*ask\s*:\s*([^"\n]+?)\s*("?)\s*$',
+    re.IGNORECASE | re.MULTILINE,
+)
+
+
+def split_suggestion(reply: str) -> tuple[str, str | None]:
+    """``answer_output = "mei; ask: sota"`` → (``answer_output = "mei"``, ``"sota"``): an owner
+    named together with someone to ask to be sure. Any other reply is returned as it is."""
+    m = _OWNER_AND_ASK.search(reply)
+    if m is None:
+        return reply, None
+    line = f"{m.group(1)}{m.group(2).strip()}{m.group(4)}"
+    return reply[: m.start()] + line + reply[m.end() :], m.group(3).strip(" \"'")
+
+
 _RELATION_REPLY = re.compile(r"^relation\s*:\s*(.+?)\s+of\s+(.+?)$", re.IGNORECASE)
 
 
@@ -681,10 +697,14 @@ class OpenAIBackend:
         result = self.chat(messages, TOKEN_BUDGETS["understand"], ONE_LINE_STOP)
         if result.text is not None:
             reason = "llm (cached)" if result.cached else "llm"
-            owner = parse_owner_reply(result.text, owners, groups, alias_map)
+            text, suggest = split_suggestion(result.text)
+            owner = parse_owner_reply(text, owners, groups, alias_map)
             if owner is not None:
                 return validate_interpretation(
-                    Interpretation(owner, LLM_CONFIDENCE, reason), owners, groups, alias_map
+                    Interpretation(owner, LLM_CONFIDENCE, reason, suggest=suggest),
+                    owners,
+                    groups,
+                    alias_map,
                 )
             structured = parse_structured_reply(result.text, owners, relations, alias_map)
             if structured is not None:

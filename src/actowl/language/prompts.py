@@ -304,7 +304,8 @@ STRUCTURE_LINES: tuple[str, ...] = (
     '"mine" in any language (meins, mío, à moi, 我的, 私の, 제 거) is the responding user; a word '
     "of another language that resembles a name (meins, mía, mais, não) is not that name.",
     'If the person only points to someone else who would know ("ask Mei", "Sota would '
-    'know"), reply answer_output = "ask: <that user>".',
+    'know"), reply answer_output = "ask: <that user>"; if it names the owner and also says '
+    'to ask someone to be sure, reply answer_output = "<the owner>; ask: <that user>".',
 )
 
 
