@@ -145,7 +145,7 @@ def figure(
 def table(rows: list[Scored], key: str, households: dict[str, str]) -> list[str]:
     groups: dict[str, list[Scored]] = defaultdict(list)
     for r in rows:
-        k = households[r.case["scene"]] if key == "household" else str(r.case[key])
+        k = households[r.case["scene"]] if key == "household" else str(r.case.get(key, "-"))
         groups[k].append(r)
     lines = [f"| {key} | right | accuracy | definite wrong |", "|---|---|---|---|"]
     for k in sorted(groups):
@@ -180,7 +180,7 @@ def main() -> None:
     backend = RulesBackend(embeddings="off")
     for path in paths:
         scenes, _ = load(path)
-        households.update({n: str(s["household"]) for n, s in scenes.items()})
+        households.update({n: str(s.get("household", "-")) for n, s in scenes.items()})
         rows += score(backend, path)
     if args.fit:
         fitted = fit(rows)
