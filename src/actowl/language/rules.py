@@ -26,7 +26,7 @@ import re
 import unicodedata
 import zlib
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -41,6 +41,10 @@ from actowl.language.base import (
     group_members,
     validate_interpretation,
 )
+from actowl.language.possessives import to_english
+from actowl.language.scripts import canonical_names
+from actowl.language.structure import lead_not_claim
+from actowl.language.structure import read as read_structure
 from actowl.scenes.scene import SHARED, Scene, SceneError, SceneObject, normalise_owner
 
 log = logging.getLogger(__name__)
@@ -435,7 +439,7 @@ _FIRST_PERSON_PATTERNS = [
 _FIRST_PERSON = re.compile("|".join(_FIRST_PERSON_PATTERNS))
 _NEGATION = re.compile(
     r"\b(?:not|never|neither|nor|no|none)\b|n't\b|\bdont\b|\bisnt\b|\bdoesnt\b|\bwasnt\b"
-    r"|\b(?:nicht|kein\w*|pas|nie|non|nein|nunca|nada|não|nao|niet|geen|inte|ikke|не|нет)\b"
+    r"|\b(?:nicht|kein\w*|pas|nie|non|nein|nunca|nada|não|niet|geen|inte|ikke|не|нет)\b"
     r"|\bn'(?=[a-z])"
 )
 #: Japanese negation follows what it negates ("私のじゃない" = not mine).
@@ -489,10 +493,20 @@ _CORRECTION_SEPARATORS = ("or rather", "i mean")
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 _QUOTED = re.compile(r'"[^"]*"')
 _TOKEN = re.compile(r"[^\W\d_]+(?:'[^\W\d_]+)*'?")
+
+
+def _too_long(answer_text: str) -> bool:
+    """An answer over MAX_ANSWER_CHARS characters is not read (one rule, every reader)."""
+    return len(answer_text) > MAX_ANSWER_CHARS
+
+
+#: The reason of a fallback reading (one known name in an answer nothing else was read in).
+FALLBACK_REASON = "the one name in the answer"
 _OWNERSHIP_CUE = re.compile(
     r"\b(?:belong\w*|own|owns|owned|owner|uses?|used|using|property|his|hers|her|theirs|for|of|"
     r"does|did|bought|has|wears?|wearing|reads?|drinks?|plays?|sleeps?|sits?|brought|keeps?|"
-    r"carries|got)\b|使|持っ|持ち|買っ|もの|物"
+    r"carries|takes|brings|rides|drives|got|won|received|inherited|paid|picked|ordered|made|"
+    r"built|knitted)\b|使|持っ|持ち|買っ|もの|物"
 )
 #: Third-person pronouns that point to a person named elsewhere in the answer.
 _PRONOUN = re.compile(
@@ -904,12 +918,52 @@ class RulesBackend:
         labels = [str(g) for g in (groups or ())]
         alias_map = {str(k): tuple(str(a) for a in v) for k, v in (aliases or {}).items()}
         try:
-            result = self._understand(
-                answer_text, responder, owners, relations or {}, labels, alias_map
-            )
+            result = self._read(answer_text, responder, owners, relations or {}, labels, alias_map)
         except re.error as exc:  # pragma: no cover - defensive: never crash on an answer
             result = Interpretation(UNKNOWN, 0.0, f"parser error: {exc}")
         return validate_interpretation(result, owners, labels, alias_map)
+
+    def _read(
+        self,
+        answer_text: Any,
+        responder: str | None,
+        owners: list[str],
+        relations: Mapping[str, Mapping[str, str]],
+        groups: Sequence[str],
+        aliases: Mapping[str, Sequence[str]],
+    ) -> Interpretation:
+        """Names across scripts, other languages' possessives, then the answer's structure."""
+        if not isinstance(answer_text, str) or not answer_text.strip():
+            return Interpretation(UNKNOWN, 0.0, "empty answer")
+        if _too_long(answer_text):
+            return Interpretation(UNKNOWN, 0.0, f"answer longer than {MAX_ANSWER_CHARS} characters")
+        text = unicodedata.normalize("NFKC", answer_text).translate(_QUOTE_MAP)
+        if _clauses(_CONTROL.sub(" ", fold(text)))[1]:
+            # An answer with an instruction to the system is read as written: only what the
+            # English rules read directly counts (no rewriting to make more of it evidence).
+            return self._understand(answer_text, responder, owners, relations, groups, aliases)
+        text = to_english(canonical_names(text, owners))
+
+        def parse(piece: str) -> Interpretation:
+            return self._understand(piece, responder, owners, relations, groups, aliases)
+
+        owner_folds = {**_alias_folds(aliases, owners), **{fold(o): o for o in owners}}
+        named = _owners_named(_CONTROL.sub(" ", fold(text)), owner_folds, fuzzy=False)
+        who = _match_owner(responder, owners)
+        new = lead_not_claim(read_structure(text, parse, who, named), text, who)
+        # The new layers only change what the rules alone did not read, or read otherwise:
+        # where both agree, the rules' own reading (and its confidence) stands.
+        old = parse(answer_text)
+        if new.owner == UNKNOWN and old.owner == UNKNOWN and not (new.members or new.relation):
+            typo = _slot_typo(fold(text), owner_folds)
+            if typo is not None and new.suggest is None:
+                return typo
+        if (old.owner, old.members, old.relation) == (new.owner, new.members, new.relation):
+            # ... unless the rules only guessed from the one name in the answer and the
+            # layers read what the answer says about it ("Okada借给我的" = Okada lent it to me).
+            if not (old.reason == FALLBACK_REASON and new.confidence > old.confidence):
+                return replace(old, suggest=new.suggest)
+        return new
 
     def _understand(
         self,
@@ -922,7 +976,7 @@ class RulesBackend:
     ) -> Interpretation:
         if not isinstance(answer_text, str) or not answer_text.strip():
             return Interpretation(UNKNOWN, 0.0, "empty answer")
-        if len(answer_text) > MAX_ANSWER_CHARS:
+        if _too_long(answer_text):
             return Interpretation(UNKNOWN, 0.0, f"answer longer than {MAX_ANSWER_CHARS} characters")
         text = _CONTROL.sub(" ", fold(answer_text))
         text = _QUOTED.sub(" ", text).replace('"', " ")
@@ -993,9 +1047,7 @@ class RulesBackend:
             if not injected:
                 fallback = _fallback_owner(text, owner_folds)
                 if fallback is not None:
-                    return Interpretation(
-                        fallback, CONFIDENCE_FALLBACK * factor, "the one name in the answer"
-                    )
+                    return Interpretation(fallback, CONFIDENCE_FALLBACK * factor, FALLBACK_REASON)
             return Interpretation(UNKNOWN, 0.0, "no ownership evidence")
         if open_relations:
             last = max(positive, key=lambda e: e.start + 10_000 * e.clause)
@@ -1549,6 +1601,45 @@ def _owners_named(text: str, owner_folds: Mapping[str, str], fuzzy: bool = True)
             if match is not None:
                 hits.append((m.start(), match[0]))
     return list(dict.fromkeys(owner for _, owner in sorted(hits)))
+
+
+#: Confidence of a name read from a word one edit away from it in the place a name goes
+#: ("Gehört Beb.", "Anas"): below CONFIRM_THRESHOLD, so it is always confirmed first.
+SLOT_TYPO_CONFIDENCE = 0.5
+_NAME_SLOT = re.compile(
+    r"(?:^\s*|\bbelongs\s+to\s+|\bit'?s\s+|\bthat'?s\s+|\bis\s+)([^\W\d_]{3,})(?:'s|s'|')?\s*[.!]*\s*$"
+    r"|\b([^\W\d_]{3,})'s\b"
+)
+
+
+def _slot_typo(text: str, owner_folds: Mapping[str, str]) -> Interpretation | None:
+    """A word where a name goes, one edit from exactly one owner's name (same first letter), in
+    an answer that names no owner, has no "or" and nothing negates: that owner, to be confirmed."""
+    if "?" in text or _NEGATION.search(text) or _UNKNOWN.search(text) or _OR.search(text):
+        return None
+    if _owners_named(text, owner_folds, fuzzy=False):
+        return None
+    for m in _NAME_SLOT.finditer(text.strip()):
+        token = m.group(1) or m.group(2)
+        if token in STOPWORDS or token in _FILLER or not token.isascii():
+            continue
+        near = set()
+        for word in {token, token[:-1] if token.endswith("s") else token}:
+            for folded, owner in owner_folds.items():
+                # The first letter must match: names differ most often there (Ben, Ken).
+                if (
+                    folded.isascii()
+                    and len(folded) >= 3
+                    and word[:1] == folded[:1]
+                    and OSA.distance(word, folded) <= 1
+                ):
+                    near.add(owner)
+        if len(near) == 1:
+            owner = near.pop()
+            return Interpretation(
+                owner, SLOT_TYPO_CONFIDENCE, f"one edit from {owner!r}: {token!r}"
+            )
+    return None
 
 
 def _fallback_owner(text: str, owner_folds: Mapping[str, str]) -> str | None:
