@@ -390,6 +390,17 @@ def generate(
     group_fraction: float = typer.Option(
         0.0, min=0.0, max=1.0, help="Fraction of owned objects owned by a pair of owners."
     ),
+    embeddings: str | None = typer.Option(
+        None, help="Give objects embeddings: owner (they carry the owner) | noise."
+    ),
+    embedding_dim: int | None = typer.Option(
+        None, help="Dimension of the embeddings (default 64; needs --embeddings)."
+    ),
+    embedding_signal: float | None = typer.Option(
+        None,
+        help="Spread of the owners' styles against unit noise (default 0.5; needs "
+        "--embeddings owner).",
+    ),
 ) -> None:
     """Write a procedurally generated household or laboratory scene."""
     from actowl.scenes.generate import generate_scene, write_scene
@@ -405,6 +416,9 @@ def generate(
         shared_fraction=shared_fraction,
         name=name,
         group_fraction=group_fraction,
+        embeddings=embeddings,
+        embedding_dim=embedding_dim,
+        embedding_signal=embedding_signal,
     )
     path = write_scene(data, out_path)
     err.print(f"wrote {path} ({owners} owners, {objects} objects)", highlight=False)

@@ -3,6 +3,10 @@
 The attribute vector o_n concatenates a class one-hot (over the classes present, in order of
 first appearance), colour (6), size (3) and shape (3) — 9 classes give 21 dimensions as in the
 paper's Experiment 1. Ablations change only which inputs the model sees (docs/method.md).
+
+Objects may carry a visual embedding (docs/scenes.md); the model sees its projection onto
+the scene's first few principal components (:func:`project_embeddings`, fitted once per
+scene), whitened, as a continuous modality of its own (docs/method.md, "Embeddings").
 """
 
 from __future__ import annotations
@@ -33,6 +37,9 @@ class Features:
         K, the number of position components.
     use_position : bool
         False for the attribute-only ablation: no x_n and no i_n.
+    embeddings : array of shape (N, d) or None
+        The projected embedding e_n (:func:`project_embeddings`); a row of NaN for an object
+        without one. None when no two objects have embeddings that differ (d = 0).
     """
 
     positions: np.ndarray
@@ -41,6 +48,7 @@ class Features:
     fixed_area: np.ndarray
     n_components: int
     use_position: bool
+    embeddings: np.ndarray | None = None
 
     @property
     def n_objects(self) -> int:
@@ -78,6 +86,68 @@ def attribute_vector(scene: Scene) -> tuple[np.ndarray, dict[str, slice]]:
             if value is not None:
                 out[n, blocks[name].start + vocab[name].index(value)] = 1.0
     return out, blocks
+
+
+#: The most principal components of the embeddings the model sees. A concept's embeddings are
+#: one Normal-inverse-Wishart with d means and d(d + 1)/2 covariance entries, learned from the
+#: objects one owner has (about ten in the paper's scenes and the generated homes): d = 4
+#: keeps those 14 numbers near the objects that inform them, and a home's owner-relevant
+#: variation lies along a few directions (docs/method.md, "Embeddings", measures 2, 4 and 8).
+EMBEDDING_COMPONENTS = 4
+
+
+def project_embeddings(
+    raw: np.ndarray, components: int = EMBEDDING_COMPONENTS
+) -> np.ndarray | None:
+    """The embeddings of a scene on their first principal components, whitened.
+
+    Fitted once per scene, on the objects that have an embedding: centred on their mean, the
+    SVD E − ē = U S Vᵀ gives the directions; d = min(``components``, rank) of them are kept
+    (the rank counts singular values above S_max · max(shape) · ε, numpy's ``matrix_rank``
+    rule). Each direction's sign is fixed so that its largest loading (the first of equal
+    ones) is positive, so the projection does not depend on the SVD routine's signs; each
+    coordinate is divided by its standard deviation over the scene, S_j / √N_e, so the
+    projected embeddings have unit variance along every kept direction whatever the
+    encoder's scale.
+
+    Parameters
+    ----------
+    raw : array of shape (N, D)
+        One row per object; a row of NaN for an object without an embedding.
+
+    Returns
+    -------
+    array of shape (N, d), rows of NaN kept, or None when d = 0 (fewer than two objects
+    with embeddings, or all of them the same).
+    """
+    has = np.isfinite(raw).all(axis=1)
+    e = raw[has]
+    if e.shape[0] < 2:
+        return None
+    centred = e - e.mean(axis=0)
+    _, sv, vt = np.linalg.svd(centred, full_matrices=False)
+    tol = sv[0] * max(centred.shape) * np.finfo(float).eps if sv.size else 0.0
+    d = min(int(components), int(np.sum(sv > tol)))
+    if d == 0:
+        return None
+    vt = vt[:d]
+    top = np.argmax(np.abs(vt), axis=1)
+    vt = vt * np.sign(vt[np.arange(d), top])[:, None]
+    out = np.full((raw.shape[0], d), np.nan)
+    out[has] = (centred @ vt.T) / (sv[:d] / np.sqrt(e.shape[0]))
+    return out
+
+
+def embedding_matrix(scene: Scene) -> np.ndarray | None:
+    """The raw embeddings (N, D), NaN rows where an object has none; None when none has one."""
+    dims = {len(o.embedding) for o in scene.objects if o.embedding is not None}
+    if not dims:
+        return None
+    out = np.full((len(scene.objects), dims.pop()), np.nan)
+    for n, obj in enumerate(scene.objects):
+        if obj.embedding is not None:
+            out[n] = obj.embedding
+    return out
 
 
 def build_features(
@@ -120,6 +190,7 @@ def build_features(
     if not use_position:
         fixed = np.full(len(scene.objects), -1, dtype=int)
         k = 1
+    raw = embedding_matrix(scene)
     return Features(
         positions=positions,
         attributes=attributes,
@@ -127,4 +198,5 @@ def build_features(
         fixed_area=fixed,
         n_components=int(k),
         use_position=use_position,
+        embeddings=None if raw is None else project_embeddings(raw),
     )

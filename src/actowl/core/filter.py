@@ -24,6 +24,7 @@ from actowl.core.features import Features
 from actowl.core.model import (
     Hyperparameters,
     block_log_predictive,
+    embedding_prior,
     categorical_log_predictive,
     log_component_given_concept,
     log_component_marginal,
@@ -102,6 +103,10 @@ class ModelSpec:
     w_phi : float
         Exponent on log p(i_n | C_n) (1 in the paper; learned weights scale the whole
         position modality, which with fixed areas acts only through this term).
+    embedding_dims : int
+        d, the dimension of the projected embeddings (0: the model has no embeddings).
+    w_embedding : float
+        Weight of the embeddings: a Normal-inverse-Wishart per concept (not in the paper).
     """
 
     n_concepts: int
@@ -121,11 +126,18 @@ class ModelSpec:
     block_of_dim: np.ndarray | None = None
     block_weights: np.ndarray | None = None
     w_phi: float = 1.0
+    embedding_dims: int = 0
+    w_embedding: float = 1.0
 
     @property
     def blockwise(self) -> bool:
         """Attributes as one Dirichlet-multinomial per block, each with its own weight."""
         return self.block_weights is not None
+
+    @property
+    def embedding_prior(self) -> tuple[np.ndarray, float, np.ndarray, float]:
+        """(m0, κ0, V0, ν0) of the concepts' embeddings (:func:`~actowl.core.model.embedding_prior`)."""
+        return embedding_prior(self.embedding_dims)
 
 
 @dataclass(frozen=True)
@@ -156,6 +168,9 @@ class Observations:
         and the object adds count × L_n / Σ L_n to its concept's word counts.
     sightings : array of shape (N, U) or None
         How often each owner was seen using each object (observed use); None: never.
+    embeddings : array of shape (N, d) or None
+        The projected embedding e_n of every object, a row of NaN where it has none (its
+        embedding is not observed: the modality gives it no factor); None: no object has one.
     """
 
     positions: np.ndarray
@@ -167,6 +182,7 @@ class Observations:
     answer_count: np.ndarray | None = None
     evidence: np.ndarray | None = None
     sightings: np.ndarray | None = None
+    embeddings: np.ndarray | None = None
 
     def likelihood(self, idx: np.ndarray, n_words: int) -> np.ndarray:
         """L_a(z) for objects ``idx`` (rows of objects without an answer are meaningless), (A, W)."""
@@ -206,6 +222,7 @@ class Observations:
             fixed_area=features.fixed_area,
             answers=np.asarray(n_objects_answers, dtype=int),
             answer_weight=np.asarray(weight, dtype=float),
+            embeddings=features.embeddings,
         )
 
     def with_answers(
@@ -257,6 +274,9 @@ class ParticleState:
     sxx : (R, K, 2, 2)     Σ x xᵀ per component
     log_joint : (R,)       log p(C, i, x, o, w) of the particle's own assignments (tempered)
     n_assigned : int       objects processed so far
+    n_le : (R, L) or None           objects with an embedding per concept (None: no embeddings)
+    se : (R, L, d) or None          Σ e per concept
+    see : (R, L, d, d) or None      Σ e eᵀ per concept
     """
 
     log_w: np.ndarray
@@ -273,6 +293,9 @@ class ParticleState:
     sxx: np.ndarray
     log_joint: np.ndarray
     n_assigned: int
+    n_le: np.ndarray | None = None
+    se: np.ndarray | None = None
+    see: np.ndarray | None = None
 
     @property
     def n_particles(self) -> int:
@@ -297,7 +320,7 @@ class ParticleState:
     def take(self, index: np.ndarray) -> ParticleState:
         """The particles at ``index`` (every statistic copied with its particle)."""
         fields = {
-            name: getattr(self, name)[index]
+            name: None if getattr(self, name) is None else getattr(self, name)[index]
             for name in self.__dataclass_fields__
             if name != "n_assigned"
         }
@@ -436,7 +459,27 @@ def init_state(spec: ModelSpec, n_particles: int, n_objects: int) -> ParticleSta
         sxx=np.zeros((R, K, 2, 2)),
         log_joint=np.zeros(R),
         n_assigned=0,
+        **_embedding_statistics(spec, R),
     )
+
+
+def _embedding_statistics(spec: ModelSpec, R: int) -> dict[str, np.ndarray]:
+    """Empty per-concept embedding statistics, or none when the model has no embeddings."""
+    d = spec.embedding_dims
+    if d == 0:
+        return {}
+    L = spec.n_concepts
+    return {"n_le": np.zeros((R, L)), "se": np.zeros((R, L, d)), "see": np.zeros((R, L, d, d))}
+
+
+def embedding_log_predictive(
+    spec: ModelSpec, e: np.ndarray, n: np.ndarray, se: np.ndarray, see: np.ndarray
+) -> np.ndarray:
+    """log p(e | the embeddings n, Σe, Σeeᵀ already in a concept): the NIW Student-t predictive
+    of :func:`~actowl.core.model.niw_log_predictive` under :attr:`ModelSpec.embedding_prior`,
+    the formula the positions use. Shapes as there."""
+    m0, kappa0, v0, nu0 = spec.embedding_prior
+    return niw_log_predictive(e, n, se, see, m0, kappa0, v0, nu0)
 
 
 def object_table(spec: ModelSpec, state: ParticleState, obs: Observations, n: int) -> np.ndarray:
@@ -530,7 +573,19 @@ def _table(
         table += obs.answer_weight[n] * log_pw[:, :, None]
     if obs.sightings is not None and spec.w_use != 0.0 and obs.sightings[n].any():
         table += spec.w_use * sighting_log_predictive(obs.sightings[n], state.n_lu)[:, :, None]
+    e = _embedding_of(state, obs, n)
+    if e is not None and spec.w_embedding != 0.0:
+        assert state.n_le is not None and state.se is not None and state.see is not None
+        log_pe = embedding_log_predictive(spec, e, state.n_le, state.se, state.see)
+        table += spec.w_embedding * log_pe[:, :, None]
     return table, (k_fixed if k_fixed >= 0 else None)
+
+
+def _embedding_of(state: ParticleState, obs: Observations, n: int) -> np.ndarray | None:
+    """Object n's projected embedding when it has one and the particles hold embeddings."""
+    if state.n_le is None or obs.embeddings is None or not np.isfinite(obs.embeddings[n, 0]):
+        return None
+    return obs.embeddings[n]
 
 
 @dataclass(frozen=True)
@@ -655,6 +710,12 @@ def _move(
             s.n_lw[rows, l, :] += sign * obs.count_vectors(np.array([n]), s.n_lw.shape[2])[0]
     if obs.sightings is not None and obs.sightings[n].any():
         s.n_lu[rows, l, :] += sign * obs.sightings[n]
+    e = _embedding_of(s, obs, n)
+    if e is not None:
+        assert s.se is not None and s.see is not None and s.n_le is not None
+        s.n_le[rows, l] += sign
+        s.se[rows, l] += sign * e
+        s.see[rows, l] += sign * np.outer(e, e)
     if spec.use_position and positions:
         x = obs.positions[n]
         s.n_k[rows, k] += sign
@@ -776,14 +837,15 @@ def absorb_answer(
 
 
 #: The fields of :class:`ModelSpec` that :func:`retarget` moves (the learned weights).
-RETARGETED = ("w_phi", "w_position", "block_weights")
+RETARGETED = ("w_phi", "w_position", "block_weights", "w_embedding")
 
 
 def modality_log_marginals(spec: ModelSpec, state: ParticleState) -> np.ndarray:
-    """Each tempered modality of every particle's assignment at weight 1, shape (R, 2 + B).
+    """Each tempered modality of every particle's assignment at weight 1, shape (R, 2 + B [+ 1]).
 
     Columns: log p(i | C) (φ), log p(x | i) (positions), then log p(o_b | C) of each
-    attribute block b (none unless ``spec.blockwise``). A modality weight ω multiplies its
+    attribute block b (none unless ``spec.blockwise``), then log p(e | C) of the embeddings
+    when the model has them. A modality weight ω multiplies its
     column in the particle's log joint: the sequential tables add ω times each object's
     predictive, and the predictives of all the objects multiply to the marginal likelihood
     of the assignment in any order — so these are read from the statistics alone.
@@ -801,6 +863,10 @@ def modality_log_marginals(spec: ModelSpec, state: ParticleState) -> np.ndarray:
         for b in range(spec.block_weights.size):
             dims = np.flatnonzero(spec.block_of_dim == b)
             out[:, 2 + b] = polya_log_marginal(counts[..., dims], h.alpha).sum(axis=1)
+    if state.n_le is not None and state.se is not None and state.see is not None:
+        m0, kappa0, v0, nu0 = spec.embedding_prior
+        column = niw_log_marginal(state.n_le, state.se, state.see, m0, kappa0, v0, nu0)
+        out = np.concatenate([out, column.sum(axis=1)[:, None]], axis=1)
     return out
 
 
@@ -827,6 +893,8 @@ def weight_log_ratio(spec: ModelSpec, new: ModelSpec, state: ParticleState) -> n
     change = [new.w_phi - spec.w_phi, new.w_position - spec.w_position]
     if spec.block_weights is not None and new.block_weights is not None:
         change.extend(new.block_weights - spec.block_weights)
+    if state.n_le is not None:
+        change.append(new.w_embedding - spec.w_embedding)
     step = np.array(change, dtype=float)
     if not spec.use_position:
         step[:2] = 0.0

@@ -261,6 +261,21 @@ def niw_log_marginal(
     )
 
 
+def embedding_prior(d: int) -> tuple[Array, float, Array, float]:
+    """The NIW prior (m0, κ0, V0, ν0) of a concept's projected embeddings in d dimensions.
+
+    The projection is centred and whitened over the scene (:func:`actowl.core.features.
+    project_embeddings`), so the prior is stated in units of the scene's own spread:
+    m0 = 0, the scene's mean; κ0 = 1, one object's worth, as for positions; ν0 = d + 2, the
+    fewest whole degrees of freedom for which the prior mean of the covariance exists; and
+    V0 = (ν0 − d − 1) I, so that E[Σ] = V0 / (ν0 − d − 1) = I: before its objects say
+    otherwise, a concept's embeddings are as spread as the whole scene's, and the modality
+    tells the concepts apart only as far as their embeddings cluster.
+    """
+    nu0 = d + 2.0
+    return np.zeros(d), 1.0, (nu0 - d - 1.0) * np.eye(d), nu0
+
+
 # -- attributes: Dirichlet-multinomial ----------------------------------------------------
 def dirmult_log_predictive(o: Array, counts: Array, alpha: float) -> Array:
     """Exact Pólya predictive log p(o | counts) of a count vector o (here multi-hot).

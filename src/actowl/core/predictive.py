@@ -25,6 +25,7 @@ from actowl.core.filter import (
     Observations,
     ParticleState,
     block_totals,
+    embedding_log_predictive,
     logsumexp,
 )
 from actowl.core.model import (
@@ -105,6 +106,8 @@ def _per_object(spec: ModelSpec, state: ParticleState, obs: Observations) -> int
         widths.append(spec.n_components)
     if obs.sightings is not None:
         widths.append(obs.sightings.shape[1])
+    if state.see is not None:
+        widths.append(spec.embedding_dims * (spec.embedding_dims + 1))
     return state.n_particles * spec.n_concepts * max(widths)
 
 
@@ -330,9 +333,12 @@ def _later_terms(
     with_answer: bool,
     logits: np.ndarray,
 ) -> np.ndarray:
-    """``logits`` with the sightings and (``with_answer``) the answer terms added."""
+    """``logits`` with the sightings, the embeddings and (``with_answer``) the answer terms
+    added."""
     if obs.sightings is not None and spec.w_use != 0.0:
         logits = logits + spec.w_use * _sighting_term(spec, s, obs, idx, c_a)
+    if s.n_le is not None and obs.embeddings is not None and spec.w_embedding != 0.0:
+        logits = logits + spec.w_embedding * embedding_term(spec, s, obs, idx, c_a)
 
     if with_answer:
         answered = np.flatnonzero(obs.answers[idx] != NO_ANSWER)
@@ -447,6 +453,30 @@ def _sighting_term(
         one_l = onehot_concepts(spec, c_a[:, seen])
         counts = s.n_lu[:, None] - one_l[..., None] * c  # (R, S, L, U)
         out[:, seen] = sighting_log_predictive(c, counts)
+    return out
+
+
+def embedding_term(
+    spec: ModelSpec, s: ParticleState, obs: Observations, idx: np.ndarray, c_a: np.ndarray
+) -> np.ndarray:
+    """log p(e_a | embeddings of concept l without a), unweighted, shape (R, A, L).
+
+    :func:`actowl.core.filter.embedding_log_predictive` (the NIW Student-t predictive the
+    positions use) against each concept's statistics with a's own embedding taken out of
+    C_a; exactly 0 for an object without an embedding.
+    """
+    out = np.zeros((s.n_particles, idx.size, spec.n_concepts))
+    if s.n_le is None or s.se is None or s.see is None or obs.embeddings is None:
+        return out
+    has = np.flatnonzero(np.isfinite(obs.embeddings[idx, 0]))
+    if has.size:
+        e = obs.embeddings[idx[has]]  # (S, d)
+        one_l = onehot_concepts(spec, c_a[:, has])  # (R, S, L)
+        n = s.n_le[:, None] - one_l
+        se = s.se[:, None] - one_l[..., None] * e[None, :, None, :]
+        outer = e[:, :, None] * e[:, None, :]  # (S, d, d)
+        see = s.see[:, None] - one_l[..., None, None] * outer[None, :, None]
+        out[:, has] = embedding_log_predictive(spec, e[None, :, None, :], n, se, see)
     return out
 
 
@@ -765,6 +795,8 @@ def distinct_objects(
     ]
     if obs.sightings is not None and spec.w_use != 0.0:
         cols.append(np.ascontiguousarray(obs.sightings[idx], dtype=np.float64).view(np.int64))
+    if state.n_le is not None and obs.embeddings is not None and spec.w_embedding != 0.0:
+        cols.append(np.ascontiguousarray(obs.embeddings[idx], dtype=np.float64).view(np.int64))
     if answered:  # floats by their bits: alike means the same numbers
         cols.append(obs.answers[idx, None].astype(np.int64))
         cols.append(np.ascontiguousarray(obs.answer_weight[idx, None], np.float64).view(np.int64))

@@ -335,6 +335,8 @@ class Learner:
             out.update({b: float(w) for b, w in zip(names, self.spec.block_weights, strict=True)})
         else:
             out["attribute"] = float(self.spec.w_attribute)
+        if self.spec.embedding_dims:
+            out["embedding"] = float(self.spec.w_embedding)
         return out
 
     def observations(self) -> pf.Observations:

@@ -29,7 +29,7 @@ from actowl.policies.spec import CALIBRATIONS, DEVIATION_PRIOR, check_prior
 from actowl.policies.spec import SELECTORS as BUILTIN_SELECTORS
 
 #: Modality weights a scene or the settings may give, and the per-block attribute weights.
-MODALITIES = ("position", "attribute", "answer", "use")
+MODALITIES = ("position", "attribute", "answer", "use", "embedding")
 BLOCKS = ("class", "color", "size", "shape")
 #: Upper limits of the sizes (a typo of 1e6 particles is refused, not allocated).
 MAX_PARTICLES = 100_000

@@ -79,7 +79,7 @@ def make_spec(scene: Scene, features: Features, config: Settings) -> pf.ModelSpe
     """
     weights = {"position": 1.0, "attribute": 1.0, "answer": 5.0, "use": 1.0}
     if scene.model.weights is not None:
-        weights.update(scene.model.weights.model_dump())
+        weights.update(scene.model.weights.model_dump(exclude_none=True))
     block_given: dict[str, float] = {}
     if isinstance(config.weights, Mapping):
         for k, v in config.weights.items():
@@ -116,6 +116,8 @@ def make_spec(scene: Scene, features: Features, config: Settings) -> pf.ModelSpe
         block_of_dim=block_of_dim,
         block_weights=block_weights,
         w_phi=weights["position"] if blockwise else 1.0,
+        embedding_dims=0 if features.embeddings is None else int(features.embeddings.shape[1]),
+        w_embedding=weights.get("embedding", 1.0),
     )
 
 
@@ -248,8 +250,9 @@ def spec_of(model: Model, state: LearnerState) -> pf.ModelSpec:
 def _with_weights(spec: pf.ModelSpec, weights: np.ndarray | None) -> pf.ModelSpec:
     if weights is None:
         return spec
-    w = float(weights[0])
-    return replace(spec, w_position=w, w_phi=w, block_weights=weights[1:])
+    from actowl.policies.relevance import with_weights
+
+    return with_weights(spec, weights)
 
 
 @dataclass(frozen=True)
@@ -671,13 +674,13 @@ def move_weights(
 
 def _relearn(work: _Work, particles: pf.ParticleState, obs: pf.Observations) -> bool:
     """``weights="auto"``: re-fit the weights to the answers; True when they changed."""
-    from actowl.policies.relevance import learn_weights
+    from actowl.policies.relevance import learn_weights, weight_vector
 
     answers = work.record.answers
     spec = work.spec
     if spec.block_weights is None or len(set(answers.values())) < 2:
         return False
-    start = np.concatenate([[spec.w_position], spec.block_weights])
+    start = weight_vector(spec, particles)
     new, _ = learn_weights(spec, particles, obs, np.array(list(answers)), start=start)
     if np.array_equal(new, start):
         return False

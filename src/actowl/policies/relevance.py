@@ -7,8 +7,9 @@ chosen to maximise the leave-one-out predictive probability of the owners alread
 
     score(w) = Σ_{a answered} log Σ_r ω_r Σ_l p_w(C_a = l | Z^r without a, x_a, o_a) p(w_a | l, r)
 
-where p_w(C_a = l | ...) ∝ p(C_a = l) · exp(w_pos · T_pos + Σ_b w_b · T_b) and p(w_a | l, r)
-leaves a's own answer out. The maximisation is coordinate ascent over a small grid; a change
+where p_w(C_a = l | ...) ∝ p(C_a = l) · exp(w_pos · T_pos + Σ_b w_b · T_b [+ w_e · T_e]) and
+p(w_a | l, r) leaves a's own answer out; T_e, the embeddings' term, is there when the scene's
+objects carry embeddings. The maximisation is coordinate ascent over a small grid; a change
 must gain at least ½·log(A) nats (the BIC price of one parameter with A answers), so weights
 move away from the paper's 1 only when the answers support it.
 """
@@ -23,6 +24,7 @@ from actowl.core.filter import NO_ANSWER, ModelSpec, Observations, ParticleState
 from actowl.core.predictive import (
     answer_log_likelihood,
     block_attribute_terms,
+    embedding_term,
     leave_one_out,
     onehot_concepts,
     position_term,
@@ -42,7 +44,8 @@ def loo_score_terms(
     -------
     base : (R, A, L)      log p(C_a = l | C_-a)
     t_pos : (R, A, L)     the position term at weight 1 (φ, and x for a latent area)
-    t_blocks : (R, A, L, B)  per-block attribute terms at weight 1
+    t_blocks : (R, A, L, B [+ 1])  per-block attribute terms at weight 1, then the
+        embeddings' term at weight 1 when the model has embeddings
     log_answer : (R, A, L)   log p(w_a | l) without a's own answer
     """
     tables = state_tables(spec, state)
@@ -53,6 +56,9 @@ def loo_score_terms(
     else:
         t_pos = np.zeros_like(base)
     t_blocks = block_attribute_terms(spec, state, obs, idx, c_a, tables)
+    if state.n_le is not None:
+        t_embed = embedding_term(spec, state, obs, idx, c_a)
+        t_blocks = np.concatenate([t_blocks, t_embed[..., None]], axis=-1)
     log_answer = answer_log_likelihood(spec, state, obs, idx, onehot_concepts(spec, c_a))
     return base, t_pos, t_blocks, log_answer
 
@@ -103,10 +109,34 @@ def score(
     terms: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
     particle_weights: np.ndarray,
 ) -> float:
-    """The leave-one-out log predictive of the answers for weights [w_pos, w_1..w_B]."""
+    """The leave-one-out log predictive of the answers for weights [w_pos, w_1..w_B (, w_e)]."""
     weights = np.asarray(weights, dtype=float)
     features = _features(terms)
     return float(_scores_along(weights, 0, weights[:1], terms, features, particle_weights)[0])
+
+
+def weight_vector(spec: ModelSpec, state: ParticleState) -> np.ndarray:
+    """The weights :func:`learn_weights` moves, [w_pos, w_1..w_B (, w_e)], of a blockwise spec
+    (w_e when ``state`` holds embeddings)."""
+    assert spec.block_weights is not None
+    tail = [spec.w_embedding] if state.n_le is not None else []
+    return np.concatenate([[spec.w_position], spec.block_weights, tail])
+
+
+def with_weights(spec: ModelSpec, weights: np.ndarray) -> ModelSpec:
+    """``spec`` with the weights of a :func:`weight_vector` (its length says whether w_e is in
+    it); the position weight scales φ too."""
+    assert spec.block_weights is not None
+    B = spec.block_weights.size
+    out = replace(
+        spec,
+        w_position=float(weights[0]),
+        w_phi=float(weights[0]),
+        block_weights=np.asarray(weights[1 : 1 + B], dtype=float),
+    )
+    if weights.size > 1 + B:
+        out = replace(out, w_embedding=float(weights[1 + B]))
+    return out
 
 
 def learn_weights(
@@ -128,20 +158,21 @@ def learn_weights(
     ----------
     answered : array of shape (A,) of int
         Objects with a real answer.
-    start : array of shape (1 + B,), optional
-        [w_pos, w_1..w_B] to start from (default: all 1, the paper's).
+    start : array of shape (1 + B [+ 1],), optional
+        [w_pos, w_1..w_B (, w_e)] to start from (default: all 1, the paper's).
 
     Returns
     -------
-    weights : array of shape (1 + B,)
-        [w_pos, w_class, w_color, w_size, w_shape] (the blocks the scene has).
+    weights : array of shape (1 + B [+ 1],)
+        [w_pos, w_class, w_color, w_size, w_shape] (the blocks the scene has), then
+        w_embedding when the model has embeddings.
     score : float
     """
     answered = np.asarray(answered, dtype=int)
     answered = answered[obs.answers[answered] != NO_ANSWER]
     assert spec.block_weights is not None
     current = (
-        np.ones(1 + spec.block_weights.size)
+        np.ones(1 + spec.block_weights.size + (state.n_le is not None))
         if start is None
         else np.asarray(start, dtype=float).copy()
     )

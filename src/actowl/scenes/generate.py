@@ -37,6 +37,16 @@ by that group (their ``owner`` is the pair); they keep the place and colour draw
 first owner. ``model.concepts`` then counts one concept per group too. The choice comes from
 its own generator ``np.random.default_rng([seed, 1])`` after everything else, so a scene with
 ``group_fraction = 0`` is exactly the scene without groups.
+
+Embeddings
+----------
+With ``embeddings="owner"`` every object gets an ``embedding`` of ``embedding_dim`` numbers
+that carries its owner: each owner (and ``shared``) has a style vector drawn from
+N(0, s² I), s = ``embedding_signal``, and an object's embedding is its owner's style plus
+N(0, I) noise (a group's object keeps its first owner's). With ``embeddings="noise"`` every
+embedding is N(0, I) noise, the same for every owner. The draws come from their own generator
+``np.random.default_rng([seed, 2])``, after everything else, so the rest of the scene is
+exactly the scene without embeddings. Numbers are rounded to 4 decimals.
 """
 
 from __future__ import annotations
@@ -58,6 +68,10 @@ from actowl.files import WriteError, write_text
 from .scene import COLORS, SHARED, SceneError, load_scene
 
 KINDS: tuple[str, ...] = ("household", "laboratory")
+#: What generated embeddings carry (see the module docstring).
+EMBEDDING_KINDS: tuple[str, ...] = ("owner", "noise")
+DEFAULT_EMBEDDING_DIM = 64
+DEFAULT_EMBEDDING_SIGNAL = 0.5
 
 OWNER_NAMES: dict[str, tuple[str, ...]] = {
     "household": (
@@ -162,6 +176,9 @@ def generate_scene(
     shared_fraction: float = 0.25,
     name: str | None = None,
     group_fraction: float = 0.0,
+    embeddings: str | None = None,
+    embedding_dim: int | None = None,
+    embedding_signal: float | None = None,
 ) -> dict[str, Any]:
     """Generate a scene as plain data, valid for :func:`actowl.scenes.scene.load_scene`.
 
@@ -186,6 +203,14 @@ def generate_scene(
     group_fraction : float in [0, 1]
         Fraction of owned objects owned by a group of two owners (see the module docstring);
         needs at least three owners. 0 (default) gives no groups.
+    embeddings : {"owner", "noise"}, optional
+        Give every object an ``embedding`` that carries its owner, or pure noise (see the
+        module docstring); None (default): no embeddings.
+    embedding_dim : int, optional
+        Its dimension, 1 to 4096 (default 64); only with ``embeddings``.
+    embedding_signal : float, optional
+        s, the spread of the owners' styles against the unit noise, in [0, 10] (default
+        0.5); only with ``embeddings="owner"``.
 
     Returns
     -------
@@ -200,6 +225,7 @@ def generate_scene(
     """
     _check_arguments(kind, owners, objects, seed, color_strength, inconsistency, shared_fraction)
     _check_groups(owners, group_fraction)
+    _check_embeddings(embeddings, embedding_dim, embedding_signal)
     rng = np.random.default_rng(seed)
     owner_names = owner_names_for(kind, owners)
     if kind == "household":
@@ -256,7 +282,59 @@ def generate_scene(
     }
     if group_fraction > 0:
         _make_groups(data, n_owned, float(group_fraction), np.random.default_rng([seed, 1]))
+    if embeddings is not None:
+        _add_embeddings(
+            data,
+            embeddings,
+            DEFAULT_EMBEDDING_DIM if embedding_dim is None else int(embedding_dim),
+            DEFAULT_EMBEDDING_SIGNAL if embedding_signal is None else float(embedding_signal),
+            np.random.default_rng([seed, 2]),
+        )
     return data
+
+
+def _add_embeddings(
+    data: dict[str, Any], kind: str, dim: int, signal: float, rng: np.random.Generator
+) -> None:
+    """Give every object an ``embedding`` (the module docstring's "Embeddings")."""
+    objects = data["objects"]
+    words = [*data["owners"], SHARED]
+    styles = rng.normal(0.0, signal, size=(len(words), dim))
+    noise = rng.normal(0.0, 1.0, size=(len(objects), dim))
+    for obj, e in zip(objects, noise, strict=True):
+        if kind == "owner":
+            owner = obj["owner"]
+            e = e + styles[words.index(owner[0] if isinstance(owner, list) else owner)]
+        obj["embedding"] = [round(float(v), 4) for v in e]
+
+
+def _check_embeddings(kind: Any, dim: Any, signal: Any) -> None:
+    from .scene import MAX_EMBEDDING_DIM
+
+    problems = []
+    if kind is not None and kind not in EMBEDDING_KINDS:
+        problems.append(
+            f"generate: embeddings must be one of {', '.join(EMBEDDING_KINDS)}, not {kind!r}"
+        )
+    if dim is not None:
+        if kind is None:
+            problems.append("generate: embedding_dim needs embeddings (owner or noise)")
+        elif isinstance(dim, bool) or not isinstance(dim, int | np.integer):
+            problems.append(f"generate: embedding_dim must be a whole number, not {dim!r}")
+        elif not 1 <= dim <= MAX_EMBEDDING_DIM:
+            problems.append(
+                f"generate: embedding_dim must be in [1, {MAX_EMBEDDING_DIM}], not {dim}"
+            )
+    if signal is not None:
+        ok = isinstance(signal, int | float | np.floating) and not isinstance(signal, bool)
+        if kind != "owner":
+            problems.append("generate: embedding_signal needs embeddings='owner' (noise has none)")
+        elif not ok or not (0.0 <= float(signal) <= 10.0):
+            problems.append(
+                f"generate: embedding_signal must be a number in [0, 10], not {signal!r}"
+            )
+    if problems:
+        raise SceneError(problems)
 
 
 def pair_groups(owner_names: Sequence[str]) -> list[list[str]]:

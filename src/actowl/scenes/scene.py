@@ -41,6 +41,10 @@ MAX_CONCEPTS = 128
 MAX_POSITION_COMPONENTS = 128
 #: The largest modality weight (an exponent on a log-likelihood).
 MAX_WEIGHT = 1.0e3
+#: The most numbers an object's ``embedding`` may hold (CLIP and SigLIP give 512 to 1 152;
+#: the largest common image encoders 4 096), and the largest of them in absolute value.
+MAX_EMBEDDING_DIM = 4096
+MAX_EMBEDDING_VALUE = 1.0e6
 
 
 class SceneError(ValueError):
@@ -104,6 +108,36 @@ WeightValue = Annotated[float, BeforeValidator(_weight)]
 Text = Annotated[str, BeforeValidator(_text)]
 
 
+def check_embedding(value: Any) -> tuple[float, ...] | None:
+    """An object's embedding as a tuple of floats: a list of 1 to :data:`MAX_EMBEDDING_DIM`
+    finite numbers within ±:data:`MAX_EMBEDDING_VALUE` (None: the object has none).
+
+    The one rule for an embedding of a scene, an API body and a detection; the first bad
+    entry is named, so that one mistake gives one line.
+
+    Raises
+    ------
+    ValueError
+        With the reason, for the caller to name the field.
+    """
+    if value is None:
+        return None
+    if isinstance(value, str | bytes) or not isinstance(value, Sequence):
+        raise ValueError(f"must be a list of numbers, not {type(value).__name__} {_short(value)}")
+    if not 1 <= len(value) <= MAX_EMBEDDING_DIM:
+        raise ValueError(f"must hold 1 to {MAX_EMBEDDING_DIM} numbers, not {len(value)}")
+    out = []
+    for j, v in enumerate(value):
+        try:
+            out.append(check_number(v, limit=MAX_EMBEDDING_VALUE))
+        except ValueError as exc:
+            raise ValueError(f"entry {j} {exc}") from None
+    return tuple(out)
+
+
+Embedding = Annotated[tuple[float, ...] | None, BeforeValidator(check_embedding)]
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=False)
 
@@ -141,6 +175,8 @@ class Weights(_Strict):
     attribute: WeightValue = 1.0
     answer: WeightValue = 5.0
     use: WeightValue = 1.0
+    #: None: 1, as the other modalities (written only when given).
+    embedding: WeightValue | None = None
 
 
 class ModelOverrides(_Strict):
@@ -162,6 +198,9 @@ class SceneObject(_Strict):
     area: Text | None = None
     owner: Text | tuple[Text, ...] | None = None
     seen: tuple[Text, ...] = ()
+    #: A visual embedding (e.g. CLIP) of the object, or None; every object of a scene that has
+    #: one has the same number of them (docs/scenes.md, "Embeddings").
+    embedding: Embedding = None
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 
@@ -566,7 +605,27 @@ def _semantic_problems(data: Mapping[str, Any]) -> list[str]:
             area = obj.get("area")
             if isinstance(area, str) and area not in area_names:
                 problems.append(f"{label}.area: {area!r} is not a declared area")
+        problems.extend(_embedding_problems(data, objects))
     return problems
+
+
+def _embedding_problems(data: Mapping[str, Any], objects: list[Any]) -> list[str]:
+    """Every ``embedding`` of a scene has the dimension of the first one (some objects may have
+    none: their embedding is not observed)."""
+    first: tuple[str, int] | None = None
+    for j, obj in enumerate(objects):
+        emb = obj.get("embedding") if isinstance(obj, Mapping) else None
+        if not isinstance(emb, list) or not 1 <= len(emb) <= MAX_EMBEDDING_DIM:
+            continue
+        label = _object_label(data, j)
+        if first is None:
+            first = (label, len(emb))
+        elif len(emb) != first[1]:
+            return [
+                f"{label}.embedding: {len(emb)} numbers, but {first[0]}.embedding has "
+                f"{first[1]} (every embedding of a scene has one dimension)"
+            ]
+    return []
 
 
 def _is_number(value: Any) -> bool:
