@@ -24,8 +24,8 @@ from actowl.core.features import Features
 from actowl.core.model import (
     Hyperparameters,
     block_log_predictive,
-    embedding_prior,
     categorical_log_predictive,
+    embedding_prior,
     log_component_given_concept,
     log_component_marginal,
     log_concept_prior,

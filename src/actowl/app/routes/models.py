@@ -10,7 +10,14 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from actowl.app.resolve import DEFAULT_THRESHOLD
 from actowl.app.routes.common import Name, SeenAt, Words
 from actowl.app.store import MAX_TEXT
-from actowl.scenes.scene import COLORS, SHAPES, SIZES, Scene
+from actowl.scenes.scene import (
+    COLORS,
+    MAX_EMBEDDING_DIM,
+    MAX_EMBEDDING_VALUE,
+    SHAPES,
+    SIZES,
+    Scene,
+)
 
 
 def _one_of(*names: str) -> Any:
@@ -84,6 +91,25 @@ def api_models(scene: Scene) -> SimpleNamespace:
         size: Size | None = None
         shape: Shape | None = None
         area: AreaName | None = None
+        embedding: (
+            list[
+                Annotated[
+                    float,
+                    Field(
+                        strict=True,
+                        allow_inf_nan=False,
+                        ge=-MAX_EMBEDDING_VALUE,
+                        le=MAX_EMBEDDING_VALUE,
+                    ),
+                ]
+            ]
+            | None
+        ) = Field(
+            None,
+            min_length=1,
+            max_length=MAX_EMBEDDING_DIM,
+            description="A visual embedding (e.g. CLIP), the dimension of the scene's others.",
+        )
         seen_at: SeenAt | None = None
 
     class ObjectMove(BaseModel):
