@@ -6,8 +6,9 @@ Generated households (4 owners, ``--objects`` objects, weak colour preference 0.
 embeddings by ``generate_scene(embeddings=...)``: ``owner`` (each owner's style plus unit
 noise, spread ``--signal``, 64 numbers) or ``noise`` (unit noise only). The same trials run
 with the embeddings and with the embedding field removed (the model without the modality),
-under the paper's settings and under the ``recommended`` preset (weights learned with
-``weights="auto"``, the embedding weight among them). The table gives the questions to owner
+under the paper's settings (``paper``: every modality weight 1, the answers 5) and with the
+weights learned from the answers (``auto``: ``Settings(weights="auto")``, the embedding weight
+among them). The table gives the questions to owner
 accuracy 0.9 (a trial that never reaches it counts every question it asked), mean ± standard
 error over scenes × trials, and the mean paired difference with its standard error.
 """
@@ -18,11 +19,13 @@ import argparse
 
 import numpy as np
 
-from actowl.engine.settings import PRESETS
+from actowl.engine.settings import Settings
 from actowl.experiments.benchmark import questions_to_accuracy
 from actowl.experiments.simulation import class_priors, run_trial, trial_seeds
 from actowl.scenes.generate import generate_scene
 from actowl.scenes.scene import load_scene
+
+SETTINGS = {"paper": Settings(), "auto": Settings(weights="auto")}
 
 
 def questions_to(steps, threshold=0.9):
@@ -49,7 +52,7 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=2)
     parser.add_argument("--objects", type=int, default=60)
     parser.add_argument("--signal", type=float, default=0.5)
-    parser.add_argument("--presets", default="paper,recommended")
+    parser.add_argument("--settings", default="paper,auto", help="paper and/or auto")
     args = parser.parse_args()
     print(
         f"households: 4 owners, {args.objects} objects, colour strength 0.5; embeddings of 64 "
@@ -62,8 +65,8 @@ def main() -> None:
     )
     print("|---|---|---|---|---|---|")
     for kind in ("owner", "noise"):
-        for preset in args.presets.split(","):
-            config = PRESETS[preset]
+        for preset in args.settings.split(","):
+            config = SETTINGS[preset]
             with_e, without = [], []
             for k in range(args.scenes):
                 data = generate_scene(

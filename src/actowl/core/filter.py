@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -319,7 +320,7 @@ class ParticleState:
 
     def take(self, index: np.ndarray) -> ParticleState:
         """The particles at ``index`` (every statistic copied with its particle)."""
-        fields = {
+        fields: dict[str, Any] = {
             name: None if getattr(self, name) is None else getattr(self, name)[index]
             for name in self.__dataclass_fields__
             if name != "n_assigned"
