@@ -4,7 +4,8 @@ For particle r and object a, the exact conditional of a's concept given everythi
 the particle is
 
     p(C_a = l | Z^r without a, x_a, o_a[, w_a])
-        ∝ p(C_a = l | C_-a) · Σ_k p(i_a = k | l) p(x_a | k)^ω_p · p(o_a | l)^ω_o [· p(w_a | l)^ω_w]
+        ∝ p(C_a = l | C_-a) · Σ_k p(i_a = k | l) p(x_a | k)^ω_p · p(o_a | l)^ω_o [· p(e_a | l)^ω_e]
+          [· p(w_a | l)^ω_w]
 
 and the predictive of an answer about a is p_r(w) = Σ_l p(C_a = l | ...) p(w | l). These feed
 question selection (the paper's IG, with the answer unknown) and the ownership read-out (with
@@ -764,9 +765,9 @@ def distinct_objects(
 
     With a fixed area (or no positions), the conditional of an unanswered object a,
     p(C_a = l | Z^r without a, x_a, o_a), reads a only through its area, its attribute
-    tokens, its sightings and its concept C_a in each particle — the position likelihood of a
-    fixed area drops out. Objects alike in all of these are one object to every particle, so
-    their conditionals and answer predictives are computed once: a building with thousands
+    tokens, its sightings, its embedding and its concept C_a in each particle — the position
+    likelihood of a fixed area drops out. Objects alike in all of these are one object to
+    every particle, so their conditionals and answer predictives are computed once: a building with thousands
     of candidates holds a few thousand distinct ones (many objects of a kind in one room, the
     same concept in every particle). With ``answered`` every object of ``idx`` has an answer
     (a building's pre-classified shared objects: one pseudo-answer per class), and its

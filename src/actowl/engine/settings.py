@@ -166,7 +166,7 @@ class Settings:
     concepts, components : int or None
         L and K; None takes the scene's ``model`` block, else L = U + 1 and K = areas or L.
     weights : mapping, "auto" or None
-        Modality weights {position, attribute, answer, use} and optionally per-block
+        Modality weights {position, attribute, answer, use, embedding} and optionally per-block
         attribute weights {class, color, size, shape}; None takes the scene's, else the
         paper's (1, 1, 5). ``"auto"`` learns position and block weights from the answers
         (:mod:`actowl.policies.relevance`). A mapping is kept as a read-only copy
