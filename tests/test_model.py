@@ -37,6 +37,22 @@ def test_student_t_general_dimension_matches_scipy():
     assert student_t_logpdf(x, loc, scale, np.float64(4.5)) == pytest.approx(ref, rel=1e-10)
 
 
+@pytest.mark.parametrize("d", [1, 3, 4, 8])
+def test_student_t_batched_over_matrices_matches_scipy_per_matrix(d):
+    """The batched Cholesky of d > 2 against scipy one matrix at a time, ``x`` broadcast."""
+    rng = np.random.default_rng(10 + d)
+    a = rng.normal(size=(3, 4, d, d))
+    scale = a @ np.swapaxes(a, -1, -2) + 0.2 * np.eye(d)
+    loc = rng.normal(size=(3, 4, d))
+    dof = rng.uniform(1.5, 12, size=(3, 4))
+    x = rng.normal(size=(4, d)) * 2
+    got = student_t_logpdf(x, loc, scale, dof)
+    assert got.shape == (3, 4)
+    for i, j in np.ndindex(3, 4):
+        ref = stats.multivariate_t(loc=loc[i, j], shape=scale[i, j], df=dof[i, j]).logpdf(x[j])
+        assert got[i, j] == pytest.approx(ref, rel=1e-10, abs=1e-10)
+
+
 def test_niw_update_matches_direct_recomputation():
     rng = np.random.default_rng(2)
     xs = rng.normal(size=(7, 2)) + [3.0, -1.0]

@@ -185,6 +185,31 @@ def niw_posterior(
     return m_n, kappa_n, v_n, nu_n
 
 
+def _cholesky_maha(scale: Array, diff: Array) -> tuple[Array, Array]:
+    """(diffᵀ scale⁻¹ diff, log|scale|) for a batch of small positive-definite matrices.
+
+    Cholesky scale = G Gᵀ entry by entry, each entry one array operation over the batch, then
+    z = G⁻¹ diff by forward substitution: maha = |z|², log|scale| = 2 Σ log G_jj. For the
+    few dimensions of the embeddings this is a few dozen array operations where LAPACK's
+    batched solve and determinant pay a call per matrix. ``diff`` broadcasts against (..., d).
+    """
+    d = scale.shape[-1]
+    a = np.moveaxis(scale, (-2, -1), (0, 1))  # a[i][j]: the batch of entries (i, j)
+    x = np.moveaxis(diff, -1, 0)
+    g: list[list[Array]] = [[] for _ in range(d)]  # g[i][k], k ≤ i: the factor's rows
+    z: list[Array] = []
+    logdet: Array = np.zeros(scale.shape[:-2])
+    for j in range(d):
+        pivot = a[j][j] - sum((g[j][k] ** 2 for k in range(j)), np.zeros(()))
+        root = np.sqrt(pivot)
+        logdet = logdet + 2.0 * np.log(root)
+        for i in range(j + 1, d):
+            g[i].append((a[i][j] - sum((g[i][k] * g[j][k] for k in range(j)), np.zeros(()))) / root)
+        g[j].append(root)
+        z.append((x[j] - sum((g[j][k] * z[k] for k in range(j)), np.zeros(()))) / root)
+    return sum((zj * zj for zj in z), np.zeros(())), logdet
+
+
 def student_t_logpdf(x: Array, loc: Array, scale: Array, dof: Array) -> Array:
     """Log density of a multivariate Student-t.
 
@@ -206,9 +231,7 @@ def student_t_logpdf(x: Array, loc: Array, scale: Array, dof: Array) -> Array:
         ) / det
         logdet = np.log(det)
     else:
-        sol = np.linalg.solve(scale, diff[..., None])[..., 0]
-        maha = np.sum(diff * sol, axis=-1)
-        logdet = np.linalg.slogdet(scale)[1]
+        maha, logdet = _cholesky_maha(scale, diff)
     dof = np.asarray(dof, dtype=float)
     if d % 2 == 0:
         log_gamma_ratio = log_rising(dof / 2.0, d // 2)  # Γ((ν + d)/2) / Γ(ν/2)
