@@ -9,7 +9,12 @@ import pytest
 from scipy.special import logsumexp
 
 from actowl.core import filter as pf
-from actowl.core.features import EMBEDDING_COMPONENTS, build_features, project_embeddings
+from actowl.core.features import (
+    EMBEDDING_COMPONENTS,
+    build_features,
+    project_embeddings,
+    signal_rank,
+)
 from actowl.core.model import Hyperparameters, embedding_prior
 from actowl.core.predictive import concept_posterior, embedding_term, owner_marginals
 from actowl.engine.learner import Learner
@@ -225,7 +230,7 @@ def test_weight_zero_is_the_model_without_embeddings():
 # -- the projection ----------------------------------------------------------------------------
 def test_projection_is_whitened_deterministic_and_scale_free():
     rng = np.random.default_rng(0)
-    raw = rng.normal(size=(30, 16)) @ rng.normal(size=(16, 16))
+    raw = 3.0 * rng.normal(size=(30, 6)) @ rng.normal(size=(6, 16)) + rng.normal(size=(30, 16))
     raw[[3, 7]] = np.nan
     z = project_embeddings(raw)
     assert z.shape == (30, EMBEDDING_COMPONENTS)
@@ -245,10 +250,45 @@ def test_projection_dimension_is_capped_by_the_rank():
     rng = np.random.default_rng(1)
     raw = rng.normal(size=(10, 2)) @ rng.normal(size=(2, 8))  # rank 2
     assert project_embeddings(raw).shape == (10, 2)
-    assert project_embeddings(raw[:3]).shape == (3, 2)
-    assert project_embeddings(raw[:2]).shape == (2, 1)  # two points: one direction
+    assert project_embeddings(raw, components=1).shape == (10, 1)
     assert project_embeddings(raw[:1]) is None
     assert project_embeddings(np.ones((5, 8))) is None
+    # two or three points: no noise level to tell a direction from, so no direction
+    assert project_embeddings(raw[:3]) is None and project_embeddings(raw[:2]) is None
+
+
+@pytest.mark.parametrize("shape", [(60, 64), (60, 16), (30, 512), (200, 8)])
+def test_white_noise_keeps_no_direction(shape):
+    """Gavish-Donoho's threshold sits above white noise's largest singular value."""
+    for seed in range(10):
+        raw = np.random.default_rng(seed).normal(size=shape) * 7.0 + 3.0
+        assert project_embeddings(raw) is None
+
+
+@pytest.mark.parametrize("rank", [1, 2, 3, 6])
+def test_a_planted_structure_is_found_to_the_cap(rank):
+    rng = np.random.default_rng(rank)
+    signal = 2.0 * rng.normal(size=(60, rank)) @ rng.normal(size=(rank, 64))
+    z = project_embeddings(signal + rng.normal(size=(60, 64)))
+    assert z.shape == (60, min(rank, EMBEDDING_COMPONENTS))
+
+
+def test_signal_rank_threshold():
+    """τ = ω(β) · median(S): at β = 1, ω = 0.56 − 0.95 + 1.82 + 1.43 = 2.86."""
+    sv = np.array([10.0, 2.87, 2.85, 1.0, 1.0])  # median 2.85
+    assert signal_rank(sv, (5, 5)) == 1  # τ = 2.86 × 2.85 = 8.15: only 10 above
+    sv = np.array([3.0, 1.05, 1.0, 0.5, 0.2])  # τ = 2.86 × 1.0: only 3.0 above
+    assert signal_rank(sv, (5, 5)) == 1
+    assert signal_rank(np.array([2.85, 1.0, 0.5]), (3, 3)) == 0  # 2.85 < 2.86
+    assert signal_rank(np.array([2.87, 1.0, 0.5]), (3, 3)) == 1
+    # β = 0.5: ω = 0.07 − 0.2375 + 0.91 + 1.43 = 2.1725
+    assert signal_rank(np.array([2.18, 1.0, 0.1]), (3, 6)) == 1
+    assert signal_rank(np.array([2.17, 1.0, 0.1]), (3, 6)) == 0
+    # only the first min(shape) values count
+    assert signal_rank(np.array([2.87, 1.0, 0.5, 0.0, 0.0]), (3, 9)) == signal_rank(
+        np.array([2.87, 1.0, 0.5]), (3, 9)
+    )
+    assert signal_rank(np.array([]), (0, 5)) == 0
 
 
 # -- the scene field -----------------------------------------------------------------------------
@@ -299,8 +339,15 @@ def test_a_partial_set_leaves_the_others_unobserved_and_round_trips():
     again = load_scene(scene.to_dict())
     assert again == scene
     assert "embedding" not in again.to_dict()["objects"][1]
-    f = build_features(scene)
-    assert f.embeddings.shape == (4, 2) and np.all(np.isnan(f.embeddings[1]))
+    # three embeddings: too few to tell a direction from the noise, so no modality
+    assert build_features(scene).embeddings is None
+    data = generate_scene(
+        "household", owners=3, objects=30, seed=1, embeddings="owner", embedding_signal=2.0
+    )
+    del data["objects"][4]["embedding"]
+    f = build_features(load_scene(data))
+    assert f.embeddings.shape[1] >= 1 and np.isnan(f.embeddings[4]).all()
+    assert np.isfinite(np.delete(f.embeddings, 4, axis=0)).all()
 
 
 def test_a_scene_without_embeddings_has_no_modality():

@@ -91,9 +91,27 @@ def attribute_vector(scene: Scene) -> tuple[np.ndarray, dict[str, slice]]:
 #: The most principal components of the embeddings the model sees. A concept's embeddings are
 #: one Normal-inverse-Wishart with d means and d(d + 1)/2 covariance entries, learned from the
 #: objects one owner has (about ten in the paper's scenes and the generated homes): d = 4
-#: keeps those 14 numbers near the objects that inform them, and a home's owner-relevant
-#: variation lies along a few directions (docs/method.md, "Embeddings", measures 2, 4 and 8).
+#: keeps those 14 numbers near the objects that inform them. Fewer are kept when fewer stand
+#: above the noise (:func:`signal_rank`).
 EMBEDDING_COMPONENTS = 4
+
+
+def signal_rank(singular_values: np.ndarray, shape: tuple[int, int]) -> int:
+    """How many singular values of a noisy (n, D) matrix stand above its noise.
+
+    Gavish and Donoho's hard threshold for a low-rank matrix plus white noise of unknown
+    level (IEEE Trans. Inf. Theory 60(8), 2014): τ = ω(β) · median(S) with β = min/max of the
+    shape and ω(β) ≈ 0.56 β³ − 0.95 β² + 1.82 β + 1.43, their approximation. Pure noise gives
+    0: no singular value of white noise exceeds the bulk's edge the median locates. ``shape``
+    is that of the centred matrix less one row (centring removes one degree of freedom).
+    """
+    m = min(shape)
+    if m < 1:
+        return 0
+    sv = np.sort(np.asarray(singular_values, dtype=float))[::-1][:m]
+    beta = m / max(shape)
+    omega = 0.56 * beta**3 - 0.95 * beta**2 + 1.82 * beta + 1.43
+    return int(np.sum(sv > omega * np.median(sv)))
 
 
 def project_embeddings(
@@ -101,10 +119,12 @@ def project_embeddings(
 ) -> np.ndarray | None:
     """The embeddings of a scene on their first principal components, whitened.
 
-    Fitted once per scene, on the objects that have an embedding: centred on their mean, the
-    SVD E − ē = U S Vᵀ gives the directions; d = min(``components``, rank) of them are kept
-    (the rank counts singular values above S_max · max(shape) · ε, numpy's ``matrix_rank``
-    rule). Each direction's sign is fixed so that its largest loading (the first of equal
+    Fitted once per scene, on the N_e objects that have an embedding: centred on their mean,
+    the SVD E − ē = U S Vᵀ gives the directions; d = min(``components``, rank, r) of them are
+    kept: the rank counts singular values above S_max · max(shape) · ε (numpy's
+    ``matrix_rank`` rule), r those that stand above the noise (:func:`signal_rank` of the
+    (N_e − 1) × D centred matrix), so embeddings that carry no structure give d = 0, no
+    modality. Each direction's sign is fixed so that its largest loading (the first of equal
     ones) is positive, so the projection does not depend on the SVD routine's signs; each
     coordinate is divided by its standard deviation over the scene, S_j / √N_e, so the
     projected embeddings have unit variance along every kept direction whatever the
@@ -118,7 +138,7 @@ def project_embeddings(
     Returns
     -------
     array of shape (N, d), rows of NaN kept, or None when d = 0 (fewer than two objects
-    with embeddings, or all of them the same).
+    with embeddings, or no direction above the noise).
     """
     has = np.isfinite(raw).all(axis=1)
     e = raw[has]
@@ -127,7 +147,8 @@ def project_embeddings(
     centred = e - e.mean(axis=0)
     _, sv, vt = np.linalg.svd(centred, full_matrices=False)
     tol = sv[0] * max(centred.shape) * np.finfo(float).eps if sv.size else 0.0
-    d = min(int(components), int(np.sum(sv > tol)))
+    rank = int(np.sum(sv > tol))  # numpy's matrix_rank rule: what rounding leaves is not signal
+    d = min(int(components), rank, signal_rank(sv, (e.shape[0] - 1, e.shape[1])))
     if d == 0:
         return None
     vt = vt[:d]
