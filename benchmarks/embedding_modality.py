@@ -15,7 +15,10 @@ and ``serve`` use: hybrid selector, learned weights, elimination, deviation cali
 row gives the questions to owner accuracy 0.9 (a trial that never reaches it counts every
 question it asked), mean ± standard error over scenes × trials, the mean paired difference
 with its standard error, the relative difference, and the dimensions d the projection kept
-(their mean over the scenes). The scene without embeddings is the same for every embedding
+(their mean over the scenes; ``--no-threshold``: the ablation that keeps min(4, rank)
+directions whatever the noise, ``features.signal_rank`` replaced) and the mean seconds per trial with and without them (wall
+time of each trial in its worker; with ``--workers`` > 1 or other load on the machine these
+are slower than alone). The scene without embeddings is the same for every embedding
 kind, dimension and signal, so its trials run once per owner count and settings.
 """
 
@@ -23,10 +26,12 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import time
 
 import numpy as np
 from joblib import Parallel, delayed
 
+from actowl.core import features as feature_module
 from actowl.core.features import build_features
 from actowl.engine.settings import PRESETS, Settings
 from actowl.experiments.benchmark import questions_to_accuracy
@@ -40,6 +45,12 @@ SETTINGS = {
     "recommended": PRESETS["recommended"],
 }
 OBJECTS_SEED = 300
+SIGNAL_RANK = feature_module.signal_rank
+
+
+def every_direction(singular_values, shape) -> int:
+    """The ablation ``--no-threshold``: every direction counts as signal (d = min(4, rank))."""
+    return min(shape)
 
 
 def questions_to(steps, threshold=0.9):
@@ -68,15 +79,17 @@ def home(owners: int, objects: int, k: int, kind: str | None, dim: int, signal: 
     )
 
 
-def trial(owners, objects, k, kind, dim, signal, preset, seed) -> tuple[int, int]:
-    """(questions to accuracy 0.9, the projection's d) of one trial."""
+def trial(owners, objects, k, kind, dim, signal, preset, seed, threshold=True):
+    """(questions to accuracy 0.9, the projection's d, seconds) of one trial."""
+    feature_module.signal_rank = SIGNAL_RANK if threshold else every_direction
     data = home(owners, objects, k, kind, dim, signal)
     plain = load_scene(without_embeddings(data))
     scene = load_scene(data) if kind else plain
     features = build_features(scene)
     d = 0 if features.embeddings is None else features.embeddings.shape[1]
+    start = time.perf_counter()
     steps = run_trial(scene, "actowl", seed, SETTINGS[preset], priors=class_priors(plain)).steps
-    return questions_to(steps), d
+    return questions_to(steps), d, time.perf_counter() - start
 
 
 def mean_se(values) -> str:
@@ -99,6 +112,11 @@ def main() -> None:
     parser.add_argument("--settings", default="paper,auto,recommended")
     parser.add_argument("--kinds", default="owner,noise")
     parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument(
+        "--no-threshold",
+        action="store_true",
+        help="ablation: keep min(4, rank) directions, noise or not (no signal_rank)",
+    )
     args = parser.parse_args()
     owners_list, dims = numbers(args.owners, int), numbers(args.dims, int)
     signals, presets = numbers(args.signals), args.settings.split(",")
@@ -118,34 +136,38 @@ def main() -> None:
                     tasks[(owners, dim, kind, signal, preset, k, seed)] = None
     keys = list(tasks)
     run = Parallel(n_jobs=args.workers)(
-        delayed(trial)(o, args.objects, k, kind, dim, s, preset, seed)
+        delayed(trial)(o, args.objects, k, kind, dim, s, preset, seed, not args.no_threshold)
         for o, dim, kind, s, preset, k, seed in keys
     )
     result = dict(zip(keys, run, strict=True))
     print(
         f"households: {args.objects} objects, colour strength 0.5; {args.scenes} scenes x "
-        f"{args.trials} trials per row; questions to owner accuracy 0.9"
+        f"{args.trials} trials per row; questions to owner accuracy 0.9; directions kept: "
+        + ("min(4, rank), noise or not" if args.no_threshold else "those above the noise, <= 4")
     )
     print()
     print(
         "| owners | dim | embeddings | settings | with embeddings | without | "
-        "with - without (paired) | relative | d kept |"
+        "with - without (paired) | relative | d kept | s per trial, with / without |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for (owners, dim, kind, signal), preset in itertools.product(cells, presets):
-        with_e, without, ds = [], [], []
+        with_e, without, ds, secs = [], [], [], [[], []]
         for k in range(args.scenes):
             for seed in trial_seeds(k, args.trials):
-                q, d = result[(owners, dim, kind, signal, preset, k, seed)]
+                q, d, t = result[(owners, dim, kind, signal, preset, k, seed)]
+                q0, _, t0 = result[(owners, 0, None, 0.0, preset, k, seed)]
                 with_e.append(q)
+                without.append(q0)
                 ds.append(d)
-                without.append(result[(owners, 0, None, 0.0, preset, k, seed)][0])
+                secs[0].append(t)
+                secs[1].append(t0)
         diff = np.array(with_e, dtype=float) - np.array(without, dtype=float)
         label = f"owner s={signal:g}" if kind == "owner" else "noise"
         print(
             f"| {owners} | {dim} | {label} | {preset} | {mean_se(with_e)} | {mean_se(without)} "
             f"| {mean_se(diff)} | {100 * diff.mean() / np.mean(without):+.0f} % "
-            f"| {np.mean(ds):.1f} |",
+            f"| {np.mean(ds):.1f} | {np.mean(secs[0]):.1f} / {np.mean(secs[1]):.1f} |",
             flush=True,
         )
 

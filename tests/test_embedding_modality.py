@@ -116,6 +116,7 @@ def exact_estimates(spec, x, o, w, e, fixed):
         dict(seed=0, answers=[0, -1, 1, -1]),
         dict(seed=1, answers=[2, -1, -1, 2], fixed=[0, 1, 0, -1], missing=(2,)),
         dict(seed=2, N=5, L=2, K=2, W=2, d=3, answers=[0, 1, -1, -1, -1], fixed=[0, 0, 1, 1, 0]),
+        dict(seed=0, answers=[0, -1, 1, -1], w_e=0.3),
     ],
 )
 def test_filter_with_embeddings_matches_exact_enumeration(case):
@@ -142,6 +143,9 @@ def test_embeddings_move_the_exact_posterior():
     co1, _ = exact_estimates(spec, x, o, w, e, fixed)
     co0, _ = exact_estimates(replace(spec, w_embedding=0.0), x, o, w, e, fixed)
     assert np.max(np.abs(co1 - co0)) > 0.05
+    # and a weight between 0 and 1 is a posterior of its own (the weight case above)
+    co3, _ = exact_estimates(replace(spec, w_embedding=0.3), x, o, w, e, fixed)
+    assert np.max(np.abs(co1 - co3)) > 0.05 and np.max(np.abs(co0 - co3)) > 0.02
 
 
 @pytest.mark.parametrize("fixed", [[0, 1, 0, 1, 1], [-1, -1, 0, -1, 1]])
@@ -482,3 +486,16 @@ def test_the_embedding_prior_expects_the_scene_spread(d):
     assert nu0 == d + 2 and kappa0 == 1.0 and not m0.any()
     # E[Σ] = V0 / (ν0 − d − 1) is the identity: the whitened scene's own covariance
     np.testing.assert_array_equal(v0 / (nu0 - d - 1), np.eye(d))
+
+
+def test_the_noise_level_counts_the_centred_degrees_of_freedom():
+    """n points centred span n − 1 directions: the n-th singular value is 0 by construction
+    and must not pull the median (the noise level) down."""
+    u = np.array([[1.0, -1.0, 0.0], [1.0, 1.0, -2.0]]).T / np.sqrt([2.0, 6.0])  # ⟂ ones
+    v = np.eye(100)[:2]
+    raw = 5.0 + u @ np.diag([2.0, 1.0]) @ v  # 3 points, singular values 2 and 1
+    # over the two real values: τ = ω(0.02) · 1.5 ≈ 2.2 > 2, nothing stands out; with the
+    # structural 0 as a third value the median would be 1 and the direction of 2 would
+    assert signal_rank(np.array([2.0, 1.0]), (2, 100)) == 0
+    assert signal_rank(np.array([2.0, 1.0, 0.0]), (3, 100)) == 1
+    assert project_embeddings(raw) is None
