@@ -92,7 +92,7 @@ def attribute_vector(scene: Scene) -> tuple[np.ndarray, dict[str, slice]]:
 #: one Normal-inverse-Wishart with d means and d(d + 1)/2 covariance entries, learned from the
 #: objects one owner has (about ten in the paper's scenes and the generated homes): d = 4
 #: keeps those 14 numbers near the objects that inform them. Fewer are kept when fewer stand
-#: above the noise (:func:`signal_rank`).
+#: above the noise (:func:`signal_rank`). Other caps (2, 8) are not measured.
 EMBEDDING_COMPONENTS = 4
 
 
