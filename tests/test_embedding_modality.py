@@ -499,3 +499,21 @@ def test_the_noise_level_counts_the_centred_degrees_of_freedom():
     assert signal_rank(np.array([2.0, 1.0]), (2, 100)) == 0
     assert signal_rank(np.array([2.0, 1.0, 0.0]), (3, 100)) == 1
     assert project_embeddings(raw) is None
+
+
+def test_the_sweeps_leave_objects_with_an_embedding_and_the_pseudo_joint_weighs_them():
+    """rejuvenation's sweeps and reinsertion carry no embedding term: they must not move an
+    object with an embedding, and their log joint adds w_e times the embeddings' column."""
+    from actowl.core.rejuvenation import pseudo_joint, sweepable
+
+    fixed = [0, 1, 0, 1, 1, 0]
+    spec, obs, *_ = tiny(seed=8, N=6, L=3, d=2, fixed=fixed, missing=(1, 4), w_e=0.5)
+    spec = replace(spec, block_of_dim=np.zeros(spec.n_dims, dtype=int), block_weights=np.ones(1))
+    state, _ = pf.run(np.random.default_rng(0), spec, obs, range(6), 5)
+    assert list(sweepable(spec, obs, state)) == [1, 4]
+    plain = replace(spec, embedding_dims=0)
+    bare = replace(state, n_le=None, se=None, see=None)
+    column = pf.modality_log_marginals(spec, state)[:, -1]
+    np.testing.assert_allclose(
+        pseudo_joint(spec, state, obs), pseudo_joint(plain, bare, obs) + 0.5 * column, rtol=1e-12
+    )

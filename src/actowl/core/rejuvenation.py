@@ -40,13 +40,16 @@ from actowl.core.reduce import max_last
 
 def sweepable(spec: ModelSpec, obs: Observations, state: ParticleState) -> np.ndarray:
     """The objects :func:`sweep_concepts` re-places: processed, without an answer or
-    pseudo-answer and without sightings, and with a fixed area (or no positions), so that a
-    move changes only their concept. Shape (M,), in scene order."""
+    pseudo-answer, without sightings and without an embedding, and with a fixed area (or no
+    positions), so that a move changes only their concept. Shape (M,), in scene order."""
     ok = (state.C[0] >= 0) & (obs.answers == NO_ANSWER)
     if spec.use_position:
         ok &= obs.fixed_area >= 0
     if obs.sightings is not None:
         ok &= ~obs.sightings.any(axis=1)
+    if state.n_le is not None and obs.embeddings is not None:
+        # the sweeps' tables and statistics carry no embedding term: objects with one stay
+        ok &= ~np.isfinite(obs.embeddings[:, 0])
     return np.flatnonzero(ok)
 
 
@@ -247,6 +250,8 @@ def pseudo_joint(spec: ModelSpec, s: ParticleState, obs: Observations) -> np.nda
     weights = [spec.w_phi, spec.w_position]
     if spec.block_weights is not None:
         weights.extend(spec.block_weights)
+    if s.n_le is not None:
+        weights.append(spec.w_embedding)  # modality_log_marginals' last column
     out = out + marg @ np.asarray(weights, dtype=float)
     answered = np.flatnonzero(obs.answers != NO_ANSWER)
     if answered.size:
