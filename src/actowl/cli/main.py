@@ -426,6 +426,17 @@ def generate(
         help="With --profiles: share of owned objects whose class breaks the pattern "
         "(default 0.2).",
     ),
+    embeddings: str | None = typer.Option(
+        None, help="Give objects embeddings: owner (they carry the owner) | noise."
+    ),
+    embedding_dim: int | None = typer.Option(
+        None, help="Dimension of the embeddings (default 64; needs --embeddings)."
+    ),
+    embedding_signal: float | None = typer.Option(
+        None,
+        help="Spread of the owners' styles against unit noise (default 0.5; needs "
+        "--embeddings owner).",
+    ),
 ) -> None:
     """Write a procedurally generated household or laboratory scene."""
     from actowl.scenes.generate import (
@@ -459,6 +470,9 @@ def generate(
         group_fraction=group_fraction,
         profiles=profiles,
         profile_break=PROFILE_BREAK if profile_break is None else profile_break,
+        embeddings=embeddings,
+        embedding_dim=embedding_dim,
+        embedding_signal=embedding_signal,
     )
     path = write_scene(data, out_path)
     err.print(f"wrote {path} ({owners} owners, {objects} objects)", highlight=False)

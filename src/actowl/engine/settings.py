@@ -29,7 +29,7 @@ from actowl.policies.spec import CALIBRATIONS, DEVIATION_PRIOR, check_prior
 from actowl.policies.spec import SELECTORS as BUILTIN_SELECTORS
 
 #: Modality weights a scene or the settings may give, and the per-block attribute weights.
-MODALITIES = ("position", "attribute", "answer", "use")
+MODALITIES = ("position", "attribute", "answer", "use", "embedding")
 BLOCKS = ("class", "color", "size", "shape")
 #: The most objects one which-mine question may be about (its replies are 2^k subsets).
 SUBSET_SIZE_MAX = 8
@@ -171,7 +171,7 @@ class Settings:
     concepts, components : int or None
         L and K; None takes the scene's ``model`` block, else L = U + 1 and K = areas or L.
     weights : mapping, "auto" or None
-        Modality weights {position, attribute, answer, use} and optionally per-block
+        Modality weights {position, attribute, answer, use, embedding} and optionally per-block
         attribute weights {class, color, size, shape}; None takes the scene's, else the
         paper's (1, 1, 5). ``"auto"`` learns position and block weights from the answers
         (:mod:`actowl.policies.relevance`). A mapping is kept as a read-only copy
