@@ -469,7 +469,7 @@ def test_the_api_adds_an_object_with_an_embedding(client):
 
 @pytest.mark.parametrize(
     "embedding, status",
-    [([1.0, 2.0, 3.0], 422), ([], 422), (["1", 2.0], 422), ([1.0, 1e7], 422), ("x", 422)],
+    [([1.0, 2.0, 3.0], 409), ([], 422), (["1", 2.0], 422), ([1.0, 1e7], 422), ("x", 422)],
 )
 def test_the_api_refuses_a_bad_embedding_and_stores_nothing(client, embedding, status):
     before = client.get("/api/scene").json()

@@ -225,13 +225,14 @@ def test_api_question_reply_conformal_and_the_chosen_person(server, scene):
     assert (text["effect"], text["named"]) == ("tell", ["bag-1"])
     for bad, status in [
         ({**body, "objects": ["cup-9"]}, 404),
-        ({**body, "responder": "hanako"}, 422),
+        ({**body, "responder": "hanako"}, 409),  # does not fit a which-mine question
         ({**body, "reply": ["cup-7"]}, 422),
         ({**body, "kind": "whose"}, 422),
         ({**body, "text": "all"}, 422),
-        ({"kind": "same-owner", "objects": ["cup-1"], "owner": "taro", "reply": "same"}, 422),
+        ({"kind": "same-owner", "objects": ["cup-1"], "owner": "taro", "reply": "same"}, 409),
         ({"kind": "confirm-owner", "objects": ["cup-1", "cup-2"], "owner": "taro",
-          "reply": "yes"}, 422),
+          "reply": "yes"}, 409),
+        ({**body, "objects": ["cup-1", "cup-1"]}, 422),
     ]:  # fmt: skip
         assert c.post("/api/reply", json=bad).status_code == status, bad
     log = c.get("/api/log").json()["events"]

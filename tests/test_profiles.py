@@ -361,8 +361,12 @@ def test_the_api_takes_a_profile_statement(tmp_path):
     got = client.post("/api/profile", json={"text": "Taro is a nurse"})
     assert got.status_code == 200, got.text
     assert got.json()["who"] == "taro" and got.json()["profile"]["role"] == "nurse"
-    bad = client.post("/api/profile", json={"text": "it's mine"})
-    assert bad.status_code == 422 and "not a profile statement" in bad.text
+    seq = got.json()["seq"]
+    bad = client.post("/api/profile", json={"text": "it's mine"})  # no statement: nothing logged
+    assert bad.status_code == 200 and bad.json()["noted"] is False, bad.text
+    assert "not a profile statement" in bad.json()["reason"] and bad.json()["seq"] is None
+    assert got.json()["noted"] is True
+    assert client.get("/api/log").json()["events"][-1]["seq"] == seq
     assert client.post("/api/profile", json={"text": 3}).status_code == 422
 
 

@@ -44,12 +44,21 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
         responses=error_replies(409, *BODY_WRITE),
     )
     def post_object(body: ObjectNew) -> dict[str, Any]:
-        """A new object appeared (scene-file form); it becomes a candidate for questions."""
+        """A new object appeared (scene-file form); it becomes a candidate for questions.
+        409 when its id is in use, or its ``embedding`` has another dimension than the
+        scene's."""
         obj = body.model_dump(by_alias=True, exclude_none=True, exclude={"seen_at"})
 
         def run() -> Any:
             if body.id in session.scene.object_ids:
                 raise ApiError(409, f"an object {body.id!r} exists already")
+            dims = {len(o.embedding) for o in session.scene.objects if o.embedding is not None}
+            if body.embedding is not None and dims and len(body.embedding) not in dims:
+                raise ApiError(  # the scene's objects hold another dimension: a conflict
+                    409,
+                    f"embedding: {len(body.embedding)} numbers, but the scene's embeddings "
+                    f"have {min(dims)} (every embedding of a scene has one dimension)",
+                )
             return session.add_object(obj, body.seen_at)
 
         return edit(run)

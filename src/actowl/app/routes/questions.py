@@ -15,6 +15,7 @@ only its caller's clarification, and an undo takes back the caller's own last an
 (:mod:`actowl.app.session`, "Several people at once").
 """
 
+import re
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Header, Query
@@ -45,6 +46,11 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
     )  # fmt: skip
     guarded, check_object, check_person = api.guarded, api.check_object, api.check_person
 
+    # the owners a question may name, in the schema (so a client knows the valid values)
+    owner_names = "|".join(re.escape(o) for o in session.scene.owners)
+    person_pattern = f"^(?:{owner_names})$"
+    people_pattern = rf"^\s*(?:{owner_names})\s*(?:,\s*(?:{owner_names})\s*)*$"
+
     @routes.get(
         "/api/question",
         summary="The next question",
@@ -56,6 +62,7 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
             str | None,
             Query(
                 max_length=4096,
+                pattern=people_pattern,
                 description="Who may be asked, comma-separated owners "
                 "(default: everyone); with the settings' kinds the reply's 'responder' "
                 "is the one chosen.",
@@ -63,7 +70,12 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
         ] = None,
         responder: Annotated[
             str | None,
-            Query(min_length=1, max_length=MAX_NAME, description="Who will answer (an owner)."),
+            Query(
+                min_length=1,
+                max_length=MAX_NAME,
+                pattern=person_pattern,
+                description="Who will answer (an owner).",
+            ),
         ] = None,
     ) -> Response:
         """The best next question in natural language, or ``done: true`` and why: its
@@ -263,19 +275,28 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
     def post_profile(body: ProfileIn) -> dict[str, Any]:
         """Log a profile statement ("Taro is a student", "Jiro is a child", "Hanako likes
         cooking"): the owner's profile and the owner prior it gives (docs/profiles.md).
-        422 when the text is no such statement about an owner."""
+        Text that is no such statement logs nothing: ``noted`` is false, ``reason`` says why."""
 
         def run() -> dict[str, Any]:
+            reason = None
             try:
                 told = session.tell_profile(body.text)
-            except SceneError as exc:
-                raise ApiError(422, str(exc).splitlines()[0]) from None
-            if told is None:
-                raise ApiError(
-                    422, 'not a profile statement about an owner (e.g. "Taro is a student")'
-                )
+            except SceneError as exc:  # a statement the scene's profile rules refuse
+                told, reason = None, str(exc).splitlines()[0]
+            if told is None:  # nothing logged, as an answer that is not understood
+                return {
+                    "noted": False,
+                    "reason": reason
+                    or 'not a profile statement about an owner (e.g. "Taro is a student")',
+                    "seq": None,
+                    "who": None,
+                    "profile": None,
+                    "question": api.question_data(),
+                }
             who, _, event = told
             return {
+                "noted": True,
+                "reason": None,
                 "seq": event.seq,
                 "who": who,
                 "profile": event.data["profile"],

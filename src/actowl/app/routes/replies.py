@@ -33,10 +33,21 @@ def reply_model(scene: Scene) -> type[BaseModel]:
         ``owner``'s, or unknown) or ``text`` (in words, e.g. "no, it's Taro's" or "the
         first two")."""
 
-        model_config = ConfigDict(extra="forbid")
+        # exactly one of reply and text, in the schema too (a client sees which bodies fit)
+        model_config = ConfigDict(
+            extra="forbid",
+            json_schema_extra={
+                "oneOf": [
+                    {"required": [name], "properties": {name: {"not": {"type": "null"}}}}
+                    for name in ("reply", "text")
+                ]
+            },
+        )
 
         kind: Literal["confirm-owner", "same-owner", "which-mine"]
-        objects: list[Name] = Field(..., min_length=1, max_length=SUBSET_SIZE_MAX)
+        objects: list[Name] = Field(
+            ..., min_length=1, max_length=SUBSET_SIZE_MAX, json_schema_extra={"uniqueItems": True}
+        )
         owner: Word = Field(..., description="The owner asked about (which-mine: the person).")
         reference: Name | None = Field(None, description="Same-owner's answered object.")
         responder: Owner | None = Field(None, description="Who replies (an owner).")
@@ -61,7 +72,7 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
     @routes.post(
         "/api/reply",
         summary="Reply to a question of another kind",
-        responses=error_replies(404, *BODY_WRITE),
+        responses=error_replies(404, 409, *BODY_WRITE),
         response_model=dict[str, Any],
     )
     def post_reply(body: ReplyIn, client: Client = None) -> dict[str, Any]:
@@ -70,8 +81,8 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
         The reply says what it was understood as (``effect``: tell, skip for "I don't know",
         none when not understood — nothing learned, the question comes again), the objects
         told as the owner's (``named``) and those said not to be (``denied``), the updated
-        ownership and the next question. 404 for an unknown object, 422 for a reply that does
-        not fit the kind (an object of a which-mine reply that was not asked about, a
+        ownership and the next question. 404 for an unknown object, 409 for a reply that does
+        not fit a question of its kind (an object of a which-mine reply that was not asked about, a
         which-mine reply from another person than the one asked)."""
 
         def run() -> dict[str, Any]:
@@ -80,11 +91,11 @@ def router(api: Api, routes: APIRouter | None = None) -> APIRouter:
             if len(set(body.objects)) != len(body.objects):
                 raise ApiError(422, "objects: each object once")
             if body.kind != "which-mine" and len(body.objects) != 1:
-                raise ApiError(422, f"objects: a {body.kind} question is about one object")
+                raise ApiError(409, f"objects: a {body.kind} question is about one object")
             if body.kind == "same-owner" and body.reference is None:
-                raise ApiError(422, "reference: a same-owner question needs the answered object")
+                raise ApiError(409, "reference: a same-owner question needs the answered object")
             if body.kind == "which-mine" and body.responder != body.owner:
-                raise ApiError(422, "responder: a which-mine question is answered by its owner")
+                raise ApiError(409, "responder: a which-mine question is answered by its owner")
             outcome = session.reply(
                 body.kind, list(body.objects), owner=body.owner, responder=body.responder,
                 reply=body.reply, text=body.text, reference=body.reference, client=client,
