@@ -164,3 +164,19 @@ def test_one_letter_for_l_and_r_in_kana_only():
     lab = ["ma", "okada", "li", "ken"]
     assert scripts.canonical_names("レナさんのです", ["lena", "mio"]).startswith("lena")
     assert scripts.canonical_names("这是我生日的时候收到的。", lab) == "这是我生日的时候收到的。"
+
+
+#: The one scoring of the held-out file (docs/results/language/v3_heldout.txt): 281 / 346 right,
+#: the lowest kind (rambling) 9 / 16, 11 definite wrong owners at or above the threshold. These
+#: are the figures reached, not the targets (95 %, every kind 85 %, none above the threshold).
+HELDOUT_FLOOR, HELDOUT_KIND_FLOOR, HELDOUT_WRONG_ABOVE = 0.81, 0.56, 11
+
+
+def test_heldout_v3_does_not_lose_ground(rules):
+    from v2_scoring import HELDOUT
+
+    rows = score(rules, HELDOUT)
+    assert sum(r.right for r in rows) / len(rows) >= HELDOUT_FLOOR
+    assert min(_by_kind(rows).values()) >= HELDOUT_KIND_FLOOR, _by_kind(rows)
+    above = [r for r in rows if r.definite_wrong and r.confidence >= CONFIRM_THRESHOLD]
+    assert len(above) <= HELDOUT_WRONG_ABOVE
