@@ -244,8 +244,22 @@ def test_labels_map_class_ids(home, tmp_path) -> None:
     assert json.loads(r.stdout)["matched"] == 3
 
 
+def _without_version_noise(node: object) -> object:
+    """A JSON Schema with what pydantic versions write differently taken out: the ``type``
+    beside a ``const`` or ``enum`` (2.5 leaves it out, later versions write it)."""
+    if isinstance(node, dict):
+        fixed = {k: _without_version_noise(v) for k, v in node.items()}
+        if "const" in fixed or "enum" in fixed:
+            fixed.pop("type", None)
+        return fixed
+    if isinstance(node, list):
+        return [_without_version_noise(v) for v in node]
+    return node
+
+
 def test_the_shipped_schema_is_the_models_schema() -> None:
-    assert SCHEMA_FILE.read_text(encoding="utf-8") == schema_text()
+    shipped = json.loads(SCHEMA_FILE.read_text(encoding="utf-8"))
+    assert _without_version_noise(shipped) == _without_version_noise(json.loads(schema_text()))
 
 
 # -- the association's rule --------------------------------------------------------------
