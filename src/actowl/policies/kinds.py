@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from actowl.policies.spec import KINDS
+from actowl.policies.ties import rand_argmax, tie_count
 
 #: Person-seconds of one question of each kind (docs/kinds.md gives the reasons):
 #: the robot speaks for about 2 s; naming an owner takes recall and a name (3 s), a yes/no
@@ -497,8 +498,6 @@ def choose(
     request : (A,), optional
         π over the candidates (default uniform).
     """
-    from actowl.policies.selection import rand_argmax, tie_count
-
     if not responders:
         raise ValueError("choose: nobody to ask")
     A = pred.shape[1]

@@ -44,7 +44,11 @@ from actowl.core.predictive import concept_claims
 from actowl.core.reduce import max_last, sum_last
 
 # defined without numpy (the settings and --help read it)
+from actowl.policies.kinds import MAX_TARGETS, epig
 from actowl.policies.spec import SELECTORS as SELECTORS
+from actowl.policies.ties import TIE_TOLERANCE as TIE_TOLERANCE
+from actowl.policies.ties import rand_argmax as rand_argmax
+from actowl.policies.ties import tie_count as tie_count
 
 if TYPE_CHECKING:
     from importlib.metadata import EntryPoint
@@ -53,7 +57,6 @@ if TYPE_CHECKING:
 LOOKAHEADS = {"lookahead": "entropy", "expected-accuracy": "accuracy"}
 #: The entry-point group through which installed packages add selectors.
 ENTRY_POINT_GROUP = "actowl.selectors"
-TIE_TOLERANCE = 1e-9
 #: Elements of the (R, block, W) temporary of :func:`exact_ig` (1.3 million: 10 MB).
 _IG_BLOCK_ELEMENTS = 1_300_000
 _TINY = 1e-300
@@ -311,35 +314,6 @@ def paper_ig(
     return np.einsum("r,ra->a", weights, sum_last(log_p - log_mix) / n_samples)
 
 
-def rand_argmax(
-    rng: np.random.Generator, values: np.ndarray, tol: float = TIE_TOLERANCE
-) -> tuple[int, int]:
-    """Index of a maximum of ``values``, ties (within ``tol``) broken uniformly at random.
-
-    Returns
-    -------
-    (index, number of tied maxima)
-    """
-    if values.size == 0:
-        raise ValueError("no candidates to choose from")
-    best = np.flatnonzero(values >= values.max() - tol)
-    return int(best[rng.integers(best.size)]) if best.size > 1 else int(best[0]), int(best.size)
-
-
-def tie_count(utilities: np.ndarray, index: int, tol: float = TIE_TOLERANCE) -> int:
-    """How many candidates share the chosen candidate's utility (within ``tol``).
-
-    For a chosen maximum this is the count :func:`rand_argmax` reports, for a chosen minimum
-    the same count of minima; otherwise the candidates within ``tol`` of the chosen one.
-    """
-    best = utilities[index]
-    if best >= utilities.max():
-        return int(np.count_nonzero(utilities >= best - tol))
-    if best <= utilities.min():
-        return int(np.count_nonzero(utilities <= best + tol))
-    return int(np.count_nonzero(np.abs(utilities - best) <= tol))
-
-
 class UtilitySelector:
     """A selector that scores every candidate and takes the best (ties: seeded).
 
@@ -420,8 +394,6 @@ class EPIG(UtilitySelector):
     with several question kinds the learner weighs it per person-second)."""
 
     def utilities(self, rng: np.random.Generator, context: SelectionContext) -> np.ndarray:
-        from actowl.policies.kinds import MAX_TARGETS, epig
-
         pred, A = context.pred, context.n_candidates
         if A <= MAX_TARGETS:
             return epig(pred, pred, context.weights, np.full(A, 1.0 / A))
