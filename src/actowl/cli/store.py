@@ -422,25 +422,17 @@ def run_ask(session: Any, responder: str | None, reader: LineReader) -> str:
         outcome = session.answer(q.object_id, line, responder)
         while getattr(outcome, "clarification", None) is not None:
             # "Who is your dad: taro, hanako or jiro?" (recorded as a relation for next time)
-            reply = reader.read(outcome.clarification.text + " ")
-            if reply is None:
-                out.print("End of input; stopping. Every answer so far is saved.")
-                return "eof"
-            if reply.strip().lower() in STOP_WORDS:
-                out.print("Stopped. Every answer so far is saved; run the same command to resume.")
-                return "stop"
+            reply, ended = _follow_up(reader, out, outcome.clarification.text)
+            if ended is not None:
+                return ended
             if reply.strip().lower() == "skip":
                 break
             outcome = session.clarify(reply) or outcome
         while getattr(outcome, "confirmation", None) is not None:
             # "So it's Mei's?": nothing is stored before a yes
-            reply = reader.read(outcome.confirmation.text + " ")
-            if reply is None:
-                out.print("End of input; stopping. Every answer so far is saved.")
-                return "eof"
-            if reply.strip().lower() in STOP_WORDS:
-                out.print("Stopped. Every answer so far is saved; run the same command to resume.")
-                return "stop"
+            reply, ended = _follow_up(reader, out, outcome.confirmation.text)
+            if ended is not None:
+                return ended
             confirmed = session.confirm(reply)
             if confirmed is None:
                 out.print("Not stored; I will ask about it again.", highlight=False)
@@ -472,6 +464,19 @@ REPLY_HINTS = {
     "same-owner": "Please answer same or different",
     "which-mine": 'Please name the ones that are yours ("1 and 3", "the cup", "all", "none")',
 }
+
+
+def _follow_up(reader: Any, out: Any, prompt: str) -> tuple[str, str | None]:
+    """Read the reply to a follow-up question (a clarification, a confirmation): (reply,
+    None), or ("", "eof" / "stop") when the input ended or the person stopped (said so)."""
+    reply = reader.read(prompt + " ")
+    if reply is None:
+        out.print("End of input; stopping. Every answer so far is saved.")
+        return "", "eof"
+    if reply.strip().lower() in STOP_WORDS:
+        out.print("Stopped. Every answer so far is saved; run the same command to resume.")
+        return "", "stop"
+    return reply, None
 
 
 def _reply_line(
