@@ -26,7 +26,6 @@ from datetime import UTC, datetime, timedelta
 from typing import Any
 
 import httpx
-import numpy as np
 import pytest
 
 import actowl.app.live as live_mod
@@ -47,6 +46,7 @@ from actowl.app.store import (
 )
 from actowl.engine.settings import Settings
 from actowl.language.registry import get_backend
+from test_store_live import same  # the learners agree in every read-out
 
 PRIORS = {"Clock": 0.1, "Potted Plant": 0.1}
 #: Path-dependent settings (the rebuild replays every answer): those of ``recommended``.
@@ -118,17 +118,6 @@ def full_replay(store: Store, now: datetime | None = None) -> Any:
     answers of a batch with one)."""
     kept, _ = valid_log(store.base_scene, store.events())
     return rebuild_learner(store.base_scene, store.config, store.seed, kept, now=now)
-
-
-def same(a: Any, b: Any) -> None:
-    assert np.array_equal(a.owner_probabilities(), b.owner_probabilities())
-    assert a.candidates() == b.candidates()
-    assert a.answers == b.answers and a.answer_history == b.answer_history
-    assert np.array_equal(a.state.weights(), b.state.weights())
-    qa, qb = a.ask(), b.ask()
-    assert (qa is None) == (qb is None)
-    if qa is not None:
-        assert (qa.object_id, qa.utility) == (qb.object_id, qb.utility)
 
 
 def answer(store: Store, object_id: str, owner: str) -> Any:
